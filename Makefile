@@ -1,0 +1,92 @@
+# subshade build.  `make` builds the library and build/subshade;
+# `make demo` runs the main job; `make test` builds and runs every test.
+CC      ?= cc
+CXX     ?= c++
+PREFIX  ?= /usr/local
+BUILD   ?= build
+OPT     ?= -O2
+SAN     ?=
+WARN    := -Wall -Wextra -Wpedantic -Werror
+FT_CFLAGS := $(shell pkg-config --cflags freetype2 2>/dev/null)
+FT_LIBS   := $(shell pkg-config --libs freetype2 2>/dev/null || echo -lfreetype)
+CFLAGS  ?= $(OPT) -g
+ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -Iinclude -Isrc $(FT_CFLAGS) -fPIC -pthread
+LDLIBS  := -lpng $(FT_LIBS) -llapack -lm -pthread
+OSD_INC := /usr/include/opensubdiv/far/topologyRefiner.h
+HAVE_OSD := $(if $(wildcard $(OSD_INC)),1,0)
+
+LIB_SRC  := $(sort $(wildcard src/*/*.c))
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_SRC  := $(sort $(wildcard cli/*.c))
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+TEST_SRC := $(sort $(wildcard tests/test_*.c))
+TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+TEST_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
+TEST_SUPPORT_OBJ := $(TEST_SUPPORT_SRC:%.c=$(BUILD)/%.o)
+OSD_SRC  := $(sort $(wildcard tests/osd/*.cpp))
+OSD_BIN  := $(if $(filter 1,$(HAVE_OSD)),$(OSD_SRC:tests/osd/%.cpp=$(BUILD)/tests/osd/%))
+BENCH_SRC := $(sort $(wildcard bench/*.c))
+BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+BENCH_OSD_SRC := $(sort $(wildcard bench/*.cpp))
+BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUILD)/bench/%))
+
+.PHONY: all demo test test-san lib cli bench fuzz install clean
+all: $(BUILD)/libsubshade.a $(BUILD)/libsubshade.so $(BUILD)/subshade
+
+$(BUILD)/%.o: %.c $(wildcard include/subshade/*.h) $(wildcard src/*/*.h) $(wildcard tests/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD)/libsubshade.a: $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(BUILD)/libsubshade.so: $(LIB_OBJ)
+	$(CC) $(SAN) -shared -o $@ $^ $(LDLIBS)
+
+$(BUILD)/subshade: $(CLI_OBJ) $(BUILD)/libsubshade.a
+	$(CC) $(SAN) -o $@ $(CLI_OBJ) $(BUILD)/libsubshade.a $(LDLIBS)
+
+$(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(BUILD)/libsubshade.a tests/check.h
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(TEST_SUPPORT_OBJ) $(BUILD)/libsubshade.a $(LDLIBS)
+
+$(BUILD)/tests/osd/%: tests/osd/%.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++14 -O2 -Wall -Wextra -o $@ $< -losdCPU
+
+$(BUILD)/bench/%: bench/%.c $(BUILD)/libsubshade.a
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -O3 -o $@ $< $(BUILD)/libsubshade.a $(LDLIBS)
+
+$(BUILD)/bench/%: bench/%.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++14 -O3 -Wall -o $@ $< -losdCPU
+
+demo: all
+	@mkdir -p out
+	$(BUILD)/subshade demo --out out
+
+test: all $(TEST_BIN) $(OSD_BIN)
+	BUILD=$(BUILD) HAVE_OSD=$(HAVE_OSD) sh tests/run_tests.sh
+
+# The same tests under AddressSanitizer and UndefinedBehaviorSanitizer.
+test-san:
+	$(MAKE) BUILD=build-san OPT=-O1 SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
+
+bench: all $(BENCH_BIN) $(BENCH_OSD_BIN)
+
+fuzz:
+	$(MAKE) -f fuzz/Makefile
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/subshade $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 644 $(BUILD)/libsubshade.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(BUILD)/libsubshade.so $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 include/subshade.h $(DESTDIR)$(PREFIX)/include/
+	install -m 644 include/subshade/*.h $(DESTDIR)$(PREFIX)/include/subshade/
+	install -m 755 $(BUILD)/subshade $(DESTDIR)$(PREFIX)/bin/
+	sed -e 's|@PREFIX@|$(PREFIX)|g' subshade.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/subshade.pc
+
+clean:
+	rm -rf build build-san out

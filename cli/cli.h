@@ -1,0 +1,38 @@
+/* cli/cli.h - helpers shared by the subshade sub-commands. */
+#ifndef SS_CLI_H
+#define SS_CLI_H
+#include "subshade.h"
+#include "commands.h"
+
+#define SS_CMD_DECLARE(name, summary) int ss_cmd_##name(int argc, char **argv);
+SS_COMMAND_LIST(SS_CMD_DECLARE)
+#undef SS_CMD_DECLARE
+
+/* Exit statuses. */
+enum { SS_EXIT_OK = 0, SS_EXIT_FAIL = 1, SS_EXIT_USAGE = 2 };
+
+/* Print "subshade CMD: message" to stderr; returns SS_EXIT_USAGE. */
+int ss_cli_fail(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* Print an ss_error (or the result's default string when err->message is
+ * empty); returns SS_EXIT_USAGE for input errors, SS_EXIT_FAIL for NOMEM. */
+int ss_cli_report(const char *cmd, ss_result r, const ss_error *err);
+
+/* Strict number parsing: the whole string must be a number in [lo, hi].
+ * Return 0 on success, -1 otherwise (nothing printed). */
+int ss_cli_parse_int(const char *s, long lo, long hi, long *out);
+int ss_cli_parse_double(const char *s, double lo, double hi, double *out);
+
+/* Fetch the value of option argv[*i] (advancing *i); prints an error and
+ * returns NULL when it is missing. */
+const char *ss_cli_value(const char *cmd, int argc, char **argv, int *i);
+
+/* Print warnings to stderr as "subshade: warning: ..." lines. */
+void ss_cli_print_warnings(const ss_warnings *w);
+
+/* Physical memory in bytes (0 if unknown). */
+unsigned long long ss_cli_physical_memory(void);
+#endif

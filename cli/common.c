@@ -1,0 +1,72 @@
+/* Helpers shared by the sub-commands (see cli.h). */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+int ss_cli_fail(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "subshade %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return SS_EXIT_USAGE;
+}
+
+int ss_cli_report(const char *cmd, ss_result r, const ss_error *err)
+{
+    const char *msg = (err && err->message[0]) ? err->message : ss_result_string(r);
+    fprintf(stderr, "subshade %s: error: %s\n", cmd, msg);
+    return r == SS_ERR_NOMEM ? SS_EXIT_FAIL : SS_EXIT_USAGE;
+}
+
+int ss_cli_parse_int(const char *s, long lo, long hi, long *out)
+{
+    if (!s || !*s) return -1;
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || *end || v < lo || v > hi) return -1;
+    *out = v;
+    return 0;
+}
+
+int ss_cli_parse_double(const char *s, double lo, double hi, double *out)
+{
+    if (!s || !*s) return -1;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || *end || !isfinite(v) || v < lo || v > hi) return -1;
+    *out = v;
+    return 0;
+}
+
+const char *ss_cli_value(const char *cmd, int argc, char **argv, int *i)
+{
+    if (*i + 1 >= argc) {
+        ss_cli_fail(cmd, "option %s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+void ss_cli_print_warnings(const ss_warnings *w)
+{
+    if (!w) return;
+    for (size_t i = 0; i < w->count; i++) fprintf(stderr, "subshade: warning: %s\n", w->lines[i]);
+    if (w->dropped) fprintf(stderr, "subshade: warning: (%zu more warnings)\n", w->dropped);
+}
+
+unsigned long long ss_cli_physical_memory(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || size <= 0) return 0;
+    return (unsigned long long)pages * (unsigned long long)size;
+}

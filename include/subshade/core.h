@@ -1,0 +1,88 @@
+/* subshade/core.h - results, error reports and hard limits shared by every layer.
+ *
+ * Every fallible subshade function returns an ss_result and, when the caller
+ * passes a non-NULL ss_error, fills it with a message that names the place
+ * (file:line, face, edge or vertex index).  ss_error is caller-allocated
+ * (usually on the stack); passing NULL is always allowed.
+ */
+#ifndef SUBSHADE_CORE_H
+#define SUBSHADE_CORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The single list of result codes and their default messages (X-macro). */
+#define SS_RESULT_LIST(X)                                                     \
+    X(SS_OK,             "ok")                                                \
+    X(SS_ERR_NOMEM,      "out of memory")                                     \
+    X(SS_ERR_IO,         "cannot read or write the file")                     \
+    X(SS_ERR_PARSE,      "malformed input file")                              \
+    X(SS_ERR_TOPOLOGY,   "invalid mesh topology")                             \
+    X(SS_ERR_LIMIT,      "a size limit would be exceeded")                    \
+    X(SS_ERR_ARG,        "invalid argument")                                  \
+    X(SS_ERR_SCHEME,     "the mesh does not suit the subdivision scheme")     \
+    X(SS_ERR_UNSUPPORTED,"unsupported feature")
+
+#define SS_RESULT_ENUM_ITEM(name, msg) name,
+typedef enum ss_result { SS_RESULT_LIST(SS_RESULT_ENUM_ITEM) SS_RESULT_COUNT } ss_result;
+#undef SS_RESULT_ENUM_ITEM
+
+/* Static string for a result code; never NULL. */
+const char *ss_result_string(ss_result r);
+
+/* A detailed error: code plus a message naming the place. */
+typedef struct ss_error {
+    ss_result code;
+    char message[512];
+} ss_error;
+
+/* Fill err (may be NULL) with code and a printf-style message; returns code.
+ * Used by every layer so messages are formatted one way. */
+ss_result ss_error_set(ss_error *err, ss_result code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Warnings: a caller-owned list of text lines (e.g. "vertex 12 is unused").
+ * Functions that can warn take an ss_warnings* which may be NULL (warnings
+ * are then dropped).  Zero-initialise before first use, free with
+ * ss_warnings_free. */
+typedef struct ss_warnings {
+    size_t count;      /* number of stored lines */
+    size_t dropped;    /* lines not stored because max was reached */
+    char **lines;      /* count heap strings */
+} ss_warnings;
+void ss_warn(ss_warnings *w, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+void ss_warnings_free(ss_warnings *w);
+
+/* Hard limits, checked before they are exceeded. */
+#define SS_NONE            UINT32_MAX      /* "no index" marker in index arrays */
+#define SS_MAX_INDEX       (UINT32_MAX - 1u) /* largest count of vertices, faces, edges or corners */
+#define SS_MAX_FACE_SIZE   65535u          /* corners of one polygon */
+#define SS_MAX_VALENCE     65535u          /* edges at one vertex */
+#define SS_MAX_LEVEL       12              /* uniform refinement depth */
+
+/* Subdivision scheme and boundary interpolation (OpenSubdiv's
+ * VTX_BOUNDARY_EDGE_ONLY / VTX_BOUNDARY_EDGE_AND_CORNER). */
+typedef enum ss_scheme { SS_SCHEME_CATMARK = 0, SS_SCHEME_LOOP = 1 } ss_scheme;
+typedef enum ss_boundary {
+    SS_BOUNDARY_CORNER = 0, /* default: boundary vertices with one face stay sharp */
+    SS_BOUNDARY_EDGE   = 1  /* boundary curves smooth everywhere, corners rounded */
+} ss_boundary;
+
+const char *ss_scheme_name(ss_scheme s);     /* "catmark" / "loop" */
+const char *ss_boundary_name(ss_boundary b); /* "corner" / "edge" */
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,49 @@
+/* subshade/limit.h - exact limit evaluation at the vertices of a level.
+ *
+ * The limit position and two limit tangents at every vertex are affine
+ * (position) and linear (tangents) combinations of the vertex's one ring,
+ * given by limit masks (see src/rules/ for each mask and its source).  They
+ * are built as three stencil tables over one shared index list, so the same
+ * ss_stencils_apply carries any data to the limit: positions, normals,
+ * blend weights.
+ *
+ * Requirements: Catmull-Clark needs an all-quad level (any level >= 1, or
+ * level 0 of an all-quad mesh); Loop needs triangles.
+ */
+#ifndef SUBSHADE_LIMIT_H
+#define SUBSHADE_LIMIT_H
+
+#include "refine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ss_limit_stencils {
+    ss_stencils position;  /* rows sum to 1 */
+    ss_stencils tangent_u; /* rows sum to 0; shares position's rows and indices */
+    ss_stencils tangent_v; /* rows sum to 0; shares position's rows and indices */
+    double     *self_weight; /* per vertex: the vertex's own weight w_n in its position mask */
+} ss_limit_stencils;
+
+/* Build limit stencils for topology t.  Returns SS_ERR_SCHEME when the
+ * level does not suit the scheme (non-quads for Catmull-Clark, non-triangles
+ * for Loop).  ls must be zero-initialised or freed. */
+ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t,
+                                  ss_scheme scheme, ss_boundary boundary, ss_error *err);
+void      ss_limit_stencils_free(ss_limit_stencils *ls);
+
+/* Limit positions, tangents and unit normals of 3-d points.
+ * points: t's vertex count * 3 doubles.  Each output may be NULL; non-NULL
+ * outputs hold num_vertices * 3 doubles, caller-allocated.  The normal is
+ * normalize(tangent_u x tangent_v): on the side the face winding gives.
+ * A degenerate normal (zero tangent cross product) is returned as 0,0,0 and
+ * counted in *num_degenerate (may be NULL). */
+void ss_limit_evaluate(const ss_limit_stencils *ls, const double *points,
+                       double *position, double *tangent_u, double *tangent_v,
+                       double *normal, uint32_t *num_degenerate, int threads);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,125 @@
+/* subshade/mesh.h - polygon meshes, their validation, and their topology.
+ *
+ * Ownership: every array in ss_mesh and ss_topology is heap memory owned by
+ * the struct and released by ss_mesh_free / ss_topology_free.  Structs are
+ * valid when zero-initialised (an empty mesh).
+ */
+#ifndef SUBSHADE_MESH_H
+#define SUBSHADE_MESH_H
+
+#include "core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A polygon mesh: positions plus faces as index lists.
+ * Face f has corners face_verts[face_start[f] .. face_start[f+1]), listed
+ * counter-clockwise seen from outside; edge i of face f runs from corner i to
+ * corner i+1 (mod size). */
+typedef struct ss_mesh {
+    uint32_t  num_vertices;
+    uint32_t  num_faces;
+    double   *positions;        /* 3 * num_vertices, xyz interleaved */
+    uint32_t *face_start;       /* num_faces + 1 offsets; face_start[0] == 0 */
+    uint32_t *face_verts;       /* face_start[num_faces] vertex indices (0-based) */
+
+    /* Optional data, NULL when absent. */
+    float    *edge_sharpness;   /* per face corner: sharpness of the face edge starting at that
+                                   corner (OBJ "fs"/"as" lines, "t crease"); kept, not yet applied */
+    float    *vertex_sharpness; /* per vertex ("t corner"); kept, not yet applied */
+    uint32_t *face_line;        /* per face: 1-based source line, for messages (0 = unknown) */
+    char     *source_name;      /* file name for messages, or NULL */
+} ss_mesh;
+
+/* Allocate arrays for nv vertices, nf faces, nc corners (face_start[nf] = nc
+ * is set; the rest is zero).  Fails with SS_ERR_LIMIT past SS_MAX_INDEX. */
+ss_result ss_mesh_alloc(ss_mesh *m, uint32_t nv, uint32_t nf, uint32_t nc, ss_error *err);
+void      ss_mesh_free(ss_mesh *m);
+/* Deep copy; dst must be zero-initialised or freed. */
+ss_result ss_mesh_copy(ss_mesh *dst, const ss_mesh *src, ss_error *err);
+
+/* The built-in default mesh (used by `subshade demo`): a small closed mesh
+ * with extraordinary vertices of valence 3, 5 and 6 (Catmull-Clark) and a
+ * triangle-ringed pole of valence 6.  m must be zero-initialised or freed;
+ * free with ss_mesh_free. */
+ss_result ss_default_mesh(ss_mesh *m, ss_error *err);
+
+/* ---- validation (cgltf_validate style: a separate step) -------------- */
+
+typedef struct ss_validate_options {
+    int fix_orientation; /* default 0: inconsistent orientation is an error; 1: flip faces
+                            component by component so orientation agrees, with a warning */
+} ss_validate_options;
+
+/* Check a mesh before topology is built.  Fatal (returns an error naming the
+ * face, edge or vertex): empty mesh, face with fewer than 3 corners or more
+ * than SS_MAX_FACE_SIZE, index out of range, a vertex repeated within a face,
+ * non-finite or absurd (|x| > 1e15) coordinates, an edge used by more than two
+ * faces, an edge used twice in the same direction (inconsistent orientation,
+ * unless fix_orientation), a non-manifold vertex (its faces form two or more
+ * fans).  Warnings (w may be NULL): unused vertices (kept).
+ * opts may be NULL (defaults).  May modify m only when fix_orientation is set. */
+ss_result ss_mesh_validate(ss_mesh *m, const ss_validate_options *opts,
+                           ss_warnings *w, ss_error *err);
+
+/* ---- topology ---------------------------------------------------------- */
+
+/* Vertex flags. */
+enum {
+    SS_VFLAG_BOUNDARY      = 1u << 0, /* on an open boundary */
+    SS_VFLAG_CORNER        = 1u << 1, /* boundary vertex with exactly one face */
+    SS_VFLAG_EXTRAORDINARY = 1u << 2, /* valence irregular for the scheme (see ss_topology_mark_extraordinary) */
+    SS_VFLAG_UNUSED        = 1u << 3  /* no face uses it */
+};
+
+/* Edges, ordered vertex rings and flags, built once from a validated mesh.
+ *
+ * Ring order (as OpenSubdiv's Vtr): around vertex v the k edges and the faces
+ * are listed counter-clockwise; ring edge i is the edge leaving v along face
+ * i's winding (v -> next corner of face i), and face i lies between ring edges
+ * i and i+1.  Interior vertex: k faces.  Boundary vertex: k-1 faces, ring edge
+ * 0 is the leading boundary edge, ring edge k-1 the trailing one, and face
+ * slot k-1 holds SS_NONE. */
+typedef struct ss_topology {
+    uint32_t  num_vertices, num_faces, num_edges;
+    uint32_t *face_start;     /* num_faces + 1 (copy of the mesh's) */
+    uint32_t *face_verts;     /* face_start[num_faces] (copy of the mesh's) */
+    uint32_t *face_edges;     /* per corner: edge from corner i to corner i+1 */
+    uint32_t *edge_verts;     /* 2 * num_edges: the two end vertices */
+    uint32_t *edge_faces;     /* 2 * num_edges: faces on either side, SS_NONE on the boundary */
+    uint32_t *vert_start;     /* num_vertices + 1 offsets into the ring arrays */
+    uint32_t *vert_edges;     /* ring edges, vert_start[num_vertices] entries */
+    uint32_t *vert_faces;     /* ring faces, same offsets; SS_NONE in a boundary's last slot */
+    uint16_t *vert_in_face;   /* for ring face i: the corner index of v in that face */
+    uint8_t  *vert_flags;     /* SS_VFLAG_* */
+    int       all_quads;      /* every face has 4 corners */
+    int       all_triangles;  /* every face has 3 corners */
+} ss_topology;
+
+/* Build topology from a mesh that passed ss_mesh_validate.  Returns
+ * SS_ERR_TOPOLOGY (naming the place) if the mesh is not manifold or not
+ * consistently oriented.  t must be zero-initialised or freed. */
+ss_result ss_topology_build(ss_topology *t, const ss_mesh *m, ss_error *err);
+void      ss_topology_free(ss_topology *t);
+
+/* Set or clear SS_VFLAG_EXTRAORDINARY for the scheme: interior valence other
+ * than 4 (Catmull-Clark) or 6 (Loop); boundary valence other than 3
+ * (Catmull-Clark) or 4 (Loop); corners (one face) are never extraordinary. */
+void ss_topology_mark_extraordinary(ss_topology *t, ss_scheme scheme);
+
+/* Number of edges at v (its valence). */
+static inline uint32_t ss_valence(const ss_topology *t, uint32_t v)
+{
+    return t->vert_start[v + 1] - t->vert_start[v];
+}
+/* Other end of edge e seen from v. */
+static inline uint32_t ss_edge_other(const ss_topology *t, uint32_t e, uint32_t v)
+{
+    return t->edge_verts[2 * e] == v ? t->edge_verts[2 * e + 1] : t->edge_verts[2 * e];
+}
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,380 @@
+/* Uniform refinement: child faces, child topology, and the stencils that map
+ * a level's vertices to its children, from the rules in src/rules/.
+ * Child vertex and face order are documented in subshade/refine.h. */
+#include "subshade/refine.h"
+#include "mesh/topology_internal.h"
+#include "refine/stencil_builder.h"
+#include "rules/rules.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* Scratch rows: indices and weights for one stencil row. */
+typedef struct row_buf {
+    uint32_t *idx;
+    double   *w;
+    double   *ew, *fw; /* mask scratch: edge and face weights */
+    size_t    cap, mask_cap;
+} row_buf;
+
+static int row_reserve(row_buf *b, size_t n, size_t mask_n)
+{
+    if (n > b->cap) {
+        size_t cap = n * 2;
+        uint32_t *i = realloc(b->idx, cap * sizeof *i);
+        if (!i) return -1;
+        b->idx = i;
+        double *w = realloc(b->w, cap * sizeof *w);
+        if (!w) return -1;
+        b->w = w;
+        b->cap = cap;
+    }
+    if (mask_n > b->mask_cap) {
+        size_t cap = mask_n * 2;
+        double *e = realloc(b->ew, cap * sizeof *e);
+        if (!e) return -1;
+        b->ew = e;
+        double *f = realloc(b->fw, cap * sizeof *f);
+        if (!f) return -1;
+        b->fw = f;
+        b->mask_cap = cap;
+    }
+    return 0;
+}
+
+static void row_free(row_buf *b)
+{
+    free(b->idx);
+    free(b->w);
+    free(b->ew);
+    free(b->fw);
+}
+
+/* Drop zero weights so rows (and interned runs) stay short. */
+static uint32_t compact(row_buf *b, uint32_t n)
+{
+    uint32_t m = 0;
+    for (uint32_t i = 0; i < n; i++)
+        if (b->w[i] != 0.0) {
+            b->idx[m] = b->idx[i];
+            b->w[m] = b->w[i];
+            m++;
+        }
+    return m;
+}
+
+static ss_hood vertex_hood(const ss_topology *t, uint32_t v, ss_boundary boundary)
+{
+    ss_hood h;
+    uint8_t fl = t->vert_flags[v];
+    h.num_edges = (int)ss_valence(t, v);
+    h.boundary = (fl & SS_VFLAG_BOUNDARY) != 0;
+    h.num_faces = h.boundary ? h.num_edges - 1 : h.num_edges;
+    h.sharp_corner = boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER);
+    return h;
+}
+
+/* Vertex point row in parent vertices.  Entries: v, the far ends of the ring
+ * edges, then the remaining corners of each ring face; a face's weight (on
+ * its centroid) is spread over its corners, merged into the entries above. */
+static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_boundary boundary,
+                      row_buf *b, uint32_t *n_out)
+{
+    if (t->vert_flags[v] & SS_VFLAG_UNUSED) {
+        if (row_reserve(b, 1, 1)) return -1;
+        b->idx[0] = v;
+        b->w[0] = 1.0;
+        *n_out = 1;
+        return 0;
+    }
+    ss_hood h = vertex_hood(t, v, boundary);
+    uint32_t rs = t->vert_start[v], k = (uint32_t)h.num_edges;
+    size_t extra = 0;
+    if (scheme == SS_SCHEME_CATMARK)
+        for (uint32_t i = 0; i < (uint32_t)h.num_faces; i++) {
+            uint32_t f = t->vert_faces[rs + i];
+            extra += t->face_start[f + 1] - t->face_start[f] - 3;
+        }
+    if (row_reserve(b, 1 + k + extra, k)) return -1;
+    ss_mask m = { 0, b->ew, b->fw, 0, 0 };
+    if (scheme == SS_SCHEME_CATMARK) ss_catmark_vertex_mask(&h, &m);
+    else ss_loop_vertex_mask(&h, &m);
+    b->idx[0] = v;
+    b->w[0] = m.vertex;
+    for (uint32_t i = 0; i < k; i++) {
+        b->idx[1 + i] = ss_edge_other(t, t->vert_edges[rs + i], v);
+        b->w[1 + i] = i < (uint32_t)m.num_edges ? m.edge[i] : 0.0;
+    }
+    uint32_t n = 1 + k;
+    for (uint32_t i = 0; i < (uint32_t)m.num_faces; i++) {
+        double fw = m.face[i];
+        if (fw == 0.0) continue;
+        uint32_t f = t->vert_faces[rs + i];
+        uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs;
+        uint32_t c = t->vert_in_face[rs + i];
+        double share = fw / (double)kf;
+        b->w[0] += share;                 /* v itself */
+        b->w[1 + i] += share;             /* next corner = far end of ring edge i */
+        b->w[1 + (i + 1) % k] += share;   /* previous corner = far end of ring edge i+1 */
+        for (uint32_t j = 2; j + 1 < kf; j++) {
+            b->idx[n] = t->face_verts[fs + (c + j) % kf];
+            b->w[n] = share;
+            n++;
+        }
+    }
+    *n_out = compact(b, n);
+    return 0;
+}
+
+static ss_result refine_level(const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
+                              ss_topology *child, ss_stencils *st, ss_error *err)
+{
+    uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
+    uint32_t nc = t->face_start[nf];
+    int cc = scheme == SS_SCHEME_CATMARK;
+    uint64_t cnv = (uint64_t)nv + (cc ? nf : 0) + ne;
+    uint64_t cnf = cc ? (uint64_t)nc : 4ull * nf;
+    uint64_t cnc = cc ? 4ull * nc : 12ull * nf;
+    if (cnv > SS_MAX_INDEX || cnf > SS_MAX_INDEX || cnc > SS_MAX_INDEX)
+        return ss_error_set(err, SS_ERR_LIMIT,
+                            "refining %u faces would exceed %u vertices, faces or corners", nf,
+                            SS_MAX_INDEX);
+    uint32_t *edge_corner = malloc((size_t)ne * 2 * sizeof(uint32_t) + 1);
+    uint32_t *cfs = malloc(((size_t)cnf + 1) * sizeof(uint32_t));
+    uint32_t *cfv = malloc((size_t)cnc * sizeof(uint32_t));
+    row_buf b = { 0 };
+    ss_stencil_builder sb;
+    int sb_live = 0;
+    ss_result r = SS_OK;
+    if (!edge_corner || !cfs || !cfv) goto nomem;
+
+    /* corner of each edge side (side 0 runs edge_verts[0] -> [1]) */
+    for (uint32_t f = 0; f < nf; f++)
+        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
+            uint32_t e = t->face_edges[c];
+            edge_corner[2 * e + (t->face_verts[c] == t->edge_verts[2 * e] ? 0 : 1)] = c;
+        }
+
+    /* child faces */
+    if (cc) {
+        uint32_t o = 0;
+        for (uint32_t f = 0; f < nf; f++) {
+            uint32_t fs = t->face_start[f], k = t->face_start[f + 1] - fs;
+            for (uint32_t i = 0; i < k; i++) {
+                uint32_t prev = fs + (i + k - 1) % k;
+                cfs[o / 4] = o;
+                cfv[o++] = t->face_verts[fs + i];
+                cfv[o++] = nv + nf + t->face_edges[fs + i];
+                cfv[o++] = nv + f;
+                cfv[o++] = nv + nf + t->face_edges[prev];
+            }
+        }
+        cfs[cnf] = o;
+    } else {
+        for (uint32_t f = 0; f < nf; f++) {
+            uint32_t fs = t->face_start[f];
+            uint32_t v0 = t->face_verts[fs], v1 = t->face_verts[fs + 1], v2 = t->face_verts[fs + 2];
+            uint32_t e0 = nv + t->face_edges[fs], e1 = nv + t->face_edges[fs + 1], e2 = nv + t->face_edges[fs + 2];
+            uint32_t tri[12] = { v0, e0, e2, v1, e1, e0, v2, e2, e1, e0, e1, e2 };
+            memcpy(cfv + 12 * (size_t)f, tri, sizeof tri);
+            for (int j = 0; j < 4; j++) cfs[4 * f + (uint32_t)j] = 12 * f + 3 * (uint32_t)j;
+        }
+        cfs[cnf] = (uint32_t)cnc;
+    }
+
+    /* stencils */
+    r = ss_sb_init(&sb, st, (uint32_t)cnv, nv, (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne), err);
+    if (r != SS_OK) goto done;
+    sb_live = 1;
+    for (uint32_t v = 0; v < nv; v++) {
+        uint32_t n;
+        if (vertex_row(t, v, scheme, boundary, &b, &n)) goto nomem;
+        if ((r = ss_sb_add_row(&sb, n, b.idx, b.w, err)) != SS_OK) goto done;
+    }
+    if (cc) {
+        for (uint32_t f = 0; f < nf; f++) {
+            uint32_t fs = t->face_start[f], k = t->face_start[f + 1] - fs;
+            if (row_reserve(&b, k, 1)) goto nomem;
+            for (uint32_t i = 0; i < k; i++) {
+                b.idx[i] = t->face_verts[fs + i];
+                b.w[i] = 1.0 / (double)k;
+            }
+            if ((r = ss_sb_add_row(&sb, k, b.idx, b.w, err)) != SS_OK) goto done;
+        }
+    }
+    for (uint32_t e = 0; e < ne; e++) {
+        uint32_t a = t->edge_verts[2 * e], c = t->edge_verts[2 * e + 1];
+        int bnd = t->edge_faces[2 * e] == SS_NONE || t->edge_faces[2 * e + 1] == SS_NONE;
+        double vw[2], fw[2];
+        uint32_t n = 2;
+        if (cc) ss_catmark_edge_mask(bnd, vw, fw);
+        else ss_loop_edge_mask(bnd, vw, fw);
+        size_t need = 2;
+        if (!bnd)
+            for (int s = 0; s < 2; s++) {
+                uint32_t f = t->edge_faces[2 * e + (uint32_t)s];
+                need += t->face_start[f + 1] - t->face_start[f];
+            }
+        if (row_reserve(&b, need, 1)) goto nomem;
+        b.idx[0] = a;
+        b.idx[1] = c;
+        b.w[0] = vw[0];
+        b.w[1] = vw[1];
+        if (!bnd) {
+            for (int s = 0; s < 2; s++) {
+                uint32_t f = t->edge_faces[2 * e + (uint32_t)s];
+                uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs;
+                uint32_t ci = edge_corner[2 * e + (uint32_t)s] - fs;
+                if (cc) { /* centroid weight spread over the face's corners */
+                    double share = fw[s] / (double)kf;
+                    b.w[0] += share;
+                    b.w[1] += share;
+                    for (uint32_t j = 2; j < kf; j++) {
+                        b.idx[n] = t->face_verts[fs + (ci + j) % kf];
+                        b.w[n++] = share;
+                    }
+                } else { /* Loop: the vertex opposite the edge */
+                    b.idx[n] = t->face_verts[fs + (ci + 2) % 3];
+                    b.w[n++] = fw[s];
+                }
+            }
+        }
+        if ((r = ss_sb_add_row(&sb, n, b.idx, b.w, err)) != SS_OK) goto done;
+    }
+    ss_sb_finish(&sb);
+    sb_live = 0;
+    free(edge_corner);
+    edge_corner = NULL;
+    row_free(&b);
+    memset(&b, 0, sizeof b);
+    r = ss_topology_build_arrays(child, (uint32_t)cnv, (uint32_t)cnf, cfs, cfv, err);
+    cfs = cfv = NULL; /* owned (or freed) by the topology now */
+    if (r != SS_OK) ss_stencils_free(st);
+    goto done;
+nomem:
+    r = ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
+done:
+    if (sb_live) ss_sb_abort(&sb);
+    free(edge_corner);
+    free(cfs);
+    free(cfv);
+    row_free(&b);
+    return r;
+}
+
+void ss_refiner_free(ss_refiner *r)
+{
+    if (!r) return;
+    if (r->level)
+        for (int l = 0; l <= r->levels; l++) ss_topology_free(&r->level[l]);
+    if (r->stencils)
+        for (int l = 0; l < r->levels; l++) ss_stencils_free(&r->stencils[l]);
+    free(r->level);
+    free(r->stencils);
+    memset(r, 0, sizeof *r);
+}
+
+uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opts)
+{
+    ss_refine_options o = opts ? *opts : (ss_refine_options){ 0 };
+    double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
+    double e = c / 2.0 + 1.0, total = 0.0;
+    for (int l = 0;; l++) {
+        /* topology: faces, corners (verts + edges), edges (verts + faces), rings, flags;
+         * stencils ~ 10 entries per vertex; data: positions in double */
+        double rings = c + v;
+        total += 4 * (f + 1) + 8 * c + 16 * e + 4 * (v + 1) + 10 * rings + v;
+        total += 8 * v + 4 * 10 * v + 24 * v;
+        if (l == o.levels) break;
+        double nv, nf, nc, ne;
+        if (o.scheme == SS_SCHEME_LOOP) {
+            nv = v + e;
+            nf = 4 * f;
+            nc = 12 * f;
+            ne = 2 * e + 3 * f;
+        } else {
+            nv = v + f + e;
+            nf = c;
+            nc = 4 * c;
+            ne = 2 * e + c;
+        }
+        v = nv, f = nf, c = nc, e = ne;
+    }
+    total *= 1.2; /* temporaries while building a level */
+    return total > 1.8e19 ? UINT64_MAX : (uint64_t)total;
+}
+
+ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_options *opts, ss_error *err)
+{
+    memset(r, 0, sizeof *r);
+    ss_refine_options o = opts ? *opts : (ss_refine_options){ 0 };
+    if (o.levels < 0 || o.levels > SS_MAX_LEVEL)
+        return ss_error_set(err, SS_ERR_ARG, "levels must be between 0 and %d (got %d)", SS_MAX_LEVEL, o.levels);
+    if (o.scheme != SS_SCHEME_CATMARK && o.scheme != SS_SCHEME_LOOP)
+        return ss_error_set(err, SS_ERR_ARG, "unknown subdivision scheme %d", (int)o.scheme);
+    if (o.boundary != SS_BOUNDARY_CORNER && o.boundary != SS_BOUNDARY_EDGE)
+        return ss_error_set(err, SS_ERR_ARG, "unknown boundary mode %d", (int)o.boundary);
+    if (o.scheme == SS_SCHEME_LOOP && m->face_start)
+        for (uint32_t f = 0; f < m->num_faces; f++)
+            if (m->face_start[f + 1] - m->face_start[f] != 3) {
+                if (m->face_line && m->face_line[f])
+                    return ss_error_set(err, SS_ERR_SCHEME,
+                                        "%s:%u: face %u has %u corners: Loop subdivision needs triangles "
+                                        "(use Catmull-Clark, or triangulate)",
+                                        m->source_name ? m->source_name : "mesh", m->face_line[f], f,
+                                        m->face_start[f + 1] - m->face_start[f]);
+                return ss_error_set(err, SS_ERR_SCHEME,
+                                    "face %u has %u corners: Loop subdivision needs triangles "
+                                    "(use Catmull-Clark, or triangulate)",
+                                    f, m->face_start[f + 1] - m->face_start[f]);
+            }
+    r->opts = o;
+    r->level = calloc((size_t)o.levels + 1, sizeof *r->level);
+    r->stencils = calloc((size_t)o.levels + 1, sizeof *r->stencils);
+    if (!r->level || !r->stencils) {
+        ss_refiner_free(r);
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+    }
+    ss_result res = ss_topology_build(&r->level[0], m, err);
+    if (res != SS_OK) {
+        ss_refiner_free(r);
+        return res;
+    }
+    ss_topology_mark_extraordinary(&r->level[0], o.scheme);
+    for (int l = 0; l < o.levels; l++) {
+        res = refine_level(&r->level[l], o.scheme, o.boundary, &r->level[l + 1], &r->stencils[l], err);
+        if (res != SS_OK) {
+            ss_refiner_free(r);
+            return res;
+        }
+        r->levels = l + 1;
+        ss_topology_mark_extraordinary(&r->level[l + 1], o.scheme);
+    }
+    return SS_OK;
+}
+
+ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *src, size_t width,
+                         double **out, ss_error *err)
+{
+    *out = NULL;
+    if (from < 0 || to < from || to > r->levels || width == 0)
+        return ss_error_set(err, SS_ERR_ARG, "cannot refine data from level %d to level %d of %d", from, to,
+                            r->levels);
+    size_t n = (size_t)r->level[from].num_vertices * width;
+    double *cur = malloc(n * sizeof *cur + 1);
+    if (!cur) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+    memcpy(cur, src, n * sizeof *cur);
+    for (int l = from; l < to; l++) {
+        size_t m = (size_t)r->level[l + 1].num_vertices * width;
+        double *next = malloc(m * sizeof *next + 1);
+        if (!next) {
+            free(cur);
+            return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining data to level %d", l + 1);
+        }
+        ss_stencils_apply(&r->stencils[l], cur, width, next, width, width, r->opts.threads);
+        free(cur);
+        cur = next;
+    }
+    *out = cur;
+    return SS_OK;
+}

@@ -1,0 +1,27 @@
+/* src/refine/stencil_builder.h - appends rows to an ss_stencils table,
+ * interning each row's weight run so identical runs are stored once. */
+#ifndef SS_STENCIL_BUILDER_H
+#define SS_STENCIL_BUILDER_H
+#include "subshade/refine.h"
+
+typedef struct ss_stencil_builder {
+    ss_stencils *s;
+    uint32_t     rows_added;
+    size_t       cap_index, cap_weights;
+    uint32_t    *slots;      /* hash table of run offsets + 1 (0 = empty) */
+    uint32_t    *slot_len;   /* run length per slot */
+    size_t       num_slots, used_slots;
+} ss_stencil_builder;
+
+/* Start a table of num_rows rows over num_src sources; entries_hint sizes
+ * the index array (it grows as needed). */
+ss_result ss_sb_init(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows, uint32_t num_src,
+                     size_t entries_hint, ss_error *err);
+/* Append the next row: n entries (idx[i], w[i]). */
+ss_result ss_sb_add_row(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, const double *w,
+                        ss_error *err);
+/* Finish (all rows must have been added); frees builder state. */
+void ss_sb_finish(ss_stencil_builder *b);
+/* Abandon: frees builder state and the partial table. */
+void ss_sb_abort(ss_stencil_builder *b);
+#endif

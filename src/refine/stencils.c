@@ -1,0 +1,94 @@
+/* Stencil tables: freeing and the one apply function for data of any width
+ * and stride (see subshade/refine.h). */
+#include "subshade/refine.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ss_stencils_free(ss_stencils *s)
+{
+    if (!s) return;
+    if (!s->shares_rows) {
+        free(s->row_start);
+        free(s->index);
+    }
+    free(s->row_weights);
+    free(s->weights);
+    memset(s, 0, sizeof *s);
+}
+
+typedef struct apply_job {
+    const ss_stencils *s;
+    const double *src;
+    double *dst;
+    size_t src_stride, dst_stride, width;
+    uint32_t row_begin, row_end;
+} apply_job;
+
+static void apply_rows(const apply_job *j)
+{
+    const ss_stencils *s = j->s;
+    const uint32_t *rs = s->row_start, *ix = s->index, *rw = s->row_weights;
+    const double *wt = s->weights;
+    size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
+    if (width == 3) { /* positions and normals: the common case, kept in registers */
+        for (uint32_t r = j->row_begin; r < j->row_end; r++) {
+            const double *w = wt + rw[r];
+            double x = 0, y = 0, z = 0;
+            for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) {
+                const double *p = j->src + (size_t)ix[e] * ss;
+                x += w[i] * p[0];
+                y += w[i] * p[1];
+                z += w[i] * p[2];
+            }
+            double *d = j->dst + (size_t)r * ds;
+            d[0] = x;
+            d[1] = y;
+            d[2] = z;
+        }
+        return;
+    }
+    for (uint32_t r = j->row_begin; r < j->row_end; r++) {
+        const double *w = wt + rw[r];
+        double *d = j->dst + (size_t)r * ds;
+        for (size_t c = 0; c < width; c++) d[c] = 0.0;
+        for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) {
+            const double *p = j->src + (size_t)ix[e] * ss;
+            for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
+        }
+    }
+}
+
+static void *apply_thread(void *arg)
+{
+    apply_rows(arg);
+    return NULL;
+}
+
+#define SS_MAX_THREADS 64
+
+void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
+                       size_t dst_stride, size_t width, int threads)
+{
+    apply_job base = { s, src, dst, src_stride, dst_stride, width, 0, s->num_rows };
+    if (threads > SS_MAX_THREADS) threads = SS_MAX_THREADS;
+    if (threads <= 1 || s->num_rows < 4096) {
+        apply_rows(&base);
+        return;
+    }
+    apply_job jobs[SS_MAX_THREADS];
+    pthread_t tid[SS_MAX_THREADS];
+    int started[SS_MAX_THREADS];
+    for (int t = 0; t < threads; t++) {
+        jobs[t] = base;
+        jobs[t].row_begin = (uint32_t)((uint64_t)s->num_rows * (uint64_t)t / (uint64_t)threads);
+        jobs[t].row_end = (uint32_t)((uint64_t)s->num_rows * (uint64_t)(t + 1) / (uint64_t)threads);
+        started[t] = t > 0 && pthread_create(&tid[t], NULL, apply_thread, &jobs[t]) == 0;
+    }
+    apply_rows(&jobs[0]);
+    for (int t = 1; t < threads; t++) {
+        if (started[t]) pthread_join(tid[t], NULL);
+        else apply_rows(&jobs[t]); /* thread could not start: do its rows here */
+    }
+}
