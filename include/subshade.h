@@ -18,4 +18,5 @@
 #include "subshade/mesh.h"
 #include "subshade/refine.h"
 #include "subshade/limit.h"
+#include "subshade/shade.h"
 #endif

@@ -1,0 +1,206 @@
+/* subshade/shade.h - subdivision shading: subdivided normals n_S, blend
+ * weights A1-A4 and blended normals n_B = (1 - b^p) n_L + b^p n_S
+ * (Bakker, Barendrecht, Kosinka, "Smooth Blended Subdivision Shading",
+ * equation 1 and sections 3-4).
+ *
+ * One call, ss_shade, takes a validated control mesh and zero-initialisable
+ * options and returns every asked-for field at the vertices of the final
+ * level L.  Every mask it uses is one of the core's (refine.h stencils from
+ * level l to l+1, limit.h position limit stencils at level L); nothing is
+ * re-derived here.
+ *
+ * The fields, per vertex of level L:
+ *   positions   limit positions (limit position stencils at level L applied to
+ *               the level-L points).
+ *   n_L         limit normals: normalise(tangent_u x tangent_v) of the limit
+ *               tangent stencils (limit.h), on the side the winding gives.
+ *   n_S         subdivided normals: at level K_n the area-weighted vertex
+ *               normals (sum of the incident faces' Newell area vectors, so
+ *               n-gons and non-planar faces are handled), normalised; refined
+ *               level by level to L with the scheme's stencils, then the
+ *               level-L position limit stencils are applied; see
+ *               ss_shade_average for how one stencil row averages unit vectors.
+ *   weight[a]   b^p for approach a, with b the approach's blend function
+ *               clamped to [0, 1] (see "Choices" below for p).
+ *   blended[a]  n_B = normalise((1 - b^p) n_L + b^p n_S).
+ *
+ * Blend weights are initialised at level K_w on the level-K_w topology's own
+ * extraordinary vertices (ss_topology_mark_extraordinary on that level:
+ * boundary extraordinary vertices included, corners never; at K_w >= 1 the
+ * face points of Catmull-Clark n-gons (n != 4) are extraordinary too):
+ *   A1  1 at EVs, else 0; refined by linear interpolation (vertex point keeps
+ *       its parent's weight, edge point = mean of the edge's two ends, face
+ *       point = mean of the face's corners); no limit mask: b = 1 at every
+ *       EP but b is only C^0 there ([AB08], the paper's A1).
+ *   A2  1 at EVs, else 0; refined by the scheme's stencils; limit mask at L.
+ *       At an isolated EP b = w_n (n/(n+5) for an interior Catmull-Clark EV),
+ *       not 1 (the paper's A2).
+ *   A3  1/w_n at each EV, else 0, where w_n is the EV's own weight in its
+ *       level-K_w limit position mask; refined by the scheme's stencils; limit
+ *       mask at L, so b = 1 with grad b = 0 at every EP.  w_n is read off the
+ *       core's stencils, not re-derived: it is the value at the EV of the
+ *       level-K_w indicator of the EVs carried through the refinement
+ *       stencils K_w..L-1 and the level-L limit stencils (the limit mask of a
+ *       level-K_w vertex is exactly that composition; when level K_w itself
+ *       suits the limit masks it equals ss_limit_stencils.self_weight there,
+ *       and unlike self_weight it also exists on a Catmull-Clark level 0 with
+ *       n-gons).  A3 needs every EV's limit mask to hold no other EV: no face
+ *       at level K_w may hold two EVs.  If one does, ss_shade fails with
+ *       SS_ERR_ARG naming the face, its two EVs and the lowest level that
+ *       separates them; with weights_level = SS_SHADE_LEVEL_AUTO it uses that
+ *       lowest level and says so in a warning.
+ *   A4  1 at EVs and at every vertex of every face around them, else 0;
+ *       refined by the scheme's stencils; limit mask at L.  b = 1 on a
+ *       neighbourhood of every EP, so n_B = n_S there.
+ * Support (where b can be non-zero): A1 the 1-ring of faces of the EVs at
+ * K_w, A2 and A3 the 2-ring, A4 the 3-ring.  Outside it b^p is exactly 0 and
+ * n_B is bit-for-bit n_L; where b^p is exactly 1, n_B is bit-for-bit n_S.
+ *
+ * Choices the paper leaves open (made here, deliberately):
+ *   - p per vertex: a per-control-vertex p array (p_vertex) is carried to
+ *     level L like any vertex data: the scheme's refinement stencils level by
+ *     level, then the level-L position limit stencils, so p varies smoothly
+ *     over the surface.  The same refined p serves every approach (A1
+ *     included).  All those masks are convex, so the refined p stays within
+ *     [min p, max p]; it is clamped to that range against rounding.
+ *   - b is clamped to [0, 1] before the power (A3's control weights 1/w_n > 1
+ *     never leave the limit function above 1 at an EP, but rounding could).
+ *   - spherical averaging (SS_AVERAGE_SPHERICAL) also applies the final limit
+ *     mask as a spherical weighted mean, so one mode is used throughout.
+ *   - n_B where (1 - b^p) n_L + b^p n_S is shorter than SS_SHADE_CANCEL_EPS
+ *     (the two normals nearly opposite; never on a sane mesh): n_B = n_S and
+ *     a warning names the first such vertex and the count.
+ *   - weights_level auto: the lowest level >= 0 at which the approach can be
+ *     initialised: 0 for A1, A2 and A4; for A3 the lowest level whose faces
+ *     each hold at most one EV.  Each approach asked for uses its own level;
+ *     result.weights_level[a] reports it.
+ *   - a vertex whose area normal is zero (an unused vertex) keeps the zero
+ *     vector through refinement; ss_shade counts such vertices.
+ */
+#ifndef SUBSHADE_SHADE_H
+#define SUBSHADE_SHADE_H
+
+#include "limit.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The four blending approaches of the paper; index of the per-approach
+ * arrays in ss_shade_result. */
+typedef enum ss_approach {
+    SS_APPROACH_A1 = 0,
+    SS_APPROACH_A2 = 1,
+    SS_APPROACH_A3 = 2,
+    SS_APPROACH_A4 = 3,
+    SS_NUM_APPROACHES = 4
+} ss_approach;
+
+/* "A1" .. "A4"; "?" for anything else. */
+const char *ss_approach_name(ss_approach a);
+
+/* How a stencil row averages unit normals. */
+typedef enum ss_shade_average {
+    SS_AVERAGE_LINEAR    = 0, /* affine combination, then normalise (the paper's choice) */
+    SS_AVERAGE_SPHERICAL = 1  /* weighted spherical mean on S^2 (Buss & Fillmore 2001):
+                                 q <- exp_q(sum_i w_i log_q(n_i)) from the normalised linear
+                                 mean until the step is below 1e-15 rad (at most 64 rounds) */
+} ss_shade_average;
+
+/* Fields ss_shade can compute (bit mask for ss_shade_options.fields). */
+enum {
+    SS_FIELD_NL = 1u << 0,            /* limit normals n_L */
+    SS_FIELD_NS = 1u << 1,            /* subdivided normals n_S */
+    SS_FIELD_A1 = 1u << 2,            /* weight and n_B of A1 (implies n_L and n_S) */
+    SS_FIELD_A2 = 1u << 3,            /* ... of A2 */
+    SS_FIELD_A3 = 1u << 4,            /* ... of A3 */
+    SS_FIELD_A4 = 1u << 5,            /* ... of A4 */
+    SS_FIELD_ALL = 0x3fu
+};
+#define SS_FIELD_APPROACH(a) (SS_FIELD_A1 << (unsigned)(a))
+
+#define SS_SHADE_DEFAULT_LEVELS 3   /* L when ss_shade_options.levels is 0 */
+#define SS_SHADE_NO_REFINEMENT  (-1) /* ss_shade_options.levels: L = 0 (shade the control mesh) */
+#define SS_SHADE_LEVEL_AUTO     (-1) /* ss_shade_options.weights_level: see "Choices" */
+#define SS_SHADE_CANCEL_EPS     1e-9 /* see "Choices": n_B fallback threshold */
+
+/* Progress report: stage is a static string ("refine", "normals", "weights",
+ * "limit", "blend"), fraction in [0, 1] of the whole run. */
+typedef void (*ss_shade_progress_fn)(void *user, const char *stage, double fraction);
+
+/* Options; valid when zero-initialised (the paper's recommended A4, p = 1). */
+typedef struct ss_shade_options {
+    ss_scheme        scheme;        /* default SS_SCHEME_CATMARK */
+    ss_boundary      boundary;      /* default SS_BOUNDARY_CORNER */
+    int              levels;        /* L; default 0 = SS_SHADE_DEFAULT_LEVELS (3); 1..SS_MAX_LEVEL
+                                       as given; SS_SHADE_NO_REFINEMENT for L = 0 */
+    int              normals_level; /* K_n in 0..L; default 0 (the control mesh) */
+    int              weights_level; /* K_w in 0..L, or SS_SHADE_LEVEL_AUTO; default 0 */
+    ss_shade_average average;       /* default SS_AVERAGE_LINEAR */
+    unsigned         fields;        /* SS_FIELD_* mask; default 0 = NL | NS | A4 */
+    double           p;             /* global exponent p > 0, finite; default 0 = 1.0 */
+    const double    *p_vertex;      /* default NULL (every vertex uses p); else one p > 0 per
+                                       control vertex (mesh->num_vertices values, caller-owned,
+                                       read during the call only), carried to level L by the
+                                       scheme's masks (see "Choices") */
+    int              threads;       /* default 0 = the calling thread only; results are
+                                       bit-identical for any count */
+    ss_shade_progress_fn progress;  /* default NULL: no reports */
+    void            *progress_user; /* default NULL: passed to progress */
+} ss_shade_options;
+
+/* The result.  All arrays are malloc'd by ss_shade and owned by the struct;
+ * release with ss_shade_result_free.  A field not asked for is NULL. */
+typedef struct ss_shade_result {
+    ss_scheme  scheme;            /* the options used, defaults resolved */
+    ss_boundary boundary;
+    int        levels;            /* L */
+    int        normals_level;     /* K_n */
+    int        weights_level[SS_NUM_APPROACHES]; /* K_w used per approach (-1: not computed) */
+    double     p;                 /* global p used */
+    uint32_t   num_vertices;      /* vertices of level L */
+    uint32_t   num_faces;         /* faces of level L */
+    uint32_t  *face_start;        /* num_faces + 1 offsets into face_verts */
+    uint32_t  *face_verts;        /* level-L faces, counter-clockwise as the control mesh */
+    double    *positions;         /* 3 * num_vertices: limit positions (always computed) */
+    double    *limit_normals;     /* 3 * num_vertices: n_L (NL or any approach asked) */
+    double    *subdiv_normals;    /* 3 * num_vertices: n_S (NS or any approach asked) */
+    double    *weight[SS_NUM_APPROACHES];  /* num_vertices: b^p per approach asked */
+    double    *blended[SS_NUM_APPROACHES]; /* 3 * num_vertices: n_B per approach asked */
+    uint32_t   num_extraordinary; /* EVs of the control mesh (level 0) */
+    uint32_t   num_degenerate;    /* vertices whose n_L or n_S is the zero vector */
+    uint32_t   num_cancelled;     /* n_B fallbacks to n_S, over all approaches */
+} ss_shade_result;
+
+/* Run the pipeline on mesh (which must have passed ss_mesh_validate; it is
+ * not modified).  opts may be NULL (defaults).  *out must be zero-initialised
+ * or freed; on failure it is left zeroed.  warnings (may be NULL) receive
+ * notes such as the A3 auto level, degenerate normals and n_B fallbacks.
+ * Errors (err names the option, vertex or face): SS_ERR_ARG for levels out
+ * of 0..SS_MAX_LEVEL, K_n or K_w above L, p or a p_vertex value <= 0 or not
+ * finite, unknown fields bits, A3 without separated EVs; SS_ERR_SCHEME when
+ * the mesh does not suit the scheme; SS_ERR_NOMEM. */
+ss_result ss_shade(const ss_mesh *mesh, const ss_shade_options *opts, ss_shade_result *out,
+                   ss_warnings *warnings, ss_error *err);
+void      ss_shade_result_free(ss_shade_result *r);
+
+/* Building blocks, exposed for the renderer and the analysis code. */
+
+/* Area-weighted vertex normals of topology t with points (3 doubles per
+ * vertex): normalise(sum of the incident faces' Newell area vectors
+ * 1/2 sum_i p_i x p_{i+1}).  normals: caller-allocated, 3 * t->num_vertices.
+ * A vertex with a zero sum (unused) gets 0,0,0.  Returns that count. */
+uint32_t ss_area_normals(const ss_topology *t, const double *points, double *normals);
+
+/* Carry unit normals through a stencil table: dst row r = the average of its
+ * source normals with the row's weights (linear then normalised, or the
+ * spherical mean).  src: s->num_src * 3 doubles, dst: s->num_rows * 3,
+ * caller-allocated, not overlapping.  A row averaging to the zero vector
+ * gives 0,0,0. */
+void ss_normals_apply(const ss_stencils *s, const double *src, double *dst,
+                      ss_shade_average average, int threads);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

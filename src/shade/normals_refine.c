@@ -1,0 +1,87 @@
+/* Carrying unit normals through a stencil table (the paper's section 2,
+ * "Subdivision of normals").  Linear: the affine combination of the row,
+ * normalised.  Spherical: the weighted spherical mean of the row's unit
+ * vectors, the point q of S^2 where sum_i w_i log_q(n_i) = 0 (Buss &
+ * Fillmore, "Spherical averages and applications to spherical splines and
+ * interpolation", ACM TOG 20(2), 2001, algorithm A1), found by the fixed
+ * point iteration q <- exp_q(sum_i w_i log_q(n_i)) started from the
+ * normalised linear mean.
+ *   log_q(x) = theta / sin(theta) * (x - cos(theta) q), theta = angle(q, x)
+ *   exp_q(u) = cos|u| q + sin|u| u / |u|   (u tangent at q) */
+#include "shade_internal.h"
+
+/* Stop when the tangent step is below this angle (radians) ... */
+#define SS_SPHERICAL_TOL 1e-15
+/* ... or after this many rounds (the iteration converges linearly, at a
+ * rate that is small for the narrow spread of normals in one stencil row,
+ * so a handful of rounds reaches the tolerance). */
+#define SS_SPHERICAL_MAX_ITER 64
+
+typedef struct apply_ctx {
+    const ss_stencils *s;
+    const double *src;
+    double *dst;
+} apply_ctx;
+
+/* log_q(x) for unit q and x, added to acc with weight w. */
+static void add_log(const double *q, const double *x, double w, double *acc)
+{
+    double c = q[0] * x[0] + q[1] * x[1] + q[2] * x[2];
+    double d[3] = { x[0] - c * q[0], x[1] - c * q[1], x[2] - c * q[2] };
+    double s = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    /* theta/sin(theta) -> 1 as theta -> 0; atan2 keeps theta accurate for
+     * small and large angles alike. */
+    double f = s > 1e-300 ? atan2(s, c) / s : 1.0;
+    acc[0] += w * f * d[0], acc[1] += w * f * d[1], acc[2] += w * f * d[2];
+}
+
+static void spherical_row(const ss_stencils *s, uint32_t r, const double *src, double *out)
+{
+    uint32_t b = s->row_start[r], e = s->row_start[r + 1];
+    const double *w = s->weights + s->row_weights[r];
+    double q[3] = { 0, 0, 0 };
+    for (uint32_t j = b; j < e; j++) {
+        const double *x = src + 3 * (size_t)s->index[j];
+        q[0] += w[j - b] * x[0], q[1] += w[j - b] * x[1], q[2] += w[j - b] * x[2];
+    }
+    if (ss_shade_normalize3(q)) {
+        for (int it = 0; it < SS_SPHERICAL_MAX_ITER; it++) {
+            double u[3] = { 0, 0, 0 };
+            for (uint32_t j = b; j < e; j++) {
+                const double *x = src + 3 * (size_t)s->index[j];
+                if (x[0] == 0.0 && x[1] == 0.0 && x[2] == 0.0) continue; /* degenerate input */
+                add_log(q, x, w[j - b], u);
+            }
+            /* Remove the rounding component along q: u lives in q's tangent plane. */
+            double uq = u[0] * q[0] + u[1] * q[1] + u[2] * q[2];
+            u[0] -= uq * q[0], u[1] -= uq * q[1], u[2] -= uq * q[2];
+            double len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            if (!(len > 0.0)) break;
+            double cl = cos(len), sl = sin(len) / len;
+            q[0] = cl * q[0] + sl * u[0];
+            q[1] = cl * q[1] + sl * u[1];
+            q[2] = cl * q[2] + sl * u[2];
+            ss_shade_normalize3(q);
+            if (len < SS_SPHERICAL_TOL) break;
+        }
+    }
+    out[0] = q[0], out[1] = q[1], out[2] = q[2];
+}
+
+static void spherical_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    apply_ctx *c = vctx;
+    for (uint32_t r = begin; r < end; r++) spherical_row(c->s, r, c->src, c->dst + 3 * (size_t)r);
+}
+
+void ss_normals_apply(const ss_stencils *s, const double *src, double *dst,
+                      ss_shade_average average, int threads)
+{
+    if (average == SS_AVERAGE_SPHERICAL) {
+        apply_ctx c = { s, src, dst };
+        ss_shade_parallel(s->num_rows, threads, spherical_range, &c);
+        return;
+    }
+    ss_stencils_apply(s, src, 3, dst, 3, 3, threads);
+    ss_shade_normalize_all(dst, s->num_rows, threads);
+}

@@ -1,0 +1,100 @@
+/* src/shade/shade_internal.h - helpers shared by the shading files (not
+ * public). */
+#ifndef SS_SHADE_INTERNAL_H
+#define SS_SHADE_INTERNAL_H
+
+#include "subshade/shade.h"
+
+#include <math.h>
+
+/* Run fn(ctx, begin, end) over [0, n) split into contiguous chunks, on up to
+ * `threads` threads (<= 1: the calling thread).  Each index is handled by
+ * exactly one call, so per-index results do not depend on the count. */
+typedef void (*ss_shade_range_fn)(void *ctx, uint32_t begin, uint32_t end);
+void ss_shade_parallel(uint32_t n, int threads, ss_shade_range_fn fn, void *ctx);
+
+/* Scale v (3 doubles) to unit length; a zero or non-finite length gives
+ * 0,0,0 and returns 0, else returns 1. */
+static inline int ss_shade_normalize3(double *v)
+{
+    double len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(len > 0.0) || !isfinite(len)) {
+        v[0] = v[1] = v[2] = 0.0;
+        return 0;
+    }
+    v[0] /= len, v[1] /= len, v[2] /= len;
+    return 1;
+}
+
+/* Normalise n vectors of 3 doubles in place (threaded). */
+void ss_shade_normalize_all(double *v, uint32_t n, int threads);
+
+/* ---- options.c ------------------------------------------------------------ */
+
+/* Copy in (NULL: zero) to o with defaults resolved and every limit checked. */
+ss_result ss_shade_resolve_options(const ss_mesh *mesh, const ss_shade_options *in,
+                                   ss_shade_options *o, ss_error *err);
+
+/* ---- normals_area.c ------------------------------------------------------ */
+
+/* ss_area_normals with a thread count; returns UINT32_MAX when its scratch
+ * array cannot be allocated (normals then untouched). */
+uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, double *normals,
+                                  int threads);
+
+/* ---- weights.c ---------------------------------------------------------- */
+
+/* Initial weights of approach a (A1, A2 or A4; A3 is built in pipeline.c
+ * from w_n) on topology t whose SS_VFLAG_EXTRAORDINARY flags are set:
+ * w has t->num_vertices doubles, caller-allocated. */
+void ss_shade_init_weights(const ss_topology *t, ss_approach a, double *w);
+
+/* A1's linear-interpolation refinement of one level: parent is level l's
+ * topology, child has child_count vertices (must be level l+1's count).
+ * Child ranges as documented in refine.h. */
+void ss_shade_refine_linear(const ss_topology *parent, ss_scheme scheme, const double *src,
+                            double *dst, uint32_t child_count);
+
+/* A3's separation: first face of t holding two extraordinary vertices;
+ * returns 1 and fills face, v0, v1 if there is one, 0 if separated. */
+int ss_shade_find_shared_face(const ss_topology *t, uint32_t *face, uint32_t *v0, uint32_t *v1);
+
+/* ---- weights_levels.c ------------------------------------------------------ */
+
+/* State of one ss_shade run shared by the pipeline's files. */
+typedef struct ss_shade_run {
+    ss_shade_options o;       /* resolved options */
+    const ss_mesh *mesh;
+    ss_refiner r;             /* levels 0..L */
+    ss_limit_stencils ls;     /* of level L */
+    int L;
+    uint32_t nv;              /* vertices of level L */
+    double *scratch[2];       /* nv doubles each */
+    unsigned marked;          /* bit k: level k's EV flags are set */
+    ss_warnings *warnings;
+} ss_shade_run;
+
+/* Set the EV flags of level k for the run's scheme (once). */
+void ss_shade_mark_level(ss_shade_run *run, int k);
+
+/* Carry a scalar field from level k (init: level-k vertex count values) to
+ * the limit at level L: refinement stencils k..L-1, then the level-L
+ * position limit stencils.  out: nv doubles. */
+void ss_shade_scalar_to_limit(ss_shade_run *run, int k, const double *init, double *out);
+
+/* Raw blend function of approach a at the vertices of level L (before the
+ * clamp and the power): out nv doubles; *level_used receives K_w. */
+ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, double *out, int *level_used,
+                           ss_error *err);
+
+/* ---- blend.c -------------------------------------------------------------- */
+
+/* b^p and n_B for n vertices.  raw: the approach's weights at level L;
+ * p_vertex: per-vertex p or NULL (then p).  bp: n doubles out; nB: 3n
+ * doubles out.  Returns the number of cancel fallbacks, first one in
+ * *first_cancel (untouched when none). */
+uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, double p,
+                        const double *nL, const double *nS, double *bp, double *nB,
+                        uint32_t *first_cancel, int threads);
+
+#endif
