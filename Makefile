@@ -33,9 +33,9 @@ BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUIL
 .PHONY: all demo test test-san lib cli bench fuzz install clean
 all: $(BUILD)/libsubshade.a $(BUILD)/libsubshade.so $(BUILD)/subshade
 
-$(BUILD)/%.o: %.c $(wildcard include/subshade/*.h) $(wildcard src/*/*.h) $(wildcard tests/*.h)
+$(BUILD)/%.o: %.c $(wildcard include/subshade/*.h) $(wildcard src/*/*.h) $(wildcard tests/*.h) $(wildcard tests/support/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CFLAGS) -Itests -Itests/support -c $< -o $@
 
 $(BUILD)/libsubshade.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -49,7 +49,7 @@ $(BUILD)/subshade: $(CLI_OBJ) $(BUILD)/libsubshade.a
 
 $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(BUILD)/libsubshade.a tests/check.h
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(TEST_SUPPORT_OBJ) $(BUILD)/libsubshade.a $(LDLIBS)
+	$(CC) $(ALL_CFLAGS) -Itests -Itests/support -o $@ $< $(TEST_SUPPORT_OBJ) $(BUILD)/libsubshade.a $(LDLIBS)
 
 $(BUILD)/tests/osd/%: tests/osd/%.cpp
 	@mkdir -p $(dir $@)

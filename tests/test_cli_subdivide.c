@@ -1,0 +1,168 @@
+/* `subshade subdivide`: output sizes, exact round-trip of the written numbers,
+ * limit normals, and the errors for bad input (exit status 2, message, no
+ * output file left behind). */
+#include "check.h"
+#include "cli_run.h"
+#include "subshade.h"
+
+#include <unistd.h>
+
+static const char *cube_obj =
+    "# unit cube\n"
+    "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+static int count_prefix(const char *path, const char *prefix)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return -1;
+    char line[512];
+    int n = 0;
+    size_t k = strlen(prefix);
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, prefix, k)) n++;
+    fclose(f);
+    return n;
+}
+
+SS_TEST(catmark_levels_give_expected_counts)
+{
+    const char *dir = cli_tmpdir();
+    char in[512], out[600], args[1400];
+    snprintf(in, sizeof in, "%s", cli_write_file(dir, "cube.obj", cube_obj));
+    snprintf(out, sizeof out, "%s/cube2.obj", dir);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 2", in, out);
+    cli_result r;
+    CHECK(cli_run(&r, args) == 0, "status %d: %s", r.status, r.err);
+    /* cube: V 8 F 6 E 12 -> level 1: V 26 F 24 E 48 -> level 2: V 98 F 96 */
+    CHECK(count_prefix(out, "v ") == 98, "vertices %d", count_prefix(out, "v "));
+    CHECK(count_prefix(out, "f ") == 96, "faces %d", count_prefix(out, "f "));
+    CHECK(count_prefix(out, "vn ") == 0, "no normals without --limit");
+}
+
+SS_TEST(obj_numbers_round_trip_the_computed_doubles)
+{
+    const char *dir = cli_tmpdir();
+    char in[512], out[600], args[1400];
+    snprintf(in, sizeof in, "%s", cli_write_file(dir, "cube.obj", cube_obj));
+    snprintf(out, sizeof out, "%s/lim.obj", dir);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 2 --limit", in, out);
+    cli_result r;
+    CHECK(cli_run(&r, args) == 0, "status %d: %s", r.status, r.err);
+    /* the same computation through the library */
+    ss_mesh m = { 0 };
+    ss_error e = { 0 };
+    CHECK(ss_mesh_alloc(&m, 8, 6, 24, &e) == SS_OK, "%s", e.message);
+    static const double p[24] = { -1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1,
+                                  -1, -1, 1,  1, -1, 1,  1, 1, 1,  -1, 1, 1 };
+    static const uint32_t fv[24] = { 0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 6, 3, 0, 4, 7 };
+    memcpy(m.positions, p, sizeof p);
+    memcpy(m.face_verts, fv, sizeof fv);
+    for (uint32_t f = 0; f <= 6; f++) m.face_start[f] = 4 * f;
+    ss_refine_options o = { 0 };
+    o.levels = 2;
+    ss_refiner ref;
+    CHECK(ss_refiner_build(&ref, &m, &o, &e) == SS_OK, "%s", e.message);
+    double *pos = NULL;
+    ss_refine_data(&ref, 0, 2, m.positions, 3, &pos, &e);
+    ss_limit_stencils ls;
+    CHECK(ss_limit_stencils_build(&ls, &ref.level[2], SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, &e) == SS_OK, "%s",
+          e.message);
+    uint32_t nv = ref.level[2].num_vertices;
+    double *lp = malloc(nv * 3 * sizeof *lp), *ln = malloc(nv * 3 * sizeof *ln);
+    ss_limit_evaluate(&ls, pos, lp, NULL, NULL, ln, NULL, 1);
+    FILE *f = fopen(out, "r");
+    CHECK(f != NULL, "output missing");
+    char line[512];
+    uint32_t iv = 0, in_ = 0;
+    int exact = 1, unit = 1;
+    while (f && fgets(line, sizeof line, f)) {
+        double a, b, c;
+        if (sscanf(line, "v %lf %lf %lf", &a, &b, &c) == 3 && iv < nv) {
+            exact &= a == lp[3 * iv] && b == lp[3 * iv + 1] && c == lp[3 * iv + 2];
+            iv++;
+        } else if (sscanf(line, "vn %lf %lf %lf", &a, &b, &c) == 3 && in_ < nv) {
+            exact &= a == ln[3 * in_] && b == ln[3 * in_ + 1] && c == ln[3 * in_ + 2];
+            unit &= fabs(a * a + b * b + c * c - 1.0) < 1e-12;
+            /* outward on a convex shape centred at the origin */
+            unit &= a * lp[3 * in_] + b * lp[3 * in_ + 1] + c * lp[3 * in_ + 2] > 0;
+            in_++;
+        }
+    }
+    if (f) fclose(f);
+    CHECK(iv == nv && in_ == nv, "read %u positions and %u normals of %u", iv, in_, nv);
+    CHECK(exact, "written numbers differ from the computed doubles");
+    CHECK(unit, "normals not unit length or not outward");
+    free(pos), free(lp), free(ln);
+    ss_limit_stencils_free(&ls);
+    ss_refiner_free(&ref);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(ply_output_is_binary_float_with_normals)
+{
+    const char *dir = cli_tmpdir();
+    char in[512], out[600], args[1400];
+    snprintf(in, sizeof in, "%s", cli_write_file(dir, "cube.obj", cube_obj));
+    snprintf(out, sizeof out, "%s/lim.ply", dir);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 1 --limit", in, out);
+    cli_result r;
+    CHECK(cli_run(&r, args) == 0, "status %d: %s", r.status, r.err);
+    CHECK(count_prefix(out, "format binary_little_endian") == 1, "not binary little endian");
+    CHECK(count_prefix(out, "property float nx") == 1, "no float normals");
+    CHECK(count_prefix(out, "element vertex 26") == 1, "wrong vertex count");
+}
+
+static void expect_failure(const char *args_fmt, const char *needle, const char *out_name)
+{
+    const char *dir = cli_tmpdir();
+    char in[512], out[600], args[1600];
+    snprintf(in, sizeof in, "%s", cli_write_file(dir, "cube.obj", cube_obj));
+    snprintf(out, sizeof out, "%s/%s", dir, out_name);
+    snprintf(args, sizeof args, args_fmt, in, out);
+    cli_result r;
+    cli_run(&r, args);
+    CHECK(r.status == 2, "'%s': status %d, stderr: %s", args, r.status, r.err);
+    CHECK(strstr(r.err, needle) != NULL, "'%s': stderr lacks '%s': %s", args, needle, r.err);
+    CHECK(access(out, F_OK) != 0, "'%s': output file was left behind", args);
+}
+
+SS_TEST(bad_input_fails_with_status_2_and_no_output)
+{
+    expect_failure("subdivide '%s' -o '%s' --scheme loop", "Loop subdivision needs triangles", "a.obj");
+    expect_failure("subdivide '%s' -o '%s' --scheme loop", "cube.obj:9", "a.obj");
+    expect_failure("subdivide '%s' -o '%s' --levels 13", "--levels must be", "a.obj");
+    expect_failure("subdivide '%s' -o '%s' --levels two", "--levels must be", "a.obj");
+    expect_failure("subdivide '%s' -o '%s' --levels 3 --max-memory 1K", "memory budget", "a.obj");
+    expect_failure("subdivide '%s' -o '%s' --boundary soft", "--boundary must be", "a.obj");
+    expect_failure("subdivide '%s' -o '%s' --frobnicate", "unknown option", "a.obj");
+    expect_failure("subdivide '%s' -o '%s'", "must end in .obj or .ply", "a.stl");
+    expect_failure("subdivide '%s.missing' -o '%s'", "missing", "a.obj");
+}
+
+SS_TEST(level0_limit_needs_quads)
+{
+    const char *dir = cli_tmpdir();
+    const char *tet = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+    char in[512], out[600], args[1400];
+    snprintf(in, sizeof in, "%s", cli_write_file(dir, "tet.obj", tet));
+    snprintf(out, sizeof out, "%s/t.obj", dir);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --scheme catmark --levels 0 --limit", in, out);
+    cli_result r;
+    cli_run(&r, args);
+    CHECK(r.status == 2 && strstr(r.err, "all-quad"), "status %d: %s", r.status, r.err);
+    /* Loop at level 0 on triangles is fine */
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 0 --limit", in, out);
+    CHECK(cli_run(&r, args) == 0, "status %d: %s", r.status, r.err);
+    CHECK(count_prefix(out, "vn ") == 4, "normals %d", count_prefix(out, "vn "));
+}
+
+int main(void)
+{
+    SS_RUN(catmark_levels_give_expected_counts);
+    SS_RUN(obj_numbers_round_trip_the_computed_doubles);
+    SS_RUN(ply_output_is_binary_float_with_normals);
+    SS_RUN(bad_input_fails_with_status_2_and_no_output);
+    SS_RUN(level0_limit_needs_quads);
+    SS_TEST_EXIT();
+}

@@ -1,0 +1,147 @@
+/* Topology: ring order as documented in mesh.h, boundary and corner flags,
+ * extraordinary marks, Euler characteristic across levels, and the errors
+ * for non-manifold or inconsistently oriented input. */
+#include "check.h"
+#include "subshade.h"
+
+/* Build a mesh from literal arrays (positions are irrelevant here). */
+static void make_mesh(ss_mesh *m, uint32_t nv, uint32_t nf, const uint32_t *sizes, const uint32_t *verts)
+{
+    uint32_t nc = 0;
+    for (uint32_t f = 0; f < nf; f++) nc += sizes[f];
+    ss_error e;
+    if (ss_mesh_alloc(m, nv, nf, nc, &e) != SS_OK) abort();
+    for (uint32_t f = 0, c = 0; f < nf; f++) {
+        m->face_start[f] = c;
+        c += sizes[f];
+    }
+    memcpy(m->face_verts, verts, nc * sizeof *verts);
+    for (uint32_t v = 0; v < nv; v++) m->positions[3 * v] = v;
+}
+
+/* Property of every ring: edge i contains v and is the leading edge of face
+ * i (v -> next corner), face i's trailing edge is ring edge i+1, and
+ * vert_in_face points at v. */
+static int rings_consistent(const ss_topology *t, char *why, size_t n)
+{
+    for (uint32_t v = 0; v < t->num_vertices; v++) {
+        uint32_t rs = t->vert_start[v], k = ss_valence(t, v);
+        int bnd = (t->vert_flags[v] & SS_VFLAG_BOUNDARY) != 0;
+        uint32_t nfaces = bnd ? k - 1 : k;
+        for (uint32_t i = 0; i < nfaces; i++) {
+            uint32_t f = t->vert_faces[rs + i], fs = t->face_start[f], kf = t->face_start[f + 1] - fs;
+            uint32_t c = t->vert_in_face[rs + i];
+            if (t->face_verts[fs + c] != v) return snprintf(why, n, "vertex %u face %u: corner", v, f), 0;
+            if (t->face_edges[fs + c] != t->vert_edges[rs + i])
+                return snprintf(why, n, "vertex %u: ring edge %u is not face %u's leading edge", v, i, f), 0;
+            if (t->face_edges[fs + (c + kf - 1) % kf] != t->vert_edges[rs + (i + 1) % k])
+                return snprintf(why, n, "vertex %u: ring edge %u is not face %u's trailing edge", v, i + 1, f), 0;
+        }
+        if (bnd) {
+            uint32_t e0 = t->vert_edges[rs], e1 = t->vert_edges[rs + k - 1];
+            int b0 = t->edge_faces[2 * e0] == SS_NONE || t->edge_faces[2 * e0 + 1] == SS_NONE;
+            int b1 = t->edge_faces[2 * e1] == SS_NONE || t->edge_faces[2 * e1 + 1] == SS_NONE;
+            if (!b0 || !b1 || t->vert_faces[rs + k - 1] != SS_NONE)
+                return snprintf(why, n, "boundary vertex %u: ring does not start and end on the boundary", v), 0;
+        }
+    }
+    return 1;
+}
+
+SS_TEST(default_mesh_rings_flags_and_euler_characteristic)
+{
+    ss_mesh m = { 0 };
+    ss_error e = { 0 };
+    CHECK(ss_default_mesh(&m, &e) == SS_OK, "%s", e.message);
+    ss_refine_options o = { 0 };
+    o.levels = 3;
+    ss_refiner r;
+    CHECK(ss_refiner_build(&r, &m, &o, &e) == SS_OK, "%s", e.message);
+    for (int l = 0; l <= r.levels; l++) {
+        const ss_topology *t = &r.level[l];
+        char why[256];
+        CHECK(rings_consistent(t, why, sizeof why), "level %d: %s", l, why);
+        long chi = (long)t->num_vertices - (long)t->num_edges + (long)t->num_faces;
+        CHECK(chi == 2, "level %d: Euler characteristic %ld of a sphere-like mesh", l, chi);
+        if (l > 0) CHECK(t->all_quads, "level %d not all quads", l);
+    }
+    /* level 0: valence-3 (three), 5 (one) and 6 (the triangle-ringed pole) EVs */
+    const ss_topology *t0 = &r.level[0];
+    int hist[8] = { 0 };
+    for (uint32_t v = 0; v < t0->num_vertices; v++)
+        if (t0->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) hist[ss_valence(t0, v) < 8 ? ss_valence(t0, v) : 7]++;
+    CHECK(hist[3] == 3 && hist[5] == 1 && hist[6] == 1, "EV valences 3:%d 5:%d 6:%d", hist[3], hist[5], hist[6]);
+    /* an EV keeps its index and valence at every level */
+    for (uint32_t v = 0; v < t0->num_vertices; v++)
+        for (int l = 1; l <= r.levels; l++) {
+            CHECK(ss_valence(&r.level[l], v) == ss_valence(t0, v), "vertex %u valence changes at level %d", v, l);
+        }
+    ss_refiner_free(&r);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(open_grid_boundary_and_corner_flags)
+{
+    /* 3x3 quads on a 4x4 vertex grid */
+    uint32_t sizes[9], verts[36];
+    for (uint32_t j = 0, f = 0; j < 3; j++)
+        for (uint32_t i = 0; i < 3; i++, f++) {
+            sizes[f] = 4;
+            uint32_t a = 4 * j + i;
+            uint32_t q[4] = { a, a + 1, a + 5, a + 4 };
+            memcpy(verts + 4 * f, q, sizeof q);
+        }
+    ss_mesh m = { 0 };
+    make_mesh(&m, 16, 9, sizes, verts);
+    ss_topology t;
+    ss_error e = { 0 };
+    CHECK(ss_topology_build(&t, &m, &e) == SS_OK, "%s", e.message);
+    ss_topology_mark_extraordinary(&t, SS_SCHEME_CATMARK);
+    int nb = 0, nc = 0, nev = 0;
+    for (uint32_t v = 0; v < 16; v++) {
+        nb += (t.vert_flags[v] & SS_VFLAG_BOUNDARY) != 0;
+        nc += (t.vert_flags[v] & SS_VFLAG_CORNER) != 0;
+        nev += (t.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
+    }
+    CHECK(nb == 12 && nc == 4 && nev == 0, "boundary %d corner %d extraordinary %d", nb, nc, nev);
+    CHECK(t.num_edges == 24, "edges %u", t.num_edges);
+    char why[256];
+    CHECK(rings_consistent(&t, why, sizeof why), "%s", why);
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+}
+
+static void expect_topology_error(uint32_t nv, uint32_t nf, const uint32_t *sizes, const uint32_t *verts,
+                                  const char *needle)
+{
+    ss_mesh m = { 0 };
+    make_mesh(&m, nv, nf, sizes, verts);
+    ss_topology t;
+    ss_error e = { 0 };
+    ss_result r = ss_topology_build(&t, &m, &e);
+    CHECK(r == SS_ERR_TOPOLOGY, "expected a topology error for '%s', got %d", needle, (int)r);
+    CHECK(strstr(e.message, needle) != NULL, "message '%s' lacks '%s'", e.message, needle);
+    if (r == SS_OK) ss_topology_free(&t);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(non_manifold_and_misoriented_input_is_refused)
+{
+    /* three triangles on edge (0,1) */
+    static const uint32_t s3[3] = { 3, 3, 3 }, fin[9] = { 0, 1, 2, 1, 0, 3, 0, 1, 4 };
+    expect_topology_error(5, 3, s3, fin, "edge (0,1) is used by 3 faces");
+    /* two triangles sharing only vertex 0 (bowtie) */
+    static const uint32_t s2[2] = { 3, 3 }, bow[6] = { 0, 1, 2, 0, 3, 4 };
+    expect_topology_error(5, 2, s2, bow, "vertex 0 is non-manifold");
+    /* two triangles running through edge (0,1) the same way */
+    static const uint32_t flip[6] = { 0, 1, 2, 0, 1, 3 };
+    expect_topology_error(4, 2, s2, flip, "inconsistent orientation");
+}
+
+int main(void)
+{
+    SS_RUN(default_mesh_rings_flags_and_euler_characteristic);
+    SS_RUN(open_grid_boundary_and_corner_flags);
+    SS_RUN(non_manifold_and_misoriented_input_is_refused);
+    SS_TEST_EXIT();
+}
