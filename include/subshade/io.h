@@ -1,0 +1,127 @@
+/* subshade/io.h - reading OBJ, PLY and OFF meshes; writing OBJ and PLY.
+ *
+ * Readers fill a caller-provided ss_mesh (zero-initialised or freed before
+ * the call; on failure it is left empty and nothing needs freeing).  Every
+ * parse error is SS_ERR_PARSE (or SS_ERR_LIMIT for counts past the limits
+ * in core.h, SS_ERR_NOMEM, SS_ERR_IO) with a message "NAME:LINE: ..." - for
+ * binary PLY "NAME: byte OFFSET: ...".  Readers check syntax and limits and
+ * record mesh->face_line and mesh->source_name; they do not check topology:
+ * run ss_mesh_validate (mesh.h) on the result.
+ *
+ * What is read:
+ *   OBJ  "v x y z [more numbers ignored]"; "f" with a, a/b, a//c, a/b/c,
+ *        1-based or negative (relative) indices, any number of corners;
+ *        vt vn vp o g s l p usemtl mtllib and comments are ignored; other
+ *        statements are ignored with a warning.  CRLF, a UTF-8 byte-order
+ *        mark and backslash line continuation are accepted.
+ *        Sharpness (kept in mesh->edge_sharpness / vertex_sharpness):
+ *          "t crease N/1/0 v0 .. v(N-1) s"   (0-based vertices, OpenSubdiv;
+ *                                             N-1 edges of a chain, or
+ *          "t crease N/(N-1)/0 ..."           one value per edge)
+ *          "t corner N/1/0 v.. s" or "N/N/0"  vertex sharpness
+ *          "fs s1 .. sk"    the k edges of the next face, in file order
+ *          "as N s1 .. sk"  the same k values for the next N faces
+ *        Faces not covered get 0; where values meet on a corner the
+ *        larger is kept.  Other "t" tags are ignored with a warning.
+ *        Errors: count mismatch with the face size, a negative or
+ *        non-finite value, more sharpness lines than faces, a crease on a
+ *        pair of vertices that is not an edge.
+ *   PLY  ascii, binary_little_endian, binary_big_endian; element "vertex"
+ *        with scalar x y z of any numeric type; element "face" with a list
+ *        "vertex_indices" or "vertex_index" of any count/index types; other
+ *        elements and properties are skipped.  Header counts are checked
+ *        against the file size before anything is allocated.
+ *   OFF  "OFF" (also COFF, NOFF, CNOFF, STOFF: the extra per-vertex numbers
+ *        are ignored), counts "nv nf [ne]" on the header line or the next,
+ *        '#' comments, face lines "k i0 .. i(k-1) [colour ignored]" with
+ *        0-based indices.  A file without the OFF keyword that starts with
+ *        the counts is accepted.
+ *
+ * Numbers: non-finite values and coordinates with |x| > 1e15 are parse
+ * errors (the same bound as ss_mesh_validate).
+ */
+#ifndef SUBSHADE_IO_H
+#define SUBSHADE_IO_H
+
+#include "mesh.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Readers over a memory buffer of len bytes (need not be NUL-terminated;
+ * never read past len).  name is used in messages and copied into
+ * out->source_name; it may be NULL ("<memory>").  w (may be NULL)
+ * receives warnings such as ignored statements. */
+ss_result ss_read_obj_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
+                             ss_warnings *w, ss_error *err);
+ss_result ss_read_ply_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
+                             ss_warnings *w, ss_error *err);
+ss_result ss_read_off_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
+                             ss_warnings *w, ss_error *err);
+
+/* Pick a reader: content starting with "ply" + newline is PLY whatever the
+ * name; otherwise the extension of name (.obj .ply .off, any case); with
+ * another or no extension, content starting with an OFF keyword is OFF and
+ * anything else OBJ. */
+ss_result ss_read_mesh_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
+                              ss_warnings *w, ss_error *err);
+
+/* Read a whole file and dispatch as ss_read_mesh_memory (name = path).
+ * SS_ERR_IO names the path and the system's reason. */
+ss_result ss_read_mesh(const char *path, ss_mesh *out, ss_warnings *w, ss_error *err);
+
+/* ---- writing ----------------------------------------------------------- */
+
+/* An extra per-vertex property written to PLY (ignored by OBJ): value of
+ * vertex v is data[v * stride] (or data_f32[v * stride]).  Exactly one of
+ * data / data_f32 is non-NULL.  name must be a PLY identifier (letters,
+ * digits, '_', '.', '-') other than x y z nx ny nz. */
+typedef struct ss_vertex_property {
+    const char   *name;
+    const double *data;     /* double values, or NULL */
+    const float  *data_f32; /* float values, or NULL */
+    size_t        stride;   /* in elements; 0 means 1 (packed) */
+} ss_vertex_property;
+
+/* What to write: all pointers belong to the caller and are only read. */
+typedef struct ss_write_mesh {
+    uint32_t        num_vertices;
+    const double   *positions;      /* 3 * num_vertices, xyz interleaved; required */
+    const double   *normals;        /* 3 * num_vertices or NULL: OBJ "vn" + "f i//i", PLY nx ny nz */
+    uint32_t        num_faces;
+    const uint32_t *face_start;     /* num_faces + 1 offsets (as ss_mesh) */
+    const uint32_t *face_verts;     /* face_start[num_faces] 0-based vertex indices */
+    size_t          num_properties; /* entries in properties (0 when NULL) */
+    const ss_vertex_property *properties;
+} ss_write_mesh;
+
+/* Valid when zero-initialised. */
+typedef struct ss_write_options {
+    int ascii;            /* default 0: PLY binary_little_endian; 1: PLY ascii (OBJ is always text) */
+    int double_precision; /* default 0: PLY float32 values; 1: float64.  OBJ always prints %.17g,
+                             which round-trips every double exactly */
+} ss_write_options;
+
+/* Describe mesh m for writing (positions and faces only; normals and
+ * properties NULL).  Nothing is allocated. */
+ss_write_mesh ss_write_mesh_of(const ss_mesh *m);
+
+/* Write OBJ / PLY to path.  The file is written to a temporary name in the
+ * same directory and renamed over path only when complete; on any failure
+ * the temporary file is removed and path is untouched.  opts may be NULL.
+ * Errors: SS_ERR_ARG (bad description, e.g. index out of range or a bad
+ * property name), SS_ERR_IO (naming the path and the reason). */
+ss_result ss_write_obj(const char *path, const ss_write_mesh *m, const ss_write_options *opts,
+                       ss_error *err);
+ss_result ss_write_ply(const char *path, const ss_write_mesh *m, const ss_write_options *opts,
+                       ss_error *err);
+/* ss_write_obj or ss_write_ply by the extension of path (.obj / .ply, any
+ * case); another extension is SS_ERR_ARG. */
+ss_result ss_write_mesh_file(const char *path, const ss_write_mesh *m,
+                             const ss_write_options *opts, ss_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
