@@ -16,6 +16,7 @@
 #define SUBSHADE_H
 #include "subshade/core.h"
 #include "subshade/mesh.h"
+#include "subshade/io.h"
 #include "subshade/refine.h"
 #include "subshade/limit.h"
 #include "subshade/shade.h"
