@@ -1,0 +1,522 @@
+/* tests/test_osd.c - subshade against OpenSubdiv 3.5.
+ *
+ * For every shape of tests/support/shapes.c, every scheme it suits, both
+ * boundary modes and levels 1..4: the oracle build/tests/osd/osd_oracle
+ * (OpenSubdiv's Far::TopologyRefiner + PrimvarRefinerReal<double>) refines
+ * the shape written as OBJ, and subshade refines the same mesh
+ * (ss_refiner_build, ss_refine_data, ss_limit_stencils_build,
+ * ss_limit_evaluate).  The two vertex orders differ, so vertices are matched
+ * by refined position (nearest within 1e-8 of the bounding-box diagonal,
+ * ties broken by limit position), then refined positions, limit positions
+ * (relative to the diagonal) and unit limit normals must agree to 1e-12.
+ * Independently of OpenSubdiv, every limit normal must point to the side the
+ * face winding gives (positive dot product with the summed Newell normals
+ * of the vertex's faces) and none may be degenerate.
+ *
+ * Build directory from $SS_BUILD (default "build").  Without the oracle
+ * binary every case is skipped, saying why. */
+#include "check.h"
+#include "support/shapes.h"
+
+#include <subshade/limit.h>
+
+#include <errno.h>
+#include <stdint.h>
+#include <unistd.h>
+
+#define TOL 1e-12          /* required agreement */
+#define MATCH_TOL 1e-8     /* matching radius, relative to the diagonal */
+#define MAX_VERTS 1000000u /* cap levels beyond this many last-level vertices */
+
+static char oracle[1024];
+static char tmpdir[256];
+
+typedef struct worst {
+    double refined, limit, normal;
+    char refined_at[128], limit_at[128], normal_at[128];
+    int cases;
+} worst;
+static worst worst_by_scheme[2];
+
+static int find_oracle(void)
+{
+    const char *b = getenv("SS_BUILD");
+    snprintf(oracle, sizeof oracle, "%s/tests/osd/osd_oracle", b && *b ? b : "build");
+    return access(oracle, X_OK) == 0;
+}
+
+static int make_tmpdir(void)
+{
+    if (tmpdir[0])
+        return 1;
+    const char *t = getenv("TMPDIR");
+    snprintf(tmpdir, sizeof tmpdir, "%s/ss_osd_XXXXXX", t && *t ? t : "/tmp");
+    if (!mkdtemp(tmpdir)) {
+        tmpdir[0] = 0;
+        return 0;
+    }
+    return 1;
+}
+
+/* ---- oracle output ------------------------------------------------------ */
+
+typedef struct vdata {
+    uint32_t n;
+    double *p, *l, *nr; /* 3n each: refined, limit, normal */
+} vdata;
+
+static void vdata_free(vdata *d)
+{
+    free(d->p), free(d->l), free(d->nr);
+    memset(d, 0, sizeof *d);
+}
+
+/* Run the oracle; returns 0 and fills d, or -1 after printing why. */
+static int run_oracle(const char *obj, ss_scheme s, ss_boundary b, int level, vdata *d)
+{
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "'%s' '%s' %s %s %d", oracle, obj, ss_scheme_name(s),
+             ss_boundary_name(b), level);
+    FILE *f = popen(cmd, "r");
+    if (!f) {
+        printf("  popen failed: %s\n", strerror(errno));
+        return -1;
+    }
+    unsigned n = 0;
+    int ok = fscanf(f, " vertices %u", &n) == 1 && n > 0 && n <= 50000000u;
+    if (ok) {
+        d->n = n;
+        d->p = malloc(3 * sizeof(double) * n);
+        d->l = malloc(3 * sizeof(double) * n);
+        d->nr = malloc(3 * sizeof(double) * n);
+        ok = d->p && d->l && d->nr;
+        for (unsigned i = 0; ok && i < n; i++) {
+            double *p = d->p + 3 * (size_t)i, *l = d->l + 3 * (size_t)i, *q = d->nr + 3 * (size_t)i;
+            ok = fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf", p, p + 1, p + 2, l, l + 1,
+                        l + 2, q, q + 1, q + 2) == 9;
+        }
+    }
+    int st = pclose(f);
+    if (!ok || st != 0) {
+        printf("  oracle failed (status %d, output %s): %s\n", st, ok ? "ok" : "unreadable",
+               cmd);
+        vdata_free(d);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- matching by position ------------------------------------------------- */
+
+typedef struct cellkey {
+    int64_t k[3];
+    uint32_t idx;
+} cellkey;
+
+static int cmp_key3(const int64_t *a, const int64_t *b)
+{
+    for (int i = 0; i < 3; i++)
+        if (a[i] != b[i])
+            return a[i] < b[i] ? -1 : 1;
+    return 0;
+}
+static int cmp_cellkey(const void *a, const void *b)
+{
+    const cellkey *x = a, *y = b;
+    int c = cmp_key3(x->k, y->k);
+    return c ? c : (x->idx < y->idx ? -1 : x->idx > y->idx);
+}
+
+static double dist3(const double *a, const double *b)
+{
+    double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+/* match[i] = oracle vertex for our vertex i, or UINT32_MAX.  Candidates are
+ * the unmatched oracle vertices within tol of our refined position (grid of
+ * cells of size 4 tol, so at most 2 cells per axis are looked at); among them
+ * the one nearest in refined + limit position wins, so coincident refined
+ * vertices are told apart by their limits.  Returns the number of ties. */
+static uint32_t match_vertices(const vdata *ours, const vdata *osd, double tol, uint32_t *match)
+{
+    const double h = 4 * tol;
+    cellkey *keys = malloc(sizeof *keys * osd->n);
+    uint8_t *used = calloc(osd->n, 1);
+    if (!keys || !used) {
+        fprintf(stderr, "out of memory\n");
+        abort();
+    }
+    for (uint32_t i = 0; i < osd->n; i++) {
+        for (int c = 0; c < 3; c++)
+            keys[i].k[c] = (int64_t)floor(osd->p[3 * (size_t)i + c] / h);
+        keys[i].idx = i;
+    }
+    qsort(keys, osd->n, sizeof *keys, cmp_cellkey);
+    uint32_t ties = 0;
+    for (uint32_t i = 0; i < ours->n; i++) {
+        const double *p = ours->p + 3 * (size_t)i, *l = ours->l + 3 * (size_t)i;
+        int64_t lo[3], hi[3];
+        for (int c = 0; c < 3; c++) {
+            lo[c] = (int64_t)floor((p[c] - tol) / h);
+            hi[c] = (int64_t)floor((p[c] + tol) / h);
+        }
+        uint32_t best = UINT32_MAX, cands = 0;
+        double bestd = INFINITY;
+        int64_t q[3];
+        for (q[0] = lo[0]; q[0] <= hi[0]; q[0]++)
+            for (q[1] = lo[1]; q[1] <= hi[1]; q[1]++)
+                for (q[2] = lo[2]; q[2] <= hi[2]; q[2]++) {
+                    size_t a = 0, b = osd->n; /* first key >= q */
+                    while (a < b) {
+                        size_t mid = a + (b - a) / 2;
+                        if (cmp_key3(keys[mid].k, q) < 0)
+                            a = mid + 1;
+                        else
+                            b = mid;
+                    }
+                    for (; a < osd->n && cmp_key3(keys[a].k, q) == 0; a++) {
+                        uint32_t j = keys[a].idx;
+                        if (used[j])
+                            continue;
+                        double dp = dist3(p, osd->p + 3 * (size_t)j);
+                        if (dp > tol)
+                            continue;
+                        cands++;
+                        double dd = dp + dist3(l, osd->l + 3 * (size_t)j);
+                        if (dd < bestd)
+                            bestd = dd, best = j;
+                    }
+                }
+        if (cands > 1)
+            ties++;
+        match[i] = best;
+        if (best != UINT32_MAX)
+            used[best] = 1;
+    }
+    free(keys);
+    free(used);
+    return ties;
+}
+
+/* ---- one shape, scheme and boundary mode ---------------------------------- */
+
+static double bbox_diagonal(const ss_mesh *m)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (uint32_t v = 0; v < m->num_vertices; v++)
+        for (int c = 0; c < 3; c++) {
+            double x = m->positions[3 * (size_t)v + c];
+            lo[c] = x < lo[c] ? x : lo[c];
+            hi[c] = x > hi[c] ? x : hi[c];
+        }
+    return sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+/* Largest level <= 4 whose vertex count stays within MAX_VERTS, from the
+ * level-1 counts (Catmull-Clark: V' = V+E+F, E' = 2E+4F, F' = 4F on quads;
+ * Loop: V' = V+E, E' = 2E+3F, F' = 4F). */
+static int max_level(const ss_topology *t1, ss_scheme s)
+{
+    uint64_t V = t1->num_vertices, E = t1->num_edges, F = t1->num_faces;
+    int L = 1;
+    while (L < 4) {
+        uint64_t V2 = s == SS_SCHEME_CATMARK ? V + E + F : V + E;
+        uint64_t E2 = 2 * E + (s == SS_SCHEME_CATMARK ? 4 : 3) * F;
+        if (V2 > MAX_VERTS)
+            break;
+        V = V2, E = E2, F = 4 * F, L++;
+    }
+    return L;
+}
+
+/* Summed Newell normals of the faces around v at topology t. */
+static void face_normal_sum(const ss_topology *t, const double *pts, uint32_t v, double out[3])
+{
+    out[0] = out[1] = out[2] = 0;
+    for (uint32_t k = t->vert_start[v]; k < t->vert_start[v + 1]; k++) {
+        uint32_t f = t->vert_faces[k];
+        if (f == SS_NONE)
+            continue;
+        uint32_t a = t->face_start[f], n = t->face_start[f + 1] - a;
+        for (uint32_t i = 0; i < n; i++) {
+            const double *p = pts + 3 * (size_t)t->face_verts[a + i];
+            const double *q = pts + 3 * (size_t)t->face_verts[a + (i + 1) % n];
+            out[0] += (p[1] - q[1]) * (p[2] + q[2]);
+            out[1] += (p[2] - q[2]) * (p[0] + q[0]);
+            out[2] += (p[0] - q[0]) * (p[1] + q[1]);
+        }
+    }
+}
+
+static void note_worst(worst *w, double e, double *slot, char *at, const char *shape,
+                       ss_boundary b, int level)
+{
+    (void)w;
+    if (e > *slot) {
+        *slot = e;
+        snprintf(at, 128, "%s %s level %d", shape, ss_boundary_name(b), level);
+    }
+}
+
+/* Compares one shape; returns the number of failed (level) comparisons. */
+static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b)
+{
+    ss_mesh m = {0};
+    sh->build(&m);
+    ss_error err = {0};
+    int fails = 0;
+    char obj[512];
+    snprintf(obj, sizeof obj, "%s/%s.obj", tmpdir, sh->name);
+    if (sst_write_obj(&m, obj) != 0) {
+        printf("  cannot write %s\n", obj);
+        ss_mesh_free(&m);
+        return 1;
+    }
+    const double diag = bbox_diagonal(&m);
+    ss_refine_options o = {0};
+    o.scheme = s;
+    o.boundary = b;
+    o.levels = 1;
+    ss_refiner r = {0};
+    if (ss_mesh_validate(&m, NULL, NULL, &err) != SS_OK ||
+        ss_refiner_build(&r, &m, &o, &err) != SS_OK) {
+        printf("  %s %s %s: refiner failed: %s\n", sh->name, ss_scheme_name(s),
+               ss_boundary_name(b), err.message);
+        ss_mesh_free(&m);
+        return 1;
+    }
+    o.levels = max_level(&r.level[1], s);
+    ss_refiner_free(&r);
+    memset(&r, 0, sizeof r);
+    if (ss_refiner_build(&r, &m, &o, &err) != SS_OK) {
+        printf("  %s: refiner level %d failed: %s\n", sh->name, o.levels, err.message);
+        ss_mesh_free(&m);
+        return 1;
+    }
+    worst *w = &worst_by_scheme[s];
+    for (int level = 1; level <= o.levels; level++) {
+        vdata osd = {0}, ours = {0};
+        if (run_oracle(obj, s, b, level, &osd) != 0) {
+            /* A missing oracle was ruled out up front; this is a real failure. */
+            fails++;
+            break;
+        }
+        const ss_topology *t = &r.level[level];
+        double *pts = NULL;
+        ss_limit_stencils ls = {0};
+        uint32_t ndeg = 0;
+        if (ss_refine_data(&r, 0, level, m.positions, 3, &pts, &err) != SS_OK ||
+            ss_limit_stencils_build(&ls, t, s, b, &err) != SS_OK) {
+            printf("  %s %s %s level %d: %s\n", sh->name, ss_scheme_name(s),
+                   ss_boundary_name(b), level, err.message);
+            free(pts);
+            vdata_free(&osd);
+            fails++;
+            continue;
+        }
+        ours.n = t->num_vertices;
+        ours.p = pts;
+        ours.l = malloc(3 * sizeof(double) * ours.n);
+        ours.nr = malloc(3 * sizeof(double) * ours.n);
+        if (!ours.l || !ours.nr)
+            abort();
+        ss_limit_evaluate(&ls, pts, ours.l, NULL, NULL, ours.nr, &ndeg, 1);
+
+        double er = 0, el = 0, en = 0;
+        uint32_t unmatched = 0, wrong_side = 0, ties = 0;
+        if (ours.n != osd.n) {
+            printf("  %s %s %s level %d: %u vertices, OpenSubdiv %u\n", sh->name,
+                   ss_scheme_name(s), ss_boundary_name(b), level, ours.n, osd.n);
+            fails++;
+        } else {
+            uint32_t *match = malloc(sizeof *match * ours.n);
+            if (!match)
+                abort();
+            ties = match_vertices(&ours, &osd, MATCH_TOL * diag, match);
+            for (uint32_t i = 0; i < ours.n; i++) {
+                double fn[3];
+                face_normal_sum(t, pts, i, fn);
+                const double *n = ours.nr + 3 * (size_t)i;
+                if (n[0] * fn[0] + n[1] * fn[1] + n[2] * fn[2] <= 0)
+                    wrong_side++;
+                uint32_t j = match[i];
+                if (j == UINT32_MAX) {
+                    unmatched++;
+                    continue;
+                }
+                double a = dist3(ours.p + 3 * (size_t)i, osd.p + 3 * (size_t)j) / diag;
+                double c = dist3(ours.l + 3 * (size_t)i, osd.l + 3 * (size_t)j) / diag;
+                double d = dist3(n, osd.nr + 3 * (size_t)j);
+                er = a > er ? a : er;
+                el = c > el ? c : el;
+                en = d > en ? d : en;
+            }
+            free(match);
+            int bad = unmatched || wrong_side || ndeg || !(er <= TOL) || !(el <= TOL) ||
+                      !(en <= TOL);
+            if (bad) {
+                printf("  MISMATCH %s %s %s level %d: refined %.3g limit %.3g normal %.3g, "
+                       "%u unmatched, %u wrong-side normals, %u degenerate, %u ties\n",
+                       sh->name, ss_scheme_name(s), ss_boundary_name(b), level, er, el, en,
+                       unmatched, wrong_side, ndeg, ties);
+                fails++;
+            }
+            note_worst(w, er, &w->refined, w->refined_at, sh->name, b, level);
+            note_worst(w, el, &w->limit, w->limit_at, sh->name, b, level);
+            note_worst(w, en, &w->normal, w->normal_at, sh->name, b, level);
+            w->cases++;
+        }
+        ss_limit_stencils_free(&ls);
+        vdata_free(&ours);
+        vdata_free(&osd);
+    }
+    ss_refiner_free(&r);
+    remove(obj);
+    ss_mesh_free(&m);
+    return fails;
+}
+
+static void run_scheme_mode(ss_scheme s, ss_boundary b, int *failed, int *ran)
+{
+    for (size_t i = 0; i < ss_test_num_shapes; i++) {
+        const ss_test_shape *sh = &ss_test_shapes[i];
+        if (!(sh->schemes & (1u << s)))
+            continue;
+        (*ran)++;
+        if (compare_shape(sh, s, b))
+            (*failed)++;
+    }
+}
+
+#define OSD_CASE(fn, scheme, boundary)                                               \
+    SS_TEST(fn)                                                                        \
+    {                                                                                  \
+        if (!find_oracle())                                                            \
+            SS_SKIP("OpenSubdiv (libosd-dev) not found: no oracle binary %.120s; "          \
+                    "install it and rebuild", oracle);  \
+        if (!make_tmpdir())                                                            \
+            SS_SKIP("cannot create a temporary directory: %s", strerror(errno));      \
+        int failed = 0, ran = 0;                                                       \
+        run_scheme_mode(scheme, boundary, &failed, &ran);                              \
+        CHECK(failed == 0, "%d of %d shapes disagree with OpenSubdiv", failed, ran);    \
+        CHECK(ran >= 25, "only %d shapes suit this scheme", ran);                      \
+    }
+OSD_CASE(osd_catmark_edge, SS_SCHEME_CATMARK, SS_BOUNDARY_EDGE)
+OSD_CASE(osd_catmark_corner, SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER)
+OSD_CASE(osd_loop_edge, SS_SCHEME_LOOP, SS_BOUNDARY_EDGE)
+OSD_CASE(osd_loop_corner, SS_SCHEME_LOOP, SS_BOUNDARY_CORNER)
+
+/* The shapes themselves: valid, closed ones wound outward (positive signed
+ * volume), Loop shapes all triangles, plate tori of the genus they claim. */
+SS_TEST(shapes_valid)
+{
+    CHECK(ss_test_num_shapes >= 30, "only %zu shapes", ss_test_num_shapes);
+    for (size_t i = 0; i < ss_test_num_shapes; i++) {
+        const ss_test_shape *sh = &ss_test_shapes[i];
+        ss_mesh m = {0};
+        ss_warnings w = {0};
+        ss_error err = {0};
+        sh->build(&m);
+        ss_result res = ss_mesh_validate(&m, NULL, &w, &err);
+        CHECK(res == SS_OK, "%s: %s", sh->name, err.message);
+        CHECK(w.count == 0, "%s: %zu warnings, first: %s", sh->name, w.count,
+              w.count ? w.lines[0] : "");
+        ss_warnings_free(&w);
+        ss_topology t = {0};
+        if (res == SS_OK && ss_topology_build(&t, &m, &err) == SS_OK) {
+            uint32_t nb = 0;
+            for (uint32_t v = 0; v < t.num_vertices; v++)
+                nb += (t.vert_flags[v] & SS_VFLAG_BOUNDARY) != 0;
+            CHECK(sh->closed == (nb == 0), "%s: closed=%d but %u boundary vertices", sh->name,
+                  sh->closed, nb);
+            if (sh->schemes & SST_LOOP)
+                CHECK(t.all_triangles, "%s is listed for Loop but has non-triangles", sh->name);
+            int g = -1;
+            if (sscanf(sh->name, "plate_torus_g%d", &g) == 1 || !strncmp(sh->name, "torus", 5)) {
+                if (g < 0)
+                    g = 1;
+                long chi = (long)t.num_vertices - (long)t.num_edges + (long)t.num_faces;
+                CHECK(chi == 2 - 2 * g, "%s: Euler characteristic %ld, genus %d wants %d",
+                      sh->name, chi, g, 2 - 2 * g);
+            }
+        } else
+            CHECK(0, "%s: topology: %s", sh->name, err.message);
+        ss_topology_free(&t);
+        if (sh->closed) { /* signed volume by the divergence theorem over fan triangles */
+            double vol = 0;
+            for (uint32_t f = 0; f < m.num_faces; f++) {
+                uint32_t a = m.face_start[f], n = m.face_start[f + 1] - a;
+                const double *p0 = m.positions + 3 * (size_t)m.face_verts[a];
+                for (uint32_t k = 1; k + 1 < n; k++) {
+                    const double *p1 = m.positions + 3 * (size_t)m.face_verts[a + k];
+                    const double *p2 = m.positions + 3 * (size_t)m.face_verts[a + k + 1];
+                    vol += (p0[0] * (p1[1] * p2[2] - p1[2] * p2[1]) -
+                            p0[1] * (p1[0] * p2[2] - p1[2] * p2[0]) +
+                            p0[2] * (p1[0] * p2[1] - p1[1] * p2[0])) / 6;
+                }
+            }
+            CHECK(vol > 0, "%s: signed volume %g (faces wound inward)", sh->name, vol);
+        }
+        ss_mesh_free(&m);
+    }
+}
+
+/* The matcher must pair permuted copies exactly and tell coincident points
+ * apart by their limits (so the comparison cannot pass by mismatching). */
+SS_TEST(matcher_pairs_permuted_and_coincident_points)
+{
+    enum { N = 200 };
+    vdata a = {0}, b = {0};
+    a.n = b.n = N;
+    a.p = malloc(3 * sizeof(double) * N), a.l = malloc(3 * sizeof(double) * N);
+    b.p = malloc(3 * sizeof(double) * N), b.l = malloc(3 * sizeof(double) * N);
+    uint32_t *match = malloc(sizeof *match * N);
+    if (!a.p || !a.l || !b.p || !b.l || !match)
+        abort();
+    for (uint32_t i = 0; i < N; i++) {
+        uint32_t src = i / 2; /* pairs of coincident refined points */
+        uint32_t j = (i * 73u) % N; /* 73 is prime to 200: a permutation */
+        for (int c = 0; c < 3; c++) {
+            double p = sst_noise(5, 3 * src + (uint32_t)c), l = p + 0.01 * (i & 1) + 0.1;
+            a.p[3 * i + c] = p;
+            a.l[3 * i + c] = l;
+            b.p[3 * j + c] = p + 1e-14;
+            b.l[3 * j + c] = l;
+        }
+    }
+    match_vertices(&a, &b, 1e-9, match);
+    for (uint32_t i = 0; i < N; i++)
+        CHECK(match[i] == (i * 73u) % N, "vertex %u matched to %u", i, match[i]);
+    free(match);
+    vdata_free(&a);
+    vdata_free(&b);
+}
+
+static void report_worst(void)
+{
+    for (int s = 0; s < 2; s++) {
+        const worst *w = &worst_by_scheme[s];
+        if (!w->cases)
+            continue;
+        printf("worst %s over %d comparisons: refined %.3g (%s), limit %.3g (%s), "
+               "normal %.3g (%s)\n",
+               ss_scheme_name((ss_scheme)s), w->cases, w->refined, w->refined_at, w->limit,
+               w->limit_at, w->normal, w->normal_at);
+    }
+}
+
+int main(void)
+{
+    SS_RUN(shapes_valid);
+    SS_RUN(matcher_pairs_permuted_and_coincident_points);
+    SS_RUN(osd_catmark_edge);
+    SS_RUN(osd_catmark_corner);
+    SS_RUN(osd_loop_edge);
+    SS_RUN(osd_loop_corner);
+    report_worst();
+    if (tmpdir[0])
+        rmdir(tmpdir);
+    SS_TEST_EXIT();
+}
