@@ -1,0 +1,242 @@
+/* smoothness.c - Theorem 1 measured: around each extraordinary point, the
+ * discrete normal derivative of every normal field per level and its growth.
+ *
+ * At level l the EV's one-ring neighbours lie at distance ~ lambda^l from
+ * the extraordinary point.  The paper's appendix ([PR04, Theorem 3.1]) has
+ * the shape operator of the level-l spline ring behave as (mu/lambda^2)^l,
+ * so for n_L the ratio angle / distance grows by mu/lambda^2 per level when
+ * the mesh excites the mu eigenvector; n_S and n_B with b = 1, grad b = 0 at
+ * the EP (A3, A4) stay bounded. */
+#include "subshade/analysis.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const field_names[SS_SMOOTH_NUM_FIELDS] = { "n_L", "n_S", "A1", "A2", "A3", "A4" };
+
+const char *ss_smooth_field_name(ss_smooth_field f)
+{
+    return (unsigned)f < SS_SMOOTH_NUM_FIELDS ? field_names[f] : "?";
+}
+
+void ss_smooth_free(ss_smooth_result *res)
+{
+    if (!res) return;
+    free(res->points);
+    memset(res, 0, sizeof *res);
+}
+
+static double angle_between(const double *a, const double *b)
+{
+    double c[3] = { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+    return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+}
+
+/* Spectrum cache: one ss_eigen_result per interior valence met. */
+typedef struct eigen_cache {
+    uint32_t count, cap;
+    ss_eigen_result *r;
+} eigen_cache;
+
+static const ss_eigen_result *cache_get(eigen_cache *c, ss_scheme scheme, uint32_t valence)
+{
+    for (uint32_t i = 0; i < c->count; i++)
+        if (c->r[i].valence == valence) return &c->r[i];
+    if (valence < 3 || valence > SS_EIGEN_MAX_VALENCE) return NULL;
+    if (c->count == c->cap) {
+        uint32_t cap = c->cap ? 2 * c->cap : 8;
+        ss_eigen_result *n = realloc(c->r, cap * sizeof *n);
+        if (!n) return NULL;
+        c->r = n;
+        c->cap = cap;
+    }
+    ss_eigen_result *e = &c->r[c->count];
+    memset(e, 0, sizeof *e);
+    if (ss_eigen_analyze(e, scheme, valence, NULL, NULL) != SS_OK) return NULL;
+    c->count++;
+    return e;
+}
+
+static void cache_free(eigen_cache *c)
+{
+    for (uint32_t i = 0; i < c->count; i++) ss_eigen_free(&c->r[i]);
+    free(c->r);
+}
+
+/* Deepest level <= to whose shading fits max_bytes (estimate: refinement
+ * plus about 25 doubles of fields per vertex, i.e. ~3x the refiner). */
+static int fit_levels(const ss_mesh *mesh, ss_scheme scheme, int to, uint64_t max_bytes)
+{
+    if (!max_bytes) return to;
+    for (; to > 0; to--) {
+        ss_refine_options ro = { 0 };
+        ro.scheme = scheme;
+        ro.levels = to;
+        uint64_t b = ss_refine_estimate_bytes(mesh, &ro);
+        if (b <= max_bytes / 3) break;
+    }
+    return to;
+}
+
+/* Update every point's D for level index li from one shading result. */
+static void measure_level(const ss_shade_result *sr, const uint32_t *ev_slot, uint32_t nv0,
+                          const int *have, ss_smooth_result *res, int li)
+{
+    const double *fields[SS_SMOOTH_NUM_FIELDS] = {
+        sr->limit_normals, sr->subdiv_normals, sr->blended[0], sr->blended[1], sr->blended[2],
+        sr->blended[3]
+    };
+    for (uint32_t p = 0; p < res->num_points; p++)
+        for (int f = 0; f < SS_SMOOTH_NUM_FIELDS; f++) res->points[p].deriv[f][li] = 0.0;
+    for (uint32_t f = 0; f < sr->num_faces; f++) {
+        uint32_t s = sr->face_start[f], k = sr->face_start[f + 1] - s;
+        for (uint32_t i = 0; i < k; i++) {
+            uint32_t v = sr->face_verts[s + i];
+            if (v >= nv0 || ev_slot[v] == SS_NONE) continue;
+            ss_smooth_point *pt = &res->points[ev_slot[v]];
+            uint32_t nb[2] = { sr->face_verts[s + (i + 1) % k], sr->face_verts[s + (i + k - 1) % k] };
+            for (int q = 0; q < 2; q++) {
+                const double *a = sr->positions + 3 * (size_t)v, *b = sr->positions + 3 * (size_t)nb[q];
+                double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                                (a[2] - b[2]) * (a[2] - b[2]));
+                if (!(d > 0.0)) continue;
+                for (int fi = 0; fi < SS_SMOOTH_NUM_FIELDS; fi++) {
+                    if (!have[fi] || !fields[fi]) continue;
+                    double g = angle_between(fields[fi] + 3 * (size_t)v, fields[fi] + 3 * (size_t)nb[q]) / d;
+                    if (g > pt->deriv[fi][li]) pt->deriv[fi][li] = g;
+                }
+            }
+        }
+    }
+}
+
+/* Growth factors, flags and the eigenvalue each growth implies. */
+static void conclude(ss_smooth_result *res, eigen_cache *cache)
+{
+    int nl = res->to - res->from + 1;
+    for (uint32_t p = 0; p < res->num_points; p++) {
+        ss_smooth_point *pt = &res->points[p];
+        const ss_eigen_result *e = pt->boundary ? NULL : cache_get(cache, res->scheme, pt->valence);
+        pt->lambda = e ? e->lambda : NAN;
+        pt->mu = e ? e->mu : NAN;
+        pt->expected = e ? e->mu / (e->lambda * e->lambda) : NAN;
+        for (int f = 0; f < SS_SMOOTH_NUM_FIELDS; f++) {
+            pt->growth[f][0] = NAN;
+            for (int i = 1; i < nl; i++)
+                pt->growth[f][i] = pt->deriv[f][i - 1] > 0.0 ? pt->deriv[f][i] / pt->deriv[f][i - 1] : NAN;
+            for (int i = nl; i <= SS_MAX_LEVEL; i++) pt->deriv[f][i] = pt->growth[f][i] = NAN;
+            double last = pt->growth[f][nl - 1];
+            pt->not_c1[f] = res->have[f] && last > 1.0 + res->tol;
+            pt->implied[f] = pt->nearest[f] = NAN;
+            pt->nearest_mode[f] = -1;
+            pt->other_eigenvalue[f] = 0;
+            if (!e || !res->have[f] || !isfinite(last)) continue;
+            pt->implied[f] = last * e->lambda * e->lambda;
+            uint32_t best = 0;
+            for (uint32_t i = 1; i < e->size; i++)
+                if (fabs(e->values[i].re - pt->implied[f]) < fabs(e->values[best].re - pt->implied[f]))
+                    best = i;
+            pt->nearest[f] = e->values[best].re;
+            pt->nearest_mode[f] = e->values[best].mode;
+            /* Only meaningful where growth is expected (n_L) or observed. */
+            if ((f == SS_SMOOTH_NL || pt->not_c1[f]) && fabs(pt->nearest[f] - e->mu) > 1e-9)
+                pt->other_eigenvalue[f] = 1;
+        }
+    }
+}
+
+ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
+                            ss_smooth_result *res, ss_warnings *w, ss_error *err)
+{
+    ss_smooth_options o = { 0 };
+    if (opts) o = *opts;
+    memset(res, 0, sizeof *res);
+    if (o.from == 0) o.from = 3;
+    if (o.to == 0) o.to = 7;
+    if (o.tol == 0.0) o.tol = 0.05;
+    if (o.from < 1 || o.from >= SS_MAX_LEVEL)
+        return ss_error_set(err, SS_ERR_ARG, "smoothness: from level %d outside 1..%d", o.from,
+                            SS_MAX_LEVEL - 1);
+    if (o.to <= o.from || o.to > SS_MAX_LEVEL)
+        return ss_error_set(err, SS_ERR_ARG, "smoothness: to level %d outside %d..%d", o.to,
+                            o.from + 1, SS_MAX_LEVEL);
+    if (!(o.tol > 0.0) || !isfinite(o.tol))
+        return ss_error_set(err, SS_ERR_ARG, "smoothness: tolerance %g is not positive", o.tol);
+
+    ss_scheme scheme = o.shade.scheme;
+    int fit = fit_levels(mesh, scheme, o.to, o.max_bytes);
+    if (fit < o.to) {
+        if (fit <= o.from)
+            return ss_error_set(err, SS_ERR_LIMIT, "smoothness: level %d of this mesh needs more "
+                                "memory than allowed; try a lower --from", o.from + 1);
+        ss_warn(w, "smoothness: level %d would not fit in memory; measuring levels %d..%d",
+                o.to, o.from, fit);
+        o.to = fit;
+    }
+    res->from = o.from;
+    res->to = o.to;
+    res->tol = o.tol;
+    res->scheme = scheme;
+
+    ss_topology t = { 0 };
+    ss_result r = ss_topology_build(&t, mesh, err);
+    if (r != SS_OK) return r;
+    ss_topology_mark_extraordinary(&t, scheme);
+    uint32_t nv0 = t.num_vertices, count = 0;
+    for (uint32_t v = 0; v < nv0; v++) count += (t.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
+    if (count == 0) {
+        ss_topology_free(&t);
+        return SS_OK;
+    }
+    eigen_cache cache = { 0 };
+    uint32_t *ev_slot = malloc(nv0 * sizeof *ev_slot);
+    res->points = calloc(count, sizeof *res->points);
+    if (!ev_slot || !res->points) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "smoothness: out of memory");
+        goto done;
+    }
+    res->num_points = count;
+    count = 0;
+    for (uint32_t v = 0; v < nv0; v++) {
+        ev_slot[v] = SS_NONE;
+        if (!(t.vert_flags[v] & SS_VFLAG_EXTRAORDINARY)) continue;
+        ev_slot[v] = count;
+        res->points[count].vertex = v;
+        res->points[count].valence = ss_valence(&t, v);
+        res->points[count].boundary = (t.vert_flags[v] & SS_VFLAG_BOUNDARY) != 0;
+        count++;
+    }
+
+    for (int f = 0; f < SS_SMOOTH_NUM_FIELDS; f++) res->have[f] = 1;
+    for (int l = o.from; l <= o.to; l++) {
+        ss_shade_options so = o.shade;
+        so.levels = l;
+        so.fields = SS_FIELD_ALL;
+        if (!res->have[SS_SMOOTH_A3]) so.fields &= ~(unsigned)SS_FIELD_A3;
+        so.progress = NULL;
+        ss_shade_result sr = { 0 };
+        ss_error e2 = { 0 };
+        r = ss_shade(mesh, &so, &sr, NULL, &e2);
+        if (r == SS_ERR_ARG && res->have[SS_SMOOTH_A3]) {
+            /* A3 needs separated EVs; measure everything else and say why */
+            ss_warn(w, "smoothness: A3 not measured: %s", e2.message);
+            res->have[SS_SMOOTH_A3] = 0;
+            so.fields &= ~(unsigned)SS_FIELD_A3;
+            r = ss_shade(mesh, &so, &sr, NULL, &e2);
+        }
+        if (r != SS_OK) {
+            ss_error_set(err, r, "smoothness: shading level %d: %s", l, e2.message);
+            goto done;
+        }
+        measure_level(&sr, ev_slot, nv0, res->have, res, l - o.from);
+        ss_shade_result_free(&sr);
+    }
+    conclude(res, &cache);
+done:
+    free(ev_slot);
+    cache_free(&cache);
+    ss_topology_free(&t);
+    if (r != SS_OK) ss_smooth_free(res);
+    return r;
+}
