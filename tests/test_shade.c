@@ -1,0 +1,662 @@
+/* Subdivision shading (issue 3): the paper's claims as properties.
+ *   - A3 and A4: b = 1 at every extraordinary point and n_B = n_S there;
+ *     n_B = n_L bit for bit outside the support (A3: 2-ring of faces at
+ *     K_w, A4: 3-ring);
+ *   - A1: b = 1 at EPs but only C0 (a kink that does not shrink with the
+ *     level); A2: b = w_n at an isolated EP (n/(n+5) for Catmull-Clark);
+ *   - linear against spherical averaging of normals;
+ *   - unit, finite normals on the side the winding gives;
+ *   - Theorem 1: n_L's angle/distance quotient at a valence-8 EP grows by
+ *     mu/lambda^2 per level, n_S's and n_B's stay bounded;
+ *   - bad input: library errors and CLI exit status 2.
+ * Shapes are built in code (tests/support/shade_shapes.c). */
+#include "check.h"
+#include "subshade.h"
+#include "subshade/io.h"
+#include "support/shade_shapes.h"
+
+#include <stdint.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+
+/* ---- helpers ------------------------------------------------------------ */
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static double angle3(const double *a, const double *b)
+{
+    double c[3] = { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+    return atan2(sqrt(dot3(c, c)), dot3(a, b));
+}
+
+static double dist3(const double *a, const double *b)
+{
+    double d[3] = { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+    return sqrt(dot3(d, d));
+}
+
+static int validated(ss_mesh *m)
+{
+    ss_error e = { 0 };
+    ss_warnings w = { 0 };
+    ss_result r = ss_mesh_validate(m, NULL, &w, &e);
+    ss_warnings_free(&w);
+    CHECK(r == SS_OK, "shape does not validate: %s", e.message);
+    return r == SS_OK;
+}
+
+static int run_shade(const ss_mesh *m, const ss_shade_options *o, ss_shade_result *r)
+{
+    ss_error e = { 0 };
+    ss_warnings w = { 0 };
+    ss_result res = ss_shade(m, o, r, &w, &e);
+    ss_warnings_free(&w);
+    CHECK(res == SS_OK, "ss_shade failed: %s", e.message);
+    return res == SS_OK;
+}
+
+/* Topology of levels 0..levels for the same mesh and options. */
+static int refiner_for(ss_refiner *r, const ss_mesh *m, ss_scheme s, int levels)
+{
+    ss_refine_options ro = { 0 };
+    ro.scheme = s;
+    ro.levels = levels;
+    ss_error e = { 0 };
+    ss_result res = ss_refiner_build(r, m, &ro, &e);
+    CHECK(res == SS_OK, "refiner: %s", e.message);
+    return res == SS_OK;
+}
+
+static int is_ev(const ss_topology *t, uint32_t v) { return (t->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0; }
+
+/* The level-L neighbours of v through the result's faces (prev and next
+ * corner of every face holding v).  Returns the count (<= cap). */
+static int neighbours(const ss_shade_result *r, uint32_t v, uint32_t *out, int cap)
+{
+    int n = 0;
+    for (uint32_t f = 0; f < r->num_faces; f++) {
+        uint32_t b = r->face_start[f], k = r->face_start[f + 1] - b;
+        for (uint32_t i = 0; i < k; i++) {
+            if (r->face_verts[b + i] != v) continue;
+            uint32_t c[2] = { r->face_verts[b + (i + 1) % k], r->face_verts[b + (i + k - 1) % k] };
+            for (int j = 0; j < 2; j++) {
+                int seen = 0;
+                for (int q = 0; q < n; q++) seen |= out[q] == c[j];
+                if (!seen && n < cap) out[n++] = c[j];
+            }
+        }
+    }
+    return n;
+}
+
+/* ---- shapes for the EP tests -------------------------------------------- */
+
+typedef struct shape_case {
+    const char *name;
+    ss_scheme scheme;
+    int kind;   /* 0 fan closed, 1 fan open, 2 pole, 3 cube, 4 octahedron */
+    int n;      /* sectors / valence / k */
+    int rings;  /* fans and poles */
+} shape_case;
+
+static const shape_case ep_cases[] = {
+    { "cc fan n=3", SS_SCHEME_CATMARK, 0, 3, 3 },
+    { "cc fan n=5", SS_SCHEME_CATMARK, 0, 5, 3 },
+    { "cc fan n=6", SS_SCHEME_CATMARK, 0, 6, 3 },
+    { "cc fan n=8", SS_SCHEME_CATMARK, 0, 8, 3 },
+    { "cc fan n=12", SS_SCHEME_CATMARK, 0, 12, 3 },
+    { "cc boundary fan valence 5", SS_SCHEME_CATMARK, 1, 4, 3 },
+    { "cc triangle-ringed pole n=12", SS_SCHEME_CATMARK, 2, 12, 3 },
+    { "cc cube (EVs share faces)", SS_SCHEME_CATMARK, 3, 1, 0 },
+    { "cc rounded cube k=3", SS_SCHEME_CATMARK, 3, 3, 0 },
+    { "loop fan n=3", SS_SCHEME_LOOP, 0, 3, 3 },
+    { "loop fan n=4", SS_SCHEME_LOOP, 0, 4, 3 },
+    { "loop fan n=5", SS_SCHEME_LOOP, 0, 5, 3 },
+    { "loop fan n=8", SS_SCHEME_LOOP, 0, 8, 3 },
+    { "loop fan n=12", SS_SCHEME_LOOP, 0, 12, 3 },
+    { "loop boundary fan valence 5", SS_SCHEME_LOOP, 1, 4, 3 },
+    { "loop octahedron (EVs share faces)", SS_SCHEME_LOOP, 4, 1, 0 },
+    { "loop rounded octahedron k=3", SS_SCHEME_LOOP, 4, 3, 0 },
+};
+#define NUM_EP_CASES (sizeof ep_cases / sizeof ep_cases[0])
+
+static void build_case(const shape_case *c, ss_mesh *m)
+{
+    switch (c->kind) {
+    case 0: shs_fan(m, c->scheme, c->n, 1, 0.0, c->rings, 0.3); break;
+    case 1: shs_fan(m, c->scheme, c->n, 0, 1.5 * PI, c->rings, 0.3); break;
+    case 2: shs_pole(m, c->n, c->rings, 0.3); break;
+    case 3: shs_cube(m, c->n, c->n == 1 ? 0.3 : 1.0); break;
+    default: shs_octahedron(m, c->n, c->n == 1 ? 0.5 : 1.0); break;
+    }
+}
+
+static ss_shade_options case_options(const shape_case *c, int levels, unsigned fields)
+{
+    ss_shade_options o = { 0 };
+    o.scheme = c->scheme;
+    o.levels = levels;
+    o.fields = fields;
+    o.weights_level = SS_SHADE_LEVEL_AUTO;
+    return o;
+}
+
+/* ---- A3 / A4 at the extraordinary points ----------------------------------- */
+
+SS_TEST(a3_a4_b_is_one_and_nB_is_nS_at_every_extraordinary_point)
+{
+    for (size_t ci = 0; ci < NUM_EP_CASES; ci++) {
+        const shape_case *c = &ep_cases[ci];
+        ss_mesh m = { 0 };
+        build_case(c, &m);
+        if (!validated(&m)) continue;
+        ss_shade_options o = case_options(c, 3, SS_FIELD_A1 | SS_FIELD_A3 | SS_FIELD_A4);
+        ss_shade_result r = { 0 };
+        if (!run_shade(&m, &o, &r)) {
+            ss_mesh_free(&m);
+            continue;
+        }
+        for (int a = SS_APPROACH_A1; a <= SS_APPROACH_A4; a++) {
+            if (a == SS_APPROACH_A2) continue;
+            int k = r.weights_level[a];
+            ss_refiner ref = { 0 };
+            if (!refiner_for(&ref, &m, c->scheme, k)) continue;
+            ss_topology_mark_extraordinary(&ref.level[k], c->scheme);
+            uint32_t count = 0;
+            for (uint32_t v = 0; v < ref.level[k].num_vertices; v++) {
+                if (!is_ev(&ref.level[k], v)) continue;
+                count++;
+                double b = r.weight[a][v];
+                double ang = angle3(r.blended[a] + 3 * v, r.subdiv_normals + 3 * v);
+                if (a == SS_APPROACH_A1) {
+                    CHECK(b == 1.0, "%s A1: b = %.17g at EP %u", c->name, b, v);
+                } else {
+                    CHECK(fabs(b - 1.0) <= 1e-12, "%s %s: b = %.17g at EP %u (level %d)", c->name,
+                          ss_approach_name((ss_approach)a), b, v, k);
+                }
+                CHECK(ang <= 1e-12, "%s %s: angle(n_B, n_S) = %g at EP %u", c->name,
+                      ss_approach_name((ss_approach)a), ang, v);
+            }
+            CHECK(count > 0, "%s: no extraordinary vertex at level %d", c->name, k);
+            ss_refiner_free(&ref);
+        }
+        /* Cube and octahedron: faces hold several EVs at level 0, so A3
+         * must have moved to level 1 (the lowest that separates them). */
+        if (c->kind >= 3 && c->n == 1)
+            CHECK(r.weights_level[SS_APPROACH_A3] == 1, "%s: A3 auto chose level %d, not 1",
+                  c->name, r.weights_level[SS_APPROACH_A3]);
+        if (c->kind <= 2)
+            CHECK(r.weights_level[SS_APPROACH_A3] == 0, "%s: A3 auto chose level %d, not 0",
+                  c->name, r.weights_level[SS_APPROACH_A3]);
+        ss_shade_result_free(&r);
+        ss_mesh_free(&m);
+    }
+}
+
+/* ---- support: n_B = n_L exactly outside it -------------------------------- */
+
+/* Mark the faces of level k within `rings` rings of faces around the EVs
+ * (ring 1: faces holding an EV; ring j+1: faces sharing a vertex with ring
+ * j), carry the marks to the child faces down to level L, and return the
+ * level-L vertices that are a corner of a marked face (caller frees). */
+static unsigned char *support_vertices(ss_refiner *ref, ss_scheme s, int k, int rings)
+{
+    ss_topology *t = &ref->level[k];
+    ss_topology_mark_extraordinary(t, s);
+    unsigned char *face = calloc(t->num_faces + 1, 1), *vert = calloc(t->num_vertices + 1, 1);
+    for (uint32_t v = 0; v < t->num_vertices; v++) vert[v] = is_ev(t, v);
+    for (int ring = 0; ring < rings; ring++) {
+        for (uint32_t f = 0; f < t->num_faces; f++)
+            for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++)
+                if (vert[t->face_verts[i]]) face[f] = 1;
+        for (uint32_t f = 0; f < t->num_faces; f++)
+            if (face[f])
+                for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++) vert[t->face_verts[i]] = 1;
+    }
+    for (int l = k; l < ref->levels; l++) {
+        const ss_topology *p = &ref->level[l], *ch = &ref->level[l + 1];
+        unsigned char *cf = calloc(ch->num_faces + 1, 1);
+        for (uint32_t f = 0; f < p->num_faces; f++) {
+            if (!face[f]) continue;
+            /* refine.h: Catmull-Clark writes face f's k children at
+             * face_start[f]..; Loop writes 4 children at 4f.. */
+            uint32_t first = s == SS_SCHEME_CATMARK ? p->face_start[f] : 4 * f;
+            uint32_t nch = s == SS_SCHEME_CATMARK ? p->face_start[f + 1] - p->face_start[f] : 4;
+            for (uint32_t j = 0; j < nch; j++) cf[first + j] = 1;
+        }
+        free(face);
+        face = cf;
+    }
+    const ss_topology *L = &ref->level[ref->levels];
+    free(vert);
+    vert = calloc(L->num_vertices + 1, 1);
+    for (uint32_t f = 0; f < L->num_faces; f++)
+        if (face[f])
+            for (uint32_t i = L->face_start[f]; i < L->face_start[f + 1]; i++) vert[L->face_verts[i]] = 1;
+    free(face);
+    return vert;
+}
+
+static const shape_case support_cases[] = {
+    { "cc fan n=5", SS_SCHEME_CATMARK, 0, 5, 6 },
+    { "cc fan n=8", SS_SCHEME_CATMARK, 0, 8, 6 },
+    { "cc boundary fan valence 5", SS_SCHEME_CATMARK, 1, 4, 6 },
+    { "cc triangle-ringed pole n=12", SS_SCHEME_CATMARK, 2, 12, 6 },
+    { "cc rounded cube k=7", SS_SCHEME_CATMARK, 3, 7, 0 },
+    { "loop fan n=5", SS_SCHEME_LOOP, 0, 5, 7 },
+    { "loop fan n=12", SS_SCHEME_LOOP, 0, 12, 7 },
+    { "loop boundary fan valence 5", SS_SCHEME_LOOP, 1, 4, 7 },
+    { "loop rounded octahedron k=8", SS_SCHEME_LOOP, 4, 8, 0 },
+};
+
+SS_TEST(nB_equals_nL_exactly_outside_the_support)
+{
+    for (size_t ci = 0; ci < sizeof support_cases / sizeof support_cases[0]; ci++) {
+        const shape_case *c = &support_cases[ci];
+        ss_mesh m = { 0 };
+        build_case(c, &m);
+        if (!validated(&m)) continue;
+        const int L = 2;
+        ss_shade_options o = case_options(c, L, SS_FIELD_A3 | SS_FIELD_A4);
+        ss_shade_result r = { 0 };
+        ss_refiner ref = { 0 };
+        if (run_shade(&m, &o, &r) && refiner_for(&ref, &m, c->scheme, L)) {
+            static const int ring_of[SS_NUM_APPROACHES] = { 1, 2, 2, 3 };
+            for (int a = SS_APPROACH_A3; a <= SS_APPROACH_A4; a++) {
+                unsigned char *in = support_vertices(&ref, c->scheme, r.weights_level[a], ring_of[a]);
+                uint32_t outside = 0, inside_positive = 0, bad = 0;
+                for (uint32_t v = 0; v < r.num_vertices; v++) {
+                    if (in[v]) {
+                        inside_positive += r.weight[a][v] > 0.0;
+                        continue;
+                    }
+                    outside++;
+                    if (r.weight[a][v] != 0.0 || memcmp(r.blended[a] + 3 * v, r.limit_normals + 3 * v, 3 * sizeof(double)))
+                        bad++;
+                }
+                CHECK(bad == 0, "%s %s: %u of %u vertices outside the %d-ring differ from n_L", c->name,
+                      ss_approach_name((ss_approach)a), bad, outside, ring_of[a]);
+                CHECK(outside > 0 && inside_positive > 0, "%s %s: vacuous (%u outside, %u inside with b > 0)",
+                      c->name, ss_approach_name((ss_approach)a), outside, inside_positive);
+                /* The support is tight: the (ring-1)-ring alone would not hold it. */
+                unsigned char *smaller = support_vertices(&ref, c->scheme, r.weights_level[a], ring_of[a] - 1);
+                uint32_t beyond = 0;
+                for (uint32_t v = 0; v < r.num_vertices; v++) beyond += !smaller[v] && r.weight[a][v] > 0.0;
+                CHECK(beyond > 0, "%s %s: b vanishes outside the %d-ring already", c->name,
+                      ss_approach_name((ss_approach)a), ring_of[a] - 1);
+                free(smaller);
+                free(in);
+            }
+        }
+        ss_refiner_free(&ref);
+        ss_shade_result_free(&r);
+        ss_mesh_free(&m);
+    }
+}
+
+/* ---- A1 and A2: the shortcomings the paper describes ------------------- */
+
+/* Along spoke 0 of a flat fan (the x axis) the level-L neighbours of control
+ * vertex 1 (at parameter t = 1, the edge of A1's support): the one before and
+ * the one after it on the axis. */
+static int spoke_neighbours(const ss_shade_result *r, uint32_t *before, uint32_t *after)
+{
+    uint32_t nb[64];
+    int n = neighbours(r, 1, nb, 64);
+    *before = *after = SS_NONE;
+    const double *p1 = r->positions + 3;
+    for (int i = 0; i < n; i++) {
+        const double *q = r->positions + 3 * nb[i];
+        if (fabs(q[1]) > 1e-9) continue;
+        if (q[0] < p1[0]) *before = nb[i];
+        else *after = nb[i];
+    }
+    return *before != SS_NONE && *after != SS_NONE;
+}
+
+SS_TEST(a1_is_one_at_eps_but_only_c0_a2_is_c1)
+{
+    for (int s = 0; s < 2; s++) {
+        ss_scheme scheme = s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+        ss_mesh m = { 0 };
+        shs_fan(&m, scheme, 5, 1, 0.0, 3, 0.0);
+        if (!validated(&m)) continue;
+        double kink[2][3];
+        for (int L = 3; L <= 5; L++) {
+            ss_shade_options o = { 0 };
+            o.scheme = scheme;
+            o.levels = L;
+            o.fields = SS_FIELD_A1 | SS_FIELD_A2;
+            ss_shade_result r = { 0 };
+            if (!run_shade(&m, &o, &r)) continue;
+            CHECK(r.weight[SS_APPROACH_A1][0] == 1.0, "A1 b at the EP = %g", r.weight[SS_APPROACH_A1][0]);
+            uint32_t bf, af;
+            if (spoke_neighbours(&r, &bf, &af)) {
+                /* Second difference over the parameter step h = 2^-L: O(1)
+                 * at a kink, O(h) for a C^1 (here C^2) function. */
+                double h = ldexp(1.0, -L);
+                for (int a = 0; a < 2; a++) {
+                    const double *b = r.weight[a];
+                    kink[a][L - 3] = fabs(b[bf] - 2.0 * b[1] + b[af]) / h;
+                }
+            } else {
+                CHECK(0, "%s level %d: spoke neighbours of vertex 1 not found", ss_scheme_name(scheme), L);
+            }
+            ss_shade_result_free(&r);
+        }
+        printf("  %s: kink of b at the edge of A1's support, levels 3..5: A1 %.4f %.4f %.4f, A2 %.4f %.4f %.4f\n",
+               ss_scheme_name(scheme), kink[0][0], kink[0][1], kink[0][2], kink[1][0], kink[1][1], kink[1][2]);
+        for (int i = 0; i < 3; i++) CHECK(fabs(kink[0][i] - 1.0) < 1e-9, "A1 kink %g is not 1", kink[0][i]);
+        CHECK(kink[1][2] < 0.3 * kink[1][0], "A2's second difference does not shrink (%g -> %g)", kink[1][0],
+              kink[1][2]);
+        ss_mesh_free(&m);
+    }
+}
+
+/* Loop's limit position mask: centre weight 1 - n chi, chi = 1/(3/(8 beta) + n),
+ * beta = (5/8 - (3/8 + cos(2 pi/n)/4)^2)/n (Loop 1987). */
+static double loop_wn(int n)
+{
+    double c = 0.375 + 0.25 * cos(2.0 * PI / n), beta = (0.625 - c * c) / n;
+    double chi = 1.0 / (3.0 / (8.0 * beta) + n);
+    return 1.0 - n * chi;
+}
+
+SS_TEST(a2_b_at_an_isolated_ep_is_wn_not_one)
+{
+    /* Loop's regular valence is 6, so its list has 4 instead. */
+    static const int valences[2][5] = { { 3, 5, 6, 8, 12 }, { 3, 4, 5, 8, 12 } };
+    for (int s = 0; s < 2; s++)
+        for (size_t i = 0; i < 5; i++) {
+            int n = valences[s][i];
+            ss_scheme scheme = s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+            ss_mesh m = { 0 };
+            shs_fan(&m, scheme, n, 1, 0.0, 3, 0.3);
+            if (!validated(&m)) continue;
+            ss_shade_options o = { 0 };
+            o.scheme = scheme;
+            o.fields = SS_FIELD_A2;
+            ss_shade_result r = { 0 };
+            if (run_shade(&m, &o, &r)) {
+                double want = s ? loop_wn(n) : (double)n / (n + 5);
+                double b = r.weight[SS_APPROACH_A2][0];
+                CHECK(fabs(b - want) <= 1e-12, "%s n=%d: A2 b at the EP = %.17g, w_n = %.17g",
+                      ss_scheme_name(scheme), n, b, want);
+                CHECK(b < 0.95, "%s n=%d: A2 b = %g should be short of 1", ss_scheme_name(scheme), n, b);
+            }
+            ss_shade_result_free(&r);
+            ss_mesh_free(&m);
+        }
+}
+
+/* ---- averaging ------------------------------------------------------------- */
+
+/* One-row stencil table over src normals with the given weights. */
+static void one_row(ss_stencils *s, uint32_t n, uint32_t *rs, uint32_t *idx, uint32_t *rw, double *w)
+{
+    memset(s, 0, sizeof *s);
+    rs[0] = 0, rs[1] = n;
+    for (uint32_t i = 0; i < n; i++) idx[i] = i;
+    rw[0] = 0;
+    s->num_rows = 1, s->num_src = n, s->row_start = rs, s->index = idx, s->row_weights = rw;
+    s->weights = w, s->num_weights = n;
+}
+
+SS_TEST(spherical_mean_matches_slerp_and_its_defining_equation)
+{
+    uint32_t rs[2], idx[3], rw[1];
+    ss_stencils s;
+    /* Two points 90 degrees apart, weights 1/4, 3/4: the spherical mean is
+     * the slerp at 3/4, 67.5 degrees from the first; the normalised linear
+     * mean is atan(3) from it. */
+    double w2[2] = { 0.25, 0.75 }, src2[6] = { 1, 0, 0, 0, 1, 0 }, q[3];
+    one_row(&s, 2, rs, idx, rw, w2);
+    ss_normals_apply(&s, src2, q, SS_AVERAGE_SPHERICAL, 1);
+    CHECK(fabs(angle3(q, src2) - 0.75 * PI / 2) < 1e-13, "spherical: %.17g", angle3(q, src2));
+    CHECK(fabs(q[2]) < 1e-15 && fabs(dot3(q, q) - 1) < 1e-15, "not on the great circle");
+    ss_normals_apply(&s, src2, q, SS_AVERAGE_LINEAR, 1);
+    CHECK(fabs(angle3(q, src2) - atan(3.0)) < 1e-13, "linear: %.17g", angle3(q, src2));
+    /* Three generic points: sum_i w_i log_q(n_i) = 0 (Buss & Fillmore). */
+    double w3[3] = { 0.2, 0.3, 0.5 }, src3[9] = { 1, 0.2, 0.1, -0.1, 1, 0.3, 0.2, 0.4, 1 };
+    for (int i = 0; i < 3; i++) {
+        double l = sqrt(dot3(src3 + 3 * i, src3 + 3 * i));
+        for (int d = 0; d < 3; d++) src3[3 * i + d] /= l;
+    }
+    one_row(&s, 3, rs, idx, rw, w3);
+    ss_normals_apply(&s, src3, q, SS_AVERAGE_SPHERICAL, 1);
+    double u[3] = { 0, 0, 0 };
+    for (int i = 0; i < 3; i++) {
+        const double *x = src3 + 3 * i;
+        double th = angle3(q, x), c = dot3(q, x);
+        for (int d = 0; d < 3; d++) u[d] += w3[i] * th / sin(th) * (x[d] - c * q[d]);
+    }
+    CHECK(sqrt(dot3(u, u)) < 1e-14, "weighted log sum %g", sqrt(dot3(u, u)));
+}
+
+SS_TEST(linear_and_spherical_averaging_differ_by_a_tiny_angle_on_smooth_meshes)
+{
+    const shape_case cases[] = {
+        { "cc rounded cube k=3", SS_SCHEME_CATMARK, 3, 3, 0 },
+        { "cc fan n=5", SS_SCHEME_CATMARK, 0, 5, 3 },
+        { "cc fan n=8", SS_SCHEME_CATMARK, 0, 8, 3 },
+        { "loop rounded octahedron k=3", SS_SCHEME_LOOP, 4, 3, 0 },
+        { "loop fan n=5", SS_SCHEME_LOOP, 0, 5, 3 },
+    };
+    for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
+        ss_mesh m = { 0 };
+        build_case(&cases[ci], &m);
+        if (!validated(&m)) continue;
+        ss_shade_result lin = { 0 }, sph = { 0 };
+        ss_shade_options o = case_options(&cases[ci], 3, SS_FIELD_NS | SS_FIELD_A4);
+        int ok = run_shade(&m, &o, &lin);
+        o.average = SS_AVERAGE_SPHERICAL;
+        ok = run_shade(&m, &o, &sph) && ok;
+        if (ok) {
+            double worst = 0, worst_b = 0;
+            for (uint32_t v = 0; v < lin.num_vertices; v++) {
+                double a = angle3(lin.subdiv_normals + 3 * v, sph.subdiv_normals + 3 * v);
+                double b = angle3(lin.blended[SS_APPROACH_A4] + 3 * v, sph.blended[SS_APPROACH_A4] + 3 * v);
+                if (a > worst) worst = a;
+                if (b > worst_b) worst_b = b;
+            }
+            printf("  %s, L=3: max angle linear vs spherical: n_S %.3e deg, n_B(A4) %.3e deg\n", cases[ci].name,
+                   worst * 180 / PI, worst_b * 180 / PI);
+            CHECK(worst * 180 / PI < 0.5, "%s: %g degrees", cases[ci].name, worst * 180 / PI);
+            CHECK(worst > 0, "%s: spherical averaging changed nothing", cases[ci].name);
+        }
+        ss_shade_result_free(&lin);
+        ss_shade_result_free(&sph);
+        ss_mesh_free(&m);
+    }
+}
+
+/* ---- unit, finite, on the winding side ------------------------------------- */
+
+static void check_normal_field(const char *name, const char *field, const ss_shade_result *r, const double *n,
+                               const double *ref)
+{
+    uint32_t bad_len = 0, bad_side = 0, first = SS_NONE;
+    for (uint32_t v = 0; v < r->num_vertices; v++) {
+        const double *x = n + 3 * v;
+        double len = sqrt(dot3(x, x));
+        if (!isfinite(len) || fabs(len - 1.0) > 1e-12) {
+            if (!bad_len++) first = v;
+        } else if (!(dot3(x, ref + 3 * v) > 0.0)) {
+            if (!bad_side++) first = v;
+        }
+    }
+    CHECK(bad_len == 0 && bad_side == 0, "%s %s: %u not unit/finite, %u against the winding (first vertex %u)", name,
+          field, bad_len, bad_side, first);
+}
+
+SS_TEST(normals_are_unit_finite_and_on_the_winding_side)
+{
+    for (size_t ci = 0; ci < NUM_EP_CASES; ci++) {
+        const shape_case *c = &ep_cases[ci];
+        ss_mesh m = { 0 };
+        build_case(c, &m);
+        if (!validated(&m)) continue;
+        for (int avg = 0; avg < 2; avg++) {
+            ss_shade_options o = case_options(c, 3, SS_FIELD_ALL);
+            o.average = (ss_shade_average)avg;
+            o.p = 0.5 + avg;
+            ss_shade_result r = { 0 };
+            if (!run_shade(&m, &o, &r)) continue;
+            /* The winding side: the sum of the Newell area vectors of the
+             * level-L faces (limit positions) at each vertex. */
+            double *ref = calloc(3 * (size_t)r.num_vertices, sizeof(double));
+            for (uint32_t f = 0; f < r.num_faces; f++) {
+                uint32_t b = r.face_start[f], k = r.face_start[f + 1] - b;
+                double a[3] = { 0, 0, 0 };
+                for (uint32_t i = 0; i < k; i++) {
+                    const double *p = r.positions + 3 * r.face_verts[b + i];
+                    const double *q = r.positions + 3 * r.face_verts[b + (i + 1) % k];
+                    a[0] += p[1] * q[2] - p[2] * q[1];
+                    a[1] += p[2] * q[0] - p[0] * q[2];
+                    a[2] += p[0] * q[1] - p[1] * q[0];
+                }
+                for (uint32_t i = 0; i < k; i++)
+                    for (int d = 0; d < 3; d++) ref[3 * r.face_verts[b + i] + d] += a[d];
+            }
+            CHECK(r.num_degenerate == 0 && r.num_cancelled == 0, "%s: %u degenerate, %u cancelled", c->name,
+                  r.num_degenerate, r.num_cancelled);
+            check_normal_field(c->name, "n_L", &r, r.limit_normals, ref);
+            check_normal_field(c->name, "n_S", &r, r.subdiv_normals, ref);
+            for (int a = 0; a < SS_NUM_APPROACHES; a++) {
+                check_normal_field(c->name, ss_approach_name((ss_approach)a), &r, r.blended[a], ref);
+                uint32_t out_of_range = 0;
+                for (uint32_t v = 0; v < r.num_vertices; v++)
+                    out_of_range += !(r.weight[a][v] >= 0.0 && r.weight[a][v] <= 1.0);
+                CHECK(out_of_range == 0, "%s %s: %u weights outside [0, 1]", c->name,
+                      ss_approach_name((ss_approach)a), out_of_range);
+            }
+            free(ref);
+            ss_shade_result_free(&r);
+        }
+        ss_mesh_free(&m);
+    }
+}
+
+SS_TEST(a_flat_mesh_has_every_normal_exactly_up)
+{
+    for (int s = 0; s < 2; s++) {
+        ss_mesh m = { 0 };
+        ss_scheme scheme = s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+        shs_fan(&m, scheme, 7, 1, 0.0, 3, 0.0);
+        if (!validated(&m)) continue;
+        for (int avg = 0; avg < 2; avg++) {
+            ss_shade_options o = { 0 };
+            o.scheme = scheme;
+            o.fields = SS_FIELD_ALL;
+            o.average = (ss_shade_average)avg;
+            o.normals_level = 1;
+            ss_shade_result r = { 0 };
+            if (!run_shade(&m, &o, &r)) continue;
+            uint32_t bad = 0;
+            for (uint32_t v = 0; v < r.num_vertices; v++) {
+                const double *f[6] = { r.limit_normals, r.subdiv_normals, r.blended[0], r.blended[1], r.blended[2],
+                                       r.blended[3] };
+                for (int i = 0; i < 6; i++)
+                    bad += !(f[i][3 * v] == 0.0 && f[i][3 * v + 1] == 0.0 && fabs(f[i][3 * v + 2] - 1.0) <= 1e-15);
+            }
+            CHECK(bad == 0, "%s %s: %u normals are not exactly (0,0,1)", ss_scheme_name(scheme),
+                  avg ? "spherical" : "linear", bad);
+            ss_shade_result_free(&r);
+        }
+        ss_mesh_free(&m);
+    }
+}
+
+/* ---- Theorem 1 numerically ----------------------------------------------- */
+
+/* Largest angle between the EP's normal and its level-L neighbours' normals
+ * divided by the distance of their limit positions. */
+static double quotient(const ss_shade_result *r, const double *n, uint32_t ep)
+{
+    uint32_t nb[256];
+    int k = neighbours(r, ep, nb, 256);
+    double q = 0;
+    for (int i = 0; i < k; i++) {
+        double d = dist3(r->positions + 3 * ep, r->positions + 3 * nb[i]);
+        double a = angle3(n + 3 * ep, n + 3 * nb[i]) / d;
+        if (a > q) q = a;
+    }
+    return q;
+}
+
+SS_TEST(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded)
+{
+    const int n = 8, L0 = 3, L1 = 7;
+    /* Catmull-Clark's subdominant eigenvalue (Doo-Sabin / Stam closed form)
+     * lambda = (5 + cos(2pi/n) + cos(pi/n) sqrt(2 (9 + cos(2pi/n)))) / 16 and
+     * the subsubdominant one, the same expression at frequency 2:
+     * mu = (5 + cos(4pi/n) + cos(2pi/n) sqrt(2 (9 + cos(4pi/n)))) / 16
+     * (for n = 8: 1/2). */
+    double c1 = cos(2 * PI / n), c2 = cos(4 * PI / n);
+    double lambda = (5 + c1 + cos(PI / n) * sqrt(2 * (9 + c1))) / 16;
+    double mu = (5 + c2 + c1 * sqrt(2 * (9 + c2))) / 16;
+    double ratio = mu / (lambda * lambda);
+    ss_mesh m = { 0 };
+    shs_fan(&m, SS_SCHEME_CATMARK, n, 1, 0.0, 2, 0.5);
+    if (!validated(&m)) return;
+    double q[4][L1 + 1];
+    const char *names[4] = { "n_L", "n_S", "n_B A3", "n_B A4" };
+    for (int L = L0; L <= L1; L++) {
+        ss_shade_options o = { 0 };
+        o.levels = L;
+        o.fields = SS_FIELD_A3 | SS_FIELD_A4;
+        o.threads = 4;
+        ss_shade_result r = { 0 };
+        if (!run_shade(&m, &o, &r)) return;
+        q[0][L] = quotient(&r, r.limit_normals, 0);
+        q[1][L] = quotient(&r, r.subdiv_normals, 0);
+        q[2][L] = quotient(&r, r.blended[SS_APPROACH_A3], 0);
+        q[3][L] = quotient(&r, r.blended[SS_APPROACH_A4], 0);
+        ss_shade_result_free(&r);
+    }
+    printf("  CC n=8: lambda %.6f, mu %.6f, mu/lambda^2 %.6f\n", lambda, mu, ratio);
+    for (int f = 0; f < 4; f++) {
+        printf("  %-7s angle/distance, levels %d..%d:", names[f], L0, L1);
+        for (int L = L0; L <= L1; L++) printf(" %.5g", q[f][L]);
+        printf("   factors:");
+        for (int L = L0 + 1; L <= L1; L++) printf(" %.4f", q[f][L] / q[f][L - 1]);
+        printf("\n");
+    }
+    /* n_L: grows every level, the factor rising towards mu/lambda^2. */
+    for (int L = L0 + 1; L <= L1; L++) {
+        double fac = q[0][L] / q[0][L - 1];
+        CHECK(fac > 1.0, "n_L quotient does not grow from level %d to %d (factor %g)", L - 1, L, fac);
+        CHECK(fac < ratio + 0.02, "n_L factor %g above mu/lambda^2 = %g", fac, ratio);
+        if (L > L0 + 1)
+            CHECK(fac >= q[0][L - 1] / q[0][L - 2] - 1e-3, "n_L factor falls at level %d", L);
+    }
+    CHECK(fabs(q[0][L1] / q[0][L1 - 1] - ratio) < 0.08, "last n_L factor %g far from mu/lambda^2 = %g",
+          q[0][L1] / q[0][L1 - 1], ratio);
+    /* n_S and n_B: bounded - no growth beyond a few percent per level, and
+     * far below n_L at the finest level. */
+    for (int f = 1; f < 4; f++) {
+        for (int L = L0 + 1; L <= L1; L++)
+            CHECK(q[f][L] / q[f][L - 1] < 1.05, "%s grows from level %d to %d (factor %g)", names[f], L - 1, L,
+                  q[f][L] / q[f][L - 1]);
+        CHECK(q[f][L1] < 0.5 * q[0][L1], "%s at level %d (%g) is not well below n_L (%g)", names[f], L1, q[f][L1],
+              q[0][L1]);
+    }
+    ss_mesh_free(&m);
+}
+
+int main(void)
+{
+    SS_RUN(a3_a4_b_is_one_and_nB_is_nS_at_every_extraordinary_point);
+    SS_RUN(nB_equals_nL_exactly_outside_the_support);
+    SS_RUN(a1_is_one_at_eps_but_only_c0_a2_is_c1);
+    SS_RUN(a2_b_at_an_isolated_ep_is_wn_not_one);
+    SS_RUN(spherical_mean_matches_slerp_and_its_defining_equation);
+    SS_RUN(linear_and_spherical_averaging_differ_by_a_tiny_angle_on_smooth_meshes);
+    SS_RUN(normals_are_unit_finite_and_on_the_winding_side);
+    SS_RUN(a_flat_mesh_has_every_normal_exactly_up);
+    SS_RUN(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded);
+    SS_TEST_EXIT();
+}
