@@ -20,4 +20,5 @@
 #include "subshade/refine.h"
 #include "subshade/limit.h"
 #include "subshade/shade.h"
+#include "subshade/render.h"
 #endif

@@ -1,0 +1,302 @@
+/* Shading modes: per-sample fields (shade), per-pixel band filtering, colour
+ * mapping and sample averaging (resolve), and the colour bar. */
+#include "render_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define ONE (1 << RS_SUBBITS)
+#define NOTRI UINT32_MAX
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void norm3(double a[3])
+{
+    double l = sqrt(dot3(a, a));
+    if (l > 0) { a[0] /= l; a[1] /= l; a[2] /= l; }
+}
+
+/* Interpolate a per-vertex 3-vector field with weights b and rotate it into
+ * camera coordinates (normals are directions: rotation only). */
+static void interp_dir(const rs_ctx *c, const double *field, const uint32_t *tv, const double b[3],
+                       double out[3])
+{
+    double w[3] = { 0, 0, 0 };
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) w[k] += b[i] * field[3 * (size_t)tv[i] + k];
+    rs_dir_to_view(&c->cam, w, out);
+    norm3(out);
+}
+
+/* Blinn-Phong with a key and a fill light, ambient term, white highlight. */
+static void shade_phong(const rs_ctx *c, const double n[3], const double v[3], float out[3])
+{
+    double dk = dot3(n, c->light_key), df = dot3(n, c->light_fill);
+    double diff = 0.10 + 0.78 * (dk > 0 ? dk : 0) + 0.30 * (df > 0 ? df : 0);
+    double spec = 0;
+    if (dk > 0) {
+        double h[3] = { c->light_key[0] - v[0], c->light_key[1] - v[1], c->light_key[2] - v[2] };
+        norm3(h);
+        double nh = dot3(n, h);
+        if (nh > 0) spec = 0.28 * pow(nh, 48);
+    }
+    for (int k = 0; k < 3; k++) out[k] = (float)(c->mat[k] * diff + spec);
+}
+
+/* Fill sval / slight for the samples of one band of sample rows. */
+static void task_shade(void *ctx, uint32_t band)
+{
+    rs_ctx *c = ctx;
+    const ss_scene *sc = c->sc;
+    uint32_t y0 = band * RS_BAND_ROWS, y1 = y0 + RS_BAND_ROWS;
+    if (y1 > c->SH) y1 = c->SH;
+    for (uint32_t y = y0; y < y1; y++)
+        for (uint32_t x = 0; x < c->SW; x++) {
+            size_t idx = (size_t)y * c->SW + x;
+            uint32_t t = c->ids[idx];
+            float *L = c->slight + 3 * idx;
+            if (t == NOTRI) { c->sval[idx] = 0; L[0] = L[1] = L[2] = 0; continue; }
+            const uint32_t *tv = c->tri + 3 * (size_t)t;
+            const rs_vert *v[3] = { c->verts + tv[0], c->verts + tv[1], c->verts + tv[2] };
+            /* Screen-space barycentrics at the sample centre, then the
+             * perspective correction b_i ~ l_i / d_i. */
+            double px = (double)x * ONE + ONE / 2, py = (double)y * ONE + ONE / 2;
+            double l[3];
+            for (int e = 0; e < 3; e++) {
+                const rs_vert *A = v[(e + 1) % 3], *B = v[(e + 2) % 3];
+                l[e] = (double)(B->x - A->x) * (py - A->y) - (double)(B->y - A->y) * (px - A->x);
+            }
+            double area = l[0] + l[1] + l[2];
+            double b[3], sum = 0;
+            for (int e = 0; e < 3; e++) { b[e] = l[e] / area * v[e]->invw; sum += b[e]; }
+            for (int e = 0; e < 3; e++) b[e] /= sum;
+            /* In image coordinates (rows down) a triangle wound
+             * counter-clockwise as seen by the viewer has negative area. */
+            int front = area < 0;
+
+            double P[3][3], pos[3] = { 0, 0, 0 };
+            for (int i = 0; i < 3; i++) {
+                rs_cam_to_view(&c->cam, sc->positions + 3 * (size_t)tv[i], P[i]);
+                for (int k = 0; k < 3; k++) pos[k] += b[i] * P[i][k];
+            }
+            double n[3];
+            if (sc->normals) {
+                interp_dir(c, sc->normals, tv, b, n);
+            } else {
+                double a1[3], a2[3];
+                for (int k = 0; k < 3; k++) { a1[k] = P[1][k] - P[0][k]; a2[k] = P[2][k] - P[0][k]; }
+                n[0] = a1[1] * a2[2] - a1[2] * a2[1];
+                n[1] = a1[2] * a2[0] - a1[0] * a2[2];
+                n[2] = a1[0] * a2[1] - a1[1] * a2[0];
+                norm3(n);
+            }
+            if (!front) { n[0] = -n[0]; n[1] = -n[1]; n[2] = -n[2]; } /* two-sided lighting */
+            double vv[3] = { 0, 0, -1 }; /* view ray, eye to point */
+            if (!c->cam.ortho) { memcpy(vv, pos, sizeof vv); norm3(vv); }
+
+            /* Colour maps are lit by a headlight (towards the eye), which
+             * keeps the shape readable without favouring a side. */
+            double s = 0, dh = -dot3(n, vv);
+            float lf = (float)(0.55 + 0.45 * (dh > 0 ? dh : 0));
+            switch (c->o.mode) {
+            case SS_RENDER_ISOPHOTES:
+                /* s = N (n.l + 1) / 2: N bands over n.l in [-1, 1]. */
+                s = c->o.stripes * 0.5 * (dot3(n, c->light_iso) + 1);
+                L[0] = L[1] = L[2] = 1;
+                break;
+            case SS_RENDER_REFLECTION: {
+                double vn = dot3(vv, n), r[3];
+                for (int k = 0; k < 3; k++) r[k] = vv[k] - 2 * vn * n[k];
+                double phi = atan2(dot3(r, c->stripe_e2), dot3(r, c->stripe_e1));
+                s = c->o.stripes * phi / (2 * PI);
+                L[0] = L[1] = L[2] = 1;
+                break;
+            }
+            case SS_RENDER_WEIGHTS:
+                s = b[0] * sc->scalars[tv[0]] + b[1] * sc->scalars[tv[1]] + b[2] * sc->scalars[tv[2]];
+                L[0] = L[1] = L[2] = lf;
+                break;
+            case SS_RENDER_ANGLE: {
+                double n1[3], n2[3];
+                if (sc->normals) interp_dir(c, sc->normals, tv, b, n1);
+                else memcpy(n1, n, sizeof n1);
+                interp_dir(c, sc->normals2, tv, b, n2);
+                /* Not flipped on back faces: the angle between the two
+                 * fields is the same either way. */
+                double cs = dot3(n1, n2);
+                s = acos(cs > 1 ? 1 : cs < -1 ? -1 : cs) * 180 / PI;
+                L[0] = L[1] = L[2] = lf;
+                break;
+            }
+            default:
+                shade_phong(c, n, vv, L);
+                break;
+            }
+            c->sval[idx] = (float)s;
+        }
+}
+
+void rs_shade(rs_ctx *c)
+{
+    rs_parallel(c->threads, c->nbands, task_shade, c);
+}
+
+/* Difference of the stripe coordinate between two samples; reflection's s is
+ * an angle, so differences wrap modulo `stripes` (a full turn). */
+static double sdiff(const rs_ctx *c, double a, double b)
+{
+    double d = a - b;
+    if (c->o.mode == SS_RENDER_REFLECTION) {
+        double N = c->o.stripes;
+        d = fmod(d, N);
+        if (d > N / 2) d -= N;
+        if (d < -N / 2) d += N;
+    }
+    return d;
+}
+
+/* Screen-space derivative of s along one axis at sample (x, y): the smaller
+ * of the forward and backward differences to foreground neighbours, so a
+ * silhouette or an occluding contour next to the sample does not inflate it. */
+static double deriv(const rs_ctx *c, uint32_t x, uint32_t y, int dx, int dy)
+{
+    size_t idx = (size_t)y * c->SW + x;
+    double s = c->sval[idx], best = INFINITY;
+    for (int sign = -1; sign <= 1; sign += 2) {
+        int64_t nx = (int64_t)x + sign * dx, ny = (int64_t)y + sign * dy;
+        if (nx < 0 || ny < 0 || nx >= c->SW || ny >= c->SH) continue;
+        size_t j = (size_t)ny * c->SW + (size_t)nx;
+        if (c->ids[j] == NOTRI) continue;
+        double d = fabs(sdiff(c, c->sval[j], s));
+        if (d < best) best = d;
+    }
+    return isfinite(best) ? best : 0;
+}
+
+/* Integral of the square wave q(x) = [floor(x) is odd] from 0 to x. */
+static double sq_int(double x)
+{
+    double h = floor(x / 2);
+    double r = x - 2 * h - 1;
+    return h + (r > 0 ? r : 0);
+}
+
+/* Fraction of dark band in the box [s - w/2, s + w/2]: the band pattern
+ * pre-filtered over one sample's footprint. */
+static double band_dark(double s, double w)
+{
+    if (w < 1e-6) return fmod(floor(s), 2) != 0 ? 1 : 0;
+    if (w > 4) return 0.5;
+    return (sq_int(s + w / 2) - sq_int(s - w / 2)) / w;
+}
+
+static void task_resolve(void *ctx, uint32_t y)
+{
+    rs_ctx *c = ctx;
+    uint32_t k = c->k;
+    double inv = 1.0 / ((double)k * k);
+    double span = c->range_hi - c->range_lo;
+    for (uint32_t x = 0; x < c->W; x++) {
+        double acc[3] = { 0, 0, 0 };
+        for (uint32_t sy = y * k; sy < (y + 1) * k; sy++)
+            for (uint32_t sx = x * k; sx < (x + 1) * k; sx++) {
+                size_t idx = (size_t)sy * c->SW + sx;
+                const float *L = c->slight + 3 * idx;
+                double col[3];
+                if (c->ids[idx] == NOTRI) {
+                    memcpy(col, c->bg, sizeof col);
+                } else if (c->o.mode == SS_RENDER_ISOPHOTES || c->o.mode == SS_RENDER_REFLECTION) {
+                    double gx = deriv(c, sx, sy, 1, 0), gy = deriv(c, sx, sy, 0, 1);
+                    double dark = band_dark(c->sval[idx], sqrt(gx * gx + gy * gy));
+                    double g = 0.92 * (1 - dark) + 0.015 * dark;
+                    for (int i = 0; i < 3; i++) col[i] = g * L[i];
+                } else if (c->o.mode == SS_RENDER_WEIGHTS || c->o.mode == SS_RENDER_ANGLE) {
+                    double t = span > 0 ? (c->sval[idx] - c->range_lo) / span : 0, m[3];
+                    ss_colormap_viridis(t, m);
+                    for (int i = 0; i < 3; i++) col[i] = rs_srgb_to_linear(m[i]) * L[i];
+                } else {
+                    for (int i = 0; i < 3; i++) col[i] = L[i];
+                }
+                for (int i = 0; i < 3; i++) acc[i] += col[i];
+            }
+        float *p = c->pix + 3 * ((size_t)y * c->W + x);
+        for (int i = 0; i < 3; i++) p[i] = (float)(acc[i] * inv);
+    }
+}
+
+void rs_resolve(rs_ctx *c)
+{
+    rs_parallel(c->threads, c->H, task_resolve, c);
+}
+
+/* A round-number tick label. */
+static void fmt_tick(char *buf, size_t n, double v)
+{
+    if (fabs(v) < 1e-12) v = 0;
+    snprintf(buf, n, "%.3g", v);
+}
+
+/* Vertical colour bar in the strip right of the viewport: the map from
+ * range_lo (bottom) to range_hi (top), a frame, five ticks and a title. */
+ss_result rs_colorbar(rs_ctx *c, ss_image *img, ss_error *err)
+{
+    const char *title = c->o.colorbar_title;
+    if (!title) title = c->o.mode == SS_RENDER_WEIGHTS ? "b^p" : "angle (\xc2\xb0)";
+    double fs = c->H / 40.0;
+    if (fs < 10) fs = 10;
+    int strip_x = (int)(c->vp_cx + c->vp_half * 1.0);
+    int avail = (int)c->W - strip_x;
+    int bw = (int)(fs * 1.1), bh = (int)(c->H * 0.5);
+    int bx = strip_x + (int)(avail * 0.12), by = (int)((c->H - bh) / 2);
+    if (bx + bw >= (int)c->W) bx = (int)c->W - bw - 1;
+    if (bx < 0) bx = 0;
+    for (int yy = 0; yy < bh; yy++) {
+        double m[3];
+        ss_colormap_viridis(1.0 - (double)yy / (bh - 1), m);
+        for (int xx = 0; xx < bw; xx++) {
+            int X = bx + xx, Y = by + yy;
+            if (X < 0 || Y < 0 || X >= (int)c->W || Y >= (int)c->H) continue;
+            uint8_t *p = img->rgb + 3 * ((size_t)Y * c->W + X);
+            for (int i = 0; i < 3; i++) p[i] = (uint8_t)lround(m[i] * 255);
+        }
+    }
+    static const uint8_t ink[3] = { 20, 20, 20 };
+    /* frame */
+    for (int xx = -1; xx <= bw; xx++)
+        for (int side = 0; side < 2; side++) {
+            int X = bx + xx, Y = side ? by + bh : by - 1;
+            if (X >= 0 && Y >= 0 && X < (int)c->W && Y < (int)c->H)
+                memcpy(img->rgb + 3 * ((size_t)Y * c->W + X), ink, 3);
+        }
+    for (int yy = -1; yy <= bh; yy++)
+        for (int side = 0; side < 2; side++) {
+            int X = side ? bx + bw : bx - 1, Y = by + yy;
+            if (X >= 0 && Y >= 0 && X < (int)c->W && Y < (int)c->H)
+                memcpy(img->rgb + 3 * ((size_t)Y * c->W + X), ink, 3);
+        }
+    ss_result r;
+    for (int i = 0; i <= 4; i++) {
+        double v = c->range_lo + (c->range_hi - c->range_lo) * i / 4.0;
+        char buf[32];
+        fmt_tick(buf, sizeof buf, v);
+        int Y = by + bh - (int)lround((double)bh * i / 4.0);
+        for (int xx = 0; xx < bw / 3; xx++) {
+            int X = bx + bw + xx;
+            if (X < (int)c->W && Y >= 0 && Y < (int)c->H)
+                memcpy(img->rgb + 3 * ((size_t)Y * c->W + X), ink, 3);
+        }
+        int asc = 0;
+        r = ss_text_measure(buf, fs, c->o.font_path, NULL, &asc, NULL, err);
+        if (r != SS_OK) return r;
+        r = ss_text_draw(img, bx + bw + bw / 3 + (int)(fs * 0.3), Y + asc / 2, buf, fs, ink,
+                         c->o.font_path, err);
+        if (r != SS_OK) return r;
+    }
+    int tw = 0;
+    r = ss_text_measure(title, fs * 1.1, c->o.font_path, &tw, NULL, NULL, err);
+    if (r != SS_OK) return r;
+    int tx = bx + bw / 2 - tw / 2;
+    if (tx + tw > (int)c->W - 2) tx = (int)c->W - 2 - tw;
+    return ss_text_draw(img, tx, by - (int)(fs * 0.8), title, fs * 1.1, ink, c->o.font_path, err);
+}

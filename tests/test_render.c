@@ -1,0 +1,621 @@
+/* tests/test_render.c - properties of the software renderer (no golden
+ * images): coverage of a closed convex mesh, mirror symmetry, isophote band
+ * counts, straight reflection lines on a cylinder, thread-count independence,
+ * PNG round trips, sheets and text, and clear errors for bad options. */
+#include "check.h"
+
+#include <subshade.h>
+
+#include <png.h>
+
+#include <errno.h>
+#include <stdint.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+
+/* ---- meshes built in code ---------------------------------------------- */
+
+typedef struct tmesh {
+    uint32_t nv, nf;
+    double *pos, *nrm, *scal;
+    uint32_t *fs, *fv;
+} tmesh;
+
+static void tm_free(tmesh *m)
+{
+    free(m->pos); free(m->nrm); free(m->scal); free(m->fs); free(m->fv);
+    memset(m, 0, sizeof *m);
+}
+
+static void *xcalloc(size_t n, size_t s)
+{
+    void *p = calloc(n ? n : 1, s);
+    if (!p) { fprintf(stderr, "out of memory\n"); exit(1); }
+    return p;
+}
+
+/* Radial function of the "bumpy sphere": mirror symmetric in x (depends on
+ * x only through x^2) but not rotationally symmetric. */
+static double bump(double x, double y, double z) { return 1 + 0.12 * y * z + 0.15 * x * x * y; }
+
+/* Latitude-longitude sphere: nlat rings of quads between poles, triangles at
+ * the caps; vertex (i, j) at polar angle pi i / nlat and azimuth 2 pi j / nlon,
+ * x = sin(t) sin(p), y = cos(t), z = sin(t) cos(p), so the mirror x -> -x maps
+ * azimuth j to nlon - j and the vertex set onto itself.  With bumpy set the
+ * radius is bump(); normals are then the normalised gradient of
+ * |p| - bump(p/|p|) computed by finite differences; otherwise exact. */
+static void make_sphere(tmesh *m, int nlat, int nlon, int bumpy)
+{
+    m->nv = (uint32_t)(2 + (nlat - 1) * nlon);
+    m->nf = (uint32_t)(nlat * nlon);
+    m->pos = xcalloc(3 * m->nv, sizeof(double));
+    m->nrm = xcalloc(3 * m->nv, sizeof(double));
+    m->scal = xcalloc(m->nv, sizeof(double));
+    m->fs = xcalloc(m->nf + 1, sizeof(uint32_t));
+    m->fv = xcalloc(4 * m->nf, sizeof(uint32_t));
+    uint32_t v = 0;
+    for (int i = 0; i <= nlat; i++) {
+        int nj = (i == 0 || i == nlat) ? 1 : nlon;
+        for (int j = 0; j < nj; j++, v++) {
+            double t = PI * i / nlat, p = 2 * PI * j / nlon;
+            double d[3] = { sin(t) * sin(p), cos(t), sin(t) * cos(p) };
+            if (i == 0 || i == nlat) d[0] = d[2] = 0;
+            double r = bumpy ? bump(d[0], d[1], d[2]) : 1;
+            for (int k = 0; k < 3; k++) m->pos[3 * v + k] = r * d[k];
+            double g[3];
+            if (bumpy) {
+                /* gradient of F(q) = |q| - bump(q/|q|) at q = r d */
+                const double h = 1e-6;
+                for (int k = 0; k < 3; k++) {
+                    double q[3], F[2];
+                    for (int s = 0; s < 2; s++) {
+                        for (int a = 0; a < 3; a++) q[a] = r * d[a];
+                        q[k] += s ? h : -h;
+                        double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+                        F[s] = l - bump(q[0] / l, q[1] / l, q[2] / l);
+                    }
+                    g[k] = (F[1] - F[0]) / (2 * h);
+                }
+            } else {
+                memcpy(g, d, sizeof g);
+            }
+            double l = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+            for (int k = 0; k < 3; k++) m->nrm[3 * v + k] = g[k] / l;
+            m->scal[v] = 0.5 + 0.5 * d[1];
+        }
+    }
+    /* index of ring vertex (i, j), 1 <= i <= nlat-1 */
+#define RV(i, j) (1u + (uint32_t)((i) - 1) * (uint32_t)nlon + (uint32_t)(((j) % nlon + nlon) % nlon))
+    uint32_t c = 0, f = 0, south = m->nv - 1;
+    for (int i = 0; i < nlat; i++)
+        for (int j = 0; j < nlon; j++, f++) {
+            m->fs[f] = c;
+            /* counter-clockwise seen from outside: north to south is +t,
+             * increasing j is +p; the outward normal is d/dp x d/dt ... so
+             * list (i, j), (i+1, j), (i+1, j+1), (i, j+1). */
+            if (i == 0) {
+                m->fv[c++] = 0; m->fv[c++] = RV(1, j); m->fv[c++] = RV(1, j + 1);
+            } else if (i == nlat - 1) {
+                m->fv[c++] = RV(i, j); m->fv[c++] = south; m->fv[c++] = RV(i, j + 1);
+            } else {
+                m->fv[c++] = RV(i, j); m->fv[c++] = RV(i + 1, j);
+                m->fv[c++] = RV(i + 1, j + 1); m->fv[c++] = RV(i, j + 1);
+            }
+        }
+    m->fs[f] = c;
+#undef RV
+}
+
+/* Open cylinder of radius 1 about the y axis, y in [-h, h]: nseg quads
+ * around, nrow along, exact normals (x, 0, z). */
+static void make_cylinder(tmesh *m, int nseg, int nrow, double h)
+{
+    m->nv = (uint32_t)(nseg * (nrow + 1));
+    m->nf = (uint32_t)(nseg * nrow);
+    m->pos = xcalloc(3 * m->nv, sizeof(double));
+    m->nrm = xcalloc(3 * m->nv, sizeof(double));
+    m->fs = xcalloc(m->nf + 1, sizeof(uint32_t));
+    m->fv = xcalloc(4 * m->nf, sizeof(uint32_t));
+    for (int i = 0; i <= nrow; i++)
+        for (int j = 0; j < nseg; j++) {
+            uint32_t v = (uint32_t)(i * nseg + j);
+            double p = 2 * PI * j / nseg;
+            m->pos[3 * v] = sin(p);
+            m->pos[3 * v + 1] = -h + 2 * h * i / nrow;
+            m->pos[3 * v + 2] = cos(p);
+            m->nrm[3 * v] = sin(p);
+            m->nrm[3 * v + 2] = cos(p);
+        }
+    uint32_t c = 0;
+    for (int i = 0; i < nrow; i++)
+        for (int j = 0; j < nseg; j++) {
+            uint32_t f = (uint32_t)(i * nseg + j), j1 = (uint32_t)((j + 1) % nseg);
+            m->fs[f] = c;
+            m->fv[c++] = (uint32_t)(i * nseg + j);
+            m->fv[c++] = (uint32_t)(i * nseg) + j1;
+            m->fv[c++] = (uint32_t)((i + 1) * nseg) + j1;
+            m->fv[c++] = (uint32_t)((i + 1) * nseg + j);
+        }
+    m->fs[m->nf] = c;
+}
+
+static ss_scene scene_of(const tmesh *m)
+{
+    ss_scene s;
+    memset(&s, 0, sizeof s);
+    s.num_vertices = m->nv;
+    s.positions = m->pos;
+    s.num_faces = m->nf;
+    s.face_start = m->fs;
+    s.face_verts = m->fv;
+    s.normals = m->nrm;
+    s.scalars = m->scal;
+    return s;
+}
+
+static const uint8_t *px(const ss_image *im, uint32_t x, uint32_t y)
+{
+    return im->rgb + 3 * ((size_t)y * im->width + x);
+}
+
+static double lum(const ss_image *im, uint32_t x, uint32_t y)
+{
+    const uint8_t *p = px(im, x, y);
+    return (p[0] + p[1] + p[2]) / (3 * 255.0);
+}
+
+/* ---- tests ------------------------------------------------------------- */
+
+/* A closed convex mesh seen orthographically from an oblique direction
+ * projects to a disk; with one sample per pixel any crack between triangles
+ * would show the background at some pixel inside it. */
+SS_TEST(convex_mesh_covers_its_silhouette)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 96, 160, 0);
+    ss_scene sc = scene_of(&m);
+    const double views[3][2] = { { 17, 23 }, { -71, -8 }, { 133, 61 } };
+    for (int vi = 0; vi < 3; vi++) {
+        ss_render_options o = { 0 };
+        o.width = 300; o.height = 300; o.samples = 1; o.ortho = 1;
+        o.view_given = 1; o.view_az_deg = views[vi][0]; o.view_el_deg = views[vi][1];
+        o.background[0] = 1; o.background[1] = 0.001; o.background[2] = 0.001; /* pure red */
+        ss_image im = { 0 };
+        ss_error err;
+        ss_result r = ss_render(&sc, &o, &im, &err);
+        CHECK(r == SS_OK, "render failed: %s", err.message);
+        if (r != SS_OK) continue;
+        /* Orthographic fit: radius 1 fills 0.92 of the half-size.  The polygon
+         * inscribed in the sphere reaches at least cos(pi/96) of the radius
+         * in every direction; stay one pixel further inside. */
+        double R = 0.92 * 150, inner = R * cos(PI / 96) - 1.0;
+        long inside = 0, holes = 0, outside_hit = 0;
+        for (uint32_t y = 0; y < 300; y++)
+            for (uint32_t x = 0; x < 300; x++) {
+                double d = hypot(x + 0.5 - 150, y + 0.5 - 150);
+                const uint8_t *p = px(&im, x, y);
+                int bg = p[0] == 255 && p[1] == 0 && p[2] == 0;
+                if (d < inner) { inside++; if (bg) holes++; }
+                if (d > R + 1.0 && !bg) outside_hit++;
+            }
+        CHECK(inside > 50000, "only %ld pixels inside", inside);
+        CHECK(holes == 0, "view %d: %ld background pixels inside the silhouette", vi, holes);
+        CHECK(outside_hit == 0, "view %d: %ld covered pixels outside the silhouette", vi, outside_hit);
+        ss_image_free(&im);
+    }
+    tm_free(&m);
+}
+
+/* Mirror the image about its vertical centre line and compare. */
+static void check_mirror(const ss_image *im, const char *what)
+{
+    long bad = 0, n = 0;
+    int worst = 0;
+    for (uint32_t y = 0; y < im->height; y++)
+        for (uint32_t x = 0; x < im->width / 2; x++) {
+            const uint8_t *a = px(im, x, y), *b = px(im, im->width - 1 - x, y);
+            for (int k = 0; k < 3; k++) {
+                int d = abs(a[k] - b[k]);
+                if (d > worst) worst = d;
+                if (d > 2) bad++;
+                n++;
+            }
+        }
+    /* Rounding of snapped vertices and the (asymmetric) top-left rule may
+     * move a few edge samples; the rest must agree to 2 levels. */
+    CHECK(bad * 500 < n, "%s: %ld of %ld channel values differ from the mirror image by more "
+          "than 2 (worst %d)", what, bad, n, worst);
+}
+
+SS_TEST(mirror_symmetric_scene_gives_mirror_symmetric_image)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 80, 120, 1);
+    ss_scene sc = scene_of(&m);
+    ss_render_options o = { 0 };
+    o.width = 320; o.height = 240;
+    o.view_given = 1; o.view_az_deg = 0; o.view_el_deg = 25;
+    o.mode = SS_RENDER_ISOPHOTES;
+    o.light_dir[0] = 0; o.light_dir[1] = 0.6; o.light_dir[2] = 1; /* symmetric in x */
+    ss_image im = { 0 };
+    ss_error err;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    if (im.rgb) check_mirror(&im, "isophotes");
+    ss_image_free(&im);
+    o.mode = SS_RENDER_WEIGHTS;
+    o.no_colorbar = 1;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    if (im.rgb) check_mirror(&im, "weights");
+    ss_image_free(&im);
+
+    /* The same check must fail for a scene that is not symmetric: shift the
+     * light sideways. */
+    o.mode = SS_RENDER_ISOPHOTES;
+    o.light_dir[0] = 0.5;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    long differ = 0;
+    for (uint32_t y = 0; im.rgb && y < im.height; y++)
+        for (uint32_t x = 0; x < im.width / 2; x++)
+            differ += abs(px(&im, x, y)[0] - px(&im, im.width - 1 - x, y)[0]) > 40;
+    CHECK(differ > 1000, "an asymmetric light still gave a symmetric image (%ld)", differ);
+    ss_image_free(&im);
+    tm_free(&m);
+}
+
+/* Dark/light state along a pixel row with hysteresis, counting changes. */
+static int count_bands(const ss_image *im, uint32_t y, uint32_t x0, uint32_t x1, double *edges, int max_edges)
+{
+    int state = lum(im, x0, y) > 0.5, n = 0;
+    for (uint32_t x = x0 + 1; x <= x1; x++) {
+        double l = lum(im, x, y);
+        int s = state;
+        if (state && l < 0.3) s = 0;
+        if (!state && l > 0.7) s = 1;
+        if (s != state) {
+            /* sub-pixel edge: where luminance crosses 0.5 between x-1 and x,
+             * searched back over the anti-aliased ramp */
+            uint32_t a = x;
+            while (a > x0 && (lum(im, a - 1, y) > 0.5) != state) a--;
+            double la = a > x0 ? lum(im, a - 1, y) : 0.5, lb = lum(im, a, y);
+            double t = fabs(lb - la) > 1e-9 ? (0.5 - la) / (lb - la) : 0.5;
+            if (n < max_edges && edges) edges[n] = (a - 1) + 0.5 + t;
+            n++;
+            state = s;
+        }
+    }
+    return n;
+}
+
+/* On an orthographic sphere of radius r px, along the centre row the normal
+ * is (u, 0, sqrt(1 - u^2)), u = (x - c) / r, so s = N (n.l + 1) / 2 is known
+ * exactly; the number of band edges between two pixels is the number of
+ * integer crossings of s between them. */
+SS_TEST(isophote_band_count_matches_stripe_setting)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 128, 256, 0);
+    ss_scene sc = scene_of(&m);
+    const unsigned stripes[3] = { 8, 16, 30 };
+    for (int si = 0; si < 3; si++) {
+        ss_render_options o = { 0 };
+        o.width = 600; o.height = 600; o.ortho = 1;
+        o.view_given = 1;
+        o.mode = SS_RENDER_ISOPHOTES;
+        o.stripes = stripes[si];
+        double l[3] = { 0.4, 0.0, 1.0 }, ll = sqrt(0.16 + 1);
+        memcpy(o.light_dir, l, sizeof l);
+        ss_image im = { 0 };
+        ss_error err;
+        CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+        if (!im.rgb) continue;
+        double c = 300, r = 0.92 * 300;
+        uint32_t x0 = (uint32_t)(c - 0.95 * r), x1 = (uint32_t)(c + 0.95 * r);
+        int expect = 0;
+        double prev = 0;
+        for (uint32_t x = x0; x <= x1; x++) {
+            double u = (x + 0.5 - c) / r;
+            double s = o.stripes * 0.5 * ((l[0] * u + l[2] * sqrt(1 - u * u)) / ll + 1);
+            if (x > x0) expect += (int)fabs(floor(s) - floor(prev));
+            prev = s;
+        }
+        int got = count_bands(&im, 300, x0, x1, NULL, 0);
+        CHECK(got == expect, "stripes %u: %d band edges along the centre row, the stripe setting "
+              "implies %d", o.stripes, got, expect);
+        CHECK(expect >= (int)o.stripes / 2, "test set-up: only %d edges expected", expect);
+        ss_image_free(&im);
+    }
+    tm_free(&m);
+}
+
+/* Reflection lines of lines parallel to a cylinder's axis are the
+ * cylinder's generators: seen orthographically they are straight lines
+ * parallel to the axis.  Fit a line x = a + b y to each band edge. */
+SS_TEST(reflection_lines_on_cylinder_are_straight_and_parallel)
+{
+    tmesh m = { 0 };
+    make_cylinder(&m, 240, 6, 1.2);
+    ss_scene sc = scene_of(&m);
+    ss_render_options o = { 0 };
+    o.width = 500; o.height = 500; o.ortho = 1;
+    o.view_given = 1; o.view_az_deg = 11; o.view_el_deg = 18;
+    o.mode = SS_RENDER_REFLECTION;
+    o.stripes = 24;
+    /* The lines run along the world's y axis (the cylinder's): in camera
+     * coordinates at elevation el that is (0, cos el, sin el). */
+    o.stripe_dir[1] = cos(18 * PI / 180);
+    o.stripe_dir[2] = sin(18 * PI / 180);
+    ss_image im = { 0 };
+    ss_error err;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    if (!im.rgb) { tm_free(&m); return; }
+    /* Rows through the middle of the body; columns well inside the
+     * silhouette (radius 1 of a bounding radius sqrt(1 + 1.2^2)). */
+    double R = sqrt(1 + 1.2 * 1.2), rpx = 0.92 * 250 / R;
+    uint32_t x0 = (uint32_t)(250 - 0.85 * rpx), x1 = (uint32_t)(250 + 0.85 * rpx);
+    enum { ROWS = 120, MAXE = 64 };
+    static double e[ROWS][MAXE];
+    int n0 = -1, same = 1;
+    for (int i = 0; i < ROWS; i++) {
+        uint32_t y = (uint32_t)(250 - ROWS / 2 + i);
+        int n = count_bands(&im, y, x0, x1, e[i], MAXE);
+        if (n0 < 0) n0 = n;
+        if (n != n0) same = 0;
+    }
+    CHECK(same, "rows have different numbers of band edges");
+    CHECK(n0 >= 6 && n0 < MAXE, "%d band edges across the cylinder", n0);
+    double worst_res = 0, bmin = 1e9, bmax = -1e9;
+    for (int k = 0; same && k < n0 && k < MAXE; k++) {
+        double sy = 0, sx = 0, syy = 0, sxy = 0;
+        for (int i = 0; i < ROWS; i++) { sy += i; sx += e[i][k]; syy += (double)i * i; sxy += i * e[i][k]; }
+        double b = (ROWS * sxy - sy * sx) / (ROWS * syy - sy * sy), a = (sx - b * sy) / ROWS;
+        for (int i = 0; i < ROWS; i++) worst_res = fmax(worst_res, fabs(e[i][k] - (a + b * i)));
+        bmin = fmin(bmin, b);
+        bmax = fmax(bmax, b);
+    }
+    CHECK(worst_res < 0.6, "band edges deviate %.3f px from their fitted straight lines", worst_res);
+    CHECK(bmax - bmin < 0.01, "fitted slopes %.4f .. %.4f are not parallel", bmin, bmax);
+    CHECK(fabs(bmin) < 0.01 && fabs(bmax) < 0.01, "lines are not parallel to the axis (slopes %.4f .. %.4f)",
+          bmin, bmax);
+    ss_image_free(&im);
+    tm_free(&m);
+}
+
+SS_TEST(same_bytes_for_any_thread_count)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 60, 90, 1);
+    ss_scene sc = scene_of(&m);
+    /* a wire overlay (every face's first edge) and a few labelled marks */
+    uint32_t *we = xcalloc(2 * m.nf, sizeof(uint32_t));
+    for (uint32_t f = 0; f < m.nf; f++) { we[2 * f] = m.fv[m.fs[f]]; we[2 * f + 1] = m.fv[m.fs[f] + 1]; }
+    sc.num_wire_edges = m.nf;
+    sc.wire_edges = we;
+    double mp[9] = { 0, 1, 0, 0, 0, 1.05, 1, 0, 0 };
+    const char *ml[3] = { "3", "5", "6" };
+    sc.num_marks = 3; sc.mark_points = mp; sc.mark_labels = ml;
+    sc.normals2 = m.nrm;
+    for (int mode = 0; mode < SS_RENDER_MODE_COUNT; mode++) {
+        ss_render_options o = { 0 };
+        o.width = 257; o.height = 199; o.mode = (ss_render_mode)mode;
+        ss_image a = { 0 }, b = { 0 }, c = { 0 };
+        ss_error err;
+        o.threads = 1;
+        CHECK(ss_render(&sc, &o, &a, &err) == SS_OK, "%s", err.message);
+        o.threads = 2;
+        CHECK(ss_render(&sc, &o, &b, &err) == SS_OK, "%s", err.message);
+        o.threads = 5;
+        CHECK(ss_render(&sc, &o, &c, &err) == SS_OK, "%s", err.message);
+        if (a.rgb && b.rgb && c.rgb) {
+            CHECK(!memcmp(a.rgb, b.rgb, 3 * (size_t)a.width * a.height), "mode %s: 1 and 2 threads differ",
+                  ss_render_mode_name((ss_render_mode)mode));
+            CHECK(!memcmp(a.rgb, c.rgb, 3 * (size_t)a.width * a.height), "mode %s: 1 and 5 threads differ",
+                  ss_render_mode_name((ss_render_mode)mode));
+        }
+        ss_image_free(&a); ss_image_free(&b); ss_image_free(&c);
+    }
+    free(we);
+    tm_free(&m);
+}
+
+static const char *tmp_path(const char *name)
+{
+    static char dir[256], buf[512];
+    if (!dir[0]) {
+        snprintf(dir, sizeof dir, "/tmp/ss-test-render-XXXXXX");
+        if (!mkdtemp(dir)) { perror("mkdtemp"); exit(1); }
+    }
+    snprintf(buf, sizeof buf, "%s/%s", dir, name);
+    return buf;
+}
+
+SS_TEST(png_written_and_read_back_with_libpng)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 30, 40, 1);
+    ss_scene sc = scene_of(&m);
+    ss_render_options o = { 0 };
+    o.width = 123; o.height = 77;
+    ss_image im = { 0 }, back = { 0 };
+    ss_error err;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    const char *p = tmp_path("a.png");
+    char path[512];
+    snprintf(path, sizeof path, "%s", p);
+    CHECK(ss_png_write(&im, path, &err) == SS_OK, "%s", err.message);
+    CHECK(ss_png_read(&back, path, &err) == SS_OK, "%s", err.message);
+    CHECK(back.width == 123 && back.height == 77, "read back %ux%u", back.width, back.height);
+    if (back.rgb && im.rgb && back.width == im.width && back.height == im.height)
+        CHECK(!memcmp(back.rgb, im.rgb, 3 * (size_t)im.width * im.height), "pixels changed in the round trip");
+    /* Header and colour space through libpng directly. */
+    FILE *f = fopen(path, "rb");
+    CHECK(f != NULL, "cannot reopen %s", path);
+    if (f) {
+        png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+        png_infop info = png_create_info_struct(png);
+        if (!setjmp(png_jmpbuf(png))) {
+            png_init_io(png, f);
+            png_read_info(png, info);
+            int intent = -1;
+            CHECK(png_get_bit_depth(png, info) == 8, "bit depth %d", png_get_bit_depth(png, info));
+            CHECK(png_get_color_type(png, info) == PNG_COLOR_TYPE_RGB, "colour type %d", png_get_color_type(png, info));
+            CHECK(png_get_sRGB(png, info, &intent) != 0, "no sRGB chunk");
+        } else {
+            CHECK(0, "libpng failed to read %s", path);
+        }
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+    }
+    /* Not a PNG: a clear parse error. */
+    FILE *g = fopen(tmp_path("not.png"), "w");
+    if (g) { fputs("hello", g); fclose(g); }
+    ss_image bad = { 0 };
+    CHECK(ss_png_read(&bad, tmp_path("not.png"), &err) == SS_ERR_PARSE && strstr(err.message, "not a PNG"),
+          "reading a text file: %s", err.message);
+    ss_image_free(&im);
+    ss_image_free(&back);
+    tm_free(&m);
+}
+
+SS_TEST(bad_options_give_clear_errors)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 10, 12, 0);
+    ss_scene sc = scene_of(&m);
+    ss_image im = { 0 };
+    ss_error err;
+    ss_render_options o = { 0 };
+    o.width = SS_IMAGE_MAX_SIZE + 1;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_ERR_ARG && strstr(err.message, "size"), "%s", err.message);
+    CHECK(ss_image_alloc(&im, 0, 10, NULL, &err) == SS_ERR_ARG && strstr(err.message, "0x10"),
+          "size 0: %s", err.message);
+    memset(&o, 0, sizeof o);
+    o.samples = 3;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_ERR_ARG && strstr(err.message, "square"), "%s", err.message);
+    memset(&o, 0, sizeof o);
+    o.mode = (ss_render_mode)42;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_ERR_ARG && strstr(err.message, "mode"), "%s", err.message);
+    ss_render_mode md;
+    CHECK(ss_render_mode_parse("zebra", &md, &err) == SS_ERR_ARG && strstr(err.message, "'zebra'") &&
+          strstr(err.message, "reflection"), "%s", err.message);
+    CHECK(ss_render_mode_parse("angle", &md, &err) == SS_OK && md == SS_RENDER_ANGLE, "parse angle");
+    memset(&o, 0, sizeof o);
+    o.stripe_dir[0] = NAN;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_ERR_ARG && strstr(err.message, "stripe"), "%s", err.message);
+    memset(&o, 0, sizeof o);
+    o.mode = SS_RENDER_ANGLE;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_ERR_ARG && strstr(err.message, "second normal"), "%s", err.message);
+    memset(&o, 0, sizeof o);
+    o.width = 64; o.height = 64;
+    uint32_t saved = m.fv[7];
+    m.fv[7] = m.nv + 3;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_ERR_ARG && strstr(err.message, "face 2 "), "%s", err.message);
+    m.fv[7] = saved;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    CHECK(im.rgb == NULL || im.width == 64, "size");
+    /* Unwritable path: the error names it, and nothing is left behind. */
+    CHECK(ss_png_write(&im, "/nonexistent-dir/x.png", &err) == SS_ERR_IO &&
+          strstr(err.message, "/nonexistent-dir/x.png"), "%s", err.message);
+    if (getuid() != 0) {
+        CHECK(ss_png_write(&im, "/proc/x.png", &err) == SS_ERR_IO && strstr(err.message, "/proc/x.png"),
+              "%s", err.message);
+    }
+    /* A missing font names the file. */
+    CHECK(ss_text_draw(&im, 2, 20, "n_L", 12, (const uint8_t[3]){ 0, 0, 0 }, "/nonexistent/font.ttf", &err) ==
+          SS_ERR_IO && strstr(err.message, "/nonexistent/font.ttf"), "%s", err.message);
+    ss_image_free(&im);
+    tm_free(&m);
+}
+
+/* Angle mode: with normals2 the normals turned by a constant 10 degrees and
+ * the map over [0, 20], every surface pixel is the map's middle colour times
+ * a grey light factor, so its channel ratios are viridis(0.5)'s. */
+SS_TEST(angle_mode_maps_the_angle_between_fields)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 40, 60, 0);
+    ss_scene sc = scene_of(&m);
+    double *n2 = xcalloc(3 * m.nv, sizeof(double));
+    double a = 10 * PI / 180;
+    for (uint32_t v = 0; v < m.nv; v++) {
+        const double *n = m.nrm + 3 * v;
+        /* rotate n by 10 degrees about an axis perpendicular to it */
+        double ax[3] = { -n[2], 0, n[0] }, l = hypot(n[0], n[2]);
+        if (l < 1e-9) { ax[0] = 1; ax[2] = 0; l = 1; }
+        for (int k = 0; k < 3; k++) ax[k] /= l;
+        double c[3] = { ax[1] * n[2] - ax[2] * n[1], ax[2] * n[0] - ax[0] * n[2], ax[0] * n[1] - ax[1] * n[0] };
+        for (int k = 0; k < 3; k++) n2[3 * v + k] = cos(a) * n[k] + sin(a) * c[k];
+    }
+    sc.normals2 = n2;
+    ss_render_options o = { 0 };
+    o.width = 200; o.height = 200; o.mode = SS_RENDER_ANGLE; o.scalar_min = 0; o.scalar_max = 20;
+    o.no_colorbar = 1;
+    ss_image im = { 0 };
+    ss_error err;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    double ref[3];
+    ss_colormap_viridis(0.5, ref);
+    if (im.rgb) {
+        const uint8_t *p = px(&im, 100, 100);
+        /* compare in linear light, where the light factor is a common scale */
+        double lin[3], rl[3];
+        for (int k = 0; k < 3; k++) {
+            double v = p[k] / 255.0, r = ref[k];
+            lin[k] = v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4);
+            rl[k] = r <= 0.04045 ? r / 12.92 : pow((r + 0.055) / 1.055, 2.4);
+        }
+        for (int k = 0; k < 2; k++)
+            CHECK(fabs(lin[k] / lin[2] - rl[k] / rl[2]) < 0.04, "channel ratio %d: %.3f vs viridis(0.5) %.3f",
+                  k, lin[k] / lin[2], rl[k] / rl[2]);
+    }
+    ss_image_free(&im);
+    free(n2);
+    tm_free(&m);
+}
+
+/* Sheets: the layout has the documented size, and labels put ink above
+ * each cell. */
+SS_TEST(sheet_has_labelled_cells)
+{
+    ss_image cells[3] = { { 0 }, { 0 }, { 0 } };
+    ss_error err;
+    const uint8_t grey[3] = { 128, 64, 200 }; /* a colour black text on white never makes */
+    for (int i = 0; i < 3; i++) CHECK(ss_image_alloc(&cells[i], 100, 80, grey, &err) == SS_OK, "%s", err.message);
+    const char *labels[3] = { "n_L", "A_4, p = 1", "n_S" };
+    ss_sheet_options so = { 0 };
+    so.columns = 2;
+    so.title = "test sheet";
+    ss_image sh = { 0 };
+    CHECK(ss_sheet_compose(cells, labels, 3, &so, &sh, &err) == SS_OK, "%s", err.message);
+    CHECK(sh.width > 200 && sh.height > 160, "sheet %ux%u too small for 2x2 cells", sh.width, sh.height);
+    /* Count grey cell pixels: exactly 3 cells' worth. */
+    long greys = 0, ink = 0;
+    for (uint32_t y = 0; sh.rgb && y < sh.height; y++)
+        for (uint32_t x = 0; x < sh.width; x++) {
+            const uint8_t *p = px(&sh, x, y);
+            if (p[0] == 128 && p[1] == 64 && p[2] == 200) greys++;
+            else if (p[0] < 100) ink++;
+        }
+    CHECK(greys == 3 * 100 * 80, "%ld grey pixels, want %d", greys, 3 * 100 * 80);
+    CHECK(ink > 100, "labels and title drew only %ld dark pixels", ink);
+    int w1 = 0, w2 = 0;
+    CHECK(ss_text_measure("A_4", 20, NULL, &w1, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(ss_text_measure("A4", 20, NULL, &w2, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(w1 < w2, "subscript not smaller: %d vs %d", w1, w2);
+    for (int i = 0; i < 3; i++) ss_image_free(&cells[i]);
+    ss_image_free(&sh);
+}
+
+int main(void)
+{
+    SS_RUN(convex_mesh_covers_its_silhouette);
+    SS_RUN(mirror_symmetric_scene_gives_mirror_symmetric_image);
+    SS_RUN(isophote_band_count_matches_stripe_setting);
+    SS_RUN(reflection_lines_on_cylinder_are_straight_and_parallel);
+    SS_RUN(same_bytes_for_any_thread_count);
+    SS_RUN(png_written_and_read_back_with_libpng);
+    SS_RUN(bad_options_give_clear_errors);
+    SS_RUN(angle_mode_maps_the_angle_between_fields);
+    SS_RUN(sheet_has_labelled_cells);
+    SS_TEST_EXIT();
+}
