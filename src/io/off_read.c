@@ -110,7 +110,9 @@ static ss_result parse(ss_text *t, ss_builder *b, ss_error *err)
     int kw = off_keyword(w, n);
     if (kw < 0)
         return ss_text_error(t, err, SS_ERR_UNSUPPORTED, "'%.*s': only 3-D OFF is supported", (int)(n < 20 ? n : 20), w);
-    if (ss_text_more(t) && !kw) return ss_text_error(t, err, SS_ERR_PARSE, "not an OFF file (no OFF keyword)");
+    int64_t dummy;
+    if (!kw && ss_word_i64(w, n, &dummy))
+        return ss_text_error(t, err, SS_ERR_PARSE, "not an OFF file (no OFF keyword or counts)");
     if (kw && ss_text_more(t)) {
         const char *w2;
         size_t n2 = ss_text_word(t, &w2);

@@ -6,6 +6,7 @@
 #include "io/builder.h"
 #include "io/text.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -33,6 +34,7 @@ typedef struct ply_reader {
     ply_elem   *elems;  size_t nelem, cap_elem;
     ply_prop   *props;  size_t nprop, cap_prop;
     ss_builder  b;
+    uint32_t    item_line;     /* ascii: line where the current item starts */
 } ply_reader;
 
 static int type_of(const char *w, size_t n)
@@ -59,7 +61,8 @@ static ss_result body_error(const ply_reader *r, ss_error *err, ss_result code, 
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    if (r->format == FMT_ASCII) return ss_text_error(&r->t, err, code, "%s", msg);
+    if (r->format == FMT_ASCII)
+        return ss_error_set(err, code, "%s:%u: %s", r->t.name, (unsigned)r->item_line, msg);
     return ss_error_set(err, code, "%s: byte %llu: %s", r->t.name,
                         (unsigned long long)(r->p - r->base), msg);
 }
@@ -223,6 +226,8 @@ static ss_result value(ply_reader *r, int type, const char *what, double *out, s
         if (!ss_text_more_any(&r->t)) return body_error(r, err, SS_ERR_PARSE, "file ends in %s", what);
         int rc = ss_text_double(&r->t, out);
         if (rc || !fits(*out, type)) return body_error(r, err, SS_ERR_PARSE, "bad value in %s", what);
+        /* a float property holds the nearest float (out-of-range values become infinite) */
+        if (type == T_F32) *out = fabs(*out) <= FLT_MAX ? (double)(float)*out : *out * (double)FLT_MAX;
         return SS_OK;
     }
     unsigned sz = type_size[type];
@@ -239,7 +244,7 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
              (unsigned long long)item);
     double xyz[3] = { 0, 0, 0 };
     if (r->format == FMT_ASCII) ss_text_more_any(&r->t); /* so that line is the item's own */
-    uint32_t line = r->t.line;
+    uint32_t line = r->item_line = r->t.line;
     for (size_t j = e->first; j < e->first + e->nprops; j++) {
         const ply_prop *p = &r->props[j];
         double v;

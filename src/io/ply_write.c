@@ -3,6 +3,8 @@
 #include "io/atomic.h"
 #include "io/write.h"
 
+#include <float.h>
+#include <math.h>
 #include <string.h>
 
 static void put_le(unsigned char *q, uint64_t u, unsigned n)
@@ -11,10 +13,18 @@ static void put_le(unsigned char *q, uint64_t u, unsigned n)
 }
 
 /* One value: ascii %.9g (float) / %.17g (double) round-trip; binary LE. */
+/* double -> float without undefined behaviour: out-of-range values become
+ * infinities (the conversion itself is undefined for them in C). */
+static float to_float(double v)
+{
+    if (fabs(v) > FLT_MAX) return v > 0 ? HUGE_VALF : -HUGE_VALF;
+    return (float)v;
+}
+
 static void put_real(FILE *f, double v, const ss_write_options *o, int first)
 {
     if (o->ascii) {
-        fprintf(f, o->double_precision ? "%s%.17g" : "%s%.9g", first ? "" : " ", o->double_precision ? v : (double)(float)v);
+        fprintf(f, o->double_precision ? "%s%.17g" : "%s%.9g", first ? "" : " ", o->double_precision ? v : (double)to_float(v));
         return;
     }
     unsigned char b[8];
@@ -24,7 +34,7 @@ static void put_real(FILE *f, double v, const ss_write_options *o, int first)
         put_le(b, u, 8);
         fwrite(b, 1, 8, f);
     } else {
-        float x = (float)v;
+        float x = to_float(v);
         uint32_t u;
         memcpy(&u, &x, 4);
         put_le(b, u, 4);
