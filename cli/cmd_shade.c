@@ -1,0 +1,197 @@
+/* subshade shade: the shading pipeline (ss_shade) from the command line.
+ * Writes limit positions with the chosen normal field; PLY also carries the
+ * blend factor b^p, and --all-fields every field. */
+#include "shade_opts.h"
+#include "subshade/io.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+static const char usage_head[] =
+    "usage: subshade shade MESH -o OUT.obj|OUT.ply [options]\n"
+    "Writes the limit positions of level L and one normal field (OBJ: v, vn, f i//i; PLY: x y z\n"
+    "nx ny nz and a float 'weight' = b^p of the chosen approach, 0 for nL, 1 for nS).\n"
+    "  -o OUT                       output file, .obj or .ply (written to a temporary name, then renamed)\n"
+    "  --all-fields                 PLY only: also every field, as properties nl_x nl_y nl_z (n_L),\n"
+    "                               ns_x ns_y ns_z (n_S), and for k = 1..4 ak_x ak_y ak_z (n_B of Ak)\n"
+    "                               and ak_weight (its b^p); without --weights-level, A3 uses auto\n"
+    "  --ascii                      PLY as text (default binary little endian)\n"
+    "  --fix-orientation            flip faces so orientation agrees instead of failing\n";
+
+/* PLY property list for --all-fields: 3 + 3 + 4 * 4 entries. */
+enum { MAX_PROPS = 22 };
+
+static int add_props(ss_vertex_property *p, int n, const char *prefix, const double *xyz, const double *w)
+{
+    static char names[MAX_PROPS][16];
+    static const char *const axes[3] = { "x", "y", "z" };
+    for (int d = 0; d < 3 && xyz; d++) {
+        snprintf(names[n], sizeof names[n], "%s_%s", prefix, axes[d]);
+        p[n].name = names[n];
+        p[n].data = xyz + d;
+        p[n].data_f32 = NULL;
+        p[n].stride = 3;
+        n++;
+    }
+    if (w) {
+        snprintf(names[n], sizeof names[n], "%s_weight", prefix);
+        p[n].name = names[n];
+        p[n].data = w;
+        p[n].data_f32 = NULL;
+        p[n].stride = 1;
+        n++;
+    }
+    return n;
+}
+
+int ss_cmd_shade(int argc, char **argv)
+{
+    const char *cmd = "shade", *in = NULL, *out = NULL;
+    int all_fields = 0, fix = 0;
+    ss_write_options wopts = { 0 };
+    ss_shade_cli sc;
+    ss_shade_cli_init(&sc);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int k = ss_shade_cli_parse(&sc, cmd, argc, argv, &i);
+        if (k < 0) return SS_EXIT_USAGE;
+        if (k > 0) continue;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            fputs(usage_head, stdout);
+            fputs(ss_shade_cli_help, stdout);
+            return SS_EXIT_OK;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            if (!(out = ss_cli_value(cmd, argc, argv, &i))) return SS_EXIT_USAGE;
+        } else if (!strcmp(a, "--all-fields")) {
+            all_fields = 1;
+        } else if (!strcmp(a, "--ascii")) {
+            wopts.ascii = 1;
+        } else if (!strcmp(a, "--fix-orientation")) {
+            fix = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade shade --help')", a);
+        } else if (!in) {
+            in = a;
+        } else {
+            return ss_cli_fail(cmd, "more than one input mesh ('%s' and '%s')", in, a);
+        }
+    }
+    if (!in) return ss_cli_fail(cmd, "no input mesh given (see 'subshade shade --help')");
+    if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj or -o OUT.ply");
+    const char *dot = strrchr(out, '.');
+    int ply = dot && !strcasecmp(dot, ".ply");
+    if (!dot || (!ply && strcasecmp(dot, ".obj")))
+        return ss_cli_fail(cmd, "output '%s' must end in .obj or .ply", out);
+    if (all_fields && !ply)
+        return ss_cli_fail(cmd, "--all-fields needs a .ply output (OBJ holds one normal field)");
+
+    ss_mesh mesh = { 0 };
+    ss_warnings warn = { 0 };
+    ss_error err = { 0 };
+    ss_shade_result res = { 0 };
+    double *constant = NULL;
+    int status = SS_EXIT_OK;
+    ss_result r = ss_read_mesh(in, &mesh, &warn, &err);
+    if (r == SS_OK) {
+        ss_validate_options vopts = { fix };
+        r = ss_mesh_validate(&mesh, &vopts, &warn, &err);
+    }
+    ss_cli_print_warnings(&warn);
+    ss_warnings_free(&warn);
+    if (r != SS_OK) {
+        status = ss_cli_report(cmd, r, &err);
+        goto done;
+    }
+    if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto done;
+    /* Refuse jobs far beyond memory before starting: the refiner's own
+     * estimate plus the fields, about 28 doubles per level-L vertex (40 with
+     * --all-fields).  Level-L vertices: Catmull-Clark about one per face,
+     * corners(level 0) * 4^(L-1) faces; Loop about F * 4^L / 2. */
+    ss_refine_options ro = { sc.opts.scheme, sc.opts.boundary, (int)sc.levels, 1 };
+    double corners = (double)mesh.face_start[mesh.num_faces];
+    double final_v = sc.opts.scheme == SS_SCHEME_LOOP ? (double)mesh.num_faces * ldexp(1.0, 2 * (int)sc.levels) / 2
+                     : sc.levels == 0 ? (double)mesh.num_vertices
+                                      : corners * ldexp(1.0, 2 * ((int)sc.levels - 1));
+    double need = (double)ss_refine_estimate_bytes(&mesh, &ro) + final_v * 8.0 * (all_fields ? 40 : 28);
+    unsigned long long budget = ss_cli_physical_memory() / 2;
+    if (budget && need > (double)budget) {
+        status = ss_cli_fail(cmd,
+                             "shading %u faces at %ld levels would need about %.1f MiB, above half the "
+                             "physical memory (%.1f MiB): use fewer --levels",
+                             mesh.num_faces, sc.levels, need / 1048576.0, (double)budget / 1048576.0);
+        goto done;
+    }
+    if (all_fields) {
+        sc.opts.fields = SS_FIELD_ALL;
+        /* Every approach at once: without an explicit --weights-level, A3
+         * takes the lowest level that separates the EVs (auto) while A1, A2
+         * and A4 keep level 0, so A3 cannot fail the whole file. */
+        if (!sc.weights_level_set) sc.opts.weights_level = SS_SHADE_LEVEL_AUTO;
+    }
+    sc.opts.progress = ss_shade_cli_progress;
+    sc.opts.progress_user = (void *)cmd;
+    r = ss_shade(&mesh, &sc.opts, &res, &warn, &err);
+    ss_shade_cli_progress_end();
+    ss_cli_print_warnings(&warn);
+    if (r != SS_OK) {
+        status = ss_cli_report(cmd, r, &err);
+        goto done;
+    }
+
+    ss_write_mesh wm = { 0 };
+    wm.num_vertices = res.num_vertices;
+    wm.positions = res.positions;
+    wm.normals = ss_shade_cli_normals(&sc, &res);
+    wm.num_faces = res.num_faces;
+    wm.face_start = res.face_start;
+    wm.face_verts = res.face_verts;
+    ss_vertex_property props[MAX_PROPS];
+    int np = 0;
+    const double *weight = ss_shade_cli_weight(&sc, &res);
+    if (!weight) {
+        /* nL is the blend with b^p = 0, nS with b^p = 1. */
+        constant = malloc(((size_t)res.num_vertices + 1) * sizeof *constant);
+        if (!constant) {
+            status = ss_cli_fail(cmd, "out of memory");
+            goto done;
+        }
+        for (uint32_t v = 0; v < res.num_vertices; v++) constant[v] = sc.normals == SS_SHADE_CLI_NS;
+        weight = constant;
+    }
+    props[np].name = "weight";
+    props[np].data = weight;
+    props[np].data_f32 = NULL;
+    props[np].stride = 1;
+    np++;
+    if (all_fields) {
+        np = add_props(props, np, "nl", res.limit_normals, NULL);
+        np = add_props(props, np, "ns", res.subdiv_normals, NULL);
+        static const char *const pre[SS_NUM_APPROACHES] = { "a1", "a2", "a3", "a4" };
+        for (int a = 0; a < SS_NUM_APPROACHES; a++) np = add_props(props, np, pre[a], res.blended[a], res.weight[a]);
+    }
+    if (ply) {
+        wm.num_properties = (size_t)np;
+        wm.properties = props;
+    }
+    r = ss_write_mesh_file(out, &wm, &wopts, &err);
+    if (r != SS_OK) {
+        status = ss_cli_report(cmd, r, &err);
+        goto done;
+    }
+    char pdesc[64];
+    if (sc.p_file) snprintf(pdesc, sizeof pdesc, "p from %s", "the p-file");
+    else snprintf(pdesc, sizeof pdesc, "p = %g", res.p);
+    printf("wrote %s: %u vertices, %u faces (%s, level %d, normals %s, %s, %u extraordinary vertices)\n", out,
+           res.num_vertices, res.num_faces, ss_scheme_name(res.scheme), res.levels,
+           ss_shade_cli_normals_name(sc.normals), pdesc, res.num_extraordinary);
+done:
+    free(constant);
+    ss_shade_result_free(&res);
+    ss_shade_cli_free(&sc);
+    ss_warnings_free(&warn);
+    ss_mesh_free(&mesh);
+    return status;
+}
