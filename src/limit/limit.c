@@ -5,6 +5,7 @@
 #include "subshade/limit.h"
 #include "refine/stencil_builder.h"
 #include "rules/rules.h"
+#include "core/parallel.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -20,6 +21,77 @@ void ss_limit_stencils_free(ss_limit_stencils *ls)
     memset(ls, 0, sizeof *ls);
 }
 
+/* Limit masks of one vertex as a row over [v, ring edge ends, quad
+ * opposites]; entries unused by all three masks are dropped (e.g. the
+ * interior of a boundary vertex's ring for its position mask). */
+typedef struct limit_row {
+    uint32_t *idx;
+    double   *w, *wu, *wv, *mw;
+    uint32_t  maxk;
+} limit_row;
+
+static uint32_t limit_layout(const ss_topology *t, uint32_t v, int cc, uint32_t *idx)
+{
+    uint32_t rs = t->vert_start[v], k = ss_valence(t, v), n = 1;
+    uint32_t nf = (t->vert_flags[v] & SS_VFLAG_BOUNDARY) ? k - 1 : k;
+    idx[0] = v;
+    for (uint32_t i = 0; i < k; i++) idx[n++] = ss_edge_other(t, t->vert_edges[rs + i], v);
+    if (cc)
+        for (uint32_t i = 0; i < nf; i++) {
+            uint32_t f = t->vert_faces[rs + i];
+            idx[n++] = t->face_verts[t->face_start[f] + (t->vert_in_face[rs + i] + 2u) % 4u];
+        }
+    return n;
+}
+
+static uint32_t limit_weights(const ss_topology *t, uint32_t v, int cc, ss_boundary boundary, limit_row *lr,
+                              uint32_t n, uint16_t *kept)
+{
+    uint8_t fl = t->vert_flags[v];
+    uint32_t maxk = lr->maxk;
+    ss_mask pos = { 0, lr->mw, lr->mw + maxk, 0, 0 };
+    ss_mask tu = { 0, lr->mw + 2 * (size_t)maxk, lr->mw + 3 * (size_t)maxk, 0, 0 };
+    ss_mask tv = { 0, lr->mw + 4 * (size_t)maxk, lr->mw + 5 * (size_t)maxk, 0, 0 };
+    ss_hood h;
+    h.num_edges = (int)ss_valence(t, v);
+    h.boundary = (fl & SS_VFLAG_BOUNDARY) != 0;
+    h.num_faces = h.boundary ? h.num_edges - 1 : h.num_edges;
+    h.sharp_corner = boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER);
+    if (cc) ss_catmark_limit_masks(&h, &pos, &tu, &tv);
+    else ss_loop_limit_masks(&h, &pos, &tu, &tv);
+    uint32_t k = (uint32_t)h.num_edges;
+    for (uint32_t i = 0; i < n; i++) {
+        const ss_mask *ms[3] = { &pos, &tu, &tv };
+        double *out[3] = { lr->w, lr->wu, lr->wv };
+        for (int m = 0; m < 3; m++) {
+            const ss_mask *q = ms[m];
+            double x;
+            if (i == 0) x = q->vertex;
+            else if (i <= k) x = (int)(i - 1) < q->num_edges ? q->edge[i - 1] : 0.0;
+            else x = (int)(i - 1 - k) < q->num_faces ? q->face[i - 1 - k] : 0.0;
+            out[m][i] = x;
+        }
+    }
+    uint32_t m = 0;
+    for (uint32_t i = 0; i < n; i++)
+        if (i == 0 || lr->w[i] != 0.0 || lr->wu[i] != 0.0 || lr->wv[i] != 0.0) {
+            lr->idx[m] = lr->idx[i];
+            lr->w[m] = lr->w[i];
+            lr->wu[m] = lr->wu[i];
+            lr->wv[m] = lr->wv[i];
+            kept[m++] = (uint16_t)i;
+        }
+    return m;
+}
+
+/* Cached per key (valence, boundary, corner): the kept layout positions and
+ * the three interned weight offsets. */
+typedef struct limit_cached {
+    int       valid;
+    uint32_t  n, off[3];
+    uint16_t *kept;
+} limit_cached;
+
 ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
                                   ss_boundary boundary, ss_error *err)
 {
@@ -34,86 +106,70 @@ ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, s
     for (uint32_t v = 0; v < nv; v++)
         if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
     size_t row_cap = 1 + 2 * (size_t)maxk;
-    uint32_t *idx = malloc(row_cap * sizeof *idx);
-    double *w = malloc(3 * row_cap * sizeof *w);
-    double *mw = malloc(6 * (size_t)maxk * sizeof *mw);
+    limit_row lr = { 0 };
+    lr.maxk = maxk;
+    lr.idx = malloc(row_cap * sizeof *lr.idx);
+    lr.w = malloc(3 * row_cap * sizeof *lr.w);
+    lr.mw = malloc(6 * (size_t)maxk * sizeof *lr.mw);
+    uint16_t *kept = malloc(row_cap * sizeof *kept);
+    limit_cached *cache = calloc(4 * ((size_t)maxk + 1), sizeof *cache);
     ls->self_weight = malloc((size_t)nv * sizeof(double) + 1);
-    ss_stencil_builder bp, bu, bv;
+    ss_stencil_builder b[3];
     int live = 0;
     ss_result r = SS_OK;
-    if (!idx || !w || !mw || !ls->self_weight) {
+    if (!lr.idx || !lr.w || !lr.mw || !kept || !cache || !ls->self_weight) {
         r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
         goto done;
     }
-    size_t hint = (size_t)nv * (cc ? 9 : 7);
-    if ((r = ss_sb_init(&bp, &ls->position, nv, nv, hint, err)) != SS_OK) goto done;
+    lr.wu = lr.w + row_cap;
+    lr.wv = lr.w + 2 * row_cap;
+    if ((r = ss_sb_init(&b[0], &ls->position, nv, nv, (size_t)nv * (cc ? 9 : 7), err)) != SS_OK) goto done;
     live = 1;
-    if ((r = ss_sb_init(&bu, &ls->tangent_u, nv, nv, 1, err)) != SS_OK) goto done;
+    if ((r = ss_sb_init_weights_only(&b[1], &ls->tangent_u, nv, nv, err)) != SS_OK) goto done;
     live = 2;
-    if ((r = ss_sb_init(&bv, &ls->tangent_v, nv, nv, 1, err)) != SS_OK) goto done;
+    if ((r = ss_sb_init_weights_only(&b[2], &ls->tangent_v, nv, nv, err)) != SS_OK) goto done;
     live = 3;
-    ss_mask pos = { 0, mw, mw + maxk, 0, 0 };
-    ss_mask tu = { 0, mw + 2 * (size_t)maxk, mw + 3 * (size_t)maxk, 0, 0 };
-    ss_mask tv = { 0, mw + 4 * (size_t)maxk, mw + 5 * (size_t)maxk, 0, 0 };
-    double *wu = w + row_cap, *wv = w + 2 * row_cap;
     for (uint32_t v = 0; v < nv; v++) {
-        uint32_t n = 1;
-        idx[0] = v;
-        if (t->vert_flags[v] & SS_VFLAG_UNUSED) {
-            w[0] = 1.0;
-            wu[0] = wv[0] = 0.0;
-        } else {
-            uint8_t fl = t->vert_flags[v];
-            ss_hood h;
-            h.num_edges = (int)ss_valence(t, v);
-            h.boundary = (fl & SS_VFLAG_BOUNDARY) != 0;
-            h.num_faces = h.boundary ? h.num_edges - 1 : h.num_edges;
-            h.sharp_corner = boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER);
-            if (cc) ss_catmark_limit_masks(&h, &pos, &tu, &tv);
-            else ss_loop_limit_masks(&h, &pos, &tu, &tv);
-            uint32_t rs = t->vert_start[v], k = (uint32_t)h.num_edges;
-            w[0] = pos.vertex;
-            wu[0] = tu.vertex;
-            wv[0] = tv.vertex;
-            for (uint32_t i = 0; i < k; i++, n++) {
-                idx[n] = ss_edge_other(t, t->vert_edges[rs + i], v);
-                w[n] = i < (uint32_t)pos.num_edges ? pos.edge[i] : 0.0;
-                wu[n] = i < (uint32_t)tu.num_edges ? tu.edge[i] : 0.0;
-                wv[n] = i < (uint32_t)tv.num_edges ? tv.edge[i] : 0.0;
-            }
-            if (cc)
-                for (uint32_t i = 0; i < (uint32_t)h.num_faces; i++) {
-                    double a = i < (uint32_t)pos.num_faces ? pos.face[i] : 0.0;
-                    double b = i < (uint32_t)tu.num_faces ? tu.face[i] : 0.0;
-                    double c = i < (uint32_t)tv.num_faces ? tv.face[i] : 0.0;
-                    if (a == 0.0 && b == 0.0 && c == 0.0) continue;
-                    uint32_t f = t->vert_faces[rs + i], fs = t->face_start[f];
-                    idx[n] = t->face_verts[fs + (t->vert_in_face[rs + i] + 2u) % 4u];
-                    w[n] = a;
-                    wu[n] = b;
-                    wv[n] = c;
-                    n++;
-                }
-            /* drop entries unused by all three masks (e.g. interior ring of a crease) */
-            uint32_t m = 1;
-            for (uint32_t i = 1; i < n; i++)
-                if (w[i] != 0.0 || wu[i] != 0.0 || wv[i] != 0.0) {
-                    idx[m] = idx[i];
-                    w[m] = w[i];
-                    wu[m] = wu[i];
-                    wv[m] = wv[i];
-                    m++;
-                }
-            n = m;
+        uint8_t fl = t->vert_flags[v];
+        if (fl & SS_VFLAG_UNUSED) { /* stays where it is, no tangents */
+            lr.idx[0] = v;
+            lr.w[0] = 1.0;
+            lr.wu[0] = lr.wv[0] = 0.0;
+            ls->self_weight[v] = 1.0;
+            if ((r = ss_sb_add_row(&b[0], 1, lr.idx, lr.w, err)) != SS_OK ||
+                (r = ss_sb_add_row(&b[1], 1, lr.idx, lr.wu, err)) != SS_OK ||
+                (r = ss_sb_add_row(&b[2], 1, lr.idx, lr.wv, err)) != SS_OK)
+                goto done;
+            continue;
         }
-        ls->self_weight[v] = w[0];
-        if ((r = ss_sb_add_row(&bp, n, idx, w, err)) != SS_OK) goto done;
-        if ((r = ss_sb_add_row(&bu, n, idx, wu, err)) != SS_OK) goto done;
-        if ((r = ss_sb_add_row(&bv, n, idx, wv, err)) != SS_OK) goto done;
+        uint32_t key = 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
+                       ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
+        limit_cached *c = &cache[key];
+        uint32_t n = limit_layout(t, v, cc, lr.idx);
+        if (c->valid) {
+            for (uint32_t i = 0; i < c->n; i++) lr.idx[i] = lr.idx[c->kept[i]];
+            for (int m = 0; m < 3; m++)
+                if ((r = ss_sb_add_row_at(&b[m], c->n, lr.idx, c->off[m], err)) != SS_OK) goto done;
+            ls->self_weight[v] = ls->position.weights[c->off[0]];
+            continue;
+        }
+        n = limit_weights(t, v, cc, boundary, &lr, n, kept);
+        if ((r = ss_sb_add_row(&b[0], n, lr.idx, lr.w, err)) != SS_OK ||
+            (r = ss_sb_add_row(&b[1], n, lr.idx, lr.wu, err)) != SS_OK ||
+            (r = ss_sb_add_row(&b[2], n, lr.idx, lr.wv, err)) != SS_OK)
+            goto done;
+        ls->self_weight[v] = lr.w[0];
+        c->kept = malloc(n * sizeof *c->kept);
+        if (!c->kept) {
+            r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
+            goto done;
+        }
+        memcpy(c->kept, kept, n * sizeof *kept);
+        c->n = n;
+        for (int m = 0; m < 3; m++) c->off[m] = ss_sb_last_offset(&b[m]);
+        c->valid = 1;
     }
-    ss_sb_finish(&bp);
-    ss_sb_finish(&bu);
-    ss_sb_finish(&bv);
+    for (int m = 0; m < 3; m++) ss_sb_finish(&b[m]);
     live = 0;
     /* the tangent tables share the position table's rows and indices */
     free(ls->tangent_u.row_start);
@@ -124,55 +180,72 @@ ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, s
     ls->tangent_u.index = ls->tangent_v.index = ls->position.index;
     ls->tangent_u.shares_rows = ls->tangent_v.shares_rows = 1;
 done:
-    if (live >= 1 && r != SS_OK) ss_sb_abort(&bp);
-    if (live >= 2 && r != SS_OK) ss_sb_abort(&bu);
-    if (live >= 3 && r != SS_OK) ss_sb_abort(&bv);
-    free(idx);
-    free(w);
-    free(mw);
+    for (int m = 0; m < live && r != SS_OK; m++) ss_sb_abort(&b[m]);
+    if (cache)
+        for (size_t i = 0; i < 4 * ((size_t)maxk + 1); i++) free(cache[i].kept);
+    free(cache);
+    free(kept);
+    free(lr.idx);
+    free(lr.w);
+    free(lr.mw);
     if (r != SS_OK) ss_limit_stencils_free(ls);
     return r;
+}
+
+/* One pass over the shared rows computes position, both tangents and the
+ * normal of each vertex. */
+typedef struct eval_job {
+    const ss_limit_stencils *ls;
+    const double *points;
+    double *position, *tangent_u, *tangent_v, *normal;
+    uint32_t degenerate; /* summed atomically: the total is the same for any split */
+} eval_job;
+
+static void eval_range(void *ctx, uint32_t begin, uint32_t end)
+{
+    eval_job *j = ctx;
+    const ss_stencils *sp = &j->ls->position;
+    const uint32_t *rs = sp->row_start, *ix = sp->index;
+    const uint32_t *rp = sp->row_weights, *ru = j->ls->tangent_u.row_weights, *rv = j->ls->tangent_v.row_weights;
+    const double *wp = sp->weights, *wu = j->ls->tangent_u.weights, *wv = j->ls->tangent_v.weights;
+    uint32_t bad = 0;
+    for (uint32_t r = begin; r < end; r++) {
+        const double *a = wp + rp[r], *b = wu + ru[r], *c = wv + rv[r];
+        double p[3] = { 0, 0, 0 }, u[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 };
+        for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) {
+            const double *q = j->points + 3 * (size_t)ix[e];
+            for (int d = 0; d < 3; d++) {
+                p[d] += a[i] * q[d];
+                u[d] += b[i] * q[d];
+                v[d] += c[i] * q[d];
+            }
+        }
+        size_t o = 3 * (size_t)r;
+        if (j->position) memcpy(j->position + o, p, sizeof p);
+        if (j->tangent_u) memcpy(j->tangent_u + o, u, sizeof u);
+        if (j->tangent_v) memcpy(j->tangent_v + o, v, sizeof v);
+        if (j->normal) {
+            double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+            double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+            double *d = j->normal + o;
+            if (len > 0.0 && isfinite(len)) {
+                d[0] = nn[0] / len;
+                d[1] = nn[1] / len;
+                d[2] = nn[2] / len;
+            } else {
+                d[0] = d[1] = d[2] = 0.0;
+                bad++;
+            }
+        }
+    }
+    __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
 }
 
 void ss_limit_evaluate(const ss_limit_stencils *ls, const double *points, double *position,
                        double *tangent_u, double *tangent_v, double *normal, uint32_t *num_degenerate,
                        int threads)
 {
-    uint32_t nv = ls->position.num_rows;
-    if (position) ss_stencils_apply(&ls->position, points, 3, position, 3, 3, threads);
-    if (num_degenerate) *num_degenerate = 0;
-    if (!tangent_u && !tangent_v && !normal) return;
-    double *tu = tangent_u, *tv = tangent_v;
-    double *own_u = NULL, *own_v = NULL;
-    if (!tu) tu = own_u = malloc((size_t)nv * 3 * sizeof(double) + 1);
-    if (!tv) tv = own_v = malloc((size_t)nv * 3 * sizeof(double) + 1);
-    if (!tu || !tv) { /* cannot compute normals without scratch: report all degenerate */
-        if (normal) memset(normal, 0, (size_t)nv * 3 * sizeof(double));
-        if (num_degenerate) *num_degenerate = nv;
-        free(own_u);
-        free(own_v);
-        return;
-    }
-    ss_stencils_apply(&ls->tangent_u, points, 3, tu, 3, 3, threads);
-    ss_stencils_apply(&ls->tangent_v, points, 3, tv, 3, 3, threads);
-    if (normal) {
-        uint32_t bad = 0;
-        for (uint32_t v = 0; v < nv; v++) {
-            const double *a = tu + 3 * (size_t)v, *b = tv + 3 * (size_t)v;
-            double n[3] = { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-            double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            double *d = normal + 3 * (size_t)v;
-            if (len > 0.0 && isfinite(len)) {
-                d[0] = n[0] / len;
-                d[1] = n[1] / len;
-                d[2] = n[2] / len;
-            } else {
-                d[0] = d[1] = d[2] = 0.0;
-                bad++;
-            }
-        }
-        if (num_degenerate) *num_degenerate = bad;
-    }
-    free(own_u);
-    free(own_v);
+    eval_job j = { ls, points, position, tangent_u, tangent_v, normal, 0 };
+    ss_parallel_for(ls->position.num_rows, threads, 4096, eval_range, &j);
+    if (num_degenerate) *num_degenerate = j.degenerate;
 }

@@ -2,7 +2,7 @@
  * a level's vertices to its children, from the rules in src/rules/.
  * Child vertex and face order are documented in subshade/refine.h. */
 #include "subshade/refine.h"
-#include "mesh/topology_internal.h"
+#include "refine/child_topology.h"
 #include "refine/stencil_builder.h"
 #include "rules/rules.h"
 
@@ -50,14 +50,16 @@ static void row_free(row_buf *b)
     free(b->fw);
 }
 
-/* Drop zero weights so rows (and interned runs) stay short. */
-static uint32_t compact(row_buf *b, uint32_t n)
+/* Drop zero weights so rows (and interned runs) stay short; kept (may be
+ * NULL) receives the layout position of every entry kept. */
+static uint32_t compact(row_buf *b, uint32_t n, uint16_t *kept)
 {
     uint32_t m = 0;
     for (uint32_t i = 0; i < n; i++)
         if (b->w[i] != 0.0) {
             b->idx[m] = b->idx[i];
             b->w[m] = b->w[i];
+            if (kept) kept[m] = (uint16_t)i;
             m++;
         }
     return m;
@@ -74,55 +76,133 @@ static ss_hood vertex_hood(const ss_topology *t, uint32_t v, ss_boundary boundar
     return h;
 }
 
-/* Vertex point row in parent vertices.  Entries: v, the far ends of the ring
- * edges, then the remaining corners of each ring face; a face's weight (on
- * its centroid) is spread over its corners, merged into the entries above. */
-static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_boundary boundary,
-                      row_buf *b, uint32_t *n_out)
+/* Rows whose weights depend only on a small key (valence, boundary, corner;
+ * or edge kind) are computed and interned once: later rows with the key just
+ * gather their indices.  Valid where every face is a quad (Catmull-Clark) or
+ * a triangle (Loop), so the row layout is fixed by the key. */
+typedef struct cached_row {
+    int       valid;
+    uint32_t  offset, n;
+    uint16_t *kept;      /* layout positions of the n kept entries */
+} cached_row;
+
+typedef struct row_cache {
+    cached_row *rows;
+    uint32_t    count;
+} row_cache;
+
+static int cache_init(row_cache *c, uint32_t count)
 {
-    if (t->vert_flags[v] & SS_VFLAG_UNUSED) {
-        if (row_reserve(b, 1, 1)) return -1;
-        b->idx[0] = v;
-        b->w[0] = 1.0;
-        *n_out = 1;
-        return 0;
+    c->count = count;
+    c->rows = calloc(count ? count : 1, sizeof *c->rows);
+    return c->rows ? 0 : -1;
+}
+
+static void cache_free(row_cache *c)
+{
+    for (uint32_t i = 0; i < c->count; i++) free(c->rows[i].kept);
+    free(c->rows);
+}
+
+/* Add the row held in b (full layout of n entries; weights only when the
+ * key is new) through cache entry cr. */
+static ss_result add_cached(ss_stencil_builder *sb, cached_row *cr, row_buf *b, uint32_t n, ss_error *err)
+{
+    if (cr->valid) {
+        for (uint32_t i = 0; i < cr->n; i++) b->idx[i] = b->idx[cr->kept[i]];
+        return ss_sb_add_row_at(sb, cr->n, b->idx, cr->offset, err);
     }
+    cr->kept = malloc((size_t)n * sizeof *cr->kept + 1);
+    if (!cr->kept) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+    cr->n = compact(b, n, cr->kept);
+    ss_result r = ss_sb_add_row(sb, cr->n, b->idx, b->w, err);
+    if (r != SS_OK) return r;
+    cr->offset = ss_sb_last_offset(sb);
+    cr->valid = 1;
+    return SS_OK;
+}
+
+/* Vertex point row in parent vertices.  Layout: v, the far ends of the ring
+ * edges, then the remaining corners of each ring face (for quads: the
+ * opposite corner); a face's weight (on its centroid) is spread over its
+ * corners, merged into the entries above.  Weights only when want_weights. */
+static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_boundary boundary,
+                      int want_weights, row_buf *b, uint32_t *n_out)
+{
     ss_hood h = vertex_hood(t, v, boundary);
-    uint32_t rs = t->vert_start[v], k = (uint32_t)h.num_edges;
+    uint32_t rs = t->vert_start[v], k = (uint32_t)h.num_edges, nfc = (uint32_t)h.num_faces;
     size_t extra = 0;
     if (scheme == SS_SCHEME_CATMARK)
-        for (uint32_t i = 0; i < (uint32_t)h.num_faces; i++) {
+        for (uint32_t i = 0; i < nfc; i++) {
             uint32_t f = t->vert_faces[rs + i];
             extra += t->face_start[f + 1] - t->face_start[f] - 3;
         }
     if (row_reserve(b, 1 + k + extra, k)) return -1;
+    b->idx[0] = v;
+    for (uint32_t i = 0; i < k; i++) b->idx[1 + i] = ss_edge_other(t, t->vert_edges[rs + i], v);
+    uint32_t n = 1 + k;
+    if (scheme == SS_SCHEME_CATMARK)
+        for (uint32_t i = 0; i < nfc; i++) {
+            uint32_t f = t->vert_faces[rs + i];
+            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, c = t->vert_in_face[rs + i];
+            for (uint32_t j = 2; j + 1 < kf; j++) b->idx[n++] = t->face_verts[fs + (c + j) % kf];
+        }
+    *n_out = n;
+    if (!want_weights) return 0;
     ss_mask m = { 0, b->ew, b->fw, 0, 0 };
     if (scheme == SS_SCHEME_CATMARK) ss_catmark_vertex_mask(&h, &m);
     else ss_loop_vertex_mask(&h, &m);
-    b->idx[0] = v;
     b->w[0] = m.vertex;
-    for (uint32_t i = 0; i < k; i++) {
-        b->idx[1 + i] = ss_edge_other(t, t->vert_edges[rs + i], v);
-        b->w[1 + i] = i < (uint32_t)m.num_edges ? m.edge[i] : 0.0;
+    for (uint32_t i = 0; i < k; i++) b->w[1 + i] = i < (uint32_t)m.num_edges ? m.edge[i] : 0.0;
+    for (uint32_t i = 1 + k; i < n; i++) b->w[i] = 0.0;
+    for (uint32_t i = 0, o = 1 + k; i < nfc; i++) {
+        uint32_t f = t->vert_faces[rs + i], kf = t->face_start[f + 1] - t->face_start[f];
+        double share = i < (uint32_t)m.num_faces ? m.face[i] / (double)kf : 0.0;
+        b->w[0] += share;               /* v itself */
+        b->w[1 + i] += share;           /* next corner = far end of ring edge i */
+        b->w[1 + (i + 1) % k] += share; /* previous corner = far end of ring edge i+1 */
+        for (uint32_t j = 2; j + 1 < kf; j++) b->w[o++] = share;
     }
-    uint32_t n = 1 + k;
-    for (uint32_t i = 0; i < (uint32_t)m.num_faces; i++) {
-        double fw = m.face[i];
-        if (fw == 0.0) continue;
-        uint32_t f = t->vert_faces[rs + i];
-        uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs;
-        uint32_t c = t->vert_in_face[rs + i];
-        double share = fw / (double)kf;
-        b->w[0] += share;                 /* v itself */
-        b->w[1 + i] += share;             /* next corner = far end of ring edge i */
-        b->w[1 + (i + 1) % k] += share;   /* previous corner = far end of ring edge i+1 */
-        for (uint32_t j = 2; j + 1 < kf; j++) {
-            b->idx[n] = t->face_verts[fs + (c + j) % kf];
-            b->w[n] = share;
-            n++;
+    return 0;
+}
+
+/* Edge point row.  Layout: the two ends, then the other corners of the face
+ * on side 0 and on side 1 (Loop: the single opposite corner). */
+static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc, row_buf *b, uint32_t *n_out)
+{
+    int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+    size_t need = 2;
+    if (!bnd)
+        for (uint32_t s = 0; s < 2; s++) {
+            uint32_t f = t->edge_faces[2 * e + s];
+            need += t->face_start[f + 1] - t->face_start[f] - 2;
         }
-    }
-    *n_out = compact(b, n);
+    if (row_reserve(b, need, 1)) return -1;
+    double vw[2], fw[2];
+    if (cc) ss_catmark_edge_mask(bnd, vw, fw);
+    else ss_loop_edge_mask(bnd, vw, fw);
+    b->idx[0] = t->edge_verts[2 * e];
+    b->idx[1] = t->edge_verts[2 * e + 1];
+    b->w[0] = vw[0];
+    b->w[1] = vw[1];
+    uint32_t n = 2;
+    if (!bnd)
+        for (uint32_t s = 0; s < 2; s++) {
+            uint32_t f = t->edge_faces[2 * e + s];
+            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, ci = ec[2 * e + s] - fs;
+            /* Catmull-Clark: the centroid's weight spread over the face's corners;
+             * Loop: the corner opposite the edge */
+            double share = cc ? fw[s] / (double)kf : fw[s];
+            if (cc) {
+                b->w[0] += share;
+                b->w[1] += share;
+            }
+            for (uint32_t j = 2; j < kf; j++) {
+                b->idx[n] = t->face_verts[fs + (ci + j) % kf];
+                b->w[n++] = share;
+            }
+        }
+    *n_out = n;
     return 0;
 }
 
@@ -133,65 +213,44 @@ static ss_result refine_level(const ss_topology *t, ss_scheme scheme, ss_boundar
     uint32_t nc = t->face_start[nf];
     int cc = scheme == SS_SCHEME_CATMARK;
     uint64_t cnv = (uint64_t)nv + (cc ? nf : 0) + ne;
-    uint64_t cnf = cc ? (uint64_t)nc : 4ull * nf;
-    uint64_t cnc = cc ? 4ull * nc : 12ull * nf;
-    if (cnv > SS_MAX_INDEX || cnf > SS_MAX_INDEX || cnc > SS_MAX_INDEX)
+    if (cnv > SS_MAX_INDEX || (cc ? 4ull * nc : 12ull * nf) > SS_MAX_INDEX)
         return ss_error_set(err, SS_ERR_LIMIT,
-                            "refining %u faces would exceed %u vertices, faces or corners", nf,
-                            SS_MAX_INDEX);
-    uint32_t *edge_corner = malloc((size_t)ne * 2 * sizeof(uint32_t) + 1);
-    uint32_t *cfs = malloc(((size_t)cnf + 1) * sizeof(uint32_t));
-    uint32_t *cfv = malloc((size_t)cnc * sizeof(uint32_t));
+                            "refining %u faces would exceed %u vertices, faces or corners", nf, SS_MAX_INDEX);
+    int fixed_layout = cc ? t->all_quads : t->all_triangles;
+    uint32_t maxk = 0;
+    for (uint32_t v = 0; v < nv; v++)
+        if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
+    uint32_t *ec = malloc((size_t)ne * 2 * sizeof(uint32_t) + 1);
     row_buf b = { 0 };
+    row_cache vcache = { 0 }, ecache = { 0 }, fcache = { 0 };
     ss_stencil_builder sb;
     int sb_live = 0;
     ss_result r = SS_OK;
-    if (!edge_corner || !cfs || !cfv) goto nomem;
+    if (!ec || cache_init(&vcache, 4 * (maxk + 1)) || cache_init(&ecache, 2) || cache_init(&fcache, 1)) goto nomem;
+    ss_edge_corners(t, ec);
 
-    /* corner of each edge side (side 0 runs edge_verts[0] -> [1]) */
-    for (uint32_t f = 0; f < nf; f++)
-        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
-            uint32_t e = t->face_edges[c];
-            edge_corner[2 * e + (t->face_verts[c] == t->edge_verts[2 * e] ? 0 : 1)] = c;
-        }
-
-    /* child faces */
-    if (cc) {
-        uint32_t o = 0;
-        for (uint32_t f = 0; f < nf; f++) {
-            uint32_t fs = t->face_start[f], k = t->face_start[f + 1] - fs;
-            for (uint32_t i = 0; i < k; i++) {
-                uint32_t prev = fs + (i + k - 1) % k;
-                cfs[o / 4] = o;
-                cfv[o++] = t->face_verts[fs + i];
-                cfv[o++] = nv + nf + t->face_edges[fs + i];
-                cfv[o++] = nv + f;
-                cfv[o++] = nv + nf + t->face_edges[prev];
-            }
-        }
-        cfs[cnf] = o;
-    } else {
-        for (uint32_t f = 0; f < nf; f++) {
-            uint32_t fs = t->face_start[f];
-            uint32_t v0 = t->face_verts[fs], v1 = t->face_verts[fs + 1], v2 = t->face_verts[fs + 2];
-            uint32_t e0 = nv + t->face_edges[fs], e1 = nv + t->face_edges[fs + 1], e2 = nv + t->face_edges[fs + 2];
-            uint32_t tri[12] = { v0, e0, e2, v1, e1, e0, v2, e2, e1, e0, e1, e2 };
-            memcpy(cfv + 12 * (size_t)f, tri, sizeof tri);
-            for (int j = 0; j < 4; j++) cfs[4 * f + (uint32_t)j] = 12 * f + 3 * (uint32_t)j;
-        }
-        cfs[cnf] = (uint32_t)cnc;
-    }
-
-    /* stencils */
     r = ss_sb_init(&sb, st, (uint32_t)cnv, nv, (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne), err);
     if (r != SS_OK) goto done;
     sb_live = 1;
     for (uint32_t v = 0; v < nv; v++) {
         uint32_t n;
-        if (vertex_row(t, v, scheme, boundary, &b, &n)) goto nomem;
-        if ((r = ss_sb_add_row(&sb, n, b.idx, b.w, err)) != SS_OK) goto done;
+        if (t->vert_flags[v] & SS_VFLAG_UNUSED) { /* keeps its data */
+            if (row_reserve(&b, 1, 1)) goto nomem;
+            b.idx[0] = v;
+            b.w[0] = 1.0;
+            if ((r = ss_sb_add_row(&sb, 1, b.idx, b.w, err)) != SS_OK) goto done;
+            continue;
+        }
+        uint8_t fl = t->vert_flags[v];
+        uint32_t key = 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
+                       ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
+        cached_row *cr = fixed_layout ? &vcache.rows[key] : NULL;
+        if (vertex_row(t, v, scheme, boundary, !cr || !cr->valid, &b, &n)) goto nomem;
+        if (cr) r = add_cached(&sb, cr, &b, n, err);
+        else r = ss_sb_add_row(&sb, compact(&b, n, NULL), b.idx, b.w, err);
+        if (r != SS_OK) goto done;
     }
-    if (cc) {
+    if (cc)
         for (uint32_t f = 0; f < nf; f++) {
             uint32_t fs = t->face_start[f], k = t->face_start[f + 1] - fs;
             if (row_reserve(&b, k, 1)) goto nomem;
@@ -199,65 +258,32 @@ static ss_result refine_level(const ss_topology *t, ss_scheme scheme, ss_boundar
                 b.idx[i] = t->face_verts[fs + i];
                 b.w[i] = 1.0 / (double)k;
             }
-            if ((r = ss_sb_add_row(&sb, k, b.idx, b.w, err)) != SS_OK) goto done;
+            if (fixed_layout) r = add_cached(&sb, &fcache.rows[0], &b, k, err);
+            else r = ss_sb_add_row(&sb, k, b.idx, b.w, err);
+            if (r != SS_OK) goto done;
         }
-    }
     for (uint32_t e = 0; e < ne; e++) {
-        uint32_t a = t->edge_verts[2 * e], c = t->edge_verts[2 * e + 1];
-        int bnd = t->edge_faces[2 * e] == SS_NONE || t->edge_faces[2 * e + 1] == SS_NONE;
-        double vw[2], fw[2];
-        uint32_t n = 2;
-        if (cc) ss_catmark_edge_mask(bnd, vw, fw);
-        else ss_loop_edge_mask(bnd, vw, fw);
-        size_t need = 2;
-        if (!bnd)
-            for (int s = 0; s < 2; s++) {
-                uint32_t f = t->edge_faces[2 * e + (uint32_t)s];
-                need += t->face_start[f + 1] - t->face_start[f];
-            }
-        if (row_reserve(&b, need, 1)) goto nomem;
-        b.idx[0] = a;
-        b.idx[1] = c;
-        b.w[0] = vw[0];
-        b.w[1] = vw[1];
-        if (!bnd) {
-            for (int s = 0; s < 2; s++) {
-                uint32_t f = t->edge_faces[2 * e + (uint32_t)s];
-                uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs;
-                uint32_t ci = edge_corner[2 * e + (uint32_t)s] - fs;
-                if (cc) { /* centroid weight spread over the face's corners */
-                    double share = fw[s] / (double)kf;
-                    b.w[0] += share;
-                    b.w[1] += share;
-                    for (uint32_t j = 2; j < kf; j++) {
-                        b.idx[n] = t->face_verts[fs + (ci + j) % kf];
-                        b.w[n++] = share;
-                    }
-                } else { /* Loop: the vertex opposite the edge */
-                    b.idx[n] = t->face_verts[fs + (ci + 2) % 3];
-                    b.w[n++] = fw[s];
-                }
-            }
-        }
-        if ((r = ss_sb_add_row(&sb, n, b.idx, b.w, err)) != SS_OK) goto done;
+        uint32_t n;
+        int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+        cached_row *cr = fixed_layout ? &ecache.rows[bnd] : NULL;
+        if (edge_row(t, ec, e, cc, &b, &n)) goto nomem;
+        if (cr) r = add_cached(&sb, cr, &b, n, err);
+        else r = ss_sb_add_row(&sb, compact(&b, n, NULL), b.idx, b.w, err);
+        if (r != SS_OK) goto done;
     }
     ss_sb_finish(&sb);
     sb_live = 0;
-    free(edge_corner);
-    edge_corner = NULL;
-    row_free(&b);
-    memset(&b, 0, sizeof b);
-    r = ss_topology_build_arrays(child, (uint32_t)cnv, (uint32_t)cnf, cfs, cfv, err);
-    cfs = cfv = NULL; /* owned (or freed) by the topology now */
+    r = cc ? ss_child_topology_catmark(t, ec, child, err) : ss_child_topology_loop(t, ec, child, err);
     if (r != SS_OK) ss_stencils_free(st);
     goto done;
 nomem:
     r = ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
 done:
     if (sb_live) ss_sb_abort(&sb);
-    free(edge_corner);
-    free(cfs);
-    free(cfv);
+    free(ec);
+    cache_free(&vcache);
+    cache_free(&ecache);
+    cache_free(&fcache);
     row_free(&b);
     return r;
 }

@@ -92,13 +92,23 @@ static int intern(ss_stencil_builder *b, uint32_t n, const double *w, uint32_t *
     return 0;
 }
 
-ss_result ss_sb_add_row(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, const double *w,
-                        ss_error *err)
+ss_result ss_sb_init_weights_only(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows,
+                                  uint32_t num_src, ss_error *err)
+{
+    ss_result r = ss_sb_init(b, out, num_rows, num_src, 1, err);
+    b->weights_only = 1;
+    return r;
+}
+
+/* Reserve the row's entries and copy its indices. */
+static ss_result push_indices(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, ss_error *err)
 {
     ss_stencils *s = b->s;
     uint32_t r = b->rows_added;
     uint64_t end = (uint64_t)s->row_start[r] + n;
     if (end > SS_MAX_INDEX) return ss_error_set(err, SS_ERR_LIMIT, "stencil table exceeds %u entries", SS_MAX_INDEX);
+    s->row_start[r + 1] = (uint32_t)end;
+    if (b->weights_only) return SS_OK;
     if (end > b->cap_index) {
         size_t cap = b->cap_index + b->cap_index / 2 + n;
         if (cap > SS_MAX_INDEX) cap = SS_MAX_INDEX;
@@ -108,10 +118,26 @@ ss_result ss_sb_add_row(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, 
         b->cap_index = cap;
     }
     memcpy(s->index + s->row_start[r], idx, n * sizeof *idx);
-    if (intern(b, n, w, &s->row_weights[r]))
+    return SS_OK;
+}
+
+ss_result ss_sb_add_row(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, const double *w,
+                        ss_error *err)
+{
+    ss_result r = push_indices(b, n, idx, err);
+    if (r != SS_OK) return r;
+    if (intern(b, n, w, &b->s->row_weights[b->rows_added]))
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory interning stencil weights");
-    s->row_start[r + 1] = (uint32_t)end;
     b->rows_added++;
+    return SS_OK;
+}
+
+ss_result ss_sb_add_row_at(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, uint32_t offset,
+                           ss_error *err)
+{
+    ss_result r = push_indices(b, n, idx, err);
+    if (r != SS_OK) return r;
+    b->s->row_weights[b->rows_added++] = offset;
     return SS_OK;
 }
 
@@ -122,7 +148,9 @@ void ss_sb_finish(ss_stencil_builder *b)
     b->slots = b->slot_len = NULL;
     /* give back unused capacity of the index array */
     ss_stencils *s = b->s;
+    if (b->weights_only) return;
     size_t n = s->row_start[s->num_rows];
+    if (n == b->cap_index) return;
     uint32_t *shrunk = realloc(s->index, (n ? n : 1) * sizeof *shrunk);
     if (shrunk) s->index = shrunk;
 }

@@ -11,15 +11,31 @@ typedef struct ss_stencil_builder {
     uint32_t    *slots;      /* hash table of run offsets + 1 (0 = empty) */
     uint32_t    *slot_len;   /* run length per slot */
     size_t       num_slots, used_slots;
+    int          weights_only; /* rows' indices are not stored (the table will share
+                                  another table's rows; see ss_sb_init_weights_only) */
 } ss_stencil_builder;
 
 /* Start a table of num_rows rows over num_src sources; entries_hint sizes
  * the index array (it grows as needed). */
 ss_result ss_sb_init(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows, uint32_t num_src,
                      size_t entries_hint, ss_error *err);
-/* Append the next row: n entries (idx[i], w[i]). */
+/* Like ss_sb_init for a table that keeps only weights: rows must be added
+ * with the same lengths as the table whose row_start/index it will share. */
+ss_result ss_sb_init_weights_only(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows,
+                                  uint32_t num_src, ss_error *err);
+/* Append the next row: n entries (idx[i], w[i]) (idx unused when weights_only). */
 ss_result ss_sb_add_row(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, const double *w,
                         ss_error *err);
+/* Append the next row with weights already interned at weights[offset]
+ * (an offset returned by ss_sb_last_offset for an earlier row of equal
+ * weights): no hashing. */
+ss_result ss_sb_add_row_at(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, uint32_t offset,
+                           ss_error *err);
+/* Weight offset of the row added last. */
+static inline uint32_t ss_sb_last_offset(const ss_stencil_builder *b)
+{
+    return b->s->row_weights[b->rows_added - 1];
+}
 /* Finish (all rows must have been added); frees builder state. */
 void ss_sb_finish(ss_stencil_builder *b);
 /* Abandon: frees builder state and the partial table. */

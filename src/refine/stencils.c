@@ -2,7 +2,8 @@
  * and stride (see subshade/refine.h). */
 #include "subshade/refine.h"
 
-#include <pthread.h>
+#include "core/parallel.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -60,35 +61,17 @@ static void apply_rows(const apply_job *j)
     }
 }
 
-static void *apply_thread(void *arg)
+static void apply_range(void *ctx, uint32_t begin, uint32_t end)
 {
-    apply_rows(arg);
-    return NULL;
+    apply_job j = *(const apply_job *)ctx;
+    j.row_begin = begin;
+    j.row_end = end;
+    apply_rows(&j);
 }
-
-#define SS_MAX_THREADS 64
 
 void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
                        size_t dst_stride, size_t width, int threads)
 {
     apply_job base = { s, src, dst, src_stride, dst_stride, width, 0, s->num_rows };
-    if (threads > SS_MAX_THREADS) threads = SS_MAX_THREADS;
-    if (threads <= 1 || s->num_rows < 4096) {
-        apply_rows(&base);
-        return;
-    }
-    apply_job jobs[SS_MAX_THREADS];
-    pthread_t tid[SS_MAX_THREADS];
-    int started[SS_MAX_THREADS];
-    for (int t = 0; t < threads; t++) {
-        jobs[t] = base;
-        jobs[t].row_begin = (uint32_t)((uint64_t)s->num_rows * (uint64_t)t / (uint64_t)threads);
-        jobs[t].row_end = (uint32_t)((uint64_t)s->num_rows * (uint64_t)(t + 1) / (uint64_t)threads);
-        started[t] = t > 0 && pthread_create(&tid[t], NULL, apply_thread, &jobs[t]) == 0;
-    }
-    apply_rows(&jobs[0]);
-    for (int t = 1; t < threads; t++) {
-        if (started[t]) pthread_join(tid[t], NULL);
-        else apply_rows(&jobs[t]); /* thread could not start: do its rows here */
-    }
+    ss_parallel_for(s->num_rows, threads, 4096, apply_range, &base);
 }

@@ -1,0 +1,257 @@
+/* Child topology built directly from the parent's (as OpenSubdiv's Vtr
+ * refinement does), in one pass with no sorting: every child edge, edge
+ * side and ring entry follows from the parent's corners and rings.
+ *
+ * Child edges (both schemes): parent edge e splits into halves 2e+s
+ * (s = 0, 1), running from the parent's edge_verts[2e+s] to the edge point;
+ * then come the edges inside parent faces: Catmull-Clark 2E + c for each
+ * parent corner c (edge point of c's leading edge -> face point), Loop
+ * 2E + 3f + j for each triangle f and corner j (edge point of edge j ->
+ * edge point of edge j-1, cutting off corner j).
+ * Child faces: Catmull-Clark quad c = (v_i, E(e_i), F(f), E(e_{i-1})) for
+ * parent corner c = i of face f; Loop triangles 4f + j = (v_j, E(e_j),
+ * E(e_{j-1})) and 4f + 3 = (E(e_0), E(e_1), E(e_2)). */
+#include "child_topology.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static uint32_t cnext(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    return c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
+}
+static uint32_t cprev(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
+}
+/* The half of parent edge e at its end vertex v. */
+static uint32_t half_at(const ss_topology *t, uint32_t e, uint32_t v)
+{
+    return 2 * e + (t->edge_verts[2 * e] == v ? 0u : 1u);
+}
+
+void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner)
+{
+    for (uint32_t e = 0; e < t->num_edges; e++) edge_corner[2 * e] = edge_corner[2 * e + 1] = SS_NONE;
+    for (uint32_t f = 0; f < t->num_faces; f++)
+        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
+            uint32_t e = t->face_edges[c];
+            edge_corner[2 * e + (t->face_verts[c] == t->edge_verts[2 * e] ? 0u : 1u)] = c;
+        }
+}
+
+static ss_result alloc_child(ss_topology *ch, uint64_t nv, uint64_t nf, uint64_t nc, uint64_t ne,
+                             uint64_t nring, ss_error *err)
+{
+    memset(ch, 0, sizeof *ch);
+    if (nv > SS_MAX_INDEX || nf > SS_MAX_INDEX || nc > SS_MAX_INDEX || ne > SS_MAX_INDEX / 2 ||
+        nring > SS_MAX_INDEX)
+        return ss_error_set(err, SS_ERR_LIMIT, "the refined level would exceed %u vertices, faces or edges",
+                            SS_MAX_INDEX);
+    ch->num_vertices = (uint32_t)nv;
+    ch->num_faces = (uint32_t)nf;
+    ch->num_edges = (uint32_t)ne;
+    ch->face_start = malloc((size_t)(nf + 1) * sizeof(uint32_t));
+    ch->face_verts = malloc((size_t)nc * sizeof(uint32_t));
+    ch->face_edges = malloc((size_t)nc * sizeof(uint32_t));
+    ch->edge_verts = malloc((size_t)ne * 2 * sizeof(uint32_t));
+    ch->edge_faces = malloc((size_t)ne * 2 * sizeof(uint32_t));
+    ch->vert_start = malloc((size_t)(nv + 1) * sizeof(uint32_t));
+    ch->vert_edges = malloc((size_t)nring * sizeof(uint32_t));
+    ch->vert_faces = malloc((size_t)nring * sizeof(uint32_t));
+    ch->vert_in_face = malloc((size_t)nring * sizeof(uint16_t));
+    ch->vert_flags = malloc((size_t)nv);
+    if (!ch->face_start || !ch->face_verts || !ch->face_edges || !ch->edge_verts || !ch->edge_faces ||
+        !ch->vert_start || !ch->vert_edges || !ch->vert_faces || !ch->vert_in_face || !ch->vert_flags) {
+        ss_topology_free(ch);
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory for a refined level of %u faces", (uint32_t)nf);
+    }
+    return SS_OK;
+}
+
+/* Ring entries of the vertex points: the parent rings, edge for edge. */
+static void vertex_point_rings(const ss_topology *t, ss_topology *ch, int cc)
+{
+    for (uint32_t v = 0; v < t->num_vertices; v++) {
+        uint32_t rs = t->vert_start[v], re = t->vert_start[v + 1];
+        ch->vert_start[v] = rs;
+        ch->vert_flags[v] = t->vert_flags[v] & (uint8_t)~SS_VFLAG_EXTRAORDINARY;
+        for (uint32_t i = rs; i < re; i++) {
+            ch->vert_edges[i] = half_at(t, t->vert_edges[i], v);
+            uint32_t f = t->vert_faces[i];
+            if (f == SS_NONE) {
+                ch->vert_faces[i] = SS_NONE;
+                ch->vert_in_face[i] = 0;
+                continue;
+            }
+            uint32_t j = t->vert_in_face[i];
+            ch->vert_faces[i] = cc ? t->face_start[f] + j : 4 * f + j;
+            ch->vert_in_face[i] = 0;
+        }
+    }
+}
+
+/* Child faces on the two sides of the halves of parent edge e.  Side 0 of
+ * half s is the child face at the corner whose leading edge is e on parent
+ * side s; side 1 is the child face at the next corner on the other parent
+ * side.  child_face(t, cc, c) maps a parent corner to its child face. */
+static uint32_t child_face(const ss_topology *t, int cc, uint32_t f, uint32_t c)
+{
+    return cc ? c : 4 * f + (c - t->face_start[f]);
+}
+
+static void half_edges(const ss_topology *t, const uint32_t *ec, ss_topology *ch, int cc, uint32_t ev0)
+{
+    for (uint32_t e = 0; e < t->num_edges; e++)
+        for (uint32_t s = 0; s < 2; s++) {
+            uint32_t h = 2 * e + s, c = ec[2 * e + s], o = ec[2 * e + 1 - s];
+            uint32_t fc = t->edge_faces[2 * e + s], fo = t->edge_faces[2 * e + 1 - s];
+            ch->edge_verts[2 * h] = t->edge_verts[2 * e + s];
+            ch->edge_verts[2 * h + 1] = ev0 + e;
+            ch->edge_faces[2 * h] = c == SS_NONE ? SS_NONE : child_face(t, cc, fc, c);
+            ch->edge_faces[2 * h + 1] = o == SS_NONE ? SS_NONE : child_face(t, cc, fo, cnext(t, fo, o));
+        }
+}
+
+ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *ec, ss_topology *ch, ss_error *err)
+{
+    uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges, C = t->face_start[F];
+    uint64_t nring = (uint64_t)t->vert_start[V] + C, nbe = 0;
+    for (uint32_t e = 0; e < E; e++) nbe += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+    nring += 4ull * (E - nbe) + 3ull * nbe;
+    ss_result r = alloc_child(ch, (uint64_t)V + F + E, C, 4ull * C, 2ull * E + C, nring, err);
+    if (r != SS_OK) return r;
+    const uint32_t fv0 = V, ev0 = V + F, ie0 = 2 * E; /* first face point, edge point, inner edge */
+    ch->all_quads = 1;
+    ch->all_triangles = 0;
+    /* faces and their edges */
+    for (uint32_t f = 0; f < F; f++)
+        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
+            uint32_t v = t->face_verts[c], p = cprev(t, f, c);
+            uint32_t e = t->face_edges[c], ep = t->face_edges[p];
+            uint32_t *q = ch->face_verts + 4 * (size_t)c, *qe = ch->face_edges + 4 * (size_t)c;
+            ch->face_start[c] = 4 * c;
+            q[0] = v, q[1] = ev0 + e, q[2] = fv0 + f, q[3] = ev0 + ep;
+            qe[0] = half_at(t, e, v), qe[1] = ie0 + c, qe[2] = ie0 + p, qe[3] = half_at(t, ep, v);
+        }
+    ch->face_start[C] = 4 * C;
+    /* edges: halves, then inner edges (edge point -> face point) */
+    half_edges(t, ec, ch, 1, ev0);
+    for (uint32_t f = 0; f < F; f++)
+        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
+            uint32_t i = ie0 + c;
+            ch->edge_verts[2 * i] = ev0 + t->face_edges[c];
+            ch->edge_verts[2 * i + 1] = fv0 + f;
+            ch->edge_faces[2 * i] = c;
+            ch->edge_faces[2 * i + 1] = cnext(t, f, c);
+        }
+    /* rings: vertex points, face points, edge points */
+    vertex_point_rings(t, ch, 1);
+    uint32_t slot = t->vert_start[V];
+    for (uint32_t f = 0; f < F; f++) {
+        ch->vert_start[fv0 + f] = slot;
+        ch->vert_flags[fv0 + f] = 0;
+        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++, slot++) {
+            ch->vert_edges[slot] = ie0 + cprev(t, f, c);
+            ch->vert_faces[slot] = c;
+            ch->vert_in_face[slot] = 2;
+        }
+    }
+    for (uint32_t e = 0; e < E; e++) {
+        uint32_t c0 = ec[2 * e], c1 = ec[2 * e + 1];
+        uint32_t *re = ch->vert_edges + slot, *rf = ch->vert_faces + slot;
+        uint16_t *ri = ch->vert_in_face + slot;
+        ch->vert_start[ev0 + e] = slot;
+        if (c0 != SS_NONE && c1 != SS_NONE) {
+            uint32_t n0 = cnext(t, t->edge_faces[2 * e], c0), n1 = cnext(t, t->edge_faces[2 * e + 1], c1);
+            rf[0] = c0, rf[1] = n1, rf[2] = c1, rf[3] = n0;
+            re[0] = ie0 + c0, re[1] = 2 * e, re[2] = ie0 + c1, re[3] = 2 * e + 1;
+            ri[0] = 1, ri[1] = 3, ri[2] = 1, ri[3] = 3;
+            ch->vert_flags[ev0 + e] = 0;
+            slot += 4;
+        } else {
+            uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0;
+            uint32_t n = cnext(t, t->edge_faces[2 * e + s], c);
+            rf[0] = n, rf[1] = c, rf[2] = SS_NONE;
+            re[0] = 2 * e + 1 - s, re[1] = ie0 + c, re[2] = 2 * e + s;
+            ri[0] = 3, ri[1] = 1, ri[2] = 0;
+            ch->vert_flags[ev0 + e] = SS_VFLAG_BOUNDARY;
+            slot += 3;
+        }
+    }
+    ch->vert_start[V + F + E] = slot;
+    return SS_OK;
+}
+
+ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *ec, ss_topology *ch, ss_error *err)
+{
+    uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges;
+    uint64_t nring = (uint64_t)t->vert_start[V], nbe = 0;
+    for (uint32_t e = 0; e < E; e++) nbe += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+    nring += 6ull * (E - nbe) + 4ull * nbe;
+    ss_result r = alloc_child(ch, (uint64_t)V + E, 4ull * F, 12ull * F, 2ull * E + 3ull * F, nring, err);
+    if (r != SS_OK) return r;
+    const uint32_t ev0 = V, ie0 = 2 * E;
+    ch->all_quads = 0;
+    ch->all_triangles = 1;
+    for (uint32_t f = 0; f < F; f++) {
+        uint32_t fs = t->face_start[f];
+        uint32_t *tv = ch->face_verts + 12 * (size_t)f, *te = ch->face_edges + 12 * (size_t)f;
+        for (uint32_t j = 0; j < 3; j++) {
+            uint32_t v = t->face_verts[fs + j], e = t->face_edges[fs + j], ep = t->face_edges[fs + (j + 2) % 3];
+            tv[3 * j] = v, tv[3 * j + 1] = ev0 + e, tv[3 * j + 2] = ev0 + ep;
+            te[3 * j] = half_at(t, e, v), te[3 * j + 1] = ie0 + 3 * f + j, te[3 * j + 2] = half_at(t, ep, v);
+            /* middle triangle: edge point j, its edge runs to edge point j+1 */
+            tv[9 + j] = ev0 + e;
+            te[9 + j] = ie0 + 3 * f + (j + 1) % 3;
+        }
+        for (uint32_t j = 0; j < 4; j++) ch->face_start[4 * f + j] = 12 * f + 3 * j;
+    }
+    ch->face_start[4 * F] = 12 * F;
+    half_edges(t, ec, ch, 0, ev0);
+    for (uint32_t f = 0; f < F; f++)
+        for (uint32_t j = 0; j < 3; j++) {
+            uint32_t i = ie0 + 3 * f + j, fs = t->face_start[f];
+            ch->edge_verts[2 * i] = ev0 + t->face_edges[fs + j];
+            ch->edge_verts[2 * i + 1] = ev0 + t->face_edges[fs + (j + 2) % 3];
+            ch->edge_faces[2 * i] = 4 * f + j;
+            ch->edge_faces[2 * i + 1] = 4 * f + 3;
+        }
+    vertex_point_rings(t, ch, 0);
+    uint32_t slot = t->vert_start[V];
+    for (uint32_t e = 0; e < E; e++) {
+        uint32_t *re = ch->vert_edges + slot, *rf = ch->vert_faces + slot;
+        uint16_t *ri = ch->vert_in_face + slot;
+        ch->vert_start[ev0 + e] = slot;
+        uint32_t side[2], jj[2], ct[2], ctn[2], mid[2];
+        for (uint32_t s = 0; s < 2; s++) {
+            uint32_t c = ec[2 * e + s];
+            side[s] = c != SS_NONE;
+            if (!side[s]) continue;
+            uint32_t f = t->edge_faces[2 * e + s], fs = t->face_start[f];
+            jj[s] = c - fs;
+            ct[s] = 4 * f + jj[s];
+            ctn[s] = 4 * f + (jj[s] + 1) % 3;
+            mid[s] = 4 * f + 3;
+        }
+#define INNER(s, j) (ie0 + 3 * (mid[s] / 4) + (j) % 3)
+        if (side[0] && side[1]) {
+            rf[0] = ct[0], rf[1] = ctn[1], rf[2] = mid[1], rf[3] = ct[1], rf[4] = ctn[0], rf[5] = mid[0];
+            re[0] = INNER(0, jj[0]), re[1] = 2 * e, re[2] = INNER(1, jj[1] + 1);
+            re[3] = INNER(1, jj[1]), re[4] = 2 * e + 1, re[5] = INNER(0, jj[0] + 1);
+            ri[0] = 1, ri[1] = 2, ri[2] = (uint16_t)jj[1], ri[3] = 1, ri[4] = 2, ri[5] = (uint16_t)jj[0];
+            ch->vert_flags[ev0 + e] = 0;
+            slot += 6;
+        } else {
+            uint32_t s = side[0] ? 0 : 1;
+            rf[0] = ctn[s], rf[1] = mid[s], rf[2] = ct[s], rf[3] = SS_NONE;
+            re[0] = 2 * e + 1 - s, re[1] = INNER(s, jj[s] + 1), re[2] = INNER(s, jj[s]), re[3] = 2 * e + s;
+            ri[0] = 2, ri[1] = (uint16_t)jj[s], ri[2] = 1, ri[3] = 0;
+            ch->vert_flags[ev0 + e] = SS_VFLAG_BOUNDARY;
+            slot += 4;
+        }
+#undef INNER
+    }
+    ch->vert_start[V + E] = slot;
+    return SS_OK;
+}

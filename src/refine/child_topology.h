@@ -1,0 +1,19 @@
+/* src/refine/child_topology.h - the topology of the next level, built
+ * directly from the parent level's (no edge search). */
+#ifndef SS_CHILD_TOPOLOGY_H
+#define SS_CHILD_TOPOLOGY_H
+#include "subshade/mesh.h"
+
+/* edge_corner[2e+s]: the corner whose leading edge is e in the face on side
+ * s of e (side 0 runs edge_verts[2e] -> edge_verts[2e+1]), or SS_NONE.
+ * edge_corner holds 2 * num_edges entries, caller-allocated. */
+void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner);
+
+/* Build the child level of t (any polygons -> quads; triangles -> triangles)
+ * into ch (overwritten).  edge_corner from ss_edge_corners.  Extraordinary
+ * flags are left clear (call ss_topology_mark_extraordinary). */
+ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *edge_corner, ss_topology *ch,
+                                    ss_error *err);
+ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *edge_corner, ss_topology *ch,
+                                 ss_error *err);
+#endif
