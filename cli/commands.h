@@ -6,4 +6,5 @@
 #define SS_COMMAND_LIST(X)                                                                   \
     X(info,      "MESH [--json]: counts, histograms, extraordinary vertices, warnings")     \
     X(subdivide, "MESH -o OUT.obj|OUT.ply [--levels N] [--limit] ...: refine a mesh")  \
-    X(shade,     "MESH -o OUT.obj|OUT.ply [--normals nL|nS|A1..A4] [--p P] ...: shading normals")
+    X(shade,     "MESH -o OUT.obj|OUT.ply [--normals nL|nS|A1..A4] [--p P] ...: shading normals") \
+    X(analyze,   "eigen|profile|smoothness ...: Theorem 1's eigenvalues, Figures 2-3, C1 measured")

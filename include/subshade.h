@@ -21,4 +21,5 @@
 #include "subshade/limit.h"
 #include "subshade/shade.h"
 #include "subshade/render.h"
+#include "subshade/analysis.h"
 #endif

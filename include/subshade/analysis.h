@@ -160,6 +160,8 @@ typedef struct ss_plot_panel {
     double hline;         /* draw a grey horizontal reference line at this y ... */
     int    has_hline;     /* ... when non-zero */
     const char *hline_label; /* may be NULL */
+    int    legend;        /* legend corner inside the axes: 0 top right (default), 1 bottom
+                             right, 2 top left, 3 bottom left */
     uint32_t num_series;
     ss_plot_series series[SS_PLOT_MAX_SERIES];
 } ss_plot_panel;
@@ -220,15 +222,17 @@ typedef struct ss_smooth_point {
     double   deriv[SS_SMOOTH_NUM_FIELDS][SS_MAX_LEVEL + 1];
     double   growth[SS_SMOOTH_NUM_FIELDS][SS_MAX_LEVEL + 1];
     int      not_c1[SS_SMOOTH_NUM_FIELDS]; /* growth at the last level > 1 + tol */
+    int      rising[SS_SMOOTH_NUM_FIELDS]; /* the growth factor still rises at the last level
+                                              (by more than 0.5%): not yet at its limit rate */
     /* Eigenvalue the last growth factor implies (factor * lambda^2) and the
      * nearest eigenvalue of the matrix: when the field grows but not at the
      * mu/lambda^2 rate, other_mode says which mode governs it (-1 mixed). */
     double   implied[SS_SMOOTH_NUM_FIELDS];
     double   nearest[SS_SMOOTH_NUM_FIELDS];
     int      nearest_mode[SS_SMOOTH_NUM_FIELDS];
-    int      other_eigenvalue[SS_SMOOTH_NUM_FIELDS]; /* 1: grows, governed by an eigenvalue other
-                                                        than mu (e.g. a symmetric mesh hides the
-                                                        mu mode) */
+    int      other_eigenvalue[SS_SMOOTH_NUM_FIELDS]; /* 1: n_L, or a field that grows, settled
+                                                        (not rising) at a rate whose eigenvalue is
+                                                        not mu: a symmetric mesh hides the mu mode */
 } ss_smooth_point;
 
 typedef struct ss_smooth_result {

@@ -128,6 +128,8 @@ static void conclude(ss_smooth_result *res, eigen_cache *cache)
             for (int i = nl; i <= SS_MAX_LEVEL; i++) pt->deriv[f][i] = pt->growth[f][i] = NAN;
             double last = pt->growth[f][nl - 1];
             pt->not_c1[f] = res->have[f] && last > 1.0 + res->tol;
+            double prev = nl >= 3 ? pt->growth[f][nl - 2] : NAN;
+            pt->rising[f] = res->have[f] && isfinite(prev) && last > prev * 1.005;
             pt->implied[f] = pt->nearest[f] = NAN;
             pt->nearest_mode[f] = -1;
             pt->other_eigenvalue[f] = 0;
@@ -140,7 +142,8 @@ static void conclude(ss_smooth_result *res, eigen_cache *cache)
             pt->nearest[f] = e->values[best].re;
             pt->nearest_mode[f] = e->values[best].mode;
             /* Only meaningful where growth is expected (n_L) or observed. */
-            if ((f == SS_SMOOTH_NL || pt->not_c1[f]) && fabs(pt->nearest[f] - e->mu) > 1e-9)
+            if ((f == SS_SMOOTH_NL || pt->not_c1[f]) && !pt->rising[f] &&
+                fabs(pt->nearest[f] - e->mu) > 1e-9)
                 pt->other_eigenvalue[f] = 1;
         }
     }
