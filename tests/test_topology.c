@@ -48,6 +48,76 @@ static int rings_consistent(const ss_topology *t, char *why, size_t n)
     return 1;
 }
 
+/* Every face corner's edge joins the corner to the next one, and the edge
+ * records the face on the side it runs along (side 0: edge_verts[0] -> [1]). */
+static int edges_consistent(const ss_topology *t, char *why, size_t n)
+{
+    for (uint32_t f = 0; f < t->num_faces; f++)
+        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
+            uint32_t nx = c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
+            uint32_t a = t->face_verts[c], b = t->face_verts[nx], e = t->face_edges[c];
+            uint32_t e0 = t->edge_verts[2 * e], e1 = t->edge_verts[2 * e + 1];
+            if (!((e0 == a && e1 == b) || (e0 == b && e1 == a)))
+                return snprintf(why, n, "face %u corner %u: edge %u joins %u-%u, not %u-%u", f, c, e, e0, e1, a, b), 0;
+            if (t->edge_faces[2 * e + (e0 == a ? 0 : 1)] != f)
+                return snprintf(why, n, "edge %u does not record face %u on its side", e, f), 0;
+        }
+    return 1;
+}
+
+static void check_levels(const ss_mesh *m, ss_scheme scheme, int levels, long chi_expected)
+{
+    ss_refine_options o = { 0 };
+    o.levels = levels;
+    o.scheme = scheme;
+    ss_refiner r;
+    ss_error e = { 0 };
+    CHECK(ss_refiner_build(&r, m, &o, &e) == SS_OK, "%s", e.message);
+    for (int l = 0; l <= r.levels; l++) {
+        const ss_topology *t = &r.level[l];
+        char why[256];
+        CHECK(rings_consistent(t, why, sizeof why), "%s level %d: %s", ss_scheme_name(scheme), l, why);
+        CHECK(edges_consistent(t, why, sizeof why), "%s level %d: %s", ss_scheme_name(scheme), l, why);
+        long chi = (long)t->num_vertices - (long)t->num_edges + (long)t->num_faces;
+        CHECK(chi == chi_expected, "%s level %d: Euler characteristic %ld, expected %ld", ss_scheme_name(scheme), l,
+              chi, chi_expected);
+        uint64_t ring_total = 0;
+        for (uint32_t v = 0; v < t->num_vertices; v++) ring_total += ss_valence(t, v);
+        CHECK(ring_total == 2ull * t->num_edges, "level %d: valences sum to %llu, edges %u", l,
+              (unsigned long long)ring_total, t->num_edges);
+    }
+    ss_refiner_free(&r);
+}
+
+SS_TEST(refined_levels_are_consistent_for_both_schemes)
+{
+    /* an open triangulated 4x4 grid (a disk, chi = 1) and an octahedron (chi = 2) */
+    uint32_t sizes[32], verts[96], f = 0;
+    for (uint32_t j = 0; j < 4; j++)
+        for (uint32_t i = 0; i < 4; i++) {
+            uint32_t a = 5 * j + i;
+            uint32_t t2[6] = { a, a + 1, a + 6, a, a + 6, a + 5 };
+            memcpy(verts + 3 * f, t2, sizeof t2);
+            sizes[f++] = 3;
+            sizes[f++] = 3;
+        }
+    ss_mesh grid = { 0 };
+    make_mesh(&grid, 25, 32, sizes, verts);
+    check_levels(&grid, SS_SCHEME_LOOP, 3, 1);
+    check_levels(&grid, SS_SCHEME_CATMARK, 3, 1);
+    static const uint32_t octa[24] = { 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5 };
+    ss_mesh oc = { 0 };
+    make_mesh(&oc, 6, 8, sizes, octa);
+    check_levels(&oc, SS_SCHEME_LOOP, 3, 2);
+    ss_mesh dm = { 0 };
+    ss_error e;
+    CHECK(ss_default_mesh(&dm, &e) == SS_OK, "default mesh");
+    check_levels(&dm, SS_SCHEME_CATMARK, 3, 2);
+    ss_mesh_free(&grid);
+    ss_mesh_free(&oc);
+    ss_mesh_free(&dm);
+}
+
 SS_TEST(default_mesh_rings_flags_and_euler_characteristic)
 {
     ss_mesh m = { 0 };
@@ -141,6 +211,7 @@ SS_TEST(non_manifold_and_misoriented_input_is_refused)
 int main(void)
 {
     SS_RUN(default_mesh_rings_flags_and_euler_characteristic);
+    SS_RUN(refined_levels_are_consistent_for_both_schemes);
     SS_RUN(open_grid_boundary_and_corner_flags);
     SS_RUN(non_manifold_and_misoriented_input_is_refused);
     SS_TEST_EXIT();
