@@ -352,12 +352,12 @@ static void prism_into(sst_builder *b, int n, int split_bottom)
         double a = 2 * PI * i / n;
         sst_vert(b, cos(a), sin(a), 0.7);
     }
-    uint32_t cap[16];
+    uint32_t cap[16] = {0};
     for (int i = 0; i < n; i++)
         cap[i] = (uint32_t)(n + i);
     sst_face(b, (uint32_t)n, cap);
     if (split_bottom) { /* a quad and an (n-2)-gon */
-        uint32_t q[4] = {0, 1, 2, 3}, r[16];
+        uint32_t q[4] = {0, 1, 2, 3}, r[16] = {0};
         sst_face(b, 4, q);
         int k = 0;
         for (int i = 3; i <= n; i++)
@@ -439,11 +439,11 @@ static void quad_bipyramid(ss_mesh *m, int n, uint64_t seed)
         jitter(&b, seed, 0.05);
     sst_finish(&b, m);
 }
-static void quad_bipyramid_5(ss_mesh *m) { quad_bipyramid(m, 5, 0); }
-static void quad_bipyramid_6(ss_mesh *m) { quad_bipyramid(m, 6, 41); }
-static void quad_bipyramid_8(ss_mesh *m) { quad_bipyramid(m, 8, 42); }
-static void quad_bipyramid_11(ss_mesh *m) { quad_bipyramid(m, 11, 43); }
-static void quad_bipyramid_16(ss_mesh *m) { quad_bipyramid(m, 16, 0); }
+/* Every valence 3..16 (odd ones jittered). */
+#define VALENCES(X) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11) X(12) X(13) X(14) X(15) X(16)
+#define QB(n) static void quad_bipyramid_##n(ss_mesh *m) { quad_bipyramid(m, n, (n & 1) ? 40 + n : 0); }
+VALENCES(QB)
+#undef QB
 
 /* Closed triangle bipyramid: two valence-n poles, equator valence 4. */
 static void tri_bipyramid(ss_mesh *m, int n, uint64_t seed)
@@ -464,12 +464,9 @@ static void tri_bipyramid(ss_mesh *m, int n, uint64_t seed)
         jitter(&b, seed, 0.03);
     sst_finish(&b, m);
 }
-static void tri_bipyramid_3(ss_mesh *m) { tri_bipyramid(m, 3, 0); }
-static void tri_bipyramid_5(ss_mesh *m) { tri_bipyramid(m, 5, 51); }
-static void tri_bipyramid_7(ss_mesh *m) { tri_bipyramid(m, 7, 0); }
-static void tri_bipyramid_9(ss_mesh *m) { tri_bipyramid(m, 9, 52); }
-static void tri_bipyramid_12(ss_mesh *m) { tri_bipyramid(m, 12, 0); }
-static void tri_bipyramid_16(ss_mesh *m) { tri_bipyramid(m, 16, 53); }
+#define TB(n) static void tri_bipyramid_##n(ss_mesh *m) { tri_bipyramid(m, n, (n & 1) ? 0 : 50 + n); }
+VALENCES(TB)
+#undef TB
 static void tri_bipyramid_64(ss_mesh *m) { tri_bipyramid(m, 64, 0); }
 
 static void tetrahedron(ss_mesh *m)
@@ -667,7 +664,7 @@ static void ngon_ring(ss_mesh *m, int n, uint64_t seed)
         sst_vert(&b, cos(a), sin(a), 0.2);
         sst_vert(&b, 2 * cos(a), 2 * sin(a), 0.2 * cos(2 * a));
     }
-    uint32_t in[16];
+    uint32_t in[16] = {0};
     for (int i = 0; i < n; i++)
         in[i] = 2u * (uint32_t)i;
     sst_face(&b, (uint32_t)n, in);
@@ -810,11 +807,9 @@ const ss_test_shape ss_test_shapes[] = {
     {"ngon_ring_6", SST_CATMARK, 0, ngon_ring_6},
     {"ngon_ring_9", SST_CATMARK, 0, ngon_ring_9},
     {"single_decagon", SST_CATMARK, 0, single_decagon},
-    {"quad_bipyramid_5", SST_CATMARK, 1, quad_bipyramid_5},
-    {"quad_bipyramid_6", SST_CATMARK, 1, quad_bipyramid_6},
-    {"quad_bipyramid_8", SST_CATMARK, 1, quad_bipyramid_8},
-    {"quad_bipyramid_11", SST_CATMARK, 1, quad_bipyramid_11},
-    {"quad_bipyramid_16", SST_CATMARK, 1, quad_bipyramid_16},
+#define QB(n) {"quad_bipyramid_" #n, SST_CATMARK, 1, quad_bipyramid_##n},
+    VALENCES(QB)
+#undef QB
     {"quad_fan_3", SST_CATMARK, 0, quad_fan_3},
     {"quad_fan_5", SST_CATMARK, 0, quad_fan_5},
     {"quad_fan_7", SST_CATMARK, 0, quad_fan_7},
@@ -826,12 +821,9 @@ const ss_test_shape ss_test_shapes[] = {
     {"tri_fan_7", BOTH, 0, tri_fan_7},
     {"tri_fan_12", BOTH, 0, tri_fan_12},
     {"tri_fan_64", BOTH, 0, tri_fan_64},
-    {"tri_bipyramid_3", BOTH, 1, tri_bipyramid_3},
-    {"tri_bipyramid_5", BOTH, 1, tri_bipyramid_5},
-    {"tri_bipyramid_7", BOTH, 1, tri_bipyramid_7},
-    {"tri_bipyramid_9", BOTH, 1, tri_bipyramid_9},
-    {"tri_bipyramid_12", BOTH, 1, tri_bipyramid_12},
-    {"tri_bipyramid_16", BOTH, 1, tri_bipyramid_16},
+#define TB(n) {"tri_bipyramid_" #n, BOTH, 1, tri_bipyramid_##n},
+    VALENCES(TB)
+#undef TB
     {"tri_bipyramid_64", BOTH, 1, tri_bipyramid_64},
     {"tetrahedron", BOTH, 1, tetrahedron},
     {"octahedron", BOTH, 1, octahedron},
