@@ -97,8 +97,8 @@ static ss_result header_property(ply_reader *r, ss_error *err)
         if (p.type >= T_F32) return ss_text_error(t, err, SS_ERR_PARSE, "face vertex indices must have an integer type");
         p.role = ROLE_INDICES;
     }
-    for (size_t i = e->first; i < e->first + e->nprops; i++)
-        if (p.role != ROLE_SKIP && r->props[i].role == p.role)
+    for (size_t i = e->first; p.role != ROLE_SKIP && i < e->first + e->nprops; i++)
+        if (r->props[i].role == p.role)
             return ss_text_error(t, err, SS_ERR_PARSE, "property '%.*s' given twice", (int)(n < 20 ? n : 20), w);
     if (ss_io_grow(&r->props, &r->cap_prop, r->nprop + 1, sizeof *r->props, 0))
         return ss_text_error(t, err, SS_ERR_NOMEM, "out of memory");
