@@ -2,7 +2,10 @@
 # Refinement and limit benchmark: subshade against OpenSubdiv 3.5 Far.
 #
 #   sh bench/run.sh            all rows (10k and 100k faces, catmark and loop, levels 1-3)
-#   SIZES=10k sh bench/run.sh  only the 10k rows (SKIP_BUILD=1: do not run make)
+#   SIZES=10k sh bench/run.sh  only the 10k rows
+# Other knobs: SKIP_BUILD=1 (no make), SHADE=0 (skip the shading section),
+# SHADE=only (only it), RENDER_ONLY=1 (re-print the tables from the last run's
+# raw results), WARM_MS (repeat budget per warm process, default 1500).
 #
 # Every measurement is its own process, so ru_maxrss is that row's peak.
 # Per row and peer:
@@ -11,21 +14,29 @@
 #         are run in 3 processes and the smallest time of each phase kept;
 #   warm  a process with glibc told to keep freed memory resident
 #         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) repeats the
-#         pipeline for up to WARM_MS ms and keeps each phase's minimum after
-#         the first run: compute time without page faults.
+#         pipeline (at least twice, then until WARM_MS ms are spent) and keeps
+#         each phase's minimum after the first run: compute time without page
+#         faults.
 # Peak memory is taken from the cold runs (default malloc).
+# Second section (issue 3): the whole shading pipeline (ss_shade: n_L, n_S,
+# A4 weights, n_B) against refinement plus limit positions and n_L alone
+# (bench_shade base), at level 3, cold (and warm for the 10k inputs), 1 and
+# 2 threads.
 # Prints markdown tables to stdout and also writes them to $BUILD/bench/results.md.
 set -eu
 BUILD=${BUILD:-build}
 SIZES=${SIZES:-"10k 100k"}
+SHADE=${SHADE:-1}
 LEVELS=${LEVELS:-"1 2 3"}
 WARM_MS=${WARM_MS:-1500}
 B=$BUILD/bench
-[ "${SKIP_BUILD:-0}" = 1 ] || make BUILD="$BUILD" bench >&2
-mkdir -p "$B/meshes"
-"$B/gen_meshes" "$B/meshes" >&2
+if [ "${RENDER_ONLY:-0}" != 1 ]; then
+    [ "${SKIP_BUILD:-0}" = 1 ] || make BUILD="$BUILD" bench >&2
+    mkdir -p "$B/meshes"
+    "$B/gen_meshes" "$B/meshes" >&2
+fi
 RAW=$B/results.raw
-: >"$RAW"
+SRAW=$B/results_shade.raw
 
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
@@ -53,95 +64,63 @@ cold() {
     fi
 }
 
-start=$(now_ms)
-for size in $SIZES; do
-    for scheme in catmark loop; do
-        mesh=$B/meshes/${scheme}_$size.obj
-        for level in $LEVELS; do
-            row="${scheme}_$size/$level"
-            echo "== $row" >&2
-            cold "$row:osd" "$B/osd_peer" "$mesh" $scheme $level
-            cold "$row:ours1" "$B/bench_refine" "$mesh" $scheme $level --threads 1
-            cold "$row:ours2" "$B/bench_refine" "$mesh" $scheme $level --threads 2
-            run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level
-            run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1
-            run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2
+
+measure_refine() {
+    : >"$RAW"
+    start=$(now_ms)
+    for size in $SIZES; do
+        for scheme in catmark loop; do
+            mesh=$B/meshes/${scheme}_$size.obj
+            for level in $LEVELS; do
+                row="${scheme}_$size/$level"
+                echo "== $row" >&2
+                cold "$row:osd" "$B/osd_peer" "$mesh" $scheme $level
+                cold "$row:ours1" "$B/bench_refine" "$mesh" $scheme $level --threads 1
+                cold "$row:ours2" "$B/bench_refine" "$mesh" $scheme $level --threads 2
+                run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level
+                run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1
+                run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2
+            done
         done
     done
-done
-elapsed=$(( ($(now_ms) - start) / 1000 ))
+    echo $(( ($(now_ms) - start) / 1000 )) >"$RAW.seconds"
+}
 
-# Reduce: per (tag, mode) the minimum of every numeric field over processes,
-# then one table row per benchmark row.
-awk -v elapsed="$elapsed" '
-function num(k) { return (k in f) ? f[k] + 0 : 0 }
+measure_shade() {
+    RAW=$SRAW
+    : >"$RAW"
+    start=$(now_ms)
+    for size in $SIZES; do
+        for scheme in catmark loop; do
+            mesh=$B/meshes/${scheme}_$size.obj
+            row="${scheme}_$size/3"
+            echo "== shade $row" >&2
+            for what in base shade; do
+                for t in 1 2; do
+                    cold "$row:$what$t" "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
+                    # warm repeats only where they are cheap (10k): the
+                    # 100k rows would add minutes
+                    [ "$size" != 10k ] ||
+                        run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
+                done
+            done
+        done
+    done
+    echo $(( ($(now_ms) - start) / 1000 )) >"$RAW.seconds"
+    RAW=$B/results.raw
+}
+
+if [ "${RENDER_ONLY:-0}" != 1 ]; then
+    [ "$SHADE" = only ] || measure_refine
+    [ "$SHADE" = 0 ] || measure_shade
+fi
+
+D=$(dirname "$0")
 {
-    delete f
-    for (i = 1; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
-    key = f["tag"] SUBSEP f["mode"]
-    for (k in f) {
-        if (k == "tag" || k == "mode" || k == "mesh" || k == "scheme" || k == "peer") continue
-        if (!((key, k) in v) || f[k] + 0 < v[key, k] + 0) v[key, k] = f[k]
-    }
-    split(f["tag"], tp, ":")
-    if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
-}
-function g(row, peer, mode, k) { return v[row ":" peer, mode, k] + 0 }
-function topo(row, peer, mode) {
-    if (peer == "osd") return g(row, peer, mode, "first_create_ms") + g(row, peer, mode, "first_refine_ms")
-    return g(row, peer, mode, "first_refine_ms")
-}
-function ph(row, peer, mode, p,   pre) {
-    pre = (mode == "cold") ? "first_" : "min_"
-    if (p == "topo" && peer == "osd") return g(row, peer, mode, pre "create_ms") + g(row, peer, mode, pre "refine_ms")
-    if (p == "topo") return g(row, peer, mode, pre "refine_ms")
-    return g(row, peer, mode, pre p "_ms")
-}
-function timetable(mode, title,   r, row, o, s) {
-    printf "\n### %s\n\n", title
-    printf "| row | faces out | OSD topo | OSD interp | OSD limit | **OSD total** | ours topo | ours interp | ours limit (build+eval) | **ours total** | **ours/OSD** |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
-    for (r = 1; r <= nrows; r++) {
-        row = order[r]
-        o = ph(row, "osd", mode, "total"); s = ph(row, "ours1", mode, "total")
-        printf "| %s | %d | %.1f | %.1f | %.1f | **%.1f** | %.1f | %.1f | %.1f (%.1f+%.1f) | **%.1f** | **%.2f** |\n", row,
-            g(row, "osd", "cold", "faces_out"),
-            ph(row, "osd", mode, "topo"), ph(row, "osd", mode, "interp"), ph(row, "osd", mode, "limit"), o,
-            ph(row, "ours1", mode, "topo"), ph(row, "ours1", mode, "interp"), ph(row, "ours1", mode, "limit"),
-            ph(row, "ours1", mode, "lbuild"), ph(row, "ours1", mode, "leval"), s, (o > 0 ? s / o : 0)
-    }
-}
-END {
-    printf "## Refinement and limit: results (ms, one thread unless stated)\n"
-    timetable("cold", "Cold: one run in a fresh process (page faults included)")
-    timetable("warm", "Warm: minimum over repeats with freed memory kept resident")
-
-    printf "\n### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"
-    printf "| row | OSD peak | ours peak | **ours/OSD** | OSD delta | ours delta | **ours/OSD delta** | ours validate ms | ours topo0 ms | OSD create ms | limit positions agree |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
-    for (r = 1; r <= nrows; r++) {
-        row = order[r]
-        op = g(row, "osd", "cold", "peak_kb") / 1024; sp = g(row, "ours1", "cold", "peak_kb") / 1024
-        od = op - g(row, "osd", "cold", "base_kb") / 1024; sd = sp - g(row, "ours1", "cold", "base_kb") / 1024
-        a = g(row, "osd", "cold", "sumsq"); b = g(row, "ours1", "cold", "sumsq")
-        ca = g(row, "osd", "cold", "checksum"); cb = g(row, "ours1", "cold", "checksum")
-        d = (a > b ? a - b : b - a) / a; d2 = (ca > cb ? ca - cb : cb - ca) / (a > 0 ? sqrt(a) : 1)
-        printf "| %s | %.1f | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.1f | %.1f | %.1f | %s |\n", row, op, sp,
-            (op > 0 ? sp / op : 0), od, sd, (od > 0 ? sd / od : 0),
-            g(row, "ours1", "cold", "validate_ms"), g(row, "ours1", "cold", "topo0_ms"),
-            g(row, "osd", "cold", "first_create_ms"), (d < 1e-9 && d2 < 1e-9 ? "yes" : sprintf("NO (%.1e)", d))
-    }
-
-    printf "\n### Two threads (ours, total ms)\n\n"
-    printf "| row | cold 1 thread | cold 2 threads | **cold speed-up** | warm 1 thread | warm 2 threads | **warm speed-up** | 2 threads / OSD cold | 2 threads / OSD warm |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
-    for (r = 1; r <= nrows; r++) {
-        row = order[r]
-        c1 = ph(row, "ours1", "cold", "total"); c2 = ph(row, "ours2", "cold", "total")
-        w1 = ph(row, "ours1", "warm", "total"); w2 = ph(row, "ours2", "warm", "total")
-        printf "| %s | %.1f | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.2f | %.2f |\n", row, c1, c2,
-            (c2 > 0 ? c1 / c2 : 0), w1, w2, (w2 > 0 ? w1 / w2 : 0),
-            c2 / ph(row, "osd", "cold", "total"), w2 / ph(row, "osd", "warm", "total")
-    }
-    printf "\n(benchmark wall time %d s)\n", elapsed
-}' "$RAW" | tee "$B/results.md"
+    if [ "$SHADE" != only ] && [ -s "$RAW" ]; then
+        awk -v elapsed="$(cat "$RAW.seconds" 2>/dev/null || echo 0)" -f "$D/refine_tables.awk" "$RAW"
+    fi
+    if [ "$SHADE" != 0 ] && [ -s "$SRAW" ]; then
+        awk -v elapsed="$(cat "$SRAW.seconds" 2>/dev/null || echo 0)" -f "$D/shade_tables.awk" "$SRAW"
+    fi
+} | tee "$B/results.md"

@@ -1,0 +1,149 @@
+/* bench_shade - the shading pipeline against refinement plus limit alone.
+ *
+ *   bench_shade MESH.obj catmark|loop LEVEL shade|base [--threads N] [--budget-ms MS]
+ *
+ * shade: ss_shade with the default fields (n_L, n_S, A4 weights and n_B,
+ *        p = 1, K_n = K_w = 0, linear averaging) - the whole pipeline.
+ * base:  what the same output costs without shading: ss_refiner_build,
+ *        ss_refine_data of the positions to LEVEL, ss_limit_stencils_build
+ *        and ss_limit_evaluate of limit positions and n_L.
+ * As bench_refine: the first run is "first" (cold: page faults included),
+ * "min" is the minimum over the repeats the budget allows; peak memory is
+ * ru_maxrss right after the first run.  Prints one "RESULT ..." line. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "subshade.h"
+#include "subshade/shade.h"
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static long maxrss_kb(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_maxrss;
+}
+
+static void die(const char *what, const ss_error *err)
+{
+    fprintf(stderr, "bench_shade: %s: %s\n", what, err ? err->message : "failed");
+    exit(1);
+}
+
+/* The benchmark's own OBJ files through the library reader (validated as
+ * the pipeline requires; reading and validation are not timed). */
+static void load(const char *path, ss_mesh *m)
+{
+    ss_error err;
+    ss_warnings w;
+    memset(&w, 0, sizeof w);
+    if (ss_read_mesh(path, m, &w, &err) != SS_OK) die(path, &err);
+    if (ss_mesh_validate(m, NULL, &w, &err) != SS_OK) die("ss_mesh_validate", &err);
+    ss_warnings_free(&w);
+}
+
+/* One run; returns its time in ms and adds an order-independent checksum of
+ * the normals it produced. */
+static double run_once(const ss_mesh *m, int loop, int level, int shade, int threads, double *check)
+{
+    ss_error err;
+    double t0 = now_ms(), sum = 0.0;
+    if (shade) {
+        ss_shade_options o;
+        ss_shade_result r;
+        memset(&o, 0, sizeof o);
+        memset(&r, 0, sizeof r);
+        o.scheme = loop ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+        o.levels = level;
+        o.threads = threads;
+        if (ss_shade(m, &o, &r, NULL, &err) != SS_OK) die("ss_shade", &err);
+        double t1 = now_ms();
+        const double *nb = r.blended[SS_APPROACH_A4];
+        for (size_t i = 0; nb && i < 3 * (size_t)r.num_vertices; ++i) sum += nb[i];
+        ss_shade_result_free(&r);
+        *check = sum;
+        return t1 - t0;
+    }
+    ss_refine_options ro;
+    ss_refiner rf;
+    ss_limit_stencils ls;
+    double *pts = NULL;
+    memset(&ro, 0, sizeof ro);
+    memset(&rf, 0, sizeof rf);
+    memset(&ls, 0, sizeof ls);
+    ro.scheme = loop ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+    ro.levels = level;
+    ro.threads = threads;
+    if (ss_refiner_build(&rf, m, &ro, &err) != SS_OK) die("ss_refiner_build", &err);
+    if (ss_refine_data(&rf, 0, level, m->positions, 3, &pts, &err) != SS_OK) die("ss_refine_data", &err);
+    const ss_topology *top = &rf.level[level];
+    if (ss_limit_stencils_build(&ls, top, ro.scheme, ro.boundary, &err) != SS_OK)
+        die("ss_limit_stencils_build", &err);
+    size_t n = top->num_vertices;
+    double *lp = malloc(sizeof(double) * 3 * n), *nl = malloc(sizeof(double) * 3 * n);
+    if (!lp || !nl) die("malloc", NULL);
+    ss_limit_evaluate(&ls, pts, lp, NULL, NULL, nl, NULL, threads);
+    double t1 = now_ms();
+    for (size_t i = 0; i < 3 * n; ++i) sum += nl[i];
+    free(lp);
+    free(nl);
+    free(pts);
+    ss_limit_stencils_free(&ls);
+    ss_refiner_free(&rf);
+    *check = sum;
+    return t1 - t0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 5) {
+        fprintf(stderr,
+                "usage: bench_shade MESH.obj catmark|loop LEVEL shade|base [--threads N] [--budget-ms MS]\n");
+        return 2;
+    }
+    int loop = strcmp(argv[2], "loop") == 0, level = atoi(argv[3]);
+    int shade = strcmp(argv[4], "shade") == 0, threads = 1;
+    double budget = 0.0;
+    for (int a = 5; a + 1 < argc; ++a) {
+        if (strcmp(argv[a], "--threads") == 0) threads = atoi(argv[a + 1]);
+        if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
+    }
+    if (level < 1 || level > SS_MAX_LEVEL || threads < 1) {
+        fprintf(stderr, "bench_shade: bad level or thread count\n");
+        return 2;
+    }
+    ss_mesh m;
+    memset(&m, 0, sizeof m);
+    load(argv[1], &m);
+    long base_kb = maxrss_kb(), peak_kb = 0;
+    double first = 0.0, best = 1e300, check = 0.0;
+    int reps = 0;
+    double start = now_ms();
+    do {
+        double c, t = run_once(&m, loop, level, shade, threads, &c);
+        if (reps == 0) {
+            first = t;
+            check = c;
+            peak_kb = maxrss_kb();
+        } else if (t < best) {
+            best = t;
+        }
+        ++reps;
+    } while (budget > 0 && (reps < 2 || now_ms() - start < budget) && reps < 50);
+    if (reps == 1) best = first;
+    printf("RESULT peer=%s threads=%d mesh=%s scheme=%s level=%d first_total_ms=%.3f min_total_ms=%.3f "
+           "peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e\n",
+           shade ? "shade" : "base", threads, argv[1], loop ? "loop" : "catmark", level, first, best,
+           peak_kb, base_kb, reps, check);
+    ss_mesh_free(&m);
+    return 0;
+}

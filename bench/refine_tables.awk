@@ -1,0 +1,75 @@
+# Tables for bench/run.sh's refinement section: reads results.raw lines
+# ("tag=ROW:PEER mode=cold|warm key=value ..."), keeps per (tag, mode) the
+# minimum of every numeric field over processes, prints markdown.
+function num(k) { return (k in f) ? f[k] + 0 : 0 }
+{
+    delete f
+    for (i = 1; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
+    key = f["tag"] SUBSEP f["mode"]
+    for (k in f) {
+        if (k == "tag" || k == "mode" || k == "mesh" || k == "scheme" || k == "peer") continue
+        if (!((key, k) in v) || f[k] + 0 < v[key, k] + 0) v[key, k] = f[k]
+    }
+    split(f["tag"], tp, ":")
+    if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
+}
+function div(a, b) { return b > 0 ? a / b : 0 }
+function g(row, peer, mode, k) { return v[row ":" peer, mode, k] + 0 }
+function topo(row, peer, mode) {
+    if (peer == "osd") return g(row, peer, mode, "first_create_ms") + g(row, peer, mode, "first_refine_ms")
+    return g(row, peer, mode, "first_refine_ms")
+}
+function ph(row, peer, mode, p,   pre) {
+    pre = (mode == "cold") ? "first_" : "min_"
+    if (p == "topo" && peer == "osd") return g(row, peer, mode, pre "create_ms") + g(row, peer, mode, pre "refine_ms")
+    if (p == "topo") return g(row, peer, mode, pre "refine_ms")
+    return g(row, peer, mode, pre p "_ms")
+}
+function timetable(mode, title,   r, row, o, s) {
+    printf "\n### %s\n\n", title
+    printf "| row | faces out | OSD topo | OSD interp | OSD limit | **OSD total** | ours topo | ours interp | ours limit (build+eval) | **ours total** | **ours/OSD** |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    for (r = 1; r <= nrows; r++) {
+        row = order[r]
+        o = ph(row, "osd", mode, "total"); s = ph(row, "ours1", mode, "total")
+        printf "| %s | %d | %.1f | %.1f | %.1f | **%.1f** | %.1f | %.1f | %.1f (%.1f+%.1f) | **%.1f** | **%.2f** |\n", row,
+            g(row, "osd", "cold", "faces_out"),
+            ph(row, "osd", mode, "topo"), ph(row, "osd", mode, "interp"), ph(row, "osd", mode, "limit"), o,
+            ph(row, "ours1", mode, "topo"), ph(row, "ours1", mode, "interp"), ph(row, "ours1", mode, "limit"),
+            ph(row, "ours1", mode, "lbuild"), ph(row, "ours1", mode, "leval"), s, (o > 0 ? s / o : 0)
+    }
+}
+END {
+    printf "## Refinement and limit: results (ms, one thread unless stated)\n"
+    timetable("cold", "Cold: one run in a fresh process (page faults included)")
+    timetable("warm", "Warm: minimum over repeats with freed memory kept resident")
+
+    printf "\n### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"
+    printf "| row | OSD peak | ours peak | **ours/OSD** | OSD delta | ours delta | **ours/OSD delta** | ours validate ms | ours topo0 ms | OSD create ms | limit positions agree |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
+    for (r = 1; r <= nrows; r++) {
+        row = order[r]
+        op = g(row, "osd", "cold", "peak_kb") / 1024; sp = g(row, "ours1", "cold", "peak_kb") / 1024
+        od = op - g(row, "osd", "cold", "base_kb") / 1024; sd = sp - g(row, "ours1", "cold", "base_kb") / 1024
+        a = g(row, "osd", "cold", "sumsq"); b = g(row, "ours1", "cold", "sumsq")
+        ca = g(row, "osd", "cold", "checksum"); cb = g(row, "ours1", "cold", "checksum")
+        d = div(a > b ? a - b : b - a, a); d2 = (ca > cb ? ca - cb : cb - ca) / (a > 0 ? sqrt(a) : 1)
+        printf "| %s | %.1f | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.1f | %.1f | %.1f | %s |\n", row, op, sp,
+            (op > 0 ? sp / op : 0), od, sd, (od > 0 ? sd / od : 0),
+            g(row, "ours1", "cold", "validate_ms"), g(row, "ours1", "cold", "topo0_ms"),
+            g(row, "osd", "cold", "first_create_ms"), (d < 1e-9 && d2 < 1e-9 ? "yes" : sprintf("NO (%.1e)", d))
+    }
+
+    printf "\n### Two threads (ours, total ms)\n\n"
+    printf "| row | cold 1 thread | cold 2 threads | **cold speed-up** | warm 1 thread | warm 2 threads | **warm speed-up** | 2 threads / OSD cold | 2 threads / OSD warm |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    for (r = 1; r <= nrows; r++) {
+        row = order[r]
+        c1 = ph(row, "ours1", "cold", "total"); c2 = ph(row, "ours2", "cold", "total")
+        w1 = ph(row, "ours1", "warm", "total"); w2 = ph(row, "ours2", "warm", "total")
+        printf "| %s | %.1f | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.2f | %.2f |\n", row, c1, c2,
+            (c2 > 0 ? c1 / c2 : 0), w1, w2, (w2 > 0 ? w1 / w2 : 0),
+            div(c2, ph(row, "osd", "cold", "total")), div(w2, ph(row, "osd", "warm", "total"))
+    }
+    printf "\n(refinement section wall time %d s)\n", elapsed
+}
