@@ -144,6 +144,11 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
         lineno++;
         char *hash = strchr(line, '#');
         if (hash) *hash = 0;
+        /* Trailing blanks and the line end (LF or CRLF) are not content. */
+        size_t len = strlen(line);
+        while (len && (line[len - 1] == '\n' || line[len - 1] == '\r' || line[len - 1] == ' ' ||
+                       line[len - 1] == '\t'))
+            line[--len] = 0;
         char *s = line;
         while (*s == ' ' || *s == '\t' || *s == '\r' || *s == '\n') s++;
         if (!*s) continue;
@@ -154,7 +159,7 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
             break;
         }
         unsigned long long idx = strtoull(s, &end, 10);
-        if (errno || end == s || (*end != ' ' && *end != '\t')) {
+        if (errno || end == s || (*end && *end != ' ' && *end != '\t')) {
             status = ss_cli_fail(cmd, "%s:%lu: expected 'vertex_index p', got '%.40s'", path, lineno, s);
             break;
         }

@@ -13,6 +13,7 @@
 #include "check.h"
 #include "subshade.h"
 #include "subshade/io.h"
+#include "support/cli_run.h"
 #include "support/shade_shapes.h"
 
 #include <stdint.h>
@@ -647,6 +648,274 @@ SS_TEST(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded)
     ss_mesh_free(&m);
 }
 
+/* ---- options: threads, p ---------------------------------------------------- */
+
+static int same_doubles(const double *a, const double *b, size_t n)
+{
+    if (!a || !b) return a == b;
+    return memcmp(a, b, n * sizeof *a) == 0;
+}
+
+static int same_result(const ss_shade_result *a, const ss_shade_result *b)
+{
+    size_t n = a->num_vertices;
+    int same = a->num_vertices == b->num_vertices && same_doubles(a->positions, b->positions, 3 * n) &&
+               same_doubles(a->limit_normals, b->limit_normals, 3 * n) &&
+               same_doubles(a->subdiv_normals, b->subdiv_normals, 3 * n);
+    for (int k = 0; k < SS_NUM_APPROACHES && same; k++)
+        same = same_doubles(a->weight[k], b->weight[k], n) && same_doubles(a->blended[k], b->blended[k], 3 * n);
+    return same;
+}
+
+SS_TEST(results_are_bit_identical_for_any_thread_count)
+{
+    ss_mesh m = { 0 };
+    shs_fan(&m, SS_SCHEME_CATMARK, 5, 1, 0.0, 8, 0.3);
+    if (!validated(&m)) return;
+    for (int avg = 0; avg < 2; avg++) {
+        ss_shade_options o = { 0 };
+        o.levels = 4;
+        o.fields = SS_FIELD_ALL;
+        o.weights_level = SS_SHADE_LEVEL_AUTO;
+        o.average = (ss_shade_average)avg;
+        ss_shade_result one = { 0 }, many = { 0 };
+        o.threads = 1;
+        int ok = run_shade(&m, &o, &one);
+        o.threads = 3;
+        ok = run_shade(&m, &o, &many) && ok;
+        CHECK(ok && one.num_vertices > 3 * 4096, "mesh too small to split (%u vertices)", one.num_vertices);
+        CHECK(ok && same_result(&one, &many), "%s: 1 and 3 threads differ", avg ? "spherical" : "linear");
+        ss_shade_result_free(&one);
+        ss_shade_result_free(&many);
+    }
+    ss_mesh_free(&m);
+}
+
+SS_TEST(p_is_the_exponent_of_b_and_a_constant_p_array_equals_global_p)
+{
+    ss_mesh m = { 0 };
+    shs_fan(&m, SS_SCHEME_CATMARK, 6, 1, 0.0, 4, 0.3);
+    if (!validated(&m)) return;
+    ss_shade_options o = { 0 };
+    o.fields = SS_FIELD_A2 | SS_FIELD_A3 | SS_FIELD_A4;
+    ss_shade_result r1 = { 0 }, r2 = { 0 }, rv = { 0 }, rmix = { 0 };
+    int ok = run_shade(&m, &o, &r1);
+    o.p = 2.5;
+    ok = run_shade(&m, &o, &r2) && ok;
+    double *pv = malloc(m.num_vertices * sizeof *pv);
+    for (uint32_t v = 0; v < m.num_vertices; v++) pv[v] = 2.5;
+    o.p = 7.0; /* ignored where p_vertex gives every vertex's p */
+    o.p_vertex = pv;
+    ok = run_shade(&m, &o, &rv) && ok;
+    /* p = 0.5 at the EV, 3 everywhere else: b^p between the two powers. */
+    for (uint32_t v = 0; v < m.num_vertices; v++) pv[v] = v == 0 ? 0.5 : 3.0;
+    ok = run_shade(&m, &o, &rmix) && ok;
+    if (ok) {
+        uint32_t bad = 0, bad_mix = 0;
+        for (int a = SS_APPROACH_A2; a <= SS_APPROACH_A4; a++)
+            for (uint32_t v = 0; v < r1.num_vertices; v++) {
+                double b = r1.weight[a][v];
+                bad += fabs(r2.weight[a][v] - pow(b, 2.5)) > 1e-15;
+                bad += rv.weight[a][v] != r2.weight[a][v];
+                double lo = pow(b, 3.0), hi = pow(b, 0.5), x = rmix.weight[a][v];
+                bad_mix += !(x >= lo - 1e-15 && x <= hi + 1e-15);
+            }
+        CHECK(bad == 0, "%u weights are not b^p or differ between p = 2.5 and a p array of 2.5", bad);
+        CHECK(bad_mix == 0, "%u weights with a varying p lie outside [b^3, b^0.5]", bad_mix);
+        CHECK(same_doubles(rv.blended[SS_APPROACH_A4], r2.blended[SS_APPROACH_A4], 3 * (size_t)r2.num_vertices),
+              "n_B differs between p = 2.5 and a p array of 2.5");
+    }
+    free(pv);
+    ss_shade_result_free(&r1);
+    ss_shade_result_free(&r2);
+    ss_shade_result_free(&rv);
+    ss_shade_result_free(&rmix);
+    ss_mesh_free(&m);
+}
+
+/* ---- bad input ------------------------------------------------------------- */
+
+static void expect_error(const ss_mesh *m, const ss_shade_options *o, const char *what, const char *needle)
+{
+    ss_shade_result r = { 0 };
+    ss_error e = { 0 };
+    ss_result res = ss_shade(m, o, &r, NULL, &e);
+    CHECK(res == SS_ERR_ARG, "%s: result %d (%s), want SS_ERR_ARG", what, (int)res, e.message);
+    CHECK(strstr(e.message, needle) != NULL, "%s: message '%s' lacks '%s'", what, e.message, needle);
+    CHECK(r.positions == NULL && r.num_vertices == 0, "%s: result not left empty", what);
+}
+
+SS_TEST(library_rejects_bad_options_with_named_errors)
+{
+    ss_mesh m = { 0 }, cube = { 0 };
+    shs_fan(&m, SS_SCHEME_CATMARK, 5, 1, 0.0, 3, 0.3);
+    shs_cube(&cube, 1, 0.3);
+    if (!validated(&m) || !validated(&cube)) return;
+    ss_shade_options o = { 0 };
+    o.p = -1;
+    expect_error(&m, &o, "p < 0", "p = -1");
+    o.p = NAN;
+    expect_error(&m, &o, "p nan", "positive and finite");
+    o.p = INFINITY;
+    expect_error(&m, &o, "p inf", "positive and finite");
+    o.p = 1;
+    double *pv = malloc(m.num_vertices * sizeof *pv);
+    for (uint32_t v = 0; v < m.num_vertices; v++) pv[v] = 1.0;
+    pv[3] = 0.0;
+    o.p_vertex = pv;
+    expect_error(&m, &o, "p_vertex 0", "vertex 3");
+    pv[3] = NAN;
+    expect_error(&m, &o, "p_vertex nan", "vertex 3");
+    free(pv);
+    o.p_vertex = NULL;
+    o.levels = 3;
+    o.normals_level = 4;
+    expect_error(&m, &o, "normals level above L", "normals level 4");
+    o.normals_level = 0;
+    o.weights_level = 5;
+    expect_error(&m, &o, "weights level above L", "weights level 5");
+    o.weights_level = 0;
+    o.levels = SS_MAX_LEVEL + 1;
+    expect_error(&m, &o, "levels too high", "levels 13");
+    o.levels = 2;
+    o.fields = 1u << 9;
+    expect_error(&m, &o, "unknown field", "field");
+    o.fields = SS_FIELD_A3;
+    expect_error(&cube, &o, "A3 without separation", "lowest weights level that works is 1");
+    o.levels = SS_SHADE_NO_REFINEMENT;
+    expect_error(&cube, &o, "A3 without separation, no levels",
+                 "the lowest weights level that works is 1, which needs --levels 1");
+    /* auto: uses level 1 and says so. */
+    o.levels = 2;
+    o.weights_level = SS_SHADE_LEVEL_AUTO;
+    ss_shade_result r = { 0 };
+    ss_warnings w = { 0 };
+    ss_error e = { 0 };
+    CHECK(ss_shade(&cube, &o, &r, &w, &e) == SS_OK, "A3 auto: %s", e.message);
+    CHECK(r.weights_level[SS_APPROACH_A3] == 1, "A3 auto level %d", r.weights_level[SS_APPROACH_A3]);
+    int said = 0;
+    for (size_t i = 0; i < w.count; i++) said |= strstr(w.lines[i], "auto uses level 1") != NULL;
+    CHECK(said, "no warning names the auto level");
+    ss_warnings_free(&w);
+    ss_shade_result_free(&r);
+    ss_mesh_free(&m);
+    ss_mesh_free(&cube);
+}
+
+/* ---- the command ------------------------------------------------------------- */
+
+static int count_lines(const char *path, const char *prefix)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return -1;
+    char line[512];
+    int n = 0;
+    size_t k = strlen(prefix);
+    while (fgets(line, sizeof line, f)) n += strncmp(line, prefix, k) == 0;
+    fclose(f);
+    return n;
+}
+
+SS_TEST(cli_shade_writes_fields_and_exits_2_on_bad_input)
+{
+    const char *dir = cli_tmpdir();
+    if (!dir) SS_SKIP("no temporary directory");
+    char fan[512], cube[512], out[600], args[2048];
+    ss_mesh m = { 0 };
+    shs_fan(&m, SS_SCHEME_CATMARK, 5, 1, 0.0, 3, 0.3);
+    snprintf(fan, sizeof fan, "%s/fan.obj", dir);
+    CHECK(shs_write_obj(&m, fan) == 0, "cannot write %s", fan);
+    uint32_t nv0 = m.num_vertices;
+    ss_mesh_free(&m);
+    shs_cube(&m, 1, 0.3);
+    snprintf(cube, sizeof cube, "%s/cube.obj", dir);
+    CHECK(shs_write_obj(&m, cube) == 0, "cannot write %s", cube);
+    ss_mesh_free(&m);
+    cli_result r;
+
+    /* Success: OBJ with as many vn as v lines; PLY with the documented
+     * properties. */
+    snprintf(out, sizeof out, "%s/out.obj", dir);
+    snprintf(args, sizeof args, "shade '%s' -o '%s' --levels 2", fan, out);
+    cli_run(&r, args);
+    CHECK(r.status == 0, "shade OBJ: status %d: %s", r.status, r.err);
+    int nv = count_lines(out, "v "), nvn = count_lines(out, "vn ");
+    CHECK(nv > 0 && nv == nvn, "OBJ: %d v lines, %d vn lines", nv, nvn);
+    snprintf(out, sizeof out, "%s/out.ply", dir);
+    snprintf(args, sizeof args, "shade '%s' -o '%s' --levels 2 --all-fields --ascii --normals A3", fan, out);
+    cli_run(&r, args);
+    CHECK(r.status == 0, "shade PLY: status %d: %s", r.status, r.err);
+    static const char *const props[] = { "property float weight", "property float nl_x", "property float ns_z",
+                                         "property float a1_weight", "property float a3_y", "property float a4_weight" };
+    for (size_t i = 0; i < sizeof props / sizeof props[0]; i++)
+        CHECK(count_lines(out, props[i]) == 1, "PLY header lacks '%s'", props[i]);
+
+    /* p-file accepted. */
+    char pf_text[256];
+    snprintf(pf_text, sizeof pf_text, "# p per vertex\n0 2.0\n%u 0.5   # last vertex\n\n", nv0 - 1);
+    const char *pf = cli_write_file(dir, "ok.p", pf_text);
+    snprintf(args, sizeof args, "shade '%s' -o '%s/p.obj' --levels 1 --p-file '%s'", fan, dir, pf);
+    cli_run(&r, args);
+    CHECK(r.status == 0, "p-file: status %d: %s", r.status, r.err);
+
+    /* Bad input: exit status 2 and a message naming the problem. */
+    struct bad { const char *extra; const char *needle; } bads[] = {
+        { "--p 0", "--p must be a positive" },
+        { "--p -1", "--p must be a positive" },
+        { "--p nan", "--p must be a positive" },
+        { "--p inf", "--p must be a positive" },
+        { "--levels 2 --normals-level 3", "--normals-level 3 is above --levels 2" },
+        { "--levels 2 --weights-level 4", "--weights-level 4 is above --levels 2" },
+        { "--normals A5", "--normals must be" },
+        { "--average cubic", "--average must be" },
+        { "--weights-level x", "--weights-level must be" },
+    };
+    for (size_t i = 0; i < sizeof bads / sizeof bads[0]; i++) {
+        snprintf(args, sizeof args, "shade '%s' -o '%s/bad.obj' %s", fan, dir, bads[i].extra);
+        cli_run(&r, args);
+        CHECK(r.status == 2, "'%s': status %d", bads[i].extra, r.status);
+        CHECK(strstr(r.err, bads[i].needle) != NULL, "'%s': stderr '%s' lacks '%s'", bads[i].extra, r.err,
+              bads[i].needle);
+    }
+    snprintf(args, sizeof args, "shade '%s' -o '%s/bad.obj' --normals A3 --levels 2", cube, dir);
+    cli_run(&r, args);
+    CHECK(r.status == 2 && strstr(r.err, "lowest weights level that works is 1"),
+          "A3 without separation: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "shade '%s' -o '%s/auto.obj' --normals A3 --levels 2 --weights-level auto", cube, dir);
+    cli_run(&r, args);
+    CHECK(r.status == 0 && strstr(r.err, "auto uses level 1"), "A3 auto: status %d: %s", r.status, r.err);
+
+    struct badp { const char *text; const char *needle; } badps[] = {
+        { "0 1\nx 2\n", "bad1.p:2: expected 'vertex_index p'" },
+        { "# c\n\n1\n", "bad2.p:3: missing p" },
+        { "1 0\n", "bad3.p:1: p = 0 for vertex 1 must be positive" },
+        { "1 2 3\n", "bad4.p:1: unexpected" },
+        { "99999 2\n", "bad5.p:1: vertex 99999 out of range" },
+        { "1 2\n1 3\n", "bad6.p:2: vertex 1 already given on line 1" },
+        { "2 nan\n", "bad7.p:1: p = nan" },
+    };
+    for (size_t i = 0; i < sizeof badps / sizeof badps[0]; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "bad%zu.p", i + 1);
+        const char *path = cli_write_file(dir, name, badps[i].text);
+        snprintf(args, sizeof args, "shade '%s' -o '%s/bad.obj' --p-file '%s'", fan, dir, path);
+        cli_run(&r, args);
+        CHECK(r.status == 2, "p-file %s: status %d", name, r.status);
+        CHECK(strstr(r.err, badps[i].needle) != NULL, "p-file %s: stderr '%s' lacks '%s'", name, r.err,
+              badps[i].needle);
+    }
+    snprintf(args, sizeof args, "shade '%s' -o '%s/bad.obj' --p-file '%s/missing.p'", fan, dir, dir);
+    cli_run(&r, args);
+    CHECK(r.status == 2 && strstr(r.err, "missing.p"), "missing p-file: status %d: %s", r.status, r.err);
+    /* Nothing half-written under the failing runs' output name. */
+    char bad_out[600];
+    snprintf(bad_out, sizeof bad_out, "%s/bad.obj", dir);
+    struct stat st;
+    CHECK(stat(bad_out, &st) != 0, "a failing run left %s behind", bad_out);
+    snprintf(args, sizeof args, "rm -rf '%s'", dir);
+    CHECK(system(args) == 0, "cannot clean %s", dir);
+}
+
 int main(void)
 {
     SS_RUN(a3_a4_b_is_one_and_nB_is_nS_at_every_extraordinary_point);
@@ -658,5 +927,9 @@ int main(void)
     SS_RUN(normals_are_unit_finite_and_on_the_winding_side);
     SS_RUN(a_flat_mesh_has_every_normal_exactly_up);
     SS_RUN(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded);
+    SS_RUN(results_are_bit_identical_for_any_thread_count);
+    SS_RUN(p_is_the_exponent_of_b_and_a_constant_p_array_equals_global_p);
+    SS_RUN(library_rejects_bad_options_with_named_errors);
+    SS_RUN(cli_shade_writes_fields_and_exits_2_on_bad_input);
     SS_TEST_EXIT();
 }
