@@ -130,7 +130,7 @@ static void expect_failure(const char *args_fmt, const char *needle, const char 
 SS_TEST(bad_input_fails_with_status_2_and_no_output)
 {
     expect_failure("subdivide '%s' -o '%s' --scheme loop", "Loop subdivision needs triangles", "a.obj");
-    expect_failure("subdivide '%s' -o '%s' --scheme loop", "cube.obj:9", "a.obj");
+    expect_failure("subdivide '%s' -o '%s' --scheme loop", "cube.obj:10", "a.obj");
     expect_failure("subdivide '%s' -o '%s' --levels 13", "--levels must be", "a.obj");
     expect_failure("subdivide '%s' -o '%s' --levels two", "--levels must be", "a.obj");
     expect_failure("subdivide '%s' -o '%s' --levels 3 --max-memory 1K", "memory budget", "a.obj");
