@@ -8,6 +8,8 @@
 
 #include <png.h>
 
+#include "cli_run.h"
+
 #include <errno.h>
 #include <stdint.h>
 #include <unistd.h>
@@ -606,6 +608,57 @@ SS_TEST(sheet_has_labelled_cells)
     ss_image_free(&sh);
 }
 
+/* The commands: a cube with a valence-3 EV at every corner, drawn by
+ * `render` and `compare`; bad options exit 2 with a message naming them,
+ * and no output file is left behind. */
+SS_TEST(render_and_compare_commands)
+{
+    const char *dir = cli_tmpdir();
+    CHECK(dir != NULL, "no temporary directory");
+    if (!dir) return;
+    char d[128], mesh[256], args[1024], outp[256];
+    snprintf(d, sizeof d, "%s", dir);
+    snprintf(mesh, sizeof mesh, "%s", cli_write_file(d, "cube.obj",
+             "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+             "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"));
+    cli_result r;
+    snprintf(outp, sizeof outp, "%s/a.png", d);
+    snprintf(args, sizeof args, "render %s -o %s --mode ev --wire control --size 160x120 --levels 2", mesh, outp);
+    CHECK(cli_run(&r, args) == 0, "render: status %d: %s", r.status, r.err);
+    ss_image im = { 0 };
+    ss_error err;
+    CHECK(ss_png_read(&im, outp, &err) == SS_OK && im.width == 160 && im.height == 120,
+          "render output: %s (%ux%u)", err.message, im.width, im.height);
+    ss_image_free(&im);
+    snprintf(outp, sizeof outp, "%s/s.png", d);
+    snprintf(args, sizeof args, "compare %s -o %s --fields nL,A4 --modes shaded,reflection --sweep p=1,2 "
+             "--size 100x100 --levels 2", mesh, outp);
+    CHECK(cli_run(&r, args) == 0, "compare: status %d: %s", r.status, r.err);
+    CHECK(strstr(r.out, "6 cells") != NULL, "compare: %s", r.out);
+    CHECK(ss_png_read(&im, outp, &err) == SS_OK && im.width > 300 && im.height > 200, "sheet: %s", err.message);
+    ss_image_free(&im);
+
+    static const char *const bad[][2] = {
+        { "--size 0x100", "--size" },
+        { "--mode zebra", "zebra" },
+        { "--samples 3", "square" },
+        { "--stripes 0", "--stripes" },
+        { "--view 10", "--view" },
+        { "--wire all", "--wire" },
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(outp, sizeof outp, "%s/bad%zu.png", d, i);
+        snprintf(args, sizeof args, "render %s -o %s --levels 1 %s", mesh, outp, bad[i][0]);
+        CHECK(cli_run(&r, args) == 2 && strstr(r.err, bad[i][1]), "'%s': status %d, '%s'", bad[i][0],
+              r.status, r.err);
+        CHECK(access(outp, F_OK) != 0, "'%s' left %s behind", bad[i][0], outp);
+    }
+    snprintf(args, sizeof args, "render %s -o /nonexistent-dir/a.png --levels 1", mesh);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "/nonexistent-dir/a.png"), "unwritable: %d '%s'", r.status, r.err);
+    snprintf(args, sizeof args, "compare %s -o %s/c.png --fields nL,B7", mesh, d);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "B7"), "bad field: %d '%s'", r.status, r.err);
+}
+
 int main(void)
 {
     SS_RUN(convex_mesh_covers_its_silhouette);
@@ -617,5 +670,6 @@ int main(void)
     SS_RUN(bad_options_give_clear_errors);
     SS_RUN(angle_mode_maps_the_angle_between_fields);
     SS_RUN(sheet_has_labelled_cells);
+    SS_RUN(render_and_compare_commands);
     SS_TEST_EXIT();
 }

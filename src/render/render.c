@@ -206,7 +206,7 @@ static void colour_range(rs_ctx *c)
     size_t n = (size_t)c->SW * c->SH;
     for (size_t i = 0; i < n; i++)
         if (c->ids[i] != UINT32_MAX && c->sval[i] > m) m = c->sval[i];
-    if (m <= 0) { c->range_hi = 1; return; }
+    if (m < 1e-9) return; /* the fields agree: keep [0, 1] */
     double p = pow(10, floor(log10(m))), steps[4] = { 1, 2, 5, 10 };
     for (int i = 0; i < 4; i++)
         if (steps[i] * p >= m * (1 - 1e-9)) { c->range_hi = steps[i] * p; break; }

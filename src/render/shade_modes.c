@@ -124,8 +124,11 @@ static void task_shade(void *ctx, uint32_t band)
                 interp_dir(c, sc->normals2, tv, b, n2);
                 /* Not flipped on back faces: the angle between the two
                  * fields is the same either way. */
-                double cs = dot3(n1, n2);
-                s = acos(cs > 1 ? 1 : cs < -1 ? -1 : cs) * 180 / PI;
+                double cr[3] = { n1[1] * n2[2] - n1[2] * n2[1], n1[2] * n2[0] - n1[0] * n2[2],
+                                 n1[0] * n2[1] - n1[1] * n2[0] };
+                /* atan2(|n1 x n2|, n1.n2): accurate for tiny angles, where
+                 * acos(n1.n2) would return rounding noise. */
+                s = atan2(sqrt(dot3(cr, cr)), dot3(n1, n2)) * 180 / PI;
                 L[0] = L[1] = L[2] = lf;
                 break;
             }
@@ -245,11 +248,22 @@ ss_result rs_colorbar(rs_ctx *c, ss_image *img, ss_error *err)
     if (!title) title = c->o.mode == SS_RENDER_WEIGHTS ? "b^p" : "angle (\xc2\xb0)";
     double fs = c->H / 40.0;
     if (fs < 10) fs = 10;
-    int strip_x = (int)(c->vp_cx + c->vp_half * 1.0);
+    ss_result r;
+    /* Widest tick label, so the bar can sit where every label fits. */
+    int lw = 0;
+    for (int i = 0; i <= 4; i++) {
+        char buf[32];
+        int w = 0;
+        fmt_tick(buf, sizeof buf, c->range_lo + (c->range_hi - c->range_lo) * i / 4.0);
+        if ((r = ss_text_measure(buf, fs, c->o.font_path, &w, NULL, NULL, err)) != SS_OK) return r;
+        if (w > lw) lw = w;
+    }
+    int strip_x = (int)(c->vp_cx + c->vp_half);
     int avail = (int)c->W - strip_x;
     int bw = (int)(fs * 1.1), bh = (int)(c->H * 0.5);
     int bx = strip_x + (int)(avail * 0.12), by = (int)((c->H - bh) / 2);
-    if (bx + bw >= (int)c->W) bx = (int)c->W - bw - 1;
+    int right = bx + bw + bw / 3 + (int)(fs * 0.3) + lw + 2;
+    if (right > (int)c->W) bx -= right - (int)c->W;
     if (bx < 0) bx = 0;
     for (int yy = 0; yy < bh; yy++) {
         double m[3];
@@ -275,7 +289,6 @@ ss_result rs_colorbar(rs_ctx *c, ss_image *img, ss_error *err)
             if (X >= 0 && Y >= 0 && X < (int)c->W && Y < (int)c->H)
                 memcpy(img->rgb + 3 * ((size_t)Y * c->W + X), ink, 3);
         }
-    ss_result r;
     for (int i = 0; i <= 4; i++) {
         double v = c->range_lo + (c->range_hi - c->range_lo) * i / 4.0;
         char buf[32];

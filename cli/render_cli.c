@@ -1,0 +1,305 @@
+/* Picture options and scenes from shading results (see render_cli.h). */
+#include "render_cli.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char ss_render_cli_help[] =
+    "  --wire control|refined       draw the control net or the level-L edges\n"
+    "  --view AZ,EL                 azimuth, elevation in degrees (default 30,20)\n"
+    "  --zoom Z                     magnification (default 1)\n"
+    "  --size WxH                   image size in pixels\n"
+    "  --samples N                  samples per pixel: 1, 4, 9, ... 64 (default 4)\n"
+    "  --stripes N                  isophote / reflection bands, 1..1000 (default 16)\n"
+    "  --stripe-dir X,Y,Z           reflection lines' direction, camera coordinates (default 0,1,0)\n"
+    "  --light-dir X,Y,Z            isophote light, camera coordinates (default 0.3,0.45,1)\n"
+    "  --color R,G,B                material colour, sRGB 0..1 (default 0.78,0.78,0.76)\n"
+    "  --range LO,HI                colour-map range of weights / angle images\n"
+    "  --no-colorbar                no colour bar on weights / angle images\n"
+    "  --ortho                      orthographic camera (default perspective)\n"
+    "  --fov DEG                    perspective field of view, degrees (default 30)\n"
+    "  --threads N                  threads, 1..64 (default: all processors for drawing)\n";
+
+void ss_render_cli_init(ss_render_cli *c) { memset(c, 0, sizeof *c); }
+
+/* "a,b,c" with exactly n finite numbers in [lo, hi]; 0 on success. */
+static int parse_list(const char *s, int n, double lo, double hi, double *out)
+{
+    char buf[256];
+    if (strlen(s) >= sizeof buf) return -1;
+    memcpy(buf, s, strlen(s) + 1);
+    char *p = buf;
+    for (int i = 0; i < n; i++) {
+        char *comma = strchr(p, ',');
+        if ((comma != NULL) != (i < n - 1)) return -1;
+        if (comma) *comma = 0;
+        if (ss_cli_parse_double(p, lo, hi, &out[i])) return -1;
+        p = comma + 1;
+    }
+    return 0;
+}
+
+int ss_render_cli_parse(ss_render_cli *c, const char *cmd, int argc, char **argv, int *i)
+{
+    const char *a = argv[*i], *v;
+    ss_render_options *o = &c->ro;
+    double t[3];
+    long n;
+#define VALUE() do { if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1; } while (0)
+    if (!strcmp(a, "--threads")) {
+        if (*i + 1 < argc && !ss_cli_parse_int(argv[*i + 1], 1, 64, &n)) c->threads = n;
+        return 0; /* the shading parser consumes it and reports bad values */
+    }
+    if (!strcmp(a, "--weights-level")) { c->weights_level_given = 1; return 0; }
+    if (!strcmp(a, "--wire")) {
+        VALUE();
+        if (!strcmp(v, "control")) c->wire = SS_WIRE_CONTROL;
+        else if (!strcmp(v, "refined")) c->wire = SS_WIRE_REFINED;
+        else { ss_cli_fail(cmd, "--wire must be control or refined (got '%s')", v); return -1; }
+    } else if (!strcmp(a, "--view")) {
+        VALUE();
+        if (parse_list(v, 2, -1e6, 1e6, t) || t[1] < -90 || t[1] > 90) {
+            ss_cli_fail(cmd, "--view must be AZ,EL in degrees with EL in -90..90 (got '%s')", v);
+            return -1;
+        }
+        o->view_given = 1;
+        o->view_az_deg = t[0];
+        o->view_el_deg = t[1];
+    } else if (!strcmp(a, "--zoom")) {
+        VALUE();
+        if (ss_cli_parse_double(v, 1e-6, 1e6, &o->zoom)) {
+            ss_cli_fail(cmd, "--zoom must be a number in (0, 1e6] (got '%s')", v);
+            return -1;
+        }
+    } else if (!strcmp(a, "--size")) {
+        VALUE();
+        char buf[64], *x;
+        long w, h;
+        snprintf(buf, sizeof buf, "%s", v);
+        x = strchr(buf, 'x');
+        if (x) *x = 0;
+        if (!x || ss_cli_parse_int(buf, 1, SS_IMAGE_MAX_SIZE, &w) ||
+            ss_cli_parse_int(x + 1, 1, SS_IMAGE_MAX_SIZE, &h)) {
+            ss_cli_fail(cmd, "--size must be WxH with each side 1..%u pixels (got '%s')",
+                        SS_IMAGE_MAX_SIZE, v);
+            return -1;
+        }
+        o->width = (uint32_t)w;
+        o->height = (uint32_t)h;
+    } else if (!strcmp(a, "--samples")) {
+        VALUE();
+        if (ss_cli_parse_int(v, 1, SS_RENDER_MAX_SAMPLES, &n)) {
+            ss_cli_fail(cmd, "--samples must be a square number 1, 4, 9, ... %u (got '%s')",
+                        SS_RENDER_MAX_SAMPLES, v);
+            return -1;
+        }
+        o->samples = (uint32_t)n; /* squareness is checked by ss_render */
+    } else if (!strcmp(a, "--stripes")) {
+        VALUE();
+        if (ss_cli_parse_int(v, 1, SS_RENDER_MAX_STRIPES, &n)) {
+            ss_cli_fail(cmd, "--stripes must be a whole number 1..%u (got '%s')", SS_RENDER_MAX_STRIPES, v);
+            return -1;
+        }
+        o->stripes = (uint32_t)n;
+    } else if (!strcmp(a, "--stripe-dir") || !strcmp(a, "--light-dir")) {
+        VALUE();
+        if (parse_list(v, 3, -1e6, 1e6, t) || (t[0] == 0 && t[1] == 0 && t[2] == 0)) {
+            ss_cli_fail(cmd, "%s must be X,Y,Z, not all zero (got '%s')", a, v);
+            return -1;
+        }
+        memcpy(!strcmp(a, "--stripe-dir") ? o->stripe_dir : o->light_dir, t, sizeof t);
+    } else if (!strcmp(a, "--color")) {
+        VALUE();
+        if (parse_list(v, 3, 0, 1, t)) {
+            ss_cli_fail(cmd, "--color must be R,G,B with each in 0..1 (got '%s')", v);
+            return -1;
+        }
+        for (int k = 0; k < 3; k++) o->color[k] = t[k] > 0 ? t[k] : 1e-4; /* 0,0,0 means default */
+    } else if (!strcmp(a, "--range")) {
+        VALUE();
+        if (parse_list(v, 2, -1e12, 1e12, t) || !(t[0] < t[1])) {
+            ss_cli_fail(cmd, "--range must be LO,HI with LO < HI (got '%s')", v);
+            return -1;
+        }
+        o->scalar_min = t[0];
+        o->scalar_max = t[1];
+    } else if (!strcmp(a, "--fov")) {
+        VALUE();
+        if (ss_cli_parse_double(v, 0.2, 169, &o->fov_deg)) {
+            ss_cli_fail(cmd, "--fov must be 0.2..169 degrees (got '%s')", v);
+            return -1;
+        }
+    } else if (!strcmp(a, "--no-colorbar")) {
+        o->no_colorbar = 1;
+    } else if (!strcmp(a, "--ortho")) {
+        o->ortho = 1;
+    } else {
+        return 0;
+    }
+#undef VALUE
+    return 1;
+}
+
+void ss_render_cli_apply(ss_render_cli *c, ss_shade_cli *sc)
+{
+    if (c->threads > 0) {
+        sc->opts.threads = (int)c->threads;
+        c->ro.threads = (uint32_t)c->threads;
+    }
+    /* Without --weights-level, A3 uses the lowest level where its EVs are
+     * separated (the others are unaffected: their auto level is 0). */
+    if (!c->weights_level_given) sc->opts.weights_level = SS_SHADE_LEVEL_AUTO;
+}
+
+int ss_cli_field_parse(const char *name)
+{
+    static const char *const names[] = { "nL", "nS", "A1", "A2", "A3", "A4" };
+    for (int i = 0; i < 6; i++)
+        if (!strcmp(name, names[i])) return i - 2;
+    return -100;
+}
+
+unsigned ss_cli_field_bit(int field)
+{
+    if (field == SS_SHADE_CLI_NL) return SS_FIELD_NL;
+    if (field == SS_SHADE_CLI_NS) return SS_FIELD_NS;
+    return SS_FIELD_APPROACH(field);
+}
+
+const double *ss_cli_field_normals(const ss_shade_result *r, int field)
+{
+    if (field == SS_SHADE_CLI_NL) return r->limit_normals;
+    if (field == SS_SHADE_CLI_NS) return r->subdiv_normals;
+    if (field >= 0 && field < SS_NUM_APPROACHES) return r->blended[field];
+    return NULL;
+}
+
+const char *ss_cli_field_label(int field)
+{
+    static const char *const labels[] = { "n_L", "n_S", "A_1", "A_2", "A_3", "A_4" };
+    return field >= -2 && field < SS_NUM_APPROACHES ? labels[field + 2] : "?";
+}
+
+void ss_cli_escape_markup(const char *s, char *buf, size_t n)
+{
+    size_t o = 0;
+    for (; *s && o + 2 < n; s++) {
+        if (*s == '_' || *s == '^' || *s == '\\') buf[o++] = '\\';
+        buf[o++] = *s;
+    }
+    buf[o] = 0;
+}
+
+ss_result ss_scene_build_fields(ss_scene_build *b, const ss_shade_result *r, int field, int field2,
+                                ss_error *err)
+{
+    ss_scene *s = &b->scene;
+    s->normals = ss_cli_field_normals(r, field);
+    if (!s->normals)
+        return ss_error_set(err, SS_ERR_ARG, "field %s was not computed", ss_cli_field_label(field));
+    s->normals2 = NULL;
+    if (field2 >= -2) {
+        s->normals2 = ss_cli_field_normals(r, field2);
+        if (!s->normals2)
+            return ss_error_set(err, SS_ERR_ARG, "field %s was not computed", ss_cli_field_label(field2));
+    }
+    if (field >= 0) {
+        s->scalars = r->weight[field];
+    } else {
+        if (!b->scalars) {
+            b->scalars = malloc(sizeof *b->scalars * (r->num_vertices ? r->num_vertices : 1));
+            if (!b->scalars) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        }
+        /* n_L is n_B with b^p = 0 everywhere, n_S with b^p = 1. */
+        for (uint32_t v = 0; v < r->num_vertices; v++) b->scalars[v] = field == SS_SHADE_CLI_NS;
+        s->scalars = b->scalars;
+    }
+    return SS_OK;
+}
+
+ss_result ss_scene_build_make(ss_scene_build *b, const ss_mesh *control, const ss_shade_result *r,
+                              int field, int field2, int wire, int marks, ss_error *err)
+{
+    ss_scene *s = &b->scene;
+    memset(s, 0, sizeof *s);
+    s->num_vertices = r->num_vertices;
+    s->positions = r->positions;
+    s->num_faces = r->num_faces;
+    s->face_start = r->face_start;
+    s->face_verts = r->face_verts;
+    ss_result res = ss_scene_build_fields(b, r, field, field2, err);
+    if (res != SS_OK) return res;
+    if (wire == SS_WIRE_CONTROL) {
+        if ((res = ss_topology_build(&b->wire_top, control, err)) != SS_OK) return res;
+        s->num_wire_edges = b->wire_top.num_edges;
+        s->wire_edges = b->wire_top.edge_verts;
+        s->num_wire_vertices = control->num_vertices;
+        s->wire_vertices = control->positions;
+    } else if (wire == SS_WIRE_REFINED) {
+        /* A view of the level-L faces as a mesh, for its edge list. */
+        ss_mesh view;
+        memset(&view, 0, sizeof view);
+        view.num_vertices = r->num_vertices;
+        view.num_faces = r->num_faces;
+        view.positions = r->positions;
+        view.face_start = r->face_start;
+        view.face_verts = r->face_verts;
+        if ((res = ss_topology_build(&b->wire_top, &view, err)) != SS_OK) return res;
+        s->num_wire_edges = b->wire_top.num_edges;
+        s->wire_edges = b->wire_top.edge_verts;
+    }
+    if (marks) {
+        if ((res = ss_topology_build(&b->ev_top, control, err)) != SS_OK) return res;
+        ss_topology_mark_extraordinary(&b->ev_top, r->scheme);
+        uint32_t n = 0;
+        for (uint32_t v = 0; v < b->ev_top.num_vertices; v++)
+            n += (b->ev_top.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
+        b->mark_points = malloc(sizeof *b->mark_points * 3 * (n ? n : 1));
+        b->mark_labels = calloc(n ? n : 1, sizeof *b->mark_labels);
+        if (!b->mark_points || !b->mark_labels) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        for (uint32_t v = 0; v < b->ev_top.num_vertices; v++) {
+            if (!(b->ev_top.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) || v >= r->num_vertices) continue;
+            uint32_t k = b->num_marks;
+            memcpy(b->mark_points + 3 * (size_t)k, r->positions + 3 * (size_t)v, 3 * sizeof(double));
+            b->mark_labels[k] = malloc(16);
+            if (!b->mark_labels[k]) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+            snprintf(b->mark_labels[k], 16, "%u", ss_valence(&b->ev_top, v));
+            b->num_marks++;
+        }
+        s->num_marks = b->num_marks;
+        s->mark_points = b->mark_points;
+        s->mark_labels = (const char *const *)b->mark_labels;
+    }
+    return SS_OK;
+}
+
+void ss_scene_build_free(ss_scene_build *b)
+{
+    free(b->scalars);
+    ss_topology_free(&b->wire_top);
+    ss_topology_free(&b->ev_top);
+    for (uint32_t i = 0; i < b->num_marks; i++) free(b->mark_labels[i]);
+    free(b->mark_labels);
+    free(b->mark_points);
+    memset(b, 0, sizeof *b);
+}
+
+double ss_cli_angle_range(const double *n1, const double *n2, uint32_t nv)
+{
+    double m = 0;
+    for (uint32_t v = 0; v < nv; v++) {
+        const double *a = n1 + 3 * (size_t)v, *b = n2 + 3 * (size_t)v;
+        double c[3] = { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+        double ang = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
+                           a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) * (180 / 3.14159265358979323846);
+        if (ang > m) m = ang;
+    }
+    if (m < 1e-9) return 1;
+    double p = pow(10, floor(log10(m)));
+    static const double steps[4] = { 1, 2, 5, 10 };
+    for (int i = 0; i < 4; i++)
+        if (steps[i] * p >= m * (1 - 1e-9)) return steps[i] * p;
+    return 10 * p;
+}
