@@ -21,14 +21,14 @@ static const char usage_head[] =
     "  --ascii                      PLY as text (default binary little endian)\n"
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n";
 
-/* PLY property list for --all-fields: 3 + 3 + 4 * 4 entries. */
-enum { MAX_PROPS = 22 };
+/* PLY property list for --all-fields: weight, then 3 + 3 + 4 * 4 entries. */
+enum { MAX_PROPS = 1 + 3 + 3 + 4 * 4 };
 
 static int add_props(ss_vertex_property *p, int n, const char *prefix, const double *xyz, const double *w)
 {
     static char names[MAX_PROPS][16];
     static const char *const axes[3] = { "x", "y", "z" };
-    for (int d = 0; d < 3 && xyz; d++) {
+    for (int d = 0; d < 3 && xyz && n < MAX_PROPS; d++) {
         snprintf(names[n], sizeof names[n], "%s_%s", prefix, axes[d]);
         p[n].name = names[n];
         p[n].data = xyz + d;
@@ -36,7 +36,7 @@ static int add_props(ss_vertex_property *p, int n, const char *prefix, const dou
         p[n].stride = 3;
         n++;
     }
-    if (w) {
+    if (w && n < MAX_PROPS) {
         snprintf(names[n], sizeof names[n], "%s_weight", prefix);
         p[n].name = names[n];
         p[n].data = w;
