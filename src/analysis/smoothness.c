@@ -167,6 +167,17 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
     if (!(o.tol > 0.0) || !isfinite(o.tol))
         return ss_error_set(err, SS_ERR_ARG, "smoothness: tolerance %g is not positive", o.tol);
 
+    /* The shading options ss_shade would refuse, checked up front so that a
+     * mesh without extraordinary vertices gets the same answer. */
+    if (o.shade.p != 0.0 && !(o.shade.p > 0.0 && isfinite(o.shade.p)))
+        return ss_error_set(err, SS_ERR_ARG, "smoothness: p = %g is not positive and finite", o.shade.p);
+    if (o.shade.normals_level < 0 || o.shade.normals_level > o.from)
+        return ss_error_set(err, SS_ERR_ARG, "smoothness: normals level %d outside 0..%d (the first "
+                            "level measured)", o.shade.normals_level, o.from);
+    if (o.shade.weights_level != SS_SHADE_LEVEL_AUTO &&
+        (o.shade.weights_level < 0 || o.shade.weights_level > o.from))
+        return ss_error_set(err, SS_ERR_ARG, "smoothness: weights level %d outside 0..%d (the first "
+                            "level measured) or auto", o.shade.weights_level, o.from);
     ss_scheme scheme = o.shade.scheme;
     int fit = fit_levels(mesh, scheme, o.to, o.max_bytes);
     if (fit < o.to) {
