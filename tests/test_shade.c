@@ -603,7 +603,7 @@ SS_TEST(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded)
     ss_mesh m = { 0 };
     shs_fan(&m, SS_SCHEME_CATMARK, n, 1, 0.0, 2, 0.5);
     if (!validated(&m)) return;
-    double q[4][L1 + 1];
+    double q[4][L1 + 1], slope[L1 + 1];
     const char *names[4] = { "n_L", "n_S", "n_B A3", "n_B A4" };
     for (int L = L0; L <= L1; L++) {
         ss_shade_options o = { 0 };
@@ -616,6 +616,16 @@ SS_TEST(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded)
         q[1][L] = quotient(&r, r.subdiv_normals, 0);
         q[2][L] = quotient(&r, r.blended[SS_APPROACH_A3], 0);
         q[3][L] = quotient(&r, r.blended[SS_APPROACH_A4], 0);
+        /* grad b = 0 at the EP: A3's (1 - b) / distance over the EP's
+         * neighbours shrinks with the level (by about mu / lambda). */
+        uint32_t nb[64];
+        int k = neighbours(&r, 0, nb, 64);
+        slope[L] = 0;
+        for (int i = 0; i < k; i++) {
+            double d = dist3(r.positions, r.positions + 3 * nb[i]);
+            double sl = (1.0 - r.weight[SS_APPROACH_A3][nb[i]]) / d;
+            if (sl > slope[L]) slope[L] = sl;
+        }
         ss_shade_result_free(&r);
     }
     printf("  CC n=8: lambda %.6f, mu %.6f, mu/lambda^2 %.6f\n", lambda, mu, ratio);
@@ -626,6 +636,12 @@ SS_TEST(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded)
         for (int L = L0 + 1; L <= L1; L++) printf(" %.4f", q[f][L] / q[f][L - 1]);
         printf("\n");
     }
+    printf("  A3 (1 - b)/distance at the EP, levels %d..%d:", L0, L1);
+    for (int L = L0; L <= L1; L++) printf(" %.5g", slope[L]);
+    printf("   (mu/lambda = %.4f)\n", mu / lambda);
+    for (int L = L0 + 1; L <= L1; L++)
+        CHECK(slope[L] < slope[L - 1] && slope[L] > 0, "A3 slope does not shrink at level %d", L);
+    CHECK(slope[L1] < 0.6 * slope[L0], "A3 slope %g -> %g: gradient does not vanish", slope[L0], slope[L1]);
     /* n_L: grows every level, the factor rising towards mu/lambda^2. */
     for (int L = L0 + 1; L <= L1; L++) {
         double fac = q[0][L] / q[0][L - 1];
