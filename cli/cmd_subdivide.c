@@ -21,7 +21,7 @@ static const char *const usage_text =
     "  --max-memory SIZE           refuse jobs estimated above SIZE bytes (K, M, G suffixes;\n"
     "                              default half the physical memory)\n"
     "  --fix-orientation           flip faces so orientation agrees instead of failing\n"
-    "  --threads N                 threads for data interpolation and limit (default 1)\n"
+    "  --threads N                 threads for refinement and limit evaluation (default 1)\n"
     "  --timings                   print the time of each phase and the peak memory to stderr\n";
 
 static double now_seconds(void)
@@ -162,7 +162,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     wm.face_start = top->face_start;
     wm.face_verts = top->face_verts;
     if (limit) {
-        r = ss_limit_stencils_build(&ls, top, ropts.scheme, boundary, &err);
+        r = ss_limit_stencils_build_threaded(&ls, top, ropts.scheme, boundary, (int)threads, &err);
         if (r != SS_OK) {
             if (ref.levels == 0 && r == SS_ERR_SCHEME)
                 status = ss_cli_fail(cmd, "--limit at level 0 needs an all-quad mesh for Catmull-Clark: use "

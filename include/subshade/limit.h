@@ -31,6 +31,10 @@ typedef struct ss_limit_stencils {
  * for Loop).  ls must be zero-initialised or freed. */
 ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t,
                                   ss_scheme scheme, ss_boundary boundary, ss_error *err);
+/* The same, filling the tables with up to `threads` threads (bit-identical
+ * result for any count). */
+ss_result ss_limit_stencils_build_threaded(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
+                                           ss_boundary boundary, int threads, ss_error *err);
 void      ss_limit_stencils_free(ss_limit_stencils *ls);
 
 /* Limit positions, tangents and unit normals of 3-d points.

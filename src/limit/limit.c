@@ -92,8 +92,53 @@ typedef struct limit_cached {
     uint16_t *kept;
 } limit_cached;
 
+static uint32_t limit_key(const ss_topology *t, uint32_t v, ss_boundary boundary)
+{
+    uint8_t fl = t->vert_flags[v];
+    if (fl & SS_VFLAG_UNUSED) return 0;
+    return 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
+           ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
+}
+
+typedef struct limit_fill_ctx {
+    const ss_topology *t;
+    int cc;
+    ss_boundary boundary;
+    const limit_cached *cache;
+    ss_stencils *pos;
+    uint32_t maxk;
+    int failed;
+} limit_fill_ctx;
+
+static void limit_fill(void *ctx, uint32_t begin, uint32_t end)
+{
+    limit_fill_ctx *c = ctx;
+    uint32_t *idx = malloc((2 * (size_t)c->maxk + 2) * sizeof *idx);
+    if (!idx) {
+        c->failed = 1;
+        return;
+    }
+    for (uint32_t v = begin; v < end; v++) {
+        uint32_t *out = c->pos->index + c->pos->row_start[v];
+        if (c->t->vert_flags[v] & SS_VFLAG_UNUSED) {
+            out[0] = v;
+            continue;
+        }
+        const limit_cached *k = &c->cache[limit_key(c->t, v, c->boundary)];
+        limit_layout(c->t, v, c->cc, idx);
+        for (uint32_t i = 0; i < k->n; i++) out[i] = idx[k->kept[i]];
+    }
+    free(idx);
+}
+
 ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
                                   ss_boundary boundary, ss_error *err)
+{
+    return ss_limit_stencils_build_threaded(ls, t, scheme, boundary, 1, err);
+}
+
+ss_result ss_limit_stencils_build_threaded(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
+                                           ss_boundary boundary, int threads, ss_error *err)
 {
     memset(ls, 0, sizeof *ls);
     int cc = scheme == SS_SCHEME_CATMARK;
@@ -123,51 +168,47 @@ ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, s
     }
     lr.wu = lr.w + row_cap;
     lr.wv = lr.w + 2 * row_cap;
-    if ((r = ss_sb_init(&b[0], &ls->position, nv, nv, (size_t)nv * (cc ? 9 : 7), err)) != SS_OK) goto done;
+    if ((r = ss_sb_init(&b[0], &ls->position, nv, nv, 1, err)) != SS_OK) goto done;
     live = 1;
     if ((r = ss_sb_init_weights_only(&b[1], &ls->tangent_u, nv, nv, err)) != SS_OK) goto done;
     live = 2;
     if ((r = ss_sb_init_weights_only(&b[2], &ls->tangent_v, nv, nv, err)) != SS_OK) goto done;
     live = 3;
+    /* pass 1: each key's masks once; every row's length and weights */
     for (uint32_t v = 0; v < nv; v++) {
-        uint8_t fl = t->vert_flags[v];
-        if (fl & SS_VFLAG_UNUSED) { /* stays where it is, no tangents */
-            lr.idx[0] = v;
-            lr.w[0] = 1.0;
-            lr.wu[0] = lr.wv[0] = 0.0;
-            ls->self_weight[v] = 1.0;
-            if ((r = ss_sb_add_row(&b[0], 1, lr.idx, lr.w, err)) != SS_OK ||
-                (r = ss_sb_add_row(&b[1], 1, lr.idx, lr.wu, err)) != SS_OK ||
-                (r = ss_sb_add_row(&b[2], 1, lr.idx, lr.wv, err)) != SS_OK)
-                goto done;
-            continue;
-        }
-        uint32_t key = 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
-                       ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
-        limit_cached *c = &cache[key];
-        uint32_t n = limit_layout(t, v, cc, lr.idx);
-        if (c->valid) {
-            for (uint32_t i = 0; i < c->n; i++) lr.idx[i] = lr.idx[c->kept[i]];
+        limit_cached *c = &cache[limit_key(t, v, boundary)];
+        if (!c->valid) {
+            uint32_t n = 1;
+            if (t->vert_flags[v] & SS_VFLAG_UNUSED) { /* stays where it is, no tangents */
+                lr.w[0] = 1.0;
+                lr.wu[0] = lr.wv[0] = 0.0;
+                kept[0] = 0;
+            } else {
+                n = limit_weights(t, v, cc, boundary, &lr, limit_layout(t, v, cc, lr.idx), kept);
+            }
+            const double *w3[3] = { lr.w, lr.wu, lr.wv };
             for (int m = 0; m < 3; m++)
-                if ((r = ss_sb_add_row_at(&b[m], c->n, lr.idx, c->off[m], err)) != SS_OK) goto done;
-            ls->self_weight[v] = ls->position.weights[c->off[0]];
-            continue;
+                if ((r = ss_sb_intern(&b[m], n, w3[m], &c->off[m], err)) != SS_OK) goto done;
+            c->kept = malloc(n * sizeof *c->kept);
+            if (!c->kept) {
+                r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
+                goto done;
+            }
+            memcpy(c->kept, kept, n * sizeof *kept);
+            c->n = n;
+            c->valid = 1;
         }
-        n = limit_weights(t, v, cc, boundary, &lr, n, kept);
-        if ((r = ss_sb_add_row(&b[0], n, lr.idx, lr.w, err)) != SS_OK ||
-            (r = ss_sb_add_row(&b[1], n, lr.idx, lr.wu, err)) != SS_OK ||
-            (r = ss_sb_add_row(&b[2], n, lr.idx, lr.wv, err)) != SS_OK)
-            goto done;
-        ls->self_weight[v] = lr.w[0];
-        c->kept = malloc(n * sizeof *c->kept);
-        if (!c->kept) {
-            r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
-            goto done;
-        }
-        memcpy(c->kept, kept, n * sizeof *kept);
-        c->n = n;
-        for (int m = 0; m < 3; m++) c->off[m] = ss_sb_last_offset(&b[m]);
-        c->valid = 1;
+        for (int m = 0; m < 3; m++) ss_sb_set_row(&b[m], v, c->n, c->off[m]);
+        ls->self_weight[v] = ls->position.weights[c->off[0]];
+    }
+    for (int m = 0; m < 3; m++)
+        if ((r = ss_sb_layout(&b[m], err)) != SS_OK) goto done;
+    /* pass 2: the shared indices, in parallel */
+    limit_fill_ctx fc = { t, cc, boundary, cache, &ls->position, maxk, 0 };
+    ss_parallel_for(nv, threads, 8192, limit_fill, &fc);
+    if (fc.failed) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
+        goto done;
     }
     for (int m = 0; m < 3; m++) ss_sb_finish(&b[m]);
     live = 0;

@@ -12,6 +12,7 @@
  * parent corner c = i of face f; Loop triangles 4f + j = (v_j, E(e_j),
  * E(e_{j-1})) and 4f + 3 = (E(e_0), E(e_1), E(e_2)). */
 #include "child_topology.h"
+#include "core/parallel.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -69,24 +70,30 @@ static ss_result alloc_child(ss_topology *ch, uint64_t nv, uint64_t nf, uint64_t
     return SS_OK;
 }
 
+typedef struct child_ctx {
+    const ss_topology *t;
+    const uint32_t *ec;
+    ss_topology *ch;
+    int cc;
+    uint32_t fv0, ev0, ie0; /* first face point, edge point and inner edge */
+} child_ctx;
+
 /* Ring entries of the vertex points: the parent rings, edge for edge. */
-static void vertex_point_rings(const ss_topology *t, ss_topology *ch, int cc)
+static void vertex_point_rings(void *ctx, uint32_t begin, uint32_t end)
 {
-    for (uint32_t v = 0; v < t->num_vertices; v++) {
+    const child_ctx *x = ctx;
+    const ss_topology *t = x->t;
+    ss_topology *ch = x->ch;
+    for (uint32_t v = begin; v < end; v++) {
         uint32_t rs = t->vert_start[v], re = t->vert_start[v + 1];
         ch->vert_start[v] = rs;
         ch->vert_flags[v] = t->vert_flags[v] & (uint8_t)~SS_VFLAG_EXTRAORDINARY;
         for (uint32_t i = rs; i < re; i++) {
             ch->vert_edges[i] = half_at(t, t->vert_edges[i], v);
             uint32_t f = t->vert_faces[i];
-            if (f == SS_NONE) {
-                ch->vert_faces[i] = SS_NONE;
-                ch->vert_in_face[i] = 0;
-                continue;
-            }
-            uint32_t j = t->vert_in_face[i];
-            ch->vert_faces[i] = cc ? t->face_start[f] + j : 4 * f + j;
             ch->vert_in_face[i] = 0;
+            if (f == SS_NONE) ch->vert_faces[i] = SS_NONE;
+            else ch->vert_faces[i] = x->cc ? t->face_start[f] + t->vert_in_face[i] : 4 * f + t->vert_in_face[i];
         }
     }
 }
@@ -94,26 +101,96 @@ static void vertex_point_rings(const ss_topology *t, ss_topology *ch, int cc)
 /* Child faces on the two sides of the halves of parent edge e.  Side 0 of
  * half s is the child face at the corner whose leading edge is e on parent
  * side s; side 1 is the child face at the next corner on the other parent
- * side.  child_face(t, cc, c) maps a parent corner to its child face. */
+ * side. */
 static uint32_t child_face(const ss_topology *t, int cc, uint32_t f, uint32_t c)
 {
     return cc ? c : 4 * f + (c - t->face_start[f]);
 }
 
-static void half_edges(const ss_topology *t, const uint32_t *ec, ss_topology *ch, int cc, uint32_t ev0)
+static void half_edges(void *ctx, uint32_t begin, uint32_t end)
 {
-    for (uint32_t e = 0; e < t->num_edges; e++)
+    const child_ctx *x = ctx;
+    const ss_topology *t = x->t;
+    ss_topology *ch = x->ch;
+    for (uint32_t e = begin; e < end; e++)
         for (uint32_t s = 0; s < 2; s++) {
-            uint32_t h = 2 * e + s, c = ec[2 * e + s], o = ec[2 * e + 1 - s];
+            uint32_t h = 2 * e + s, c = x->ec[2 * e + s], o = x->ec[2 * e + 1 - s];
             uint32_t fc = t->edge_faces[2 * e + s], fo = t->edge_faces[2 * e + 1 - s];
             ch->edge_verts[2 * h] = t->edge_verts[2 * e + s];
-            ch->edge_verts[2 * h + 1] = ev0 + e;
-            ch->edge_faces[2 * h] = c == SS_NONE ? SS_NONE : child_face(t, cc, fc, c);
-            ch->edge_faces[2 * h + 1] = o == SS_NONE ? SS_NONE : child_face(t, cc, fo, cnext(t, fo, o));
+            ch->edge_verts[2 * h + 1] = x->ev0 + e;
+            ch->edge_faces[2 * h] = c == SS_NONE ? SS_NONE : child_face(t, x->cc, fc, c);
+            ch->edge_faces[2 * h + 1] = o == SS_NONE ? SS_NONE : child_face(t, x->cc, fo, cnext(t, fo, o));
         }
 }
 
-ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *ec, ss_topology *ch, ss_error *err)
+/* Ring offsets of the edge points (4 or 3 entries for Catmull-Clark, 6 or
+ * 4 for Loop, as the edge is interior or on the boundary): a running sum. */
+static uint32_t edge_point_offsets(const child_ctx *x, uint32_t slot, uint32_t interior, uint32_t boundary)
+{
+    for (uint32_t e = 0; e < x->t->num_edges; e++) {
+        x->ch->vert_start[x->ev0 + e] = slot;
+        slot += (x->ec[2 * e] == SS_NONE || x->ec[2 * e + 1] == SS_NONE) ? boundary : interior;
+    }
+    return slot;
+}
+
+/* ---- Catmull-Clark ---- */
+
+static void cc_faces(void *ctx, uint32_t begin, uint32_t end)
+{
+    const child_ctx *x = ctx;
+    const ss_topology *t = x->t;
+    ss_topology *ch = x->ch;
+    for (uint32_t f = begin; f < end; f++)
+        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
+            uint32_t v = t->face_verts[c], p = cprev(t, f, c);
+            uint32_t e = t->face_edges[c], ep = t->face_edges[p];
+            uint32_t *q = ch->face_verts + 4 * (size_t)c, *qe = ch->face_edges + 4 * (size_t)c;
+            ch->face_start[c] = 4 * c;
+            q[0] = v, q[1] = x->ev0 + e, q[2] = x->fv0 + f, q[3] = x->ev0 + ep;
+            qe[0] = half_at(t, e, v), qe[1] = x->ie0 + c, qe[2] = x->ie0 + p, qe[3] = half_at(t, ep, v);
+            /* inner edge of corner c: edge point of its leading edge -> face point */
+            uint32_t i = x->ie0 + c;
+            ch->edge_verts[2 * i] = x->ev0 + e;
+            ch->edge_verts[2 * i + 1] = x->fv0 + f;
+            ch->edge_faces[2 * i] = c;
+            ch->edge_faces[2 * i + 1] = cnext(t, f, c);
+            /* ring of the face point: quads in corner order, leading edge = inner edge of the previous corner */
+            uint32_t slot = x->ch->vert_start[x->fv0 + f] + (c - t->face_start[f]);
+            ch->vert_edges[slot] = x->ie0 + p;
+            ch->vert_faces[slot] = c;
+            ch->vert_in_face[slot] = 2;
+        }
+}
+
+static void cc_edge_point_rings(void *ctx, uint32_t begin, uint32_t end)
+{
+    const child_ctx *x = ctx;
+    const ss_topology *t = x->t;
+    ss_topology *ch = x->ch;
+    for (uint32_t e = begin; e < end; e++) {
+        uint32_t c0 = x->ec[2 * e], c1 = x->ec[2 * e + 1], slot = ch->vert_start[x->ev0 + e];
+        uint32_t *re = ch->vert_edges + slot, *rf = ch->vert_faces + slot;
+        uint16_t *ri = ch->vert_in_face + slot;
+        if (c0 != SS_NONE && c1 != SS_NONE) {
+            uint32_t n0 = cnext(t, t->edge_faces[2 * e], c0), n1 = cnext(t, t->edge_faces[2 * e + 1], c1);
+            rf[0] = c0, rf[1] = n1, rf[2] = c1, rf[3] = n0;
+            re[0] = x->ie0 + c0, re[1] = 2 * e, re[2] = x->ie0 + c1, re[3] = 2 * e + 1;
+            ri[0] = 1, ri[1] = 3, ri[2] = 1, ri[3] = 3;
+            ch->vert_flags[x->ev0 + e] = 0;
+        } else {
+            uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0;
+            uint32_t n = cnext(t, t->edge_faces[2 * e + s], c);
+            rf[0] = n, rf[1] = c, rf[2] = SS_NONE;
+            re[0] = 2 * e + 1 - s, re[1] = x->ie0 + c, re[2] = 2 * e + s;
+            ri[0] = 3, ri[1] = 1, ri[2] = 0;
+            ch->vert_flags[x->ev0 + e] = SS_VFLAG_BOUNDARY;
+        }
+    }
+}
+
+ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *ec, ss_topology *ch, int threads,
+                                    ss_error *err)
 {
     uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges, C = t->face_start[F];
     uint64_t nring = (uint64_t)t->vert_start[V] + C, nbe = 0;
@@ -121,69 +198,90 @@ ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *ec, ss
     nring += 4ull * (E - nbe) + 3ull * nbe;
     ss_result r = alloc_child(ch, (uint64_t)V + F + E, C, 4ull * C, 2ull * E + C, nring, err);
     if (r != SS_OK) return r;
-    const uint32_t fv0 = V, ev0 = V + F, ie0 = 2 * E; /* first face point, edge point, inner edge */
+    child_ctx x = { t, ec, ch, 1, V, V + F, 2 * E };
     ch->all_quads = 1;
     ch->all_triangles = 0;
-    /* faces and their edges */
-    for (uint32_t f = 0; f < F; f++)
-        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
-            uint32_t v = t->face_verts[c], p = cprev(t, f, c);
-            uint32_t e = t->face_edges[c], ep = t->face_edges[p];
-            uint32_t *q = ch->face_verts + 4 * (size_t)c, *qe = ch->face_edges + 4 * (size_t)c;
-            ch->face_start[c] = 4 * c;
-            q[0] = v, q[1] = ev0 + e, q[2] = fv0 + f, q[3] = ev0 + ep;
-            qe[0] = half_at(t, e, v), qe[1] = ie0 + c, qe[2] = ie0 + p, qe[3] = half_at(t, ep, v);
-        }
     ch->face_start[C] = 4 * C;
-    /* edges: halves, then inner edges (edge point -> face point) */
-    half_edges(t, ec, ch, 1, ev0);
-    for (uint32_t f = 0; f < F; f++)
-        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
-            uint32_t i = ie0 + c;
-            ch->edge_verts[2 * i] = ev0 + t->face_edges[c];
-            ch->edge_verts[2 * i + 1] = fv0 + f;
-            ch->edge_faces[2 * i] = c;
-            ch->edge_faces[2 * i + 1] = cnext(t, f, c);
-        }
-    /* rings: vertex points, face points, edge points */
-    vertex_point_rings(t, ch, 1);
-    uint32_t slot = t->vert_start[V];
-    for (uint32_t f = 0; f < F; f++) {
-        ch->vert_start[fv0 + f] = slot;
-        ch->vert_flags[fv0 + f] = 0;
-        for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++, slot++) {
-            ch->vert_edges[slot] = ie0 + cprev(t, f, c);
-            ch->vert_faces[slot] = c;
-            ch->vert_in_face[slot] = 2;
-        }
+    for (uint32_t f = 0; f < F; f++) { /* face points: interior, one ring entry per corner */
+        ch->vert_start[V + f] = t->vert_start[V] + t->face_start[f];
+        ch->vert_flags[V + f] = 0;
     }
-    for (uint32_t e = 0; e < E; e++) {
-        uint32_t c0 = ec[2 * e], c1 = ec[2 * e + 1];
-        uint32_t *re = ch->vert_edges + slot, *rf = ch->vert_faces + slot;
-        uint16_t *ri = ch->vert_in_face + slot;
-        ch->vert_start[ev0 + e] = slot;
-        if (c0 != SS_NONE && c1 != SS_NONE) {
-            uint32_t n0 = cnext(t, t->edge_faces[2 * e], c0), n1 = cnext(t, t->edge_faces[2 * e + 1], c1);
-            rf[0] = c0, rf[1] = n1, rf[2] = c1, rf[3] = n0;
-            re[0] = ie0 + c0, re[1] = 2 * e, re[2] = ie0 + c1, re[3] = 2 * e + 1;
-            ri[0] = 1, ri[1] = 3, ri[2] = 1, ri[3] = 3;
-            ch->vert_flags[ev0 + e] = 0;
-            slot += 4;
-        } else {
-            uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0;
-            uint32_t n = cnext(t, t->edge_faces[2 * e + s], c);
-            rf[0] = n, rf[1] = c, rf[2] = SS_NONE;
-            re[0] = 2 * e + 1 - s, re[1] = ie0 + c, re[2] = 2 * e + s;
-            ri[0] = 3, ri[1] = 1, ri[2] = 0;
-            ch->vert_flags[ev0 + e] = SS_VFLAG_BOUNDARY;
-            slot += 3;
-        }
-    }
-    ch->vert_start[V + F + E] = slot;
+    ch->vert_start[V + F + E] = edge_point_offsets(&x, t->vert_start[V] + C, 4, 3);
+    ss_parallel_for(F, threads, 4096, cc_faces, &x);
+    ss_parallel_for(E, threads, 4096, half_edges, &x);
+    ss_parallel_for(V, threads, 4096, vertex_point_rings, &x);
+    ss_parallel_for(E, threads, 4096, cc_edge_point_rings, &x);
     return SS_OK;
 }
 
-ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *ec, ss_topology *ch, ss_error *err)
+/* ---- Loop ---- */
+
+static void loop_faces(void *ctx, uint32_t begin, uint32_t end)
+{
+    const child_ctx *x = ctx;
+    const ss_topology *t = x->t;
+    ss_topology *ch = x->ch;
+    for (uint32_t f = begin; f < end; f++) {
+        uint32_t fs = t->face_start[f];
+        uint32_t *tv = ch->face_verts + 12 * (size_t)f, *te = ch->face_edges + 12 * (size_t)f;
+        for (uint32_t j = 0; j < 3; j++) {
+            uint32_t v = t->face_verts[fs + j], e = t->face_edges[fs + j], ep = t->face_edges[fs + (j + 2) % 3];
+            tv[3 * j] = v, tv[3 * j + 1] = x->ev0 + e, tv[3 * j + 2] = x->ev0 + ep;
+            te[3 * j] = half_at(t, e, v), te[3 * j + 1] = x->ie0 + 3 * f + j, te[3 * j + 2] = half_at(t, ep, v);
+            /* middle triangle: edge point j, its edge runs to edge point j+1 */
+            tv[9 + j] = x->ev0 + e;
+            te[9 + j] = x->ie0 + 3 * f + (j + 1) % 3;
+            /* inner edge j cuts off corner j: edge point j -> edge point j-1 */
+            uint32_t i = x->ie0 + 3 * f + j;
+            ch->edge_verts[2 * i] = x->ev0 + e;
+            ch->edge_verts[2 * i + 1] = x->ev0 + ep;
+            ch->edge_faces[2 * i] = 4 * f + j;
+            ch->edge_faces[2 * i + 1] = 4 * f + 3;
+        }
+        for (uint32_t j = 0; j < 4; j++) ch->face_start[4 * f + j] = 12 * f + 3 * j;
+    }
+}
+
+static void loop_edge_point_rings(void *ctx, uint32_t begin, uint32_t end)
+{
+    const child_ctx *x = ctx;
+    const ss_topology *t = x->t;
+    ss_topology *ch = x->ch;
+    for (uint32_t e = begin; e < end; e++) {
+        uint32_t slot = ch->vert_start[x->ev0 + e];
+        uint32_t *re = ch->vert_edges + slot, *rf = ch->vert_faces + slot;
+        uint16_t *ri = ch->vert_in_face + slot;
+        uint32_t side[2], jj[2] = { 0, 0 }, ct[2] = { 0, 0 }, ctn[2] = { 0, 0 }, mid[2] = { 0, 0 };
+        for (uint32_t s = 0; s < 2; s++) {
+            uint32_t c = x->ec[2 * e + s];
+            side[s] = c != SS_NONE;
+            if (!side[s]) continue;
+            uint32_t f = t->edge_faces[2 * e + s];
+            jj[s] = c - t->face_start[f];
+            ct[s] = 4 * f + jj[s];
+            ctn[s] = 4 * f + (jj[s] + 1) % 3;
+            mid[s] = 4 * f + 3;
+        }
+#define INNER(s, j) (x->ie0 + 3 * (mid[s] / 4) + (j) % 3)
+        if (side[0] && side[1]) {
+            rf[0] = ct[0], rf[1] = ctn[1], rf[2] = mid[1], rf[3] = ct[1], rf[4] = ctn[0], rf[5] = mid[0];
+            re[0] = INNER(0, jj[0]), re[1] = 2 * e, re[2] = INNER(1, jj[1] + 1);
+            re[3] = INNER(1, jj[1]), re[4] = 2 * e + 1, re[5] = INNER(0, jj[0] + 1);
+            ri[0] = 1, ri[1] = 2, ri[2] = (uint16_t)jj[1], ri[3] = 1, ri[4] = 2, ri[5] = (uint16_t)jj[0];
+            ch->vert_flags[x->ev0 + e] = 0;
+        } else {
+            uint32_t s = side[0] ? 0 : 1;
+            rf[0] = ctn[s], rf[1] = mid[s], rf[2] = ct[s], rf[3] = SS_NONE;
+            re[0] = 2 * e + 1 - s, re[1] = INNER(s, jj[s] + 1), re[2] = INNER(s, jj[s]), re[3] = 2 * e + s;
+            ri[0] = 2, ri[1] = (uint16_t)jj[s], ri[2] = 1, ri[3] = 0;
+            ch->vert_flags[x->ev0 + e] = SS_VFLAG_BOUNDARY;
+        }
+#undef INNER
+    }
+}
+
+ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *ec, ss_topology *ch, int threads,
+                                 ss_error *err)
 {
     uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges;
     uint64_t nring = (uint64_t)t->vert_start[V], nbe = 0;
@@ -191,67 +289,14 @@ ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *ec, ss_to
     nring += 6ull * (E - nbe) + 4ull * nbe;
     ss_result r = alloc_child(ch, (uint64_t)V + E, 4ull * F, 12ull * F, 2ull * E + 3ull * F, nring, err);
     if (r != SS_OK) return r;
-    const uint32_t ev0 = V, ie0 = 2 * E;
+    child_ctx x = { t, ec, ch, 0, 0, V, 2 * E };
     ch->all_quads = 0;
     ch->all_triangles = 1;
-    for (uint32_t f = 0; f < F; f++) {
-        uint32_t fs = t->face_start[f];
-        uint32_t *tv = ch->face_verts + 12 * (size_t)f, *te = ch->face_edges + 12 * (size_t)f;
-        for (uint32_t j = 0; j < 3; j++) {
-            uint32_t v = t->face_verts[fs + j], e = t->face_edges[fs + j], ep = t->face_edges[fs + (j + 2) % 3];
-            tv[3 * j] = v, tv[3 * j + 1] = ev0 + e, tv[3 * j + 2] = ev0 + ep;
-            te[3 * j] = half_at(t, e, v), te[3 * j + 1] = ie0 + 3 * f + j, te[3 * j + 2] = half_at(t, ep, v);
-            /* middle triangle: edge point j, its edge runs to edge point j+1 */
-            tv[9 + j] = ev0 + e;
-            te[9 + j] = ie0 + 3 * f + (j + 1) % 3;
-        }
-        for (uint32_t j = 0; j < 4; j++) ch->face_start[4 * f + j] = 12 * f + 3 * j;
-    }
     ch->face_start[4 * F] = 12 * F;
-    half_edges(t, ec, ch, 0, ev0);
-    for (uint32_t f = 0; f < F; f++)
-        for (uint32_t j = 0; j < 3; j++) {
-            uint32_t i = ie0 + 3 * f + j, fs = t->face_start[f];
-            ch->edge_verts[2 * i] = ev0 + t->face_edges[fs + j];
-            ch->edge_verts[2 * i + 1] = ev0 + t->face_edges[fs + (j + 2) % 3];
-            ch->edge_faces[2 * i] = 4 * f + j;
-            ch->edge_faces[2 * i + 1] = 4 * f + 3;
-        }
-    vertex_point_rings(t, ch, 0);
-    uint32_t slot = t->vert_start[V];
-    for (uint32_t e = 0; e < E; e++) {
-        uint32_t *re = ch->vert_edges + slot, *rf = ch->vert_faces + slot;
-        uint16_t *ri = ch->vert_in_face + slot;
-        ch->vert_start[ev0 + e] = slot;
-        uint32_t side[2], jj[2], ct[2], ctn[2], mid[2];
-        for (uint32_t s = 0; s < 2; s++) {
-            uint32_t c = ec[2 * e + s];
-            side[s] = c != SS_NONE;
-            if (!side[s]) continue;
-            uint32_t f = t->edge_faces[2 * e + s], fs = t->face_start[f];
-            jj[s] = c - fs;
-            ct[s] = 4 * f + jj[s];
-            ctn[s] = 4 * f + (jj[s] + 1) % 3;
-            mid[s] = 4 * f + 3;
-        }
-#define INNER(s, j) (ie0 + 3 * (mid[s] / 4) + (j) % 3)
-        if (side[0] && side[1]) {
-            rf[0] = ct[0], rf[1] = ctn[1], rf[2] = mid[1], rf[3] = ct[1], rf[4] = ctn[0], rf[5] = mid[0];
-            re[0] = INNER(0, jj[0]), re[1] = 2 * e, re[2] = INNER(1, jj[1] + 1);
-            re[3] = INNER(1, jj[1]), re[4] = 2 * e + 1, re[5] = INNER(0, jj[0] + 1);
-            ri[0] = 1, ri[1] = 2, ri[2] = (uint16_t)jj[1], ri[3] = 1, ri[4] = 2, ri[5] = (uint16_t)jj[0];
-            ch->vert_flags[ev0 + e] = 0;
-            slot += 6;
-        } else {
-            uint32_t s = side[0] ? 0 : 1;
-            rf[0] = ctn[s], rf[1] = mid[s], rf[2] = ct[s], rf[3] = SS_NONE;
-            re[0] = 2 * e + 1 - s, re[1] = INNER(s, jj[s] + 1), re[2] = INNER(s, jj[s]), re[3] = 2 * e + s;
-            ri[0] = 2, ri[1] = (uint16_t)jj[s], ri[2] = 1, ri[3] = 0;
-            ch->vert_flags[ev0 + e] = SS_VFLAG_BOUNDARY;
-            slot += 4;
-        }
-#undef INNER
-    }
-    ch->vert_start[V + E] = slot;
+    ch->vert_start[V + E] = edge_point_offsets(&x, t->vert_start[V], 6, 4);
+    ss_parallel_for(F, threads, 4096, loop_faces, &x);
+    ss_parallel_for(E, threads, 4096, half_edges, &x);
+    ss_parallel_for(V, threads, 4096, vertex_point_rings, &x);
+    ss_parallel_for(E, threads, 4096, loop_edge_point_rings, &x);
     return SS_OK;
 }

@@ -9,11 +9,11 @@
  * edge_corner holds 2 * num_edges entries, caller-allocated. */
 void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner);
 
-/* Build the child level of t (any polygons -> quads; triangles -> triangles)
+/* Build the child level of t, using up to `threads` threads (any polygons -> quads; triangles -> triangles)
  * into ch (overwritten).  edge_corner from ss_edge_corners.  Extraordinary
  * flags are left clear (call ss_topology_mark_extraordinary). */
 ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *edge_corner, ss_topology *ch,
-                                    ss_error *err);
+                                    int threads, ss_error *err);
 ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *edge_corner, ss_topology *ch,
-                                 ss_error *err);
+                                 int threads, ss_error *err);
 #endif

@@ -5,6 +5,7 @@
 #include "refine/child_topology.h"
 #include "refine/stencil_builder.h"
 #include "rules/rules.h"
+#include "core/parallel.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -104,24 +105,6 @@ static void cache_free(row_cache *c)
     free(c->rows);
 }
 
-/* Add the row held in b (full layout of n entries; weights only when the
- * key is new) through cache entry cr. */
-static ss_result add_cached(ss_stencil_builder *sb, cached_row *cr, row_buf *b, uint32_t n, ss_error *err)
-{
-    if (cr->valid) {
-        for (uint32_t i = 0; i < cr->n; i++) b->idx[i] = b->idx[cr->kept[i]];
-        return ss_sb_add_row_at(sb, cr->n, b->idx, cr->offset, err);
-    }
-    cr->kept = malloc((size_t)n * sizeof *cr->kept + 1);
-    if (!cr->kept) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
-    cr->n = compact(b, n, cr->kept);
-    ss_result r = ss_sb_add_row(sb, cr->n, b->idx, b->w, err);
-    if (r != SS_OK) return r;
-    cr->offset = ss_sb_last_offset(sb);
-    cr->valid = 1;
-    return SS_OK;
-}
-
 /* Vertex point row in parent vertices.  Layout: v, the far ends of the ring
  * edges, then the remaining corners of each ring face (for quads: the
  * opposite corner); a face's weight (on its centroid) is spread over its
@@ -206,85 +189,224 @@ static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc
     return 0;
 }
 
-static ss_result refine_level(const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
-                              ss_topology *child, ss_stencils *st, ss_error *err)
+/* ---- fixed-layout levels: weights per key first, then indices in parallel ---- */
+
+static uint32_t vertex_key(const ss_topology *t, uint32_t v, ss_boundary boundary)
+{
+    uint8_t fl = t->vert_flags[v];
+    if (fl & SS_VFLAG_UNUSED) return 0; /* valence 0: the row is the vertex itself */
+    return 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
+           ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
+}
+
+/* Intern the weights of the row in b (full layout of n entries) as cache
+ * entry cr. */
+static ss_result cache_fill(ss_stencil_builder *sb, cached_row *cr, row_buf *b, uint32_t n, ss_error *err)
+{
+    cr->kept = malloc((size_t)n * sizeof *cr->kept + 1);
+    if (!cr->kept) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+    cr->n = compact(b, n, cr->kept);
+    ss_result r = ss_sb_intern(sb, cr->n, b->w, &cr->offset, err);
+    cr->valid = r == SS_OK;
+    return r;
+}
+
+typedef struct fill_ctx {
+    const ss_topology *t;
+    const uint32_t *ec;
+    ss_scheme scheme;
+    ss_boundary boundary;
+    row_cache *vcache, *ecache;
+    ss_stencils *st;
+    uint32_t edge_row0; /* first edge row */
+    size_t row_cap;
+    int failed;         /* scratch allocation failed in some chunk */
+} fill_ctx;
+
+static void fill_vertex_rows(void *ctx, uint32_t begin, uint32_t end)
+{
+    fill_ctx *c = ctx;
+    row_buf b = { 0 };
+    if (row_reserve(&b, c->row_cap, 1)) {
+        c->failed = 1;
+        return;
+    }
+    for (uint32_t v = begin; v < end; v++) {
+        const cached_row *cr = &c->vcache->rows[vertex_key(c->t, v, c->boundary)];
+        uint32_t *out = c->st->index + c->st->row_start[v], n;
+        if (c->t->vert_flags[v] & SS_VFLAG_UNUSED) {
+            out[0] = v;
+            continue;
+        }
+        vertex_row(c->t, v, c->scheme, c->boundary, 0, &b, &n);
+        for (uint32_t i = 0; i < cr->n; i++) out[i] = b.idx[cr->kept[i]];
+    }
+    row_free(&b);
+}
+
+static void fill_face_rows(void *ctx, uint32_t begin, uint32_t end)
+{
+    fill_ctx *c = ctx;
+    uint32_t nv = c->t->num_vertices;
+    for (uint32_t f = begin; f < end; f++)
+        memcpy(c->st->index + c->st->row_start[nv + f], c->t->face_verts + c->t->face_start[f], 4 * sizeof(uint32_t));
+}
+
+static void fill_edge_rows(void *ctx, uint32_t begin, uint32_t end)
+{
+    fill_ctx *c = ctx;
+    row_buf b = { 0 };
+    if (row_reserve(&b, c->row_cap, 1)) {
+        c->failed = 1;
+        return;
+    }
+    int cc = c->scheme == SS_SCHEME_CATMARK;
+    for (uint32_t e = begin; e < end; e++) {
+        int bnd = c->ec[2 * e] == SS_NONE || c->ec[2 * e + 1] == SS_NONE;
+        const cached_row *cr = &c->ecache->rows[bnd];
+        uint32_t *out = c->st->index + c->st->row_start[c->edge_row0 + e], n;
+        edge_row(c->t, c->ec, e, cc, &b, &n);
+        for (uint32_t i = 0; i < cr->n; i++) out[i] = b.idx[cr->kept[i]];
+    }
+    row_free(&b);
+}
+
+static ss_result stencils_fixed(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_boundary boundary,
+                                uint32_t maxk, int threads, ss_stencil_builder *sb, ss_error *err)
 {
     uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
-    uint32_t nc = t->face_start[nf];
     int cc = scheme == SS_SCHEME_CATMARK;
-    uint64_t cnv = (uint64_t)nv + (cc ? nf : 0) + ne;
-    if (cnv > SS_MAX_INDEX || (cc ? 4ull * nc : 12ull * nf) > SS_MAX_INDEX)
-        return ss_error_set(err, SS_ERR_LIMIT,
-                            "refining %u faces would exceed %u vertices, faces or corners", nf, SS_MAX_INDEX);
-    int fixed_layout = cc ? t->all_quads : t->all_triangles;
-    uint32_t maxk = 0;
-    for (uint32_t v = 0; v < nv; v++)
-        if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
-    uint32_t *ec = malloc((size_t)ne * 2 * sizeof(uint32_t) + 1);
     row_buf b = { 0 };
-    row_cache vcache = { 0 }, ecache = { 0 }, fcache = { 0 };
-    ss_stencil_builder sb;
-    int sb_live = 0;
+    row_cache vcache = { 0 }, ecache = { 0 };
     ss_result r = SS_OK;
-    if (!ec || cache_init(&vcache, 4 * (maxk + 1)) || cache_init(&ecache, 2) || cache_init(&fcache, 1)) goto nomem;
-    ss_edge_corners(t, ec);
-
-    r = ss_sb_init(&sb, st, (uint32_t)cnv, nv, (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne), err);
+    size_t row_cap = 1 + 2 * (size_t)maxk + 8;
+    if (row_reserve(&b, row_cap, maxk + 1) || cache_init(&vcache, 4 * (maxk + 1)) || cache_init(&ecache, 2)) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    /* pass 1: each key's weights once; every row's length and weights */
+    for (uint32_t v = 0; v < nv && r == SS_OK; v++) {
+        cached_row *cr = &vcache.rows[vertex_key(t, v, boundary)];
+        if (!cr->valid) {
+            uint32_t n = 1;
+            if (t->vert_flags[v] & SS_VFLAG_UNUSED) {
+                b.idx[0] = v;
+                b.w[0] = 1.0;
+            } else if (vertex_row(t, v, scheme, boundary, 1, &b, &n)) {
+                r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+                break;
+            }
+            if ((r = cache_fill(sb, cr, &b, n, err)) != SS_OK) break;
+        }
+        ss_sb_set_row(sb, v, cr->n, cr->offset);
+    }
+    uint32_t face_off = 0;
+    if (cc && r == SS_OK) {
+        for (int i = 0; i < 4; i++) b.w[i] = 0.25;
+        r = ss_sb_intern(sb, 4, b.w, &face_off, err);
+        for (uint32_t f = 0; f < nf && r == SS_OK; f++) ss_sb_set_row(sb, nv + f, 4, face_off);
+    }
+    uint32_t edge_row0 = nv + (cc ? nf : 0);
+    for (uint32_t e = 0; e < ne && r == SS_OK; e++) {
+        int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+        cached_row *cr = &ecache.rows[bnd];
+        if (!cr->valid) {
+            uint32_t n;
+            if (edge_row(t, ec, e, cc, &b, &n)) {
+                r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+                break;
+            }
+            if ((r = cache_fill(sb, cr, &b, n, err)) != SS_OK) break;
+        }
+        ss_sb_set_row(sb, edge_row0 + e, cr->n, cr->offset);
+    }
+    if (r == SS_OK) r = ss_sb_layout(sb, err);
     if (r != SS_OK) goto done;
-    sb_live = 1;
-    for (uint32_t v = 0; v < nv; v++) {
-        uint32_t n;
+    /* pass 2: indices, in parallel */
+    fill_ctx c = { t, ec, scheme, boundary, &vcache, &ecache, sb->s, edge_row0, row_cap, 0 };
+    ss_parallel_for(nv, threads, 8192, fill_vertex_rows, &c);
+    if (cc) ss_parallel_for(nf, threads, 8192, fill_face_rows, &c);
+    ss_parallel_for(ne, threads, 8192, fill_edge_rows, &c);
+    if (c.failed) r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+done:
+    cache_free(&vcache);
+    cache_free(&ecache);
+    row_free(&b);
+    return r;
+}
+
+/* ---- any level: rows one after another, weights interned per row ---- */
+
+static ss_result stencils_generic(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_boundary boundary,
+                                  ss_stencil_builder *sb, ss_error *err)
+{
+    uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
+    int cc = scheme == SS_SCHEME_CATMARK;
+    row_buf b = { 0 };
+    ss_result r = SS_OK;
+    for (uint32_t v = 0; v < nv && r == SS_OK; v++) {
+        uint32_t n = 1;
         if (t->vert_flags[v] & SS_VFLAG_UNUSED) { /* keeps its data */
             if (row_reserve(&b, 1, 1)) goto nomem;
             b.idx[0] = v;
             b.w[0] = 1.0;
-            if ((r = ss_sb_add_row(&sb, 1, b.idx, b.w, err)) != SS_OK) goto done;
-            continue;
+        } else if (vertex_row(t, v, scheme, boundary, 1, &b, &n)) {
+            goto nomem;
         }
-        uint8_t fl = t->vert_flags[v];
-        uint32_t key = 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
-                       ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
-        cached_row *cr = fixed_layout ? &vcache.rows[key] : NULL;
-        if (vertex_row(t, v, scheme, boundary, !cr || !cr->valid, &b, &n)) goto nomem;
-        if (cr) r = add_cached(&sb, cr, &b, n, err);
-        else r = ss_sb_add_row(&sb, compact(&b, n, NULL), b.idx, b.w, err);
-        if (r != SS_OK) goto done;
+        r = ss_sb_add_row(sb, compact(&b, n, NULL), b.idx, b.w, err);
     }
-    if (cc)
-        for (uint32_t f = 0; f < nf; f++) {
-            uint32_t fs = t->face_start[f], k = t->face_start[f + 1] - fs;
-            if (row_reserve(&b, k, 1)) goto nomem;
-            for (uint32_t i = 0; i < k; i++) {
-                b.idx[i] = t->face_verts[fs + i];
-                b.w[i] = 1.0 / (double)k;
-            }
-            if (fixed_layout) r = add_cached(&sb, &fcache.rows[0], &b, k, err);
-            else r = ss_sb_add_row(&sb, k, b.idx, b.w, err);
-            if (r != SS_OK) goto done;
+    for (uint32_t f = 0; cc && f < nf && r == SS_OK; f++) {
+        uint32_t fs = t->face_start[f], k = t->face_start[f + 1] - fs;
+        if (row_reserve(&b, k, 1)) goto nomem;
+        for (uint32_t i = 0; i < k; i++) {
+            b.idx[i] = t->face_verts[fs + i];
+            b.w[i] = 1.0 / (double)k;
         }
-    for (uint32_t e = 0; e < ne; e++) {
+        r = ss_sb_add_row(sb, k, b.idx, b.w, err);
+    }
+    for (uint32_t e = 0; e < ne && r == SS_OK; e++) {
         uint32_t n;
-        int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
-        cached_row *cr = fixed_layout ? &ecache.rows[bnd] : NULL;
         if (edge_row(t, ec, e, cc, &b, &n)) goto nomem;
-        if (cr) r = add_cached(&sb, cr, &b, n, err);
-        else r = ss_sb_add_row(&sb, compact(&b, n, NULL), b.idx, b.w, err);
-        if (r != SS_OK) goto done;
+        r = ss_sb_add_row(sb, compact(&b, n, NULL), b.idx, b.w, err);
     }
-    ss_sb_finish(&sb);
-    sb_live = 0;
-    r = cc ? ss_child_topology_catmark(t, ec, child, err) : ss_child_topology_loop(t, ec, child, err);
-    if (r != SS_OK) ss_stencils_free(st);
-    goto done;
-nomem:
-    r = ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
-done:
-    if (sb_live) ss_sb_abort(&sb);
-    free(ec);
-    cache_free(&vcache);
-    cache_free(&ecache);
-    cache_free(&fcache);
     row_free(&b);
+    return r;
+nomem:
+    row_free(&b);
+    return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
+}
+
+static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, ss_topology *child,
+                              ss_stencils *st, ss_error *err)
+{
+    uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
+    uint32_t nc = t->face_start[nf];
+    int cc = o->scheme == SS_SCHEME_CATMARK;
+    uint64_t cnv = (uint64_t)nv + (cc ? nf : 0) + ne;
+    if (cnv > SS_MAX_INDEX || (cc ? 4ull * nc : 12ull * nf) > SS_MAX_INDEX)
+        return ss_error_set(err, SS_ERR_LIMIT,
+                            "refining %u faces would exceed %u vertices, faces or corners", nf, SS_MAX_INDEX);
+    uint32_t maxk = 0;
+    for (uint32_t v = 0; v < nv; v++)
+        if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
+    uint32_t *ec = malloc((size_t)ne * 2 * sizeof(uint32_t) + 1);
+    if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
+    ss_edge_corners(t, ec);
+    ss_stencil_builder sb;
+    size_t hint = (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne);
+    ss_result r = ss_sb_init(&sb, st, (uint32_t)cnv, nv, (cc ? t->all_quads : t->all_triangles) ? 1 : hint, err);
+    if (r == SS_OK) {
+        if (cc ? t->all_quads : t->all_triangles) r = stencils_fixed(t, ec, o->scheme, o->boundary, maxk, o->threads, &sb, err);
+        else r = stencils_generic(t, ec, o->scheme, o->boundary, &sb, err);
+        if (r == SS_OK) ss_sb_finish(&sb);
+        else ss_sb_abort(&sb);
+    }
+    if (r == SS_OK) {
+        r = cc ? ss_child_topology_catmark(t, ec, child, o->threads, err)
+               : ss_child_topology_loop(t, ec, child, o->threads, err);
+        if (r != SS_OK) ss_stencils_free(st);
+    }
+    free(ec);
     return r;
 }
 
@@ -368,7 +490,7 @@ ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
     }
     ss_topology_mark_extraordinary(&r->level[0], o.scheme);
     for (int l = 0; l < o.levels; l++) {
-        res = refine_level(&r->level[l], o.scheme, o.boundary, &r->level[l + 1], &r->stencils[l], err);
+        res = refine_level(&r->level[l], &o, &r->level[l + 1], &r->stencils[l], err);
         if (res != SS_OK) {
             ss_refiner_free(r);
             return res;

@@ -141,6 +141,31 @@ ss_result ss_sb_add_row_at(ss_stencil_builder *b, uint32_t n, const uint32_t *id
     return SS_OK;
 }
 
+ss_result ss_sb_intern(ss_stencil_builder *b, uint32_t n, const double *w, uint32_t *offset, ss_error *err)
+{
+    if (intern(b, n, w, offset)) return ss_error_set(err, SS_ERR_NOMEM, "out of memory interning stencil weights");
+    return SS_OK;
+}
+
+ss_result ss_sb_layout(ss_stencil_builder *b, ss_error *err)
+{
+    ss_stencils *s = b->s;
+    uint64_t total = 0;
+    s->row_start[0] = 0;
+    for (uint32_t r = 0; r < s->num_rows; r++) {
+        total += s->row_start[r + 1];
+        if (total > SS_MAX_INDEX) return ss_error_set(err, SS_ERR_LIMIT, "stencil table exceeds %u entries", SS_MAX_INDEX);
+        s->row_start[r + 1] = (uint32_t)total;
+    }
+    b->rows_added = s->num_rows;
+    if (b->weights_only) return SS_OK;
+    free(s->index);
+    s->index = malloc((size_t)total * sizeof *s->index + 1);
+    b->cap_index = (size_t)total;
+    if (!s->index) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %llu stencil entries", (unsigned long long)total);
+    return SS_OK;
+}
+
 void ss_sb_finish(ss_stencil_builder *b)
 {
     free(b->slots);

@@ -36,6 +36,19 @@ static inline uint32_t ss_sb_last_offset(const ss_stencil_builder *b)
 {
     return b->s->row_weights[b->rows_added - 1];
 }
+/* Two-pass building (rows filled in parallel by the caller):
+ *   1. ss_sb_intern each distinct weight run and ss_sb_set_row every row
+ *      (its length and weight offset), in any order;
+ *   2. ss_sb_layout turns lengths into offsets and allocates index exactly;
+ *   3. the caller writes index[row_start[r] ..] for every row, then
+ *      ss_sb_finish. */
+ss_result ss_sb_intern(ss_stencil_builder *b, uint32_t n, const double *w, uint32_t *offset, ss_error *err);
+static inline void ss_sb_set_row(ss_stencil_builder *b, uint32_t r, uint32_t n, uint32_t offset)
+{
+    b->s->row_start[r + 1] = n;
+    b->s->row_weights[r] = offset;
+}
+ss_result ss_sb_layout(ss_stencil_builder *b, ss_error *err);
 /* Finish (all rows must have been added); frees builder state. */
 void ss_sb_finish(ss_stencil_builder *b);
 /* Abandon: frees builder state and the partial table. */
