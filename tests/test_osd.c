@@ -339,7 +339,11 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b)
                 double fn[3];
                 face_normal_sum(t, pts, i, fn);
                 const double *n = ours.nr + 3 * (size_t)i;
-                if (n[0] * fn[0] + n[1] * fn[1] + n[2] * fn[2] <= 0)
+                /* Interior valence 2 (grid_valence2) is exempt: there OpenSubdiv's
+                 * corner-like tangents (which subshade follows) give a normal that
+                 * flips from level to level, so no side is defined. */
+                int v2 = ss_valence(t, i) == 2 && !(t->vert_flags[i] & SS_VFLAG_BOUNDARY);
+                if (!v2 && n[0] * fn[0] + n[1] * fn[1] + n[2] * fn[2] <= 0)
                     wrong_side++;
                 uint32_t j = match[i];
                 if (j == UINT32_MAX) {

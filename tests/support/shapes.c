@@ -257,6 +257,30 @@ static void grid_diag_split(ss_mesh *m)
     sst_finish(&b, m);
 }
 
+/* Quad grid whose cell (2,2) is split into two quads (a,b,c,v), (a,v,c,d)
+ * by an inner vertex v: an interior vertex of valence 2 next to two of
+ * valence 5. */
+static void grid_valence2(ss_mesh *m)
+{
+    sst_builder b = {0};
+    const int n = 5;
+    const uint32_t w = n + 1;
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i <= n; i++)
+            sst_vert(&b, i, j, 0.2 * cos(0.9 * i) * sin(0.7 * j));
+    uint32_t v = sst_vert(&b, 2.6, 2.4, 0.3);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            uint32_t a = (uint32_t)(j * w + i), c = a + 1, d = a + w + 1, e = a + w;
+            if (i == 2 && j == 2) {
+                sst_quad(&b, a, c, d, v);
+                sst_quad(&b, a, v, d, e);
+            } else
+                sst_quad(&b, a, c, d, e);
+        }
+    sst_finish(&b, m);
+}
+
 /* Quad grid with two pairs of neighbouring quads merged into hexagons: the
  * merged edge's ends become interior valence-3 vertices sharing a face. */
 static void grid_hexagon_merge(ss_mesh *m)
@@ -443,6 +467,7 @@ static void quad_bipyramid(ss_mesh *m, int n, uint64_t seed)
 #define VALENCES(X) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11) X(12) X(13) X(14) X(15) X(16)
 #define QB(n) static void quad_bipyramid_##n(ss_mesh *m) { quad_bipyramid(m, n, (n & 1) ? 40 + n : 0); }
 VALENCES(QB)
+QB(64)
 #undef QB
 
 /* Closed triangle bipyramid: two valence-n poles, equator valence 4. */
@@ -797,6 +822,7 @@ const ss_test_shape ss_test_shapes[] = {
     {"tri_grid_7x7_jitter", BOTH, 0, tri_grid_7x7_jitter},
     {"tri_grid_alt_6x6", BOTH, 0, tri_grid_alt_6x6},
     {"grid_diag_split", SST_CATMARK, 0, grid_diag_split},
+    {"grid_valence2", SST_CATMARK, 0, grid_valence2},
     {"grid_hexagon_merge", SST_CATMARK, 0, grid_hexagon_merge},
     {"prism_5", SST_CATMARK, 1, prism_5},
     {"prism_7_split", SST_CATMARK, 1, prism_7_split},
@@ -810,6 +836,7 @@ const ss_test_shape ss_test_shapes[] = {
 #define QB(n) {"quad_bipyramid_" #n, SST_CATMARK, 1, quad_bipyramid_##n},
     VALENCES(QB)
 #undef QB
+    {"quad_bipyramid_64", SST_CATMARK, 1, quad_bipyramid_64},
     {"quad_fan_3", SST_CATMARK, 0, quad_fan_3},
     {"quad_fan_5", SST_CATMARK, 0, quad_fan_5},
     {"quad_fan_7", SST_CATMARK, 0, quad_fan_7},
