@@ -191,6 +191,40 @@ SS_TEST(library_bad_options)
     ss_mesh_free(&m);
 }
 
+/* A cube: eight valence-3 EVs, each face holding four - A3 cannot be
+ * initialised at level 0; the other fields are still measured. */
+SS_TEST(a3_skipped_when_evs_share_faces)
+{
+    static const double pos[8][3] = { {0,0,0}, {1,0,0}, {1,1,0}, {0,1,0}, {0,0,1}, {1,0,1}, {1,1,1}, {0,1,1} };
+    static const uint32_t quads[6][4] = { {0,3,2,1}, {4,5,6,7}, {0,1,5,4}, {1,2,6,5}, {2,3,7,6}, {3,0,4,7} };
+    ss_mesh m = { 0 };
+    ss_error e = { 0 };
+    if (ss_mesh_alloc(&m, 8, 6, 24, &e) != SS_OK) { CHECK(0, "%s", e.message); return; }
+    memcpy(m.positions, pos, sizeof pos);
+    for (uint32_t f = 0; f < 6; f++) {
+        m.face_start[f] = 4 * f;
+        memcpy(m.face_verts + 4 * f, quads[f], sizeof quads[f]);
+    }
+    m.face_start[6] = 24;
+    CHECK(ss_mesh_validate(&m, NULL, NULL, &e) == SS_OK, "cube: %s", e.message);
+    ss_smooth_options o = { 0 };
+    o.from = 2;
+    o.to = 4;
+    ss_smooth_result r = { 0 };
+    ss_warnings w = { 0 };
+    CHECK(ss_smooth_measure(&m, &o, &r, &w, &e) == SS_OK, "%s", e.message);
+    CHECK(r.num_points == 8, "%u points on a cube", r.num_points);
+    CHECK(!r.have[SS_SMOOTH_A3] && r.have[SS_SMOOTH_A4] && r.have[SS_SMOOTH_NL], "fields measured");
+    int warned = 0;
+    for (size_t i = 0; i < w.count; i++) warned |= strstr(w.lines[i], "A3 not measured") != NULL;
+    CHECK(warned, "no warning saying why A3 is missing");
+    for (uint32_t i = 0; i < r.num_points; i++)
+        CHECK(!r.points[i].not_c1[SS_SMOOTH_A3], "unmeasured A3 flagged");
+    ss_smooth_free(&r);
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+}
+
 /* A memory budget lowers `to` (with a warning) instead of running out. */
 SS_TEST(memory_budget_lowers_levels)
 {
@@ -287,6 +321,7 @@ int main(void)
     SS_RUN(no_extraordinary_vertices);
     SS_RUN(library_bad_options);
     SS_RUN(memory_budget_lowers_levels);
+    SS_RUN(a3_skipped_when_evs_share_faces);
     SS_RUN(cli_smoothness);
     SS_TEST_EXIT();
 }

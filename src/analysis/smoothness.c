@@ -232,7 +232,7 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
         ss_shade_result sr = { 0 };
         ss_error e2 = { 0 };
         r = ss_shade(mesh, &so, &sr, NULL, &e2);
-        if (r == SS_ERR_ARG && res->have[SS_SMOOTH_A3]) {
+        if (r == SS_ERR_ARG && res->have[SS_SMOOTH_A3] && strstr(e2.message, "A3")) {
             /* A3 needs separated EVs; measure everything else and say why */
             ss_warn(w, "smoothness: A3 not measured: %s", e2.message);
             res->have[SS_SMOOTH_A3] = 0;
