@@ -4,6 +4,7 @@
  * case with its result code and a message that names file:line (or byte). */
 #include "check.h"
 #include "subshade.h"
+#include "io/text.h"
 
 #include <dirent.h>
 #include <sys/stat.h>
@@ -177,6 +178,43 @@ SS_TEST(obj_crease_chain_and_per_edge_values)
     CHECK(m.edge_sharpness[4] == 3 && m.edge_sharpness[11] == 3, "edge (1,3): %g %g", m.edge_sharpness[4], m.edge_sharpness[11]);
     CHECK(m.edge_sharpness[0] == 0 && m.edge_sharpness[5] == 0, "other edges stay 0");
     ss_mesh_free(&m);
+}
+
+
+/* The reader's number parser (a fast path plus strtod) must give exactly
+ * strtod's double for every decimal form, so files read the same as with the
+ * C library. */
+SS_TEST(number_parser_matches_strtod)
+{
+    uint64_t x = 0x9E3779B97F4A7C15u;
+    int bad = 0;
+    for (int i = 0; i < 200000; i++) {
+        char buf[64];
+        size_t n = 0;
+        x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+        if (x & 1) buf[n++] = (x & 2) ? '-' : '+';
+        int digits = 1 + (int)((x >> 8) % 20), point = (int)((x >> 16) % 24);
+        uint64_t y = x;
+        for (int d = 0; d < digits; d++) {
+            if (d == point) buf[n++] = '.';
+            y = y * 6364136223846793005u + 1442695040888963407u;
+            buf[n++] = (char)('0' + (y >> 60) % 10);
+        }
+        if ((x >> 24) & 1) n += (size_t)snprintf(buf + n, sizeof buf - n, "e%d", (int)((x >> 32) % 70) - 35);
+        buf[n] = 0;
+        double a = 0, b = strtod(buf, NULL);
+        if (ss_word_double(buf, n, &a) != 0 || memcmp(&a, &b, sizeof a) != 0) {
+            if (bad++ < 5) CHECK(0, "'%s': %.17g, strtod %.17g", buf, a, b);
+        }
+    }
+    CHECK(bad == 0, "%d mismatches", bad);
+    const char *rejected[] = { "", "-", ".", "1e", "1e+", "1.2.3", "0x", "12a", "--1" };
+    for (size_t i = 0; i < sizeof rejected / sizeof rejected[0]; i++) {
+        double v;
+        CHECK(ss_word_double(rejected[i], strlen(rejected[i]), &v) != 0, "'%s' accepted", rejected[i]);
+    }
+    double v;
+    CHECK(ss_word_double("-0", 2, &v) == 0 && v == 0 && signbit(v), "-0 keeps its sign");
 }
 
 /* ---- PLY --------------------------------------------------------------- */
@@ -576,6 +614,7 @@ int main(void)
     SS_RUN(obj_huge_face_is_rejected);
     SS_RUN(obj_sharpness_lines_fill_corners);
     SS_RUN(obj_crease_chain_and_per_edge_values);
+    SS_RUN(number_parser_matches_strtod);
     SS_RUN(ply_round_trips_ascii_binary_float_double);
     SS_RUN(obj_writer_round_trips_doubles_and_normals);
     SS_RUN(ply_writes_normals_and_extra_properties);

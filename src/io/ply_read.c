@@ -35,7 +35,18 @@ typedef struct ply_reader {
     ply_prop   *props;  size_t nprop, cap_prop;
     ss_builder  b;
     uint32_t    item_line;     /* ascii: line where the current item starts */
+    int         item_kind;     /* ELEM_* of the item being read, for messages */
+    uint64_t    item;          /* its index */
 } ply_reader;
+
+/* "vertex 12" / "face 3" / "element 7": the item being read, for messages.
+ * Formatted only when an error is reported. */
+static const char *item_name(const ply_reader *r, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s %llu", r->item_kind == ELEM_VERTEX ? "vertex" : r->item_kind == ELEM_FACE ? "face" : "element",
+             (unsigned long long)r->item);
+    return buf;
+}
 
 static int type_of(const char *w, size_t n)
 {
@@ -220,18 +231,22 @@ static int fits(double v, int type)
 }
 
 /* Read one value: 0 ok, else an error was set. */
-static ss_result value(ply_reader *r, int type, const char *what, double *out, ss_error *err)
+static ss_result value(ply_reader *r, int type, double *out, ss_error *err)
 {
+    char what[64];
     if (r->format == FMT_ASCII) {
-        if (!ss_text_more_any(&r->t)) return body_error(r, err, SS_ERR_PARSE, "file ends in %s", what);
+        if (!ss_text_more_any(&r->t))
+            return body_error(r, err, SS_ERR_PARSE, "file ends in %s", item_name(r, what, sizeof what));
         int rc = ss_text_double(&r->t, out);
-        if (rc || !fits(*out, type)) return body_error(r, err, SS_ERR_PARSE, "bad value in %s", what);
+        if (rc || !fits(*out, type))
+            return body_error(r, err, SS_ERR_PARSE, "bad value in %s", item_name(r, what, sizeof what));
         /* a float property holds the nearest float (out-of-range values become infinite) */
         if (type == T_F32) *out = fabs(*out) <= FLT_MAX ? (double)(float)*out : *out * (double)FLT_MAX;
         return SS_OK;
     }
     unsigned sz = type_size[type];
-    if ((size_t)(r->end - r->p) < sz) return body_error(r, err, SS_ERR_PARSE, "file ends in %s", what);
+    if ((size_t)(r->end - r->p) < sz)
+        return body_error(r, err, SS_ERR_PARSE, "file ends in %s", item_name(r, what, sizeof what));
     *out = decode(r->p, type, r->format == FMT_BE);
     r->p += sz;
     return SS_OK;
@@ -240,8 +255,8 @@ static ss_result value(ply_reader *r, int type, const char *what, double *out, s
 static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, ss_error *err)
 {
     char what[64];
-    snprintf(what, sizeof what, "%s %llu", e->kind == ELEM_VERTEX ? "vertex" : e->kind == ELEM_FACE ? "face" : "element",
-             (unsigned long long)item);
+    r->item_kind = e->kind;
+    r->item = item;
     double xyz[3] = { 0, 0, 0 };
     if (r->format == FMT_ASCII) ss_text_more_any(&r->t); /* so that line is the item's own */
     uint32_t line = r->item_line = r->t.line;
@@ -250,27 +265,27 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
         double v;
         ss_result res;
         if (!p->count_type) {
-            if ((res = value(r, p->type, what, &v, err))) return res;
+            if ((res = value(r, p->type, &v, err))) return res;
             if (p->role >= ROLE_X && p->role <= ROLE_Z) {
                 if (!isfinite(v) || fabs(v) > SS_IO_MAX_COORD)
-                    return body_error(r, err, SS_ERR_PARSE, "%s: coordinate %g is not finite or beyond 1e15", what, v);
+                    return body_error(r, err, SS_ERR_PARSE, "%s: coordinate %g is not finite or beyond 1e15", item_name(r, what, sizeof what), v);
                 xyz[p->role - ROLE_X] = v;
             }
             continue;
         }
-        if ((res = value(r, p->count_type, what, &v, err))) return res;
-        if (v < 0) return body_error(r, err, SS_ERR_PARSE, "%s: negative list length", what);
+        if ((res = value(r, p->count_type, &v, err))) return res;
+        if (v < 0) return body_error(r, err, SS_ERR_PARSE, "%s: negative list length", item_name(r, what, sizeof what));
         if (p->role == ROLE_INDICES && v > SS_MAX_FACE_SIZE)
-            return body_error(r, err, SS_ERR_LIMIT, "%s has %.0f corners (limit %u)", what, v, SS_MAX_FACE_SIZE);
+            return body_error(r, err, SS_ERR_LIMIT, "%s has %.0f corners (limit %u)", item_name(r, what, sizeof what), v, SS_MAX_FACE_SIZE);
         uint64_t k = (uint64_t)v;
         if (r->format != FMT_ASCII && k > (uint64_t)(r->end - r->p) / type_size[p->type])
-            return body_error(r, err, SS_ERR_PARSE, "%s: list of %llu runs past the end of the file", what,
+            return body_error(r, err, SS_ERR_PARSE, "%s: list of %llu runs past the end of the file", item_name(r, what, sizeof what),
                               (unsigned long long)k);
         for (uint64_t i = 0; i < k; i++) {
-            if ((res = value(r, p->type, what, &v, err))) return res;
+            if ((res = value(r, p->type, &v, err))) return res;
             if (p->role != ROLE_INDICES) continue;
             if (v < 0 || v > SS_MAX_INDEX || v != floor(v))
-                return body_error(r, err, SS_ERR_PARSE, "%s: bad vertex index %g", what, v);
+                return body_error(r, err, SS_ERR_PARSE, "%s: bad vertex index %g", item_name(r, what, sizeof what), v);
             if ((res = ss_builder_corner(&r->b, (uint32_t)v))) return body_error(r, err, res, "%s", ss_builder_why(res));
         }
     }

@@ -81,11 +81,56 @@ int ss_word_is(const char *w, size_t n, const char *lit)
     return strlen(lit) == n && !memcmp(w, lit, n);
 }
 
+/* Clinger's fast path: a decimal significand m <= 2^53 and a power of ten
+ * 10^k with |k| <= 22 are both exact doubles, so one IEEE multiplication or
+ * division gives the correctly rounded result - the same double strtod
+ * returns.  Anything else (long significands, big exponents, inf, nan,
+ * hex) goes to strtod. */
+static int fast_double(const char *w, size_t n, double *out)
+{
+    static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+                                    1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+    size_t i = 0;
+    int neg = 0, digits = 0;
+    uint64_t m = 0;
+    long exp10 = 0;
+    if (i < n && (w[i] == '-' || w[i] == '+')) neg = w[i++] == '-';
+    for (; i < n && w[i] >= '0' && w[i] <= '9'; i++, digits++) {
+        if (m > (UINT64_C(1) << 53)) return -1;
+        m = m * 10 + (uint64_t)(w[i] - '0');
+    }
+    if (i < n && w[i] == '.')
+        for (i++; i < n && w[i] >= '0' && w[i] <= '9'; i++, digits++) {
+            if (m > (UINT64_C(1) << 53)) return -1;
+            m = m * 10 + (uint64_t)(w[i] - '0');
+            exp10--;
+        }
+    if (!digits || m > (UINT64_C(1) << 53)) return -1;
+    if (i < n && (w[i] == 'e' || w[i] == 'E')) {
+        int eneg = 0;
+        long e = 0;
+        i++;
+        if (i < n && (w[i] == '-' || w[i] == '+')) eneg = w[i++] == '-';
+        if (i == n) return -1;
+        for (; i < n && w[i] >= '0' && w[i] <= '9'; i++) {
+            if (e > 10000) return -1;
+            e = e * 10 + (w[i] - '0');
+        }
+        exp10 += eneg ? -e : e;
+    }
+    if (i != n || exp10 < -22 || exp10 > 22) return -1;
+    double v = (double)m;
+    v = exp10 >= 0 ? v * p10[exp10] : v / p10[-exp10];
+    *out = neg ? -v : v;
+    return 0;
+}
+
 /* Longest number word accepted; longer words are errors, not truncated. */
 #define MAX_NUMBER_CHARS 128
 
 int ss_word_double(const char *w, size_t n, double *out)
 {
+    if (fast_double(w, n, out) == 0) return 0;
     char buf[MAX_NUMBER_CHARS + 1];
     if (n == 0 || n > MAX_NUMBER_CHARS) return -1;
     memcpy(buf, w, n);
