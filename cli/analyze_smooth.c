@@ -70,8 +70,9 @@ static void print_json(const char *path, const ss_smooth_result *r)
             for (int i = 0; i < nl; i++) { if (i) printf(", "); json_num(pt->deriv[f][i]); }
             printf("], \"growth\": [");
             for (int i = 0; i < nl; i++) { if (i) printf(", "); json_num(pt->growth[f][i]); }
-            printf("], \"not_c1\": %s, \"rising\": %s, \"implied_eigenvalue\": ",
-                   pt->not_c1[f] ? "true" : "false", pt->rising[f] ? "true" : "false");
+            printf("], \"not_c1\": %s, \"rising\": %s, \"falling\": %s, \"implied_eigenvalue\": ",
+                   pt->not_c1[f] ? "true" : "false", pt->rising[f] ? "true" : "false",
+                   pt->falling[f] ? "true" : "false");
             json_num(pt->implied[f]);
             printf(", \"nearest_eigenvalue\": ");
             json_num(pt->nearest[f]);
@@ -89,6 +90,9 @@ static void verdict(const ss_smooth_point *pt, int f, char *buf, size_t n)
         if (pt->other_eigenvalue[f])
             snprintf(buf, n, "grows: not C1; rate = %.4f/lambda^2 (mode %d), not mu: the mesh "
                              "hides the mu mode (symmetric?)", pt->nearest[f], pt->nearest_mode[f]);
+        else if (pt->falling[f])
+            snprintf(buf, n, "grows at these levels, but the factor falls (mu/lambda^2 = %.4f): "
+                             "measure deeper (--to)", pt->expected);
         else if (pt->rising[f])
             snprintf(buf, n, "grows: not C1 (rate still rising; mu/lambda^2 = %.4f)", pt->expected);
         else

@@ -224,6 +224,8 @@ typedef struct ss_smooth_point {
     int      not_c1[SS_SMOOTH_NUM_FIELDS]; /* growth at the last level > 1 + tol */
     int      rising[SS_SMOOTH_NUM_FIELDS]; /* the growth factor still rises at the last level
                                               (by more than 0.5%): not yet at its limit rate */
+    int      falling[SS_SMOOTH_NUM_FIELDS]; /* it falls by more than 0.5% at the last level: a
+                                               flagged field may settle at <= 1 deeper */
     /* Eigenvalue the last growth factor implies (factor * lambda^2) and the
      * nearest eigenvalue of the matrix: when the field grows but not at the
      * mu/lambda^2 rate, other_mode says which mode governs it (-1 mixed). */

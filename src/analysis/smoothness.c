@@ -130,6 +130,7 @@ static void conclude(ss_smooth_result *res, eigen_cache *cache)
             pt->not_c1[f] = res->have[f] && last > 1.0 + res->tol;
             double prev = nl >= 3 ? pt->growth[f][nl - 2] : NAN;
             pt->rising[f] = res->have[f] && isfinite(prev) && last > prev * 1.005;
+            pt->falling[f] = res->have[f] && isfinite(prev) && last < prev * 0.995;
             pt->implied[f] = pt->nearest[f] = NAN;
             pt->nearest_mode[f] = -1;
             pt->other_eigenvalue[f] = 0;
