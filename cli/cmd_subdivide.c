@@ -171,8 +171,8 @@ int ss_cmd_subdivide(int argc, char **argv)
             goto done;
         }
         size_t n3 = (size_t)top->num_vertices * 3;
-        lpos = malloc(n3 * sizeof *lpos + 1);
-        lnrm = malloc(n3 * sizeof *lnrm + 1);
+        lpos = ss_alloc_array(n3 + 1, sizeof *lpos);
+        lnrm = ss_alloc_array(n3 + 1, sizeof *lnrm);
         if (!lpos || !lnrm) { status = ss_cli_fail(cmd, "out of memory for the limit surface"); goto done; }
         uint32_t degenerate = 0;
         ss_limit_evaluate(&ls, pos, lpos, NULL, NULL, lnrm, &degenerate, (int)threads);

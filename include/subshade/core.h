@@ -64,6 +64,14 @@ void ss_warn(ss_warnings *w, const char *fmt, ...)
     ;
 void ss_warnings_free(ss_warnings *w);
 
+/* Allocation of large arrays (outputs for the limit or refined data, say):
+ * malloc-compatible memory (release with free()), aligned and marked for
+ * transparent huge pages when 2 MiB or larger, because first touch of fresh
+ * memory dominates the cost of most passes over big meshes.  NULL when out
+ * of memory or when count * size overflows. */
+void *ss_alloc_array(size_t count, size_t size);
+void *ss_alloc_bytes(size_t bytes);
+
 /* Hard limits, checked before they are exceeded. */
 #define SS_NONE            UINT32_MAX      /* "no index" marker in index arrays */
 #define SS_MAX_INDEX       (UINT32_MAX - 1u) /* largest count of vertices, faces, edges or corners */

@@ -5,6 +5,7 @@
 #include "subshade/limit.h"
 #include "refine/stencil_builder.h"
 #include "rules/rules.h"
+#include "core/alloc.h"
 #include "core/parallel.h"
 
 #include <math.h>
@@ -158,7 +159,7 @@ ss_result ss_limit_stencils_build_threaded(ss_limit_stencils *ls, const ss_topol
     lr.mw = malloc(6 * (size_t)maxk * sizeof *lr.mw);
     uint16_t *kept = malloc(row_cap * sizeof *kept);
     limit_cached *cache = calloc(4 * ((size_t)maxk + 1), sizeof *cache);
-    ls->self_weight = malloc((size_t)nv * sizeof(double) + 1);
+    ls->self_weight = ss_alloc_array((size_t)nv + 1, sizeof(double));
     ss_stencil_builder b[3];
     int live = 0;
     ss_result r = SS_OK;

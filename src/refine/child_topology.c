@@ -12,6 +12,7 @@
  * parent corner c = i of face f; Loop triangles 4f + j = (v_j, E(e_j),
  * E(e_{j-1})) and 4f + 3 = (E(e_0), E(e_1), E(e_2)). */
 #include "child_topology.h"
+#include "core/alloc.h"
 #include "core/parallel.h"
 
 #include <stdlib.h>
@@ -52,16 +53,16 @@ static ss_result alloc_child(ss_topology *ch, uint64_t nv, uint64_t nf, uint64_t
     ch->num_vertices = (uint32_t)nv;
     ch->num_faces = (uint32_t)nf;
     ch->num_edges = (uint32_t)ne;
-    ch->face_start = malloc((size_t)(nf + 1) * sizeof(uint32_t));
-    ch->face_verts = malloc((size_t)nc * sizeof(uint32_t));
-    ch->face_edges = malloc((size_t)nc * sizeof(uint32_t));
-    ch->edge_verts = malloc((size_t)ne * 2 * sizeof(uint32_t));
-    ch->edge_faces = malloc((size_t)ne * 2 * sizeof(uint32_t));
-    ch->vert_start = malloc((size_t)(nv + 1) * sizeof(uint32_t));
-    ch->vert_edges = malloc((size_t)nring * sizeof(uint32_t));
-    ch->vert_faces = malloc((size_t)nring * sizeof(uint32_t));
-    ch->vert_in_face = malloc((size_t)nring * sizeof(uint16_t));
-    ch->vert_flags = malloc((size_t)nv);
+    ch->face_start = ss_alloc_array((size_t)(nf + 1), sizeof(uint32_t));
+    ch->face_verts = ss_alloc_array((size_t)nc, sizeof(uint32_t));
+    ch->face_edges = ss_alloc_array((size_t)nc, sizeof(uint32_t));
+    ch->edge_verts = ss_alloc_array((size_t)ne * 2, sizeof(uint32_t));
+    ch->edge_faces = ss_alloc_array((size_t)ne * 2, sizeof(uint32_t));
+    ch->vert_start = ss_alloc_array((size_t)(nv + 1), sizeof(uint32_t));
+    ch->vert_edges = ss_alloc_array((size_t)nring, sizeof(uint32_t));
+    ch->vert_faces = ss_alloc_array((size_t)nring, sizeof(uint32_t));
+    ch->vert_in_face = ss_alloc_array((size_t)nring, sizeof(uint16_t));
+    ch->vert_flags = ss_alloc_bytes((size_t)nv);
     if (!ch->face_start || !ch->face_verts || !ch->face_edges || !ch->edge_verts || !ch->edge_faces ||
         !ch->vert_start || !ch->vert_edges || !ch->vert_faces || !ch->vert_in_face || !ch->vert_flags) {
         ss_topology_free(ch);

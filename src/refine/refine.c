@@ -5,6 +5,7 @@
 #include "refine/child_topology.h"
 #include "refine/stencil_builder.h"
 #include "rules/rules.h"
+#include "core/alloc.h"
 #include "core/parallel.h"
 
 #include <stdlib.h>
@@ -389,7 +390,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
     uint32_t maxk = 0;
     for (uint32_t v = 0; v < nv; v++)
         if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
-    uint32_t *ec = malloc((size_t)ne * 2 * sizeof(uint32_t) + 1);
+    uint32_t *ec = ss_alloc_array((size_t)ne * 2 + 1, sizeof(uint32_t));
     if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
     ss_edge_corners(t, ec);
     ss_stencil_builder sb;
@@ -514,7 +515,7 @@ ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *sr
     memcpy(cur, src, n * sizeof *cur);
     for (int l = from; l < to; l++) {
         size_t m = (size_t)r->level[l + 1].num_vertices * width;
-        double *next = malloc(m * sizeof *next + 1);
+        double *next = ss_alloc_array(m + 1, sizeof *next);
         if (!next) {
             free(cur);
             return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining data to level %d", l + 1);

@@ -1,5 +1,6 @@
 /* Building stencil tables with interned weight runs (see stencil_builder.h). */
 #include "stencil_builder.h"
+#include "core/alloc.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -25,8 +26,8 @@ ss_result ss_sb_init(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows,
     b->s = out;
     out->num_rows = num_rows;
     out->num_src = num_src;
-    out->row_start = malloc(((size_t)num_rows + 1) * sizeof(uint32_t));
-    out->row_weights = malloc(((size_t)num_rows + 1) * sizeof(uint32_t));
+    out->row_start = ss_alloc_array((size_t)num_rows + 1, sizeof(uint32_t));
+    out->row_weights = ss_alloc_array((size_t)num_rows + 1, sizeof(uint32_t));
     b->cap_index = entries_hint ? entries_hint : 16;
     out->index = malloc(b->cap_index * sizeof(uint32_t));
     b->cap_weights = 256;
@@ -160,7 +161,7 @@ ss_result ss_sb_layout(ss_stencil_builder *b, ss_error *err)
     b->rows_added = s->num_rows;
     if (b->weights_only) return SS_OK;
     free(s->index);
-    s->index = malloc((size_t)total * sizeof *s->index + 1);
+    s->index = ss_alloc_array((size_t)total + 1, sizeof *s->index);
     b->cap_index = (size_t)total;
     if (!s->index) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %llu stencil entries", (unsigned long long)total);
     return SS_OK;

@@ -1,0 +1,28 @@
+/* Large, huge-page friendly allocations (see alloc.h). */
+#define _GNU_SOURCE
+#include "alloc.h"
+
+#include <stdint.h>
+#include <stdlib.h>
+#include <sys/mman.h>
+
+#define SS_HUGE_PAGE ((size_t)2 << 20)
+
+void *ss_alloc_bytes(size_t bytes)
+{
+    if (bytes < SS_HUGE_PAGE) return malloc(bytes ? bytes : 1);
+    if (bytes > SIZE_MAX - SS_HUGE_PAGE) return NULL;
+    size_t rounded = (bytes + SS_HUGE_PAGE - 1) & ~(SS_HUGE_PAGE - 1);
+    void *p = NULL;
+    if (posix_memalign(&p, SS_HUGE_PAGE, rounded) != 0) return NULL;
+#ifdef MADV_HUGEPAGE
+    madvise(p, rounded, MADV_HUGEPAGE); /* advice only: failure changes nothing */
+#endif
+    return p;
+}
+
+void *ss_alloc_array(size_t count, size_t size)
+{
+    if (size && count > SIZE_MAX / size) return NULL;
+    return ss_alloc_bytes(count * size);
+}
