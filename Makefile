@@ -30,7 +30,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 BENCH_OSD_SRC := $(sort $(wildcard bench/*.cpp))
 BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUILD)/bench/%))
 
-.PHONY: all demo test test-san lib cli bench fuzz install clean
+.PHONY: all all-tests demo test test-san lib cli bench fuzz install clean deps
 all: $(BUILD)/libsubshade.a $(BUILD)/libsubshade.so $(BUILD)/subshade
 
 $(BUILD)/%.o: %.c $(wildcard include/subshade/*.h) $(wildcard src/*/*.h) $(wildcard tests/*.h) $(wildcard tests/support/*.h)
@@ -59,16 +59,28 @@ $(BUILD)/bench/%: bench/%.c $(BUILD)/libsubshade.a
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -O3 -o $@ $< $(BUILD)/libsubshade.a $(LDLIBS)
 
+# The renderer's peer draws through Mesa (EGL + OpenGL ES); only it links them.
+$(BUILD)/bench/render_peer: bench/render_peer.c bench/render_bench.h $(BUILD)/libsubshade.a
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -O3 -o $@ $< $(BUILD)/libsubshade.a $(LDLIBS) -lEGL -lGLESv2
+
 $(BUILD)/bench/%: bench/%.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) -std=c++14 -O3 -Wall -o $@ $< -losdCPU
 
-demo: all
+deps:
+	@sh tools/ensure-deps.sh
+
+demo: deps
+	$(MAKE) all
 	@mkdir -p out
 	$(BUILD)/subshade demo --out out
 
-test: all $(TEST_BIN) $(OSD_BIN)
+test: deps
+	$(MAKE) all-tests
 	BUILD=$(BUILD) HAVE_OSD=$(HAVE_OSD) sh tests/run_tests.sh
+
+all-tests: all $(TEST_BIN) $(OSD_BIN)
 
 # The same tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 test-san:

@@ -1,0 +1,23 @@
+#!/bin/sh
+# Checks the build dependencies of subshade and, when run as root on Debian,
+# installs the missing ones with apt-get.  Called by `make demo` and
+# `make test`; OpenSubdiv (libosd-dev, the tests' oracle) is optional here.
+set -u
+missing=""
+have_header() { [ -f "/usr/include/$1" ] || [ -f "/usr/include/x86_64-linux-gnu/$1" ] || [ -f "/usr/include/aarch64-linux-gnu/$1" ]; }
+command -v cc >/dev/null 2>&1 || missing="$missing gcc"
+command -v make >/dev/null 2>&1 || missing="$missing make"
+command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
+have_header png.h || have_header libpng16/png.h || missing="$missing libpng-dev"
+have_header freetype2/ft2build.h || missing="$missing libfreetype-dev"
+ls /usr/lib/*/liblapack.so /usr/lib/liblapack.so >/dev/null 2>&1 || missing="$missing liblapack-dev"
+[ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$missing fonts-dejavu-core"
+[ -z "$missing" ] && exit 0
+echo "subshade: missing build dependencies:$missing"
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $missing && exit 0
+    echo "subshade: apt-get could not install:$missing" >&2
+    exit 1
+fi
+echo "subshade: install them with: sudo apt-get install$missing" >&2
+exit 1
