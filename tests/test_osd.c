@@ -1,7 +1,8 @@
 /* tests/test_osd.c - subshade against OpenSubdiv 3.5.
  *
  * For every shape of tests/support/shapes.c, every scheme it suits, both
- * boundary modes and levels 1..4: the oracle build/tests/osd/osd_oracle
+ * boundary modes and levels 1..4 (and 0 when the control mesh is all quads
+ * for Catmull-Clark, all triangles for Loop): the oracle build/tests/osd/osd_oracle
  * (OpenSubdiv's Far::TopologyRefiner + PrimvarRefinerReal<double>) refines
  * the shape written as OBJ, and subshade refines the same mesh
  * (ss_refiner_build, ss_refine_data, ss_limit_stencils_build,
@@ -260,8 +261,12 @@ static void note_worst(worst *w, double e, double *slot, char *at, const char *s
     }
 }
 
-/* Compares one shape; returns the number of failed (level) comparisons. */
-static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b)
+/* Compares one shape; returns the number of failed (level) comparisons.
+ * The oracle runs with boundary mode osd_b (normally b; different only in
+ * the self-test that shows a wrong rule is caught).  quiet: no messages and
+ * no worst-error bookkeeping. */
+static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss_boundary osd_b,
+                         int quiet)
 {
     ss_mesh m = {0};
     sh->build(&m);
@@ -296,9 +301,12 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b)
         return 1;
     }
     worst *w = &worst_by_scheme[s];
-    for (int level = 1; level <= o.levels; level++) {
+    /* Level 0 too where the control mesh suits the limit masks (all quads
+     * for Catmull-Clark, all triangles for Loop). */
+    const int first = s == SS_SCHEME_CATMARK ? !r.level[0].all_quads : !r.level[0].all_triangles;
+    for (int level = first; level <= o.levels; level++) {
         vdata osd = {0}, ours = {0};
-        if (run_oracle(obj, s, b, level, &osd) != 0) {
+        if (run_oracle(obj, s, osd_b, level, &osd) != 0) {
             /* A missing oracle was ruled out up front; this is a real failure. */
             fails++;
             break;
@@ -360,17 +368,20 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b)
             free(match);
             int bad = unmatched || wrong_side || ndeg || !(er <= TOL) || !(el <= TOL) ||
                       !(en <= TOL);
-            if (bad) {
+            if (bad && !quiet) {
                 printf("  MISMATCH %s %s %s level %d: refined %.3g limit %.3g normal %.3g, "
                        "%u unmatched, %u wrong-side normals, %u degenerate, %u ties\n",
                        sh->name, ss_scheme_name(s), ss_boundary_name(b), level, er, el, en,
                        unmatched, wrong_side, ndeg, ties);
                 fails++;
             }
-            note_worst(w, er, &w->refined, w->refined_at, sh->name, b, level);
-            note_worst(w, el, &w->limit, w->limit_at, sh->name, b, level);
-            note_worst(w, en, &w->normal, w->normal_at, sh->name, b, level);
-            w->cases++;
+            fails += bad && quiet;
+            if (!quiet) {
+                note_worst(w, er, &w->refined, w->refined_at, sh->name, b, level);
+                note_worst(w, el, &w->limit, w->limit_at, sh->name, b, level);
+                note_worst(w, en, &w->normal, w->normal_at, sh->name, b, level);
+                w->cases++;
+            }
         }
         ss_limit_stencils_free(&ls);
         vdata_free(&ours);
@@ -389,7 +400,7 @@ static void run_scheme_mode(ss_scheme s, ss_boundary b, int *failed, int *ran)
         if (!(sh->schemes & (1u << s)))
             continue;
         (*ran)++;
-        if (compare_shape(sh, s, b))
+        if (compare_shape(sh, s, b, b, 0))
             (*failed)++;
     }
 }
@@ -498,6 +509,32 @@ SS_TEST(matcher_pairs_permuted_and_coincident_points)
     vdata_free(&b);
 }
 
+/* The comparison must catch a wrong rule: subshade with the edge-only
+ * boundary rule against OpenSubdiv with corners kept sharp differs on an
+ * open grid (corners) but not on a closed cube. */
+SS_TEST(osd_comparison_catches_a_wrong_boundary_rule)
+{
+    if (!find_oracle())
+        SS_SKIP("OpenSubdiv (libosd-dev) not found: no oracle binary %.120s; "
+                "install it and rebuild", oracle);
+    if (!make_tmpdir())
+        SS_SKIP("cannot create a temporary directory: %s", strerror(errno));
+    const ss_test_shape *grid = NULL, *cube = NULL;
+    for (size_t i = 0; i < ss_test_num_shapes; i++) {
+        if (!strcmp(ss_test_shapes[i].name, "quad_grid_5x4"))
+            grid = &ss_test_shapes[i];
+        if (!strcmp(ss_test_shapes[i].name, "cube"))
+            cube = &ss_test_shapes[i];
+    }
+    CHECK(grid && cube, "shapes quad_grid_5x4 and cube not in the table");
+    if (!grid || !cube)
+        return;
+    int f = compare_shape(grid, SS_SCHEME_CATMARK, SS_BOUNDARY_EDGE, SS_BOUNDARY_CORNER, 1);
+    CHECK(f > 0, "edge-only rule against OpenSubdiv's corner rule passed on an open grid");
+    f = compare_shape(cube, SS_SCHEME_CATMARK, SS_BOUNDARY_EDGE, SS_BOUNDARY_CORNER, 1);
+    CHECK(f == 0, "the boundary rule changed a closed cube (%d levels differ)", f);
+}
+
 static void report_worst(void)
 {
     for (int s = 0; s < 2; s++) {
@@ -519,6 +556,7 @@ int main(void)
     SS_RUN(osd_catmark_corner);
     SS_RUN(osd_loop_edge);
     SS_RUN(osd_loop_corner);
+    SS_RUN(osd_comparison_catches_a_wrong_boundary_rule);
     report_worst();
     if (tmpdir[0])
         rmdir(tmpdir);

@@ -6,7 +6,7 @@
 // positive indices, optionally "i/t/n" forms whose first number is used);
 // other lines are ignored.
 //
-// Refines uniformly to LEVEL with Far::TopologyRefiner (full topology in the
+// Refines uniformly to LEVEL (0 = no refinement) with Far::TopologyRefiner (full topology in the
 // last level, as Limit needs), interpolates positions level by level with
 // Far::PrimvarRefinerReal<double>::Interpolate, then evaluates the limit
 // position and both limit tangents of every last-level vertex with Limit.
@@ -130,8 +130,8 @@ int main(int argc, char **argv)
     opts.SetTriangleSubdivision(Sdc::Options::TRI_SUB_CATMARK);
     char *end = nullptr;
     long level = std::strtol(argv[4], &end, 10);
-    if (!end || *end || level < 1 || level > 10) {
-        std::fprintf(stderr, "osd_oracle: level must be 1..10\n");
+    if (!end || *end || level < 0 || level > 10) {
+        std::fprintf(stderr, "osd_oracle: level must be 0..10\n");
         return 2;
     }
 
@@ -152,9 +152,11 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "osd_oracle: OpenSubdiv rejected %s\n", argv[1]);
         return 1;
     }
-    Far::TopologyRefiner::UniformOptions uopts((int)level);
-    uopts.fullTopologyInLastLevel = true;
-    refiner->RefineUniform(uopts);
+    if (level > 0) { /* level 0: the limit of the control mesh itself */
+        Far::TopologyRefiner::UniformOptions uopts((int)level);
+        uopts.fullTopologyInLastLevel = true;
+        refiner->RefineUniform(uopts);
+    }
 
     // All levels' vertices in one buffer, level after level.
     int total = 0;
