@@ -151,6 +151,20 @@ typedef struct ss_camera {
     int    ortho;               /* 1: orthographic */
 } ss_camera;
 
+/* ---- reusable working memory ------------------------------------------- */
+
+/* Working memory of ss_render (sample buffers, projected vertices, triangle
+ * lists: about 12 bytes per sample and 40 per triangle).  By default each
+ * ss_render call allocates and frees its own; an animation, a viewer or a
+ * sheet of many cells can pass one ss_render_buffers in every call instead,
+ * so that the memory (and its first-touch page faults) is paid once.  One
+ * buffers object must not be used by two ss_render calls at the same time. */
+typedef struct ss_render_buffers ss_render_buffers;
+/* A new, empty set (NULL when out of memory); free with ss_render_buffers_free. */
+ss_render_buffers *ss_render_buffers_new(void);
+/* Release everything; b may be NULL. */
+void ss_render_buffers_free(ss_render_buffers *b);
+
 /* ---- render options --------------------------------------------------------- */
 
 typedef enum ss_render_mode {
@@ -174,9 +188,11 @@ ss_result ss_render_mode_parse(const char *name, ss_render_mode *out, ss_error *
 #define SS_RENDER_MAX_STRIPES 1000u
 
 /* Options of ss_render and ss_camera_fit; valid when zero-initialised (every
- * field's default is given).  Shading modes, all computed per pixel sample
- * from the interpolated, renormalised normal n (flipped towards the viewer on
- * back-facing triangles):
+ * field's default is given).  Shading modes, computed from the interpolated,
+ * renormalised normal n (flipped towards the viewer on back-facing
+ * triangles) at every sample; where all samples of a pixel lie in one
+ * triangle the smooth modes (shaded, weights, angle, ev) are evaluated once
+ * at the pixel centre (as multisampling does) - band modes always per sample:
  *   shaded      key light from the upper left, weaker fill light from the
  *               right, ambient term, Blinn-Phong highlight (exponent 48) on a
  *               neutral material of colour `color`.
@@ -232,6 +248,7 @@ typedef struct ss_render_options {
     double wire_color[3];       /* sRGB; default 0 = (0.08, 0.08, 0.1) */
     double mark_radius;         /* dot radius in pixels; default 0 = height / 160 */
     const char *font_path;      /* labels' font; default NULL = SS_FONT_DEFAULT */
+    ss_render_buffers *buffers; /* default NULL: working memory per call; see above */
 } ss_render_options;
 
 /* Fit a camera to the scene's vertices: the bounding sphere (centre of the
@@ -245,7 +262,7 @@ ss_result ss_camera_fit(const ss_scene *scene, const ss_render_options *opts, ss
  * new width x height image the caller frees with ss_image_free).  opts may be
  * NULL (defaults).  Errors (SS_ERR_ARG unless said otherwise): size 0 or above
  * SS_IMAGE_MAX_SIZE, samples not a square or too many in total (SS_ERR_LIMIT),
- * unknown mode, stripes 0 < N ... outside 1 .. SS_RENDER_MAX_STRIPES, zero or
+ * unknown mode, stripes above SS_RENDER_MAX_STRIPES, zero or
  * non-finite directions, a mode's required field missing, a face with fewer
  * than 3 corners or an index out of range (naming the face), non-finite
  * positions or normals (naming the vertex), too many triangles (SS_ERR_LIMIT),

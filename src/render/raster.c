@@ -209,17 +209,15 @@ ss_result rs_raster(rs_ctx *c, ss_error *err)
 {
     const ss_scene *sc = c->sc;
     job j = { c, NULL, NULL };
-    ss_result res = SS_OK;
-    c->verts = malloc(sizeof *c->verts * (size_t)sc->num_vertices);
-    c->tri = malloc(sizeof *c->tri * 3 * (size_t)c->ntri);
-    j.tri_band = malloc(sizeof *j.tri_band * (size_t)(c->ntri ? c->ntri : 1));
     c->nbands = (c->SH + RS_BAND_ROWS - 1) / RS_BAND_ROWS;
-    j.counts = calloc((size_t)RS_CHUNKS * c->nbands, sizeof *j.counts);
-    c->band_start = malloc(sizeof *c->band_start * ((size_t)c->nbands + 1));
-    if (!c->verts || !c->tri || !j.tri_band || !j.counts || !c->band_start) {
-        res = ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u triangles", c->ntri);
-        goto done;
-    }
+    c->verts = rs_buf(c->buf, RB_VERTS, sizeof *c->verts * (size_t)sc->num_vertices);
+    c->tri = rs_buf(c->buf, RB_TRI, sizeof *c->tri * 3 * (size_t)c->ntri);
+    j.tri_band = rs_buf(c->buf, RB_TRIBAND, sizeof *j.tri_band * (size_t)c->ntri);
+    j.counts = rs_buf(c->buf, RB_COUNTS, sizeof *j.counts * (size_t)RS_CHUNKS * c->nbands);
+    c->band_start = rs_buf(c->buf, RB_BANDSTART, sizeof *c->band_start * ((size_t)c->nbands + 1));
+    if (!c->verts || !c->tri || !j.tri_band || !j.counts || !c->band_start)
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u triangles", c->ntri);
+    memset(j.counts, 0, sizeof *j.counts * (size_t)RS_CHUNKS * c->nbands);
     rs_parallel(c->threads, RS_CHUNKS, task_verts, &j);
     rs_parallel(c->threads, RS_CHUNKS, task_tris, &j);
     rs_parallel(c->threads, RS_CHUNKS, task_count, &j);
@@ -235,18 +233,14 @@ ss_result rs_raster(rs_ctx *c, ss_error *err)
             total += n;
         }
         if (total > (uint64_t)UINT32_MAX - 1) {
-            res = ss_error_set(err, SS_ERR_LIMIT, "too many triangle-band pairs (%u triangles on "
-                               "%u bands); use a smaller image", c->ntri, c->nbands);
-            goto done;
+            return ss_error_set(err, SS_ERR_LIMIT, "too many triangle-band pairs (%u triangles on "
+                                "%u bands); use a smaller image", c->ntri, c->nbands);
         }
     }
     c->band_start[c->nbands] = (uint32_t)total;
-    c->band_tris = malloc(sizeof *c->band_tris * (size_t)(total ? total : 1));
-    if (!c->band_tris) { res = ss_error_set(err, SS_ERR_NOMEM, "out of memory for binning"); goto done; }
+    c->band_tris = rs_buf(c->buf, RB_BANDTRIS, sizeof *c->band_tris * (size_t)total);
+    if (!c->band_tris) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for binning");
     rs_parallel(c->threads, RS_CHUNKS, task_fill, &j);
     rs_parallel(c->threads, c->nbands, task_raster, &j);
-done:
-    free(j.tri_band);
-    free(j.counts);
-    return res;
+    return SS_OK;
 }

@@ -176,17 +176,23 @@ static ss_result check_scene(rs_ctx *c, ss_error *err)
     return SS_OK;
 }
 
-static void ctx_free(rs_ctx *c)
+ss_render_buffers *ss_render_buffers_new(void) { return calloc(1, sizeof(ss_render_buffers)); }
+
+void ss_render_buffers_free(ss_render_buffers *b)
 {
-    free(c->verts);
-    free(c->tri);
-    free(c->band_start);
-    free(c->band_tris);
-    free(c->zbuf);
-    free(c->ids);
-    free(c->sval);
-    free(c->slight);
-    free(c->pix);
+    if (!b) return;
+    for (int i = 0; i < RB_COUNT; i++) free(b->p[i]);
+    free(b);
+}
+
+void *rs_buf(ss_render_buffers *b, int which, size_t bytes)
+{
+    if (bytes == 0) bytes = 1;
+    if (b->cap[which] >= bytes) return b->p[which];
+    free(b->p[which]);
+    b->p[which] = malloc(bytes);
+    b->cap[which] = b->p[which] ? bytes : 0;
+    return b->p[which];
 }
 
 /* Colour-map range: the options', or the mode's default. */
@@ -238,18 +244,24 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
     if (c.o.camera) c.cam = *c.o.camera;
     else if ((r = ss_camera_fit(scene, &c.o, &c.cam, err)) != SS_OK) return r;
 
-    size_t ns = (size_t)c.SW * c.SH, np = (size_t)c.W * c.H;
-    c.zbuf = malloc(sizeof *c.zbuf * ns);
-    c.ids = malloc(sizeof *c.ids * ns);
-    c.sval = malloc(sizeof *c.sval * ns);
-    c.slight = malloc(sizeof *c.slight * 3 * ns);
-    c.pix = malloc(sizeof *c.pix * 3 * np);
-    if (!c.zbuf || !c.ids || !c.sval || !c.slight || !c.pix) {
-        ctx_free(&c);
-        return ss_error_set(err, SS_ERR_NOMEM, "out of memory for a %ux%u image with %u samples",
-                            c.W, c.H, c.o.samples);
+    for (int i = 0; i < 3; i++) {
+        c.rot[i] = c.cam.right[i];
+        c.rot[3 + i] = c.cam.up[i];
+        c.rot[6 + i] = c.cam.back[i];
     }
-    r = rs_raster(&c, err);
+
+    ss_render_buffers local;
+    memset(&local, 0, sizeof local);
+    c.buf = c.o.buffers ? c.o.buffers : &local;
+    size_t ns = (size_t)c.SW * c.SH, np = (size_t)c.W * c.H;
+    c.zbuf = rs_buf(c.buf, RB_ZBUF, sizeof *c.zbuf * ns);
+    c.ids = rs_buf(c.buf, RB_IDS, sizeof *c.ids * ns);
+    c.sval = rs_needs_sval(&c) ? rs_buf(c.buf, RB_SVAL, sizeof *c.sval * ns) : NULL;
+    c.pix = rs_buf(c.buf, RB_PIX, sizeof *c.pix * 3 * np);
+    if (!c.zbuf || !c.ids || (!c.sval && rs_needs_sval(&c)) || !c.pix)
+        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for a %ux%u image with %u samples", c.W, c.H,
+                         c.o.samples);
+    if (r == SS_OK) r = rs_raster(&c, err);
     if (r == SS_OK) {
         rs_shade(&c);
         colour_range(&c);
@@ -263,6 +275,6 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
         if (r == SS_OK) r = rs_mark_labels(&c, out, err);
         if (r != SS_OK) ss_image_free(out);
     }
-    ctx_free(&c);
+    for (int i = 0; i < RB_COUNT; i++) free(local.p[i]);
     return r;
 }

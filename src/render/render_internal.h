@@ -32,6 +32,17 @@ typedef struct rs_vert {
     int     ok;       /* 0: beyond the guard band or behind the near distance */
 } rs_vert;
 
+/* Working memory, kept between calls when the caller passes it. */
+enum { RB_VERTS, RB_TRI, RB_TRIBAND, RB_COUNTS, RB_BANDSTART, RB_BANDTRIS, RB_ZBUF, RB_IDS,
+       RB_SVAL, RB_PIX, RB_SEGS, RB_COUNT };
+struct ss_render_buffers {
+    void  *p[RB_COUNT];
+    size_t cap[RB_COUNT];
+};
+/* Buffer `which` with at least `bytes` bytes (old contents are not kept);
+ * NULL when out of memory. */
+void *rs_buf(ss_render_buffers *b, int which, size_t bytes);
+
 typedef struct rs_ctx {
     const ss_scene *sc;
     ss_render_options o;   /* resolved options (defaults filled in) */
@@ -41,6 +52,8 @@ typedef struct rs_ctx {
     uint32_t SW, SH;       /* sample buffer size = k W, k H */
     double vp_cx, vp_cy, vp_half; /* viewport centre and half-size in pixels */
     uint32_t threads;
+    ss_render_buffers *buf;
+    double rot[9];         /* world -> camera rotation (rows right, up, back) */
 
     double light_key[3], light_fill[3], light_iso[3];
     double stripe_d[3], stripe_e1[3], stripe_e2[3];
@@ -55,8 +68,7 @@ typedef struct rs_ctx {
     uint32_t *band_tris;   /* triangle ids per band, increasing */
     float    *zbuf;        /* SW * SH depth keys */
     uint32_t *ids;         /* SW * SH triangle ids, UINT32_MAX = background */
-    float    *sval;        /* SW * SH mode values s (stripe coordinate, scalar, angle) */
-    float    *slight;      /* 3 * SW * SH linear colour (shaded) or light factor */
+    float    *sval;        /* SW * SH mode values s (isophotes, reflection, angle only) */
     float    *pix;         /* 3 * W * H linear pixel colours */
     double    range_lo, range_hi; /* colour-map range in use */
 } rs_ctx;
@@ -80,6 +92,7 @@ double rs_key_dist(const rs_ctx *c, double key);
 
 /* shade_modes.c */
 void rs_shade(rs_ctx *c);
+int rs_needs_sval(const rs_ctx *c);
 void rs_resolve(rs_ctx *c);
 ss_result rs_colorbar(rs_ctx *c, ss_image *img, ss_error *err);
 

@@ -17,132 +17,174 @@ static void norm3(double a[3])
     if (l > 0) { a[0] /= l; a[1] /= l; a[2] /= l; }
 }
 
+/* c->rot times d: world direction to camera coordinates. */
+static void rot3(const rs_ctx *c, const double d[3], double o[3])
+{
+    for (int i = 0; i < 3; i++) o[i] = c->rot[3 * i] * d[0] + c->rot[3 * i + 1] * d[1] + c->rot[3 * i + 2] * d[2];
+}
+
 /* Interpolate a per-vertex 3-vector field with weights b and rotate it into
  * camera coordinates (normals are directions: rotation only). */
 static void interp_dir(const rs_ctx *c, const double *field, const uint32_t *tv, const double b[3],
                        double out[3])
 {
-    double w[3] = { 0, 0, 0 };
-    for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) w[k] += b[i] * field[3 * (size_t)tv[i] + k];
-    rs_dir_to_view(&c->cam, w, out);
+    const double *f0 = field + 3 * (size_t)tv[0], *f1 = field + 3 * (size_t)tv[1], *f2 = field + 3 * (size_t)tv[2];
+    double w[3];
+    for (int k = 0; k < 3; k++) w[k] = b[0] * f0[k] + b[1] * f1[k] + b[2] * f2[k];
+    rot3(c, w, out);
     norm3(out);
 }
 
+/* x^48 by squaring (the Blinn-Phong exponent). */
+static double pow48(double x)
+{
+    double x3 = x * x * x, x6 = x3 * x3, x12 = x6 * x6, x24 = x12 * x12;
+    return x24 * x24;
+}
+
 /* Blinn-Phong with a key and a fill light, ambient term, white highlight. */
-static void shade_phong(const rs_ctx *c, const double n[3], const double v[3], float out[3])
+static void shade_phong(const rs_ctx *c, const double n[3], const double v[3], double out[3])
 {
     double dk = dot3(n, c->light_key), df = dot3(n, c->light_fill);
-    double diff = 0.10 + 0.78 * (dk > 0 ? dk : 0) + 0.30 * (df > 0 ? df : 0);
+    double diff = 0.08 + 0.80 * (dk > 0 ? dk : 0) + 0.28 * (df > 0 ? df : 0);
     double spec = 0;
     if (dk > 0) {
         double h[3] = { c->light_key[0] - v[0], c->light_key[1] - v[1], c->light_key[2] - v[2] };
         norm3(h);
         double nh = dot3(n, h);
-        if (nh > 0) spec = 0.28 * pow(nh, 48);
+        if (nh > 0) spec = 0.30 * pow48(nh);
     }
-    for (int k = 0; k < 3; k++) out[k] = (float)(c->mat[k] * diff + spec);
+    for (int k = 0; k < 3; k++) out[k] = c->mat[k] * diff + spec;
 }
 
-/* Fill sval / slight for the samples of one band of sample rows. */
+/* Everything a sample needs, at point (px, py) of triangle t in fixed-point
+ * sample units: perspective-correct barycentrics b, the camera-space normal
+ * n (flipped on back faces: two-sided lighting) and the view ray vv. */
+static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double b[3], double n[3],
+                      double vv[3])
+{
+    const ss_scene *sc = c->sc;
+    const uint32_t *tv = c->tri + 3 * (size_t)t;
+    const rs_vert *v[3] = { c->verts + tv[0], c->verts + tv[1], c->verts + tv[2] };
+    /* Screen-space barycentrics l_e (edge functions), then the perspective
+     * correction b_i ~ l_i / d_i. */
+    double l[3], sum = 0;
+    for (int e = 0; e < 3; e++) {
+        const rs_vert *A = v[(e + 1) % 3], *B = v[(e + 2) % 3];
+        l[e] = (double)(B->x - A->x) * (py - A->y) - (double)(B->y - A->y) * (px - A->x);
+    }
+    double area = l[0] + l[1] + l[2];
+    for (int e = 0; e < 3; e++) { b[e] = l[e] / area * v[e]->invw; sum += b[e]; }
+    for (int e = 0; e < 3; e++) b[e] /= sum;
+    /* In image coordinates (rows down) a triangle wound counter-clockwise as
+     * seen by the viewer has negative area. */
+    int front = area < 0;
+    const double *p0 = sc->positions + 3 * (size_t)tv[0], *p1 = sc->positions + 3 * (size_t)tv[1],
+                 *p2 = sc->positions + 3 * (size_t)tv[2];
+    if (sc->normals) {
+        interp_dir(c, sc->normals, tv, b, n);
+    } else {
+        double a1[3], a2[3], g[3];
+        for (int k = 0; k < 3; k++) { a1[k] = p1[k] - p0[k]; a2[k] = p2[k] - p0[k]; }
+        g[0] = a1[1] * a2[2] - a1[2] * a2[1];
+        g[1] = a1[2] * a2[0] - a1[0] * a2[2];
+        g[2] = a1[0] * a2[1] - a1[1] * a2[0];
+        rot3(c, g, n);
+        norm3(n);
+    }
+    if (!front) { n[0] = -n[0]; n[1] = -n[1]; n[2] = -n[2]; }
+    if (c->cam.ortho) {
+        vv[0] = 0; vv[1] = 0; vv[2] = -1;
+    } else {
+        double w[3];
+        for (int k = 0; k < 3; k++) w[k] = b[0] * p0[k] + b[1] * p1[k] + b[2] * p2[k] - c->cam.eye[k];
+        rot3(c, w, vv);
+        norm3(vv);
+    }
+}
+
+/* The mode's value s at a sample (isophotes, reflection, weights, angle). */
+static double mode_value(const rs_ctx *c, uint32_t t, const double b[3], const double n[3], const double vv[3])
+{
+    const ss_scene *sc = c->sc;
+    const uint32_t *tv = c->tri + 3 * (size_t)t;
+    switch (c->o.mode) {
+    case SS_RENDER_ISOPHOTES:
+        /* s = N (n.l + 1) / 2: N bands over n.l in [-1, 1]. */
+        return c->o.stripes * 0.5 * (dot3(n, c->light_iso) + 1);
+    case SS_RENDER_REFLECTION: {
+        double vn = dot3(vv, n), r[3];
+        for (int k = 0; k < 3; k++) r[k] = vv[k] - 2 * vn * n[k];
+        return c->o.stripes * atan2(dot3(r, c->stripe_e2), dot3(r, c->stripe_e1)) / (2 * PI);
+    }
+    case SS_RENDER_WEIGHTS:
+        return b[0] * sc->scalars[tv[0]] + b[1] * sc->scalars[tv[1]] + b[2] * sc->scalars[tv[2]];
+    case SS_RENDER_ANGLE: {
+        /* Not flipped on back faces: the angle between the fields is the same. */
+        double n1[3], n2[3];
+        if (sc->normals) interp_dir(c, sc->normals, tv, b, n1);
+        else memcpy(n1, n, sizeof n1);
+        interp_dir(c, sc->normals2, tv, b, n2);
+        double cr[3] = { n1[1] * n2[2] - n1[2] * n2[1], n1[2] * n2[0] - n1[0] * n2[2],
+                         n1[0] * n2[1] - n1[1] * n2[0] };
+        /* atan2(|n1 x n2|, n1.n2): accurate for tiny angles, where
+         * acos(n1.n2) would return rounding noise. */
+        return atan2(sqrt(dot3(cr, cr)), dot3(n1, n2)) * 180 / PI;
+    }
+    default:
+        return 0;
+    }
+}
+
+/* Linear colour of a smooth-mode sample (shaded, ev, weights, angle). */
+static void smooth_colour(const rs_ctx *c, uint32_t t, double px, double py, double col[3])
+{
+    double b[3], n[3], vv[3];
+    eval_geom(c, t, px, py, b, n, vv);
+    if (c->o.mode == SS_RENDER_WEIGHTS || c->o.mode == SS_RENDER_ANGLE) {
+        double s = mode_value(c, t, b, n, vv), span = c->range_hi - c->range_lo, m[3];
+        ss_colormap_viridis(span > 0 ? (s - c->range_lo) / span : 0, m);
+        /* Colour maps are lit by a headlight (towards the eye), which keeps
+         * the shape readable without favouring a side. */
+        double dh = -dot3(n, vv), lf = 0.55 + 0.45 * (dh > 0 ? dh : 0);
+        for (int i = 0; i < 3; i++) col[i] = rs_srgb_to_linear(m[i]) * lf;
+    } else {
+        shade_phong(c, n, vv, col);
+    }
+}
+
+static int band_mode(const rs_ctx *c)
+{
+    return c->o.mode == SS_RENDER_ISOPHOTES || c->o.mode == SS_RENDER_REFLECTION;
+}
+
+/* Fill sval for the samples of one band of sample rows. */
 static void task_shade(void *ctx, uint32_t band)
 {
     rs_ctx *c = ctx;
-    const ss_scene *sc = c->sc;
     uint32_t y0 = band * RS_BAND_ROWS, y1 = y0 + RS_BAND_ROWS;
     if (y1 > c->SH) y1 = c->SH;
     for (uint32_t y = y0; y < y1; y++)
         for (uint32_t x = 0; x < c->SW; x++) {
             size_t idx = (size_t)y * c->SW + x;
             uint32_t t = c->ids[idx];
-            float *L = c->slight + 3 * idx;
-            if (t == NOTRI) { c->sval[idx] = 0; L[0] = L[1] = L[2] = 0; continue; }
-            const uint32_t *tv = c->tri + 3 * (size_t)t;
-            const rs_vert *v[3] = { c->verts + tv[0], c->verts + tv[1], c->verts + tv[2] };
-            /* Screen-space barycentrics at the sample centre, then the
-             * perspective correction b_i ~ l_i / d_i. */
-            double px = (double)x * ONE + ONE / 2, py = (double)y * ONE + ONE / 2;
-            double l[3];
-            for (int e = 0; e < 3; e++) {
-                const rs_vert *A = v[(e + 1) % 3], *B = v[(e + 2) % 3];
-                l[e] = (double)(B->x - A->x) * (py - A->y) - (double)(B->y - A->y) * (px - A->x);
-            }
-            double area = l[0] + l[1] + l[2];
-            double b[3], sum = 0;
-            for (int e = 0; e < 3; e++) { b[e] = l[e] / area * v[e]->invw; sum += b[e]; }
-            for (int e = 0; e < 3; e++) b[e] /= sum;
-            /* In image coordinates (rows down) a triangle wound
-             * counter-clockwise as seen by the viewer has negative area. */
-            int front = area < 0;
-
-            double P[3][3], pos[3] = { 0, 0, 0 };
-            for (int i = 0; i < 3; i++) {
-                rs_cam_to_view(&c->cam, sc->positions + 3 * (size_t)tv[i], P[i]);
-                for (int k = 0; k < 3; k++) pos[k] += b[i] * P[i][k];
-            }
-            double n[3];
-            if (sc->normals) {
-                interp_dir(c, sc->normals, tv, b, n);
-            } else {
-                double a1[3], a2[3];
-                for (int k = 0; k < 3; k++) { a1[k] = P[1][k] - P[0][k]; a2[k] = P[2][k] - P[0][k]; }
-                n[0] = a1[1] * a2[2] - a1[2] * a2[1];
-                n[1] = a1[2] * a2[0] - a1[0] * a2[2];
-                n[2] = a1[0] * a2[1] - a1[1] * a2[0];
-                norm3(n);
-            }
-            if (!front) { n[0] = -n[0]; n[1] = -n[1]; n[2] = -n[2]; } /* two-sided lighting */
-            double vv[3] = { 0, 0, -1 }; /* view ray, eye to point */
-            if (!c->cam.ortho) { memcpy(vv, pos, sizeof vv); norm3(vv); }
-
-            /* Colour maps are lit by a headlight (towards the eye), which
-             * keeps the shape readable without favouring a side. */
-            double s = 0, dh = -dot3(n, vv);
-            float lf = (float)(0.55 + 0.45 * (dh > 0 ? dh : 0));
-            switch (c->o.mode) {
-            case SS_RENDER_ISOPHOTES:
-                /* s = N (n.l + 1) / 2: N bands over n.l in [-1, 1]. */
-                s = c->o.stripes * 0.5 * (dot3(n, c->light_iso) + 1);
-                L[0] = L[1] = L[2] = 1;
-                break;
-            case SS_RENDER_REFLECTION: {
-                double vn = dot3(vv, n), r[3];
-                for (int k = 0; k < 3; k++) r[k] = vv[k] - 2 * vn * n[k];
-                double phi = atan2(dot3(r, c->stripe_e2), dot3(r, c->stripe_e1));
-                s = c->o.stripes * phi / (2 * PI);
-                L[0] = L[1] = L[2] = 1;
-                break;
-            }
-            case SS_RENDER_WEIGHTS:
-                s = b[0] * sc->scalars[tv[0]] + b[1] * sc->scalars[tv[1]] + b[2] * sc->scalars[tv[2]];
-                L[0] = L[1] = L[2] = lf;
-                break;
-            case SS_RENDER_ANGLE: {
-                double n1[3], n2[3];
-                if (sc->normals) interp_dir(c, sc->normals, tv, b, n1);
-                else memcpy(n1, n, sizeof n1);
-                interp_dir(c, sc->normals2, tv, b, n2);
-                /* Not flipped on back faces: the angle between the two
-                 * fields is the same either way. */
-                double cr[3] = { n1[1] * n2[2] - n1[2] * n2[1], n1[2] * n2[0] - n1[0] * n2[2],
-                                 n1[0] * n2[1] - n1[1] * n2[0] };
-                /* atan2(|n1 x n2|, n1.n2): accurate for tiny angles, where
-                 * acos(n1.n2) would return rounding noise. */
-                s = atan2(sqrt(dot3(cr, cr)), dot3(n1, n2)) * 180 / PI;
-                L[0] = L[1] = L[2] = lf;
-                break;
-            }
-            default:
-                shade_phong(c, n, vv, L);
-                break;
-            }
-            c->sval[idx] = (float)s;
+            if (t == NOTRI) { c->sval[idx] = 0; continue; }
+            double b[3], n[3], vv[3];
+            eval_geom(c, t, (double)x * ONE + ONE / 2, (double)y * ONE + ONE / 2, b, n, vv);
+            c->sval[idx] = (float)mode_value(c, t, b, n, vv);
         }
+}
+
+/* Per-sample values are needed by the band modes (their derivatives) and by
+ * angle mode (its default range is the largest visible angle). */
+int rs_needs_sval(const rs_ctx *c)
+{
+    return band_mode(c) || c->o.mode == SS_RENDER_ANGLE;
 }
 
 void rs_shade(rs_ctx *c)
 {
-    rs_parallel(c->threads, c->nbands, task_shade, c);
+    if (rs_needs_sval(c)) rs_parallel(c->threads, c->nbands, task_shade, c);
 }
 
 /* Difference of the stripe coordinate between two samples; reflection's s is
@@ -199,32 +241,39 @@ static void task_resolve(void *ctx, uint32_t y)
     rs_ctx *c = ctx;
     uint32_t k = c->k;
     double inv = 1.0 / ((double)k * k);
-    double span = c->range_hi - c->range_lo;
+    int bands = band_mode(c);
     for (uint32_t x = 0; x < c->W; x++) {
         double acc[3] = { 0, 0, 0 };
-        for (uint32_t sy = y * k; sy < (y + 1) * k; sy++)
-            for (uint32_t sx = x * k; sx < (x + 1) * k; sx++) {
-                size_t idx = (size_t)sy * c->SW + sx;
-                const float *L = c->slight + 3 * idx;
-                double col[3];
-                if (c->ids[idx] == NOTRI) {
-                    memcpy(col, c->bg, sizeof col);
-                } else if (c->o.mode == SS_RENDER_ISOPHOTES || c->o.mode == SS_RENDER_REFLECTION) {
-                    double gx = deriv(c, sx, sy, 1, 0), gy = deriv(c, sx, sy, 0, 1);
-                    double dark = band_dark(c->sval[idx], sqrt(gx * gx + gy * gy));
-                    double g = 0.92 * (1 - dark) + 0.015 * dark;
-                    for (int i = 0; i < 3; i++) col[i] = g * L[i];
-                } else if (c->o.mode == SS_RENDER_WEIGHTS || c->o.mode == SS_RENDER_ANGLE) {
-                    double t = span > 0 ? (c->sval[idx] - c->range_lo) / span : 0, m[3];
-                    ss_colormap_viridis(t, m);
-                    for (int i = 0; i < 3; i++) col[i] = rs_srgb_to_linear(m[i]) * L[i];
-                } else {
-                    for (int i = 0; i < 3; i++) col[i] = L[i];
+        size_t first = (size_t)y * k * c->SW + (size_t)x * k;
+        uint32_t t0 = c->ids[first];
+        int uniform = t0 != NOTRI && !bands;
+        for (uint32_t sy = 0; sy < k && uniform; sy++)
+            for (uint32_t sx = 0; sx < k; sx++)
+                if (c->ids[first + (size_t)sy * c->SW + sx] != t0) { uniform = 0; break; }
+        if (uniform) {
+            /* All samples in one triangle: the pixel centre (a convex
+             * combination of the samples, so inside it) stands for them. */
+            smooth_colour(c, t0, ((double)x * k + 0.5 * k) * ONE, ((double)y * k + 0.5 * k) * ONE, acc);
+        } else {
+            for (uint32_t sy = y * k; sy < (y + 1) * k; sy++)
+                for (uint32_t sx = x * k; sx < (x + 1) * k; sx++) {
+                    size_t idx = (size_t)sy * c->SW + sx;
+                    uint32_t t = c->ids[idx];
+                    double col[3];
+                    if (t == NOTRI) {
+                        memcpy(col, c->bg, sizeof col);
+                    } else if (bands) {
+                        double gx = deriv(c, sx, sy, 1, 0), gy = deriv(c, sx, sy, 0, 1);
+                        double dark = band_dark(c->sval[idx], sqrt(gx * gx + gy * gy));
+                        col[0] = col[1] = col[2] = 0.92 * (1 - dark) + 0.015 * dark;
+                    } else {
+                        smooth_colour(c, t, (double)sx * ONE + ONE / 2, (double)sy * ONE + ONE / 2, col);
+                    }
+                    for (int i = 0; i < 3; i++) acc[i] += col[i] * inv;
                 }
-                for (int i = 0; i < 3; i++) acc[i] += col[i];
-            }
+        }
         float *p = c->pix + 3 * ((size_t)y * c->W + x);
-        for (int i = 0; i < 3; i++) p[i] = (float)(acc[i] * inv);
+        for (int i = 0; i < 3; i++) p[i] = (float)acc[i];
     }
 }
 

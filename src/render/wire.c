@@ -154,7 +154,7 @@ ss_result rs_wire(rs_ctx *c, ss_error *err)
     const ss_scene *sc = c->sc;
     if (sc->num_wire_edges > 0) {
         wjob j = { c, NULL, sc->num_wire_edges, 0, 0, { 0, 0, 0 } };
-        j.segs = malloc(sizeof *j.segs * (size_t)j.n);
+        j.segs = rs_buf(c->buf, RB_SEGS, sizeof *j.segs * (size_t)j.n);
         if (!j.segs) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u wire edges", j.n);
         j.width = c->o.wire_width > 0 ? c->o.wire_width : fmax(1.0, c->H / 1024.0);
         j.bias = 0.01 * c->cam.scene_radius;
@@ -164,7 +164,6 @@ ss_result rs_wire(rs_ctx *c, ss_error *err)
         for (int i = 0; i < 3; i++) j.col[i] = rs_srgb_to_linear(wc[i]);
         rs_parallel(c->threads, RS_CHUNKS, task_project, &j);
         rs_parallel(c->threads, (c->H + WIRE_ROWS - 1) / WIRE_ROWS, task_lines, &j);
-        free(j.segs);
     }
     if (sc->num_marks > 0) dots(c);
     return SS_OK;
