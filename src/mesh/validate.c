@@ -1,8 +1,9 @@
 /* ss_mesh_validate (see subshade/mesh.h).
  *
  * Edges are found by sorting the half-edges (one per face corner) on the
- * key (min vertex, max vertex) with a radix sort: O(corners), no per-vertex
- * loops, so high valence costs nothing extra.  On the sorted list:
+ * key (min vertex, max vertex): a counting sort on the min vertex, then
+ * small per-vertex sorts (O(k log k) at a vertex of valence k), so the whole
+ * is O(corners log valence) and high valence costs no quadratic loop.  On the sorted list:
  *   - a key used by more than two half-edges is a non-manifold edge;
  *   - two half-edges of one key running the same way mean the faces
  *     disagree on orientation (a consistently oriented manifold traverses
@@ -106,43 +107,47 @@ static ss_result check_faces(const ss_mesh *m, ss_error *err)
 
 /* ---- 2. half-edges sorted by edge ---------------------------------------- */
 
-/* LSD radix sort on the 64-bit key, 16 bits a pass, skipping passes where
- * every key has the same digit (small meshes need only two). Stable, so a
- * group lists its half-edges in corner order. */
-static int sort_halves(half *a, size_t n)
+static int cmp_half(const void *a, const void *b)
 {
-    half *tmp = malloc((n ? n : 1) * sizeof *tmp);
-    size_t *count = malloc(65536 * sizeof *count);
-    if (!tmp || !count) { free(tmp); free(count); return -1; }
-    half *src = a, *dst = tmp;
-    for (int pass = 0; pass < 4; pass++) {
-        int shift = 16 * pass;
-        memset(count, 0, 65536 * sizeof *count);
-        for (size_t i = 0; i < n; i++) count[(src[i].key >> shift) & 0xffff]++;
-        if (n == 0 || count[(src[0].key >> shift) & 0xffff] == n) continue;
-        size_t sum = 0;
-        for (size_t d = 0; d < 65536; d++) { size_t c = count[d]; count[d] = sum; sum += c; }
-        for (size_t i = 0; i < n; i++) dst[count[(src[i].key >> shift) & 0xffff]++] = src[i];
-        half *t = src; src = dst; dst = t;
-    }
-    if (src != a) memcpy(a, src, n * sizeof *a);
-    free(tmp);
-    free(count);
-    return 0;
+    const half *x = a, *y = b;
+    if (x->key != y->key) return x->key < y->key ? -1 : 1;
+    return x->corner < y->corner ? -1 : x->corner > y->corner;
 }
 
+/* Half-edges sorted by (key, corner): a counting sort on the smaller vertex
+ * (one pass, buckets in vertex order), then each bucket by the larger vertex
+ * - insertion sort for the usual handful, qsort for a high-valence vertex so
+ * no bucket costs more than k log k. */
 static half *build_halves(const ss_mesh *m, size_t nc)
 {
+    uint32_t nv = m->num_vertices;
     half *h = malloc((nc ? nc : 1) * sizeof *h);
-    if (!h) return NULL;
+    uint32_t *start = calloc((size_t)nv + 1, sizeof *start);
+    if (!h || !start) { free(h); free(start); return NULL; }
     for (uint32_t f = 0; f < m->num_faces; f++)
         for (uint32_t c = m->face_start[f]; c < m->face_start[f + 1]; c++) {
             uint32_t a = m->face_verts[c], b = m->face_verts[next_corner(m, f, c)];
-            h[c].key = a < b ? ((uint64_t)a << 32) | b : ((uint64_t)b << 32) | a;
-            h[c].corner = c;
-            h[c].face = f;
+            start[(a < b ? a : b) + 1]++;
         }
-    if (sort_halves(h, nc)) { free(h); return NULL; }
+    for (uint32_t v = 0; v < nv; v++) start[v + 1] += start[v];
+    for (uint32_t f = 0; f < m->num_faces; f++)
+        for (uint32_t c = m->face_start[f]; c < m->face_start[f + 1]; c++) {
+            uint32_t a = m->face_verts[c], b = m->face_verts[next_corner(m, f, c)];
+            uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+            h[start[lo]++] = (half){ ((uint64_t)lo << 32) | hi, c, f };
+        }
+    /* start[v] is now the end of bucket v (the beginning of bucket v + 1). */
+    for (uint32_t v = 0, b = 0; v < nv; b = start[v++]) {
+        uint32_t e = start[v], k = e - b;
+        if (k > 16) { qsort(h + b, k, sizeof *h, cmp_half); continue; }
+        for (uint32_t i = b + 1; i < e; i++) {
+            half x = h[i];
+            uint32_t j = i;
+            for (; j > b && cmp_half(&h[j - 1], &x) > 0; j--) h[j] = h[j - 1];
+            h[j] = x;
+        }
+    }
+    free(start);
     return h;
 }
 
