@@ -22,7 +22,7 @@ static const char *const usage_text =
     "  each comes from, Theorem 1's ratio mu^(p+1)/lambda^2 per p (C1 when < 1) and\n"
     "  p_crit = 2 ln(lambda)/ln(mu) - 1, the p above which the ratio is < 1.\n"
     "  --scheme   default both            --valence  default 3..30 (e.g. 5 or 3..12,16,24)\n"
-    "  --p        default 0.5,1,2         --method   default auto (full matrix up to n = 200)\n"
+    "  --p        default 0.5,1,2         --method   default auto (full matrix up to n = 64)\n"
     "  --csv      rows scheme,valence,lambda,mu,p,ratio,holds on standard output\n"
     "  --plot     the paper's Figure 2: ratio against valence, one curve per p, and ratio = 1\n"
     "profile: the paper's Figure 3, the cubic B-spline equivalents of the A3 and A4 blending\n"

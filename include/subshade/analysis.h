@@ -24,11 +24,13 @@ extern "C" {
 /* Largest valence the analysis accepts (a bigger one is refused with
  * SS_ERR_LIMIT before anything is allocated). */
 #define SS_EIGEN_MAX_VALENCE      1000u
-/* Up to this valence the whole (6n+1)^2 or (3n+1)^2 matrix is decomposed
- * with LAPACK dgeev; above it the block-circulant structure is used (one
- * small block per rotational Fourier mode), which gives the same spectrum in
- * O(n) memory. */
+/* SS_EIGEN_FULL decomposes the whole (6n+1)^2 or (3n+1)^2 matrix with
+ * LAPACK dgeev, up to this valence (its memory and O(n^3) time grow fast). */
 #define SS_EIGEN_FULL_MAX_VALENCE 200u
+/* SS_EIGEN_AUTO uses the whole matrix up to this valence and above it the
+ * block-circulant structure (one small block per rotational Fourier mode
+ * and ring), which gives the same spectrum in O(n) memory and time. */
+#define SS_EIGEN_AUTO_FULL_VALENCE 64u
 
 /* ---- the star mesh: an extraordinary vertex and its rings ------------- */
 
@@ -57,7 +59,7 @@ ss_result ss_eigen_star_mesh(ss_mesh *m, ss_scheme scheme, uint32_t valence, uin
 /* ---- the local subdivision matrix and its spectrum ------------------- */
 
 typedef enum ss_eigen_method {
-    SS_EIGEN_AUTO = 0,    /* full up to SS_EIGEN_FULL_MAX_VALENCE, else Fourier blocks */
+    SS_EIGEN_AUTO = 0,    /* full up to SS_EIGEN_AUTO_FULL_VALENCE, else Fourier blocks */
     SS_EIGEN_FULL = 1,    /* dgeev on the whole matrix, with left and right eigenvectors */
     SS_EIGEN_FOURIER = 2  /* dgeev on one block per rotational mode and ring */
 } ss_eigen_method;

@@ -333,7 +333,7 @@ ss_result ss_eigen_analyze(ss_eigen_result *res, ss_scheme scheme, uint32_t vale
                             valence, SS_EIGEN_MAX_VALENCE);
     ss_eigen_method method = o.method;
     if (method == SS_EIGEN_AUTO)
-        method = valence <= SS_EIGEN_FULL_MAX_VALENCE ? SS_EIGEN_FULL : SS_EIGEN_FOURIER;
+        method = valence <= SS_EIGEN_AUTO_FULL_VALENCE ? SS_EIGEN_FULL : SS_EIGEN_FOURIER;
     if (method == SS_EIGEN_FULL && valence > SS_EIGEN_FULL_MAX_VALENCE)
         return ss_error_set(err, SS_ERR_LIMIT,
                             "eigen: valence %u is above %u, the largest for the full matrix",
