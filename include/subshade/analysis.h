@@ -77,7 +77,9 @@ typedef struct ss_eigenvalue {
                       eigenvector mixes modes (an eigenvalue shared by several modes) */
     int ring;      /* 1: its eigenvector reaches the centre and one-ring block;
                       2: it lives on the outer ring only (the block S22 of
-                      S = [S11 0; S21 S22]) */
+                      S = [S11 0; S21 S22]).  FOURIER reports the block exactly;
+                      FULL infers it from the right eigenvector, so an eigenvalue
+                      both blocks share (Catmull-Clark's 1/8) may show 1 there */
 } ss_eigenvalue;
 
 typedef struct ss_eigen_result {
