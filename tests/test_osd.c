@@ -35,7 +35,7 @@ static char tmpdir[256];
 typedef struct worst {
     double refined, limit, normal;
     char refined_at[128], limit_at[128], normal_at[128];
-    int cases;
+    int cases, shapes;
 } worst;
 static worst worst_by_scheme[2];
 
@@ -400,6 +400,8 @@ static void run_scheme_mode(ss_scheme s, ss_boundary b, int *failed, int *ran)
         if (!(sh->schemes & (1u << s)))
             continue;
         (*ran)++;
+        if (b == SS_BOUNDARY_CORNER)
+            worst_by_scheme[s].shapes++;
         if (compare_shape(sh, s, b, b, 0))
             (*failed)++;
     }
@@ -541,9 +543,9 @@ static void report_worst(void)
         const worst *w = &worst_by_scheme[s];
         if (!w->cases)
             continue;
-        printf("worst %s over %d comparisons: refined %.3g (%s), limit %.3g (%s), "
+        printf("worst %s over %d shapes, %d comparisons (shape x boundary x level): refined %.3g (%s), limit %.3g (%s), "
                "normal %.3g (%s)\n",
-               ss_scheme_name((ss_scheme)s), w->cases, w->refined, w->refined_at, w->limit,
+               ss_scheme_name((ss_scheme)s), w->shapes, w->cases, w->refined, w->refined_at, w->limit,
                w->limit_at, w->normal, w->normal_at);
     }
 }
