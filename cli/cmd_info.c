@@ -26,6 +26,7 @@ typedef struct info {
     uint64_t *face_hist;      /* SS_MAX_FACE_SIZE + 1 */
     uint64_t *val_int, *val_bnd; /* SS_MAX_VALENCE + 1 */
     uint32_t max_face, max_val;
+    uint32_t unused;          /* vertices no face uses */
     uint32_t *loop_len; size_t nloops;
     uint32_t *loop_comp;      /* component of each loop */
     uint32_t *vcomp;          /* vertex -> component (SS_NONE unused) */
@@ -52,7 +53,7 @@ static int histograms(info *in)
         if (k > in->max_face) in->max_face = k;
     }
     for (uint32_t v = 0; v < t->num_vertices; v++) {
-        if (t->vert_flags[v] & SS_VFLAG_UNUSED) continue;
+        if (t->vert_flags[v] & SS_VFLAG_UNUSED) { in->unused++; continue; }
         uint32_t k = ss_valence(t, v);
         if (k > SS_MAX_VALENCE) k = SS_MAX_VALENCE;
         (t->vert_flags[v] & SS_VFLAG_BOUNDARY ? in->val_bnd : in->val_int)[k]++;
@@ -159,6 +160,14 @@ static long long genus_of(const component *c)
     return (2 - chi_of(c) - (long long)c->loops) / 2;
 }
 
+/* Sum over the components: unused vertices are not part of the surface. */
+static long long total_chi(const info *in)
+{
+    long long chi = 0;
+    for (size_t c = 0; c < in->ncomps; c++) chi += chi_of(&in->comps[c]);
+    return chi;
+}
+
 static void print_hist(FILE *f, const uint64_t *h, uint32_t max, int json)
 {
     int first = 1;
@@ -186,10 +195,12 @@ static void json_string(FILE *f, const char *s)
 static void print_text(FILE *f, const info *in, const char *path, const ss_warnings *w)
 {
     const ss_topology *t = in->t;
-    long long chi = (long long)t->num_vertices - (long long)t->num_edges + (long long)t->num_faces;
+    long long chi = total_chi(in);
     fprintf(f, "mesh: %s\n", path);
-    fprintf(f, "vertices %u, faces %u, edges %u, corners %u\n", t->num_vertices, t->num_faces, t->num_edges,
+    fprintf(f, "vertices %u, faces %u, edges %u, corners %u", t->num_vertices, t->num_faces, t->num_edges,
             t->face_start[t->num_faces]);
+    if (in->unused) fprintf(f, " (%u vertices unused)", in->unused);
+    fputc('\n', f);
     fprintf(f, "face sizes (size:count): ");
     print_hist(f, in->face_hist, in->max_face, 0);
     fprintf(f, "\nvalence, interior (valence:count): ");
@@ -226,11 +237,11 @@ static void print_text(FILE *f, const info *in, const char *path, const ss_warni
 static void print_json(FILE *f, const info *in, const char *path, const ss_warnings *w)
 {
     const ss_topology *t = in->t;
-    long long chi = (long long)t->num_vertices - (long long)t->num_edges + (long long)t->num_faces;
+    long long chi = total_chi(in);
     fprintf(f, "{\"mesh\": ");
     json_string(f, path);
-    fprintf(f, ", \"vertices\": %u, \"faces\": %u, \"edges\": %u, \"corners\": %u", t->num_vertices,
-            t->num_faces, t->num_edges, t->face_start[t->num_faces]);
+    fprintf(f, ", \"vertices\": %u, \"faces\": %u, \"edges\": %u, \"corners\": %u, \"unused_vertices\": %u",
+            t->num_vertices, t->num_faces, t->num_edges, t->face_start[t->num_faces], in->unused);
     fprintf(f, ",\n \"face_sizes\": {");
     print_hist(f, in->face_hist, in->max_face, 1);
     fprintf(f, "},\n \"valence_interior\": {");

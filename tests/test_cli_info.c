@@ -58,7 +58,7 @@ SS_TEST(torus_is_genus_one_and_regular)
     torus(buf, sizeof buf, 8);
     cli_result r;
     CHECK(info(&r, "torus.obj", buf, "--json") == 0, "status %d: %s", r.status, r.err);
-    CHECK(contains(r.out, "\"vertices\": 64, \"faces\": 64, \"edges\": 128"), "%s", r.out);
+    CHECK(contains(r.out, "\"vertices\": 64, \"faces\": 64, \"edges\": 128, \"corners\": 256, \"unused_vertices\": 0"), "%s", r.out);
     CHECK(contains(r.out, "\"extraordinary_catmark\": {\"count\": 0"), "a quad torus is regular: %s", r.out);
     CHECK(contains(r.out, "\"extraordinary_loop\": {\"count\": 64"), "valence 4 is irregular for Loop: %s", r.out);
     CHECK(contains(r.out, "\"closed\": true, \"euler\": 0, \"genus\": 1"), "%s", r.out);
@@ -85,6 +85,8 @@ SS_TEST(warnings_are_reported)
     CHECK(info(&r, "warn.obj", text, "") == 0, "status %d: %s", r.status, r.err);
     CHECK(contains(r.out, "warnings: 2"), "%s", r.out);
     CHECK(contains(r.out, "vertex 8 is unused"), "%s", r.out);
+    CHECK(contains(r.out, "corners 24 (1 vertices unused)"), "%s", r.out);
+    CHECK(contains(r.out, "euler characteristic: 2\n"), "the unused vertex is not part of the surface: %s", r.out);
     CHECK(contains(r.out, "warn.obj:16: unknown statement 'foo' ignored"), "%s", r.out);
 }
 

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 /* Case-insensitive extension test on a path ("x.OBJ" has ".obj"). */
 static int has_ext(const char *name, const char *ext)
@@ -45,9 +46,14 @@ ss_result ss_read_mesh(const char *path, ss_mesh *out, ss_warnings *w, ss_error 
     memset(out, 0, sizeof *out);
     FILE *f = fopen(path, "rb");
     if (!f) return ss_error_set(err, SS_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    /* Read in growing chunks rather than trusting ftell, so pipes and files
-     * that change size while being read are handled too. */
+    /* Start with the size fstat reports (one allocation for a regular
+     * file), but keep reading in growing chunks so that pipes and files that
+     * change size while being read are handled too. */
+    struct stat st;
     size_t cap = 1 << 16, len = 0;
+    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
+        (uint64_t)st.st_size < (uint64_t)SIZE_MAX - 1)
+        cap = (size_t)st.st_size + 1; /* +1: reaching the end needs one more fread */
     char *buf = malloc(cap);
     ss_result r = SS_OK;
     while (buf) {
