@@ -237,8 +237,9 @@ typedef struct ss_smooth_point {
     double   nearest[SS_SMOOTH_NUM_FIELDS];
     int      nearest_mode[SS_SMOOTH_NUM_FIELDS];
     int      other_eigenvalue[SS_SMOOTH_NUM_FIELDS]; /* 1: n_L, or a field that grows, settled
-                                                        (not rising) at a rate whose eigenvalue is
-                                                        not mu: a symmetric mesh hides the mu mode */
+                                                        (neither rising nor falling, at least three
+                                                        levels) at a rate whose eigenvalue is not
+                                                        mu: a symmetric mesh hides the mu mode */
 } ss_smooth_point;
 
 typedef struct ss_smooth_result {

@@ -143,7 +143,8 @@ static void conclude(ss_smooth_result *res, eigen_cache *cache)
             pt->nearest[f] = e->values[best].re;
             pt->nearest_mode[f] = e->values[best].mode;
             /* Only meaningful where growth is expected (n_L) or observed. */
-            if ((f == SS_SMOOTH_NL || pt->not_c1[f]) && !pt->rising[f] &&
+            /* a settled rate needs two factors to compare (three levels) */
+            if (nl >= 3 && (f == SS_SMOOTH_NL || pt->not_c1[f]) && !pt->rising[f] && !pt->falling[f] &&
                 fabs(pt->nearest[f] - e->mu) > 1e-9)
                 pt->other_eigenvalue[f] = 1;
         }
