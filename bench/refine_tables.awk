@@ -20,13 +20,13 @@ function topo(row, peer, mode) {
     return g(row, peer, mode, "first_refine_ms")
 }
 function ph(row, peer, mode, p,   pre) {
-    pre = (mode == "cold") ? "first_" : "min_"
+    pre = (mode == "warm") ? "min_" : "first_"
     if (p == "topo" && peer == "osd") return g(row, peer, mode, pre "create_ms") + g(row, peer, mode, pre "refine_ms")
     if (p == "topo") return g(row, peer, mode, pre "refine_ms")
     return g(row, peer, mode, pre p "_ms")
 }
 function timetable(mode, title,   r, row, o, s) {
-    printf "\n### %s\n\n", title
+    printf "\n#### %s\n\n", title
     printf "| row | faces out | OSD topo | OSD interp | OSD limit | **OSD total** | ours topo | ours interp | ours limit (build+eval) | **ours total** | **ours/OSD** |\n"
     printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
@@ -40,11 +40,12 @@ function timetable(mode, title,   r, row, o, s) {
     }
 }
 END {
-    printf "## Refinement and limit: results (ms, one thread unless stated)\n"
+    printf "\n### Refinement and limit: results (ms, one thread unless stated)\n"
     timetable("cold", "Cold: one run in a fresh process (page faults included)")
     timetable("warm", "Warm: minimum over repeats with freed memory kept resident")
+    timetable("thp", "Cold with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, both peers; informative)")
 
-    printf "\n### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"
+    printf "\n#### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"
     printf "| row | OSD peak | ours peak | **ours/OSD** | OSD delta | ours delta | **ours/OSD delta** | ours validate ms | ours topo0 ms | OSD create ms | limit positions agree |\n"
     printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
     for (r = 1; r <= nrows; r++) {
@@ -60,7 +61,7 @@ END {
             g(row, "osd", "cold", "first_create_ms"), (d < 1e-9 && d2 < 1e-9 ? "yes" : sprintf("NO (%.1e)", d))
     }
 
-    printf "\n### Two threads (ours, total ms)\n\n"
+    printf "\n#### Two threads (ours, total ms)\n\n"
     printf "| row | cold 1 thread | cold 2 threads | **cold speed-up** | warm 1 thread | warm 2 threads | **warm speed-up** | 2 threads / OSD cold | 2 threads / OSD warm |\n"
     printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
@@ -71,5 +72,5 @@ END {
             (c2 > 0 ? c1 / c2 : 0), w1, w2, (w2 > 0 ? w1 / w2 : 0),
             div(c2, ph(row, "osd", "cold", "total")), div(w2, ph(row, "osd", "warm", "total"))
     }
-    printf "\n(refinement section wall time %d s)\n", elapsed
+    printf "\n(refinement section wall time %s)\n", elapsed
 }

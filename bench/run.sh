@@ -16,7 +16,10 @@
 #         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) repeats the
 #         pipeline (at least twice, then until WARM_MS ms are spent) and keeps
 #         each phase's minimum after the first run: compute time without page
-#         faults.
+#         faults;
+#   thp   as cold, but glibc's malloc asks for transparent huge pages
+#         (GLIBC_TUNABLES=glibc.malloc.hugetlb=1): first touch costs far less
+#         on this VM (one table, informative; both peers alike).
 # Peak memory is taken from the cold runs (default malloc).
 # Second section (issue 3): the whole shading pipeline (ss_shade: n_L, n_S,
 # A4 weights, n_B) against refinement plus limit positions and n_L alone
@@ -38,6 +41,7 @@ fi
 RAW=$B/results.raw
 SRAW=$B/results_shade.raw
 
+COLD_MODE=cold
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
 # run TAG MODE CMD...: append "TAG mode=MODE <RESULT line>" to $RAW.
@@ -46,27 +50,31 @@ run() {
     shift 2
     if [ "$mode" = warm ]; then
         line=$(MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776 "$@" --budget-ms "$WARM_MS")
+    elif [ "$mode" = thp ]; then
+        line=$(GLIBC_TUNABLES=glibc.malloc.hugetlb=1 "$@")
     else
         line=$("$@")
     fi
     echo "tag=$tag mode=$mode ${line#RESULT }" >>"$RAW"
 }
 
-# cold TAG CMD...: one cold process, two more when the first was quick.
+# cold TAG CMD...: one cold process, two more when the first was quick
+# (with COLD_MODE=thp: the same with transparent huge pages).
 cold() {
     tag=$1
     shift
     t0=$(now_ms)
-    run "$tag" cold "$@"
+    run "$tag" "$COLD_MODE" "$@"
     if [ $(( $(now_ms) - t0 )) -lt 500 ]; then
-        run "$tag" cold "$@"
-        run "$tag" cold "$@"
+        run "$tag" "$COLD_MODE" "$@"
+        run "$tag" "$COLD_MODE" "$@"
     fi
 }
 
 
 measure_refine() {
     : >"$RAW"
+    load0=$(cut -d' ' -f1-3 /proc/loadavg)
     start=$(now_ms)
     for size in $SIZES; do
         for scheme in catmark loop; do
@@ -80,15 +88,20 @@ measure_refine() {
                 run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level
                 run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1
                 run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2
+                COLD_MODE=thp
+                cold "$row:osd" "$B/osd_peer" "$mesh" $scheme $level
+                cold "$row:ours1" "$B/bench_refine" "$mesh" $scheme $level --threads 1
+                COLD_MODE=cold
             done
         done
     done
-    echo $(( ($(now_ms) - start) / 1000 )) >"$RAW.seconds"
+    echo "$(( ($(now_ms) - start) / 1000 )) s; load average (1, 5, 15 min) before: $load0, after: $(cut -d' ' -f1-3 /proc/loadavg)" >"$RAW.seconds"
 }
 
 measure_shade() {
     RAW=$SRAW
     : >"$RAW"
+    load0=$(cut -d' ' -f1-3 /proc/loadavg)
     start=$(now_ms)
     for size in $SIZES; do
         for scheme in catmark loop; do
@@ -106,21 +119,27 @@ measure_shade() {
             done
         done
     done
-    echo $(( ($(now_ms) - start) / 1000 )) >"$RAW.seconds"
+    echo "$(( ($(now_ms) - start) / 1000 )) s; load average (1, 5, 15 min) before: $load0, after: $(cut -d' ' -f1-3 /proc/loadavg)" >"$RAW.seconds"
     RAW=$B/results.raw
 }
 
 if [ "${RENDER_ONLY:-0}" != 1 ]; then
+    {
+        echo "Run $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git rev-parse --short HEAD 2>/dev/null || echo '?'),"
+        echo "$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //') x $(nproc) cores,"
+        echo "$(awk '/MemTotal/ {printf "%.0f GB", $2 / 1048576}' /proc/meminfo) RAM, Linux $(uname -r), $(cc --version | head -1)."
+    } >"$B/results.header"
     [ "$SHADE" = only ] || measure_refine
     [ "$SHADE" = 0 ] || measure_shade
 fi
 
 D=$(dirname "$0")
 {
+    cat "$B/results.header" 2>/dev/null || true
     if [ "$SHADE" != only ] && [ -s "$RAW" ]; then
-        awk -v elapsed="$(cat "$RAW.seconds" 2>/dev/null || echo 0)" -f "$D/refine_tables.awk" "$RAW"
+        awk -v elapsed="$(cat "$RAW.seconds" 2>/dev/null || echo ?)" -f "$D/refine_tables.awk" "$RAW"
     fi
     if [ "$SHADE" != 0 ] && [ -s "$SRAW" ]; then
-        awk -v elapsed="$(cat "$SRAW.seconds" 2>/dev/null || echo 0)" -f "$D/shade_tables.awk" "$SRAW"
+        awk -v elapsed="$(cat "$SRAW.seconds" 2>/dev/null || echo ?)" -f "$D/shade_tables.awk" "$SRAW"
     fi
 } | tee "$B/results.md"

@@ -15,7 +15,7 @@ function g(row, what, mode, k) { return v[row ":" what, mode, k] + 0 }
 function div(a, b) { return b > 0 ? a / b : 0 }
 function t(row, what, mode) { return g(row, what, mode, mode == "cold" ? "first_total_ms" : "min_total_ms") }
 function table(mode, title,   r, row, b1, s1, b2, s2) {
-    printf "\n### %s\n\n", title
+    printf "\n#### %s\n\n", title
     printf "| input, L = 3 | base 1 thread | shade 1 thread | **shade/base** | base 2 threads | shade 2 threads | **shade/base (2 threads)** | base speed-up | **shade speed-up** |\n"
     printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
@@ -27,14 +27,14 @@ function table(mode, title,   r, row, b1, s1, b2, s2) {
     }
 }
 END {
-    printf "\n## Shading pipeline: results (ms)\n"
+    printf "\n### Shading pipeline: results (ms)\n"
     table("cold", "Cold: one run in a fresh process (page faults included)")
     table("warm", "Warm (10k inputs only): minimum over repeats with freed memory kept resident")
-    printf "\n### Peak memory (cold process, MB)\n\n| input, L = 3 | base | shade | **shade/base** |\n|---|---:|---:|---:|\n"
+    printf "\n#### Peak memory (cold process, MB)\n\n| input, L = 3 | base | shade | **shade/base** |\n|---|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
         printf "| %s | %.1f | %.1f | **%.2f** |\n", row, g(row, "base1", "cold", "peak_kb") / 1024,
             g(row, "shade1", "cold", "peak_kb") / 1024, div(g(row, "shade1", "cold", "peak_kb"), g(row, "base1", "cold", "peak_kb"))
     }
-    printf "\n(shading section wall time %d s)\n", elapsed
+    printf "\n(shading section wall time %s)\n", elapsed
 }
