@@ -93,6 +93,9 @@ static void verdict(const ss_smooth_point *pt, int f, char *buf, size_t n)
         else if (pt->falling[f])
             snprintf(buf, n, "grows at these levels, but the factor falls (mu/lambda^2 = %.4f): "
                              "measure deeper (--to)", pt->expected);
+        else if (pt->expected <= 1.0)
+            snprintf(buf, n, "grows at these levels, though mu/lambda^2 = %.4f <= 1 predicts "
+                             "bounded: measure deeper (--to)", pt->expected);
         else if (pt->rising[f])
             snprintf(buf, n, "grows: not C1 (rate still rising; mu/lambda^2 = %.4f)", pt->expected);
         else
@@ -213,7 +216,16 @@ static int run(ss_shade_cli *sc, ss_smooth_options *op, int argc, char **argv)
         ss_mesh_free(&mesh);
         return ss_cli_report(cmd, r, &e);
     }
-    sc->levels = from; /* K_n and K_w are checked against the first level measured */
+    /* K_n and K_w must exist at the first level measured */
+    if (sc->opts.normals_level > from || sc->opts.weights_level > from) {
+        ss_warnings_free(&w);
+        ss_mesh_free(&mesh);
+        return ss_cli_fail(cmd, "--%s-level %d is above --from %d (the first level measured)",
+                           sc->opts.normals_level > from ? "normals" : "weights",
+                           sc->opts.normals_level > from ? sc->opts.normals_level : sc->opts.weights_level,
+                           from);
+    }
+    sc->levels = from;
     int st = ss_shade_cli_finish(sc, cmd, &mesh);
     if (st != SS_EXIT_OK) {
         ss_warnings_free(&w);

@@ -295,6 +295,7 @@ SS_TEST(cli_smoothness)
         { "--p 0", "p" },
         { "--tol -1", "--tol" },
         { "--bogus", "unknown option" },
+        { "--weights-level 4 --from 3", "above --from 3" },
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         snprintf(args, sizeof args, "analyze smoothness %s %s", gen, bad[i].opts);
