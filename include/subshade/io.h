@@ -38,7 +38,16 @@
  *        the counts is accepted.
  *
  * Numbers: non-finite values and coordinates with |x| > 1e15 are parse
- * errors (the same bound as ss_mesh_validate).
+ * errors (the same bound as ss_mesh_validate).  Decimal numbers read to
+ * exactly the double strtod gives.  A float PLY property holds the nearest
+ * float also in ascii files.
+ *
+ * face_line: the 1-based line of each face's statement (OBJ, OFF, ascii
+ * PLY); 0 for binary PLY.  Faces with fewer than 3 corners and indices past
+ * the vertex count are kept so that ss_mesh_validate reports them by face
+ * and line; OBJ index 0, relative indices before the first vertex and faces
+ * past SS_MAX_FACE_SIZE corners are reader errors.  SS_ERR_UNSUPPORTED:
+ * binary OFF, 4-D and n-D OFF.
  */
 #ifndef SUBSHADE_IO_H
 #define SUBSHADE_IO_H
