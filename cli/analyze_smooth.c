@@ -233,10 +233,13 @@ static int run(ss_shade_cli *sc, ss_smooth_options *op, int argc, char **argv)
         return st;
     }
     o.shade = sc->opts;
+    o.shade.progress = ss_shade_cli_progress; /* long runs show progress on a terminal */
+    o.shade.progress_user = (void *)cmd;
     unsigned long long mem = ss_cli_physical_memory();
     o.max_bytes = mem ? mem / 2 : 0;
     ss_smooth_result res = { 0 };
     r = ss_smooth_measure(&mesh, &o, &res, &w, &e);
+    ss_shade_cli_progress_end();
     ss_cli_print_warnings(&w);
     ss_warnings_free(&w);
     ss_mesh_free(&mesh);

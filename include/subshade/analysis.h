@@ -203,6 +203,7 @@ const char *ss_smooth_field_name(ss_smooth_field f);
 typedef struct ss_smooth_options {
     ss_shade_options shade; /* every shading option; `levels` is ignored (each level from..to
                                is shaded in turn) and `fields` too (every field is measured);
+                               a progress callback is called for each level's run in turn;
                                default zero = the shading defaults */
     int      from;          /* first level, default 0 = 3; 1..SS_MAX_LEVEL-1 */
     int      to;            /* last level, default 0 = 7; from+1..SS_MAX_LEVEL */

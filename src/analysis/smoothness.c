@@ -230,7 +230,6 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
         so.levels = l;
         so.fields = SS_FIELD_ALL;
         if (!res->have[SS_SMOOTH_A3]) so.fields &= ~(unsigned)SS_FIELD_A3;
-        so.progress = NULL;
         ss_shade_result sr = { 0 };
         ss_error e2 = { 0 };
         r = ss_shade(mesh, &so, &sr, NULL, &e2);
