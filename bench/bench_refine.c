@@ -162,8 +162,9 @@ int main(int argc, char **argv)
             die("ss_limit_stencils_build", &err);
         double t3 = now_ms();
         size_t n = top->num_vertices;
-        double *lp = malloc(sizeof(double) * 3 * n), *tu = malloc(sizeof(double) * 3 * n),
-               *tv = malloc(sizeof(double) * 3 * n);
+        /* outputs allocated as the manual recommends (core.h) */
+        double *lp = ss_alloc_array(3 * n, sizeof(double)), *tu = ss_alloc_array(3 * n, sizeof(double)),
+               *tv = ss_alloc_array(3 * n, sizeof(double));
         if (!lp || !tu || !tv) die("malloc", NULL);
         ss_limit_evaluate(&ls, pts, lp, tu, tv, NULL, NULL, threads);
         double t4 = now_ms();

@@ -89,7 +89,7 @@ static double run_once(const ss_mesh *m, int loop, int level, int shade, int thr
     if (ss_limit_stencils_build(&ls, top, ro.scheme, ro.boundary, &err) != SS_OK)
         die("ss_limit_stencils_build", &err);
     size_t n = top->num_vertices;
-    double *lp = malloc(sizeof(double) * 3 * n), *nl = malloc(sizeof(double) * 3 * n);
+    double *lp = ss_alloc_array(3 * n, sizeof(double)), *nl = ss_alloc_array(3 * n, sizeof(double));
     if (!lp || !nl) die("malloc", NULL);
     ss_limit_evaluate(&ls, pts, lp, NULL, NULL, nl, NULL, threads);
     double t1 = now_ms();

@@ -11,7 +11,8 @@
 //   create  TopologyRefinerFactory<TopologyDescriptor>::Create (level 0 topology)
 //   refine  RefineUniform(level, fullTopologyInLastLevel = true)
 //   interp  PrimvarRefinerReal<double>::Interpolate of xyz, level by level
-//           (two buffers, the coarser freed once the finer one is done)
+//           (two buffers, the coarser freed once the finer one is done;
+//           buffers allocated as subshade's ss_alloc_array, see alloc_vtx)
 //   limit   PrimvarRefinerReal<double>::Limit: position and two tangents
 // Peak memory is ru_maxrss right after the first run; run one row per process.
 // Prints one "RESULT key=value ..." line that bench/run.sh parses, and a
@@ -22,6 +23,7 @@
 #include <opensubdiv/far/topologyRefiner.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -45,6 +47,30 @@ struct Vtx {
         z += w * s.z;
     }
 };
+
+// Client-side buffers (refined positions, limit outputs) are allocated as
+// subshade's ss_alloc_array does - 2 MiB aligned and marked for transparent
+// huge pages when large - so the comparison is library against library, not
+// one client's allocation strategy against another's.
+Vtx *alloc_vtx(size_t n)
+{
+    size_t bytes = n * sizeof(Vtx) + 1, huge = (size_t)2 << 20;
+    void *p = nullptr;
+    if (bytes < huge) {
+        p = std::malloc(bytes);
+    } else {
+        bytes = (bytes + huge - 1) & ~(huge - 1);
+        if (posix_memalign(&p, huge, bytes) != 0) p = nullptr;
+#ifdef MADV_HUGEPAGE
+        if (p) madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+    }
+    if (!p) {
+        std::fprintf(stderr, "osd_peer: out of memory\n");
+        std::exit(1);
+    }
+    return static_cast<Vtx *>(p);
+}
 
 double now_ms()
 {
@@ -151,16 +177,18 @@ int main(int argc, char **argv)
         double t2 = now_ms();
 
         Far::PrimvarRefinerReal<double> pr(*ref);
-        std::vector<Vtx> cur(pos);
+        Vtx *cur = alloc_vtx(pos.size());
+        std::memcpy(cur, pos.data(), pos.size() * sizeof(Vtx));
         for (int l = 1; l <= level; ++l) {
-            std::vector<Vtx> next((size_t)ref->GetLevel(l).GetNumVertices());
+            Vtx *next = alloc_vtx((size_t)ref->GetLevel(l).GetNumVertices());
             pr.Interpolate(l, cur, next);
-            cur.swap(next);
+            std::free(cur);
+            cur = next;
         }
         double t3 = now_ms();
 
-        size_t n = cur.size();
-        std::vector<Vtx> lp(n), tu(n), tv(n);
+        size_t n = (size_t)ref->GetLevel(level).GetNumVertices();
+        Vtx *lp = alloc_vtx(n), *tu = alloc_vtx(n), *tv = alloc_vtx(n);
         pr.Limit(cur, lp, tu, tv);
         double t4 = now_ms();
 
@@ -177,6 +205,10 @@ int main(int argc, char **argv)
             nverts = (long)n;
             nfaces = ref->GetLevel(level).GetNumFaces();
         }
+        std::free(cur);
+        std::free(lp);
+        std::free(tu);
+        std::free(tv);
         delete ref;
         if (reps == 0) peak_kb = maxrss_kb();
         ++reps;
