@@ -462,6 +462,42 @@ SS_TEST(ply_bad_input_names_the_place)
 #undef PH
 }
 
+
+/* Every prefix of valid files (a truncated download) either reads or fails
+ * with a message naming the file - read from an exact-size heap copy, so the
+ * sanitizer build catches any read past the end. */
+SS_TEST(every_truncation_fails_cleanly)
+{
+    ss_mesh src = { 0 };
+    mixed_mesh(&src);
+    ss_write_mesh wm = ss_write_mesh_of(&src);
+    ss_error err = { 0 };
+    CHECK(ss_write_ply(tmp_path("trunc.ply"), &wm, NULL, &err) == SS_OK, "%s", err.message);
+    size_t plen = 0;
+    char *ply = slurp(tmp_path("trunc.ply"), &plen);
+    remove(tmp_path("trunc.ply"));
+    const char *objt = TET_V "vt 0 0\nf 1/1 3/1 2/1\nf 1 2 4\nf -4 -1 -2\nf 2 3 4\nfs 1 2 3\nas 2 0 0 1\n"
+                       "t crease 2/1/0 0 1 2.5\nt corner 1/1/0 2 1\n";
+    const char *off = "OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    struct { const char *text; size_t len; const char *name; } files[] = {
+        { objt, strlen(objt), "t.obj" }, { off, strlen(off), "t.off" }, { ply ? ply : "", ply ? plen : 0, "t.ply" },
+    };
+    for (size_t i = 0; i < 3; i++)
+        for (size_t n = 0; n <= files[i].len; n++) {
+            char *copy = malloc(n ? n : 1);
+            memcpy(copy, files[i].text, n);
+            ss_mesh m = { 0 };
+            err.message[0] = 0;
+            ss_result r = ss_read_mesh_memory(copy, n, files[i].name, &m, NULL, &err);
+            CHECK(r == SS_OK || (contains(err.message, files[i].name) && !m.positions),
+                  "%s cut at %zu: %d '%s'", files[i].name, n, r, err.message);
+            ss_mesh_free(&m);
+            free(copy);
+        }
+    free(ply);
+    ss_mesh_free(&src);
+}
+
 /* ---- OFF --------------------------------------------------------------- */
 
 SS_TEST(off_variants_parse_identically)
@@ -621,6 +657,7 @@ int main(void)
     SS_RUN(ply_big_endian_with_skipped_elements);
     SS_RUN(ply_ascii_with_crlf_and_comments);
     SS_RUN(ply_bad_input_names_the_place);
+    SS_RUN(every_truncation_fails_cleanly);
     SS_RUN(off_variants_parse_identically);
     SS_RUN(off_bad_input_names_the_line);
     SS_RUN(dispatch_by_content_and_extension);
