@@ -62,7 +62,7 @@ uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, do
                                   int threads)
 {
     area_ctx c = { t, points, NULL, normals };
-    c.face_area = malloc(((size_t)t->num_faces + 1) * 3 * sizeof *c.face_area);
+    c.face_area = ss_alloc_array(((size_t)t->num_faces + 1) * 3, sizeof *c.face_area);
     if (!c.face_area) return UINT32_MAX;
     ss_shade_parallel(t->num_faces, threads, face_range, &c);
     ss_shade_parallel(t->num_vertices, threads, vertex_range, &c);

@@ -20,7 +20,11 @@
 typedef struct apply_ctx {
     const ss_stencils *s;
     const double *src;
-    double *dst;
+    double *dst;                /* W-wide output, or NULL: split into dst_n / dst_s */
+    double *dst_n;
+    double *dst_s[SS_SHADE_MAX_BUNDLE - 3];
+    size_t width;               /* doubles per vertex: 3 normal components, then scalars */
+    ss_shade_average average;
 } apply_ctx;
 
 /* log_q(x) for unit q and x, added to acc with weight w. */
@@ -35,20 +39,21 @@ static void add_log(const double *q, const double *x, double w, double *acc)
     acc[0] += w * f * d[0], acc[1] += w * f * d[1], acc[2] += w * f * d[2];
 }
 
-static void spherical_row(const ss_stencils *s, uint32_t r, const double *src, double *out)
+/* The spherical mean of row r's normals (3 doubles every `width`). */
+static void spherical_row(const ss_stencils *s, uint32_t r, const double *src, size_t width, double *out)
 {
     uint32_t b = s->row_start[r], e = s->row_start[r + 1];
     const double *w = s->weights + s->row_weights[r];
     double q[3] = { 0, 0, 0 };
     for (uint32_t j = b; j < e; j++) {
-        const double *x = src + 3 * (size_t)s->index[j];
+        const double *x = src + width * s->index[j];
         q[0] += w[j - b] * x[0], q[1] += w[j - b] * x[1], q[2] += w[j - b] * x[2];
     }
     if (ss_shade_normalize3(q)) {
         for (int it = 0; it < SS_SPHERICAL_MAX_ITER; it++) {
             double u[3] = { 0, 0, 0 };
             for (uint32_t j = b; j < e; j++) {
-                const double *x = src + 3 * (size_t)s->index[j];
+                const double *x = src + width * s->index[j];
                 if (x[0] == 0.0 && x[1] == 0.0 && x[2] == 0.0) continue; /* degenerate input */
                 add_log(q, x, w[j - b], u);
             }
@@ -68,20 +73,73 @@ static void spherical_row(const ss_stencils *s, uint32_t r, const double *src, d
     out[0] = q[0], out[1] = q[1], out[2] = q[2];
 }
 
-static void spherical_range(void *vctx, uint32_t begin, uint32_t end)
+/* Rows [begin, end) of a bundle: each row's affine combination of all
+ * `W` components, the first three then normalised (linear) or replaced by
+ * their spherical mean.  W is a compile-time constant in the callers below so
+ * the accumulators stay in registers.  Output: W-wide rows at dst, or (dst
+ * NULL) split into the normal (3 per row at dst_n) and the scalars
+ * (dst_s[k - 3][row]). */
+static inline void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {
-    apply_ctx *c = vctx;
-    for (uint32_t r = begin; r < end; r++) spherical_row(c->s, r, c->src, c->dst + 3 * (size_t)r);
+    const ss_stencils *s = c->s;
+    const uint32_t *rs = s->row_start, *ix = s->index, *rw = s->row_weights;
+    double acc[SS_SHADE_MAX_BUNDLE];
+    for (uint32_t r = begin; r < end; r++) {
+        const double *w = s->weights + rw[r];
+        for (size_t k = 0; k < W; k++) acc[k] = 0.0;
+        for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) {
+            const double *p = c->src + W * ix[e];
+            for (size_t k = 0; k < W; k++) acc[k] += w[i] * p[k];
+        }
+        if (c->average == SS_AVERAGE_SPHERICAL) {
+            spherical_row(s, r, c->src, W, acc);
+        } else {
+            /* One division per row: this is the hot loop of the pipeline. */
+            double len = sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]);
+            double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
+            acc[0] *= inv, acc[1] *= inv, acc[2] *= inv;
+        }
+        if (c->dst) {
+            double *d = c->dst + W * (size_t)r;
+            for (size_t k = 0; k < W; k++) d[k] = acc[k];
+        } else {
+            double *d = c->dst_n + 3 * (size_t)r;
+            d[0] = acc[0], d[1] = acc[1], d[2] = acc[2];
+            for (size_t k = 3; k < W; k++) c->dst_s[k - 3][r] = acc[k];
+        }
+    }
+}
+
+static void bundle_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    const apply_ctx *c = vctx;
+    switch (c->width) {
+    case 3: bundle_rows(c, begin, end, 3); break;
+    case 4: bundle_rows(c, begin, end, 4); break;
+    case 5: bundle_rows(c, begin, end, 5); break;
+    case 6: bundle_rows(c, begin, end, 6); break;
+    default: bundle_rows(c, begin, end, c->width); break;
+    }
+}
+
+void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
+                           ss_shade_average average, int threads)
+{
+    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average };
+    ss_shade_parallel(s->num_rows, threads, bundle_range, &c);
+}
+
+void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t width,
+                                 double *normals, double *const *scalars,
+                                 ss_shade_average average, int threads)
+{
+    apply_ctx c = { s, src, NULL, normals, { NULL }, width, average };
+    for (size_t k = 3; k < width; k++) c.dst_s[k - 3] = scalars[k - 3];
+    ss_shade_parallel(s->num_rows, threads, bundle_range, &c);
 }
 
 void ss_normals_apply(const ss_stencils *s, const double *src, double *dst,
                       ss_shade_average average, int threads)
 {
-    if (average == SS_AVERAGE_SPHERICAL) {
-        apply_ctx c = { s, src, dst };
-        ss_shade_parallel(s->num_rows, threads, spherical_range, &c);
-        return;
-    }
-    ss_stencils_apply(s, src, 3, dst, 3, 3, threads);
-    ss_shade_normalize_all(dst, s->num_rows, threads);
+    ss_shade_apply_bundle(s, src, dst, 3, average, threads);
 }

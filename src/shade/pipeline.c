@@ -1,10 +1,13 @@
 /* ss_shade: the whole shading pipeline of the paper's section 4.
- *   1. refine positions 0..L; at K_n take area-weighted normals and carry
- *      them along (ss_normals_apply) to L;
- *   2. limit positions and n_L from the level-L limit stencils; n_S = the
- *      level-L normals under the position limit mask;
- *   3. per approach asked for: the blend function b (weights_levels.c),
- *      then b^p and n_B (blend.c). */
+ *   1. resolve each approach's K_w (A3's separation check first, so a bad
+ *      request fails before the heavy work);
+ *   2. refine positions 0..L; at K_n take area-weighted normals and carry
+ *      them to L together with every blend weight and p that starts at the
+ *      same level (one bundle, one pass per level);
+ *   3. limit positions and n_L from the level-L limit stencils; n_S and the
+ *      bundled scalars through the position limit mask;
+ *   4. per approach: the blend function b (weights_levels.c; bundled ones
+ *      are already there), then b^p and n_B (blend.c). */
 #include "shade_internal.h"
 
 #include <stdlib.h>
@@ -15,15 +18,125 @@ static void progress(const ss_shade_run *run, const char *stage, int done, int t
     if (run->o.progress) run->o.progress(run->o.progress_user, stage, (double)done / total);
 }
 
+/* Large arrays come from the core's huge-page friendly allocator: first
+ * touch of fresh memory is a large share of this pipeline's time. */
 static double *alloc_doubles(size_t n)
 {
-    return malloc((n ? n : 1) * sizeof(double));
+    return ss_alloc_array(n ? n : 1, sizeof(double));
+}
+
+/* Scalar channels carried along with the normals from level K_n. */
+enum { CH_INDICATOR, CH_A4, CH_P, CH_COUNT };
+
+typedef struct bundle {
+    int on[CH_COUNT];        /* channel present */
+    int slot[CH_COUNT];      /* its component (3 + i) */
+    double *limit[CH_COUNT]; /* nv doubles: the channel's limit at L */
+    size_t width;            /* 3 + number of channels */
+} bundle;
+
+/* Level-K_n initial values of channel c: w (t->num_vertices doubles). */
+static void channel_init(const ss_shade_run *run, const ss_topology *t, int c, double *w)
+{
+    if (c == CH_P) memcpy(w, run->o.p_vertex, (size_t)t->num_vertices * sizeof *w);
+    else ss_shade_init_weights(t, c == CH_A4 ? SS_APPROACH_A4 : SS_APPROACH_A2, w);
+}
+
+/* Steps 2 and 3: positions, n_L, n_S into out and the bundle's limits. */
+static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, int need_nl,
+                                      int need_ns, bundle *bd, int *step, int steps,
+                                      ss_error *err)
+{
+    const size_t n3 = 3 * (size_t)run->nv, W = bd->width;
+    const int threads = run->o.threads, K = run->o.normals_level, L = run->L;
+    out->positions = alloc_doubles(n3);
+    if (need_nl) out->limit_normals = alloc_doubles(n3);
+    if (need_ns) out->subdiv_normals = alloc_doubles(n3);
+    /* Positions alternate between pa and out->positions, started so that
+     * level L ends in pa (the limit reads pa and writes out->positions).
+     * The normal bundle alternates between nbig (level L) and nsmall (at
+     * most level L-1), started so that level L lands in nbig. */
+    double *pa = alloc_doubles(n3), *nbig = NULL, *nsmall = NULL;
+    if (need_ns) {
+        nbig = alloc_doubles(W * run->nv);
+        nsmall = alloc_doubles(K < L ? W * run->r.level[L - 1].num_vertices : 1);
+    }
+    int ok = pa && out->positions && (!need_nl || out->limit_normals) &&
+             (!need_ns || (nbig && nsmall && out->subdiv_normals));
+    for (int c = 0; c < CH_COUNT; c++)
+        if (bd->on[c] && !(bd->limit[c] = alloc_doubles(run->nv))) ok = 0;
+    ss_result res = SS_OK;
+    if (!ok) {
+        res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
+        goto done;
+    }
+    double *pcur = (L % 2) ? out->positions : pa, *pnext = (L % 2) ? pa : out->positions;
+    memcpy(pcur, run->mesh->positions, 3 * (size_t)run->mesh->num_vertices * sizeof *pcur);
+    double *ncur = (L - K) % 2 ? nsmall : nbig, *nnext = (L - K) % 2 ? nbig : nsmall;
+    for (int l = 0;; l++) {
+        if (need_ns && l == K) {
+            /* Area normals (into out->subdiv_normals, free until the end)
+             * and the channels' initial values (into their own outputs,
+             * likewise), interleaved into ncur. */
+            const ss_topology *t = &run->r.level[l];
+            double *an = out->subdiv_normals;
+            if (ss_shade_area_normals_mt(t, pcur, an, threads) == UINT32_MAX) {
+                res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for area normals");
+                goto done;
+            }
+            for (uint32_t v = 0; v < t->num_vertices; v++)
+                for (int d = 0; d < 3; d++) ncur[W * v + d] = an[3 * (size_t)v + d];
+            for (int c = 0; c < CH_COUNT; c++) {
+                if (!bd->on[c]) continue;
+                channel_init(run, t, c, bd->limit[c]);
+                for (uint32_t v = 0; v < t->num_vertices; v++) ncur[W * v + bd->slot[c]] = bd->limit[c][v];
+            }
+        }
+        if (l == L) break;
+        ss_stencils_apply(&run->r.stencils[l], pcur, 3, pnext, 3, 3, threads);
+        double *t = pcur;
+        pcur = pnext, pnext = t;
+        if (need_ns && l >= K) {
+            ss_shade_apply_bundle(&run->r.stencils[l], ncur, nnext, W, run->o.average, threads);
+            t = ncur, ncur = nnext, nnext = t;
+        }
+        progress(run, "refine", ++*step, steps);
+    }
+    uint32_t degenerate = 0;
+    ss_limit_evaluate(&run->ls, pcur, out->positions, NULL, NULL,
+                      need_nl ? out->limit_normals : NULL, &degenerate, threads);
+    if (need_ns) {
+        double *scalars[SS_SHADE_MAX_BUNDLE - 3];
+        for (int c = 0; c < CH_COUNT; c++)
+            if (bd->on[c]) scalars[bd->slot[c] - 3] = bd->limit[c];
+        ss_shade_apply_bundle_split(&run->ls.position, ncur, W, out->subdiv_normals, scalars,
+                                    run->o.average, threads);
+        uint32_t zero = 0, first = SS_NONE;
+        for (uint32_t v = 0; v < run->nv; v++) {
+            const double *n = out->subdiv_normals + 3 * (size_t)v;
+            if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0 && !zero++) first = v;
+        }
+        if (zero)
+            ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)",
+                    zero, first, L);
+        degenerate += zero;
+    }
+    if (need_nl && degenerate)
+        ss_warn(run->warnings, "%u vertices of level %d have a zero limit or subdivided normal",
+                degenerate, L);
+    out->num_degenerate = degenerate;
+    progress(run, "limit", ++*step, steps);
+done:
+    free(pa);
+    free(nbig);
+    free(nsmall);
+    return res;
 }
 
 /* Per-vertex p at level L: the control values through the refinement
- * stencils and the limit mask, clamped to their own range (see shade.h,
- * "Choices"). */
-static double *refine_p(ss_shade_run *run)
+ * stencils and the limit mask (carried: already done in the bundle),
+ * clamped to their own range (see shade.h, "Choices"). */
+static double *refine_p(ss_shade_run *run, const double *carried)
 {
     double *pv = alloc_doubles(run->nv);
     if (!pv) return NULL;
@@ -33,130 +146,70 @@ static double *refine_p(ss_shade_run *run)
         if (p0[v] < lo) lo = p0[v];
         if (p0[v] > hi) hi = p0[v];
     }
-    ss_shade_scalar_to_limit(run, 0, p0, pv);
+    if (carried) {
+        memcpy(pv, carried, (size_t)run->nv * sizeof *pv);
+    } else if (ss_shade_need_scratch(run) == SS_OK) {
+        ss_shade_scalar_to_limit(run, 0, p0, pv);
+    } else {
+        free(pv);
+        return NULL;
+    }
     for (uint32_t v = 0; v < run->nv; v++) pv[v] = pv[v] < lo ? lo : pv[v] > hi ? hi : pv[v];
     return pv;
 }
 
-/* Step 1 and 2: positions, n_L, n_S into out. */
-static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, int need_nl,
-                                      int need_ns, int *step, int steps, ss_error *err)
+/* The level-L faces: taken over from the refiner (mesh.h: each topology
+ * array is its own heap block owned by the struct), which is freed right
+ * after, so they are not copied. */
+static void take_faces(ss_topology *t, ss_shade_result *out)
 {
-    size_t n3 = 3 * (size_t)run->nv;
-    const int threads = run->o.threads, K = run->o.normals_level;
-    double *pa = alloc_doubles(n3), *pb = alloc_doubles(n3);
-    double *na = need_ns ? alloc_doubles(n3) : NULL, *nb = need_ns ? alloc_doubles(n3) : NULL;
-    out->positions = alloc_doubles(n3);
-    if (need_nl) out->limit_normals = alloc_doubles(n3);
-    if (need_ns) out->subdiv_normals = alloc_doubles(n3);
-    ss_result res = SS_OK;
-    if (!pa || !pb || !out->positions || (need_ns && (!na || !nb || !out->subdiv_normals)) ||
-        (need_nl && !out->limit_normals)) {
-        res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
-        goto done;
-    }
-    memcpy(pa, run->mesh->positions, 3 * (size_t)run->mesh->num_vertices * sizeof *pa);
-    for (int l = 0;; l++) {
-        if (need_ns && l == K &&
-            ss_shade_area_normals_mt(&run->r.level[l], pa, na, threads) == UINT32_MAX) {
-            res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for area normals");
-            goto done;
-        }
-        if (l == run->L) break;
-        ss_stencils_apply(&run->r.stencils[l], pa, 3, pb, 3, 3, threads);
-        double *t = pa;
-        pa = pb, pb = t;
-        if (need_ns && l >= K) {
-            ss_normals_apply(&run->r.stencils[l], na, nb, run->o.average, threads);
-            t = na, na = nb, nb = t;
-        }
-        progress(run, "refine", ++*step, steps);
-    }
-    uint32_t degenerate = 0;
-    ss_limit_evaluate(&run->ls, pa, out->positions, NULL, NULL, need_nl ? out->limit_normals : NULL,
-                      &degenerate, threads);
-    if (need_ns) {
-        ss_normals_apply(&run->ls.position, na, out->subdiv_normals, run->o.average, threads);
-        uint32_t zero = 0, first = SS_NONE;
-        for (uint32_t v = 0; v < run->nv; v++) {
-            const double *n = out->subdiv_normals + 3 * (size_t)v;
-            if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) {
-                if (!zero++) first = v;
-            }
-        }
-        if (zero)
-            ss_warn(run->warnings,
-                    "%u subdivided normals are zero (first at vertex %u of level %d)", zero, first,
-                    run->L);
-        degenerate += zero;
-    }
-    if (need_nl && degenerate)
-        ss_warn(run->warnings, "%u vertices of level %d have a zero limit or subdivided normal",
-                degenerate, run->L);
-    out->num_degenerate = degenerate;
-    progress(run, "limit", ++*step, steps);
-done:
-    free(pa), free(pb), free(na), free(nb);
-    return res;
-}
-
-static ss_result copy_faces(const ss_topology *t, ss_shade_result *out, ss_error *err)
-{
-    size_t nc = t->face_start[t->num_faces];
     out->num_faces = t->num_faces;
-    out->face_start = malloc(((size_t)t->num_faces + 1) * sizeof *out->face_start);
-    out->face_verts = malloc((nc ? nc : 1) * sizeof *out->face_verts);
-    if (!out->face_start || !out->face_verts)
-        return ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u faces", t->num_faces);
-    memcpy(out->face_start, t->face_start, ((size_t)t->num_faces + 1) * sizeof *out->face_start);
-    memcpy(out->face_verts, t->face_verts, nc * sizeof *out->face_verts);
-    return SS_OK;
+    out->face_start = t->face_start;
+    out->face_verts = t->face_verts;
+    t->face_start = NULL;
+    t->face_verts = NULL;
 }
 
-static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, ss_error *err)
+/* Step 4 for the approaches asked for.  The raw blend function is built
+ * in out->weight[a] and turned into b^p in place; a bundled channel's
+ * buffer is handed over instead of copied when nothing else needs it. */
+static ss_result blends(ss_shade_run *run, ss_shade_result *out, unsigned mask, bundle *bd,
+                        int *step, int steps, ss_error *err)
 {
     const ss_shade_options *o = &run->o;
-    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads };
-    ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
-    if (res != SS_OK) return res;
-    const ss_topology *top = &run->r.level[run->L];
-    res = ss_limit_stencils_build(&run->ls, top, o->scheme, o->boundary, err);
-    if (res != SS_OK) return res;
-    run->nv = top->num_vertices;
-    run->scratch[0] = alloc_doubles(run->nv);
-    run->scratch[1] = alloc_doubles(run->nv);
-    if (!run->scratch[0] || !run->scratch[1])
-        return ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
-    out->num_vertices = run->nv;
-
-    unsigned blends = (o->fields >> 2) & 0xfu;
-    int need_nl = (o->fields & SS_FIELD_NL) || blends, need_ns = (o->fields & SS_FIELD_NS) || blends;
-    int nblend = 0;
-    for (int a = 0; a < SS_NUM_APPROACHES; a++) nblend += (blends >> a) & 1;
-    int step = 0, steps = run->L + 1 + nblend;
-    res = geometry_and_normals(run, out, need_nl, need_ns, &step, steps, err);
-    if (res != SS_OK) return res;
-
-    double *pv = NULL, *raw = NULL;
-    if (blends && o->p_vertex && !(pv = refine_p(run)))
+    double *pv = NULL;
+    if (o->p_vertex && !(pv = refine_p(run, bd->on[CH_P] ? bd->limit[CH_P] : NULL)))
         return ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for per-vertex p");
-    if (blends && !(raw = alloc_doubles(run->nv))) {
-        free(pv);
-        return ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for weights");
-    }
+    const int K = o->normals_level;
+    const int a3_uses_indicator = ((mask >> SS_APPROACH_A3) & 1) && bd->on[CH_INDICATOR] &&
+                                  out->weights_level[SS_APPROACH_A3] == K;
+    ss_result res = SS_OK;
     for (int a = 0; a < SS_NUM_APPROACHES && res == SS_OK; a++) {
-        if (!((blends >> a) & 1)) continue;
-        res = ss_shade_weights(run, (ss_approach)a, raw, &out->weights_level[a], err);
-        if (res != SS_OK) break;
-        out->weight[a] = alloc_doubles(run->nv);
-        out->blended[a] = alloc_doubles(3 * (size_t)run->nv);
-        if (!out->weight[a] || !out->blended[a]) {
+        if (!((mask >> a) & 1)) continue;
+        int ch = -1;
+        if ((a == SS_APPROACH_A2 || a == SS_APPROACH_A3) && bd->on[CH_INDICATOR] &&
+            out->weights_level[a] == K)
+            ch = CH_INDICATOR;
+        if (a == SS_APPROACH_A4 && bd->on[CH_A4]) ch = CH_A4;
+        if (ch >= 0 && a != SS_APPROACH_A3 && !(ch == CH_INDICATOR && a3_uses_indicator)) {
+            out->weight[a] = bd->limit[ch];
+            bd->limit[ch] = NULL;
+        } else {
+            if (!(out->weight[a] = alloc_doubles(run->nv))) {
+                res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for weights");
+                break;
+            }
+            res = ss_shade_weights(run, (ss_approach)a, out->weights_level[a],
+                                   ch >= 0 ? bd->limit[ch] : NULL, out->weight[a], err);
+            if (res != SS_OK) break;
+        }
+        if (!(out->blended[a] = alloc_doubles(3 * (size_t)run->nv))) {
             res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the %s blend",
                                ss_approach_name((ss_approach)a));
             break;
         }
         uint32_t first = SS_NONE;
-        uint32_t c = ss_shade_blend(run->nv, raw, pv, o->p, out->limit_normals,
+        uint32_t c = ss_shade_blend(run->nv, out->weight[a], pv, o->p, out->limit_normals,
                                     out->subdiv_normals, out->weight[a], out->blended[a], &first,
                                     o->threads);
         if (c)
@@ -165,16 +218,53 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, ss_error 
                     "(first: vertex %u of level %d)",
                     ss_approach_name((ss_approach)a), c, first, run->L);
         out->num_cancelled += c;
-        progress(run, "blend", ++step, steps);
+        progress(run, "blend", ++*step, steps);
     }
     free(pv);
-    free(raw);
+    return res;
+}
+
+static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *bd, ss_error *err)
+{
+    const ss_shade_options *o = &run->o;
+    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads };
+    ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
+    if (res != SS_OK) return res;
+    const ss_topology *top = &run->r.level[run->L];
+    res = ss_limit_stencils_build(&run->ls, top, o->scheme, o->boundary, err);
+    if (res != SS_OK) return res;
+    run->nv = out->num_vertices = top->num_vertices;
+
+    unsigned mask = (o->fields >> 2) & 0xfu;
+    int need_nl = (o->fields & SS_FIELD_NL) || mask, need_ns = (o->fields & SS_FIELD_NS) || mask;
+    int nblend = 0;
+    for (int a = 0; a < SS_NUM_APPROACHES; a++) {
+        if (!((mask >> a) & 1)) continue;
+        nblend++;
+        res = ss_shade_weights_level(run, (ss_approach)a, &out->weights_level[a], err);
+        if (res != SS_OK) return res;
+    }
+    /* Bundle what starts at K_n: the EV indicator (A2, and A3's w_n), A4's
+     * weights, and p when K_n = 0. */
+    const int K = o->normals_level;
+    bd->on[CH_INDICATOR] = (((mask >> SS_APPROACH_A2) & 1) && out->weights_level[SS_APPROACH_A2] == K) ||
+                           (((mask >> SS_APPROACH_A3) & 1) && out->weights_level[SS_APPROACH_A3] == K);
+    bd->on[CH_A4] = ((mask >> SS_APPROACH_A4) & 1) && out->weights_level[SS_APPROACH_A4] == K;
+    bd->on[CH_P] = mask && o->p_vertex && K == 0;
+    bd->width = 3;
+    for (int c = 0; c < CH_COUNT; c++)
+        if (bd->on[c]) bd->slot[c] = (int)bd->width++;
+
+    int step = 0, steps = run->L + 1 + nblend;
+    res = geometry_and_normals(run, out, need_nl, need_ns, bd, &step, steps, err);
+    if (res == SS_OK && mask) res = blends(run, out, mask, bd, &step, steps, err);
     if (res != SS_OK) return res;
 
     ss_shade_mark_level(run, 0);
     for (uint32_t v = 0; v < run->r.level[0].num_vertices; v++)
         out->num_extraordinary += (run->r.level[0].vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
-    return copy_faces(top, out, err);
+    take_faces(&run->r.level[run->L], out);
+    return SS_OK;
 }
 
 ss_result ss_shade(const ss_mesh *mesh, const ss_shade_options *opts, ss_shade_result *out,
@@ -195,7 +285,10 @@ ss_result ss_shade(const ss_mesh *mesh, const ss_shade_options *opts, ss_shade_r
     out->normals_level = run.o.normals_level;
     out->p = run.o.p;
     for (int a = 0; a < SS_NUM_APPROACHES; a++) out->weights_level[a] = -1;
-    res = run_pipeline(&run, out, err);
+    bundle bd;
+    memset(&bd, 0, sizeof bd);
+    res = run_pipeline(&run, out, &bd, err);
+    for (int c = 0; c < CH_COUNT; c++) free(bd.limit[c]);
     free(run.scratch[0]);
     free(run.scratch[1]);
     ss_limit_stencils_free(&run.ls);

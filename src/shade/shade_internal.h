@@ -42,6 +42,21 @@ ss_result ss_shade_resolve_options(const ss_mesh *mesh, const ss_shade_options *
 uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, double *normals,
                                   int threads);
 
+/* ---- normals_refine.c ---------------------------------------------------- */
+
+/* Carry a bundle of `width` (3..8) doubles per vertex through s: the first
+ * three are a unit normal (averaged as ss_normals_apply does), the rest
+ * scalars carried by the plain affine combination.  One pass over the
+ * table for normals and blend weights together. */
+#define SS_SHADE_MAX_BUNDLE 8
+void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
+                           ss_shade_average average, int threads);
+/* The same, writing the normals (3 per row) and each scalar component k
+ * (scalars[k - 3], one per row) to separate arrays. */
+void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t width,
+                                 double *normals, double *const *scalars,
+                                 ss_shade_average average, int threads);
+
 /* ---- weights.c ---------------------------------------------------------- */
 
 /* Initial weights of approach a (A1, A2 or A4; A3 is built in pipeline.c
@@ -77,19 +92,29 @@ typedef struct ss_shade_run {
 /* Set the EV flags of level k for the run's scheme (once). */
 void ss_shade_mark_level(ss_shade_run *run, int k);
 
+/* Allocate run->scratch (nv doubles each) unless done. */
+ss_result ss_shade_need_scratch(ss_shade_run *run);
+
 /* Carry a scalar field from level k (init: level-k vertex count values) to
  * the limit at level L: refinement stencils k..L-1, then the level-L
- * position limit stencils.  out: nv doubles. */
+ * position limit stencils.  out: nv doubles.  Needs run->scratch. */
 void ss_shade_scalar_to_limit(ss_shade_run *run, int k, const double *init, double *out);
 
+/* K_w of approach a (A3: the separation rules of shade.h, with its error
+ * or auto warning); sets the level's EV flags. */
+ss_result ss_shade_weights_level(ss_shade_run *run, ss_approach a, int *level, ss_error *err);
+
 /* Raw blend function of approach a at the vertices of level L (before the
- * clamp and the power): out nv doubles; *level_used receives K_w. */
-ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, double *out, int *level_used,
-                           ss_error *err);
+ * clamp and the power), initialised at level k: out nv doubles.  carried
+ * (or NULL): the limit at L of the approach's level-k initial weights if
+ * the pipeline already carried them along with the normals - for A3 that
+ * of the EV indicator, from which w_n is read. */
+ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, int k, const double *carried,
+                           double *out, ss_error *err);
 
 /* ---- blend.c -------------------------------------------------------------- */
 
-/* b^p and n_B for n vertices.  raw: the approach's weights at level L;
+/* b^p and n_B for n vertices.  raw: the approach's weights at level L (bp may be raw itself);
  * p_vertex: per-vertex p or NULL (then p).  bp: n doubles out; nB: 3n
  * doubles out.  Returns the number of cancel fallbacks, first one in
  * *first_cancel (untouched when none). */

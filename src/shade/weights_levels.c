@@ -14,6 +14,14 @@ void ss_shade_mark_level(ss_shade_run *run, int k)
     run->marked |= 1u << k;
 }
 
+ss_result ss_shade_need_scratch(ss_shade_run *run)
+{
+    for (int i = 0; i < 2; i++)
+        if (!run->scratch[i] && !(run->scratch[i] = ss_alloc_array((size_t)run->nv + 1, sizeof(double))))
+            return SS_ERR_NOMEM;
+    return SS_OK;
+}
+
 void ss_shade_scalar_to_limit(ss_shade_run *run, int k, const double *init, double *out)
 {
     double *a = run->scratch[0], *b = run->scratch[1];
@@ -116,8 +124,7 @@ static ss_result a3_level(ss_shade_run *run, int *level, ss_error *err)
     return SS_OK;
 }
 
-ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, double *out, int *level_used,
-                           ss_error *err)
+ss_result ss_shade_weights_level(ss_shade_run *run, ss_approach a, int *level, ss_error *err)
 {
     int k = run->o.weights_level == SS_SHADE_LEVEL_AUTO ? 0 : run->o.weights_level;
     if (a == SS_APPROACH_A3) {
@@ -125,10 +132,22 @@ ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, double *out, int *l
         if (res != SS_OK) return res;
     }
     ss_shade_mark_level(run, k);
+    *level = k;
+    return SS_OK;
+}
+
+ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, int k, const double *carried,
+                           double *out, ss_error *err)
+{
     const ss_topology *t = &run->r.level[k];
-    double *init = malloc(((size_t)t->num_vertices + 1) * sizeof *init);
+    if (carried && a != SS_APPROACH_A3) {
+        memcpy(out, carried, (size_t)run->nv * sizeof *out);
+        return SS_OK;
+    }
+    if (ss_shade_need_scratch(run) != SS_OK)
+        return ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for weights");
+    double *init = ss_alloc_array((size_t)t->num_vertices + 1, sizeof *init);
     if (!init) return ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for weights");
-    *level_used = k;
     if (a == SS_APPROACH_A1) {
         ss_shade_init_weights(t, a, init);
         a1_to_level(run, k, init, out);
@@ -137,7 +156,8 @@ ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, double *out, int *l
          * indicator (A2's initial weights).  The indicators of separated
          * EVs do not reach each other's limit masks, so the sum is fine. */
         ss_shade_init_weights(t, SS_APPROACH_A2, init);
-        ss_shade_scalar_to_limit(run, k, init, out);
+        if (carried) memcpy(out, carried, (size_t)run->nv * sizeof *out);
+        else ss_shade_scalar_to_limit(run, k, init, out);
         for (uint32_t v = 0; v < t->num_vertices; v++) {
             if (init[v] == 0.0) continue;
             double wn = out[v];
