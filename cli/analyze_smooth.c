@@ -20,11 +20,13 @@ static const char *const smooth_usage =
     "  the last level flags the field as not C1 there; n_L is compared with mu/lambda^2 of the\n"
     "  valence (Theorem 1).  A symmetric mesh may not excite the mu mode: then the growth\n"
     "  follows another eigenvalue, and the output says which.\n"
-    "  --from K (default 3)  --to L (default 7)  --tol T (default 0.05)  --json\n"
+    "  --from K (default 3)  --to L (default 7, lowered to the deepest level with at most 4M\n"
+    "  faces unless given)  --tol T (default 0.05)  --json\n"
     "  shading options (--levels and --normals are ignored: every field is measured at every\n"
     "  level K..L; --normals-level and --weights-level must be <= K):\n";
 
 #define MAX_TABLE_POINTS 20
+#define SMOOTH_DEFAULT_MAX_FACES (4u << 20)
 
 static void json_num(double v)
 {
@@ -93,7 +95,7 @@ static void verdict(const ss_smooth_point *pt, int f, char *buf, size_t n)
         else if (pt->falling[f])
             snprintf(buf, n, "grows at these levels, but the factor falls (mu/lambda^2 = %.4f): "
                              "measure deeper (--to)", pt->expected);
-        else if (pt->expected <= 1.0)
+        else if (pt->expected <= 1.0 && (f == SS_SMOOTH_NL || f == SS_SMOOTH_A2))
             snprintf(buf, n, "grows at these levels, though mu/lambda^2 = %.4f <= 1 predicts "
                              "bounded: measure deeper (--to)", pt->expected);
         else if (pt->rising[f])
@@ -237,6 +239,9 @@ static int run(ss_shade_cli *sc, ss_smooth_options *op, int argc, char **argv)
     o.shade.progress_user = (void *)cmd;
     unsigned long long mem = ss_cli_physical_memory();
     o.max_bytes = mem ? mem / 2 : 0;
+    /* The default --to 7 should not take minutes on a big mesh: without an
+     * explicit --to, stop at the deepest level with at most 4M faces. */
+    if (!o.to) o.max_faces = SMOOTH_DEFAULT_MAX_FACES;
     ss_smooth_result res = { 0 };
     r = ss_smooth_measure(&mesh, &o, &res, &w, &e);
     ss_shade_cli_progress_end();

@@ -211,6 +211,8 @@ typedef struct ss_smooth_options {
                                not C1; default 0 = 0.05 */
     uint64_t max_bytes;     /* default 0 = no limit; else `to` is lowered (with a warning) to
                                the deepest level whose estimated memory fits */
+    uint64_t max_faces;     /* default 0 = no limit; else `to` is lowered likewise to the deepest
+                               level with at most this many faces */
 } ss_smooth_options;
 
 /* One extraordinary point (the limit of control vertex `vertex`). */

@@ -64,17 +64,28 @@ static void cache_free(eigen_cache *c)
     free(c->r);
 }
 
-/* Deepest level <= to whose shading fits max_bytes (estimate: refinement
- * plus about 25 doubles of fields per vertex, i.e. ~3x the refiner). */
-static int fit_levels(const ss_mesh *mesh, ss_scheme scheme, int to, uint64_t max_bytes)
+/* Faces at level l (Catmull-Clark: one quad per corner at level 1, then
+ * x4; Loop: x4 per level), as a double so it cannot overflow. */
+static double faces_at(const ss_mesh *m, ss_scheme scheme, int l)
 {
-    if (!max_bytes) return to;
+    double f = scheme == SS_SCHEME_LOOP || l == 0 ? m->num_faces : m->face_start[m->num_faces];
+    for (int i = scheme == SS_SCHEME_LOOP ? 0 : 1; i < l; i++) f *= 4.0;
+    return f;
+}
+
+/* Deepest level <= to whose shading fits max_bytes (estimate: refinement
+ * plus about 25 doubles of fields per vertex, i.e. ~3x the refiner) and
+ * max_faces. */
+static int fit_levels(const ss_mesh *mesh, ss_scheme scheme, int to, uint64_t max_bytes,
+                      uint64_t max_faces)
+{
     for (; to > 0; to--) {
         ss_refine_options ro = { 0 };
         ro.scheme = scheme;
         ro.levels = to;
-        uint64_t b = ss_refine_estimate_bytes(mesh, &ro);
-        if (b <= max_bytes / 3) break;
+        if (max_bytes && ss_refine_estimate_bytes(mesh, &ro) > max_bytes / 3) continue;
+        if (max_faces && faces_at(mesh, scheme, to) > (double)max_faces) continue;
+        break;
     }
     return to;
 }
@@ -181,13 +192,13 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
         return ss_error_set(err, SS_ERR_ARG, "smoothness: weights level %d outside 0..%d (the first "
                             "level measured) or auto", o.shade.weights_level, o.from);
     ss_scheme scheme = o.shade.scheme;
-    int fit = fit_levels(mesh, scheme, o.to, o.max_bytes);
+    int fit = fit_levels(mesh, scheme, o.to, o.max_bytes, o.max_faces);
     if (fit < o.to) {
         if (fit <= o.from)
             return ss_error_set(err, SS_ERR_LIMIT, "smoothness: level %d of this mesh needs more "
-                                "memory than allowed; try a lower --from", o.from + 1);
-        ss_warn(w, "smoothness: level %d would not fit in memory; measuring levels %d..%d",
-                o.to, o.from, fit);
+                                "memory or faces than allowed; try a lower --from", o.from + 1);
+        ss_warn(w, "smoothness: level %d would not fit in memory or the face budget (%llu faces); "
+                "measuring levels %d..%d", o.to, (unsigned long long)o.max_faces, o.from, fit);
         o.to = fit;
     }
     res->from = o.from;
