@@ -197,8 +197,12 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
         if (fit <= o.from)
             return ss_error_set(err, SS_ERR_LIMIT, "smoothness: level %d of this mesh needs more "
                                 "memory or faces than allowed; try a lower --from", o.from + 1);
-        ss_warn(w, "smoothness: level %d would not fit in memory or the face budget (%llu faces); "
-                "measuring levels %d..%d", o.to, (unsigned long long)o.max_faces, o.from, fit);
+        if (o.max_faces)
+            ss_warn(w, "smoothness: level %d would exceed the memory or the face budget (%llu "
+                    "faces); measuring levels %d..%d", o.to, (unsigned long long)o.max_faces, o.from, fit);
+        else
+            ss_warn(w, "smoothness: level %d would not fit in memory; measuring levels %d..%d",
+                    o.to, o.from, fit);
         o.to = fit;
     }
     res->from = o.from;
