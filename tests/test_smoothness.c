@@ -246,6 +246,13 @@ SS_TEST(memory_budget_lowers_levels)
     ss_warnings_free(&w);
     o.from = 4;
     CHECK(ss_smooth_measure(&m, &o, &r, NULL, &e) == SS_ERR_LIMIT, "budget below from + 1 must fail");
+    /* a face budget: level 3 of the 45-quad star has 180 * 4^2 faces */
+    o.from = 2;
+    o.max_bytes = 0;
+    o.max_faces = 180u * 16u;
+    CHECK(m.num_faces == 45, "star has %u faces", m.num_faces);
+    CHECK(ss_smooth_measure(&m, &o, &r, NULL, &e) == SS_OK && r.to == 3, "face budget: to = %d", r.to);
+    ss_smooth_free(&r);
     ss_mesh_free(&m);
 }
 
