@@ -156,6 +156,7 @@ static ss_result build_rings(ss_topology *t, const uint32_t *corner_face, const 
     uint32_t *ncorner = calloc((size_t)nv + 1, sizeof(uint32_t));
     uint32_t *nbound = calloc((size_t)nv + 1, sizeof(uint32_t));
     uint32_t *first = malloc(((size_t)nv + 1) * sizeof(uint32_t));
+    ss_result r = SS_OK;
     t->vert_flags = calloc((size_t)nv + 1, 1);
     t->vert_start = malloc(((size_t)nv + 1) * sizeof(uint32_t));
     if (!ncorner || !nbound || !first || !t->vert_flags || !t->vert_start) goto nomem;
@@ -181,23 +182,24 @@ static ss_result build_rings(ss_topology *t, const uint32_t *corner_face, const 
             t->vert_flags[v] = SS_VFLAG_UNUSED;
             continue;
         }
-        if (nbound[v] != 0 && nbound[v] != 2)
-            return free(ncorner), free(nbound), free(first),
-                   ss_error_set(err, SS_ERR_TOPOLOGY,
-                                "vertex %u is non-manifold: %u boundary edges meet there (its faces form "
-                                "more than one fan)", v, nbound[v]);
+        if (nbound[v] != 0 && nbound[v] != 2) {
+            r = ss_error_set(err, SS_ERR_TOPOLOGY,
+                             "vertex %u is non-manifold: %u boundary edges meet there (its faces form more than "
+                             "one fan)", v, nbound[v]);
+            goto out;
+        }
         int boundary = nbound[v] == 2;
         total += ncorner[v] + (boundary ? 1u : 0u);
         if (total > SS_MAX_INDEX) {
-            free(ncorner); free(nbound); free(first);
-            return ss_error_set(err, SS_ERR_LIMIT, "too many ring entries (more than %u)", SS_MAX_INDEX);
+            r = ss_error_set(err, SS_ERR_LIMIT, "too many ring entries (more than %u)", SS_MAX_INDEX);
+            goto out;
         }
         if (boundary) t->vert_flags[v] |= SS_VFLAG_BOUNDARY;
         if (boundary && ncorner[v] == 1) t->vert_flags[v] |= SS_VFLAG_CORNER;
         if (ncorner[v] + (boundary ? 1u : 0u) > SS_MAX_VALENCE) {
-            free(ncorner); free(nbound); free(first);
-            return ss_error_set(err, SS_ERR_LIMIT, "vertex %u has valence %u, above the limit %u", v,
-                                ncorner[v] + (boundary ? 1u : 0u), SS_MAX_VALENCE);
+            r = ss_error_set(err, SS_ERR_LIMIT, "vertex %u has valence %u, above the limit %u", v,
+                             ncorner[v] + (boundary ? 1u : 0u), SS_MAX_VALENCE);
+            goto out;
         }
     }
     t->vert_start[nv] = (uint32_t)total;
@@ -233,21 +235,19 @@ static ss_result build_rings(ss_topology *t, const uint32_t *corner_face, const 
             c = nc2;
         }
         if (visited != ncorner[v] || slot != end) {
-            free(ncorner); free(nbound); free(first);
-            return ss_error_set(err, SS_ERR_TOPOLOGY,
-                                "vertex %u is non-manifold: its %u faces form more than one fan", v,
-                                ncorner[v]);
+            r = ss_error_set(err, SS_ERR_TOPOLOGY, "vertex %u is non-manifold: its %u faces form more than one fan",
+                             v, ncorner[v]);
+            goto out;
         }
     }
-    free(ncorner);
-    free(nbound);
-    free(first);
-    return SS_OK;
+    goto out;
 nomem:
+    r = ss_error_set(err, SS_ERR_NOMEM, "out of memory building vertex rings");
+out:
     free(ncorner);
     free(nbound);
     free(first);
-    return ss_error_set(err, SS_ERR_NOMEM, "out of memory building vertex rings");
+    return r;
 }
 
 ss_result ss_topology_build_arrays(ss_topology *t, uint32_t nv, uint32_t nf, uint32_t *face_start,
