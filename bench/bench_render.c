@@ -53,25 +53,28 @@ int main(int argc, char **argv)
     o.buffers = ss_render_buffers_new();
     ss_error err = { 0 };
     ss_image img = { 0 };
-    double *t = malloc(sizeof *t * (size_t)frames);
-    if (!t) return 1;
+    double *t = malloc(sizeof *t * (size_t)frames), *cpu = malloc(sizeof *cpu * (size_t)frames);
+    if (!t || !cpu) return 1;
     double c0 = bench_now_ms();
     if (ss_render(&sc, &o, &img, &err) != SS_OK) bench_die(prog, "render", &err); /* first frame */
     double cold = bench_now_ms() - c0;
     if (png && ss_png_write(&img, png, &err) != SS_OK) bench_die(prog, png, &err);
     ss_image_free(&img);
     for (int f = 0; f < frames; f++) {
-        double t0 = bench_now_ms();
+        double t0 = bench_now_ms(), u0 = bench_cpu_ms();
         if (ss_render(&sc, &o, &img, &err) != SS_OK) bench_die(prog, "render", &err);
         t[f] = bench_now_ms() - t0;
+        cpu[f] = bench_cpu_ms() - u0;
         ss_image_free(&img);
     }
     qsort(t, (size_t)frames, sizeof *t, bench_cmp_double);
+    qsort(cpu, (size_t)frames, sizeof *cpu, bench_cmp_double);
     uint64_t tris = res.face_start[res.num_faces] - 2ull * res.num_faces;
-    printf("RESULT peer=subshade faces=%u tris=%llu threads=%d size=%d samples=%d first_ms=%.1f min_ms=%.1f median_ms=%.1f\n",
-           res.num_faces, (unsigned long long)tris, threads, size, samples, cold, t[0], t[frames / 2]);
+    printf("RESULT peer=subshade faces=%u tris=%llu threads=%d size=%d samples=%d first_ms=%.1f min_ms=%.1f median_ms=%.1f cpu_min_ms=%.1f\n",
+           res.num_faces, (unsigned long long)tris, threads, size, samples, cold, t[0], t[frames / 2], cpu[0]);
     ss_render_buffers_free(o.buffers);
     free(t);
+    free(cpu);
     ss_shade_result_free(&res);
     return 0;
 }

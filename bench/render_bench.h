@@ -17,6 +17,15 @@ static double bench_now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
+/* CPU time of the whole process (all threads), ms: less disturbed than the
+ * wall clock when other processes compete for the cores. */
+static double bench_cpu_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 static void bench_die(const char *prog, const char *what, const ss_error *err)
 {
     fprintf(stderr, "%s: %s: %s\n", prog, what, err && err->message[0] ? err->message : "failed");

@@ -221,9 +221,10 @@ int main(int argc, char **argv)
     glFinish();
     double upload = bench_now_ms() - u0;
 
-    double *tm = malloc(sizeof *tm * (size_t)frames), first = 0;
+    double *tm = malloc(sizeof *tm * (size_t)frames), *cpu = malloc(sizeof *cpu * (size_t)frames), first = 0;
+    if (!tm || !cpu) fail("out of memory");
     for (int f = -1; f < frames; f++) {
-        double f0 = bench_now_ms();
+        double f0 = bench_now_ms(), u0 = bench_cpu_ms();
         glBindFramebuffer(GL_FRAMEBUFFER, fb_draw);
         glViewport(0, 0, rw, rw);
         glClearColor(1, 1, 1, 1);
@@ -236,7 +237,7 @@ int main(int argc, char **argv)
         glReadPixels(0, 0, size, size, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
         double dt = bench_now_ms() - f0;
         if (f < 0) first = dt;
-        else tm[f] = dt;
+        else { tm[f] = dt; cpu[f] = bench_cpu_ms() - u0; }
     }
     if (glGetError() != GL_NO_ERROR) fail("GL error while drawing");
     if (png) {
@@ -249,12 +250,14 @@ int main(int argc, char **argv)
         ss_image_free(&img);
     }
     qsort(tm, (size_t)frames, sizeof *tm, bench_cmp_double);
+    qsort(cpu, (size_t)frames, sizeof *cpu, bench_cmp_double);
     const char *thr = getenv("LP_NUM_THREADS");
     printf("RESULT peer=llvmpipe-%s renderer=\"%s\" faces=%u tris=%zu threads=%s size=%d upload_ms=%.1f "
-           "first_ms=%.1f min_ms=%.1f median_ms=%.1f\n",
+           "first_ms=%.1f min_ms=%.1f median_ms=%.1f cpu_min_ms=%.1f\n",
            ssaa ? "ssaa" : "msaa4", renderer ? renderer : "?", res.num_faces, ntri, thr ? thr : "default",
-           size, upload, first, tm[0], tm[frames / 2]);
+           size, upload, first, tm[0], tm[frames / 2], cpu[0]);
     free(tm);
+    free(cpu);
     free(pixels);
     free(vb);
     free(ib);

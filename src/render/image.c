@@ -69,5 +69,5 @@ uint8_t rs_linear_to_srgb8(float v)
     if (!(v > 0)) return 0;
     if (v >= 1) return 255;
     if (v < 0.0031308f) return (uint8_t)lround(12.92 * 255.0 * v); /* steep part: exact */
-    return lut[(int)lroundf(v * LUT_N)];
+    return lut[(int)(v * LUT_N + 0.5f)];
 }

@@ -31,9 +31,10 @@ int rs_project(const rs_ctx *c, const double p[3], double *sx, double *sy, doubl
     return 1;
 }
 
-/* floor(a / b) and ceil(a / b) for b > 0 and any sign of a. */
-static int64_t fdiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-static int64_t cdiv(int64_t a, int64_t b) { return -fdiv(-a, b); }
+/* floor(a / ONE) and ceil(a / ONE) for any sign of a (ONE is a power of
+ * two: shifts of non-negative values, no division). */
+static int64_t fdiv(int64_t a) { return a >= 0 ? a >> RS_SUBBITS : -((-a + ONE - 1) >> RS_SUBBITS); }
+static int64_t cdiv(int64_t a) { return -fdiv(-a); }
 
 static int64_t min3(int64_t a, int64_t b, int64_t c)
 {
@@ -49,8 +50,8 @@ static int64_t max3(int64_t a, int64_t b, int64_t c)
 /* Sample rows j whose centres (j + 1/2) lie in [lo, hi] (fixed point). */
 static void cover_range(int64_t lo, int64_t hi, int64_t n, int64_t *a, int64_t *b)
 {
-    *a = cdiv(lo - HALF, ONE);
-    *b = fdiv(hi - HALF, ONE);
+    *a = cdiv(lo - HALF);
+    *b = fdiv(hi - HALF);
     if (*a < 0) *a = 0;
     if (*b > n - 1) *b = n - 1;
 }
@@ -82,6 +83,15 @@ static void task_verts(void *ctx, uint32_t t)
         o->y = (int32_t)lround(sy * ONE);
         o->key = (float)key;
         o->invw = (float)(c->cam.ortho ? 1.0 : -key);
+        /* Camera-space position and normal once per vertex, so that samples
+         * only interpolate. */
+        double q[3];
+        rs_cam_to_view(&c->cam, c->sc->positions + 3 * (size_t)v, q);
+        for (int k = 0; k < 3; k++) o->p[k] = (float)q[k];
+        if (c->sc->normals) {
+            rs_dir_to_view(&c->cam, c->sc->normals + 3 * (size_t)v, q);
+            for (int k = 0; k < 3; k++) o->n[k] = (float)q[k];
+        }
     }
 }
 
@@ -190,15 +200,18 @@ static void task_raster(void *ctx, uint32_t b)
         }
         double inv = 1.0 / (double)area;
         double k0 = v[0]->key, dk1 = (v[1]->key - k0) * inv, dk2 = (v[2]->key - k0) * inv;
+        /* Depth keys are affine in screen space (1/d for a plane): start
+         * each row exactly, then step by the constant x increment. */
+        double dzx = (double)ex[1] * dk1 + (double)ex[2] * dk2;
         for (int64_t y = ra; y <= rb; y++) {
             int64_t r = y - ra;
             int64_t w0 = e0[0] + r * ey[0], w1 = e0[1] + r * ey[1], w2 = e0[2] + r * ey[2];
+            double zk = k0 + (double)w1 * dk1 + (double)w2 * dk2;
             float *z = c->zbuf + (size_t)y * c->SW;
             uint32_t *id = c->ids + (size_t)y * c->SW;
-            for (int64_t x = ca; x <= cb; x++, w0 += ex[0], w1 += ex[1], w2 += ex[2]) {
+            for (int64_t x = ca; x <= cb; x++, w0 += ex[0], w1 += ex[1], w2 += ex[2], zk += dzx) {
                 if ((w0 | w1 | w2) < 0) continue;
-                /* Depth keys are affine in screen space (1/d for a plane). */
-                float key = (float)(k0 + (double)w1 * dk1 + (double)w2 * dk2);
+                float key = (float)zk;
                 if (key < z[x]) { z[x] = key; id[x] = t; }
             }
         }

@@ -218,6 +218,16 @@ static void colour_range(rs_ctx *c)
         if (steps[i] * p >= m * (1 - 1e-9)) { c->range_hi = steps[i] * p; break; }
 }
 
+typedef struct enc_job { const rs_ctx *c; ss_image *img; } enc_job;
+
+/* Linear pixel row y to sRGB bytes. */
+static void task_encode(void *ctx, uint32_t y)
+{
+    enc_job *j = ctx;
+    size_t n = 3 * (size_t)j->c->W, o = n * y;
+    for (size_t i = 0; i < n; i++) j->img->rgb[o + i] = rs_linear_to_srgb8(j->c->pix[o + i]);
+}
+
 ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_image *out, ss_error *err)
 {
     if (!scene || !out) return ss_error_set(err, SS_ERR_ARG, "ss_render: scene or image is NULL");
@@ -270,7 +280,8 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
     }
     if (r == SS_OK) r = ss_image_alloc(out, c.W, c.H, NULL, err);
     if (r == SS_OK) {
-        for (size_t i = 0; i < 3 * np; i++) out->rgb[i] = rs_linear_to_srgb8(c.pix[i]);
+        enc_job ej = { &c, out };
+        rs_parallel(c.threads, c.H, task_encode, &ej);
         if (bar) r = rs_colorbar(&c, out, err);
         if (r == SS_OK) r = rs_mark_labels(&c, out, err);
         if (r != SS_OK) ss_image_free(out);

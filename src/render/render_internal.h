@@ -30,6 +30,8 @@ typedef struct rs_vert {
                          perspective -1/d, orthographic d */
     float   invw;     /* 1/d (perspective) or 1 (orthographic): perspective-correct weights */
     int     ok;       /* 0: beyond the guard band or behind the near distance */
+    float   n[3];     /* camera-space normal (scene normals given), not normalised */
+    float   p[3];     /* camera-space position */
 } rs_vert;
 
 /* Working memory, kept between calls when the caller passes it. */

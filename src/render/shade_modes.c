@@ -13,8 +13,11 @@
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static void norm3(double a[3])
 {
-    double l = sqrt(dot3(a, a));
-    if (l > 0) { a[0] /= l; a[1] /= l; a[2] /= l; }
+    double l2 = dot3(a, a);
+    if (l2 > 0) {
+        double s = 1 / sqrt(l2);
+        a[0] *= s; a[1] *= s; a[2] *= s;
+    }
 }
 
 /* c->rot times d: world direction to camera coordinates. */
@@ -64,6 +67,7 @@ static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double 
                       double vv[3])
 {
     const ss_scene *sc = c->sc;
+    (void)sc;
     const uint32_t *tv = c->tri + 3 * (size_t)t;
     const rs_vert *v[3] = { c->verts + tv[0], c->verts + tv[1], c->verts + tv[2] };
     /* Screen-space barycentrics l_e (edge functions), then the perspective
@@ -73,32 +77,28 @@ static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double 
         const rs_vert *A = v[(e + 1) % 3], *B = v[(e + 2) % 3];
         l[e] = (double)(B->x - A->x) * (py - A->y) - (double)(B->y - A->y) * (px - A->x);
     }
-    double area = l[0] + l[1] + l[2];
-    for (int e = 0; e < 3; e++) { b[e] = l[e] / area * v[e]->invw; sum += b[e]; }
-    for (int e = 0; e < 3; e++) b[e] /= sum;
+    double area = l[0] + l[1] + l[2], ia = 1 / area;
+    for (int e = 0; e < 3; e++) { b[e] = l[e] * ia * v[e]->invw; sum += b[e]; }
+    double is = 1 / sum;
+    for (int e = 0; e < 3; e++) b[e] *= is;
     /* In image coordinates (rows down) a triangle wound counter-clockwise as
      * seen by the viewer has negative area. */
     int front = area < 0;
-    const double *p0 = sc->positions + 3 * (size_t)tv[0], *p1 = sc->positions + 3 * (size_t)tv[1],
-                 *p2 = sc->positions + 3 * (size_t)tv[2];
     if (sc->normals) {
-        interp_dir(c, sc->normals, tv, b, n);
+        for (int k = 0; k < 3; k++) n[k] = b[0] * v[0]->n[k] + b[1] * v[1]->n[k] + b[2] * v[2]->n[k];
     } else {
-        double a1[3], a2[3], g[3];
-        for (int k = 0; k < 3; k++) { a1[k] = p1[k] - p0[k]; a2[k] = p2[k] - p0[k]; }
-        g[0] = a1[1] * a2[2] - a1[2] * a2[1];
-        g[1] = a1[2] * a2[0] - a1[0] * a2[2];
-        g[2] = a1[0] * a2[1] - a1[1] * a2[0];
-        rot3(c, g, n);
-        norm3(n);
+        double a1[3], a2[3];
+        for (int k = 0; k < 3; k++) { a1[k] = v[1]->p[k] - v[0]->p[k]; a2[k] = v[2]->p[k] - v[0]->p[k]; }
+        n[0] = a1[1] * a2[2] - a1[2] * a2[1];
+        n[1] = a1[2] * a2[0] - a1[0] * a2[2];
+        n[2] = a1[0] * a2[1] - a1[1] * a2[0];
     }
+    norm3(n);
     if (!front) { n[0] = -n[0]; n[1] = -n[1]; n[2] = -n[2]; }
     if (c->cam.ortho) {
         vv[0] = 0; vv[1] = 0; vv[2] = -1;
     } else {
-        double w[3];
-        for (int k = 0; k < 3; k++) w[k] = b[0] * p0[k] + b[1] * p1[k] + b[2] * p2[k] - c->cam.eye[k];
-        rot3(c, w, vv);
+        for (int k = 0; k < 3; k++) vv[k] = b[0] * v[0]->p[k] + b[1] * v[1]->p[k] + b[2] * v[2]->p[k];
         norm3(vv);
     }
 }
@@ -244,33 +244,43 @@ static void task_resolve(void *ctx, uint32_t y)
     int bands = band_mode(c);
     for (uint32_t x = 0; x < c->W; x++) {
         double acc[3] = { 0, 0, 0 };
-        size_t first = (size_t)y * k * c->SW + (size_t)x * k;
-        uint32_t t0 = c->ids[first];
-        int uniform = t0 != NOTRI && !bands;
-        for (uint32_t sy = 0; sy < k && uniform; sy++)
-            for (uint32_t sx = 0; sx < k; sx++)
-                if (c->ids[first + (size_t)sy * c->SW + sx] != t0) { uniform = 0; break; }
-        if (uniform) {
-            /* All samples in one triangle: the pixel centre (a convex
-             * combination of the samples, so inside it) stands for them. */
-            smooth_colour(c, t0, ((double)x * k + 0.5 * k) * ONE, ((double)y * k + 0.5 * k) * ONE, acc);
-        } else {
+        if (bands) {
             for (uint32_t sy = y * k; sy < (y + 1) * k; sy++)
                 for (uint32_t sx = x * k; sx < (x + 1) * k; sx++) {
                     size_t idx = (size_t)sy * c->SW + sx;
-                    uint32_t t = c->ids[idx];
-                    double col[3];
-                    if (t == NOTRI) {
-                        memcpy(col, c->bg, sizeof col);
-                    } else if (bands) {
-                        double gx = deriv(c, sx, sy, 1, 0), gy = deriv(c, sx, sy, 0, 1);
-                        double dark = band_dark(c->sval[idx], sqrt(gx * gx + gy * gy));
-                        col[0] = col[1] = col[2] = 0.92 * (1 - dark) + 0.015 * dark;
-                    } else {
-                        smooth_colour(c, t, (double)sx * ONE + ONE / 2, (double)sy * ONE + ONE / 2, col);
+                    double g;
+                    if (c->ids[idx] == NOTRI) {
+                        for (int i = 0; i < 3; i++) acc[i] += c->bg[i] * inv;
+                        continue;
                     }
-                    for (int i = 0; i < 3; i++) acc[i] += col[i] * inv;
+                    double gx = deriv(c, sx, sy, 1, 0), gy = deriv(c, sx, sy, 0, 1);
+                    double dark = band_dark(c->sval[idx], sqrt(gx * gx + gy * gy));
+                    g = 0.92 * (1 - dark) + 0.015 * dark;
+                    for (int i = 0; i < 3; i++) acc[i] += g * inv;
                 }
+        } else {
+            /* Smooth modes: each triangle present in the pixel is shaded
+             * once, at the centroid of its samples (inside it: the triangle
+             * is convex), and weighted by its sample count - as
+             * multisampling does; a pixel inside one triangle costs one
+             * evaluation at its centre. */
+            uint32_t ids[SS_RENDER_MAX_SAMPLES], cnt[SS_RENDER_MAX_SAMPLES], nd = 0;
+            double cx[SS_RENDER_MAX_SAMPLES], cy[SS_RENDER_MAX_SAMPLES];
+            for (uint32_t sy = y * k; sy < (y + 1) * k; sy++)
+                for (uint32_t sx = x * k; sx < (x + 1) * k; sx++) {
+                    uint32_t t = c->ids[(size_t)sy * c->SW + sx], d = 0;
+                    while (d < nd && ids[d] != t) d++;
+                    if (d == nd) { ids[d] = t; cnt[d] = 0; cx[d] = cy[d] = 0; nd++; }
+                    cnt[d]++;
+                    cx[d] += sx;
+                    cy[d] += sy;
+                }
+            for (uint32_t d = 0; d < nd; d++) {
+                double col[3], w = cnt[d] * inv;
+                if (ids[d] == NOTRI) memcpy(col, c->bg, sizeof col);
+                else smooth_colour(c, ids[d], (cx[d] / cnt[d]) * ONE + ONE / 2, (cy[d] / cnt[d]) * ONE + ONE / 2, col);
+                for (int i = 0; i < 3; i++) acc[i] += col[i] * w;
+            }
         }
         float *p = c->pix + 3 * ((size_t)y * c->W + x);
         for (int i = 0; i < 3; i++) p[i] = (float)acc[i];
