@@ -26,9 +26,6 @@ static inline int ss_shade_normalize3(double *v)
     return 1;
 }
 
-/* Normalise n vectors of 3 doubles in place (threaded). */
-void ss_shade_normalize_all(double *v, uint32_t n, int threads);
-
 /* ---- options.c ------------------------------------------------------------ */
 
 /* Copy in (NULL: zero) to o with defaults resolved and every limit checked. */
