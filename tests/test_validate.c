@@ -155,7 +155,8 @@ SS_TEST(two_fans_at_a_vertex_are_non_manifold)
     ss_mesh m = { 0 };
     make(&m, 5, NULL, 2, s2, bow);
     ss_error err;
-    CHECK(run(&m, 0, NULL, &err) == SS_ERR_TOPOLOGY && contains(err.message, "vertex 0 is non-manifold"), "%s", err.message);
+    CHECK(run(&m, 0, NULL, &err) == SS_ERR_TOPOLOGY && contains(err.message, "vertex 0 is non-manifold") &&
+          contains(err.message, "face 0 and face 1 meet only at it"), "%s", err.message);
     ss_mesh_free(&m);
     /* Two closed cones (tetrahedra without ... sharing apex 0): every edge has
      * two faces, yet vertex 0 has two cycles of faces. */
@@ -163,7 +164,8 @@ SS_TEST(two_fans_at_a_vertex_are_non_manifold)
     static const uint32_t cones[18] = { 0, 1, 2, 0, 2, 3, 0, 3, 1, 0, 4, 5, 0, 5, 6, 0, 6, 4 };
     /* close each cone's base is not needed: base edges are boundary, apex has 2 cycles */
     make(&m, 7, NULL, 6, s6, cones);
-    CHECK(run(&m, 0, NULL, &err) == SS_ERR_TOPOLOGY && contains(err.message, "vertex 0 is non-manifold"), "%s", err.message);
+    CHECK(run(&m, 0, NULL, &err) == SS_ERR_TOPOLOGY && contains(err.message, "vertex 0 is non-manifold") &&
+          contains(err.message, "face 0 and face 3 meet only at it"), "%s", err.message);
     ss_mesh_free(&m);
 }
 

@@ -284,6 +284,17 @@ static void unite(uint32_t *parent, uint32_t a, uint32_t b)
     if (a != b) parent[a < b ? b : a] = a < b ? a : b;
 }
 
+/* The face holding corner c: the last f with face_start[f] <= c. */
+static uint32_t face_of_corner(const ss_mesh *m, uint32_t c)
+{
+    uint32_t lo = 0, hi = m->num_faces;
+    while (hi - lo > 1) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (m->face_start[mid] <= c) lo = mid; else hi = mid;
+    }
+    return lo;
+}
+
 static ss_result check_fans(const ss_mesh *m, const half *h, size_t nc, ss_error *err)
 {
     uint32_t *parent = malloc((nc ? nc : 1) * sizeof *parent);
@@ -300,15 +311,19 @@ static ss_result check_fans(const ss_mesh *m, const half *h, size_t nc, ss_error
             unite(parent, next_corner(m, h[i].face, cf), cg);
             i++;
         }
-    /* Unions only join corners of one vertex: roots per vertex = fans. */
+    /* Unions only join corners of one vertex: roots per vertex = fans.
+     * fans[v] holds 1 + the root corner of v's first fan. */
     for (uint32_t c = 0; c < nc; c++)
         if (find(parent, c) == c) {
             uint32_t v = m->face_verts[c];
-            if (++fans[v] == 2) {
-                r = ss_error_set(err, SS_ERR_TOPOLOGY,
-                                 "vertex %u is non-manifold: its faces form two or more separate fans", v);
-                goto done;
-            }
+            if (!fans[v]) { fans[v] = c + 1; continue; }
+            char p1[300], p2[300];
+            r = ss_error_set(err, SS_ERR_TOPOLOGY,
+                             "vertex %u is non-manifold: its faces form two or more separate fans "
+                             "(%s and %s meet only at it)", v,
+                             face_place(m, face_of_corner(m, fans[v] - 1), p1, sizeof p1),
+                             face_place(m, face_of_corner(m, c), p2, sizeof p2));
+            goto done;
         }
 done:
     free(parent);
