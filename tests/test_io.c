@@ -459,6 +459,16 @@ SS_TEST(ply_bad_input_names_the_place)
     ss_error err = { 0 };
     ss_result r = ss_read_ply_memory(buf, n + 9, "b.ply", &m, NULL, &err);
     CHECK(r == SS_ERR_PARSE && contains(err.message, "b.ply: byte 1: face 0: list of 200 runs past the end"), "%d %s", r, err.message);
+    /* A list element that uses more than its minimum size, then a fixed-size
+     * element that would run past the end if skipped blindly. */
+    const char *h2 = "ply\nformat binary_little_endian 1.0\nelement a 1\nproperty list uchar int l\n"
+                     "element b 3\nproperty double d\nend_header\n";
+    n = strlen(h2);
+    memcpy(buf, h2, n);
+    buf[n] = 5;
+    memset(buf + n + 1, 0, 25);
+    r = ss_read_ply_memory(buf, n + 26, "c.ply", &m, NULL, &err);
+    CHECK(r == SS_ERR_PARSE && contains(err.message, "c.ply: byte 21: file ends in element 0"), "%d %s", r, err.message);
 #undef PH
 }
 

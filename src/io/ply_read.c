@@ -307,7 +307,15 @@ static ss_result body(ply_reader *r, ss_error *err)
             fixed &= !r->props[j].count_type;
             size += type_size[r->props[j].type];
         }
-        if (fixed) { /* skip a binary element of fixed size in one step (sizes were checked) */
+        if (fixed) { /* skip a binary element of fixed size in one step */
+            /* check_sizes bounds count * size by the body, but earlier
+             * elements with lists may have used more than their minimum */
+            if (e->count * size > (uint64_t)(r->end - r->p)) {
+                r->item_kind = ELEM_OTHER;
+                r->item = (uint64_t)(r->end - r->p) / (size ? size : 1);
+                char what[64];
+                return body_error(r, err, SS_ERR_PARSE, "file ends in %s", item_name(r, what, sizeof what));
+            }
             r->p += e->count * size;
             continue;
         }
