@@ -33,7 +33,7 @@ BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUIL
 .PHONY: all all-tests demo test test-san lib cli bench fuzz install clean deps
 all: $(BUILD)/libsubshade.a $(BUILD)/libsubshade.so $(BUILD)/subshade
 
-$(BUILD)/%.o: %.c $(wildcard include/subshade/*.h) $(wildcard src/*/*.h) $(wildcard tests/*.h) $(wildcard tests/support/*.h)
+$(BUILD)/%.o: %.c $(wildcard include/*.h include/subshade/*.h src/*/*.h cli/*.h tests/*.h tests/support/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests -Itests/support -c $< -o $@
 
