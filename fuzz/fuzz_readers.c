@@ -1,11 +1,44 @@
 /* libFuzzer target: the OBJ, PLY and OFF memory readers, the dispatcher,
  * and on success validation (plain, and with orientation repair on a copy)
  * and topology building.  Anything but a clean error is a bug: crashes,
- * sanitizer reports, leaks, hangs. */
+ * sanitizer reports, leaks, hangs, and broken promises (REQUIRE): a read
+ * mesh has sane arrays and finite numbers, a validated mesh builds its
+ * topology. */
 #include "subshade.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+/* A broken promise is a bug even without a sanitizer report. */
+#define REQUIRE(cond)                                                             \
+    do {                                                                          \
+        if (!(cond)) {                                                            \
+            fprintf(stderr, "fuzz_readers: broken invariant: %s (line %d)\n", #cond, __LINE__); \
+            abort();                                                              \
+        }                                                                         \
+    } while (0)
+
+/* What every reader promises about a mesh it returns (subshade/io.h). */
+static void check_read(const ss_mesh *m)
+{
+    REQUIRE(m->face_start && m->face_start[0] == 0 && m->positions && m->face_verts);
+    REQUIRE(m->num_faces == 0 || m->face_line);
+    for (uint32_t f = 0; f < m->num_faces; f++) {
+        REQUIRE(m->face_start[f] <= m->face_start[f + 1]);
+        REQUIRE(m->face_start[f + 1] - m->face_start[f] <= SS_MAX_FACE_SIZE);
+    }
+    for (size_t i = 0; i < 3 * (size_t)m->num_vertices; i++)
+        REQUIRE(isfinite(m->positions[i]) && fabs(m->positions[i]) <= 1e15);
+    if (m->edge_sharpness)
+        for (uint32_t c = 0; c < m->face_start[m->num_faces]; c++)
+            REQUIRE(isfinite(m->edge_sharpness[c]) && m->edge_sharpness[c] >= 0);
+    if (m->vertex_sharpness)
+        for (uint32_t v = 0; v < m->num_vertices; v++)
+            REQUIRE(isfinite(m->vertex_sharpness[v]) && m->vertex_sharpness[v] >= 0);
+}
 
 typedef ss_result (*reader)(const char *, size_t, const char *, ss_mesh *, ss_warnings *, ss_error *);
 
@@ -17,18 +50,18 @@ static void check_mesh(ss_mesh *m)
     if (ss_mesh_copy(&copy, m, &err) == SS_OK) {
         ss_validate_options fix = { 1 };
         if (ss_mesh_validate(&copy, &fix, &w, &err) == SS_OK) {
+            /* a mesh that passed validation must build (mesh.h) */
             ss_topology t = { 0 };
-            if (ss_topology_build(&t, &copy, &err) == SS_OK) {
-                ss_topology_mark_extraordinary(&t, SS_SCHEME_CATMARK);
-                ss_topology_mark_extraordinary(&t, SS_SCHEME_LOOP);
-            }
+            REQUIRE(ss_topology_build(&t, &copy, &err) == SS_OK);
+            ss_topology_mark_extraordinary(&t, SS_SCHEME_CATMARK);
+            ss_topology_mark_extraordinary(&t, SS_SCHEME_LOOP);
             ss_topology_free(&t);
         }
     }
     ss_mesh_free(&copy);
     if (ss_mesh_validate(m, NULL, &w, &err) == SS_OK) {
         ss_topology t = { 0 };
-        (void)ss_topology_build(&t, m, &err);
+        REQUIRE(ss_topology_build(&t, m, &err) == SS_OK);
         ss_topology_free(&t);
     }
     ss_warnings_free(&w);
@@ -43,7 +76,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         ss_mesh m = { 0 };
         ss_warnings w = { 0 };
         ss_error err;
-        if (readers[i](buf, size, "fuzz", &m, &w, &err) == SS_OK) check_mesh(&m);
+        if (readers[i](buf, size, "fuzz", &m, &w, &err) == SS_OK) {
+            check_read(&m);
+            check_mesh(&m);
+        } else {
+            REQUIRE(m.num_vertices == 0 && m.num_faces == 0 && !m.positions); /* left empty */
+        }
         ss_mesh_free(&m);
         ss_warnings_free(&w);
     }
