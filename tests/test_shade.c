@@ -387,6 +387,20 @@ SS_TEST(a2_b_at_an_isolated_ep_is_wn_not_one)
                 CHECK(fabs(b - want) <= 1e-12, "%s n=%d: A2 b at the EP = %.17g, w_n = %.17g",
                       ss_scheme_name(scheme), n, b, want);
                 CHECK(b < 0.95, "%s n=%d: A2 b = %g should be short of 1", ss_scheme_name(scheme), n, b);
+                /* ... which is the core's own limit self-weight of the EV
+                 * (the composition of refinement and limit masks used for
+                 * A3's w_n agrees with the level-0 limit mask). */
+                ss_refiner ref = { 0 };
+                ss_limit_stencils ls = { 0 };
+                ss_error e = { 0 };
+                if (refiner_for(&ref, &m, scheme, 0) &&
+                    ss_limit_stencils_build(&ls, &ref.level[0], scheme, SS_BOUNDARY_CORNER, &e) == SS_OK)
+                    CHECK(fabs(ls.self_weight[0] - b) <= 1e-13, "%s n=%d: self_weight %.17g, A2 b %.17g",
+                          ss_scheme_name(scheme), n, ls.self_weight[0], b);
+                else
+                    CHECK(0, "limit stencils: %s", e.message);
+                ss_limit_stencils_free(&ls);
+                ss_refiner_free(&ref);
             }
             ss_shade_result_free(&r);
             ss_mesh_free(&m);
