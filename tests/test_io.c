@@ -112,7 +112,9 @@ SS_TEST(obj_bad_input_names_the_line)
         { TET_V "f 1 2 3\nt crease 2/1/0 0 1\n", SS_ERR_PARSE, "t.obj:6:", "missing sharpness" },
         { TET_V "f 1 2 3\nt crease 2/1/0 0 1 -2\n", SS_ERR_PARSE, "t.obj:6:", "negative" },
         { TET_V "f 1 2 3\nt crease 2/1 0 1 2\n", SS_ERR_PARSE, "t.obj:6:", "argument counts" },
-        { TET_V "f 1 2 3\nt crease 1/1/0 0 2\n", SS_ERR_PARSE, "t.obj:6:", "N >= 2" },
+        { TET_V "f 1 2 3\nt crease 1/1/0 0 2\n", SS_ERR_PARSE, "t.obj:6:", "vertex pairs" },
+        { TET_V "f 1 2 3\nt crease 3/1/0 0 1 2 2\n", SS_ERR_PARSE, "t.obj:6:", "vertex pairs" },
+        { TET_V "f 1 2 3\nt crease 4/3/0 0 1 1 2 2 2 2\n", SS_ERR_PARSE, "t.obj:6:", "vertex pairs" },
         { TET_V "f 1 2 3\nt crease 2/1/0 0 1 2 7\n", SS_ERR_PARSE, "t.obj:6:", "more arguments" },
         { TET_V "f 1 2 3\n\nt corner 1/1/0 4 2\n", SS_ERR_PARSE, "t.obj:7:", "out of range" },
         { TET_V "f 1 2 3\nt corner 1/1/0 -1 2\n", SS_ERR_PARSE, "t.obj:6:", "out of range" },
@@ -166,9 +168,9 @@ SS_TEST(obj_sharpness_lines_fill_corners)
     ss_mesh_free(&m);
 }
 
-SS_TEST(obj_crease_chain_and_per_edge_values)
+SS_TEST(obj_crease_pairs_and_per_pair_values)
 {
-    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nt crease 3/2/0 0 1 3 2 3\n";
+    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nt crease 4/2/0 0 1 1 3 2 3\n";
     ss_mesh m = { 0 };
     ss_error err = { 0 };
     CHECK(obj(text, &m, &err) == SS_OK, "%s", err.message);
@@ -659,7 +661,7 @@ int main(void)
     SS_RUN(obj_bad_input_names_the_line);
     SS_RUN(obj_huge_face_is_rejected);
     SS_RUN(obj_sharpness_lines_fill_corners);
-    SS_RUN(obj_crease_chain_and_per_edge_values);
+    SS_RUN(obj_crease_pairs_and_per_pair_values);
     SS_RUN(number_parser_matches_strtod);
     SS_RUN(ply_round_trips_ascii_binary_float_double);
     SS_RUN(obj_writer_round_trips_doubles_and_normals);

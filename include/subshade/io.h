@@ -15,9 +15,10 @@
  *        statements are ignored with a warning.  CRLF, a UTF-8 byte-order
  *        mark and backslash line continuation are accepted.
  *        Sharpness (kept in mesh->edge_sharpness / vertex_sharpness):
- *          "t crease N/1/0 v0 .. v(N-1) s"   (0-based vertices, OpenSubdiv;
- *                                             N-1 edges of a chain, or
- *          "t crease N/(N-1)/0 ..."           one value per edge)
+ *          "t crease 2/1/0 v0 v1 s"          edge sharpness (0-based vertices,
+ *                                             as OpenSubdiv's shape files;
+ *                                             2K/1/0 or 2K/K/0: K vertex pairs
+ *                                             with one value or one per pair)
  *          "t corner N/1/0 v.. s" or "N/N/0"  vertex sharpness
  *          "fs s1 .. sk"    the k edges of the next face, in file order
  *          "as N s1 .. sk"  the same k values for the next N faces

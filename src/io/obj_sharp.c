@@ -122,11 +122,12 @@ ss_result ss_sharp_tag_line(ss_sharp *s, ss_text *t, ss_warnings *w, ss_error *e
     }
     if (ss_text_more(t)) return ss_text_error(t, err, SS_ERR_PARSE, "tag '%s': more arguments than its counts say", tag);
     if (is_crease) {
-        /* A chain v0 v1 .. v(n-1): n-1 edges, one value or one per edge. */
-        if (ni < 2 || !(nf == 1 || nf == ni - 1) || c[2])
-            return ss_text_error(t, err, SS_ERR_PARSE, "tag 'crease': expected N/1/0 or N/(N-1)/0 with N >= 2");
-        for (size_t i = 0; i + 1 < ni; i++) {
-            ss_sharp_tag e = { t->line, (uint32_t)s->tmp_i[i], (uint32_t)s->tmp_i[i + 1], s->tmp_f[nf == 1 ? 0 : i] };
+        /* Vertex pairs (v0 v1) (v2 v3) .. as OpenSubdiv's shape files: one
+         * value for all, or one per pair. */
+        if (ni < 2 || ni % 2 || !(nf == 1 || nf == ni / 2) || c[2])
+            return ss_text_error(t, err, SS_ERR_PARSE, "tag 'crease': expected 2K/1/0 or 2K/K/0 (K vertex pairs)");
+        for (size_t i = 0; i + 1 < ni; i += 2) {
+            ss_sharp_tag e = { t->line, (uint32_t)s->tmp_i[i], (uint32_t)s->tmp_i[i + 1], s->tmp_f[nf == 1 ? 0 : i / 2] };
             if (e.v0 == e.v1) return ss_text_error(t, err, SS_ERR_PARSE, "tag 'crease': edge (%u,%u) is degenerate", e.v0, e.v1);
             ss_result r = push_tag(&s->creases, &s->ncrease, &s->cap_crease, e, t, err);
             if (r) return r;
