@@ -87,6 +87,17 @@ static void e_flip_one(ss_mesh *m)
     uint32_t *v = m->face_verts + 8; /* reverse face 2 */
     uint32_t t = v[1]; v[1] = v[3]; v[3] = t;
 }
+static void e_lines_no_name(ss_mesh *m)
+{
+    m->face_line = calloc(m->num_faces, sizeof *m->face_line);
+    m->face_line[4] = 40;
+    m->face_start[5] = 22; /* face 4 has 2 corners */
+}
+static void e_no_arrays(ss_mesh *m)
+{
+    free(m->face_verts);
+    m->face_verts = NULL;
+}
 static void e_with_lines(ss_mesh *m)
 {
     m->face_line = calloc(m->num_faces, sizeof *m->face_line);
@@ -107,6 +118,8 @@ SS_TEST(bad_meshes_name_the_place)
         { "inf", e_inf, SS_ERR_TOPOLOGY, "vertex 2: coordinate 0", "not finite" },
         { "absurd", e_absurd, SS_ERR_TOPOLOGY, "vertex 7: coordinate 2", "absurd" },
         { "orientation", e_flip_one, SS_ERR_TOPOLOGY, "edge (0,1): face 0 and face 2 both run 1->0", "inconsistent orientation" },
+        { "line without name", e_lines_no_name, SS_ERR_TOPOLOGY, "face 4 (line 40) has 2 corners", "" },
+        { "missing arrays", e_no_arrays, SS_ERR_ARG, "mesh arrays missing", "" },
         { "lines", e_with_lines, SS_ERR_TOPOLOGY, "face 1 (c.obj:11): vertex 6 appears twice", "" },
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
