@@ -91,7 +91,7 @@ static void e_lines_no_name(ss_mesh *m)
 {
     m->face_line = calloc(m->num_faces, sizeof *m->face_line);
     m->face_line[4] = 40;
-    m->face_start[5] = 22; /* face 4 has 2 corners */
+    m->face_start[5] = 18; /* face 4 has 2 corners */
 }
 static void e_no_arrays(ss_mesh *m)
 {
