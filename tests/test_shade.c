@@ -98,7 +98,8 @@ static int neighbours(const ss_shade_result *r, uint32_t v, uint32_t *out, int c
 typedef struct shape_case {
     const char *name;
     ss_scheme scheme;
-    int kind;   /* 0 fan closed, 1 fan open, 2 pole, 3 cube, 4 octahedron */
+    int kind;   /* 0 fan closed, 1 fan open, 2 pole, 3 cube, 4 octahedron,
+                   5 fan open shaded with SS_BOUNDARY_EDGE */
     int n;      /* sectors / valence / k */
     int rings;  /* fans and poles */
 } shape_case;
@@ -119,6 +120,8 @@ static const shape_case ep_cases[] = {
     { "loop fan n=8", SS_SCHEME_LOOP, 0, 8, 3 },
     { "loop fan n=12", SS_SCHEME_LOOP, 0, 12, 3 },
     { "loop boundary fan valence 5", SS_SCHEME_LOOP, 1, 4, 3 },
+    { "cc boundary fan valence 5, edge rule", SS_SCHEME_CATMARK, 5, 4, 3 },
+    { "loop boundary fan valence 5, edge rule", SS_SCHEME_LOOP, 5, 4, 3 },
     { "loop octahedron (EVs share faces)", SS_SCHEME_LOOP, 4, 1, 0 },
     { "loop rounded octahedron k=3", SS_SCHEME_LOOP, 4, 3, 0 },
 };
@@ -128,7 +131,8 @@ static void build_case(const shape_case *c, ss_mesh *m)
 {
     switch (c->kind) {
     case 0: shs_fan(m, c->scheme, c->n, 1, 0.0, c->rings, 0.3); break;
-    case 1: shs_fan(m, c->scheme, c->n, 0, 1.5 * PI, c->rings, 0.3); break;
+    case 1:
+    case 5: shs_fan(m, c->scheme, c->n, 0, 1.5 * PI, c->rings, 0.3); break;
     case 2: shs_pole(m, c->n, c->rings, 0.3); break;
     case 3: shs_cube(m, c->n, c->n == 1 ? 0.3 : 1.0); break;
     default: shs_octahedron(m, c->n, c->n == 1 ? 0.5 : 1.0); break;
@@ -139,6 +143,7 @@ static ss_shade_options case_options(const shape_case *c, int levels, unsigned f
 {
     ss_shade_options o = { 0 };
     o.scheme = c->scheme;
+    o.boundary = c->kind == 5 ? SS_BOUNDARY_EDGE : SS_BOUNDARY_CORNER;
     o.levels = levels;
     o.fields = fields;
     o.weights_level = SS_SHADE_LEVEL_AUTO;
