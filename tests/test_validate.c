@@ -218,27 +218,50 @@ SS_TEST(orientation_repair_flips_fewest_faces)
 
 SS_TEST(orientation_repair_keeps_the_majority_per_component)
 {
-    /* Two cubes (separate components); in the second, flip 5 of 6 faces:
-     * the majority rule flips back only the sixth, and the first is untouched. */
-    uint32_t idx[48];
+    /* Two open boxes (cubes without face 1: separate components with a
+     * boundary); in the second, flip 4 of its 5 faces: the majority rule
+     * flips back only the fifth, and the first box is untouched. */
+    uint32_t idx[40], sizes[10];
     double pos[48];
-    memcpy(idx, cube_idx, sizeof cube_idx);
-    for (int i = 0; i < 24; i++) idx[24 + i] = cube_idx[i] + 8;
+    for (int f = 0, g = 0; f < 6; f++) {
+        if (f == 1) continue;
+        memcpy(idx + 4 * g, cube_idx + 4 * f, 4 * sizeof *idx);
+        for (int k = 0; k < 4; k++) idx[20 + 4 * g + k] = cube_idx[4 * f + k] + 8;
+        g++;
+    }
     memcpy(pos, cube_pos, sizeof cube_pos);
     for (int i = 0; i < 24; i++) pos[24 + i] = cube_pos[i] + 5;
-    for (int f = 7; f < 12; f++) { uint32_t t = idx[4 * f + 1]; idx[4 * f + 1] = idx[4 * f + 3]; idx[4 * f + 3] = t; }
-    uint32_t sizes[12];
-    for (int f = 0; f < 12; f++) sizes[f] = 4;
+    for (int f = 6; f < 10; f++) { uint32_t t = idx[4 * f + 1]; idx[4 * f + 1] = idx[4 * f + 3]; idx[4 * f + 3] = t; }
+    for (int f = 0; f < 10; f++) sizes[f] = 4;
     ss_mesh m = { 0 };
-    make(&m, 16, pos, 12, sizes, idx);
+    make(&m, 16, pos, 10, sizes, idx);
     ss_error err;
     CHECK(run(&m, 0, NULL, &err) == SS_ERR_TOPOLOGY, "without the option the mesh is refused");
     ss_warnings w = { 0 };
     CHECK(run(&m, 1, &w, &err) == SS_OK, "%s", err.message);
     CHECK(consistently_oriented(&m), "inconsistent after repair");
-    CHECK(memcmp(m.face_verts, cube_idx, sizeof cube_idx) == 0, "first cube changed");
-    CHECK(memcmp(m.face_verts + 28, idx + 28, 20 * sizeof(uint32_t)) == 0, "majority of the second cube changed");
+    CHECK(memcmp(m.face_verts, idx, 20 * sizeof(uint32_t)) == 0, "first box changed");
+    CHECK(memcmp(m.face_verts + 24, idx + 24, 16 * sizeof(uint32_t)) == 0, "majority of the second box changed");
     CHECK(w.count == 1 && contains(w.lines[0], "1 faces flipped in 1 connected components"), "%s", w.count ? w.lines[0] : "");
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(orientation_repair_turns_closed_components_outward)
+{
+    /* A cube with 5 of its 6 faces reversed: the majority faces inward, but
+     * a closed surface is repaired to enclose a positive volume, i.e. back
+     * to the original outward cube. */
+    uint32_t idx[24];
+    memcpy(idx, cube_idx, sizeof idx);
+    for (int f = 1; f < 6; f++) { uint32_t t = idx[4 * f + 1]; idx[4 * f + 1] = idx[4 * f + 3]; idx[4 * f + 3] = t; }
+    ss_mesh m = { 0 };
+    make(&m, 8, cube_pos, 6, quad4, idx);
+    ss_warnings w = { 0 };
+    ss_error err;
+    CHECK(run(&m, 1, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(memcmp(m.face_verts, cube_idx, sizeof cube_idx) == 0, "not the outward cube");
+    CHECK(w.count == 1 && contains(w.lines[0], "5 faces flipped"), "%s", w.count ? w.lines[0] : "");
     ss_warnings_free(&w);
     ss_mesh_free(&m);
 }
@@ -311,6 +334,7 @@ int main(void)
     SS_RUN(two_fans_at_a_vertex_are_non_manifold);
     SS_RUN(orientation_repair_flips_fewest_faces);
     SS_RUN(orientation_repair_keeps_the_majority_per_component);
+    SS_RUN(orientation_repair_turns_closed_components_outward);
     SS_RUN(moebius_strip_cannot_be_oriented);
     SS_RUN(unused_vertices_warn_and_are_kept);
     SS_RUN(high_valence_fan_and_open_grid_pass);

@@ -2,8 +2,9 @@
  *
  * Edges are found by sorting the half-edges (one per face corner) on the
  * key (min vertex, max vertex): a counting sort on the min vertex, then
- * small per-vertex sorts (O(k log k) at a vertex of valence k), so the whole
- * is O(corners log valence) and high valence costs no quadratic loop.  On the sorted list:
+ * small per-vertex sorts (O(k log k) at a vertex of valence k), so the
+ * whole is O(corners log valence) and high valence costs no quadratic loop.
+ * On the sorted list:
  *   - a key used by more than two half-edges is a non-manifold edge;
  *   - two half-edges of one key running the same way mean the faces
  *     disagree on orientation (a consistently oriented manifold traverses
@@ -13,7 +14,9 @@
  *     than one fan at a vertex is a non-manifold vertex.
  * The orientation repair labels faces flip/keep by breadth-first search
  * over the face adjacency, per connected component; a contradiction means
- * the component is not orientable (e.g. a Moebius strip). */
+ * the component is not orientable (e.g. a Moebius strip).  Of the two
+ * consistent orientations a closed component gets the outward one, an open
+ * one the one that flips fewer faces. */
 #include "subshade/mesh.h"
 
 #include <math.h>
@@ -204,6 +207,30 @@ static void flip_face(ss_mesh *m, uint32_t f)
 
 typedef struct adj { uint32_t face, corner; uint8_t same; } adj; /* corner: in the face we come from */
 
+/* Six times the volume enclosed by the faces list[0..n) with face f
+ * reversed when label[f] is 1 - the divergence theorem with each polygon
+ * fanned from its first corner: sum of det(p0, pi, pi+1).  0 when the
+ * component has a boundary (a face with fewer neighbours than edges). */
+static double component_volume(const ss_mesh *m, const uint32_t *list, size_t n, const uint8_t *label,
+                               const uint32_t *adj_start)
+{
+    double vol = 0;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t f = list[i], b = m->face_start[f], k = m->face_start[f + 1] - b;
+        if (adj_start[f + 1] - adj_start[f] != k) return 0;
+        const double *p0 = m->positions + 3 * (size_t)m->face_verts[b];
+        double fv = 0;
+        for (uint32_t j = 1; j + 1 < k; j++) {
+            const double *p = m->positions + 3 * (size_t)m->face_verts[b + j];
+            const double *q = m->positions + 3 * (size_t)m->face_verts[b + j + 1];
+            fv += p0[0] * (p[1] * q[2] - p[2] * q[1]) - p0[1] * (p[0] * q[2] - p[2] * q[0]) +
+                  p0[2] * (p[0] * q[1] - p[1] * q[0]);
+        }
+        vol += label[f] ? -fv : fv;
+    }
+    return vol;
+}
+
 static ss_result fix_orientation(ss_mesh *m, const half *h, size_t nc, ss_warnings *w, ss_error *err)
 {
     uint32_t nf = m->num_faces;
@@ -251,8 +278,14 @@ static ss_result fix_orientation(ss_mesh *m, const half *h, size_t nc, ss_warnin
                 }
             }
         }
-        /* Keep the orientation of the majority so the fewest faces change. */
+        /* A closed component that needed repair faces outward (positive
+         * enclosed volume); an open one keeps the orientation of the
+         * majority so that the fewest faces change. */
         int invert = 2 * nflip > tail;
+        if (nflip) {
+            double vol = component_volume(m, queue, tail, label, start);
+            if (vol != 0) invert = vol < 0;
+        }
         size_t changed = invert ? tail - nflip : nflip;
         for (size_t i = 0; i < tail; i++)
             if (label[queue[i]] ^ invert) flip_face(m, queue[i]);
