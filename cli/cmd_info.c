@@ -18,6 +18,7 @@ static const char *const usage_text =
 
 typedef struct component {
     uint64_t vertices, edges, faces, loops;
+    double   volume6;   /* six times the signed enclosed volume (meaningful when closed) */
 } component;
 
 typedef struct info {
@@ -141,7 +142,19 @@ static int components(info *in)
     for (uint32_t v = 0; v < nv; v++)
         if (in->vcomp[v] != SS_NONE) in->comps[in->vcomp[v]].vertices++;
     for (uint32_t e = 0; e < t->num_edges; e++) in->comps[in->vcomp[t->edge_verts[2 * e]]].edges++;
-    for (uint32_t f = 0; f < t->num_faces; f++) in->comps[in->vcomp[t->face_verts[t->face_start[f]]]].faces++;
+    const double *P = in->m->positions;
+    for (uint32_t f = 0; f < t->num_faces; f++) {
+        uint32_t b = t->face_start[f], k = t->face_start[f + 1] - b;
+        component *c = &in->comps[in->vcomp[t->face_verts[b]]];
+        c->faces++;
+        /* divergence theorem, each polygon fanned from its first corner */
+        const double *p0 = P + 3 * (size_t)t->face_verts[b];
+        for (uint32_t j = 1; j + 1 < k; j++) {
+            const double *p = P + 3 * (size_t)t->face_verts[b + j], *q = P + 3 * (size_t)t->face_verts[b + j + 1];
+            c->volume6 += p0[0] * (p[1] * q[2] - p[2] * q[1]) - p0[1] * (p[0] * q[2] - p[2] * q[0]) +
+                          p0[2] * (p[0] * q[1] - p[1] * q[0]);
+        }
+    }
     for (size_t l = 0; l < in->nloops; l++) {
         in->loop_comp[l] = in->vcomp[in->loop_comp[l]];
         in->comps[in->loop_comp[l]].loops++;
@@ -225,7 +238,8 @@ static void print_text(FILE *f, const info *in, const char *path, const ss_warni
         if (k->loops)
             fprintf(f, "%llu boundary loops, chi %lld, genus %lld (from chi = 2 - 2g - b)\n",
                     (unsigned long long)k->loops, chi_of(k), genus_of(k));
-        else fprintf(f, "closed, chi %lld, genus %lld\n", chi_of(k), genus_of(k));
+        else fprintf(f, "closed, chi %lld, genus %lld, faces wound %s\n", chi_of(k), genus_of(k),
+                     k->volume6 < 0 ? "inward (negative volume)" : "outward");
     }
     if (in->ncomps > MAX_LISTED) fprintf(f, "  ... %zu more components\n", in->ncomps - MAX_LISTED);
     fprintf(f, "euler characteristic: %lld\n", chi);
@@ -260,10 +274,10 @@ static void print_json(FILE *f, const info *in, const char *path, const ss_warni
     for (size_t c = 0; c < in->ncomps; c++) {
         const component *k = &in->comps[c];
         fprintf(f, "%s\n  {\"vertices\": %llu, \"edges\": %llu, \"faces\": %llu, \"boundary_loops\": %llu, "
-                   "\"closed\": %s, \"euler\": %lld, \"genus\": %lld}",
+                   "\"closed\": %s, \"euler\": %lld, \"genus\": %lld, \"volume\": %.17g}",
                 c ? "," : "", (unsigned long long)k->vertices, (unsigned long long)k->edges,
                 (unsigned long long)k->faces, (unsigned long long)k->loops, k->loops ? "false" : "true",
-                chi_of(k), genus_of(k));
+                chi_of(k), genus_of(k), k->volume6 / 6);
     }
     fprintf(f, "],\n \"euler\": %lld,\n \"warnings\": [", chi);
     for (size_t i = 0; i < w->count; i++) {

@@ -49,7 +49,11 @@ SS_TEST(cube_counts_and_genus)
     CHECK(contains(r.out, "valence, interior (valence:count): 3:8"), "valence histogram: %s", r.out);
     CHECK(contains(r.out, "extraordinary vertices (catmark): 8"), "catmark extraordinary: %s", r.out);
     CHECK(contains(r.out, "boundary loops: 0"), "loops: %s", r.out);
-    CHECK(contains(r.out, "closed, chi 2, genus 0"), "genus: %s", r.out);
+    CHECK(contains(r.out, "closed, chi 2, genus 0, faces wound outward"), "genus: %s", r.out);
+    /* The same cube wound the other way round. */
+    const char *inward = CUBE_V "f 1 2 3 4\nf 5 8 7 6\nf 1 5 6 2\nf 2 6 7 3\nf 3 7 8 4\nf 4 8 5 1\n";
+    CHECK(info(&r, "inward.obj", inward, "--json") == 0, "status %d: %s", r.status, r.err);
+    CHECK(contains(r.out, "\"genus\": 0, \"volume\": -8}"), "volume of the 2x2x2 cube wound inward: %s", r.out);
 }
 
 SS_TEST(torus_is_genus_one_and_regular)
