@@ -267,7 +267,9 @@ ss_result ss_camera_fit(const ss_scene *scene, const ss_render_options *opts, ss
  * than 3 corners or an index out of range (naming the face), non-finite
  * positions or normals (naming the vertex), too many triangles (SS_ERR_LIMIT),
  * the font missing (SS_ERR_IO; only when labels or a colour bar are drawn).
- * Geometry behind the camera's near distance is skipped. */
+ * Triangles with a vertex behind the camera's near distance, or projected
+ * farther than 2^21 samples from the image (zoom far beyond the scene), are
+ * skipped. */
 ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_image *out,
                     ss_error *err);
 

@@ -76,9 +76,14 @@ static void task_verts(void *ctx, uint32_t t)
     for (uint32_t v = a; v < b; v++) {
         double sx, sy, key;
         rs_vert *o = &c->verts[v];
-        o->ok = rs_project(c, c->sc->positions + 3 * (size_t)v, &sx, &sy, &key) &&
-                fabs(sx) < RS_GUARD && fabs(sy) < RS_GUARD;
-        if (!o->ok) { o->x = o->y = 0; o->key = 0; o->invw = 0; continue; }
+        rs_attr *at = &c->attrs[v];
+        int ok = rs_project(c, c->sc->positions + 3 * (size_t)v, &sx, &sy, &key) &&
+                 fabs(sx) < RS_GUARD && fabs(sy) < RS_GUARD;
+        if (!ok) {
+            o->x = o->y = 0; o->key = 0; o->invw = 0;
+            memset(at, 0, sizeof *at);
+            continue;
+        }
         o->x = (int32_t)lround(sx * ONE);
         o->y = (int32_t)lround(sy * ONE);
         o->key = (float)key;
@@ -87,10 +92,10 @@ static void task_verts(void *ctx, uint32_t t)
          * only interpolate. */
         double q[3];
         rs_cam_to_view(&c->cam, c->sc->positions + 3 * (size_t)v, q);
-        for (int k = 0; k < 3; k++) o->p[k] = (float)q[k];
+        for (int k = 0; k < 3; k++) at->p[k] = (float)q[k];
         if (c->sc->normals) {
             rs_dir_to_view(&c->cam, c->sc->normals + 3 * (size_t)v, q);
-            for (int k = 0; k < 3; k++) o->n[k] = (float)q[k];
+            for (int k = 0; k < 3; k++) at->n[k] = (float)q[k];
         }
     }
 }
@@ -119,7 +124,7 @@ static uint32_t tri_bands(const rs_ctx *c, uint32_t t)
 {
     const rs_vert *p = c->verts + c->tri[3 * (size_t)t], *q = c->verts + c->tri[3 * (size_t)t + 1],
                   *r = c->verts + c->tri[3 * (size_t)t + 2];
-    if (!p->ok || !q->ok || !r->ok) return NOTRI;
+    if (!(p->invw > 0) || !(q->invw > 0) || !(r->invw > 0)) return NOTRI;
     int64_t area = (int64_t)(q->x - p->x) * (r->y - p->y) - (int64_t)(q->y - p->y) * (r->x - p->x);
     if (area == 0) return NOTRI;
     int64_t x0 = min3(p->x, q->x, r->x), x1 = max3(p->x, q->x, r->x);
@@ -224,11 +229,12 @@ ss_result rs_raster(rs_ctx *c, ss_error *err)
     job j = { c, NULL, NULL };
     c->nbands = (c->SH + RS_BAND_ROWS - 1) / RS_BAND_ROWS;
     c->verts = rs_buf(c->buf, RB_VERTS, sizeof *c->verts * (size_t)sc->num_vertices);
+    c->attrs = rs_buf(c->buf, RB_ATTRS, sizeof *c->attrs * (size_t)sc->num_vertices);
     c->tri = rs_buf(c->buf, RB_TRI, sizeof *c->tri * 3 * (size_t)c->ntri);
     j.tri_band = rs_buf(c->buf, RB_TRIBAND, sizeof *j.tri_band * (size_t)c->ntri);
     j.counts = rs_buf(c->buf, RB_COUNTS, sizeof *j.counts * (size_t)RS_CHUNKS * c->nbands);
     c->band_start = rs_buf(c->buf, RB_BANDSTART, sizeof *c->band_start * ((size_t)c->nbands + 1));
-    if (!c->verts || !c->tri || !j.tri_band || !j.counts || !c->band_start)
+    if (!c->verts || !c->attrs || !c->tri || !j.tri_band || !j.counts || !c->band_start)
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u triangles", c->ntri);
     memset(j.counts, 0, sizeof *j.counts * (size_t)RS_CHUNKS * c->nbands);
     rs_parallel(c->threads, RS_CHUNKS, task_verts, &j);

@@ -28,14 +28,18 @@ typedef struct rs_vert {
     int32_t x, y;     /* sample coordinates in 1/2^RS_SUBBITS units */
     float   key;      /* depth key, affine in screen space, smaller = nearer:
                          perspective -1/d, orthographic d */
-    float   invw;     /* 1/d (perspective) or 1 (orthographic): perspective-correct weights */
-    int     ok;       /* 0: beyond the guard band or behind the near distance */
+    float   invw;     /* 1/d (perspective) or 1 (orthographic): perspective-correct
+                         weights; 0 marks a vertex beyond the guard band or behind the
+                         near distance */
+} rs_vert;            /* 16 bytes: what rasterisation reads, kept apart from rs_attr */
+
+typedef struct rs_attr {
     float   n[3];     /* camera-space normal (scene normals given), not normalised */
     float   p[3];     /* camera-space position */
-} rs_vert;
+} rs_attr;
 
 /* Working memory, kept between calls when the caller passes it. */
-enum { RB_VERTS, RB_TRI, RB_TRIBAND, RB_COUNTS, RB_BANDSTART, RB_BANDTRIS, RB_ZBUF, RB_IDS,
+enum { RB_VERTS, RB_ATTRS, RB_TRI, RB_TRIBAND, RB_COUNTS, RB_BANDSTART, RB_BANDTRIS, RB_ZBUF, RB_IDS,
        RB_SVAL, RB_PIX, RB_SEGS, RB_COUNT };
 struct ss_render_buffers {
     void  *p[RB_COUNT];
@@ -63,6 +67,7 @@ typedef struct rs_ctx {
     double bg[3];          /* background, linear */
 
     rs_vert  *verts;       /* num_vertices */
+    rs_attr  *attrs;       /* num_vertices */
     uint32_t  ntri;
     uint32_t *tri;         /* 3 * ntri vertex indices */
     uint32_t  nbands;

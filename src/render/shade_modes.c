@@ -10,8 +10,8 @@
 #define ONE (1 << RS_SUBBITS)
 #define NOTRI UINT32_MAX
 
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void norm3(double a[3])
+static inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline void norm3(double a[3])
 {
     double l2 = dot3(a, a);
     if (l2 > 0) {
@@ -67,7 +67,6 @@ static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double 
                       double vv[3])
 {
     const ss_scene *sc = c->sc;
-    (void)sc;
     const uint32_t *tv = c->tri + 3 * (size_t)t;
     const rs_vert *v[3] = { c->verts + tv[0], c->verts + tv[1], c->verts + tv[2] };
     /* Screen-space barycentrics l_e (edge functions), then the perspective
@@ -84,11 +83,12 @@ static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double 
     /* In image coordinates (rows down) a triangle wound counter-clockwise as
      * seen by the viewer has negative area. */
     int front = area < 0;
+    const rs_attr *a[3] = { c->attrs + tv[0], c->attrs + tv[1], c->attrs + tv[2] };
     if (sc->normals) {
-        for (int k = 0; k < 3; k++) n[k] = b[0] * v[0]->n[k] + b[1] * v[1]->n[k] + b[2] * v[2]->n[k];
+        for (int k = 0; k < 3; k++) n[k] = b[0] * a[0]->n[k] + b[1] * a[1]->n[k] + b[2] * a[2]->n[k];
     } else {
         double a1[3], a2[3];
-        for (int k = 0; k < 3; k++) { a1[k] = v[1]->p[k] - v[0]->p[k]; a2[k] = v[2]->p[k] - v[0]->p[k]; }
+        for (int k = 0; k < 3; k++) { a1[k] = a[1]->p[k] - a[0]->p[k]; a2[k] = a[2]->p[k] - a[0]->p[k]; }
         n[0] = a1[1] * a2[2] - a1[2] * a2[1];
         n[1] = a1[2] * a2[0] - a1[0] * a2[2];
         n[2] = a1[0] * a2[1] - a1[1] * a2[0];
@@ -98,7 +98,7 @@ static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double 
     if (c->cam.ortho) {
         vv[0] = 0; vv[1] = 0; vv[2] = -1;
     } else {
-        for (int k = 0; k < 3; k++) vv[k] = b[0] * v[0]->p[k] + b[1] * v[1]->p[k] + b[2] * v[2]->p[k];
+        for (int k = 0; k < 3; k++) vv[k] = b[0] * a[0]->p[k] + b[1] * a[1]->p[k] + b[2] * a[2]->p[k];
         norm3(vv);
     }
 }
