@@ -49,7 +49,12 @@ int main(int argc, char **argv)
     o.samples = (uint32_t)samples;
     o.threads = (uint32_t)threads;
     o.mode = mode;
-    /* Working memory is reused from frame to frame, as a viewer would. */
+    /* The camera is fitted once and working memory is reused from frame to
+     * frame, as a viewer would (render_peer also sets its camera up once). */
+    ss_camera cam;
+    ss_error ferr = { 0 };
+    if (ss_camera_fit(&sc, &o, &cam, &ferr) != SS_OK) bench_die(prog, "camera", &ferr);
+    o.camera = &cam;
     o.buffers = ss_render_buffers_new();
     ss_error err = { 0 };
     ss_image img = { 0 };
