@@ -1,24 +1,21 @@
 # Tables for bench/run.sh's refinement section: reads results.raw lines
-# ("tag=ROW:PEER mode=cold|warm key=value ..."), keeps per (tag, mode) the
-# minimum of every numeric field over processes, prints markdown.
-function num(k) { return (k in f) ? f[k] + 0 : 0 }
+# ("tag=ROW:PEER mode=cold|warm|thp key=value ..."), keeps per (tag, mode)
+# the record of the fastest process, prints markdown.
 {
     delete f
     for (i = 1; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
+    # keep, per (tag, mode), the whole record of the fastest process
     key = f["tag"] SUBSEP f["mode"]
-    for (k in f) {
-        if (k == "tag" || k == "mode" || k == "mesh" || k == "scheme" || k == "peer") continue
-        if (!((key, k) in v) || f[k] + 0 < v[key, k] + 0) v[key, k] = f[k]
+    tot = (f["mode"] == "warm") ? f["min_total_ms"] + 0 : f["first_total_ms"] + 0
+    if (!(key in best) || tot < best[key]) {
+        best[key] = tot
+        for (k in f) v[key, k] = f[k]
     }
     split(f["tag"], tp, ":")
     if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
 }
 function div(a, b) { return b > 0 ? a / b : 0 }
 function g(row, peer, mode, k) { return v[row ":" peer, mode, k] + 0 }
-function topo(row, peer, mode) {
-    if (peer == "osd") return g(row, peer, mode, "first_create_ms") + g(row, peer, mode, "first_refine_ms")
-    return g(row, peer, mode, "first_refine_ms")
-}
 function ph(row, peer, mode, p,   pre) {
     pre = (mode == "warm") ? "min_" : "first_"
     if (p == "topo" && peer == "osd") return g(row, peer, mode, pre "create_ms") + g(row, peer, mode, pre "refine_ms")

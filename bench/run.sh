@@ -5,19 +5,21 @@
 #   SIZES=10k sh bench/run.sh  only the 10k rows
 # Other knobs: SKIP_BUILD=1 (no make), SHADE=0 (skip the shading section),
 # SHADE=only (only it), RENDER_ONLY=1 (re-print the tables from the last run's
-# raw results), WARM_MS (repeat budget per warm process, default 1500).
+# raw results), WARM_MS (repeat budget per warm process, default 1500),
+# COLD_RUNS (cold processes per peer and row, default 3).
 #
 # Every measurement is its own process, so ru_maxrss is that row's peak.
 # Per row and peer:
 #   cold  a fresh process runs the pipeline once (first-touch page faults
-#         included - what one `subshade subdivide` pays); rows under 0.5 s
-#         are run in 3 processes and the smallest time of each phase kept;
+#         included - what one `subshade subdivide` pays); COLD_RUNS (3)
+#         processes per peer, interleaved, and the fastest one is reported
+#         (first touch costs vary a lot from run to run on this VM);
 #   warm  a process with glibc told to keep freed memory resident
 #         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) repeats the
 #         pipeline (at least twice, then until WARM_MS ms are spent) and keeps
 #         each phase's minimum after the first run: compute time without page
 #         faults;
-#   thp   as cold, but glibc's malloc asks for transparent huge pages
+#   thp   as cold (interleaved with it), but glibc's malloc asks for transparent huge pages
 #         (GLIBC_TUNABLES=glibc.malloc.hugetlb=1): first touch costs far less
 #         on this VM (one table, informative; both peers alike).
 # Peak memory is taken from the cold runs (default malloc).
@@ -32,6 +34,7 @@ SIZES=${SIZES:-"10k 100k"}
 SHADE=${SHADE:-1}
 LEVELS=${LEVELS:-"1 2 3"}
 WARM_MS=${WARM_MS:-1500}
+COLD_RUNS=${COLD_RUNS:-3}
 B=$BUILD/bench
 if [ "${RENDER_ONLY:-0}" != 1 ]; then
     [ "${SKIP_BUILD:-0}" = 1 ] || make BUILD="$BUILD" bench >&2
@@ -41,7 +44,6 @@ fi
 RAW=$B/results.raw
 SRAW=$B/results_shade.raw
 
-COLD_MODE=cold
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
 # run TAG MODE CMD...: append "TAG mode=MODE <RESULT line>" to $RAW.
@@ -58,20 +60,6 @@ run() {
     echo "tag=$tag mode=$mode ${line#RESULT }" >>"$RAW"
 }
 
-# cold TAG CMD...: one cold process, two more when the first was quick
-# (with COLD_MODE=thp: the same with transparent huge pages).
-cold() {
-    tag=$1
-    shift
-    t0=$(now_ms)
-    run "$tag" "$COLD_MODE" "$@"
-    if [ $(( $(now_ms) - t0 )) -lt 500 ]; then
-        run "$tag" "$COLD_MODE" "$@"
-        run "$tag" "$COLD_MODE" "$@"
-    fi
-}
-
-
 measure_refine() {
     : >"$RAW"
     load0=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -82,16 +70,20 @@ measure_refine() {
             for level in $LEVELS; do
                 row="${scheme}_$size/$level"
                 echo "== $row" >&2
-                cold "$row:osd" "$B/osd_peer" "$mesh" $scheme $level
-                cold "$row:ours1" "$B/bench_refine" "$mesh" $scheme $level --threads 1
-                cold "$row:ours2" "$B/bench_refine" "$mesh" $scheme $level --threads 2
+                # cold and thp rounds interleave the peers, so that a slow
+                # spell of the machine hits each alike
+                i=0
+                while [ $i -lt "$COLD_RUNS" ]; do
+                    i=$((i + 1))
+                    run "$row:osd" cold "$B/osd_peer" "$mesh" $scheme $level
+                    run "$row:ours1" cold "$B/bench_refine" "$mesh" $scheme $level --threads 1
+                    run "$row:ours2" cold "$B/bench_refine" "$mesh" $scheme $level --threads 2
+                    run "$row:osd" thp "$B/osd_peer" "$mesh" $scheme $level
+                    run "$row:ours1" thp "$B/bench_refine" "$mesh" $scheme $level --threads 1
+                done
                 run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level
                 run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1
                 run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2
-                COLD_MODE=thp
-                cold "$row:osd" "$B/osd_peer" "$mesh" $scheme $level
-                cold "$row:ours1" "$B/bench_refine" "$mesh" $scheme $level --threads 1
-                COLD_MODE=cold
             done
         done
     done
@@ -108,15 +100,24 @@ measure_shade() {
             mesh=$B/meshes/${scheme}_$size.obj
             row="${scheme}_$size/3"
             echo "== shade $row" >&2
-            for what in base shade; do
-                for t in 1 2; do
-                    cold "$row:$what$t" "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
-                    # warm repeats only where they are cheap (10k): the
-                    # 100k rows would add minutes
-                    [ "$size" != 10k ] ||
-                        run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
+            i=0
+            while [ $i -lt "$COLD_RUNS" ]; do
+                i=$((i + 1))
+                for what in base shade; do
+                    for t in 1 2; do
+                        run "$row:$what$t" cold "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
+                    done
                 done
             done
+            # warm repeats only where they are cheap (10k): the 100k rows
+            # would add minutes
+            if [ "$size" = 10k ]; then
+                for what in base shade; do
+                    for t in 1 2; do
+                        run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
+                    done
+                done
+            fi
         done
     done
     echo "$(( ($(now_ms) - start) / 1000 )) s; load average (1, 5, 15 min) before: $load0, after: $(cut -d' ' -f1-3 /proc/loadavg)" >"$RAW.seconds"

@@ -1,12 +1,15 @@
 # Tables for bench/run.sh's shading section: reads results_shade.raw lines
-# ("tag=ROW:MODE+THREADS mode=cold|warm key=value ..."), prints markdown.
+# ("tag=ROW:MODE+THREADS mode=cold|warm key=value ..."), keeps per (tag,
+# mode) the record of the fastest process, prints markdown.
 {
     delete f
     for (i = 1; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
+    # keep, per (tag, mode), the whole record of the fastest process
     key = f["tag"] SUBSEP f["mode"]
-    for (k in f) {
-        if (k == "tag" || k == "mode" || k == "mesh" || k == "scheme" || k == "peer") continue
-        if (!((key, k) in v) || f[k] + 0 < v[key, k] + 0) v[key, k] = f[k]
+    tot = (f["mode"] == "warm") ? f["min_total_ms"] + 0 : f["first_total_ms"] + 0
+    if (!(key in best) || tot < best[key]) {
+        best[key] = tot
+        for (k in f) v[key, k] = f[k]
     }
     split(f["tag"], tp, ":")
     if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
