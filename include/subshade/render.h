@@ -153,8 +153,9 @@ typedef struct ss_camera {
 
 /* ---- reusable working memory ------------------------------------------- */
 
-/* Working memory of ss_render (sample buffers, projected vertices, triangle
- * lists: about 12 bytes per sample and 40 per triangle).  By default each
+/* Working memory of ss_render: 8 bytes per sample (12 in isophote,
+ * reflection and angle modes), 40 per vertex, about 20 per triangle, 12 per
+ * pixel.  By default each
  * ss_render call allocates and frees its own; an animation, a viewer or a
  * sheet of many cells can pass one ss_render_buffers in every call instead,
  * so that the memory (and its first-touch page faults) is paid once.  One
@@ -190,9 +191,11 @@ ss_result ss_render_mode_parse(const char *name, ss_render_mode *out, ss_error *
 /* Options of ss_render and ss_camera_fit; valid when zero-initialised (every
  * field's default is given).  Shading modes, computed from the interpolated,
  * renormalised normal n (flipped towards the viewer on back-facing
- * triangles) at every sample; where all samples of a pixel lie in one
- * triangle the smooth modes (shaded, weights, angle, ev) are evaluated once
- * at the pixel centre (as multisampling does) - band modes always per sample:
+ * triangles).  Band modes (isophotes, reflection) are evaluated at every
+ * sample; the smooth modes (shaded, weights, angle, ev) once per triangle
+ * present in a pixel, at the centroid of that triangle's samples there,
+ * weighted by their number (as multisampling does; a pixel inside one
+ * triangle costs one evaluation at its centre):
  *   shaded      key light from the upper left, weaker fill light from the
  *               right, ambient term, Blinn-Phong highlight (exponent 48) on a
  *               neutral material of colour `color`.
@@ -206,10 +209,12 @@ ss_result ss_render_mode_parse(const char *name, ss_render_mode *out, ss_error *
  *               floor(s) changes, i.e. an environment of `stripes` / 2 bright
  *               lines parallel to d around the scene.
  *   weights     the scalar through the colour map over [scalar_min, scalar_max]
- *               (default [0, 1]), lightly shaded so the shape stays readable.
- *   angle       acos(n1.n2) in degrees between the two interpolated normal
- *               fields through the colour map over [scalar_min, scalar_max]
- *               (default [0, largest visible angle]).
+ *               (default [0, 1]), lit by a headlight (0.55 + 0.45 n.e, e towards
+ *               the eye) so the shape stays readable.
+ *   angle       atan2(|n1 x n2|, n1.n2) in degrees between the two
+ *               interpolated normal fields, through the colour map over [scalar_min, scalar_max]
+ *               (default [0, largest visible angle rounded up to 1, 2 or 5 times a
+ *               power of ten]), lit like weights.
  *   ev          shaded, plus the scene's marks.
  * Band edges are anti-aliased with a box filter whose width is the
  * screen-space derivative of s, measured from neighbouring samples, so thin
@@ -246,7 +251,7 @@ typedef struct ss_render_options {
     double wire_width;          /* wire line width in pixels; default 0 = 1.0 (scaled by
                                    height / 1024 when the image is larger) */
     double wire_color[3];       /* sRGB; default 0 = (0.08, 0.08, 0.1) */
-    double mark_radius;         /* dot radius in pixels; default 0 = height / 160 */
+    double mark_radius;         /* dot radius in pixels; default 0 = height / 160, at least 2.5 */
     const char *font_path;      /* labels' font; default NULL = SS_FONT_DEFAULT */
     ss_render_buffers *buffers; /* default NULL: working memory per call; see above */
 } ss_render_options;
