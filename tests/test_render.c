@@ -659,6 +659,50 @@ SS_TEST(render_and_compare_commands)
     CHECK(cli_run(&r, args) == 2 && strstr(r.err, "B7"), "bad field: %d '%s'", r.status, r.err);
 }
 
+/* Wire lines and marks are depth-tested: on a sphere seen from +z, edges and
+ * marks on the far half change no pixel inside the silhouette, while those on
+ * the near half do. */
+SS_TEST(overlays_are_depth_tested)
+{
+    tmesh m = { 0 };
+    make_sphere(&m, 48, 64, 0);
+    ss_scene sc = scene_of(&m);
+    ss_render_options o = { 0 };
+    o.width = 240; o.height = 240; o.ortho = 1; o.view_given = 1; /* eye on +z */
+    ss_image plain = { 0 }, far = { 0 }, near = { 0 };
+    ss_error err;
+    CHECK(ss_render(&sc, &o, &plain, &err) == SS_OK, "%s", err.message);
+    /* meridian edges of the far (z < -0.2) and near (z > 0.2) halves */
+    uint32_t *ef = xcalloc(2 * m.nf, sizeof(uint32_t)), *en = xcalloc(2 * m.nf, sizeof(uint32_t)), nf = 0, nn = 0;
+    for (uint32_t f = 0; f < m.nf; f++) {
+        uint32_t a = m.fv[m.fs[f]], b = m.fv[m.fs[f] + 1];
+        double z = 0.5 * (m.pos[3 * a + 2] + m.pos[3 * b + 2]);
+        if (z < -0.2) { ef[2 * nf] = a; ef[2 * nf + 1] = b; nf++; }
+        if (z > 0.2) { en[2 * nn] = a; en[2 * nn + 1] = b; nn++; }
+    }
+    double mfar[3] = { 0, 0, -1 }, mnear[3] = { 0, 0, 1 };
+    const char *lab[1] = { "5" };
+    sc.num_wire_edges = nf; sc.wire_edges = ef;
+    sc.num_marks = 1; sc.mark_points = mfar; sc.mark_labels = lab;
+    CHECK(ss_render(&sc, &o, &far, &err) == SS_OK, "%s", err.message);
+    sc.num_wire_edges = nn; sc.wire_edges = en;
+    sc.mark_points = mnear;
+    CHECK(ss_render(&sc, &o, &near, &err) == SS_OK, "%s", err.message);
+    long dfar = 0, dnear = 0;
+    double R = 0.92 * 120 * cos(PI / 64) - 2;
+    for (uint32_t y = 0; plain.rgb && far.rgb && near.rgb && y < 240; y++)
+        for (uint32_t x = 0; x < 240; x++) {
+            if (hypot(x + 0.5 - 120, y + 0.5 - 120) > R) continue;
+            dfar += memcmp(px(&plain, x, y), px(&far, x, y), 3) != 0;
+            dnear += memcmp(px(&plain, x, y), px(&near, x, y), 3) != 0;
+        }
+    CHECK(dfar == 0, "%ld pixels changed by edges and a mark behind the sphere", dfar);
+    CHECK(dnear > 2000, "edges and a mark in front changed only %ld pixels", dnear);
+    ss_image_free(&plain); ss_image_free(&far); ss_image_free(&near);
+    free(ef); free(en);
+    tm_free(&m);
+}
+
 int main(void)
 {
     SS_RUN(convex_mesh_covers_its_silhouette);
@@ -670,6 +714,7 @@ int main(void)
     SS_RUN(bad_options_give_clear_errors);
     SS_RUN(angle_mode_maps_the_angle_between_fields);
     SS_RUN(sheet_has_labelled_cells);
+    SS_RUN(overlays_are_depth_tested);
     SS_RUN(render_and_compare_commands);
     SS_TEST_EXIT();
 }
