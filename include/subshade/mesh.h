@@ -33,7 +33,8 @@ typedef struct ss_mesh {
 } ss_mesh;
 
 /* Allocate arrays for nv vertices, nf faces, nc corners (face_start[nf] = nc
- * is set; the rest is zero).  Fails with SS_ERR_LIMIT past SS_MAX_INDEX. */
+ * is set; the rest is zero).  *m is overwritten without being freed: pass a
+ * zero-initialised or freed mesh.  Fails with SS_ERR_LIMIT past SS_MAX_INDEX. */
 ss_result ss_mesh_alloc(ss_mesh *m, uint32_t nv, uint32_t nf, uint32_t nc, ss_error *err);
 void      ss_mesh_free(ss_mesh *m);
 /* Deep copy; dst must be zero-initialised or freed. */
@@ -49,7 +50,10 @@ ss_result ss_default_mesh(ss_mesh *m, ss_error *err);
 
 typedef struct ss_validate_options {
     int fix_orientation; /* default 0: inconsistent orientation is an error; 1: flip faces
-                            component by component so orientation agrees, with a warning */
+                            component by component so orientation agrees, with a warning: a
+                            closed component is turned outward (positive enclosed volume), an
+                            open one keeps the orientation most of its faces have; a
+                            non-orientable component still fails */
 } ss_validate_options;
 
 /* Check a mesh before topology is built.  Fatal (returns an error naming the
