@@ -237,9 +237,9 @@ ss_result rs_raster(rs_ctx *c, ss_error *err)
     if (!c->verts || !c->attrs || !c->tri || !j.tri_band || !j.counts || !c->band_start)
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u triangles", c->ntri);
     memset(j.counts, 0, sizeof *j.counts * (size_t)RS_CHUNKS * c->nbands);
-    rs_parallel(c->threads, RS_CHUNKS, task_verts, &j);
-    rs_parallel(c->threads, RS_CHUNKS, task_tris, &j);
-    rs_parallel(c->threads, RS_CHUNKS, task_count, &j);
+    rs_parallel(c->pool, RS_CHUNKS, task_verts, &j);
+    rs_parallel(c->pool, RS_CHUNKS, task_tris, &j);
+    rs_parallel(c->pool, RS_CHUNKS, task_count, &j);
 
     /* Offsets: band b lists chunk 0's triangles, then chunk 1's, ... so each
      * band's list is in increasing triangle order whatever the threads did. */
@@ -259,7 +259,7 @@ ss_result rs_raster(rs_ctx *c, ss_error *err)
     c->band_start[c->nbands] = (uint32_t)total;
     c->band_tris = rs_buf(c->buf, RB_BANDTRIS, sizeof *c->band_tris * (size_t)total);
     if (!c->band_tris) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for binning");
-    rs_parallel(c->threads, RS_CHUNKS, task_fill, &j);
-    rs_parallel(c->threads, c->nbands, task_raster, &j);
+    rs_parallel(c->pool, RS_CHUNKS, task_fill, &j);
+    rs_parallel(c->pool, c->nbands, task_raster, &j);
     return SS_OK;
 }

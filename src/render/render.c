@@ -271,6 +271,7 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
     if (!c.zbuf || !c.ids || (!c.sval && rs_needs_sval(&c)) || !c.pix)
         r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for a %ux%u image with %u samples", c.W, c.H,
                          c.o.samples);
+    if (r == SS_OK) c.pool = rs_pool_new(c.threads);
     if (r == SS_OK) r = rs_raster(&c, err);
     if (r == SS_OK) {
         rs_shade(&c);
@@ -281,11 +282,12 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
     if (r == SS_OK) r = ss_image_alloc(out, c.W, c.H, NULL, err);
     if (r == SS_OK) {
         enc_job ej = { &c, out };
-        rs_parallel(c.threads, c.H, task_encode, &ej);
+        rs_parallel(c.pool, c.H, task_encode, &ej);
         if (bar) r = rs_colorbar(&c, out, err);
         if (r == SS_OK) r = rs_mark_labels(&c, out, err);
         if (r != SS_OK) ss_image_free(out);
     }
+    rs_pool_free(c.pool);
     for (int i = 0; i < RB_COUNT; i++) free(local.p[i]);
     return r;
 }

@@ -38,6 +38,8 @@ typedef struct rs_attr {
     float   p[3];     /* camera-space position */
 } rs_attr;
 
+typedef struct rs_pool rs_pool; /* parallel.c */
+
 /* Working memory, kept between calls when the caller passes it. */
 enum { RB_VERTS, RB_ATTRS, RB_TRI, RB_TRIBAND, RB_COUNTS, RB_BANDSTART, RB_BANDTRIS, RB_ZBUF, RB_IDS,
        RB_SVAL, RB_PIX, RB_SEGS, RB_COUNT };
@@ -58,6 +60,7 @@ typedef struct rs_ctx {
     uint32_t SW, SH;       /* sample buffer size = k W, k H */
     double vp_cx, vp_cy, vp_half; /* viewport centre and half-size in pixels */
     uint32_t threads;
+    rs_pool *pool;         /* NULL: single-threaded */
     ss_render_buffers *buf;
     double rot[9];         /* world -> camera rotation (rows right, up, back) */
 
@@ -80,10 +83,14 @@ typedef struct rs_ctx {
     double    range_lo, range_hi; /* colour-map range in use */
 } rs_ctx;
 
-/* parallel.c: run fn(ctx, task) for task = 0 .. ntasks-1 on up to threads
- * threads (tasks are taken in any order; each must write disjoint memory). */
+/* parallel.c: a pool of threads - 1 workers (NULL for one thread or when
+ * threads cannot be had: everything then runs on the caller's thread), and
+ * rs_parallel: fn(ctx, task) for task = 0 .. ntasks-1 (each task must write
+ * disjoint memory), returning when all are done. */
 typedef void (*rs_task_fn)(void *ctx, uint32_t task);
-void rs_parallel(uint32_t threads, uint32_t ntasks, rs_task_fn fn, void *ctx);
+rs_pool *rs_pool_new(uint32_t threads);
+void rs_pool_free(rs_pool *p);
+void rs_parallel(rs_pool *p, uint32_t ntasks, rs_task_fn fn, void *ctx);
 
 /* camera.c */
 void rs_cam_to_view(const ss_camera *cam, const double p[3], double c[3]);

@@ -184,7 +184,7 @@ int rs_needs_sval(const rs_ctx *c)
 
 void rs_shade(rs_ctx *c)
 {
-    if (rs_needs_sval(c)) rs_parallel(c->threads, c->nbands, task_shade, c);
+    if (rs_needs_sval(c)) rs_parallel(c->pool, c->nbands, task_shade, c);
 }
 
 /* Difference of the stripe coordinate between two samples; reflection's s is
@@ -289,7 +289,7 @@ static void task_resolve(void *ctx, uint32_t y)
 
 void rs_resolve(rs_ctx *c)
 {
-    rs_parallel(c->threads, c->H, task_resolve, c);
+    rs_parallel(c->pool, c->H, task_resolve, c);
 }
 
 /* A round-number tick label. */

@@ -162,8 +162,8 @@ ss_result rs_wire(rs_ctx *c, ss_error *err)
         double def[3] = { 0.08, 0.08, 0.10 };
         if (!(wc[0] || wc[1] || wc[2])) wc = def;
         for (int i = 0; i < 3; i++) j.col[i] = rs_srgb_to_linear(wc[i]);
-        rs_parallel(c->threads, RS_CHUNKS, task_project, &j);
-        rs_parallel(c->threads, (c->H + WIRE_ROWS - 1) / WIRE_ROWS, task_lines, &j);
+        rs_parallel(c->pool, RS_CHUNKS, task_project, &j);
+        rs_parallel(c->pool, (c->H + WIRE_ROWS - 1) / WIRE_ROWS, task_lines, &j);
     }
     if (sc->num_marks > 0) dots(c);
     return SS_OK;
