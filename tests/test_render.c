@@ -414,6 +414,20 @@ SS_TEST(same_bytes_for_any_thread_count)
             CHECK(!memcmp(a.rgb, c.rgb, 3 * (size_t)a.width * a.height), "mode %s: 1 and 5 threads differ",
                   ss_render_mode_name((ss_render_mode)mode));
         }
+        /* Reused working memory (and its thread pool) gives the same bytes,
+         * also when the thread count changes between frames. */
+        ss_render_buffers *rb = ss_render_buffers_new();
+        o.buffers = rb;
+        for (int round = 0; round < 3 && rb && a.rgb; round++) {
+            ss_image d = { 0 };
+            o.threads = round == 1 ? 1 : 2;
+            CHECK(ss_render(&sc, &o, &d, &err) == SS_OK, "%s", err.message);
+            if (d.rgb)
+                CHECK(!memcmp(a.rgb, d.rgb, 3 * (size_t)a.width * a.height), "mode %s: reused buffers, "
+                      "round %d differs", ss_render_mode_name((ss_render_mode)mode), round);
+            ss_image_free(&d);
+        }
+        ss_render_buffers_free(rb);
         ss_image_free(&a); ss_image_free(&b); ss_image_free(&c);
     }
     free(we);

@@ -158,7 +158,8 @@ typedef struct ss_camera {
  * pixel.  By default each
  * ss_render call allocates and frees its own; an animation, a viewer or a
  * sheet of many cells can pass one ss_render_buffers in every call instead,
- * so that the memory (and its first-touch page faults) is paid once.  One
+ * so that the memory (and its first-touch page faults) and the worker
+ * threads are set up once.  One
  * buffers object must not be used by two ss_render calls at the same time. */
 typedef struct ss_render_buffers ss_render_buffers;
 /* A new, empty set (NULL when out of memory); free with ss_render_buffers_free. */

@@ -181,6 +181,7 @@ ss_render_buffers *ss_render_buffers_new(void) { return calloc(1, sizeof(ss_rend
 void ss_render_buffers_free(ss_render_buffers *b)
 {
     if (!b) return;
+    rs_pool_free(b->pool);
     for (int i = 0; i < RB_COUNT; i++) free(b->p[i]);
     free(b);
 }
@@ -271,7 +272,16 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
     if (!c.zbuf || !c.ids || (!c.sval && rs_needs_sval(&c)) || !c.pix)
         r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for a %ux%u image with %u samples", c.W, c.H,
                          c.o.samples);
-    if (r == SS_OK) c.pool = rs_pool_new(c.threads);
+    if (r == SS_OK && c.o.buffers) {
+        if (c.buf->pool_threads != c.threads) {
+            rs_pool_free(c.buf->pool);
+            c.buf->pool = rs_pool_new(c.threads);
+            c.buf->pool_threads = c.threads;
+        }
+        c.pool = c.buf->pool;
+    } else if (r == SS_OK) {
+        c.pool = rs_pool_new(c.threads);
+    }
     if (r == SS_OK) r = rs_raster(&c, err);
     if (r == SS_OK) {
         rs_shade(&c);
@@ -287,7 +297,7 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
         if (r == SS_OK) r = rs_mark_labels(&c, out, err);
         if (r != SS_OK) ss_image_free(out);
     }
-    rs_pool_free(c.pool);
+    if (!c.o.buffers) rs_pool_free(c.pool);
     for (int i = 0; i < RB_COUNT; i++) free(local.p[i]);
     return r;
 }

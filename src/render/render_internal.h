@@ -46,6 +46,8 @@ enum { RB_VERTS, RB_ATTRS, RB_TRI, RB_TRIBAND, RB_COUNTS, RB_BANDSTART, RB_BANDT
 struct ss_render_buffers {
     void  *p[RB_COUNT];
     size_t cap[RB_COUNT];
+    rs_pool *pool;          /* kept between frames too */
+    uint32_t pool_threads;  /* the thread count it was made for */
 };
 /* Buffer `which` with at least `bytes` bytes (old contents are not kept);
  * NULL when out of memory. */
