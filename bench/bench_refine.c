@@ -3,8 +3,8 @@
  *   bench_refine MESH.obj catmark|loop LEVEL [--threads N] [--budget-ms MS]
  *
  * The pipeline runs once ("first": cold, paying every first-touch page
- * fault); with a budget (default 0 ms: none) it runs at least once more and
- * until the budget is spent, and "min" is each phase's minimum over the
+ * fault); with a budget (default 0 ms: none) it runs at least three more
+ * times and until the budget is spent, and "min" is each phase's minimum over the
  * repeats after the first.  Phases:
  *   refine  ss_refiner_build: level-0 topology, every level's topology and
  *           the stencils between levels (OpenSubdiv: Create + RefineUniform)
@@ -191,7 +191,7 @@ int main(int argc, char **argv)
         ss_refiner_free(&r);
         if (reps == 0) peak_kb = maxrss_kb();
         ++reps;
-    } while (budget > 0 && (reps < 2 || now_ms() - start < budget) && reps < 50);
+    } while (budget > 0 && (reps < 4 || now_ms() - start < budget) && reps < 50);
     if (reps == 1)
         for (int k = 0; k < 4; ++k) best[k] = first[k];
 

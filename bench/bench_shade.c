@@ -138,7 +138,7 @@ int main(int argc, char **argv)
             best = t;
         }
         ++reps;
-    } while (budget > 0 && (reps < 2 || now_ms() - start < budget) && reps < 50);
+    } while (budget > 0 && (reps < 4 || now_ms() - start < budget) && reps < 50);
     if (reps == 1) best = first;
     printf("RESULT peer=%s threads=%d mesh=%s scheme=%s level=%d first_total_ms=%.3f min_total_ms=%.3f "
            "peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e\n",

@@ -16,7 +16,7 @@
 #         (first touch costs vary a lot from run to run on this VM);
 #   warm  a process with glibc told to keep freed memory resident
 #         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) repeats the
-#         pipeline (at least twice, then until WARM_MS ms are spent) and keeps
+#         pipeline (at least 4 times, then until WARM_MS ms are spent) and keeps
 #         each phase's minimum after the first run: compute time without page
 #         faults;
 #   thp   as cold (interleaved with it), but glibc's malloc asks for transparent huge pages
