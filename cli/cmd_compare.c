@@ -195,6 +195,7 @@ int ss_cmd_compare(int argc, char **argv)
     if (r == SS_OK) r = ss_camera_fit(&sb.scene, &rc.ro, &cam, &err); /* one camera for every cell */
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     rc.ro.camera = &cam;
+    rc.ro.buffers = ss_render_buffers_new(); /* shared by every cell (NULL: per cell) */
     /* Angle cells share one colour-map range: the largest angle of any of them. */
     int any_angle = 0;
     for (int m = 0; m < nmodes; m++) any_angle |= modes[m] == SS_RENDER_ANGLE;
@@ -248,6 +249,7 @@ int ss_cmd_compare(int argc, char **argv)
     printf("%s: %ux%u sheet, %d cells (%d fields x %d modes)\n", out, sheet.width, sheet.height, ncells,
            nvars, nmodes);
 free_all:
+    ss_render_buffers_free(rc.ro.buffers);
     ss_image_free(&sheet);
     for (int c = 0; c < ncells; c++) ss_image_free(&cells[c]);
     ss_scene_build_free(&sb);

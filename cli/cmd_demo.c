@@ -90,6 +90,7 @@ int ss_cmd_demo(int argc, char **argv)
     if (!rc.ro.view_given) { rc.ro.view_given = 1; rc.ro.view_az_deg = 35; rc.ro.view_el_deg = 25; }
     if (r == SS_OK) r = ss_camera_fit(&sb.scene, &rc.ro, &cam, &err);
     rc.ro.camera = &cam;
+    rc.ro.buffers = ss_render_buffers_new(); /* shared by every cell (NULL: per cell) */
     for (int m = 0; m < NM && r == SS_OK; m++)
         for (int f = 0; f < NF && r == SS_OK; f++) {
             r = ss_scene_build_fields(&sb, &res, fields[f], -100, &err);
@@ -116,6 +117,7 @@ int ss_cmd_demo(int argc, char **argv)
     else printf("wrote %s (level-3 limit mesh, %u vertices, %u faces, n_B normals of A4)\n"
                 "wrote %s (%ux%u comparison sheet)\n", obj, res.num_vertices, res.num_faces, png,
                 sheet.width, sheet.height);
+    ss_render_buffers_free(rc.ro.buffers);
     ss_image_free(&sheet);
     for (int c = 0; c < nc; c++) ss_image_free(&cells[c]);
     ss_scene_build_free(&sb);
