@@ -33,6 +33,15 @@ const char *ss_cli_value(const char *cmd, int argc, char **argv, int *i);
 /* Print warnings to stderr as "subshade: warning: ..." lines. */
 void ss_cli_print_warnings(const ss_warnings *w);
 
+/* Read, validate and (optionally) repair or triangulate the mesh at path
+ * into *mesh (zero-initialised by the caller), printing warnings.  Returns
+ * SS_EXIT_OK, or the exit status after printing the error. */
+typedef struct ss_cli_mesh_options {
+    int fix_orientation; /* --fix-orientation: flip faces so orientation agrees */
+    int triangulate;     /* --triangulate: fan-split polygons into triangles */
+} ss_cli_mesh_options;
+int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh);
+
 /* Physical memory in bytes (0 if unknown). */
 unsigned long long ss_cli_physical_memory(void);
 #endif

@@ -21,6 +21,7 @@ static const char *const usage_text =
     "  --max-memory SIZE           refuse jobs estimated above SIZE bytes (K, M, G suffixes;\n"
     "                              default half the physical memory)\n"
     "  --fix-orientation           flip faces so orientation agrees instead of failing\n"
+    "  --triangulate               split polygons into triangle fans first (for Loop)\n"
     "  --threads N                 threads for refinement and limit evaluation (default 1)\n"
     "  --timings                   print the time of each phase and the peak memory to stderr\n";
 
@@ -60,7 +61,8 @@ int ss_cmd_subdivide(int argc, char **argv)
     const char *cmd = "subdivide", *in = NULL, *out = NULL;
     const char *scheme_s = "auto";
     long levels = 2, threads = 1;
-    int limit = 0, timings = 0, fix = 0;
+    int limit = 0, timings = 0;
+    ss_cli_mesh_options mopts = { 0, 0 };
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
     unsigned long long max_memory = ss_cli_physical_memory() / 2;
@@ -101,7 +103,9 @@ int ss_cmd_subdivide(int argc, char **argv)
         } else if (!strcmp(a, "--timings")) {
             timings = 1;
         } else if (!strcmp(a, "--fix-orientation")) {
-            fix = 1;
+            mopts.fix_orientation = 1;
+        } else if (!strcmp(a, "--triangulate")) {
+            mopts.triangulate = 1;
         } else if (a[0] == '-' && a[1]) {
             return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade subdivide --help')", a);
         } else if (!in) {
@@ -116,22 +120,17 @@ int ss_cmd_subdivide(int argc, char **argv)
     if (!dot || (strcasecmp(dot, ".obj") && strcasecmp(dot, ".ply")))
         return ss_cli_fail(cmd, "output '%s' must end in .obj or .ply", out);
 
-    double t0 = now_seconds(), t_read, t_validate, t_refine, t_interp, t_limit = 0, t_write;
+    double t0 = now_seconds(), t_read, t_refine, t_interp, t_limit = 0, t_write;
     ss_mesh mesh = { 0 };
-    ss_warnings warn = { 0 };
     ss_error err = { 0 };
     ss_refiner ref = { 0 };
     ss_limit_stencils ls = { 0 };
     double *pos = NULL, *lpos = NULL, *lnrm = NULL;
     int status = SS_EXIT_OK;
-    ss_result r = ss_read_mesh(in, &mesh, &warn, &err);
+    status = ss_cli_load_mesh(cmd, in, &mopts, &mesh);
     t_read = now_seconds();
-    if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto done; }
-    ss_validate_options vopts = { fix };
-    r = ss_mesh_validate(&mesh, &vopts, &warn, &err);
-    t_validate = now_seconds();
-    if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto done; }
-    ss_cli_print_warnings(&warn);
+    if (status != SS_EXIT_OK) goto done;
+    ss_result r;
 
     ss_refine_options ropts = { 0 };
     int all_tri = 1;
@@ -189,9 +188,9 @@ int ss_cmd_subdivide(int argc, char **argv)
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto done; }
     if (timings) {
         fprintf(stderr,
-                "timings: read %.3f s, validate %.3f s, topology+stencils %.3f s, interpolate %.3f s, "
+                "timings: read+validate %.3f s, topology+stencils %.3f s, interpolate %.3f s, "
                 "limit %.3f s, write %.3f s, total %.3f s; peak memory %.1f MiB\n",
-                t_read - t0, t_validate - t_read, t_refine - t_validate, t_interp - t_refine, t_limit,
+                t_read - t0, t_refine - t_read, t_interp - t_refine, t_limit,
                 t_write - t_before_write, t_write - t0, (double)peak_memory_kib() / 1024.0);
     }
     printf("wrote %s: %u vertices, %u faces (%s, level %d%s)\n", out, top->num_vertices, top->num_faces,
@@ -203,6 +202,5 @@ done:
     ss_limit_stencils_free(&ls);
     ss_refiner_free(&ref);
     ss_mesh_free(&mesh);
-    ss_warnings_free(&warn);
     return status;
 }

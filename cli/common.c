@@ -1,5 +1,6 @@
 /* Helpers shared by the sub-commands (see cli.h). */
 #include "cli.h"
+#include "subshade/io.h"
 
 #include <errno.h>
 #include <math.h>
@@ -62,6 +63,30 @@ void ss_cli_print_warnings(const ss_warnings *w)
     if (!w) return;
     for (size_t i = 0; i < w->count; i++) fprintf(stderr, "subshade: warning: %s\n", w->lines[i]);
     if (w->dropped) fprintf(stderr, "subshade: warning: (%zu more warnings)\n", w->dropped);
+}
+
+int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh)
+{
+    ss_warnings warn = { 0 };
+    ss_error err = { 0 };
+    ss_validate_options vopts = { o ? o->fix_orientation : 0 };
+    ss_result r = ss_read_mesh(path, mesh, &warn, &err);
+    if (r == SS_OK) r = ss_mesh_validate(mesh, &vopts, &warn, &err);
+    if (r == SS_OK && o && o->triangulate) {
+        ss_mesh tri = { 0 };
+        r = ss_mesh_triangulate(&tri, mesh, &err);
+        if (r == SS_OK) {
+            ss_mesh_free(mesh);
+            *mesh = tri;
+        }
+    }
+    ss_cli_print_warnings(&warn);
+    ss_warnings_free(&warn);
+    if (r != SS_OK) {
+        ss_mesh_free(mesh);
+        return ss_cli_report(cmd, r, &err);
+    }
+    return SS_EXIT_OK;
 }
 
 unsigned long long ss_cli_physical_memory(void)

@@ -157,6 +157,21 @@ SS_TEST(level0_limit_needs_quads)
     CHECK(count_prefix(out, "vn ") == 4, "normals %d", count_prefix(out, "vn "));
 }
 
+SS_TEST(triangulate_lets_loop_refine_polygons)
+{
+    const char *dir = cli_tmpdir();
+    char in[512], out[600], args[1400];
+    snprintf(in, sizeof in, "%s", cli_write_file(dir, "cube.obj", cube_obj));
+    snprintf(out, sizeof out, "%s/tri.obj", dir);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 2 --triangulate", in, out);
+    cli_result r;
+    CHECK(cli_run(&r, args) == 0, "status %d: %s", r.status, r.err);
+    CHECK(strstr(r.out, "loop") != NULL, "auto did not pick Loop for the triangulated cube: %s", r.out);
+    /* 12 triangles, V 8 E 18 -> level 1: V 26 F 48 E 72 -> level 2: V 98 F 192 */
+    CHECK(count_prefix(out, "v ") == 98 && count_prefix(out, "f ") == 192, "v %d f %d", count_prefix(out, "v "),
+          count_prefix(out, "f "));
+}
+
 int main(void)
 {
     SS_RUN(catmark_levels_give_expected_counts);
@@ -164,5 +179,6 @@ int main(void)
     SS_RUN(ply_output_is_binary_float_with_normals);
     SS_RUN(bad_input_fails_with_status_2_and_no_output);
     SS_RUN(level0_limit_needs_quads);
+    SS_RUN(triangulate_lets_loop_refine_polygons);
     SS_TEST_EXIT();
 }

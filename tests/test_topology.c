@@ -208,11 +208,50 @@ SS_TEST(non_manifold_and_misoriented_input_is_refused)
     expect_topology_error(4, 2, s2, flip, "inconsistent orientation");
 }
 
+SS_TEST(triangulation_keeps_area_orientation_and_sharpness)
+{
+    /* a planar pentagon and a quad sharing an edge, with edge sharpness */
+    static const uint32_t sizes[2] = { 5, 4 }, verts[9] = { 0, 1, 2, 3, 4, 1, 0, 6, 5 };
+    static const double pos[21] = { 0, 0, 0, 2, 0, 0, 2.5, 1.5, 0, 1, 2.5, 0, -0.5, 1.5, 0, 2, -1, 0, 0, -1, 0 };
+    ss_mesh m = { 0 }, t = { 0 };
+    make_mesh(&m, 7, 2, sizes, verts);
+    memcpy(m.positions, pos, sizeof pos);
+    m.edge_sharpness = calloc(9, sizeof(float));
+    for (int i = 0; i < 9; i++) m.edge_sharpness[i] = (float)(i + 1);
+    ss_error e = { 0 };
+    CHECK(ss_mesh_triangulate(&t, &m, &e) == SS_OK, "%s", e.message);
+    CHECK(t.num_faces == 3 + 2, "triangles %u", t.num_faces);
+    /* twice the signed area (z of the summed cross products) is unchanged */
+    double area[2] = { 0, 0 };
+    const ss_mesh *ms[2] = { &m, &t };
+    for (int k = 0; k < 2; k++)
+        for (uint32_t f = 0; f < ms[k]->num_faces; f++) {
+            uint32_t fs = ms[k]->face_start[f], n = ms[k]->face_start[f + 1] - fs;
+            for (uint32_t i = 0; i < n; i++) {
+                const double *a = ms[k]->positions + 3 * ms[k]->face_verts[fs + i];
+                const double *b = ms[k]->positions + 3 * ms[k]->face_verts[fs + (i + 1) % n];
+                area[k] += a[0] * b[1] - a[1] * b[0];
+            }
+        }
+    CHECK(fabs(area[0] - area[1]) < 1e-12 && area[0] > 0, "area %g vs %g", area[0], area[1]);
+    ss_topology top;
+    CHECK(ss_topology_build(&top, &t, &e) == SS_OK, "triangulation does not build: %s", e.message);
+    ss_topology_free(&top);
+    /* every original edge keeps its sharpness; diagonals get 0 */
+    float total[2] = { 0, 0 };
+    for (uint32_t c = 0; c < 9; c++) total[0] += m.edge_sharpness[c];
+    for (uint32_t c = 0; c < 15; c++) total[1] += t.edge_sharpness[c];
+    CHECK(total[0] == total[1], "sharpness sum %g vs %g", total[0], total[1]);
+    ss_mesh_free(&m);
+    ss_mesh_free(&t);
+}
+
 int main(void)
 {
     SS_RUN(default_mesh_rings_flags_and_euler_characteristic);
     SS_RUN(refined_levels_are_consistent_for_both_schemes);
     SS_RUN(open_grid_boundary_and_corner_flags);
     SS_RUN(non_manifold_and_misoriented_input_is_refused);
+    SS_RUN(triangulation_keeps_area_orientation_and_sharpness);
     SS_TEST_EXIT();
 }

@@ -469,12 +469,12 @@ ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
                 if (m->face_line && m->face_line[f])
                     return ss_error_set(err, SS_ERR_SCHEME,
                                         "%s:%u: face %u has %u corners: Loop subdivision needs triangles "
-                                        "(use Catmull-Clark, or triangulate)",
+                                        "(use Catmull-Clark, or triangulate it: --triangulate)",
                                         m->source_name ? m->source_name : "mesh", m->face_line[f], f,
                                         m->face_start[f + 1] - m->face_start[f]);
                 return ss_error_set(err, SS_ERR_SCHEME,
                                     "face %u has %u corners: Loop subdivision needs triangles "
-                                    "(use Catmull-Clark, or triangulate)",
+                                    "(use Catmull-Clark, or triangulate it: --triangulate)",
                                     f, m->face_start[f + 1] - m->face_start[f]);
             }
     r->opts = o;
