@@ -11,6 +11,7 @@
         best[key] = tot
         for (k in f) v[key, k] = f[k]
     }
+    modes[f["mode"]] = 1
     split(f["tag"], tp, ":")
     if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
 }
@@ -40,7 +41,7 @@ END {
     printf "\n### Refinement and limit: results (ms, one thread unless stated)\n"
     timetable("cold", "Cold: one run in a fresh process (page faults included)")
     timetable("warm", "Warm: minimum over repeats with freed memory kept resident")
-    timetable("thp", "Cold with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, both peers; informative)")
+    if (("thp" in modes)) timetable("thp", "Cold with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, both peers; informative)")
 
     printf "\n#### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"
     printf "| row | OSD peak | ours peak | **ours/OSD** | OSD delta | ours delta | **ours/OSD delta** | ours validate ms | ours topo0 ms | OSD create ms | limit positions agree |\n"

@@ -6,20 +6,22 @@
 # Other knobs: SKIP_BUILD=1 (no make), SHADE=0 (skip the shading section),
 # SHADE=only (only it), RENDER_ONLY=1 (re-print the tables from the last run's
 # raw results), WARM_MS (repeat budget per warm process, default 1500),
-# COLD_RUNS (cold processes per peer and row, default 3).
+# COLD_RUNS (cold processes per peer and row, default 2), COLD_PAUSE
+# (seconds before each cold process, default 3), THP=1 (add the thp table).
 #
 # Every measurement is its own process, so ru_maxrss is that row's peak.
 # Per row and peer:
 #   cold  a fresh process runs the pipeline once (first-touch page faults
-#         included - what one `subshade subdivide` pays); COLD_RUNS (3)
-#         processes per peer, interleaved, and the fastest one is reported
-#         (first touch costs vary a lot from run to run on this VM);
+#         included - what one `subshade subdivide` pays), after a pause of
+#         COLD_PAUSE (3) seconds so that it starts from the same state as a
+#         command on an idle machine; COLD_RUNS (2) processes per peer,
+#         interleaved, and the fastest one is reported;
 #   warm  a process with glibc told to keep freed memory resident
 #         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) repeats the
 #         pipeline (at least 4 times, then until WARM_MS ms are spent) and keeps
 #         each phase's minimum after the first run: compute time without page
 #         faults;
-#   thp   as cold (interleaved with it), but glibc's malloc asks for transparent huge pages
+#   thp   (only with THP=1) as cold, but glibc's malloc asks for transparent huge pages
 #         (GLIBC_TUNABLES=glibc.malloc.hugetlb=1): first touch costs far less
 #         on this VM (one table, informative; both peers alike).
 # Peak memory is taken from the cold runs (default malloc).
@@ -34,7 +36,9 @@ SIZES=${SIZES:-"10k 100k"}
 SHADE=${SHADE:-1}
 LEVELS=${LEVELS:-"1 2 3"}
 WARM_MS=${WARM_MS:-1500}
-COLD_RUNS=${COLD_RUNS:-3}
+COLD_RUNS=${COLD_RUNS:-2}
+COLD_PAUSE=${COLD_PAUSE:-3}
+THP=${THP:-0}
 B=$BUILD/bench
 if [ "${RENDER_ONLY:-0}" != 1 ]; then
     [ "${SKIP_BUILD:-0}" = 1 ] || make BUILD="$BUILD" bench >&2
@@ -50,6 +54,11 @@ now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 run() {
     tag=$1 mode=$2
     shift 2
+    # A cold run must not find the memory the previous process just freed
+    # still mapped in the guest: re-touching that costs a fraction of what
+    # fresh memory costs on this VM (the guest returns freed pages to the
+    # host within about 2 s), which would favour whichever peer runs second.
+    [ "$mode" = warm ] || sleep "$COLD_PAUSE"
     if [ "$mode" = warm ]; then
         line=$(MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776 "$@" --budget-ms "$WARM_MS")
     elif [ "$mode" = thp ]; then
@@ -78,8 +87,10 @@ measure_refine() {
                     run "$row:osd" cold "$B/osd_peer" "$mesh" $scheme $level
                     run "$row:ours1" cold "$B/bench_refine" "$mesh" $scheme $level --threads 1
                     run "$row:ours2" cold "$B/bench_refine" "$mesh" $scheme $level --threads 2
-                    run "$row:osd" thp "$B/osd_peer" "$mesh" $scheme $level
-                    run "$row:ours1" thp "$B/bench_refine" "$mesh" $scheme $level --threads 1
+                    if [ "$THP" = 1 ]; then
+                        run "$row:osd" thp "$B/osd_peer" "$mesh" $scheme $level
+                        run "$row:ours1" thp "$B/bench_refine" "$mesh" $scheme $level --threads 1
+                    fi
                 done
                 run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level
                 run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1
