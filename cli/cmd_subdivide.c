@@ -124,7 +124,6 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_mesh mesh = { 0 };
     ss_error err = { 0 };
     ss_refiner ref = { 0 };
-    ss_limit_stencils ls = { 0 };
     double *pos = NULL, *lpos = NULL, *lnrm = NULL;
     int status = SS_EXIT_OK;
     status = ss_cli_load_mesh(cmd, in, &mopts, &mesh);
@@ -161,7 +160,13 @@ int ss_cmd_subdivide(int argc, char **argv)
     wm.face_start = top->face_start;
     wm.face_verts = top->face_verts;
     if (limit) {
-        r = ss_limit_stencils_build_threaded(&ls, top, ropts.scheme, boundary, (int)threads, &err);
+        size_t n3 = (size_t)top->num_vertices * 3;
+        lpos = ss_alloc_array(n3 + 1, sizeof *lpos);
+        lnrm = ss_alloc_array(n3 + 1, sizeof *lnrm);
+        if (!lpos || !lnrm) { status = ss_cli_fail(cmd, "out of memory for the limit surface"); goto done; }
+        uint32_t degenerate = 0;
+        r = ss_limit_evaluate_direct(top, ropts.scheme, boundary, pos, lpos, NULL, NULL, lnrm, &degenerate,
+                                     (int)threads, &err);
         if (r != SS_OK) {
             if (ref.levels == 0 && r == SS_ERR_SCHEME)
                 status = ss_cli_fail(cmd, "--limit at level 0 needs an all-quad mesh for Catmull-Clark: use "
@@ -169,12 +174,6 @@ int ss_cmd_subdivide(int argc, char **argv)
             else status = ss_cli_report(cmd, r, &err);
             goto done;
         }
-        size_t n3 = (size_t)top->num_vertices * 3;
-        lpos = ss_alloc_array(n3 + 1, sizeof *lpos);
-        lnrm = ss_alloc_array(n3 + 1, sizeof *lnrm);
-        if (!lpos || !lnrm) { status = ss_cli_fail(cmd, "out of memory for the limit surface"); goto done; }
-        uint32_t degenerate = 0;
-        ss_limit_evaluate(&ls, pos, lpos, NULL, NULL, lnrm, &degenerate, (int)threads);
         if (degenerate)
             fprintf(stderr, "subshade: warning: %u vertices have a degenerate limit normal (written as 0,0,0)\n",
                     degenerate);
@@ -199,7 +198,6 @@ done:
     free(pos);
     free(lpos);
     free(lnrm);
-    ss_limit_stencils_free(&ls);
     ss_refiner_free(&ref);
     ss_mesh_free(&mesh);
     return status;

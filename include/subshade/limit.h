@@ -41,11 +41,22 @@ void      ss_limit_stencils_free(ss_limit_stencils *ls);
  * points: t's vertex count * 3 doubles.  Each output may be NULL; non-NULL
  * outputs hold num_vertices * 3 doubles, caller-allocated.  The normal is
  * normalize(tangent_u x tangent_v): on the side the face winding gives.
- * A degenerate normal (zero tangent cross product) is returned as 0,0,0 and
- * counted in *num_degenerate (may be NULL). */
+ * A degenerate normal (zero tangent cross product, as at an unused vertex,
+ * which keeps its position) is returned as 0,0,0 and counted in
+ * *num_degenerate (may be NULL). */
 void ss_limit_evaluate(const ss_limit_stencils *ls, const double *points,
                        double *position, double *tangent_u, double *tangent_v,
                        double *normal, uint32_t *num_degenerate, int threads);
+
+/* The same evaluation straight from the topology, without building the
+ * tables: for a one-off evaluation of positions this saves the tables'
+ * memory and time.  Results are bit-identical to ss_limit_stencils_build +
+ * ss_limit_evaluate.  Outputs as for ss_limit_evaluate (each may be NULL).
+ * Errors: SS_ERR_SCHEME when t does not suit the scheme, SS_ERR_NOMEM. */
+ss_result ss_limit_evaluate_direct(const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
+                                   const double *points, double *position, double *tangent_u,
+                                   double *tangent_v, double *normal, uint32_t *num_degenerate,
+                                   int threads, ss_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,59 @@
+/* src/limit/limit_masks.h - the limit masks of a level, one per vertex kind.
+ *
+ * On an all-quad (Catmull-Clark) or all-triangle (Loop) level a vertex's
+ * limit masks depend only on its key: valence, boundary and sharp corner.
+ * The cache holds, per key present in the level, the layout positions kept
+ * (layout: the vertex, the far ends of its ring edges, then for
+ * Catmull-Clark the vertex opposite it in each ring quad) and the three
+ * weight runs (position, tangent u, tangent v) over them. */
+#ifndef SS_LIMIT_MASKS_H
+#define SS_LIMIT_MASKS_H
+#include "subshade/mesh.h"
+
+typedef struct ss_limit_kind {
+    int       valid;
+    uint32_t  n;        /* entries kept */
+    uint16_t *kept;     /* n layout positions */
+    double   *w[3];     /* n weights each: position, tangent u, tangent v */
+} ss_limit_kind;
+
+typedef struct ss_limit_masks {
+    int            cc;        /* Catmull-Clark (else Loop) */
+    ss_boundary    boundary;
+    uint32_t       max_valence;
+    uint32_t       num_kinds;
+    ss_limit_kind *kind;      /* indexed by ss_limit_key */
+} ss_limit_masks;
+
+/* Compute the masks of every kind present in t (which must suit the scheme). */
+ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
+                               ss_error *err);
+void ss_limit_masks_free(ss_limit_masks *lm);
+
+static inline uint32_t ss_limit_key(const ss_topology *t, uint32_t v, ss_boundary boundary)
+{
+    uint8_t fl = t->vert_flags[v];
+    if (fl & SS_VFLAG_UNUSED) return 0;
+    return 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
+           ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
+}
+
+/* Write the kept entries of v's layout to idx (room for the kind's n);
+ * returns n. */
+static inline uint32_t ss_limit_gather(const ss_limit_masks *lm, const ss_topology *t, uint32_t v,
+                                       const ss_limit_kind *k, uint32_t *idx)
+{
+    uint32_t rs = t->vert_start[v], kv = ss_valence(t, v);
+    for (uint32_t i = 0; i < k->n; i++) {
+        uint32_t p = k->kept[i];
+        if (p == 0) idx[i] = v;
+        else if (p <= kv) idx[i] = ss_edge_other(t, t->vert_edges[rs + p - 1], v);
+        else {
+            uint32_t j = rs + p - 1 - kv, f = t->vert_faces[j];
+            idx[i] = t->face_verts[t->face_start[f] + (t->vert_in_face[j] + 2u) % 4u];
+        }
+    }
+    (void)lm;
+    return k->n;
+}
+#endif
