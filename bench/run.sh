@@ -7,13 +7,13 @@
 # SHADE=only (only it), RENDER_ONLY=1 (re-print the tables from the last run's
 # raw results), WARM_MS (repeat budget per warm process, default 1500),
 # COLD_RUNS (cold processes per peer and row, default 2), COLD_PAUSE
-# (seconds before each cold process, default 3), THP=1 (add the thp table).
+# (seconds before each cold process, default 2.5), THP=1 (add the thp table).
 #
 # Every measurement is its own process, so ru_maxrss is that row's peak.
 # Per row and peer:
 #   cold  a fresh process runs the pipeline once (first-touch page faults
 #         included - what one `subshade subdivide` pays), after a pause of
-#         COLD_PAUSE (3) seconds so that it starts from the same state as a
+#         COLD_PAUSE (2.5) seconds so that it starts from the same state as a
 #         command on an idle machine; COLD_RUNS (2) processes per peer,
 #         interleaved, and the fastest one is reported;
 #   warm  a process with glibc told to keep freed memory resident
@@ -27,8 +27,7 @@
 # Peak memory is taken from the cold runs (default malloc).
 # Second section (issue 3): the whole shading pipeline (ss_shade: n_L, n_S,
 # A4 weights, n_B) against refinement plus limit positions and n_L alone
-# (bench_shade base), at level 3, cold (and warm for the 10k inputs), 1 and
-# 2 threads.
+# (bench_shade base), at level 3, cold and warm, 1 and 2 threads.
 # Prints markdown tables to stdout and also writes them to $BUILD/bench/results.md.
 set -eu
 BUILD=${BUILD:-build}
@@ -37,7 +36,7 @@ SHADE=${SHADE:-1}
 LEVELS=${LEVELS:-"1 2 3"}
 WARM_MS=${WARM_MS:-1500}
 COLD_RUNS=${COLD_RUNS:-2}
-COLD_PAUSE=${COLD_PAUSE:-3}
+COLD_PAUSE=${COLD_PAUSE:-2.5}
 THP=${THP:-0}
 B=$BUILD/bench
 if [ "${RENDER_ONLY:-0}" != 1 ]; then
@@ -120,15 +119,11 @@ measure_shade() {
                     done
                 done
             done
-            # warm repeats only where they are cheap (10k): the 100k rows
-            # would add minutes
-            if [ "$size" = 10k ]; then
-                for what in base shade; do
-                    for t in 1 2; do
-                        run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
-                    done
+            for what in base shade; do
+                for t in 1 2; do
+                    run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
                 done
-            fi
+            done
         done
     done
     echo "$(( ($(now_ms) - start) / 1000 )) s; load average (1, 5, 15 min) before: $load0, after: $(cut -d' ' -f1-3 /proc/loadavg)" >"$RAW.seconds"

@@ -32,7 +32,7 @@ function table(mode, title,   r, row, b1, s1, b2, s2) {
 END {
     printf "\n### Shading pipeline: results (ms)\n"
     table("cold", "Cold: one run in a fresh process (page faults included)")
-    table("warm", "Warm (10k inputs only): minimum over repeats with freed memory kept resident")
+    table("warm", "Warm: minimum over repeats with freed memory kept resident")
     printf "\n#### Peak memory (cold process, MB)\n\n| input, L = 3 | base | shade | **shade/base** |\n|---|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
