@@ -1,6 +1,7 @@
 /* bench_refine - our side of the refinement benchmark (peer: osd_peer.cpp).
  *
  *   bench_refine MESH.obj catmark|loop LEVEL [--threads N] [--budget-ms MS]
+ *                [--limit direct|tables]
  *
  * The pipeline runs once ("first": cold, paying every first-touch page
  * fault); with a budget (default 0 ms: none) it runs at least three more
@@ -9,9 +10,11 @@
  *   refine  ss_refiner_build: level-0 topology, every level's topology and
  *           the stencils between levels (OpenSubdiv: Create + RefineUniform)
  *   interp  ss_refine_data of xyz doubles from level 0 to LEVEL
- *   limit   ss_limit_stencils_build at LEVEL + ss_limit_evaluate
- *           (position and both tangents, no normals: what OpenSubdiv's
- *           Limit computes); shown split as lbuild + leval
+ *   limit   position and both tangents at LEVEL, no normals (what
+ *           OpenSubdiv's Limit computes): by default ss_limit_evaluate_direct
+ *           (no tables: the one-off path, like OpenSubdiv's); with --limit
+ *           tables ss_limit_stencils_build + ss_limit_evaluate, shown split
+ *           as lbuild + leval (lbuild is 0 on the direct path)
  * Outside the total, measured once after the first run: ss_mesh_validate
  * ("validate") and ss_topology_build of level 0 alone ("topo0", the part of
  * refine that matches OpenSubdiv's Create).
@@ -114,10 +117,11 @@ int main(int argc, char **argv)
     const char *path = argv[1];
     int loop = strcmp(argv[2], "loop") == 0;
     int level = atoi(argv[3]);
-    int threads = 1;
+    int threads = 1, tables = 0;
     double budget = 0.0;
     for (int a = 4; a + 1 < argc; ++a) {
         if (strcmp(argv[a], "--threads") == 0) threads = atoi(argv[a + 1]);
+        if (strcmp(argv[a], "--limit") == 0) tables = strcmp(argv[a + 1], "tables") == 0;
         if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
     }
     if (level < 1 || level > SS_MAX_LEVEL || threads < 1) {
@@ -158,7 +162,7 @@ int main(int argc, char **argv)
         if (ss_refine_data(&r, 0, level, m.positions, 3, &pts, &err) != SS_OK) die("ss_refine_data", &err);
         double t2 = now_ms();
         const ss_topology *top = &r.level[level];
-        if (ss_limit_stencils_build(&ls, top, ro.scheme, ro.boundary, &err) != SS_OK)
+        if (tables && ss_limit_stencils_build(&ls, top, ro.scheme, ro.boundary, &err) != SS_OK)
             die("ss_limit_stencils_build", &err);
         double t3 = now_ms();
         size_t n = top->num_vertices;
@@ -166,7 +170,11 @@ int main(int argc, char **argv)
         double *lp = ss_alloc_array(3 * n, sizeof(double)), *tu = ss_alloc_array(3 * n, sizeof(double)),
                *tv = ss_alloc_array(3 * n, sizeof(double));
         if (!lp || !tu || !tv) die("malloc", NULL);
-        ss_limit_evaluate(&ls, pts, lp, tu, tv, NULL, NULL, threads);
+        if (tables)
+            ss_limit_evaluate(&ls, pts, lp, tu, tv, NULL, NULL, threads);
+        else if (ss_limit_evaluate_direct(top, ro.scheme, ro.boundary, pts, lp, tu, tv, NULL, NULL, threads,
+                                          &err) != SS_OK)
+            die("ss_limit_evaluate_direct", &err);
         double t4 = now_ms();
 
         double ph[4] = {t1 - t0, t2 - t1, t3 - t2, t4 - t3};
@@ -214,12 +222,12 @@ int main(int argc, char **argv)
         ss_warnings_free(&w);
     }
 
-    printf("RESULT peer=ours threads=%d mesh=%s scheme=%s level=%d verts_out=%lu faces_out=%lu "
+    printf("RESULT peer=ours limit_path=%s threads=%d mesh=%s scheme=%s level=%d verts_out=%lu faces_out=%lu "
            "first_refine_ms=%.3f first_interp_ms=%.3f first_lbuild_ms=%.3f first_leval_ms=%.3f "
            "first_limit_ms=%.3f first_total_ms=%.3f min_refine_ms=%.3f min_interp_ms=%.3f "
            "min_lbuild_ms=%.3f min_leval_ms=%.3f min_limit_ms=%.3f min_total_ms=%.3f "
            "validate_ms=%.3f topo0_ms=%.3f peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e sumsq=%.12e\n",
-           threads, path, loop ? "loop" : "catmark", level, nverts, nfaces, first[0], first[1],
+           tables ? "tables" : "direct", threads, path, loop ? "loop" : "catmark", level, nverts, nfaces, first[0], first[1],
            first[2], first[3], first[2] + first[3], first[0] + first[1] + first[2] + first[3],
            best[0], best[1], best[2], best[3], best[2] + best[3], best[0] + best[1] + best[2] + best[3],
            validate_ms, topo0_ms, peak_kb, base_kb, reps, sum, sumsq);

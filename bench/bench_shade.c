@@ -4,9 +4,9 @@
  *
  * shade: ss_shade with the default fields (n_L, n_S, A4 weights and n_B,
  *        p = 1, K_n = K_w = 0, linear averaging) - the whole pipeline.
- * base:  what the same output costs without shading: ss_refiner_build,
- *        ss_refine_data of the positions to LEVEL, ss_limit_stencils_build
- *        and ss_limit_evaluate of limit positions and n_L.
+ * base:  what the same output costs without shading, by the fastest
+ *        public path: ss_refiner_build, ss_refine_data of the positions to
+ *        LEVEL, ss_limit_evaluate_direct of limit positions and n_L.
  * As bench_refine: the first run is "first" (cold: page faults included),
  * "min" is the minimum over the repeats the budget allows; peak memory is
  * ru_maxrss right after the first run.  Prints one "RESULT ..." line. */
@@ -75,29 +75,26 @@ static double run_once(const ss_mesh *m, int loop, int level, int shade, int thr
     }
     ss_refine_options ro;
     ss_refiner rf;
-    ss_limit_stencils ls;
     double *pts = NULL;
     memset(&ro, 0, sizeof ro);
     memset(&rf, 0, sizeof rf);
-    memset(&ls, 0, sizeof ls);
     ro.scheme = loop ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
     ro.levels = level;
     ro.threads = threads;
     if (ss_refiner_build(&rf, m, &ro, &err) != SS_OK) die("ss_refiner_build", &err);
     if (ss_refine_data(&rf, 0, level, m->positions, 3, &pts, &err) != SS_OK) die("ss_refine_data", &err);
     const ss_topology *top = &rf.level[level];
-    if (ss_limit_stencils_build(&ls, top, ro.scheme, ro.boundary, &err) != SS_OK)
-        die("ss_limit_stencils_build", &err);
     size_t n = top->num_vertices;
     double *lp = ss_alloc_array(3 * n, sizeof(double)), *nl = ss_alloc_array(3 * n, sizeof(double));
     if (!lp || !nl) die("malloc", NULL);
-    ss_limit_evaluate(&ls, pts, lp, NULL, NULL, nl, NULL, threads);
+    if (ss_limit_evaluate_direct(top, ro.scheme, ro.boundary, pts, lp, NULL, NULL, nl, NULL, threads, &err) !=
+        SS_OK)
+        die("ss_limit_evaluate_direct", &err);
     double t1 = now_ms();
     for (size_t i = 0; i < 3 * n; ++i) sum += nl[i];
     free(lp);
     free(nl);
     free(pts);
-    ss_limit_stencils_free(&ls);
     ss_refiner_free(&rf);
     *check = sum;
     return t1 - t0;

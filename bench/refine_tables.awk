@@ -23,18 +23,20 @@ function ph(row, peer, mode, p,   pre) {
     if (p == "topo") return g(row, peer, mode, pre "refine_ms")
     return g(row, peer, mode, pre p "_ms")
 }
-function timetable(mode, title,   r, row, o, s) {
+function timetable(mode, title,   r, row, o, s, tb) {
     printf "\n#### %s\n\n", title
-    printf "| row | faces out | OSD topo | OSD interp | OSD limit | **OSD total** | ours topo | ours interp | ours limit (build+eval) | **ours total** | **ours/OSD** |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    printf "| row | faces out | OSD topo | OSD interp | OSD limit | **OSD total** | ours topo | ours interp | ours limit | **ours total** | **ours/OSD** | ours limit via tables (build+eval) |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
         o = ph(row, "osd", mode, "total"); s = ph(row, "ours1", mode, "total")
-        printf "| %s | %d | %.1f | %.1f | %.1f | **%.1f** | %.1f | %.1f | %.1f (%.1f+%.1f) | **%.1f** | **%.2f** |\n", row,
+        tb = ph(row, "ours1t", mode, "limit")
+        printf "| %s | %d | %.1f | %.1f | %.1f | **%.1f** | %.1f | %.1f | %.1f | **%.1f** | **%.2f** | %s |\n", row,
             g(row, "osd", "cold", "faces_out"),
             ph(row, "osd", mode, "topo"), ph(row, "osd", mode, "interp"), ph(row, "osd", mode, "limit"), o,
             ph(row, "ours1", mode, "topo"), ph(row, "ours1", mode, "interp"), ph(row, "ours1", mode, "limit"),
-            ph(row, "ours1", mode, "lbuild"), ph(row, "ours1", mode, "leval"), s, (o > 0 ? s / o : 0)
+            s, (o > 0 ? s / o : 0),
+            tb > 0 ? sprintf("%.1f (%.1f+%.1f)", tb, ph(row, "ours1t", mode, "lbuild"), ph(row, "ours1t", mode, "leval")) : "-"
     }
 }
 END {

@@ -26,7 +26,8 @@
 #         on this VM (one table, informative; both peers alike).
 # Peak memory is taken from the cold runs (default malloc).
 # Second section (issue 3): the whole shading pipeline (ss_shade: n_L, n_S,
-# A4 weights, n_B) against refinement plus limit positions and n_L alone
+# A4 weights, n_B) against refinement plus limit positions and n_L alone by
+# the fastest path (ss_limit_evaluate_direct)
 # (bench_shade base), at level 3, cold and warm, 1 and 2 threads.
 # Prints markdown tables to stdout and also writes them to $BUILD/bench/results.md.
 set -eu
@@ -94,6 +95,7 @@ measure_refine() {
                 run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level
                 run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1
                 run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2
+                run "$row:ours1t" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit tables
             done
         done
     done
