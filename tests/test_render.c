@@ -585,6 +585,27 @@ SS_TEST(angle_mode_maps_the_angle_between_fields)
                   k, lin[k] / lin[2], rl[k] / rl[2]);
     }
     ss_image_free(&im);
+    /* With its colour bar: the strip right of the viewport holds the map's
+     * two ends, viridis(0) (dark violet) low and viridis(1) (yellow) high. */
+    o.no_colorbar = 0;
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    int lo_found = 0, hi_found = 0;
+    double c0[3], c1[3];
+    ss_colormap_viridis(0, c0);
+    ss_colormap_viridis(1, c1);
+    for (uint32_t y = 0; im.rgb && y < im.height; y++)
+        for (uint32_t x = (uint32_t)(0.84 * im.width) + 1; x < im.width; x++) {
+            const uint8_t *p = px(&im, x, y);
+            int d0 = 0, d1 = 0;
+            for (int k = 0; k < 3; k++) {
+                d0 += abs(p[k] - (int)lround(c0[k] * 255));
+                d1 += abs(p[k] - (int)lround(c1[k] * 255));
+            }
+            if (d0 <= 12 && y > im.height / 2) lo_found = 1;
+            if (d1 <= 12 && y < im.height / 2) hi_found = 1;
+        }
+    CHECK(lo_found && hi_found, "colour bar ends not found (low %d, high %d)", lo_found, hi_found);
+    ss_image_free(&im);
     free(n2);
     tm_free(&m);
 }
@@ -669,6 +690,15 @@ SS_TEST(render_and_compare_commands)
     }
     snprintf(args, sizeof args, "render %s -o /nonexistent-dir/a.png --levels 1", mesh);
     CHECK(cli_run(&r, args) == 2 && strstr(r.err, "/nonexistent-dir/a.png"), "unwritable: %d '%s'", r.status, r.err);
+    /* demo: the README's main job writes its two files and names them. */
+    snprintf(args, sizeof args, "demo --out %s/demo --size 96x96", d);
+    CHECK(cli_run(&r, args) == 0 && strstr(r.out, "demo-sheet.png") && strstr(r.out, "default-limit-L3.obj"),
+          "demo: status %d, out '%s', err '%s'", r.status, r.out, r.err);
+    snprintf(outp, sizeof outp, "%s/demo/demo-sheet.png", d);
+    CHECK(ss_png_read(&im, outp, &err) == SS_OK && im.width > 4 * 96, "demo sheet: %s", err.message);
+    ss_image_free(&im);
+    snprintf(outp, sizeof outp, "%s/demo/default-limit-L3.obj", d);
+    CHECK(access(outp, R_OK) == 0, "demo wrote no %s", outp);
     snprintf(args, sizeof args, "compare %s -o %s/c.png --fields nL,B7", mesh, d);
     CHECK(cli_run(&r, args) == 2 && strstr(r.err, "B7"), "bad field: %d '%s'", r.status, r.err);
 }
