@@ -747,6 +747,67 @@ SS_TEST(overlays_are_depth_tested)
     tm_free(&m);
 }
 
+static double srgb_to_lin(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
+static double lin_to_srgb(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055; }
+
+/* Perspective-correct interpolation: a square seen obliquely in perspective
+ * (two large triangles) carries a scalar linear in x.  Casting each pixel's
+ * ray onto the plane gives the exact value there; the weights image must
+ * show its colour (times the documented headlight factor).  Screen-space
+ * (affine) interpolation would be off by up to a tenth of the range. */
+SS_TEST(scalars_are_interpolated_perspective_correctly)
+{
+    double pos[12] = { -1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0 }, nrm[12], sca[4];
+    for (int v = 0; v < 4; v++) {
+        nrm[3 * v] = nrm[3 * v + 1] = 0;
+        nrm[3 * v + 2] = 1;
+        sca[v] = 0.5 * (pos[3 * v] + 1);
+    }
+    uint32_t fs[2] = { 0, 4 }, fv[4] = { 0, 1, 2, 3 };
+    ss_scene sc;
+    memset(&sc, 0, sizeof sc);
+    sc.num_vertices = 4; sc.positions = pos; sc.num_faces = 1; sc.face_start = fs; sc.face_verts = fv;
+    sc.normals = nrm; sc.scalars = sca;
+    ss_render_options o = { 0 };
+    o.width = 200; o.height = 200; o.samples = 1; o.mode = SS_RENDER_WEIGHTS; o.no_colorbar = 1;
+    o.view_given = 1; o.view_az_deg = 55; o.view_el_deg = 20; o.fov_deg = 60;
+    ss_camera cam;
+    ss_image im = { 0 };
+    ss_error err;
+    CHECK(ss_camera_fit(&sc, &o, &cam, &err) == SS_OK, "%s", err.message);
+    CHECK(ss_render(&sc, &o, &im, &err) == SS_OK, "%s", err.message);
+    long tested = 0, bad = 0;
+    double worst = 0, spread_lo = 1, spread_hi = 0;
+    for (uint32_t y = 0; im.rgb && y < 200; y += 2)
+        for (uint32_t x = 0; x < 200; x += 2) {
+            double sx = (x + 0.5 - 100) / 100, sy = -(y + 0.5 - 100) / 100;
+            double dc[3] = { sx / cam.scale, sy / cam.scale, -1 }, d[3];
+            for (int k = 0; k < 3; k++) d[k] = cam.right[k] * dc[0] + cam.up[k] * dc[1] + cam.back[k] * dc[2];
+            double t = -cam.eye[2] / d[2], p[3];
+            for (int k = 0; k < 3; k++) p[k] = cam.eye[k] + t * d[k];
+            /* well inside the square, away from its edges */
+            if (!(t > 0) || fabs(p[0]) > 0.95 || fabs(p[1]) > 0.95) continue;
+            double s = 0.5 * (p[0] + 1), m[3];
+            ss_colormap_viridis(s, m);
+            double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            double nz = d[2] < 0 ? 1 : -1; /* the normal as flipped towards the eye */
+            double dh = -nz * d[2] / l, lf = 0.55 + 0.45 * (dh > 0 ? dh : 0);
+            const uint8_t *q = px(&im, x, y);
+            for (int k = 0; k < 3; k++) {
+                double want = 255 * lin_to_srgb(srgb_to_lin(m[k]) * lf), e = fabs(q[k] - want);
+                if (e > worst) worst = e;
+                if (e > 3) bad++;
+            }
+            if (s < spread_lo) spread_lo = s;
+            if (s > spread_hi) spread_hi = s;
+            tested++;
+        }
+    CHECK(tested > 1000, "only %ld pixels on the square", tested);
+    CHECK(spread_hi - spread_lo > 0.8, "test set-up: scalar range %.2f .. %.2f", spread_lo, spread_hi);
+    CHECK(bad == 0, "%ld channel values off by more than 3 levels (worst %.1f)", bad, worst);
+    ss_image_free(&im);
+}
+
 int main(void)
 {
     SS_RUN(convex_mesh_covers_its_silhouette);
@@ -759,6 +820,7 @@ int main(void)
     SS_RUN(angle_mode_maps_the_angle_between_fields);
     SS_RUN(sheet_has_labelled_cells);
     SS_RUN(overlays_are_depth_tested);
+    SS_RUN(scalars_are_interpolated_perspective_correctly);
     SS_RUN(render_and_compare_commands);
     SS_TEST_EXIT();
 }
