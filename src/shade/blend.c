@@ -68,7 +68,7 @@ uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, d
                         uint32_t *first_cancel, int threads)
 {
     blend_ctx c = { raw, p_vertex, nL, nS, p, bp, nB, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
-    ss_shade_parallel(n, threads, blend_range, &c);
+    ss_parallel_for(n, threads, 4096, blend_range, &c);
     pthread_mutex_destroy(&c.lock);
     if (c.cancelled) *first_cancel = c.first;
     return c.cancelled;

@@ -64,8 +64,8 @@ uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, do
     area_ctx c = { t, points, NULL, normals };
     c.face_area = ss_alloc_array(((size_t)t->num_faces + 1) * 3, sizeof *c.face_area);
     if (!c.face_area) return UINT32_MAX;
-    ss_shade_parallel(t->num_faces, threads, face_range, &c);
-    ss_shade_parallel(t->num_vertices, threads, vertex_range, &c);
+    ss_parallel_for(t->num_faces, threads, 4096, face_range, &c);
+    ss_parallel_for(t->num_vertices, threads, 4096, vertex_range, &c);
     free(c.face_area);
     uint32_t zero = 0;
     for (uint32_t v = 0; v < t->num_vertices; v++) {

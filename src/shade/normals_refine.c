@@ -126,7 +126,7 @@ void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst,
                            ss_shade_average average, int threads)
 {
     apply_ctx c = { s, src, dst, NULL, { NULL }, width, average };
-    ss_shade_parallel(s->num_rows, threads, bundle_range, &c);
+    ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }
 
 void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t width,
@@ -135,7 +135,7 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
 {
     apply_ctx c = { s, src, NULL, normals, { NULL }, width, average };
     for (size_t k = 3; k < width; k++) c.dst_s[k - 3] = scalars[k - 3];
-    ss_shade_parallel(s->num_rows, threads, bundle_range, &c);
+    ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }
 
 void ss_normals_apply(const ss_stencils *s, const double *src, double *dst,

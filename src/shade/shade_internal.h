@@ -7,11 +7,8 @@
 
 #include <math.h>
 
-/* Run fn(ctx, begin, end) over [0, n) split into contiguous chunks, on up to
- * `threads` threads (<= 1: the calling thread).  Each index is handled by
- * exactly one call, so per-index results do not depend on the count. */
-typedef void (*ss_shade_range_fn)(void *ctx, uint32_t begin, uint32_t end);
-void ss_shade_parallel(uint32_t n, int threads, ss_shade_range_fn fn, void *ctx);
+/* Per-vertex loops are split over threads with ss_parallel_for. */
+#include "core/parallel.h"
 
 /* Scale v (3 doubles) to unit length; a zero or non-finite length gives
  * 0,0,0 and returns 0, else returns 1. */
