@@ -210,14 +210,9 @@ static int run(ss_shade_cli *sc, ss_smooth_options *op, int argc, char **argv)
     ss_mesh mesh = { 0 };
     ss_warnings w = { 0 };
     ss_error e = { 0 };
-    ss_result r = ss_read_mesh(path, &mesh, &w, &e);
-    if (r == SS_OK) r = ss_mesh_validate(&mesh, NULL, &w, &e);
-    if (r != SS_OK) {
-        ss_cli_print_warnings(&w);
-        ss_warnings_free(&w);
-        ss_mesh_free(&mesh);
-        return ss_cli_report(cmd, r, &e);
-    }
+    ss_result r;
+    int loaded = ss_cli_load_mesh(cmd, path, &sc->mesh, &mesh);
+    if (loaded != SS_EXIT_OK) return loaded;
     /* K_n and K_w must exist at the first level measured */
     if (sc->opts.normals_level > from || sc->opts.weights_level > from) {
         ss_warnings_free(&w);

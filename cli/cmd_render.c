@@ -76,11 +76,8 @@ int ss_cmd_render(int argc, char **argv)
     ss_scene_build sb;
     ss_image img = { 0 };
     memset(&sb, 0, sizeof sb);
-    ss_result r = ss_read_mesh(in, &mesh, &warn, &err);
-    if (r == SS_OK) r = ss_mesh_validate(&mesh, NULL, &warn, &err);
-    ss_cli_print_warnings(&warn);
-    ss_warnings_free(&warn);
-    if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
+    ss_result r;
+    if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
     ss_render_cli_apply(&rc, &sc);
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
     int field = sc.normals;

@@ -18,8 +18,7 @@ static const char usage_head[] =
     "  --all-fields                 PLY only: also every field, as properties nl_x nl_y nl_z (n_L),\n"
     "                               ns_x ns_y ns_z (n_S), and for k = 1..4 ak_x ak_y ak_z (n_B of Ak)\n"
     "                               and ak_weight (its b^p); without --weights-level, A3 uses auto\n"
-    "  --ascii                      PLY as text (default binary little endian)\n"
-    "  --fix-orientation            flip faces so orientation agrees instead of failing\n";
+    "  --ascii                      PLY as text (default binary little endian)\n";
 
 /* PLY property list for --all-fields: weight, then 3 + 3 + 4 * 4 entries. */
 enum { MAX_PROPS = 1 + 3 + 3 + 4 * 4 };
@@ -50,7 +49,7 @@ static int add_props(ss_vertex_property *p, int n, const char *prefix, const dou
 int ss_cmd_shade(int argc, char **argv)
 {
     const char *cmd = "shade", *in = NULL, *out = NULL;
-    int all_fields = 0, fix = 0;
+    int all_fields = 0;
     ss_write_options wopts = { 0 };
     ss_shade_cli sc;
     ss_shade_cli_init(&sc);
@@ -69,8 +68,6 @@ int ss_cmd_shade(int argc, char **argv)
             all_fields = 1;
         } else if (!strcmp(a, "--ascii")) {
             wopts.ascii = 1;
-        } else if (!strcmp(a, "--fix-orientation")) {
-            fix = 1;
         } else if (a[0] == '-' && a[1]) {
             return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade shade --help')", a);
         } else if (!in) {
@@ -94,17 +91,8 @@ int ss_cmd_shade(int argc, char **argv)
     ss_shade_result res = { 0 };
     double *constant = NULL;
     int status = SS_EXIT_OK;
-    ss_result r = ss_read_mesh(in, &mesh, &warn, &err);
-    if (r == SS_OK) {
-        ss_validate_options vopts = { fix };
-        r = ss_mesh_validate(&mesh, &vopts, &warn, &err);
-    }
-    ss_cli_print_warnings(&warn);
-    ss_warnings_free(&warn);
-    if (r != SS_OK) {
-        status = ss_cli_report(cmd, r, &err);
-        goto done;
-    }
+    ss_result r;
+    if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto done;
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto done;
     /* Refuse jobs far beyond memory before starting: the refiner's own
      * estimate plus the fields, about 28 doubles per level-L vertex (40 with

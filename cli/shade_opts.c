@@ -22,7 +22,9 @@ const char ss_shade_cli_help[] =
     "  --weights-level K|auto       level K_w at which blend weights are initialised, 0..L, or\n"
     "                               auto: the lowest that works (A3 needs separated EVs) (default 0)\n"
     "  --average linear|spherical   how normals are averaged (default linear)\n"
-    "  --threads N                  threads, 1..64 (default 1)\n";
+    "  --threads N                  threads, 1..64 (default 1)\n"
+    "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
+    "  --triangulate                split polygons into triangle fans first (for Loop)\n";
 
 void ss_shade_cli_init(ss_shade_cli *c)
 {
@@ -62,6 +64,10 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         else if (!strcmp(v, "catmark")) c->scheme_auto = 0, c->opts.scheme = SS_SCHEME_CATMARK;
         else if (!strcmp(v, "loop")) c->scheme_auto = 0, c->opts.scheme = SS_SCHEME_LOOP;
         else return ss_cli_fail(cmd, "--scheme must be auto, catmark or loop (got '%s')", v), -1;
+    } else if (!strcmp(a, "--fix-orientation")) {
+        c->mesh.fix_orientation = 1;
+    } else if (!strcmp(a, "--triangulate")) {
+        c->mesh.triangulate = 1;
     } else if (!strcmp(a, "--levels")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (ss_cli_parse_int(v, 0, SS_MAX_LEVEL, &c->levels))

@@ -10,7 +10,7 @@
  *         if (k > 0) continue;               (a shading option, consumed)
  *         ... the command's own options ...
  *     }
- *     read and validate the mesh, then
+ *     ss_cli_load_mesh(cmd, path, &sc.mesh, &mesh), then
  *     if ((st = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) ...;
  *     ss_shade(&mesh, &sc.opts, &result, &warnings, &err);
  *     ... ss_shade_cli_normals(&sc, &result) is the field --normals chose ...
@@ -29,6 +29,7 @@
  *   --weights-level K|auto       K_w in 0..L or auto, default 0
  *   --average linear|spherical   default linear
  *   --threads N                  1..64, default 1
+ *   --fix-orientation, --triangulate   how the mesh is loaded (ss_cli_mesh_options)
  */
 #ifndef SS_CLI_SHADE_OPTS_H
 #define SS_CLI_SHADE_OPTS_H
@@ -46,6 +47,7 @@ typedef struct ss_shade_cli {
     int weights_level_set;  /* 1 when --weights-level was given */
     const char *p_file;     /* --p-file, or NULL */
     double *p_vertex;       /* loaded by ss_shade_cli_finish; owned, freed by ss_shade_cli_free */
+    ss_cli_mesh_options mesh; /* --fix-orientation, --triangulate: pass to ss_cli_load_mesh */
 } ss_shade_cli;
 
 /* The option lines above, for a command's --help text. */
