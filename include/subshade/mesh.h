@@ -97,8 +97,10 @@ typedef struct ss_topology {
     uint32_t *face_start;     /* num_faces + 1 (copy of the mesh's) */
     uint32_t *face_verts;     /* face_start[num_faces] (copy of the mesh's) */
     uint32_t *face_edges;     /* per corner: edge from corner i to corner i+1 */
-    uint32_t *edge_verts;     /* 2 * num_edges: the two end vertices */
-    uint32_t *edge_faces;     /* 2 * num_edges: faces on either side, SS_NONE on the boundary */
+    uint32_t *edge_verts;     /* 2 * num_edges: the two end vertices (in no particular order) */
+    uint32_t *edge_faces;     /* 2 * num_edges: side 0 is the face that runs edge_verts[0] ->
+                                 edge_verts[1] along its winding, side 1 the face running back;
+                                 SS_NONE where the edge is on the boundary */
     uint32_t *vert_start;     /* num_vertices + 1 offsets into the ring arrays */
     uint32_t *vert_edges;     /* ring edges, vert_start[num_vertices] entries */
     uint32_t *vert_faces;     /* ring faces, same offsets; SS_NONE in a boundary's last slot */
