@@ -20,12 +20,14 @@
  * refine that matches OpenSubdiv's Create).
  * Peak memory is ru_maxrss right after the first run; run one row per
  * process.  Prints one "RESULT key=value ..." line for bench/run.sh. */
+#define _DEFAULT_SOURCE /* madvise in prefault.h */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
+#include "prefault.h"
 #include "subshade.h"
 
 static double now_ms(void)
@@ -119,10 +121,12 @@ int main(int argc, char **argv)
     int level = atoi(argv[3]);
     int threads = 1, tables = 0;
     double budget = 0.0;
+    size_t prefault_mb = 0;
     for (int a = 4; a + 1 < argc; ++a) {
         if (strcmp(argv[a], "--threads") == 0) threads = atoi(argv[a + 1]);
         if (strcmp(argv[a], "--limit") == 0) tables = strcmp(argv[a + 1], "tables") == 0;
         if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
+        if (strcmp(argv[a], "--prefault-mb") == 0) prefault_mb = (size_t)atol(argv[a + 1]);
     }
     if (level < 1 || level > SS_MAX_LEVEL || threads < 1) {
         fprintf(stderr, "bench_refine: bad level or thread count\n");
@@ -132,6 +136,7 @@ int main(int argc, char **argv)
     ss_mesh m;
     memset(&m, 0, sizeof m);
     read_obj(path, &m);
+    bench_prefault(prefault_mb);
     long base_kb = maxrss_kb();
 
     ss_refine_options ro;

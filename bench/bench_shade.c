@@ -10,12 +10,14 @@
  * As bench_refine: the first run is "first" (cold: page faults included),
  * "min" is the minimum over the repeats the budget allows; peak memory is
  * ru_maxrss right after the first run.  Prints one "RESULT ..." line. */
+#define _DEFAULT_SOURCE /* madvise in prefault.h */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
+#include "prefault.h"
 #include "subshade.h"
 #include "subshade/shade.h"
 
@@ -110,9 +112,11 @@ int main(int argc, char **argv)
     int loop = strcmp(argv[2], "loop") == 0, level = atoi(argv[3]);
     int shade = strcmp(argv[4], "shade") == 0, threads = 1;
     double budget = 0.0;
+    size_t prefault_mb = 0;
     for (int a = 5; a + 1 < argc; ++a) {
         if (strcmp(argv[a], "--threads") == 0) threads = atoi(argv[a + 1]);
         if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
+        if (strcmp(argv[a], "--prefault-mb") == 0) prefault_mb = (size_t)atol(argv[a + 1]);
     }
     if (level < 1 || level > SS_MAX_LEVEL || threads < 1) {
         fprintf(stderr, "bench_shade: bad level or thread count\n");
@@ -121,6 +125,7 @@ int main(int argc, char **argv)
     ss_mesh m;
     memset(&m, 0, sizeof m);
     load(argv[1], &m);
+    bench_prefault(prefault_mb);
     long base_kb = maxrss_kb(), peak_kb = 0;
     double first = 0.0, best = 1e300, check = 0.0;
     int reps = 0;

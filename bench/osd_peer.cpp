@@ -33,6 +33,8 @@
 #include <cstring>
 #include <vector>
 
+#include "prefault.h"
+
 using namespace OpenSubdiv;
 
 namespace {
@@ -134,8 +136,11 @@ int main(int argc, char **argv)
     bool loop = std::strcmp(argv[2], "loop") == 0;
     int level = std::atoi(argv[3]);
     double budget = 0.0;
-    for (int a = 4; a + 1 < argc; ++a)
+    size_t prefault_mb = 0;
+    for (int a = 4; a + 1 < argc; ++a) {
         if (std::strcmp(argv[a], "--budget-ms") == 0) budget = std::atof(argv[a + 1]);
+        if (std::strcmp(argv[a], "--prefault-mb") == 0) prefault_mb = (size_t)std::atol(argv[a + 1]);
+    }
 
     std::vector<Vtx> pos;
     std::vector<int> fsize, fverts;
@@ -143,6 +148,7 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "osd_peer: cannot read %s\n", path);
         return 2;
     }
+    bench_prefault(prefault_mb);
     long base_kb = maxrss_kb();
 
     Far::TopologyDescriptor desc;

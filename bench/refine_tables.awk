@@ -36,7 +36,7 @@ function timetable(mode, title,   r, row, o, s, tb) {
             ph(row, "osd", mode, "topo"), ph(row, "osd", mode, "interp"), ph(row, "osd", mode, "limit"), o,
             ph(row, "ours1", mode, "topo"), ph(row, "ours1", mode, "interp"), ph(row, "ours1", mode, "limit"),
             s, (o > 0 ? s / o : 0),
-            tb > 0 ? sprintf("%.1f (%.1f+%.1f)", tb, ph(row, "ours1t", mode, "lbuild"), ph(row, "ours1t", mode, "leval")) : "-"
+            (tb > 0 ? sprintf("%.1f (%.1f+%.1f)", tb, ph(row, "ours1t", mode, "lbuild"), ph(row, "ours1t", mode, "leval")) : "-")
     }
 }
 END {

@@ -17,7 +17,8 @@
 #         command on an idle machine; COLD_RUNS (2) processes per peer,
 #         interleaved, and the fastest one is reported;
 #   warm  a process with glibc told to keep freed memory resident
-#         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) repeats the
+#         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) and 1.5 x the
+#         row's cold peak touched once beforehand (bench/prefault.h) repeats the
 #         pipeline (at least 4 times, then until WARM_MS ms are spent) and keeps
 #         each phase's minimum after the first run: compute time without page
 #         faults;
@@ -49,6 +50,13 @@ RAW=$B/results.raw
 SRAW=$B/results_shade.raw
 
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
+
+# prefault_mb TAG_PREFIX: 1.5 x the largest cold peak recorded for the row,
+# in MB (warm processes first touch that much memory, see bench/prefault.h).
+prefault_mb() {
+    pk=$(grep "^tag=$1" "$RAW" | grep " mode=cold " | sed 's/.* peak_kb=\([0-9]*\).*/\1/' | sort -n | tail -1)
+    echo $(( ${pk:-0} * 3 / 2048 + 64 ))
+}
 
 # run TAG MODE CMD...: append "TAG mode=MODE <RESULT line>" to $RAW.
 run() {
@@ -92,10 +100,11 @@ measure_refine() {
                         run "$row:ours1" thp "$B/bench_refine" "$mesh" $scheme $level --threads 1
                     fi
                 done
-                run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level
-                run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1
-                run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2
-                run "$row:ours1t" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit tables
+                pf="--prefault-mb $(prefault_mb "$row:")"
+                run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level $pf
+                run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 $pf
+                run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2 $pf
+                run "$row:ours1t" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit tables $pf
             done
         done
     done
@@ -121,9 +130,10 @@ measure_shade() {
                     done
                 done
             done
+            pf="--prefault-mb $(prefault_mb "$row:")"
             for what in base shade; do
                 for t in 1 2; do
-                    run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
+                    run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t $pf
                 done
             done
         done
