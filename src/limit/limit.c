@@ -100,15 +100,17 @@ static int eval_vertex(const double *points, uint32_t n, const uint32_t *idx, co
                        const double *wv, double *position, double *tangent_u, double *tangent_v, double *normal,
                        size_t o)
 {
-    double p[3] = { 0, 0, 0 }, u[3] = { 0, 0, 0 }, v[3] = { 0, 0, 0 };
+    /* nine scalar accumulators, so that they stay in registers (arrays
+     * indexed in an inner loop went through the stack at -O2) */
+    double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
     for (uint32_t i = 0; i < n; i++) {
         const double *q = points + 3 * (size_t)idx[i];
-        for (int d = 0; d < 3; d++) {
-            p[d] += wp[i] * q[d];
-            u[d] += wu[i] * q[d];
-            v[d] += wv[i] * q[d];
-        }
+        double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
+        p0 += a * x, p1 += a * y, p2 += a * z;
+        u0 += b * x, u1 += b * y, u2 += b * z;
+        v0 += c * x, v1 += c * y, v2 += c * z;
     }
+    double p[3] = { p0, p1, p2 }, u[3] = { u0, u1, u2 }, v[3] = { v0, v1, v2 };
     if (position) memcpy(position + o, p, sizeof p);
     if (tangent_u) memcpy(tangent_u + o, u, sizeof u);
     if (tangent_v) memcpy(tangent_v + o, v, sizeof v);

@@ -49,8 +49,10 @@ static inline uint32_t ss_limit_gather(const ss_limit_masks *lm, const ss_topolo
         if (p == 0) idx[i] = v;
         else if (p <= kv) idx[i] = ss_edge_other(t, t->vert_edges[rs + p - 1], v);
         else {
+            /* Catmull-Clark levels are all quads, so face f starts at 4 f:
+             * one dependent (cache-missing) load less than face_start[f] */
             uint32_t j = rs + p - 1 - kv, f = t->vert_faces[j];
-            idx[i] = t->face_verts[t->face_start[f] + (t->vert_in_face[j] + 2u) % 4u];
+            idx[i] = t->face_verts[4 * (size_t)f + ((t->vert_in_face[j] + 2u) & 3u)];
         }
     }
     (void)lm;

@@ -50,6 +50,15 @@ static void apply_rows(const apply_job *j)
         }
         return;
     }
+    if (width == 1) { /* blend weights and exponents */
+        for (uint32_t r = j->row_begin; r < j->row_end; r++) {
+            const double *w = wt + rw[r];
+            double x = 0;
+            for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) x += w[i] * j->src[(size_t)ix[e] * ss];
+            j->dst[(size_t)r * ds] = x;
+        }
+        return;
+    }
     for (uint32_t r = j->row_begin; r < j->row_end; r++) {
         const double *w = wt + rw[r];
         double *d = j->dst + (size_t)r * ds;
