@@ -1,7 +1,7 @@
 /* bench_refine - our side of the refinement benchmark (peer: osd_peer.cpp).
  *
  *   bench_refine MESH.obj catmark|loop LEVEL [--threads N] [--budget-ms MS]
- *                [--limit direct|tables]
+ *                [--limit faces|direct|tables]
  *
  * The pipeline runs once ("first": cold, paying every first-touch page
  * fault); with a budget (default 0 ms: none) it runs at least three more
@@ -11,10 +11,14 @@
  *           the stencils between levels (OpenSubdiv: Create + RefineUniform)
  *   interp  ss_refine_data of xyz doubles from level 0 to LEVEL
  *   limit   position and both tangents at LEVEL, no normals (what
- *           OpenSubdiv's Limit computes): by default ss_limit_evaluate_direct
- *           (no tables: the one-off path, like OpenSubdiv's); with --limit
- *           tables ss_limit_stencils_build + ss_limit_evaluate, shown split
- *           as lbuild + leval (lbuild is 0 on the direct path)
+ *           OpenSubdiv's Limit computes).  By default (--limit faces, what
+ *           `subshade subdivide --limit` does) the last level is built with
+ *           faces only (faces_only_last_level) and ss_limit_evaluate_refined
+ *           reads its rings off the parent level; --limit direct builds the
+ *           full last level (as OpenSubdiv is asked to) and evaluates with
+ *           ss_limit_evaluate_direct; --limit tables builds the full level,
+ *           then ss_limit_stencils_build + ss_limit_evaluate, shown split as
+ *           lbuild + leval (lbuild is 0 on the other paths)
  * Outside the total, measured once after the first run: ss_mesh_validate
  * ("validate") and ss_topology_build of level 0 alone ("topo0", the part of
  * refine that matches OpenSubdiv's Create).
@@ -119,12 +123,15 @@ int main(int argc, char **argv)
     const char *path = argv[1];
     int loop = strcmp(argv[2], "loop") == 0;
     int level = atoi(argv[3]);
-    int threads = 1, tables = 0;
+    int threads = 1, tables = 0, faces_only = 1;
     double budget = 0.0;
     size_t prefault_mb = 0;
     for (int a = 4; a + 1 < argc; ++a) {
         if (strcmp(argv[a], "--threads") == 0) threads = atoi(argv[a + 1]);
-        if (strcmp(argv[a], "--limit") == 0) tables = strcmp(argv[a + 1], "tables") == 0;
+        if (strcmp(argv[a], "--limit") == 0) {
+            tables = strcmp(argv[a + 1], "tables") == 0;
+            faces_only = strcmp(argv[a + 1], "faces") == 0;
+        }
         if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
         if (strcmp(argv[a], "--prefault-mb") == 0) prefault_mb = (size_t)atol(argv[a + 1]);
     }
@@ -145,6 +152,7 @@ int main(int argc, char **argv)
     ro.boundary = SS_BOUNDARY_CORNER;
     ro.levels = level;
     ro.threads = threads;
+    ro.faces_only_last_level = faces_only;
 
     /* phases: refine, interp, lbuild, leval */
     double first[4] = {0, 0, 0, 0}, best[4] = {1e300, 1e300, 1e300, 1e300};
@@ -177,8 +185,11 @@ int main(int argc, char **argv)
         if (!lp || !tu || !tv) die("malloc", NULL);
         if (tables)
             ss_limit_evaluate(&ls, pts, lp, tu, tv, NULL, NULL, threads);
-        else if (ss_limit_evaluate_direct(top, ro.scheme, ro.boundary, pts, lp, tu, tv, NULL, NULL, threads,
-                                          &err) != SS_OK)
+        else if (faces_only) {
+            if (ss_limit_evaluate_refined(&r, pts, lp, tu, tv, NULL, NULL, threads, &err) != SS_OK)
+                die("ss_limit_evaluate_refined", &err);
+        } else if (ss_limit_evaluate_direct(top, ro.scheme, ro.boundary, pts, lp, tu, tv, NULL, NULL, threads,
+                                            &err) != SS_OK)
             die("ss_limit_evaluate_direct", &err);
         double t4 = now_ms();
 
@@ -232,7 +243,7 @@ int main(int argc, char **argv)
            "first_limit_ms=%.3f first_total_ms=%.3f min_refine_ms=%.3f min_interp_ms=%.3f "
            "min_lbuild_ms=%.3f min_leval_ms=%.3f min_limit_ms=%.3f min_total_ms=%.3f "
            "validate_ms=%.3f topo0_ms=%.3f peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e sumsq=%.12e\n",
-           tables ? "tables" : "direct", threads, path, loop ? "loop" : "catmark", level, nverts, nfaces, first[0], first[1],
+           tables ? "tables" : faces_only ? "faces" : "direct", threads, path, loop ? "loop" : "catmark", level, nverts, nfaces, first[0], first[1],
            first[2], first[3], first[2] + first[3], first[0] + first[1] + first[2] + first[3],
            best[0], best[1], best[2], best[3], best[2] + best[3], best[0] + best[1] + best[2] + best[3],
            validate_ms, topo0_ms, peak_kb, base_kb, reps, sum, sumsq);

@@ -5,8 +5,9 @@
  * shade: ss_shade with the default fields (n_L, n_S, A4 weights and n_B,
  *        p = 1, K_n = K_w = 0, linear averaging) - the whole pipeline.
  * base:  what the same output costs without shading, by the fastest
- *        public path: ss_refiner_build, ss_refine_data of the positions to
- *        LEVEL, ss_limit_evaluate_direct of limit positions and n_L.
+ *        public path: ss_refiner_build with a faces-only last level,
+ *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined
+ *        of limit positions and n_L (what `subshade subdivide --limit` does).
  * As bench_refine: the first run is "first" (cold: page faults included),
  * "min" is the minimum over the repeats the budget allows; peak memory is
  * ru_maxrss right after the first run.  Prints one "RESULT ..." line. */
@@ -83,15 +84,15 @@ static double run_once(const ss_mesh *m, int loop, int level, int shade, int thr
     ro.scheme = loop ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
     ro.levels = level;
     ro.threads = threads;
+    ro.faces_only_last_level = 1;
     if (ss_refiner_build(&rf, m, &ro, &err) != SS_OK) die("ss_refiner_build", &err);
     if (ss_refine_data(&rf, 0, level, m->positions, 3, &pts, &err) != SS_OK) die("ss_refine_data", &err);
     const ss_topology *top = &rf.level[level];
     size_t n = top->num_vertices;
     double *lp = ss_alloc_array(3 * n, sizeof(double)), *nl = ss_alloc_array(3 * n, sizeof(double));
     if (!lp || !nl) die("malloc", NULL);
-    if (ss_limit_evaluate_direct(top, ro.scheme, ro.boundary, pts, lp, NULL, NULL, nl, NULL, threads, &err) !=
-        SS_OK)
-        die("ss_limit_evaluate_direct", &err);
+    if (ss_limit_evaluate_refined(&rf, pts, lp, NULL, NULL, nl, NULL, threads, &err) != SS_OK)
+        die("ss_limit_evaluate_refined", &err);
     double t1 = now_ms();
     for (size_t i = 0; i < 3 * n; ++i) sum += nl[i];
     free(lp);

@@ -25,17 +25,19 @@ function ph(row, peer, mode, p,   pre) {
 }
 function timetable(mode, title,   r, row, o, s, tb) {
     printf "\n#### %s\n\n", title
-    printf "| row | faces out | OSD topo | OSD interp | OSD limit | **OSD total** | ours topo | ours interp | ours limit | **ours total** | **ours/OSD** | ours limit via tables (build+eval) |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    printf "| row | faces out | OSD topo | OSD interp | OSD limit | **OSD total** | ours topo | ours interp | ours limit | **ours total** | **ours/OSD** | ours, full last level: total (topo+interp+limit) | ours/OSD, full last level | full level, limit via tables (build+eval) |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
         o = ph(row, "osd", mode, "total"); s = ph(row, "ours1", mode, "total")
-        tb = ph(row, "ours1t", mode, "limit")
-        printf "| %s | %d | %.1f | %.1f | %.1f | **%.1f** | %.1f | %.1f | %.1f | **%.1f** | **%.2f** | %s |\n", row,
+        tb = ph(row, "ours1t", mode, "limit"); fl = ph(row, "ours1f", mode, "total")
+        printf "| %s | %d | %.1f | %.1f | %.1f | **%.1f** | %.1f | %.1f | %.1f | **%.1f** | **%.2f** | %s | %s | %s |\n", row,
             g(row, "osd", "cold", "faces_out"),
             ph(row, "osd", mode, "topo"), ph(row, "osd", mode, "interp"), ph(row, "osd", mode, "limit"), o,
             ph(row, "ours1", mode, "topo"), ph(row, "ours1", mode, "interp"), ph(row, "ours1", mode, "limit"),
             s, (o > 0 ? s / o : 0),
+            (fl > 0 ? sprintf("%.1f (%.1f+%.1f+%.1f)", fl, ph(row, "ours1f", mode, "topo"), ph(row, "ours1f", mode, "interp"), ph(row, "ours1f", mode, "limit")) : "-"),
+            (fl > 0 && o > 0 ? sprintf("%.2f", fl / o) : "-"),
             (tb > 0 ? sprintf("%.1f (%.1f+%.1f)", tb, ph(row, "ours1t", mode, "lbuild"), ph(row, "ours1t", mode, "leval")) : "-")
     }
 }
@@ -46,8 +48,8 @@ END {
     if (("thp" in modes)) timetable("thp", "Cold with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, both peers; informative)")
 
     printf "\n#### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"
-    printf "| row | OSD peak | ours peak | **ours/OSD** | OSD delta | ours delta | **ours/OSD delta** | ours validate ms | ours topo0 ms | OSD create ms | limit positions agree |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
+    printf "| row | OSD peak | ours peak | **ours/OSD** | OSD delta | ours delta | **ours/OSD delta** | ours peak, full last level | ours/OSD, full last level | ours validate ms | ours topo0 ms | OSD create ms | limit positions agree |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
         op = g(row, "osd", "cold", "peak_kb") / 1024; sp = g(row, "ours1", "cold", "peak_kb") / 1024
@@ -55,8 +57,9 @@ END {
         a = g(row, "osd", "cold", "sumsq"); b = g(row, "ours1", "cold", "sumsq")
         ca = g(row, "osd", "cold", "checksum"); cb = g(row, "ours1", "cold", "checksum")
         d = div(a > b ? a - b : b - a, a); d2 = (ca > cb ? ca - cb : cb - ca) / (a > 0 ? sqrt(a) : 1)
-        printf "| %s | %.1f | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.1f | %.1f | %.1f | %s |\n", row, op, sp,
-            (op > 0 ? sp / op : 0), od, sd, (od > 0 ? sd / od : 0),
+        fp = g(row, "ours1f", "cold", "peak_kb") / 1024
+        printf "| %s | %.1f | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.1f | %.2f | %.1f | %.1f | %.1f | %s |\n", row, op, sp,
+            (op > 0 ? sp / op : 0), od, sd, (od > 0 ? sd / od : 0), fp, (op > 0 ? fp / op : 0),
             g(row, "ours1", "cold", "validate_ms"), g(row, "ours1", "cold", "topo0_ms"),
             g(row, "osd", "cold", "first_create_ms"), (d < 1e-9 && d2 < 1e-9 ? "yes" : sprintf("NO (%.1e)", d))
     }

@@ -10,6 +10,10 @@
 # (seconds before each cold process, default 2.5), THP=1 (add the thp table).
 #
 # Every measurement is its own process, so ru_maxrss is that row's peak.
+# "ours" builds the last level with faces only and reads the limit's rings
+# off the parent (what `subshade subdivide` does); "ours, full last level"
+# (ours1f) builds it in full, as OpenSubdiv is asked to, and evaluates the
+# limit from it directly.
 # Per row and peer:
 #   cold  a fresh process runs the pipeline once (first-touch page faults
 #         included - what one `subshade subdivide` pays), after a pause of
@@ -28,7 +32,7 @@
 # Peak memory is taken from the cold runs (default malloc).
 # Second section (issue 3): the whole shading pipeline (ss_shade: n_L, n_S,
 # A4 weights, n_B) against refinement plus limit positions and n_L alone by
-# the fastest path (ss_limit_evaluate_direct)
+# the fastest path (faces-only last level, ss_limit_evaluate_refined)
 # (bench_shade base), at level 3, cold and warm, 1 and 2 threads.
 # Prints markdown tables to stdout and also writes them to $BUILD/bench/results.md.
 set -eu
@@ -95,6 +99,7 @@ measure_refine() {
                     run "$row:osd" cold "$B/osd_peer" "$mesh" $scheme $level
                     run "$row:ours1" cold "$B/bench_refine" "$mesh" $scheme $level --threads 1
                     run "$row:ours2" cold "$B/bench_refine" "$mesh" $scheme $level --threads 2
+                    run "$row:ours1f" cold "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit direct
                     if [ "$THP" = 1 ]; then
                         run "$row:osd" thp "$B/osd_peer" "$mesh" $scheme $level
                         run "$row:ours1" thp "$B/bench_refine" "$mesh" $scheme $level --threads 1
@@ -104,6 +109,7 @@ measure_refine() {
                 run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level $pf
                 run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 $pf
                 run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2 $pf
+                run "$row:ours1f" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit direct $pf
                 run "$row:ours1t" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit tables $pf
             done
         done

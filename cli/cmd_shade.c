@@ -98,7 +98,7 @@ int ss_cmd_shade(int argc, char **argv)
      * estimate plus the fields, about 28 doubles per level-L vertex (40 with
      * --all-fields).  Level-L vertices: Catmull-Clark about one per face,
      * corners(level 0) * 4^(L-1) faces; Loop about F * 4^L / 2. */
-    ss_refine_options ro = { sc.opts.scheme, sc.opts.boundary, (int)sc.levels, 1 };
+    ss_refine_options ro = { sc.opts.scheme, sc.opts.boundary, (int)sc.levels, 1, 0 };
     double corners = (double)mesh.face_start[mesh.num_faces];
     double final_v = sc.opts.scheme == SS_SCHEME_LOOP ? (double)mesh.num_faces * ldexp(1.0, 2 * (int)sc.levels) / 2
                      : sc.levels == 0 ? (double)mesh.num_vertices

@@ -138,6 +138,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ropts.boundary = boundary;
     ropts.levels = (int)levels;
     ropts.threads = (int)threads;
+    ropts.faces_only_last_level = 1; /* the output needs its faces; the limit reads rings off the parent */
     uint64_t need = ss_refine_estimate_bytes(&mesh, &ropts);
     if (need > max_memory) {
         status = ss_cli_fail(cmd,
@@ -165,8 +166,7 @@ int ss_cmd_subdivide(int argc, char **argv)
         lnrm = ss_alloc_array(n3 + 1, sizeof *lnrm);
         if (!lpos || !lnrm) { status = ss_cli_fail(cmd, "out of memory for the limit surface"); goto done; }
         uint32_t degenerate = 0;
-        r = ss_limit_evaluate_direct(top, ropts.scheme, boundary, pos, lpos, NULL, NULL, lnrm, &degenerate,
-                                     (int)threads, &err);
+        r = ss_limit_evaluate_refined(&ref, pos, lpos, NULL, NULL, lnrm, &degenerate, (int)threads, &err);
         if (r != SS_OK) {
             if (ref.levels == 0 && r == SS_ERR_SCHEME)
                 status = ss_cli_fail(cmd, "--limit at level 0 needs an all-quad mesh for Catmull-Clark: use "

@@ -1,7 +1,9 @@
 /* Limit evaluation: straight from the topology it gives the same bits as
- * through the stencil tables; the vertex's own weight w_n is n/(n+5) for
+ * through the stencil tables, and from the parent level (faces-only last
+ * level) the same bits as from the full last level; the vertex's own weight w_n is n/(n+5) for
  * interior Catmull-Clark vertices and 2/3 on a boundary; unused vertices stay. */
 #include "check.h"
+#include "shapes.h"
 #include "subshade.h"
 
 static void grid(ss_mesh *m, uint32_t n, int triangles)
@@ -114,9 +116,111 @@ SS_TEST(limit_needs_quads_or_triangles)
     ss_mesh_free(&dm);
 }
 
+/* One shape, scheme, boundary rule and level: the faces-only last level has
+ * the full level's faces and flags, and its limit (from the parent's rings)
+ * is bit-identical to the direct evaluation on the full level. */
+static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme scheme, ss_boundary boundary, int levels)
+{
+    ss_refine_options o = { 0 };
+    o.scheme = scheme, o.boundary = boundary, o.levels = levels;
+    ss_refiner full, lite;
+    ss_error e = { 0 };
+    int bad = 0;
+    if (ss_refiner_build(&full, m, &o, &e) != SS_OK) return 0; /* shape does not suit: other tests say so */
+    o.faces_only_last_level = 1;
+    o.threads = 2;
+    CHECK(ss_refiner_build(&lite, m, &o, &e) == SS_OK, "%s: %s", name, e.message);
+    const ss_topology *a = &full.level[levels], *b = &lite.level[levels];
+    CHECK(b->num_vertices == a->num_vertices && b->num_faces == a->num_faces && b->num_edges == 0 &&
+              b->vert_start == NULL && b->all_quads == a->all_quads && b->all_triangles == a->all_triangles,
+          "%s level %d: counts", name, levels);
+    bad |= memcmp(a->face_start, b->face_start, (a->num_faces + 1) * sizeof(uint32_t)) != 0;
+    bad |= memcmp(a->face_verts, b->face_verts, a->face_start[a->num_faces] * sizeof(uint32_t)) != 0;
+    bad |= memcmp(a->vert_flags, b->vert_flags, a->num_vertices) != 0;
+    CHECK(!bad, "%s %s %s level %d: faces or flags differ", name, ss_scheme_name(scheme), ss_boundary_name(boundary),
+          levels);
+    double *p = NULL;
+    ss_refine_data(&full, 0, levels, m->positions, 3, &p, &e);
+    size_t n3 = 3 * (size_t)a->num_vertices;
+    double *x[4], *y[4];
+    for (int i = 0; i < 4; i++) x[i] = calloc(n3 + 1, sizeof(double)), y[i] = calloc(n3 + 1, sizeof(double));
+    uint32_t dx = 0, dy = 0;
+    CHECK(ss_limit_evaluate_direct(a, scheme, boundary, p, x[0], x[1], x[2], x[3], &dx, 1, &e) == SS_OK, "%s",
+          e.message);
+    CHECK(ss_limit_evaluate_refined(&lite, p, y[0], y[1], y[2], y[3], &dy, 2, &e) == SS_OK, "%s", e.message);
+    for (int i = 0; i < 4; i++) {
+        int differs = memcmp(x[i], y[i], n3 * sizeof(double)) != 0;
+        CHECK(!differs, "%s %s %s level %d: output %d differs", name, ss_scheme_name(scheme),
+              ss_boundary_name(boundary), levels, i);
+        bad |= differs;
+    }
+    CHECK(dx == dy, "%s: degenerate %u vs %u", name, dx, dy);
+    /* tables read off the parent: the same rows, so the same bits */
+    ss_limit_stencils lf, lp;
+    CHECK(ss_limit_stencils_build(&lf, a, scheme, boundary, &e) == SS_OK, "%s", e.message);
+    CHECK(ss_limit_stencils_build_refined(&lp, &lite, 2, &e) == SS_OK, "%s", e.message);
+    int same = lf.position.num_rows == lp.position.num_rows &&
+               memcmp(lf.position.row_start, lp.position.row_start, (a->num_vertices + 1) * sizeof(uint32_t)) == 0 &&
+               memcmp(lf.position.index, lp.position.index,
+                      lf.position.row_start[a->num_vertices] * sizeof(uint32_t)) == 0 &&
+               memcmp(lf.self_weight, lp.self_weight, a->num_vertices * sizeof(double)) == 0;
+    ss_limit_evaluate(&lp, p, y[0], y[1], y[2], y[3], &dy, 1);
+    for (int i = 0; i < 4; i++) same &= memcmp(x[i], y[i], n3 * sizeof(double)) == 0;
+    CHECK(same, "%s %s %s level %d: tables from the parent differ", name, ss_scheme_name(scheme),
+          ss_boundary_name(boundary), levels);
+    bad |= !same;
+    ss_limit_stencils_free(&lf);
+    ss_limit_stencils_free(&lp);
+    /* a faces-only level has no rings: ring walkers refuse it by name */
+    ss_limit_stencils ls;
+    ss_result r = ss_limit_stencils_build(&ls, b, scheme, boundary, &e);
+    CHECK(r == SS_ERR_ARG && strstr(e.message, "faces only"), "%s: stencils on a faces-only level: %d %s", name,
+          (int)r, e.message);
+    for (int i = 0; i < 4; i++) free(x[i]), free(y[i]);
+    free(p);
+    ss_refiner_free(&full);
+    ss_refiner_free(&lite);
+    return !bad;
+}
+
+SS_TEST(faces_only_last_level_gives_the_same_limit_bit_for_bit)
+{
+    size_t runs = 0, ok = 0;
+    for (size_t i = 0; i < ss_test_num_shapes; i++) {
+        const ss_test_shape *sh = &ss_test_shapes[i];
+        ss_mesh m = { 0 };
+        sh->build(&m);
+        for (int s = 0; s < 2; s++) {
+            ss_scheme scheme = s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+            if (!(sh->schemes & (1u << scheme))) continue;
+            for (int bnd = 0; bnd < 2; bnd++)
+                for (int l = 1; l <= 3; l++, runs++)
+                    ok += (size_t)faces_only_matches(&m, sh->name, scheme, (ss_boundary)bnd, l);
+        }
+        ss_mesh_free(&m);
+    }
+    CHECK(runs > 600 && ok == runs, "%zu of %zu runs matched", ok, runs);
+    printf("  faces-only last level: %zu of %zu runs (shape x scheme x boundary x level 1-3) bit-identical\n", ok,
+           runs);
+    /* level 0 (no parent): the call falls back to the direct evaluation */
+    ss_mesh q = { 0 };
+    grid(&q, 3, 0);
+    ss_refine_options o = { 0 };
+    o.faces_only_last_level = 1;
+    ss_refiner r;
+    ss_error e = { 0 };
+    CHECK(ss_refiner_build(&r, &q, &o, &e) == SS_OK && r.level[0].vert_start != NULL, "level 0 stays full");
+    double *out = calloc(3 * (size_t)q.num_vertices, sizeof(double));
+    CHECK(ss_limit_evaluate_refined(&r, q.positions, out, NULL, NULL, NULL, NULL, 1, &e) == SS_OK, "%s", e.message);
+    free(out);
+    ss_refiner_free(&r);
+    ss_mesh_free(&q);
+}
+
 int main(void)
 {
     SS_RUN(direct_evaluation_equals_the_tables_bit_for_bit);
+    SS_RUN(faces_only_last_level_gives_the_same_limit_bit_for_bit);
     SS_RUN(limit_needs_quads_or_triangles);
     SS_TEST_EXIT();
 }

@@ -58,6 +58,24 @@ ss_result ss_limit_evaluate_direct(const ss_topology *t, ss_scheme scheme, ss_bo
                                    double *tangent_v, double *normal, uint32_t *num_degenerate,
                                    int threads, ss_error *err);
 
+/* Limit stencils of r's last level, for a full or a faces-only last level
+ * (ss_refine_options.faces_only_last_level: the rows are read off the parent
+ * level).  The same tables as ss_limit_stencils_build_threaded on the full
+ * level.  ls must be zero-initialised or freed. */
+ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refiner *r, int threads, ss_error *err);
+
+/* Limit evaluation at r's last level (r->levels), with points holding that
+ * level's vertices (r->level[r->levels].num_vertices * 3 doubles).  Works
+ * for a faces-only last level (ss_refine_options.faces_only_last_level):
+ * each vertex's ring is then read off the parent level, so the last level
+ * never needs its rings in memory.  Outputs as for ss_limit_evaluate (each
+ * may be NULL, caller-allocated); results are bit-identical to
+ * ss_limit_evaluate_direct on a full last level.  Errors as for
+ * ss_limit_evaluate_direct (a level 0 that does not suit the scheme). */
+ss_result ss_limit_evaluate_refined(const ss_refiner *r, const double *points, double *position,
+                                    double *tangent_u, double *tangent_v, double *normal,
+                                    uint32_t *num_degenerate, int threads, ss_error *err);
+
 #ifdef __cplusplus
 }
 #endif

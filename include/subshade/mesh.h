@@ -91,7 +91,11 @@ enum {
  * i's winding (v -> next corner of face i), and face i lies between ring edges
  * i and i+1.  Interior vertex: k faces.  Boundary vertex: k-1 faces, ring edge
  * 0 is the leading boundary edge, ring edge k-1 the trailing one, and face
- * slot k-1 holds SS_NONE. */
+ * slot k-1 holds SS_NONE.
+ *
+ * A refiner's last level built with faces_only_last_level (refine.h) holds
+ * only the counts, face_start, face_verts, vert_flags and the all_* flags:
+ * num_edges is 0 and the edge and ring arrays are NULL. */
 typedef struct ss_topology {
     uint32_t  num_vertices, num_faces, num_edges;
     uint32_t *face_start;     /* num_faces + 1 (copy of the mesh's) */
@@ -116,7 +120,9 @@ typedef struct ss_topology {
 ss_result ss_topology_build(ss_topology *t, const ss_mesh *m, ss_error *err);
 void      ss_topology_free(ss_topology *t);
 
-/* Set or clear SS_VFLAG_EXTRAORDINARY for the scheme: interior valence other
+/* Set or clear SS_VFLAG_EXTRAORDINARY for the scheme (a no-op on a level
+ * without rings, a refiner's faces-only last level, whose flags were set for
+ * the refiner's scheme when it was built): interior valence other
  * than 4 (Catmull-Clark) or 6 (Loop); boundary valence other than 3
  * (Catmull-Clark) or 4 (Loop); corners (one face) are never extraordinary. */
 void ss_topology_mark_extraordinary(ss_topology *t, ss_scheme scheme);

@@ -59,6 +59,14 @@ typedef struct ss_refine_options {
     ss_boundary boundary;  /* default SS_BOUNDARY_CORNER */
     int         levels;    /* default 0; 0..SS_MAX_LEVEL */
     int         threads;   /* default 0 (one thread) */
+    int         faces_only_last_level; /* default 0: full topology at every level.  1: the last
+                                          level (levels >= 1) keeps only its counts, faces
+                                          (face_start, face_verts) and vertex flags, about a
+                                          quarter of the memory; its edge and ring arrays
+                                          are NULL and num_edges is 0.  Enough to write the
+                                          mesh and, with ss_limit_evaluate_refined, its
+                                          limit; not for functions that walk rings (limit
+                                          stencils, ss_limit_evaluate_direct, shading). */
 } ss_refine_options;
 
 /* All levels: level[0] is the control mesh's topology; stencils[l] maps level

@@ -4,6 +4,7 @@
  * (limit_masks.h) weight that one index list. */
 #include "subshade/limit.h"
 #include "limit/limit_masks.h"
+#include "limit/limit_eval.h"
 #include "refine/stencil_builder.h"
 #include "core/alloc.h"
 #include "core/parallel.h"
@@ -23,18 +24,94 @@ void ss_limit_stencils_free(ss_limit_stencils *ls)
 }
 
 typedef struct fill_ctx {
-    const ss_topology *t;
-    const ss_limit_masks *lm;
+    const ss_limit_rows *src;
     ss_stencils *pos;
+    int failed;
 } fill_ctx;
 
 static void fill_rows(void *ctx, uint32_t begin, uint32_t end)
 {
-    const fill_ctx *c = ctx;
-    for (uint32_t v = begin; v < end; v++) {
-        const ss_limit_kind *k = &c->lm->kind[ss_limit_key(c->t, v, c->lm->boundary)];
-        ss_limit_gather(c->lm, c->t, v, k, c->pos->index + c->pos->row_start[v]);
+    fill_ctx *c = ctx;
+    const ss_limit_rows *s = c->src;
+    uint32_t *scratch = malloc((2 * (size_t)s->lm->max_valence + 2) * sizeof *scratch);
+    if (!scratch) {
+        c->failed = 1;
+        return;
     }
+    for (uint32_t v = begin; v < end; v++)
+        s->gather(s->ctx, v, &s->lm->kind[s->key(s->ctx, v)], c->pos->index + c->pos->row_start[v], scratch);
+    free(scratch);
+}
+
+ss_result ss_limit_tables_build(ss_limit_stencils *ls, const ss_limit_rows *src, uint32_t nv, int threads,
+                                ss_error *err)
+{
+    memset(ls, 0, sizeof *ls);
+    const ss_limit_masks *lm = src->lm;
+    uint32_t *off = calloc(3 * (size_t)lm->num_kinds, sizeof *off); /* interned offsets per kind */
+    ss_stencil_builder b[3];
+    ss_stencils *tab[3] = { &ls->position, &ls->tangent_u, &ls->tangent_v };
+    int live = 0;
+    ss_result r = SS_OK;
+    ls->self_weight = ss_alloc_array((size_t)nv + 1, sizeof(double));
+    if (!off || !ls->self_weight) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
+        goto done;
+    }
+    for (; live < 3; live++) {
+        r = live == 0 ? ss_sb_init(&b[0], tab[0], nv, nv, 1, err) : ss_sb_init_weights_only(&b[live], tab[live], nv, nv, err);
+        if (r != SS_OK) goto done;
+    }
+    for (uint32_t i = 0; i < lm->num_kinds; i++)
+        for (int m = 0; m < 3 && lm->kind[i].valid; m++)
+            if ((r = ss_sb_intern(&b[m], lm->kind[i].n, lm->kind[i].w[m], &off[3 * i + m], err)) != SS_OK) goto done;
+    for (uint32_t v = 0; v < nv; v++) {
+        uint32_t key = src->key(src->ctx, v);
+        for (int m = 0; m < 3; m++) ss_sb_set_row(&b[m], v, lm->kind[key].n, off[3 * key + m]);
+        ls->self_weight[v] = lm->kind[key].w[0][0];
+    }
+    for (int m = 0; m < 3; m++)
+        if ((r = ss_sb_layout(&b[m], err)) != SS_OK) goto done;
+    fill_ctx fc = { src, &ls->position, 0 };
+    ss_parallel_for(nv, threads, 8192, fill_rows, &fc);
+    for (int m = 0; m < 3; m++) ss_sb_finish(&b[m]);
+    live = 0;
+    if (fc.failed) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
+        goto done;
+    }
+    /* the tangent tables share the position table's rows and indices */
+    free(ls->tangent_u.row_start);
+    free(ls->tangent_v.row_start);
+    free(ls->tangent_u.index);
+    free(ls->tangent_v.index);
+    ls->tangent_u.row_start = ls->tangent_v.row_start = ls->position.row_start;
+    ls->tangent_u.index = ls->tangent_v.index = ls->position.index;
+    ls->tangent_u.shares_rows = ls->tangent_v.shares_rows = 1;
+done:
+    for (int m = 0; m < live; m++) ss_sb_abort(&b[m]);
+    free(off);
+    if (r != SS_OK) ss_limit_stencils_free(ls);
+    return r;
+}
+
+/* Rows straight from a full level's rings. */
+typedef struct topo_rows {
+    const ss_topology *t;
+    const ss_limit_masks *lm;
+} topo_rows;
+
+static uint32_t topo_key(const void *ctx, uint32_t v)
+{
+    const topo_rows *x = ctx;
+    return ss_limit_key(x->t, v, x->lm->boundary);
+}
+
+static void topo_gather(const void *ctx, uint32_t v, const ss_limit_kind *k, uint32_t *row, uint32_t *scratch)
+{
+    const topo_rows *x = ctx;
+    (void)scratch;
+    ss_limit_gather(x->lm, x->t, v, k, row);
 }
 
 ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
@@ -50,82 +127,11 @@ ss_result ss_limit_stencils_build_threaded(ss_limit_stencils *ls, const ss_topol
     ss_limit_masks lm;
     ss_result r = ss_limit_masks_build(&lm, t, scheme, boundary, err);
     if (r != SS_OK) return r;
-    uint32_t nv = t->num_vertices;
-    uint32_t *off = calloc(3 * (size_t)lm.num_kinds, sizeof *off); /* interned offsets per kind */
-    ss_stencil_builder b[3];
-    ss_stencils *tab[3] = { &ls->position, &ls->tangent_u, &ls->tangent_v };
-    int live = 0;
-    ls->self_weight = ss_alloc_array((size_t)nv + 1, sizeof(double));
-    if (!off || !ls->self_weight) {
-        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
-        goto done;
-    }
-    for (; live < 3; live++) {
-        r = live == 0 ? ss_sb_init(&b[0], tab[0], nv, nv, 1, err) : ss_sb_init_weights_only(&b[live], tab[live], nv, nv, err);
-        if (r != SS_OK) goto done;
-    }
-    for (uint32_t i = 0; i < lm.num_kinds; i++)
-        for (int m = 0; m < 3 && lm.kind[i].valid; m++)
-            if ((r = ss_sb_intern(&b[m], lm.kind[i].n, lm.kind[i].w[m], &off[3 * i + m], err)) != SS_OK) goto done;
-    for (uint32_t v = 0; v < nv; v++) {
-        uint32_t key = ss_limit_key(t, v, boundary);
-        for (int m = 0; m < 3; m++) ss_sb_set_row(&b[m], v, lm.kind[key].n, off[3 * key + m]);
-        ls->self_weight[v] = lm.kind[key].w[0][0];
-    }
-    for (int m = 0; m < 3; m++)
-        if ((r = ss_sb_layout(&b[m], err)) != SS_OK) goto done;
-    fill_ctx fc = { t, &lm, &ls->position };
-    ss_parallel_for(nv, threads, 8192, fill_rows, &fc);
-    for (int m = 0; m < 3; m++) ss_sb_finish(&b[m]);
-    live = 0;
-    /* the tangent tables share the position table's rows and indices */
-    free(ls->tangent_u.row_start);
-    free(ls->tangent_v.row_start);
-    free(ls->tangent_u.index);
-    free(ls->tangent_v.index);
-    ls->tangent_u.row_start = ls->tangent_v.row_start = ls->position.row_start;
-    ls->tangent_u.index = ls->tangent_v.index = ls->position.index;
-    ls->tangent_u.shares_rows = ls->tangent_v.shares_rows = 1;
-done:
-    for (int m = 0; m < live; m++) ss_sb_abort(&b[m]);
-    free(off);
+    topo_rows x = { t, &lm };
+    ss_limit_rows src = { topo_key, topo_gather, &x, &lm };
+    r = ss_limit_tables_build(ls, &src, t->num_vertices, threads, err);
     ss_limit_masks_free(&lm);
-    if (r != SS_OK) ss_limit_stencils_free(ls);
     return r;
-}
-
-/* Position, tangents and normal of one vertex from its row: n entries,
- * source indices idx, weights w[0..2]. */
-static int eval_vertex(const double *points, uint32_t n, const uint32_t *idx, const double *wp, const double *wu,
-                       const double *wv, double *position, double *tangent_u, double *tangent_v, double *normal,
-                       size_t o)
-{
-    /* nine scalar accumulators, so that they stay in registers (arrays
-     * indexed in an inner loop went through the stack at -O2) */
-    double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
-    for (uint32_t i = 0; i < n; i++) {
-        const double *q = points + 3 * (size_t)idx[i];
-        double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
-        p0 += a * x, p1 += a * y, p2 += a * z;
-        u0 += b * x, u1 += b * y, u2 += b * z;
-        v0 += c * x, v1 += c * y, v2 += c * z;
-    }
-    double p[3] = { p0, p1, p2 }, u[3] = { u0, u1, u2 }, v[3] = { v0, v1, v2 };
-    if (position) memcpy(position + o, p, sizeof p);
-    if (tangent_u) memcpy(tangent_u + o, u, sizeof u);
-    if (tangent_v) memcpy(tangent_v + o, v, sizeof v);
-    if (!normal) return 0;
-    double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
-    double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-    double *d = normal + o;
-    if (len > 0.0 && isfinite(len)) {
-        d[0] = nn[0] / len;
-        d[1] = nn[1] / len;
-        d[2] = nn[2] / len;
-        return 0;
-    }
-    d[0] = d[1] = d[2] = 0.0;
-    return 1;
 }
 
 typedef struct eval_job {
@@ -145,7 +151,7 @@ static void eval_table_range(void *ctx, uint32_t begin, uint32_t end)
     uint32_t bad = 0;
     for (uint32_t r = begin; r < end; r++) {
         uint32_t s = sp->row_start[r];
-        bad += (uint32_t)eval_vertex(j->points, sp->row_start[r + 1] - s, sp->index + s, sp->weights + sp->row_weights[r],
+        bad += (uint32_t)ss_limit_eval_vertex(j->points, sp->row_start[r + 1] - s, sp->index + s, sp->weights + sp->row_weights[r],
                                      j->ls->tangent_u.weights + j->ls->tangent_u.row_weights[r],
                                      j->ls->tangent_v.weights + j->ls->tangent_v.row_weights[r], j->position,
                                      j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)r);
@@ -173,7 +179,7 @@ static void eval_direct_range(void *ctx, uint32_t begin, uint32_t end)
     for (uint32_t v = begin; v < end; v++) {
         const ss_limit_kind *k = &j->lm->kind[ss_limit_key(j->t, v, j->lm->boundary)];
         uint32_t n = ss_limit_gather(j->lm, j->t, v, k, idx);
-        bad += (uint32_t)eval_vertex(j->points, n, idx, k->w[0], k->w[1], k->w[2], j->position, j->tangent_u,
+        bad += (uint32_t)ss_limit_eval_vertex(j->points, n, idx, k->w[0], k->w[1], k->w[2], j->position, j->tangent_u,
                                      j->tangent_v, j->normal, 3 * (size_t)v);
     }
     free(idx);

@@ -23,20 +23,46 @@ typedef struct ss_limit_masks {
     uint32_t       max_valence;
     uint32_t       num_kinds;
     ss_limit_kind *kind;      /* indexed by ss_limit_key */
+    double        *scratch;   /* working space of ss_limit_masks_add */
 } ss_limit_masks;
 
 /* Compute the masks of every kind present in t (which must suit the scheme). */
 ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
                                ss_error *err);
+/* Or kind by kind: an empty cache for valences up to max_valence, then the
+ * kind of each (valence, SS_VFLAG_* flags) met (no-op when present).  On
+ * failure lm is freed. */
+ss_result ss_limit_masks_init(ss_limit_masks *lm, ss_scheme scheme, ss_boundary boundary, uint32_t max_valence,
+                              ss_error *err);
+ss_result ss_limit_masks_add(ss_limit_masks *lm, uint32_t valence, uint8_t flags, ss_error *err);
 void ss_limit_masks_free(ss_limit_masks *lm);
 
-static inline uint32_t ss_limit_key(const ss_topology *t, uint32_t v, ss_boundary boundary)
+static inline uint32_t ss_limit_key_of(uint32_t valence, uint8_t fl, ss_boundary boundary)
 {
-    uint8_t fl = t->vert_flags[v];
     if (fl & SS_VFLAG_UNUSED) return 0;
-    return 4 * ss_valence(t, v) + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
+    return 4 * valence + ((fl & SS_VFLAG_BOUNDARY) ? 2u : 0u) +
            ((boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER)) ? 1u : 0u);
 }
+static inline uint32_t ss_limit_key(const ss_topology *t, uint32_t v, ss_boundary boundary)
+{
+    return ss_limit_key_of(ss_valence(t, v), t->vert_flags[v], boundary);
+}
+
+/* Where a limit table build takes its rows from: key(ctx, v) is vertex v's
+ * ss_limit_key; gather(ctx, v, kind, row, scratch) writes v's kind->n kept
+ * entries to row (scratch: room for 2 * lm->max_valence + 2 entries). */
+typedef struct ss_limit_rows {
+    uint32_t (*key)(const void *ctx, uint32_t v);
+    void (*gather)(const void *ctx, uint32_t v, const ss_limit_kind *k, uint32_t *row, uint32_t *scratch);
+    const void *ctx;
+    const ss_limit_masks *lm;
+} ss_limit_rows;
+
+struct ss_limit_stencils;
+/* The three limit tables of nv vertices from src (filled with up to
+ * `threads` threads; the same tables for any count).  ls is overwritten. */
+ss_result ss_limit_tables_build(struct ss_limit_stencils *ls, const ss_limit_rows *src, uint32_t nv, int threads,
+                                ss_error *err);
 
 /* Write the kept entries of v's layout to idx (room for the kind's n);
  * returns n. */

@@ -319,6 +319,7 @@ void ss_topology_mark_extraordinary(ss_topology *t, ss_scheme scheme)
 {
     uint32_t regular_interior = scheme == SS_SCHEME_LOOP ? 6 : 4;
     uint32_t regular_boundary = scheme == SS_SCHEME_LOOP ? 4 : 3;
+    if (!t->vert_start) return; /* a faces-only level: its flags were set when it was built */
     for (uint32_t v = 0; v < t->num_vertices; v++) {
         uint8_t fl = t->vert_flags[v] & (uint8_t)~SS_VFLAG_EXTRAORDINARY;
         uint32_t k = ss_valence(t, v);

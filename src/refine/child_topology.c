@@ -301,3 +301,77 @@ ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *ec, ss_to
     ss_parallel_for(E, threads, 4096, loop_edge_point_rings, &x);
     return SS_OK;
 }
+
+/* ---- faces only (the last level, when the caller asks for no more) ---- */
+
+typedef struct faces_ctx {
+    const ss_topology *t;
+    const uint32_t *ec;
+    ss_topology *ch;
+    ss_scheme scheme;
+} faces_ctx;
+
+static void faces_only_faces(void *ctx, uint32_t begin, uint32_t end)
+{
+    const faces_ctx *x = ctx;
+    const ss_topology *t = x->t;
+    ss_topology *ch = x->ch;
+    uint32_t V = t->num_vertices, F = t->num_faces;
+    for (uint32_t f = begin; f < end; f++) {
+        uint32_t fs = t->face_start[f], fe = t->face_start[f + 1];
+        for (uint32_t c = fs; c < fe; c++) {
+            uint32_t v = t->face_verts[c], p = c == fs ? fe - 1 : c - 1;
+            uint32_t e = t->face_edges[c], ep = t->face_edges[p];
+            if (x->scheme == SS_SCHEME_CATMARK) { /* as cc_faces */
+                uint32_t *q = ch->face_verts + 4 * (size_t)c;
+                ch->face_start[c] = 4 * c;
+                q[0] = v, q[1] = V + F + e, q[2] = V + f, q[3] = V + F + ep;
+            } else { /* as loop_faces */
+                uint32_t j = c - fs, *tv = ch->face_verts + 12 * (size_t)f;
+                tv[3 * j] = v, tv[3 * j + 1] = V + e, tv[3 * j + 2] = V + ep;
+                tv[9 + j] = V + e;
+                ch->face_start[4 * f + j] = 12 * f + 3 * j;
+                if (j == 2) ch->face_start[4 * f + 3] = 12 * f + 9;
+            }
+        }
+    }
+}
+
+ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,
+                              int threads, ss_error *err)
+{
+    int cc = scheme == SS_SCHEME_CATMARK;
+    uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges, C = t->face_start[F];
+    uint64_t nv = (uint64_t)V + (cc ? F : 0) + E, nf = cc ? C : 4ull * F, nc = cc ? 4ull * C : 12ull * F;
+    memset(ch, 0, sizeof *ch);
+    if (nv > SS_MAX_INDEX || nf > SS_MAX_INDEX || nc > SS_MAX_INDEX)
+        return ss_error_set(err, SS_ERR_LIMIT, "the refined level would exceed %u vertices, faces or corners",
+                            SS_MAX_INDEX);
+    ch->num_vertices = (uint32_t)nv;
+    ch->num_faces = (uint32_t)nf;
+    ch->face_start = ss_alloc_array((size_t)nf + 1, sizeof(uint32_t));
+    ch->face_verts = ss_alloc_array((size_t)nc, sizeof(uint32_t));
+    ch->vert_flags = ss_alloc_bytes((size_t)nv);
+    if (!ch->face_start || !ch->face_verts || !ch->vert_flags) {
+        ss_topology_free(ch);
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory for a refined level of %u faces", (uint32_t)nf);
+    }
+    ch->all_quads = cc;
+    ch->all_triangles = !cc;
+    ch->face_start[nf] = (uint32_t)nc;
+    faces_ctx x = { t, ec, ch, scheme };
+    ss_parallel_for(F, threads, 4096, faces_only_faces, &x);
+    /* flags as the full child level and ss_topology_mark_extraordinary give
+     * them: vertex points keep the parent's (same valence and boundary),
+     * face points are extraordinary when the face is not a quad, edge points
+     * are regular (valence 4 / 3, Loop 6 / 4) and on the boundary when their
+     * edge is */
+    memcpy(ch->vert_flags, t->vert_flags, V);
+    if (cc)
+        for (uint32_t f = 0; f < F; f++)
+            ch->vert_flags[V + f] = t->face_start[f + 1] - t->face_start[f] != 4 ? SS_VFLAG_EXTRAORDINARY : 0;
+    uint32_t ev0 = V + (cc ? F : 0);
+    for (uint32_t e = 0; e < E; e++)
+        ch->vert_flags[ev0 + e] = (ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE) ? SS_VFLAG_BOUNDARY : 0;
+    return SS_OK;
+}

@@ -16,4 +16,10 @@ ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *edge_c
                                     int threads, ss_error *err);
 ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *edge_corner, ss_topology *ch,
                                  int threads, ss_error *err);
+/* Only the faces (face_start, face_verts) and vertex flags (boundary,
+ * corner, unused, extraordinary) of the child level: what a last level needs
+ * when its limit comes from the parent (ss_limit_evaluate_refined).  Counts
+ * and flags equal the full child's; num_edges is 0, the other arrays NULL. */
+ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,
+                              int threads, ss_error *err);
 #endif

@@ -377,7 +377,7 @@ nomem:
     return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
 }
 
-static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, ss_topology *child,
+static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, int faces_only, ss_topology *child,
                               ss_stencils *st, ss_error *err)
 {
     uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
@@ -403,8 +403,9 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         else ss_sb_abort(&sb);
     }
     if (r == SS_OK) {
-        r = cc ? ss_child_topology_catmark(t, ec, child, o->threads, err)
-               : ss_child_topology_loop(t, ec, child, o->threads, err);
+        if (faces_only) r = ss_child_faces_only(t, ec, o->scheme, child, o->threads, err);
+        else r = cc ? ss_child_topology_catmark(t, ec, child, o->threads, err)
+                    : ss_child_topology_loop(t, ec, child, o->threads, err);
         if (r != SS_OK) ss_stencils_free(st);
     }
     free(ec);
@@ -432,7 +433,8 @@ uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opt
         /* topology: faces, corners (verts + edges), edges (verts + faces), rings, flags;
          * stencils ~ 10 entries per vertex; data: positions in double */
         double rings = c + v;
-        total += 4 * (f + 1) + 8 * c + 16 * e + 4 * (v + 1) + 10 * rings + v;
+        if (l == o.levels && l > 0 && o.faces_only_last_level) total += 4 * (f + 1) + 4 * c + v;
+        else total += 4 * (f + 1) + 8 * c + 16 * e + 4 * (v + 1) + 10 * rings + v;
         total += 8 * v + 4 * 10 * v + 24 * v;
         if (l == o.levels) break;
         double nv, nf, nc, ne;
@@ -491,13 +493,14 @@ ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
     }
     ss_topology_mark_extraordinary(&r->level[0], o.scheme);
     for (int l = 0; l < o.levels; l++) {
-        res = refine_level(&r->level[l], &o, &r->level[l + 1], &r->stencils[l], err);
+        int faces_only = o.faces_only_last_level && l + 1 == o.levels;
+        res = refine_level(&r->level[l], &o, faces_only, &r->level[l + 1], &r->stencils[l], err);
         if (res != SS_OK) {
             ss_refiner_free(r);
             return res;
         }
         r->levels = l + 1;
-        ss_topology_mark_extraordinary(&r->level[l + 1], o.scheme);
+        if (!faces_only) ss_topology_mark_extraordinary(&r->level[l + 1], o.scheme); /* else set already */
     }
     return SS_OK;
 }

@@ -227,11 +227,14 @@ static ss_result blends(ss_shade_run *run, ss_shade_result *out, unsigned mask, 
 static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *bd, ss_error *err)
 {
     const ss_shade_options *o = &run->o;
-    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads };
+    /* Level L needs its rings only for area normals taken there (K_n = L);
+     * weights read faces and flags, and the limit tables come off level
+     * L - 1 (ss_limit_stencils_build_refined): so keep only L's faces. */
+    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, o->normals_level < run->L };
     ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
     if (res != SS_OK) return res;
     const ss_topology *top = &run->r.level[run->L];
-    res = ss_limit_stencils_build(&run->ls, top, o->scheme, o->boundary, err);
+    res = ss_limit_stencils_build_refined(&run->ls, &run->r, o->threads, err);
     if (res != SS_OK) return res;
     run->nv = out->num_vertices = top->num_vertices;
 

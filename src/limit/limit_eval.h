@@ -1,0 +1,45 @@
+/* src/limit/limit_eval.h - the limit position, tangents and normal of one
+ * vertex from its gathered row (shared by the table, direct and
+ * from-the-parent evaluations, so that all three give the same bits). */
+#ifndef SS_LIMIT_EVAL_H
+#define SS_LIMIT_EVAL_H
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+/* Position, tangents and normal of one vertex from its row: n entries,
+ * source indices idx, weights w[0..2]. */
+static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const uint32_t *idx, const double *wp,
+                                       const double *wu, const double *wv, double *position, double *tangent_u,
+                                       double *tangent_v, double *normal, size_t o)
+{
+    /* nine scalar accumulators, so that they stay in registers (arrays
+     * indexed in an inner loop went through the stack at -O2) */
+    double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *q = points + 3 * (size_t)idx[i];
+        double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
+        p0 += a * x, p1 += a * y, p2 += a * z;
+        u0 += b * x, u1 += b * y, u2 += b * z;
+        v0 += c * x, v1 += c * y, v2 += c * z;
+    }
+    double p[3] = { p0, p1, p2 }, u[3] = { u0, u1, u2 }, v[3] = { v0, v1, v2 };
+    if (position) memcpy(position + o, p, sizeof p);
+    if (tangent_u) memcpy(tangent_u + o, u, sizeof u);
+    if (tangent_v) memcpy(tangent_v + o, v, sizeof v);
+    if (!normal) return 0;
+    double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+    double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+    double *d = normal + o;
+    if (len > 0.0 && isfinite(len)) {
+        d[0] = nn[0] / len;
+        d[1] = nn[1] / len;
+        d[2] = nn[2] / len;
+        return 0;
+    }
+    d[0] = d[1] = d[2] = 0.0;
+    return 1;
+}
+
+#endif

@@ -1,0 +1,228 @@
+/* Limit evaluation at a refiner's last level (see subshade/limit.h).
+ *
+ * When the last level holds faces only (faces_only_last_level), each of its
+ * vertices' one-ring is read off the parent level instead: refinement
+ * creates every child ring from the parent's corners and rings
+ * (child_topology.c), so the ring a full child level would store is known
+ * without storing it.  The rows built here list exactly the entries
+ * ss_limit_gather reads from a full child level, in the same order, so the
+ * results are bit-identical to ss_limit_evaluate_direct on that level.
+ *
+ * Layout of a row (limit_masks.h): the vertex, the far ends of its ring
+ * edges, then (Catmull-Clark) the vertex opposite it in each ring quad.
+ * Child numbering (refine.h): vertex points [0, V), Catmull-Clark face
+ * points [V, V + F), edge points after them. */
+#include "subshade/limit.h"
+#include "core/alloc.h"
+#include "core/parallel.h"
+#include "limit/limit_eval.h"
+#include "limit/limit_masks.h"
+#include "refine/child_topology.h"
+
+#include <stdlib.h>
+
+typedef struct parent_job {
+    const ss_topology *t;  /* parent level */
+    const uint32_t *ec;    /* its edge corners (ss_edge_corners) */
+    const uint8_t *flags;  /* child vertex flags */
+    const ss_limit_masks *lm;
+    const double *points;  /* child level points */
+    double *position, *tangent_u, *tangent_v, *normal;
+    uint32_t degenerate;
+    int failed;
+} parent_job;
+
+static uint32_t next_corner(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    return c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
+}
+static uint32_t prev_corner(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
+}
+
+/* The full layout of child vertex cv of a Catmull-Clark refinement of t in
+ * lay; returns its valence. */
+static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
+{
+    const ss_topology *t = j->t;
+    uint32_t V = t->num_vertices, F = t->num_faces, ev0 = V + F;
+    lay[0] = cv;
+    if (cv < V) { /* vertex point: edge points of its edges, face points of its faces */
+        uint32_t rs = t->vert_start[cv], k = ss_valence(t, cv), nf = 0;
+        for (uint32_t i = 0; i < k; i++) {
+            lay[1 + i] = ev0 + t->vert_edges[rs + i];
+            if (t->vert_faces[rs + i] != SS_NONE) lay[1 + k + nf++] = V + t->vert_faces[rs + i];
+        }
+        return k;
+    }
+    if (cv < ev0) { /* face point: edge points of the previous corners' edges, the corners */
+        uint32_t f = cv - V, fs = t->face_start[f], n = t->face_start[f + 1] - fs;
+        for (uint32_t i = 0; i < n; i++) {
+            uint32_t c = fs + i;
+            lay[1 + i] = ev0 + t->face_edges[prev_corner(t, f, c)];
+            lay[1 + n + i] = t->face_verts[c];
+        }
+        return n;
+    }
+    uint32_t e = cv - ev0, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
+    if (c0 != SS_NONE && c1 != SS_NONE) { /* interior edge point */
+        uint32_t f0 = t->edge_faces[2 * e], f1 = t->edge_faces[2 * e + 1];
+        lay[1] = V + f0, lay[2] = t->edge_verts[2 * e], lay[3] = V + f1, lay[4] = t->edge_verts[2 * e + 1];
+        lay[5] = ev0 + t->face_edges[prev_corner(t, f0, c0)];
+        lay[6] = ev0 + t->face_edges[next_corner(t, f1, c1)];
+        lay[7] = ev0 + t->face_edges[prev_corner(t, f1, c1)];
+        lay[8] = ev0 + t->face_edges[next_corner(t, f0, c0)];
+        return 4;
+    }
+    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = t->edge_faces[2 * e + s];
+    lay[1] = t->edge_verts[2 * e + 1 - s], lay[2] = V + f, lay[3] = t->edge_verts[2 * e + s];
+    lay[4] = ev0 + t->face_edges[next_corner(t, f, c)];
+    lay[5] = ev0 + t->face_edges[prev_corner(t, f, c)];
+    return 3;
+}
+
+/* The same for Loop (no diagonals). */
+static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
+{
+    const ss_topology *t = j->t;
+    uint32_t V = t->num_vertices;
+    lay[0] = cv;
+    if (cv < V) {
+        uint32_t rs = t->vert_start[cv], k = ss_valence(t, cv);
+        for (uint32_t i = 0; i < k; i++) lay[1 + i] = V + t->vert_edges[rs + i];
+        return k;
+    }
+    uint32_t e = cv - V, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
+    const uint32_t *fe = t->face_edges;
+    if (c0 != SS_NONE && c1 != SS_NONE) {
+        uint32_t f0 = t->edge_faces[2 * e], f1 = t->edge_faces[2 * e + 1];
+        uint32_t s0 = t->face_start[f0], s1 = t->face_start[f1], j0 = c0 - s0, j1 = c1 - s1;
+        lay[1] = V + fe[s0 + (j0 + 2) % 3], lay[2] = t->edge_verts[2 * e];
+        lay[3] = V + fe[s1 + (j1 + 1) % 3], lay[4] = V + fe[s1 + (j1 + 2) % 3];
+        lay[5] = t->edge_verts[2 * e + 1], lay[6] = V + fe[s0 + (j0 + 1) % 3];
+        return 6;
+    }
+    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = t->edge_faces[2 * e + s];
+    uint32_t fs = t->face_start[f], jj = c - fs;
+    lay[1] = t->edge_verts[2 * e + 1 - s];
+    lay[2] = V + fe[fs + (jj + 1) % 3], lay[3] = V + fe[fs + (jj + 2) % 3];
+    lay[4] = t->edge_verts[2 * e + s];
+    return 4;
+}
+
+static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
+{
+    parent_job *j = ctx;
+    size_t room = 2 * (size_t)j->lm->max_valence + 2;
+    uint32_t *lay = malloc(2 * room * sizeof *lay), *idx = lay + room, bad = 0;
+    if (!lay) {
+        j->failed = 1;
+        return;
+    }
+    for (uint32_t cv = begin; cv < end; cv++) {
+        uint32_t k = j->lm->cc ? catmark_layout(j, cv, lay) : loop_layout(j, cv, lay);
+        const ss_limit_kind *kd = &j->lm->kind[ss_limit_key_of(k, j->flags[cv], j->lm->boundary)];
+        for (uint32_t i = 0; i < kd->n; i++) idx[i] = lay[kd->kept[i]];
+        bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                              j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
+    }
+    free(lay);
+    __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
+}
+
+/* The masks of every kind the child level can hold. */
+static ss_result child_masks(ss_limit_masks *lm, const ss_topology *t, const uint8_t *flags, ss_scheme scheme,
+                             ss_boundary boundary, ss_error *err)
+{
+    int cc = scheme == SS_SCHEME_CATMARK;
+    uint32_t V = t->num_vertices, F = t->num_faces, maxk = cc ? 4 : 6;
+    for (uint32_t v = 0; v < V; v++)
+        if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
+    if (cc)
+        for (uint32_t f = 0; f < F; f++)
+            if (t->face_start[f + 1] - t->face_start[f] > maxk) maxk = t->face_start[f + 1] - t->face_start[f];
+    ss_result r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
+    for (uint32_t v = 0; v < V && r == SS_OK; v++) r = ss_limit_masks_add(lm, ss_valence(t, v), flags[v], err);
+    for (uint32_t f = 0; cc && f < F && r == SS_OK; f++)
+        r = ss_limit_masks_add(lm, t->face_start[f + 1] - t->face_start[f], 0, err);
+    if (r == SS_OK) r = ss_limit_masks_add(lm, cc ? 4 : 6, 0, err);                 /* interior edge points */
+    if (r == SS_OK) r = ss_limit_masks_add(lm, cc ? 3 : 4, SS_VFLAG_BOUNDARY, err); /* boundary edge points */
+    return r;
+}
+
+/* Table rows from the parent (ss_limit_stencils_build_refined). */
+static uint32_t child_valence(const parent_job *j, uint32_t cv)
+{
+    const ss_topology *t = j->t;
+    uint32_t V = t->num_vertices, F = j->lm->cc ? t->num_faces : 0;
+    if (cv < V) return ss_valence(t, cv);
+    if (cv < V + F) return t->face_start[cv - V + 1] - t->face_start[cv - V];
+    uint32_t e = cv - V - F, interior = j->ec[2 * e] != SS_NONE && j->ec[2 * e + 1] != SS_NONE;
+    return j->lm->cc ? (interior ? 4 : 3) : (interior ? 6 : 4);
+}
+
+static uint32_t parent_key(const void *ctx, uint32_t cv)
+{
+    const parent_job *j = ctx;
+    return ss_limit_key_of(child_valence(j, cv), j->flags[cv], j->lm->boundary);
+}
+
+static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd, uint32_t *row, uint32_t *lay)
+{
+    const parent_job *j = ctx;
+    if (j->lm->cc) catmark_layout(j, cv, lay);
+    else loop_layout(j, cv, lay);
+    for (uint32_t i = 0; i < kd->n; i++) row[i] = lay[kd->kept[i]];
+}
+
+ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refiner *r, int threads, ss_error *err)
+{
+    const ss_topology *last = &r->level[r->levels];
+    memset(ls, 0, sizeof *ls);
+    if (last->vert_start || r->levels == 0)
+        return ss_limit_stencils_build_threaded(ls, last, r->opts.scheme, r->opts.boundary, threads, err);
+    const ss_topology *t = &r->level[r->levels - 1];
+    uint32_t *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof *ec);
+    if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
+    ss_edge_corners(t, ec);
+    ss_limit_masks lm;
+    ss_result res = child_masks(&lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, err);
+    if (res == SS_OK) {
+        parent_job j = { t, ec, last->vert_flags, &lm, NULL, NULL, NULL, NULL, NULL, 0, 0 };
+        ss_limit_rows src = { parent_key, parent_gather, &j, &lm };
+        res = ss_limit_tables_build(ls, &src, last->num_vertices, threads, err);
+        ss_limit_masks_free(&lm);
+    }
+    free(ec);
+    return res;
+}
+
+ss_result ss_limit_evaluate_refined(const ss_refiner *r, const double *points, double *position,
+                                    double *tangent_u, double *tangent_v, double *normal,
+                                    uint32_t *num_degenerate, int threads, ss_error *err)
+{
+    const ss_topology *last = &r->level[r->levels];
+    ss_scheme scheme = r->opts.scheme;
+    ss_boundary boundary = r->opts.boundary;
+    if (last->vert_start || r->levels == 0)
+        return ss_limit_evaluate_direct(last, scheme, boundary, points, position, tangent_u, tangent_v, normal,
+                                        num_degenerate, threads, err);
+    const ss_topology *t = &r->level[r->levels - 1];
+    uint32_t *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof *ec);
+    if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");
+    ss_edge_corners(t, ec);
+    ss_limit_masks lm;
+    ss_result res = child_masks(&lm, t, last->vert_flags, scheme, boundary, err);
+    if (res != SS_OK) {
+        free(ec);
+        return res;
+    }
+    parent_job j = { t, ec, last->vert_flags, &lm, points, position, tangent_u, tangent_v, normal, 0, 0 };
+    ss_parallel_for(last->num_vertices, threads, 4096, eval_parent_range, &j);
+    ss_limit_masks_free(&lm);
+    free(ec);
+    if (j.failed) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");
+    if (num_degenerate) *num_degenerate = j.degenerate;
+    return SS_OK;
+}
