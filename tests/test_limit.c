@@ -169,6 +169,27 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     CHECK(same, "%s %s %s level %d: tables from the parent differ", name, ss_scheme_name(scheme),
           ss_boundary_name(boundary), levels);
     bad |= !same;
+    /* other data through the position mask in the same pass: as the table, bit for bit */
+    size_t nv = a->num_vertices;
+    double *d4 = malloc(4 * nv * sizeof(double) + 8), *t4 = malloc(4 * nv * sizeof(double) + 8),
+           *o4 = malloc(4 * nv * sizeof(double) + 8), *f4 = malloc(4 * nv * sizeof(double) + 8);
+    for (size_t v = 0; v < nv; v++) {
+        for (int k = 0; k < 3; k++) d4[4 * v + k] = p[3 * v + k];
+        d4[4 * v + 3] = p[3 * v] * p[3 * v + 1] - 0.25;
+    }
+    ss_stencils_apply(&lf.position, d4, 4, t4, 4, 4, 1);
+    CHECK(ss_limit_evaluate_refined_data(&lite, p, y[0], NULL, NULL, NULL, NULL, d4, 4, o4, 2, &e) == SS_OK, "%s",
+          e.message);
+    CHECK(ss_limit_evaluate_refined_data(&full, p, NULL, NULL, NULL, NULL, NULL, d4, 4, f4, 1, &e) == SS_OK, "%s",
+          e.message);
+    same = memcmp(t4, o4, 4 * nv * sizeof(double)) == 0 && memcmp(t4, f4, 4 * nv * sizeof(double)) == 0 &&
+           memcmp(x[0], y[0], n3 * sizeof(double)) == 0;
+    CHECK(same, "%s %s %s level %d: data through the limit mask differs from the table's", name,
+          ss_scheme_name(scheme), ss_boundary_name(boundary), levels);
+    bad |= !same;
+    CHECK(ss_limit_evaluate_refined_data(&lite, p, NULL, NULL, NULL, NULL, NULL, d4, 17, o4, 1, &e) == SS_ERR_ARG,
+          "width 17 accepted");
+    free(d4), free(t4), free(o4), free(f4);
     ss_limit_stencils_free(&lf);
     ss_limit_stencils_free(&lp);
     /* a faces-only level has no rings: ring walkers refuse it by name */

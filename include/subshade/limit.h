@@ -75,6 +75,17 @@ ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refine
 ss_result ss_limit_evaluate_refined(const ss_refiner *r, const double *points, double *position,
                                     double *tangent_u, double *tangent_v, double *normal,
                                     uint32_t *num_degenerate, int threads, ss_error *err);
+/* The same, and in the same pass the limit position mask applied to other
+ * per-vertex data of the last level (normals, blend weights: what a limit
+ * position table and ss_stencils_apply would give, bit for bit, without the
+ * table).  data: num_vertices * width doubles (1 <= width <= 16), may be
+ * NULL (then width and data_out are ignored); data_out: num_vertices *
+ * width doubles, caller-allocated, not overlapping data.  SS_ERR_ARG for a
+ * bad width or a missing data_out. */
+ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *points, double *position,
+                                         double *tangent_u, double *tangent_v, double *normal,
+                                         uint32_t *num_degenerate, const double *data, size_t width,
+                                         double *data_out, int threads, ss_error *err);
 
 #ifdef __cplusplus
 }

@@ -140,6 +140,9 @@ typedef struct eval_job {
     const ss_limit_masks *lm;
     const double *points;
     double *position, *tangent_u, *tangent_v, *normal;
+    const double *data;  /* optional: width doubles per vertex through the position mask */
+    size_t width;
+    double *data_out;
     uint32_t degenerate; /* summed atomically: the total is the same for any split */
     int failed;
 } eval_job;
@@ -163,7 +166,7 @@ void ss_limit_evaluate(const ss_limit_stencils *ls, const double *points, double
                        double *tangent_u, double *tangent_v, double *normal, uint32_t *num_degenerate,
                        int threads)
 {
-    eval_job j = { ls, NULL, NULL, points, position, tangent_u, tangent_v, normal, 0, 0 };
+    eval_job j = { ls, NULL, NULL, points, position, tangent_u, tangent_v, normal, NULL, 0, NULL, 0, 0 };
     ss_parallel_for(ls->position.num_rows, threads, 4096, eval_table_range, &j);
     if (num_degenerate) *num_degenerate = j.degenerate;
 }
@@ -181,6 +184,7 @@ static void eval_direct_range(void *ctx, uint32_t begin, uint32_t end)
         uint32_t n = ss_limit_gather(j->lm, j->t, v, k, idx);
         bad += (uint32_t)ss_limit_eval_vertex(j->points, n, idx, k->w[0], k->w[1], k->w[2], j->position, j->tangent_u,
                                      j->tangent_v, j->normal, 3 * (size_t)v);
+        if (j->data) ss_limit_eval_data(j->data, j->width, n, idx, k->w[0], j->data_out + j->width * (size_t)v);
     }
     free(idx);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
@@ -190,10 +194,19 @@ ss_result ss_limit_evaluate_direct(const ss_topology *t, ss_scheme scheme, ss_bo
                                    double *position, double *tangent_u, double *tangent_v, double *normal,
                                    uint32_t *num_degenerate, int threads, ss_error *err)
 {
+    return ss_limit_direct_data(t, scheme, boundary, points, position, tangent_u, tangent_v, normal, num_degenerate,
+                                NULL, 0, NULL, threads, err);
+}
+
+ss_result ss_limit_direct_data(const ss_topology *t, ss_scheme scheme, ss_boundary boundary, const double *points,
+                               double *position, double *tangent_u, double *tangent_v, double *normal,
+                               uint32_t *num_degenerate, const double *data, size_t width, double *data_out,
+                               int threads, ss_error *err)
+{
     ss_limit_masks lm;
     ss_result r = ss_limit_masks_build(&lm, t, scheme, boundary, err);
     if (r != SS_OK) return r;
-    eval_job j = { NULL, t, &lm, points, position, tangent_u, tangent_v, normal, 0, 0 };
+    eval_job j = { NULL, t, &lm, points, position, tangent_u, tangent_v, normal, data, width, data_out, 0, 0 };
     ss_parallel_for(t->num_vertices, threads, 4096, eval_direct_range, &j);
     ss_limit_masks_free(&lm);
     if (j.failed) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");

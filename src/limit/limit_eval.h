@@ -42,4 +42,35 @@ static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const u
     return 1;
 }
 
+/* Most doubles per vertex that ss_limit_eval_data carries. */
+#define SS_LIMIT_MAX_WIDTH 16
+
+/* The position mask wp over n gathered rows of `width`-wide data, into out.
+ * Row order and operations as ss_stencils_apply over a limit position
+ * table, so the two give the same bits. */
+static inline void ss_limit_eval_data_w(const double *data, size_t width, uint32_t n, const uint32_t *idx,
+                                        const double *wp, double *out)
+{
+    double acc[SS_LIMIT_MAX_WIDTH];
+    for (size_t k = 0; k < width; k++) acc[k] = 0.0;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *p = data + width * (size_t)idx[i];
+        for (size_t k = 0; k < width; k++) acc[k] += wp[i] * p[k];
+    }
+    for (size_t k = 0; k < width; k++) out[k] = acc[k];
+}
+/* The same with the common widths as constants (accumulators in registers). */
+static inline void ss_limit_eval_data(const double *data, size_t width, uint32_t n, const uint32_t *idx,
+                                      const double *wp, double *out)
+{
+    switch (width) {
+    case 1: ss_limit_eval_data_w(data, 1, n, idx, wp, out); break;
+    case 3: ss_limit_eval_data_w(data, 3, n, idx, wp, out); break;
+    case 4: ss_limit_eval_data_w(data, 4, n, idx, wp, out); break;
+    case 5: ss_limit_eval_data_w(data, 5, n, idx, wp, out); break;
+    case 6: ss_limit_eval_data_w(data, 6, n, idx, wp, out); break;
+    default: ss_limit_eval_data_w(data, width, n, idx, wp, out); break;
+    }
+}
+
 #endif

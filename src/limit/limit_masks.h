@@ -64,6 +64,13 @@ struct ss_limit_stencils;
 ss_result ss_limit_tables_build(struct ss_limit_stencils *ls, const ss_limit_rows *src, uint32_t nv, int threads,
                                 ss_error *err);
 
+/* ss_limit_evaluate_direct, carrying also `width`-wide data (may be NULL)
+ * through the position mask into data_out (see ss_limit_evaluate_refined_data). */
+ss_result ss_limit_direct_data(const ss_topology *t, ss_scheme scheme, ss_boundary boundary, const double *points,
+                               double *position, double *tangent_u, double *tangent_v, double *normal,
+                               uint32_t *num_degenerate, const double *data, size_t width, double *data_out,
+                               int threads, ss_error *err);
+
 /* Write the kept entries of v's layout to idx (room for the kind's n);
  * returns n. */
 static inline uint32_t ss_limit_gather(const ss_limit_masks *lm, const ss_topology *t, uint32_t v,

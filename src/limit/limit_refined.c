@@ -28,6 +28,9 @@ typedef struct parent_job {
     const ss_limit_masks *lm;
     const double *points;  /* child level points */
     double *position, *tangent_u, *tangent_v, *normal;
+    const double *data;    /* optional: width doubles per vertex through the position mask */
+    size_t width;
+    double *data_out;
     uint32_t degenerate;
     int failed;
 } parent_job;
@@ -126,6 +129,7 @@ static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
         for (uint32_t i = 0; i < kd->n; i++) idx[i] = lay[kd->kept[i]];
         bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
                                               j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
+        if (j->data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
     }
     free(lay);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
@@ -189,7 +193,7 @@ ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refine
     ss_limit_masks lm;
     ss_result res = child_masks(&lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, err);
     if (res == SS_OK) {
-        parent_job j = { t, ec, last->vert_flags, &lm, NULL, NULL, NULL, NULL, NULL, 0, 0 };
+        parent_job j = { t, ec, last->vert_flags, &lm, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, 0, 0 };
         ss_limit_rows src = { parent_key, parent_gather, &j, &lm };
         res = ss_limit_tables_build(ls, &src, last->num_vertices, threads, err);
         ss_limit_masks_free(&lm);
@@ -202,12 +206,24 @@ ss_result ss_limit_evaluate_refined(const ss_refiner *r, const double *points, d
                                     double *tangent_u, double *tangent_v, double *normal,
                                     uint32_t *num_degenerate, int threads, ss_error *err)
 {
+    return ss_limit_evaluate_refined_data(r, points, position, tangent_u, tangent_v, normal, num_degenerate, NULL, 0,
+                                          NULL, threads, err);
+}
+
+ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *points, double *position,
+                                         double *tangent_u, double *tangent_v, double *normal,
+                                         uint32_t *num_degenerate, const double *data, size_t width,
+                                         double *data_out, int threads, ss_error *err)
+{
     const ss_topology *last = &r->level[r->levels];
     ss_scheme scheme = r->opts.scheme;
     ss_boundary boundary = r->opts.boundary;
+    if (data && (width < 1 || width > SS_LIMIT_MAX_WIDTH || !data_out))
+        return ss_error_set(err, SS_ERR_ARG, "limit data must be 1 to %d doubles wide, with an output",
+                            SS_LIMIT_MAX_WIDTH);
     if (last->vert_start || r->levels == 0)
-        return ss_limit_evaluate_direct(last, scheme, boundary, points, position, tangent_u, tangent_v, normal,
-                                        num_degenerate, threads, err);
+        return ss_limit_direct_data(last, scheme, boundary, points, position, tangent_u, tangent_v, normal,
+                                    num_degenerate, data, width, data_out, threads, err);
     const ss_topology *t = &r->level[r->levels - 1];
     uint32_t *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof *ec);
     if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");
@@ -218,7 +234,8 @@ ss_result ss_limit_evaluate_refined(const ss_refiner *r, const double *points, d
         free(ec);
         return res;
     }
-    parent_job j = { t, ec, last->vert_flags, &lm, points, position, tangent_u, tangent_v, normal, 0, 0 };
+    parent_job j = { t, ec, last->vert_flags, &lm, points, position, tangent_u, tangent_v, normal,
+                     data, width, data_out, 0, 0 };
     ss_parallel_for(last->num_vertices, threads, 4096, eval_parent_range, &j);
     ss_limit_masks_free(&lm);
     free(ec);

@@ -110,6 +110,34 @@ static inline void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end,
     }
 }
 
+typedef struct split_ctx {
+    const double *src;
+    size_t width;
+    double *normals;
+    double *const *scalars;
+} split_ctx;
+
+static void split_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    const split_ctx *c = vctx;
+    for (uint32_t r = begin; r < end; r++) {
+        const double *a = c->src + c->width * (size_t)r;
+        /* as bundle_rows' linear branch, so both give the same bits */
+        double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
+        double *d = c->normals + 3 * (size_t)r;
+        d[0] = a[0] * inv, d[1] = a[1] * inv, d[2] = a[2] * inv;
+        for (size_t k = 3; k < c->width; k++) c->scalars[k - 3][r] = a[k];
+    }
+}
+
+void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
+                           double *const *scalars, int threads)
+{
+    split_ctx c = { src, width, normals, scalars };
+    ss_parallel_for(rows, threads, 8192, split_range, &c);
+}
+
 static void bundle_range(void *vctx, uint32_t begin, uint32_t end)
 {
     const apply_ctx *c = vctx;

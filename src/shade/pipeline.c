@@ -103,14 +103,37 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
         progress(run, "refine", ++*step, steps);
     }
     uint32_t degenerate = 0;
-    ss_limit_evaluate(&run->ls, pcur, out->positions, NULL, NULL,
-                      need_nl ? out->limit_normals : NULL, &degenerate, threads);
+    double *scalars[SS_SHADE_MAX_BUNDLE - 3];
+    for (int c = 0; c < CH_COUNT; c++)
+        if (bd->on[c]) scalars[bd->slot[c] - 3] = bd->limit[c];
+    if (run->o.average == SS_AVERAGE_LINEAR) {
+        /* One pass, no tables: limit positions, n_L and the bundle's limit
+         * (the position mask; bit-identical to the table path). */
+        double *lim = need_ns ? alloc_doubles(W * run->nv) : NULL;
+        if (need_ns && !lim) {
+            res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
+            goto done;
+        }
+        res = ss_limit_evaluate_refined_data(&run->r, pcur, out->positions, NULL, NULL,
+                                             need_nl ? out->limit_normals : NULL, &degenerate,
+                                             need_ns ? ncur : NULL, W, lim, threads, err);
+        if (res == SS_OK && need_ns)
+            ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, threads);
+        free(lim);
+        if (res != SS_OK) goto done;
+    } else {
+        /* spherical averaging of the bundle needs the rows: the tables */
+        if (ss_shade_need_scratch(run) != SS_OK) {
+            res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the limit stencils");
+            goto done;
+        }
+        ss_limit_evaluate(&run->ls, pcur, out->positions, NULL, NULL,
+                          need_nl ? out->limit_normals : NULL, &degenerate, threads);
+        if (need_ns)
+            ss_shade_apply_bundle_split(&run->ls.position, ncur, W, out->subdiv_normals, scalars,
+                                        run->o.average, threads);
+    }
     if (need_ns) {
-        double *scalars[SS_SHADE_MAX_BUNDLE - 3];
-        for (int c = 0; c < CH_COUNT; c++)
-            if (bd->on[c]) scalars[bd->slot[c] - 3] = bd->limit[c];
-        ss_shade_apply_bundle_split(&run->ls.position, ncur, W, out->subdiv_normals, scalars,
-                                    run->o.average, threads);
         uint32_t zero = 0, first = SS_NONE;
         for (uint32_t v = 0; v < run->nv; v++) {
             const double *n = out->subdiv_normals + 3 * (size_t)v;
@@ -234,8 +257,12 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
     if (res != SS_OK) return res;
     const ss_topology *top = &run->r.level[run->L];
-    res = ss_limit_stencils_build_refined(&run->ls, &run->r, o->threads, err);
-    if (res != SS_OK) return res;
+    /* A level L that cannot carry limit masks fails here, before any work */
+    if (o->scheme == SS_SCHEME_CATMARK ? !top->all_quads : !top->all_triangles)
+        return ss_error_set(err, SS_ERR_SCHEME,
+                            o->scheme == SS_SCHEME_CATMARK
+                                ? "shade: Catmull-Clark limit masks need an all-quad level: use 1 or more levels"
+                                : "shade: Loop limit masks need an all-triangle level");
     run->nv = out->num_vertices = top->num_vertices;
 
     unsigned mask = (o->fields >> 2) & 0xfu;

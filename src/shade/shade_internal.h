@@ -51,6 +51,13 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
                                  double *normals, double *const *scalars,
                                  ss_shade_average average, int threads);
 
+/* The limits of a bundle computed elsewhere (src: width doubles per row,
+ * e.g. by ss_limit_evaluate_refined_data), finished as
+ * ss_shade_apply_bundle_split finishes linear averaging: normals normalised
+ * (3 per row), scalars split out.  rows rows. */
+void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
+                           double *const *scalars, int threads);
+
 /* ---- weights.c ---------------------------------------------------------- */
 
 /* Initial weights of approach a (A1, A2 or A4; A3 is built in pipeline.c
@@ -75,7 +82,7 @@ typedef struct ss_shade_run {
     ss_shade_options o;       /* resolved options */
     const ss_mesh *mesh;
     ss_refiner r;             /* levels 0..L */
-    ss_limit_stencils ls;     /* of level L */
+    ss_limit_stencils ls;     /* of level L, built on first need (ss_shade_need_scratch) */
     int L;
     uint32_t nv;              /* vertices of level L */
     double *scratch[2];       /* nv doubles each */
@@ -86,7 +93,7 @@ typedef struct ss_shade_run {
 /* Set the EV flags of level k for the run's scheme (once). */
 void ss_shade_mark_level(ss_shade_run *run, int k);
 
-/* Allocate run->scratch (nv doubles each) unless done. */
+/* Allocate run->scratch (nv doubles each) and build run->ls unless done. */
 ss_result ss_shade_need_scratch(ss_shade_run *run);
 
 /* Carry a scalar field from level k (init: level-k vertex count values) to

@@ -16,6 +16,11 @@ void ss_shade_mark_level(ss_shade_run *run, int k)
 
 ss_result ss_shade_need_scratch(ss_shade_run *run)
 {
+    if (!run->ls.position.row_start) {
+        ss_error e;
+        ss_result r = ss_limit_stencils_build_refined(&run->ls, &run->r, run->o.threads, &e);
+        if (r != SS_OK) return r;
+    }
     for (int i = 0; i < 2; i++)
         if (!run->scratch[i] && !(run->scratch[i] = ss_alloc_array((size_t)run->nv + 1, sizeof(double))))
             return SS_ERR_NOMEM;
