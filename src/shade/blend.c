@@ -21,7 +21,9 @@ static uint32_t blend_range_count(blend_ctx *c, uint32_t begin, uint32_t end, ui
         double b = c->raw[v];
         b = b < 0.0 ? 0.0 : b > 1.0 ? 1.0 : b;
         double p = c->p_vertex ? c->p_vertex[v] : c->p;
-        double beta = (b == 0.0 || b == 1.0) ? b : pow(b, p);
+        /* pow(b, 1) is b (the exact result is representable and pow errs by
+         * under one ulp): skip the call for the default p */
+        double beta = (b == 0.0 || b == 1.0 || p == 1.0) ? b : pow(b, p);
         c->bp[v] = beta;
         const double *l = c->nL + 3 * (size_t)v, *s = c->nS + 3 * (size_t)v;
         double *o = c->nB + 3 * (size_t)v;
