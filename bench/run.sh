@@ -6,7 +6,9 @@
 # Other knobs: SKIP_BUILD=1 (no make), SHADE=0 (skip the shading section),
 # SHADE=only (only it), RENDER_ONLY=1 (re-print the tables from the last run's
 # raw results), WARM_MS (repeat budget per warm process, default 1500),
-# COLD_RUNS (cold processes per peer and row, default 2), COLD_PAUSE
+# COLD_RUNS (cold processes per peer and row, default 2), WARM_RUNS (warm
+# processes per peer and row, default 2: a process's speed depends on how
+# much of its memory the VM backs with huge pages, so one is not enough), COLD_PAUSE
 # (seconds before each cold process, default 2.5), THP=1 (add the thp table).
 #
 # Every measurement is its own process, so ru_maxrss is that row's peak.
@@ -42,6 +44,7 @@ SHADE=${SHADE:-1}
 LEVELS=${LEVELS:-"1 2 3"}
 WARM_MS=${WARM_MS:-1500}
 COLD_RUNS=${COLD_RUNS:-2}
+WARM_RUNS=${WARM_RUNS:-2}
 COLD_PAUSE=${COLD_PAUSE:-2.5}
 THP=${THP:-0}
 B=$BUILD/bench
@@ -106,11 +109,15 @@ measure_refine() {
                     fi
                 done
                 pf="--prefault-mb $(prefault_mb "$row:")"
-                run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level $pf
-                run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 $pf
-                run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2 $pf
-                run "$row:ours1f" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit direct $pf
-                run "$row:ours1t" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit tables $pf
+                i=0
+                while [ $i -lt "$WARM_RUNS" ]; do
+                    i=$((i + 1))
+                    run "$row:osd" warm "$B/osd_peer" "$mesh" $scheme $level $pf
+                    run "$row:ours1" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 $pf
+                    run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2 $pf
+                    run "$row:ours1f" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit direct $pf
+                    run "$row:ours1t" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit tables $pf
+                done
             done
         done
     done
@@ -137,9 +144,13 @@ measure_shade() {
                 done
             done
             pf="--prefault-mb $(prefault_mb "$row:")"
-            for what in base shade; do
-                for t in 1 2; do
-                    run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t $pf
+            i=0
+            while [ $i -lt "$WARM_RUNS" ]; do
+                i=$((i + 1))
+                for what in base shade; do
+                    for t in 1 2; do
+                        run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t $pf
+                    done
                 done
             done
         done
