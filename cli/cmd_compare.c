@@ -161,6 +161,7 @@ int ss_cmd_compare(int argc, char **argv)
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
     ss_render_cli_apply(&rc, &sc);
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 28)) != SS_EXIT_OK) goto free_all;
     unsigned need = SS_FIELD_NL | ss_cli_field_bit(against);
     for (int f = 0; f < nfields; f++) need |= ss_cli_field_bit(fields[f]);
     sc.opts.fields = need;

@@ -94,24 +94,7 @@ int ss_cmd_shade(int argc, char **argv)
     ss_result r;
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto done;
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto done;
-    /* Refuse jobs far beyond memory before starting: the refiner's own
-     * estimate plus the fields, about 28 doubles per level-L vertex (40 with
-     * --all-fields).  Level-L vertices: Catmull-Clark about one per face,
-     * corners(level 0) * 4^(L-1) faces; Loop about F * 4^L / 2. */
-    ss_refine_options ro = { sc.opts.scheme, sc.opts.boundary, (int)sc.levels, 1, 0 };
-    double corners = (double)mesh.face_start[mesh.num_faces];
-    double final_v = sc.opts.scheme == SS_SCHEME_LOOP ? (double)mesh.num_faces * ldexp(1.0, 2 * (int)sc.levels) / 2
-                     : sc.levels == 0 ? (double)mesh.num_vertices
-                                      : corners * ldexp(1.0, 2 * ((int)sc.levels - 1));
-    double need = (double)ss_refine_estimate_bytes(&mesh, &ro) + final_v * 8.0 * (all_fields ? 40 : 28);
-    unsigned long long budget = ss_cli_physical_memory() / 2;
-    if (budget && need > (double)budget) {
-        status = ss_cli_fail(cmd,
-                             "shading %u faces at %ld levels would need about %.1f MiB, above half the "
-                             "physical memory (%.1f MiB): use fewer --levels",
-                             mesh.num_faces, sc.levels, need / 1048576.0, (double)budget / 1048576.0);
-        goto done;
-    }
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, all_fields ? 40 : 28)) != SS_EXIT_OK) goto done;
     if (all_fields) {
         sc.opts.fields = SS_FIELD_ALL;
         /* Every approach at once: without an explicit --weights-level, A3

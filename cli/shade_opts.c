@@ -270,3 +270,23 @@ void ss_shade_cli_progress_end(void)
     progress_drawn = 0;
     progress_start = -1.0;
 }
+
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex)
+{
+    /* The refiner's own estimate plus the fields, doubles_per_vertex per
+     * level-L vertex.  Level-L vertices: Catmull-Clark about one per face,
+     * corners(level 0) * 4^(L-1) faces; Loop about F * 4^L / 2. */
+    ss_refine_options ro = { c->opts.scheme, c->opts.boundary, (int)c->levels, 1, 1 };
+    double corners = (double)m->face_start[m->num_faces];
+    double final_v = c->opts.scheme == SS_SCHEME_LOOP ? (double)m->num_faces * ldexp(1.0, 2 * (int)c->levels) / 2
+                     : c->levels == 0 ? (double)m->num_vertices
+                                      : corners * ldexp(1.0, 2 * ((int)c->levels - 1));
+    double need = (double)ss_refine_estimate_bytes(m, &ro) + final_v * 8.0 * doubles_per_vertex;
+    unsigned long long budget = ss_cli_physical_memory() / 2;
+    if (budget && need > (double)budget)
+        return ss_cli_fail(cmd,
+                           "shading %u faces at %ld levels would need about %.1f MiB, above half the "
+                           "physical memory (%.1f MiB): use fewer --levels",
+                           m->num_faces, c->levels, need / 1048576.0, (double)budget / 1048576.0);
+    return SS_EXIT_OK;
+}

@@ -69,6 +69,11 @@ int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m);
 
 void ss_shade_cli_free(ss_shade_cli *c);
 
+/* Refuse (message, SS_EXIT_USAGE) a job whose estimate - the refiner's
+ * plus doubles_per_vertex doubles per level-L vertex - exceeds half the
+ * physical memory; else SS_EXIT_OK.  After ss_shade_cli_finish. */
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex);
+
 /* "nL", "nS", "A1".."A4" for a --normals value. */
 const char *ss_shade_cli_normals_name(int normals);
 

@@ -3,6 +3,7 @@
  * output file left behind). */
 #include "check.h"
 #include "cli_run.h"
+#include "shapes.h"
 #include "subshade.h"
 
 #include <unistd.h>
@@ -140,6 +141,36 @@ SS_TEST(bad_input_fails_with_status_2_and_no_output)
     expect_failure("subdivide '%s.missing' -o '%s'", "missing", "a.obj");
 }
 
+/* A 60000-gon: Catmull-Clark's level-0 stencils hold about 2 k^2 entries
+ * (7e9 here), so the estimate must refuse it before any work, under any
+ * budget this machine could grant. */
+SS_TEST(huge_polygon_is_refused_by_the_memory_estimate)
+{
+    const uint32_t k = 60000;
+    ss_mesh m = { 0 };
+    ss_error e;
+    CHECK(ss_mesh_alloc(&m, k, 1, k, &e) == SS_OK, "%s", e.message);
+    for (uint32_t i = 0; i < k; i++) {
+        m.positions[3 * i] = cos(6.283185307179586 * i / k), m.positions[3 * i + 1] = sin(6.283185307179586 * i / k);
+        m.positions[3 * i + 2] = 0, m.face_verts[i] = i;
+    }
+    m.face_start[0] = 0, m.face_start[1] = k;
+    ss_refine_options o = { 0 };
+    o.levels = 1;
+    CHECK(ss_refine_estimate_bytes(&m, &o) > 8e10, "estimate %g", (double)ss_refine_estimate_bytes(&m, &o));
+    const char *dir = cli_tmpdir();
+    char in[512], out[600], args[1400];
+    snprintf(in, sizeof in, "%s/ngon.obj", dir);
+    CHECK(sst_write_obj(&m, in) == 0, "cannot write %s", in);
+    snprintf(out, sizeof out, "%s/ngon1.obj", dir);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 1 --max-memory 16G", in, out);
+    cli_result r;
+    cli_run(&r, args);
+    CHECK(r.status == 2 && strstr(r.err, "memory budget"), "status %d: %s", r.status, r.err);
+    CHECK(access(out, F_OK) != 0, "output left behind");
+    ss_mesh_free(&m);
+}
+
 SS_TEST(level0_limit_needs_quads)
 {
     const char *dir = cli_tmpdir();
@@ -178,6 +209,7 @@ int main(void)
     SS_RUN(obj_numbers_round_trip_the_computed_doubles);
     SS_RUN(ply_output_is_binary_float_with_normals);
     SS_RUN(bad_input_fails_with_status_2_and_no_output);
+    SS_RUN(huge_polygon_is_refused_by_the_memory_estimate);
     SS_RUN(level0_limit_needs_quads);
     SS_RUN(triangulate_lets_loop_refine_polygons);
     SS_TEST_EXIT();

@@ -238,10 +238,85 @@ SS_TEST(faces_only_last_level_gives_the_same_limit_bit_for_bit)
     ss_mesh_free(&q);
 }
 
+/* A bipyramid over an n-ring: apexes 0 (top) and n + 1 (bottom) of valence
+ * n.  At level 1 their rows have 2n + 1 layout entries: more than 65535 for
+ * n > 32767. */
+static void bipyramid(ss_mesh *m, uint32_t n)
+{
+    ss_error e;
+    if (ss_mesh_alloc(m, n + 2, 2 * n, 6 * n, &e) != SS_OK) abort();
+    m->positions[0] = 0, m->positions[1] = 0, m->positions[2] = 1;
+    for (uint32_t i = 0; i < n; i++) {
+        double a = 6.283185307179586 * i / n;
+        m->positions[3 * (i + 1)] = cos(a), m->positions[3 * (i + 1) + 1] = sin(a);
+        m->positions[3 * (i + 1) + 2] = 0.1 * sin(7 * a); /* not symmetric: a generic ring */
+    }
+    double *bottom = m->positions + 3 * (size_t)(n + 1);
+    bottom[0] = 0.05, bottom[1] = 0, bottom[2] = -1;
+    uint32_t c = 0, f = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t a = 1 + i, b = 1 + (i + 1) % n;
+        m->face_start[f++] = c;
+        m->face_verts[c++] = 0, m->face_verts[c++] = a, m->face_verts[c++] = b;
+        m->face_start[f++] = c;
+        m->face_verts[c++] = n + 1, m->face_verts[c++] = b, m->face_verts[c++] = a;
+    }
+    m->face_start[f] = c;
+}
+
+SS_TEST(valence_beyond_65535_layout_entries_matches_the_closed_form)
+{
+    const uint32_t n = 33000;
+    ss_mesh m = { 0 };
+    bipyramid(&m, n);
+    ss_error e = { 0 };
+    ss_warnings w = { 0 };
+    CHECK(ss_mesh_validate(&m, NULL, &w, &e) == SS_OK, "%s", e.message);
+    ss_refine_options o = { 0 };
+    o.levels = 1;
+    o.faces_only_last_level = 1;
+    ss_refiner r;
+    CHECK(ss_refiner_build(&r, &m, &o, &e) == SS_OK, "%s", e.message);
+    double *p = NULL;
+    CHECK(ss_refine_data(&r, 0, 1, m.positions, 3, &p, &e) == SS_OK, "%s", e.message);
+    size_t nv = r.level[1].num_vertices;
+    double *lp = calloc(3 * nv, sizeof(double)), *ln = calloc(3 * nv, sizeof(double));
+    CHECK(ss_limit_evaluate_refined(&r, p, lp, NULL, NULL, ln, NULL, 2, &e) == SS_OK, "%s", e.message);
+    /* Interior valence-n limit position (Halstead et al. 1993):
+     * (n^2 v + 4 sum e_i + sum f_i) / (n (n + 5)), with the edge points of
+     * the apex's edges and the face points of its faces at level 1. */
+    const ss_topology *t0 = &r.level[0];
+    uint32_t V = t0->num_vertices, F = t0->num_faces;
+    for (int which = 0; which < 2; which++) {
+        uint32_t v = which ? n + 1 : 0;
+        double sum_e[3] = { 0, 0, 0 }, sum_f[3] = { 0, 0, 0 };
+        for (uint32_t j = t0->vert_start[v]; j < t0->vert_start[v + 1]; j++) {
+            const double *q = p + 3 * (size_t)(V + F + t0->vert_edges[j]);
+            const double *f = p + 3 * (size_t)(V + t0->vert_faces[j]);
+            for (int d = 0; d < 3; d++) sum_e[d] += q[d], sum_f[d] += f[d];
+        }
+        double err_max = 0;
+        for (int d = 0; d < 3; d++) {
+            double want = ((double)n * n * p[3 * v + d] + 4 * sum_e[d] + sum_f[d]) / ((double)n * (n + 5.0));
+            if (fabs(lp[3 * v + d] - want) > err_max) err_max = fabs(lp[3 * v + d] - want);
+        }
+        CHECK(err_max < 1e-12, "apex %u of valence %u: limit off the closed form by %g", v, n, err_max);
+        const double *nn = ln + 3 * (size_t)v;
+        double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+        CHECK(fabs(len - 1.0) < 1e-12 && nn[2] * (which ? -1 : 1) > 0.99, "apex %u normal %g %g %g", v, nn[0],
+              nn[1], nn[2]);
+    }
+    free(lp), free(ln), free(p);
+    ss_refiner_free(&r);
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+}
+
 int main(void)
 {
     SS_RUN(direct_evaluation_equals_the_tables_bit_for_bit);
     SS_RUN(faces_only_last_level_gives_the_same_limit_bit_for_bit);
+    SS_RUN(valence_beyond_65535_layout_entries_matches_the_closed_form);
     SS_RUN(limit_needs_quads_or_triangles);
     SS_TEST_EXIT();
 }

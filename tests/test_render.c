@@ -680,6 +680,7 @@ SS_TEST(render_and_compare_commands)
         { "--stripes 0", "--stripes" },
         { "--view 10", "--view" },
         { "--wire all", "--wire" },
+        { "--levels 12", "physical memory" }, /* about 35 GB of fields: refused before any work */
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         snprintf(outp, sizeof outp, "%s/bad%zu.png", d, i);
@@ -688,6 +689,10 @@ SS_TEST(render_and_compare_commands)
               r.status, r.err);
         CHECK(access(outp, F_OK) != 0, "'%s' left %s behind", bad[i][0], outp);
     }
+    snprintf(outp, sizeof outp, "%s/huge.png", d);
+    snprintf(args, sizeof args, "compare %s -o %s --levels 12", mesh, outp);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "physical memory"), "compare --levels 12: %d '%s'", r.status,
+          r.err);
     snprintf(args, sizeof args, "render %s -o /nonexistent-dir/a.png --levels 1", mesh);
     CHECK(cli_run(&r, args) == 2 && strstr(r.err, "/nonexistent-dir/a.png"), "unwritable: %d '%s'", r.status, r.err);
     /* demo: the README's main job writes its two files and names them. */

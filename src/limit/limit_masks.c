@@ -24,7 +24,7 @@ static int make_kind(const ss_limit_masks *lm, uint32_t valence, uint8_t fl, ss_
 {
     uint32_t maxk = lm->max_valence, n = 1;
     double *lw[3] = { scratch, scratch + (2 * (size_t)maxk + 1), scratch + 2 * (2 * (size_t)maxk + 1) };
-    uint16_t *kept = malloc((2 * (size_t)maxk + 1) * sizeof *kept);
+    uint32_t *kept = malloc((2 * (size_t)maxk + 1) * sizeof *kept);
     if (!kept) return -1;
     if (fl & SS_VFLAG_UNUSED) { /* stays where it is, no tangents */
         lw[0][0] = 1.0, lw[1][0] = lw[2][0] = 0.0;
@@ -54,7 +54,7 @@ static int make_kind(const ss_limit_masks *lm, uint32_t valence, uint8_t fl, ss_
     for (uint32_t i = 0; i < n; i++)
         if (i == 0 || lw[0][i] != 0.0 || lw[1][i] != 0.0 || lw[2][i] != 0.0) {
             for (int c = 0; c < 3; c++) lw[c][m] = lw[c][i];
-            kept[m++] = (uint16_t)i;
+            kept[m++] = i;
         }
     double *w = malloc(3 * (size_t)m * sizeof *w);
     if (!w) {

@@ -13,7 +13,7 @@
 typedef struct ss_limit_kind {
     int       valid;
     uint32_t  n;        /* entries kept */
-    uint16_t *kept;     /* n layout positions */
+    uint32_t *kept;     /* n layout positions (a valence-k layout has up to 2k + 1) */
     double   *w[3];     /* n weights each: position, tangent u, tangent v */
 } ss_limit_kind;
 

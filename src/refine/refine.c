@@ -54,14 +54,14 @@ static void row_free(row_buf *b)
 
 /* Drop zero weights so rows (and interned runs) stay short; kept (may be
  * NULL) receives the layout position of every entry kept. */
-static uint32_t compact(row_buf *b, uint32_t n, uint16_t *kept)
+static uint32_t compact(row_buf *b, uint32_t n, uint32_t *kept)
 {
     uint32_t m = 0;
     for (uint32_t i = 0; i < n; i++)
         if (b->w[i] != 0.0) {
             b->idx[m] = b->idx[i];
             b->w[m] = b->w[i];
-            if (kept) kept[m] = (uint16_t)i;
+            if (kept) kept[m] = i;
             m++;
         }
     return m;
@@ -85,7 +85,7 @@ static ss_hood vertex_hood(const ss_topology *t, uint32_t v, ss_boundary boundar
 typedef struct cached_row {
     int       valid;
     uint32_t  offset, n;
-    uint16_t *kept;      /* layout positions of the n kept entries */
+    uint32_t *kept;      /* layout positions of the n kept entries (rows can exceed 65535) */
 } cached_row;
 
 typedef struct row_cache {
@@ -429,6 +429,15 @@ uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opt
     ss_refine_options o = opts ? *opts : (ss_refine_options){ 0 };
     double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
     double e = c / 2.0 + 1.0, total = 0.0;
+    /* Catmull-Clark stencils of level 0 spread each face point over its
+     * face's corners, inside the rows of the face's vertices and edges: a
+     * k-gon adds about 2 k^2 entries (index and weight), which dominates for
+     * huge polygons.  Later levels are all quads. */
+    if (o.scheme == SS_SCHEME_CATMARK && o.levels > 0 && m->face_start)
+        for (uint32_t i = 0; i < m->num_faces; i++) {
+            double k = (double)(m->face_start[i + 1] - m->face_start[i]);
+            if (k > 4) total += 2.0 * k * k * 12.0;
+        }
     for (int l = 0;; l++) {
         /* topology: faces, corners (verts + edges), edges (verts + faces), rings, flags;
          * stencils ~ 10 entries per vertex; data: positions in double */
