@@ -11,12 +11,13 @@
 void *ss_alloc_bytes(size_t bytes)
 {
     if (bytes < SS_HUGE_PAGE) return malloc(bytes ? bytes : 1);
-    if (bytes > SIZE_MAX - SS_HUGE_PAGE) return NULL;
-    size_t rounded = (bytes + SS_HUGE_PAGE - 1) & ~(SS_HUGE_PAGE - 1);
     void *p = NULL;
-    if (posix_memalign(&p, SS_HUGE_PAGE, rounded) != 0) return NULL;
+    if (posix_memalign(&p, SS_HUGE_PAGE, bytes) != 0) return NULL;
 #ifdef MADV_HUGEPAGE
-    madvise(p, rounded, MADV_HUGEPAGE); /* advice only: failure changes nothing */
+    /* Only the whole huge pages inside the block: advising a partial last
+     * one would make the kernel back (and count) all 2 MiB of it, up to
+     * 2 MiB of resident memory wasted per array. */
+    madvise(p, bytes & ~(SS_HUGE_PAGE - 1), MADV_HUGEPAGE); /* advice only: failure changes nothing */
 #endif
     return p;
 }
