@@ -119,6 +119,8 @@ SS_TEST(limit_needs_quads_or_triangles)
 /* One shape, scheme, boundary rule and level: the faces-only last level has
  * the full level's faces and flags, and its limit (from the parent's rings)
  * is bit-identical to the direct evaluation on the full level. */
+static size_t generated; /* runs whose last step kept no index array */
+
 static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme scheme, ss_boundary boundary, int levels)
 {
     ss_refine_options o = { 0 };
@@ -139,8 +141,26 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     bad |= memcmp(a->vert_flags, b->vert_flags, a->num_vertices) != 0;
     CHECK(!bad, "%s %s %s level %d: faces or flags differ", name, ss_scheme_name(scheme), ss_boundary_name(boundary),
           levels);
-    double *p = NULL;
+    double *p = NULL, *pl = NULL;
     ss_refine_data(&full, 0, levels, m->positions, 3, &p, &e);
+    /* the step into the faces-only level may keep no index array (rows
+     * generated from the parent): the same rows, the same refined data */
+    const ss_stencils *sf = &full.stencils[levels - 1], *sl = &lite.stencils[levels - 1];
+    int rows_same = sf->num_rows == sl->num_rows &&
+                    memcmp(sf->row_start, sl->row_start, (sf->num_rows + 1) * sizeof(uint32_t)) == 0;
+    uint32_t scratch[SS_STENCILS_ROW_SCRATCH];
+    for (uint32_t r = 0; rows_same && r < sf->num_rows; r++)
+        rows_same = memcmp(ss_stencils_row(sf, r, NULL), ss_stencils_row(sl, r, scratch),
+                           (sf->row_start[r + 1] - sf->row_start[r]) * sizeof(uint32_t)) == 0;
+    CHECK(rows_same, "%s %s %s level %d: generated stencil rows differ", name, ss_scheme_name(scheme),
+          ss_boundary_name(boundary), levels);
+    CHECK(ss_refine_data(&lite, 0, levels, m->positions, 3, &pl, &e) == SS_OK &&
+              memcmp(p, pl, 3 * (size_t)a->num_vertices * sizeof(double)) == 0,
+          "%s %s %s level %d: refined data differs", name, ss_scheme_name(scheme), ss_boundary_name(boundary),
+          levels);
+    bad |= !rows_same;
+    generated += sl->gen != NULL && sl->index == NULL;
+    free(pl);
     size_t n3 = 3 * (size_t)a->num_vertices;
     double *x[4], *y[4];
     for (int i = 0; i < 4; i++) x[i] = calloc(n3 + 1, sizeof(double)), y[i] = calloc(n3 + 1, sizeof(double));
@@ -220,9 +240,10 @@ SS_TEST(faces_only_last_level_gives_the_same_limit_bit_for_bit)
         }
         ss_mesh_free(&m);
     }
-    CHECK(runs > 600 && ok == runs, "%zu of %zu runs matched", ok, runs);
-    printf("  faces-only last level: %zu of %zu runs (shape x scheme x boundary x level 1-3) bit-identical\n", ok,
-           runs);
+    CHECK(runs > 600 && ok == runs && generated > 300, "%zu of %zu runs matched (%zu with generated rows)", ok,
+          runs, generated);
+    printf("  faces-only last level: %zu of %zu runs (shape x scheme x boundary x level 1-3) bit-identical, "
+           "%zu with generated stencil rows\n", ok, runs, generated);
     /* level 0 (no parent): the call falls back to the direct evaluation */
     ss_mesh q = { 0 };
     grid(&q, 3, 0);

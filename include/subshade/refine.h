@@ -32,18 +32,32 @@ extern "C" {
  *   dst[r] = sum_{j in [row_start[r], row_start[r+1])} weights[row_weights[r] + j - row_start[r]] * src[index[j]]
  * Rows with bit-identical weight runs share one run in weights[] (weights are
  * interned), so a regular mesh stores a handful of distinct runs. */
+typedef struct ss_stencil_gen ss_stencil_gen; /* opaque: rows generated on demand */
 typedef struct ss_stencils {
     uint32_t  num_rows;
     uint32_t  num_src;      /* number of source vertices rows refer to */
     uint32_t *row_start;    /* num_rows + 1 */
-    uint32_t *index;        /* row_start[num_rows] source indices */
+    uint32_t *index;        /* row_start[num_rows] source indices; NULL when gen is set */
     uint32_t *row_weights;  /* num_rows: offset of the row's run in weights */
     double   *weights;      /* num_weights interned weights */
     uint32_t  num_weights;
     int       shares_rows;  /* 1: row_start and index belong to another table (not freed) */
+    ss_stencil_gen *gen;    /* non-NULL for the step into a faces-only last level
+                               (faces_only_last_level): no index array is kept, each
+                               row's indices are generated from the parent level when
+                               needed; read rows through ss_stencils_row */
 } ss_stencils;
 
 void ss_stencils_free(ss_stencils *s);
+
+/* Source indices of row r (row_start[r + 1] - row_start[r] of them): a
+ * pointer into s->index, or for a generated table (s->gen) the row written
+ * to scratch (or a pointer into the parent's faces).  scratch must hold
+ * SS_STENCILS_ROW_SCRATCH entries; it may be NULL for a stored table.
+ * Generated tables have rows of at most that many entries (they are only
+ * made where every vertex has valence 32 or less). */
+#define SS_STENCILS_ROW_SCRATCH 72
+const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch);
 
 /* Apply s to width doubles per vertex.  src points at the first component
  * of source vertex 0, with src_stride doubles between vertices (>= width);

@@ -4,6 +4,7 @@
 #include "subshade/refine.h"
 #include "refine/child_topology.h"
 #include "refine/stencil_builder.h"
+#include "refine/stencil_gen.h"
 #include "rules/rules.h"
 #include "core/alloc.h"
 #include "core/parallel.h"
@@ -106,6 +107,23 @@ static void cache_free(row_cache *c)
     free(c->rows);
 }
 
+/* The layout of v's vertex point row (see vertex_row) into idx (room for
+ * 1 + k + the corners of v's faces beyond 3 each); returns its length. */
+static uint32_t vertex_row_index(const ss_topology *t, uint32_t v, ss_scheme scheme, const ss_hood *h, uint32_t *idx)
+{
+    uint32_t rs = t->vert_start[v], k = (uint32_t)h->num_edges, nfc = (uint32_t)h->num_faces;
+    idx[0] = v;
+    for (uint32_t i = 0; i < k; i++) idx[1 + i] = ss_edge_other(t, t->vert_edges[rs + i], v);
+    uint32_t n = 1 + k;
+    if (scheme == SS_SCHEME_CATMARK)
+        for (uint32_t i = 0; i < nfc; i++) {
+            uint32_t f = t->vert_faces[rs + i];
+            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, c = t->vert_in_face[rs + i];
+            for (uint32_t j = 2; j + 1 < kf; j++) idx[n++] = t->face_verts[fs + (c + j) % kf];
+        }
+    return n;
+}
+
 /* Vertex point row in parent vertices.  Layout: v, the far ends of the ring
  * edges, then the remaining corners of each ring face (for quads: the
  * opposite corner); a face's weight (on its centroid) is spread over its
@@ -122,15 +140,7 @@ static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_bou
             extra += t->face_start[f + 1] - t->face_start[f] - 3;
         }
     if (row_reserve(b, 1 + k + extra, k)) return -1;
-    b->idx[0] = v;
-    for (uint32_t i = 0; i < k; i++) b->idx[1 + i] = ss_edge_other(t, t->vert_edges[rs + i], v);
-    uint32_t n = 1 + k;
-    if (scheme == SS_SCHEME_CATMARK)
-        for (uint32_t i = 0; i < nfc; i++) {
-            uint32_t f = t->vert_faces[rs + i];
-            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, c = t->vert_in_face[rs + i];
-            for (uint32_t j = 2; j + 1 < kf; j++) b->idx[n++] = t->face_verts[fs + (c + j) % kf];
-        }
+    uint32_t n = vertex_row_index(t, v, scheme, &h, b->idx);
     *n_out = n;
     if (!want_weights) return 0;
     ss_mask m = { 0, b->ew, b->fw, 0, 0 };
@@ -150,6 +160,22 @@ static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_bou
     return 0;
 }
 
+/* The layout of edge e's row (see edge_row) into idx; returns its length. */
+static uint32_t edge_row_index(const ss_topology *t, const uint32_t *ec, uint32_t e, uint32_t *idx)
+{
+    int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+    idx[0] = t->edge_verts[2 * e];
+    idx[1] = t->edge_verts[2 * e + 1];
+    uint32_t n = 2;
+    if (!bnd)
+        for (uint32_t s = 0; s < 2; s++) {
+            uint32_t f = t->edge_faces[2 * e + s];
+            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, ci = ec[2 * e + s] - fs;
+            for (uint32_t j = 2; j < kf; j++) idx[n++] = t->face_verts[fs + (ci + j) % kf];
+        }
+    return n;
+}
+
 /* Edge point row.  Layout: the two ends, then the other corners of the face
  * on side 0 and on side 1 (Loop: the single opposite corner). */
 static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc, row_buf *b, uint32_t *n_out)
@@ -165,15 +191,12 @@ static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc
     double vw[2], fw[2];
     if (cc) ss_catmark_edge_mask(bnd, vw, fw);
     else ss_loop_edge_mask(bnd, vw, fw);
-    b->idx[0] = t->edge_verts[2 * e];
-    b->idx[1] = t->edge_verts[2 * e + 1];
+    uint32_t n = edge_row_index(t, ec, e, b->idx);
     b->w[0] = vw[0];
     b->w[1] = vw[1];
-    uint32_t n = 2;
     if (!bnd)
-        for (uint32_t s = 0; s < 2; s++) {
-            uint32_t f = t->edge_faces[2 * e + s];
-            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, ci = ec[2 * e + s] - fs;
+        for (uint32_t s = 0, o = 2; s < 2; s++) {
+            uint32_t f = t->edge_faces[2 * e + s], kf = t->face_start[f + 1] - t->face_start[f];
             /* Catmull-Clark: the centroid's weight spread over the face's corners;
              * Loop: the corner opposite the edge */
             double share = cc ? fw[s] / (double)kf : fw[s];
@@ -181,10 +204,7 @@ static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc
                 b->w[0] += share;
                 b->w[1] += share;
             }
-            for (uint32_t j = 2; j < kf; j++) {
-                b->idx[n] = t->face_verts[fs + (ci + j) % kf];
-                b->w[n++] = share;
-            }
+            for (uint32_t j = 2; j < kf; j++) b->w[o++] = share;
         }
     *n_out = n;
     return 0;
@@ -272,8 +292,53 @@ static void fill_edge_rows(void *ctx, uint32_t begin, uint32_t end)
     row_free(&b);
 }
 
+/* Rows generated on demand instead of stored (a faces-only last level):
+ * what pass 2 of stencils_fixed would write, one row at a time. */
+struct ss_stencil_gen {
+    const ss_topology *t;   /* parent level (owned by the refiner) */
+    uint32_t *ec;           /* its edge corners (owned) */
+    ss_scheme scheme;
+    ss_boundary boundary;
+    row_cache vcache, ecache;
+    uint32_t edge_row0;
+};
+
+const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t *scratch)
+{
+    const ss_topology *t = g->t;
+    uint32_t nv = t->num_vertices, lay[SS_STENCILS_ROW_SCRATCH]; /* full layouts fit: valence <= 32 */
+    const cached_row *cr;
+    if (r < nv) {
+        if (t->vert_flags[r] & SS_VFLAG_UNUSED) {
+            scratch[0] = r;
+            return scratch;
+        }
+        ss_hood h = vertex_hood(t, r, g->boundary);
+        vertex_row_index(t, r, g->scheme, &h, lay);
+        cr = &g->vcache.rows[vertex_key(t, r, g->boundary)];
+    } else if (r < g->edge_row0) { /* Catmull-Clark face point: the quad's corners */
+        return t->face_verts + t->face_start[r - nv];
+    } else {
+        uint32_t e = r - g->edge_row0;
+        edge_row_index(t, g->ec, e, lay);
+        cr = &g->ecache.rows[g->ec[2 * e] == SS_NONE || g->ec[2 * e + 1] == SS_NONE];
+    }
+    for (uint32_t i = 0; i < cr->n; i++) scratch[i] = lay[cr->kept[i]];
+    return scratch;
+}
+
+void ss_stencil_gen_free(ss_stencil_gen *g)
+{
+    if (!g) return;
+    free(g->ec);
+    cache_free(&g->vcache);
+    cache_free(&g->ecache);
+    free(g);
+}
+
 static ss_result stencils_fixed(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_boundary boundary,
-                                uint32_t maxk, int threads, ss_stencil_builder *sb, ss_error *err)
+                                uint32_t maxk, int threads, ss_stencil_builder *sb, ss_stencil_gen *gen,
+                                ss_error *err)
 {
     uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
     int cc = scheme == SS_SCHEME_CATMARK;
@@ -323,6 +388,11 @@ static ss_result stencils_fixed(const ss_topology *t, const uint32_t *ec, ss_sch
     }
     if (r == SS_OK) r = ss_sb_layout(sb, err);
     if (r != SS_OK) goto done;
+    if (gen) { /* no stored indices: the caches move to the generator */
+        gen->vcache = vcache, gen->ecache = ecache, gen->edge_row0 = edge_row0;
+        vcache = (row_cache){ 0 }, ecache = (row_cache){ 0 };
+        goto done;
+    }
     /* pass 2: indices, in parallel */
     fill_ctx c = { t, ec, scheme, boundary, &vcache, &ecache, sb->s, edge_row0, row_cap, 0 };
     ss_parallel_for(nv, threads, 8192, fill_vertex_rows, &c);
@@ -395,12 +465,32 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
     ss_edge_corners(t, ec);
     ss_stencil_builder sb;
     size_t hint = (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne);
-    ss_result r = ss_sb_init(&sb, st, (uint32_t)cnv, nv, (cc ? t->all_quads : t->all_triangles) ? 1 : hint, err);
+    int fixed = cc ? t->all_quads : t->all_triangles;
+    /* The last step into a faces-only level keeps no index array: its rows
+     * are generated from this level when applied (about 25 bytes per child
+     * face less). */
+    ss_stencil_gen *gen = NULL;
+    if (faces_only && fixed && maxk <= SS_STENCIL_GEN_MAX_VALENCE && !(gen = calloc(1, sizeof *gen))) {
+        free(ec);
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
+    }
+    ss_result r = gen ? ss_sb_init_weights_only(&sb, st, (uint32_t)cnv, nv, err)
+                      : ss_sb_init(&sb, st, (uint32_t)cnv, nv, fixed ? 1 : hint, err);
     if (r == SS_OK) {
-        if (cc ? t->all_quads : t->all_triangles) r = stencils_fixed(t, ec, o->scheme, o->boundary, maxk, o->threads, &sb, err);
+        if (fixed) r = stencils_fixed(t, ec, o->scheme, o->boundary, maxk, o->threads, &sb, gen, err);
         else r = stencils_generic(t, ec, o->scheme, o->boundary, &sb, err);
         if (r == SS_OK) ss_sb_finish(&sb);
         else ss_sb_abort(&sb);
+    }
+    int ec_owned = 0; /* ec belongs to the generator (freed with st) */
+    if (gen && r == SS_OK) {
+        free(st->index);
+        st->index = NULL;
+        gen->t = t, gen->ec = ec, gen->scheme = o->scheme, gen->boundary = o->boundary;
+        st->gen = gen;
+        ec_owned = 1;
+    } else if (gen) {
+        ss_stencil_gen_free(gen);
     }
     if (r == SS_OK) {
         if (faces_only) r = ss_child_faces_only(t, ec, o->scheme, child, o->threads, err);
@@ -408,7 +498,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
                     : ss_child_topology_loop(t, ec, child, o->threads, err);
         if (r != SS_OK) ss_stencils_free(st);
     }
-    free(ec);
+    if (!ec_owned) free(ec);
     return r;
 }
 
@@ -442,9 +532,10 @@ uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opt
         /* topology: faces, corners (verts + edges), edges (verts + faces), rings, flags;
          * stencils ~ 10 entries per vertex; data: positions in double */
         double rings = c + v;
-        if (l == o.levels && l > 0 && o.faces_only_last_level) total += 4 * (f + 1) + 4 * c + v;
+        int lite = l == o.levels && l > 0 && o.faces_only_last_level; /* faces only, rows generated */
+        if (lite) total += 4 * (f + 1) + 4 * c + v;
         else total += 4 * (f + 1) + 8 * c + 16 * e + 4 * (v + 1) + 10 * rings + v;
-        total += 8 * v + 4 * 10 * v + 24 * v;
+        total += 8 * v + (lite ? 0 : 4 * 10 * v) + 24 * v;
         if (l == o.levels) break;
         double nv, nf, nc, ne;
         if (o.scheme == SS_SCHEME_LOOP) {

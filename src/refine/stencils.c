@@ -3,6 +3,7 @@
 #include "subshade/refine.h"
 
 #include "core/parallel.h"
+#include "refine/stencil_gen.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -16,8 +17,15 @@ void ss_stencils_free(ss_stencils *s)
     }
     free(s->row_weights);
     free(s->weights);
+    ss_stencil_gen_free(s->gen);
     memset(s, 0, sizeof *s);
 }
+
+const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch)
+{
+    return s->gen ? ss_stencil_gen_row(s->gen, r, scratch) : s->index + s->row_start[r];
+}
+
 
 typedef struct apply_job {
     const ss_stencils *s;
@@ -27,18 +35,19 @@ typedef struct apply_job {
     uint32_t row_begin, row_end;
 } apply_job;
 
-static void apply_rows(const apply_job *j)
+static void apply_rows(const apply_job *j, uint32_t *scratch)
 {
     const ss_stencils *s = j->s;
-    const uint32_t *rs = s->row_start, *ix = s->index, *rw = s->row_weights;
+    const uint32_t *rs = s->row_start, *rw = s->row_weights;
     const double *wt = s->weights;
     size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
     if (width == 3) { /* positions and normals: the common case, kept in registers */
         for (uint32_t r = j->row_begin; r < j->row_end; r++) {
             const double *w = wt + rw[r];
+            const uint32_t *ix = ss_stencils_row(s, r, scratch);
             double x = 0, y = 0, z = 0;
-            for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) {
-                const double *p = j->src + (size_t)ix[e] * ss;
+            for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
+                const double *p = j->src + (size_t)ix[i] * ss;
                 x += w[i] * p[0];
                 y += w[i] * p[1];
                 z += w[i] * p[2];
@@ -53,18 +62,20 @@ static void apply_rows(const apply_job *j)
     if (width == 1) { /* blend weights and exponents */
         for (uint32_t r = j->row_begin; r < j->row_end; r++) {
             const double *w = wt + rw[r];
+            const uint32_t *ix = ss_stencils_row(s, r, scratch);
             double x = 0;
-            for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) x += w[i] * j->src[(size_t)ix[e] * ss];
+            for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) x += w[i] * j->src[(size_t)ix[i] * ss];
             j->dst[(size_t)r * ds] = x;
         }
         return;
     }
     for (uint32_t r = j->row_begin; r < j->row_end; r++) {
         const double *w = wt + rw[r];
+        const uint32_t *ix = ss_stencils_row(s, r, scratch);
         double *d = j->dst + (size_t)r * ds;
         for (size_t c = 0; c < width; c++) d[c] = 0.0;
-        for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) {
-            const double *p = j->src + (size_t)ix[e] * ss;
+        for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
+            const double *p = j->src + (size_t)ix[i] * ss;
             for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
         }
     }
@@ -75,7 +86,8 @@ static void apply_range(void *ctx, uint32_t begin, uint32_t end)
     apply_job j = *(const apply_job *)ctx;
     j.row_begin = begin;
     j.row_end = end;
-    apply_rows(&j);
+    uint32_t scratch[SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
+    apply_rows(&j, scratch);
 }
 
 void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride, double *dst,

@@ -40,22 +40,23 @@ static void add_log(const double *q, const double *x, double w, double *acc)
 }
 
 /* The spherical mean of row r's normals (3 doubles every `width`). */
-static void spherical_row(const ss_stencils *s, uint32_t r, const double *src, size_t width, double *out)
+static void spherical_row(const ss_stencils *s, uint32_t r, const uint32_t *ix, const double *src, size_t width,
+                          double *out)
 {
-    uint32_t b = s->row_start[r], e = s->row_start[r + 1];
+    uint32_t n = s->row_start[r + 1] - s->row_start[r];
     const double *w = s->weights + s->row_weights[r];
     double q[3] = { 0, 0, 0 };
-    for (uint32_t j = b; j < e; j++) {
-        const double *x = src + width * s->index[j];
-        q[0] += w[j - b] * x[0], q[1] += w[j - b] * x[1], q[2] += w[j - b] * x[2];
+    for (uint32_t j = 0; j < n; j++) {
+        const double *x = src + width * ix[j];
+        q[0] += w[j] * x[0], q[1] += w[j] * x[1], q[2] += w[j] * x[2];
     }
     if (ss_shade_normalize3(q)) {
         for (int it = 0; it < SS_SPHERICAL_MAX_ITER; it++) {
             double u[3] = { 0, 0, 0 };
-            for (uint32_t j = b; j < e; j++) {
-                const double *x = src + width * s->index[j];
+            for (uint32_t j = 0; j < n; j++) {
+                const double *x = src + width * ix[j];
                 if (x[0] == 0.0 && x[1] == 0.0 && x[2] == 0.0) continue; /* degenerate input */
-                add_log(q, x, w[j - b], u);
+                add_log(q, x, w[j], u);
             }
             /* Remove the rounding component along q: u lives in q's tangent plane. */
             double uq = u[0] * q[0] + u[1] * q[1] + u[2] * q[2];
@@ -82,17 +83,19 @@ static void spherical_row(const ss_stencils *s, uint32_t r, const double *src, s
 static inline void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {
     const ss_stencils *s = c->s;
-    const uint32_t *rs = s->row_start, *ix = s->index, *rw = s->row_weights;
+    const uint32_t *rs = s->row_start, *rw = s->row_weights;
     double acc[SS_SHADE_MAX_BUNDLE];
+    uint32_t scratch[SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
     for (uint32_t r = begin; r < end; r++) {
         const double *w = s->weights + rw[r];
+        const uint32_t *ix = ss_stencils_row(s, r, scratch);
         for (size_t k = 0; k < W; k++) acc[k] = 0.0;
-        for (uint32_t e = rs[r], n = rs[r + 1], i = 0; e < n; e++, i++) {
-            const double *p = c->src + W * ix[e];
+        for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
+            const double *p = c->src + W * ix[i];
             for (size_t k = 0; k < W; k++) acc[k] += w[i] * p[k];
         }
         if (c->average == SS_AVERAGE_SPHERICAL) {
-            spherical_row(s, r, c->src, W, acc);
+            spherical_row(s, r, ix, c->src, W, acc);
         } else {
             /* One division per row: this is the hot loop of the pipeline. */
             double len = sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]);

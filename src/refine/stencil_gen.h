@@ -1,0 +1,16 @@
+/* src/refine/stencil_gen.h - stencil rows generated on demand from the
+ * parent level instead of stored (the step into a faces-only last level;
+ * see ss_stencils.gen in subshade/refine.h). */
+#ifndef SS_STENCIL_GEN_H
+#define SS_STENCIL_GEN_H
+#include "subshade/refine.h"
+
+/* Largest valence for which rows are generated: rows stay within
+ * SS_STENCILS_ROW_SCRATCH entries (1 + 2 k for a vertex point). */
+#define SS_STENCIL_GEN_MAX_VALENCE 32
+/* Source indices of row r (its length is the table's row_start[r + 1] -
+ * row_start[r]): written to scratch (SS_STENCILS_ROW_SCRATCH entries), or
+ * pointing into the parent's faces. */
+const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t *scratch);
+void ss_stencil_gen_free(ss_stencil_gen *g);
+#endif
