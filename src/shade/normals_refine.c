@@ -25,6 +25,8 @@ typedef struct apply_ctx {
     double *dst_s[SS_SHADE_MAX_BUNDLE - 3];
     size_t width;               /* doubles per vertex: 3 normal components, then scalars */
     ss_shade_average average;
+    const double *psrc;         /* optional: positions (3 per vertex) through the same rows ... */
+    double *pdst;               /* ... into pdst, as ss_stencils_apply would */
 } apply_ctx;
 
 /* log_q(x) for unit q and x, added to acc with weight w. */
@@ -89,6 +91,17 @@ static inline void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end,
     for (uint32_t r = begin; r < end; r++) {
         const double *w = s->weights + rw[r];
         const uint32_t *ix = ss_stencils_row(s, r, scratch);
+        if (c->psrc) { /* the same operations, in the same order, as ss_stencils_apply's width 3 */
+            double x = 0, y = 0, z = 0;
+            for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
+                const double *q = c->psrc + 3 * (size_t)ix[i];
+                x += w[i] * q[0];
+                y += w[i] * q[1];
+                z += w[i] * q[2];
+            }
+            double *d = c->pdst + 3 * (size_t)r;
+            d[0] = x, d[1] = y, d[2] = z;
+        }
         for (size_t k = 0; k < W; k++) acc[k] = 0.0;
         for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
             const double *p = c->src + W * ix[i];
@@ -156,7 +169,14 @@ static void bundle_range(void *vctx, uint32_t begin, uint32_t end)
 void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
                            ss_shade_average average, int threads)
 {
-    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average };
+    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, NULL, NULL };
+    ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
+}
+
+void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
+                                         ss_shade_average average, const double *psrc, double *pdst, int threads)
+{
+    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, psrc, pdst };
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }
 
@@ -164,7 +184,7 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
                                  double *normals, double *const *scalars,
                                  ss_shade_average average, int threads)
 {
-    apply_ctx c = { s, src, NULL, normals, { NULL }, width, average };
+    apply_ctx c = { s, src, NULL, normals, { NULL }, width, average, NULL, NULL };
     for (size_t k = 3; k < width; k++) c.dst_s[k - 3] = scalars[k - 3];
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }

@@ -93,13 +93,16 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
             }
         }
         if (l == L) break;
-        ss_stencils_apply(&run->r.stencils[l], pcur, 3, pnext, 3, 3, threads);
+        if (need_ns && l >= K) { /* positions and the bundle in one pass over the rows */
+            ss_shade_apply_bundle_and_positions(&run->r.stencils[l], ncur, nnext, W, run->o.average, pcur, pnext,
+                                                threads);
+            double *t = ncur;
+            ncur = nnext, nnext = t;
+        } else {
+            ss_stencils_apply(&run->r.stencils[l], pcur, 3, pnext, 3, 3, threads);
+        }
         double *t = pcur;
         pcur = pnext, pnext = t;
-        if (need_ns && l >= K) {
-            ss_shade_apply_bundle(&run->r.stencils[l], ncur, nnext, W, run->o.average, threads);
-            t = ncur, ncur = nnext, nnext = t;
-        }
         progress(run, "refine", ++*step, steps);
     }
     uint32_t degenerate = 0;

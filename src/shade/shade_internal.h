@@ -45,6 +45,10 @@ uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, do
 #define SS_SHADE_MAX_BUNDLE 8
 void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
                            ss_shade_average average, int threads);
+/* ss_shade_apply_bundle, and in the same pass over the rows positions
+ * (3 per vertex) from psrc into pdst, bit for bit as ss_stencils_apply. */
+void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
+                                         ss_shade_average average, const double *psrc, double *pdst, int threads);
 /* The same, writing the normals (3 per row) and each scalar component k
  * (scalars[k - 3], one per row) to separate arrays. */
 void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t width,
