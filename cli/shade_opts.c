@@ -276,7 +276,7 @@ int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_m
     /* The refiner's own estimate plus the fields, doubles_per_vertex per
      * level-L vertex.  Level-L vertices: Catmull-Clark about one per face,
      * corners(level 0) * 4^(L-1) faces; Loop about F * 4^L / 2. */
-    ss_refine_options ro = { c->opts.scheme, c->opts.boundary, (int)c->levels, 1, 1 };
+    ss_refine_options ro = { c->opts.scheme, c->opts.boundary, (int)c->levels, 1, 1, 1 };
     double corners = (double)m->face_start[m->num_faces];
     double final_v = c->opts.scheme == SS_SCHEME_LOOP ? (double)m->num_faces * ldexp(1.0, 2 * (int)c->levels) / 2
                      : c->levels == 0 ? (double)m->num_vertices

@@ -81,6 +81,11 @@ typedef struct ss_refine_options {
                                           mesh and, with ss_limit_evaluate_refined, its
                                           limit; not for functions that walk rings (limit
                                           stencils, ss_limit_evaluate_direct, shading). */
+    int         keep_last_stencils;    /* default 0: with faces_only_last_level the step into the
+                                          last level stores no indices (rows are rebuilt from
+                                          the parent when applied: less memory, a little more
+                                          time per application).  1: store them, for data
+                                          applied many times. */
 } ss_refine_options;
 
 /* All levels: level[0] is the control mesh's topology; stencils[l] maps level

@@ -470,7 +470,8 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
      * are generated from this level when applied (about 25 bytes per child
      * face less). */
     ss_stencil_gen *gen = NULL;
-    if (faces_only && fixed && maxk <= SS_STENCIL_GEN_MAX_VALENCE && !(gen = calloc(1, sizeof *gen))) {
+    if (faces_only && fixed && !o->keep_last_stencils && maxk <= SS_STENCIL_GEN_MAX_VALENCE &&
+        !(gen = calloc(1, sizeof *gen))) {
         free(ec);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
     }
@@ -532,10 +533,10 @@ uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opt
         /* topology: faces, corners (verts + edges), edges (verts + faces), rings, flags;
          * stencils ~ 10 entries per vertex; data: positions in double */
         double rings = c + v;
-        int lite = l == o.levels && l > 0 && o.faces_only_last_level; /* faces only, rows generated */
+        int lite = l == o.levels && l > 0 && o.faces_only_last_level; /* faces only */
         if (lite) total += 4 * (f + 1) + 4 * c + v;
         else total += 4 * (f + 1) + 8 * c + 16 * e + 4 * (v + 1) + 10 * rings + v;
-        total += 8 * v + (lite ? 0 : 4 * 10 * v) + 24 * v;
+        total += 8 * v + (lite && !o.keep_last_stencils ? 0 : 4 * 10 * v) + 24 * v; /* rows generated */
         if (l == o.levels) break;
         double nv, nf, nc, ne;
         if (o.scheme == SS_SCHEME_LOOP) {

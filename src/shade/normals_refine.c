@@ -76,13 +76,35 @@ static void spherical_row(const ss_stencils *s, uint32_t r, const uint32_t *ix, 
     out[0] = q[0], out[1] = q[1], out[2] = q[2];
 }
 
+/* Row r of the positions carried along (apply_ctx.psrc): the same
+ * operations, in the same order, as ss_stencils_apply's width 3.  Kept out
+ * of bundle_rows so that it stays small enough to be inlined per width. */
+static void positions_row(const apply_ctx *c, uint32_t r, const uint32_t *ix, uint32_t n, const double *w)
+{
+    double x = 0, y = 0, z = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *q = c->psrc + 3 * (size_t)ix[i];
+        x += w[i] * q[0];
+        y += w[i] * q[1];
+        z += w[i] * q[2];
+    }
+    double *d = c->pdst + 3 * (size_t)r;
+    d[0] = x, d[1] = y, d[2] = z;
+}
+
 /* Rows [begin, end) of a bundle: each row's affine combination of all
  * `W` components, the first three then normalised (linear) or replaced by
  * their spherical mean.  W is a compile-time constant in the callers below so
  * the accumulators stay in registers.  Output: W-wide rows at dst, or (dst
  * NULL) split into the normal (3 per row at dst_n) and the scalars
  * (dst_s[k - 3][row]). */
-static inline void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
+#if defined(__GNUC__)
+#define SS_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define SS_ALWAYS_INLINE inline
+#endif
+/* Inlined into each case of bundle_range, so that W is a constant there. */
+static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {
     const ss_stencils *s = c->s;
     const uint32_t *rs = s->row_start, *rw = s->row_weights;
@@ -91,17 +113,7 @@ static inline void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end,
     for (uint32_t r = begin; r < end; r++) {
         const double *w = s->weights + rw[r];
         const uint32_t *ix = ss_stencils_row(s, r, scratch);
-        if (c->psrc) { /* the same operations, in the same order, as ss_stencils_apply's width 3 */
-            double x = 0, y = 0, z = 0;
-            for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
-                const double *q = c->psrc + 3 * (size_t)ix[i];
-                x += w[i] * q[0];
-                y += w[i] * q[1];
-                z += w[i] * q[2];
-            }
-            double *d = c->pdst + 3 * (size_t)r;
-            d[0] = x, d[1] = y, d[2] = z;
-        }
+        if (c->psrc) positions_row(c, r, ix, rs[r + 1] - rs[r], w);
         for (size_t k = 0; k < W; k++) acc[k] = 0.0;
         for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
             const double *p = c->src + W * ix[i];

@@ -256,7 +256,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     /* Level L needs its rings only for area normals taken there (K_n = L);
      * weights read faces and flags, and the limit tables come off level
      * L - 1 (ss_limit_stencils_build_refined): so keep only L's faces. */
-    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, o->normals_level < run->L };
+    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, o->normals_level < run->L, 1 };
     ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
     if (res != SS_OK) return res;
     const ss_topology *top = &run->r.level[run->L];

@@ -74,7 +74,7 @@ static int a3_lowest_level(ss_shade_run *run, ss_error *err)
     int k = lowest_separated(&run->r, run->o.scheme, 0, run->L);
     if (k >= 0 || run->L >= SS_MAX_LEVEL) return k;
     ss_refiner extra = { 0 };
-    ss_refine_options ro = { run->o.scheme, run->o.boundary, run->L + 2, run->o.threads, 0 };
+    ss_refine_options ro = { run->o.scheme, run->o.boundary, run->L + 2, run->o.threads, 0, 0 };
     if (ro.levels > SS_MAX_LEVEL) ro.levels = SS_MAX_LEVEL;
     ss_result res = ss_refiner_build(&extra, run->mesh, &ro, err);
     if (res == SS_OK) k = lowest_separated(&extra, run->o.scheme, run->L + 1, ro.levels);
