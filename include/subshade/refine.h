@@ -79,8 +79,10 @@ typedef struct ss_refine_options {
                                           quarter of the memory; its edge and ring arrays
                                           are NULL and num_edges is 0.  Enough to write the
                                           mesh and, with ss_limit_evaluate_refined, its
-                                          limit; not for functions that walk rings (limit
-                                          stencils, ss_limit_evaluate_direct, shading). */
+                                          limit (and ss_limit_stencils_build_refined); not
+                                          for functions that walk that level's rings
+                                          (ss_limit_stencils_build, ss_limit_evaluate_direct
+                                          refuse it by name). */
     int         keep_last_stencils;    /* default 0: with faces_only_last_level the step into the
                                           last level stores no indices (rows are rebuilt from
                                           the parent when applied: less memory, a little more
