@@ -35,15 +35,6 @@ typedef struct parent_job {
     int failed;
 } parent_job;
 
-static uint32_t next_corner(const ss_topology *t, uint32_t f, uint32_t c)
-{
-    return c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
-}
-static uint32_t prev_corner(const ss_topology *t, uint32_t f, uint32_t c)
-{
-    return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
-}
-
 /* The full layout of child vertex cv of a Catmull-Clark refinement of t in
  * lay; returns its valence. */
 static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
@@ -63,7 +54,7 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
         uint32_t f = cv - V, fs = t->face_start[f], n = t->face_start[f + 1] - fs;
         for (uint32_t i = 0; i < n; i++) {
             uint32_t c = fs + i;
-            lay[1 + i] = ev0 + t->face_edges[prev_corner(t, f, c)];
+            lay[1 + i] = ev0 + t->face_edges[ss_corner_prev(t, f, c)];
             lay[1 + n + i] = t->face_verts[c];
         }
         return n;
@@ -72,16 +63,16 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     if (c0 != SS_NONE && c1 != SS_NONE) { /* interior edge point */
         uint32_t f0 = t->edge_faces[2 * e], f1 = t->edge_faces[2 * e + 1];
         lay[1] = V + f0, lay[2] = t->edge_verts[2 * e], lay[3] = V + f1, lay[4] = t->edge_verts[2 * e + 1];
-        lay[5] = ev0 + t->face_edges[prev_corner(t, f0, c0)];
-        lay[6] = ev0 + t->face_edges[next_corner(t, f1, c1)];
-        lay[7] = ev0 + t->face_edges[prev_corner(t, f1, c1)];
-        lay[8] = ev0 + t->face_edges[next_corner(t, f0, c0)];
+        lay[5] = ev0 + t->face_edges[ss_corner_prev(t, f0, c0)];
+        lay[6] = ev0 + t->face_edges[ss_corner_next(t, f1, c1)];
+        lay[7] = ev0 + t->face_edges[ss_corner_prev(t, f1, c1)];
+        lay[8] = ev0 + t->face_edges[ss_corner_next(t, f0, c0)];
         return 4;
     }
     uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = t->edge_faces[2 * e + s];
     lay[1] = t->edge_verts[2 * e + 1 - s], lay[2] = V + f, lay[3] = t->edge_verts[2 * e + s];
-    lay[4] = ev0 + t->face_edges[next_corner(t, f, c)];
-    lay[5] = ev0 + t->face_edges[prev_corner(t, f, c)];
+    lay[4] = ev0 + t->face_edges[ss_corner_next(t, f, c)];
+    lay[5] = ev0 + t->face_edges[ss_corner_prev(t, f, c)];
     return 3;
 }
 
@@ -112,27 +103,6 @@ static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     lay[2] = V + fe[fs + (jj + 1) % 3], lay[3] = V + fe[fs + (jj + 2) % 3];
     lay[4] = t->edge_verts[2 * e + s];
     return 4;
-}
-
-static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
-{
-    parent_job *j = ctx;
-    size_t room = 2 * (size_t)j->lm->max_valence + 2;
-    uint32_t *lay = malloc(2 * room * sizeof *lay), *idx = lay + room, bad = 0;
-    if (!lay) {
-        j->failed = 1;
-        return;
-    }
-    for (uint32_t cv = begin; cv < end; cv++) {
-        uint32_t k = j->lm->cc ? catmark_layout(j, cv, lay) : loop_layout(j, cv, lay);
-        const ss_limit_kind *kd = &j->lm->kind[ss_limit_key_of(k, j->flags[cv], j->lm->boundary)];
-        for (uint32_t i = 0; i < kd->n; i++) idx[i] = lay[kd->kept[i]];
-        bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                              j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
-        if (j->data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
-    }
-    free(lay);
-    __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
 }
 
 /* The masks of every kind the child level can hold. */
@@ -180,24 +150,58 @@ static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd,
     for (uint32_t i = 0; i < kd->n; i++) row[i] = lay[kd->kept[i]];
 }
 
+static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
+{
+    parent_job *j = ctx;
+    size_t room = 2 * (size_t)j->lm->max_valence + 2;
+    uint32_t *lay = malloc(2 * room * sizeof *lay), *idx = lay + room, bad = 0;
+    if (!lay) {
+        j->failed = 1;
+        return;
+    }
+    for (uint32_t cv = begin; cv < end; cv++) {
+        const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
+        parent_gather(j, cv, kd, idx, lay);
+        bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                              j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
+        if (j->data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
+    }
+    free(lay);
+    __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
+}
+
+/* What both entry points need from a faces-only last level's parent: its
+ * edge corners (*ec, caller frees) and the masks of every child kind (lm,
+ * caller frees); j gets the parent, ec, flags and masks. */
+static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec, ss_limit_masks *lm, ss_error *err)
+{
+    const ss_topology *last = &r->level[r->levels], *t = &r->level[r->levels - 1];
+    *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof **ec);
+    if (!*ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for the limit of level %d", r->levels);
+    ss_edge_corners(t, *ec);
+    ss_result res = child_masks(lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, err);
+    if (res != SS_OK) {
+        free(*ec);
+        return res;
+    }
+    j->t = t, j->ec = *ec, j->flags = last->vert_flags, j->lm = lm;
+    return SS_OK;
+}
+
 ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refiner *r, int threads, ss_error *err)
 {
     const ss_topology *last = &r->level[r->levels];
     memset(ls, 0, sizeof *ls);
     if (last->vert_start || r->levels == 0)
         return ss_limit_stencils_build_threaded(ls, last, r->opts.scheme, r->opts.boundary, threads, err);
-    const ss_topology *t = &r->level[r->levels - 1];
-    uint32_t *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof *ec);
-    if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
-    ss_edge_corners(t, ec);
+    parent_job j = { 0 };
+    uint32_t *ec;
     ss_limit_masks lm;
-    ss_result res = child_masks(&lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, err);
-    if (res == SS_OK) {
-        parent_job j = { t, ec, last->vert_flags, &lm, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, 0, 0 };
-        ss_limit_rows src = { parent_key, parent_gather, &j, &lm };
-        res = ss_limit_tables_build(ls, &src, last->num_vertices, threads, err);
-        ss_limit_masks_free(&lm);
-    }
+    ss_result res = parent_setup(r, &j, &ec, &lm, err);
+    if (res != SS_OK) return res;
+    ss_limit_rows src = { parent_key, parent_gather, &j, &lm };
+    res = ss_limit_tables_build(ls, &src, last->num_vertices, threads, err);
+    ss_limit_masks_free(&lm);
     free(ec);
     return res;
 }
@@ -224,18 +228,13 @@ ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *poin
     if (last->vert_start || r->levels == 0)
         return ss_limit_direct_data(last, scheme, boundary, points, position, tangent_u, tangent_v, normal,
                                     num_degenerate, data, width, data_out, threads, err);
-    const ss_topology *t = &r->level[r->levels - 1];
-    uint32_t *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof *ec);
-    if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");
-    ss_edge_corners(t, ec);
+    parent_job j = { 0 };
+    uint32_t *ec;
     ss_limit_masks lm;
-    ss_result res = child_masks(&lm, t, last->vert_flags, scheme, boundary, err);
-    if (res != SS_OK) {
-        free(ec);
-        return res;
-    }
-    parent_job j = { t, ec, last->vert_flags, &lm, points, position, tangent_u, tangent_v, normal,
-                     data, width, data_out, 0, 0 };
+    ss_result res = parent_setup(r, &j, &ec, &lm, err);
+    if (res != SS_OK) return res;
+    j.points = points, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v, j.normal = normal;
+    j.data = data, j.width = width, j.data_out = data_out;
     ss_parallel_for(last->num_vertices, threads, 4096, eval_parent_range, &j);
     ss_limit_masks_free(&lm);
     free(ec);

@@ -18,14 +18,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static uint32_t cnext(const ss_topology *t, uint32_t f, uint32_t c)
-{
-    return c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
-}
-static uint32_t cprev(const ss_topology *t, uint32_t f, uint32_t c)
-{
-    return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
-}
 /* The half of parent edge e at its end vertex v. */
 static uint32_t half_at(const ss_topology *t, uint32_t e, uint32_t v)
 {
@@ -120,7 +112,7 @@ static void half_edges(void *ctx, uint32_t begin, uint32_t end)
             ch->edge_verts[2 * h] = t->edge_verts[2 * e + s];
             ch->edge_verts[2 * h + 1] = x->ev0 + e;
             ch->edge_faces[2 * h] = c == SS_NONE ? SS_NONE : child_face(t, x->cc, fc, c);
-            ch->edge_faces[2 * h + 1] = o == SS_NONE ? SS_NONE : child_face(t, x->cc, fo, cnext(t, fo, o));
+            ch->edge_faces[2 * h + 1] = o == SS_NONE ? SS_NONE : child_face(t, x->cc, fo, ss_corner_next(t, fo, o));
         }
 }
 
@@ -144,7 +136,7 @@ static void cc_faces(void *ctx, uint32_t begin, uint32_t end)
     ss_topology *ch = x->ch;
     for (uint32_t f = begin; f < end; f++)
         for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
-            uint32_t v = t->face_verts[c], p = cprev(t, f, c);
+            uint32_t v = t->face_verts[c], p = ss_corner_prev(t, f, c);
             uint32_t e = t->face_edges[c], ep = t->face_edges[p];
             uint32_t *q = ch->face_verts + 4 * (size_t)c, *qe = ch->face_edges + 4 * (size_t)c;
             ch->face_start[c] = 4 * c;
@@ -155,7 +147,7 @@ static void cc_faces(void *ctx, uint32_t begin, uint32_t end)
             ch->edge_verts[2 * i] = x->ev0 + e;
             ch->edge_verts[2 * i + 1] = x->fv0 + f;
             ch->edge_faces[2 * i] = c;
-            ch->edge_faces[2 * i + 1] = cnext(t, f, c);
+            ch->edge_faces[2 * i + 1] = ss_corner_next(t, f, c);
             /* ring of the face point: quads in corner order, leading edge = inner edge of the previous corner */
             uint32_t slot = x->ch->vert_start[x->fv0 + f] + (c - t->face_start[f]);
             ch->vert_edges[slot] = x->ie0 + p;
@@ -174,14 +166,15 @@ static void cc_edge_point_rings(void *ctx, uint32_t begin, uint32_t end)
         uint32_t *re = ch->vert_edges + slot, *rf = ch->vert_faces + slot;
         uint16_t *ri = ch->vert_in_face + slot;
         if (c0 != SS_NONE && c1 != SS_NONE) {
-            uint32_t n0 = cnext(t, t->edge_faces[2 * e], c0), n1 = cnext(t, t->edge_faces[2 * e + 1], c1);
+            uint32_t n0 = ss_corner_next(t, t->edge_faces[2 * e], c0);
+            uint32_t n1 = ss_corner_next(t, t->edge_faces[2 * e + 1], c1);
             rf[0] = c0, rf[1] = n1, rf[2] = c1, rf[3] = n0;
             re[0] = x->ie0 + c0, re[1] = 2 * e, re[2] = x->ie0 + c1, re[3] = 2 * e + 1;
             ri[0] = 1, ri[1] = 3, ri[2] = 1, ri[3] = 3;
             ch->vert_flags[x->ev0 + e] = 0;
         } else {
             uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0;
-            uint32_t n = cnext(t, t->edge_faces[2 * e + s], c);
+            uint32_t n = ss_corner_next(t, t->edge_faces[2 * e + s], c);
             rf[0] = n, rf[1] = c, rf[2] = SS_NONE;
             re[0] = 2 * e + 1 - s, re[1] = x->ie0 + c, re[2] = 2 * e + s;
             ri[0] = 3, ri[1] = 1, ri[2] = 0;
@@ -320,7 +313,7 @@ static void faces_only_faces(void *ctx, uint32_t begin, uint32_t end)
     for (uint32_t f = begin; f < end; f++) {
         uint32_t fs = t->face_start[f], fe = t->face_start[f + 1];
         for (uint32_t c = fs; c < fe; c++) {
-            uint32_t v = t->face_verts[c], p = c == fs ? fe - 1 : c - 1;
+            uint32_t v = t->face_verts[c], p = ss_corner_prev(t, f, c);
             uint32_t e = t->face_edges[c], ep = t->face_edges[p];
             if (x->scheme == SS_SCHEME_CATMARK) { /* as cc_faces */
                 uint32_t *q = ch->face_verts + 4 * (size_t)c;

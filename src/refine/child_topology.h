@@ -4,6 +4,16 @@
 #define SS_CHILD_TOPOLOGY_H
 #include "subshade/mesh.h"
 
+/* The next and the previous corner of corner c in face f of t. */
+static inline uint32_t ss_corner_next(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    return c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
+}
+static inline uint32_t ss_corner_prev(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
+}
+
 /* edge_corner[2e+s]: the corner whose leading edge is e in the face on side
  * s of e (side 0 runs edge_verts[2e] -> edge_verts[2e+1]), or SS_NONE.
  * edge_corner holds 2 * num_edges entries, caller-allocated. */

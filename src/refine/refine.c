@@ -232,86 +232,30 @@ static ss_result cache_fill(ss_stencil_builder *sb, cached_row *cr, row_buf *b, 
     return r;
 }
 
-typedef struct fill_ctx {
-    const ss_topology *t;
-    const uint32_t *ec;
-    ss_scheme scheme;
-    ss_boundary boundary;
-    row_cache *vcache, *ecache;
-    ss_stencils *st;
-    uint32_t edge_row0; /* first edge row */
-    size_t row_cap;
-    int failed;         /* scratch allocation failed in some chunk */
-} fill_ctx;
-
-static void fill_vertex_rows(void *ctx, uint32_t begin, uint32_t end)
-{
-    fill_ctx *c = ctx;
-    row_buf b = { 0 };
-    if (row_reserve(&b, c->row_cap, 1)) {
-        c->failed = 1;
-        return;
-    }
-    for (uint32_t v = begin; v < end; v++) {
-        const cached_row *cr = &c->vcache->rows[vertex_key(c->t, v, c->boundary)];
-        uint32_t *out = c->st->index + c->st->row_start[v], n;
-        if (c->t->vert_flags[v] & SS_VFLAG_UNUSED) {
-            out[0] = v;
-            continue;
-        }
-        vertex_row(c->t, v, c->scheme, c->boundary, 0, &b, &n);
-        for (uint32_t i = 0; i < cr->n; i++) out[i] = b.idx[cr->kept[i]];
-    }
-    row_free(&b);
-}
-
-static void fill_face_rows(void *ctx, uint32_t begin, uint32_t end)
-{
-    fill_ctx *c = ctx;
-    uint32_t nv = c->t->num_vertices;
-    for (uint32_t f = begin; f < end; f++)
-        memcpy(c->st->index + c->st->row_start[nv + f], c->t->face_verts + c->t->face_start[f], 4 * sizeof(uint32_t));
-}
-
-static void fill_edge_rows(void *ctx, uint32_t begin, uint32_t end)
-{
-    fill_ctx *c = ctx;
-    row_buf b = { 0 };
-    if (row_reserve(&b, c->row_cap, 1)) {
-        c->failed = 1;
-        return;
-    }
-    int cc = c->scheme == SS_SCHEME_CATMARK;
-    for (uint32_t e = begin; e < end; e++) {
-        int bnd = c->ec[2 * e] == SS_NONE || c->ec[2 * e + 1] == SS_NONE;
-        const cached_row *cr = &c->ecache->rows[bnd];
-        uint32_t *out = c->st->index + c->st->row_start[c->edge_row0 + e], n;
-        edge_row(c->t, c->ec, e, cc, &b, &n);
-        for (uint32_t i = 0; i < cr->n; i++) out[i] = b.idx[cr->kept[i]];
-    }
-    row_free(&b);
-}
-
-/* Rows generated on demand instead of stored (a faces-only last level):
- * what pass 2 of stencils_fixed would write, one row at a time. */
+/* Where the indices of a fixed-layout table's rows come from: the level,
+ * and the kept layout positions of each row kind (pass 1 of stencils_fixed).
+ * Pass 2 writes every row from it; a generated table (faces-only last level)
+ * keeps it and rebuilds rows when they are applied. */
 struct ss_stencil_gen {
     const ss_topology *t;   /* parent level (owned by the refiner) */
-    uint32_t *ec;           /* its edge corners (owned) */
+    const uint32_t *ec;     /* its edge corners (owned by a generator, freed with it) */
     ss_scheme scheme;
     ss_boundary boundary;
     row_cache vcache, ecache;
-    uint32_t edge_row0;
+    uint32_t edge_row0;     /* first edge row */
 };
 
-const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t *scratch)
+/* Row r's indices: written to out, or (face rows) a pointer into the
+ * level's faces.  lay: room for the row's full layout (1 + 2 k + 8). */
+static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, uint32_t *out, uint32_t *lay)
 {
     const ss_topology *t = g->t;
-    uint32_t nv = t->num_vertices, lay[SS_STENCILS_ROW_SCRATCH]; /* full layouts fit: valence <= 32 */
+    uint32_t nv = t->num_vertices;
     const cached_row *cr;
     if (r < nv) {
-        if (t->vert_flags[r] & SS_VFLAG_UNUSED) {
-            scratch[0] = r;
-            return scratch;
+        if (t->vert_flags[r] & SS_VFLAG_UNUSED) { /* valence 0: the row is the vertex itself */
+            out[0] = r;
+            return out;
         }
         ss_hood h = vertex_hood(t, r, g->boundary);
         vertex_row_index(t, r, g->scheme, &h, lay);
@@ -323,14 +267,44 @@ const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t
         edge_row_index(t, g->ec, e, lay);
         cr = &g->ecache.rows[g->ec[2 * e] == SS_NONE || g->ec[2 * e + 1] == SS_NONE];
     }
-    for (uint32_t i = 0; i < cr->n; i++) scratch[i] = lay[cr->kept[i]];
-    return scratch;
+    for (uint32_t i = 0; i < cr->n; i++) out[i] = lay[cr->kept[i]];
+    return out;
+}
+
+const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t *scratch)
+{
+    uint32_t lay[SS_STENCILS_ROW_SCRATCH]; /* full layouts fit: valence <= SS_STENCIL_GEN_MAX_VALENCE */
+    return cached_row_indices(g, r, scratch, lay);
+}
+
+typedef struct fill_ctx {
+    const ss_stencil_gen *g;
+    ss_stencils *st;
+    size_t row_cap;
+    int failed; /* scratch allocation failed in some chunk */
+} fill_ctx;
+
+/* Pass 2 of stencils_fixed: rows [begin, end) into the index array. */
+static void fill_rows(void *ctx, uint32_t begin, uint32_t end)
+{
+    fill_ctx *c = ctx;
+    uint32_t *lay = malloc(c->row_cap * sizeof *lay);
+    if (!lay) {
+        c->failed = 1;
+        return;
+    }
+    for (uint32_t r = begin; r < end; r++) {
+        uint32_t *out = c->st->index + c->st->row_start[r];
+        const uint32_t *row = cached_row_indices(c->g, r, out, lay);
+        if (row != out) memcpy(out, row, (c->st->row_start[r + 1] - c->st->row_start[r]) * sizeof *out);
+    }
+    free(lay);
 }
 
 void ss_stencil_gen_free(ss_stencil_gen *g)
 {
     if (!g) return;
-    free(g->ec);
+    free((void *)g->ec);
     cache_free(&g->vcache);
     cache_free(&g->ecache);
     free(g);
@@ -388,16 +362,15 @@ static ss_result stencils_fixed(const ss_topology *t, const uint32_t *ec, ss_sch
     }
     if (r == SS_OK) r = ss_sb_layout(sb, err);
     if (r != SS_OK) goto done;
-    if (gen) { /* no stored indices: the caches move to the generator */
-        gen->vcache = vcache, gen->ecache = ecache, gen->edge_row0 = edge_row0;
+    ss_stencil_gen rows = { t, ec, scheme, boundary, vcache, ecache, edge_row0 };
+    if (gen) { /* no stored indices: the caches move to the generator (it takes ec in refine_level) */
+        *gen = rows;
         vcache = (row_cache){ 0 }, ecache = (row_cache){ 0 };
         goto done;
     }
     /* pass 2: indices, in parallel */
-    fill_ctx c = { t, ec, scheme, boundary, &vcache, &ecache, sb->s, edge_row0, row_cap, 0 };
-    ss_parallel_for(nv, threads, 8192, fill_vertex_rows, &c);
-    if (cc) ss_parallel_for(nf, threads, 8192, fill_face_rows, &c);
-    ss_parallel_for(ne, threads, 8192, fill_edge_rows, &c);
+    fill_ctx c = { &rows, sb->s, row_cap, 0 };
+    ss_parallel_for(sb->s->num_rows, threads, 8192, fill_rows, &c);
     if (c.failed) r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
 done:
     cache_free(&vcache);
@@ -487,8 +460,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
     if (gen && r == SS_OK) {
         free(st->index);
         st->index = NULL;
-        gen->t = t, gen->ec = ec, gen->scheme = o->scheme, gen->boundary = o->boundary;
-        st->gen = gen;
+        st->gen = gen; /* stencils_fixed filled it; ec is its own now */
         ec_owned = 1;
     } else if (gen) {
         ss_stencil_gen_free(gen);

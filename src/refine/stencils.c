@@ -26,7 +26,6 @@ const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scra
     return s->gen ? ss_stencil_gen_row(s->gen, r, scratch) : s->index + s->row_start[r];
 }
 
-
 typedef struct apply_job {
     const ss_stencils *s;
     const double *src;

@@ -76,6 +76,16 @@ static void spherical_row(const ss_stencils *s, uint32_t r, const uint32_t *ix, 
     out[0] = q[0], out[1] = q[1], out[2] = q[2];
 }
 
+/* Linear averaging's last step for a normal: scale to unit length (one
+ * division per row), or to 0 when there is no direction.  Shared by the
+ * table path and ss_shade_split_bundle, so both give the same bits. */
+static inline void normalize_linear(double *a)
+{
+    double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
+    a[0] *= inv, a[1] *= inv, a[2] *= inv;
+}
+
 /* Row r of the positions carried along (apply_ctx.psrc): the same
  * operations, in the same order, as ss_stencils_apply's width 3.  Kept out
  * of bundle_rows so that it stays small enough to be inlined per width. */
@@ -122,10 +132,7 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
         if (c->average == SS_AVERAGE_SPHERICAL) {
             spherical_row(s, r, ix, c->src, W, acc);
         } else {
-            /* One division per row: this is the hot loop of the pipeline. */
-            double len = sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]);
-            double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
-            acc[0] *= inv, acc[1] *= inv, acc[2] *= inv;
+            normalize_linear(acc); /* the hot loop of the pipeline */
         }
         if (c->dst) {
             double *d = c->dst + W * (size_t)r;
@@ -150,11 +157,9 @@ static void split_range(void *vctx, uint32_t begin, uint32_t end)
     const split_ctx *c = vctx;
     for (uint32_t r = begin; r < end; r++) {
         const double *a = c->src + c->width * (size_t)r;
-        /* as bundle_rows' linear branch, so both give the same bits */
-        double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
         double *d = c->normals + 3 * (size_t)r;
-        d[0] = a[0] * inv, d[1] = a[1] * inv, d[2] = a[2] * inv;
+        d[0] = a[0], d[1] = a[1], d[2] = a[2];
+        normalize_linear(d);
         for (size_t k = 3; k < c->width; k++) c->scalars[k - 3][r] = a[k];
     }
 }
