@@ -18,6 +18,7 @@
 #include "limit/limit_eval.h"
 #include "limit/limit_masks.h"
 #include "refine/child_topology.h"
+#include "refine/stencil_gen.h"
 
 #include <stdlib.h>
 
@@ -176,15 +177,23 @@ static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
 static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec, ss_limit_masks *lm, ss_error *err)
 {
     const ss_topology *last = &r->level[r->levels], *t = &r->level[r->levels - 1];
-    *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof **ec);
-    if (!*ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for the limit of level %d", r->levels);
-    ss_edge_corners(t, *ec);
+    const ss_stencil_gen *gen = r->stencils[r->levels - 1].gen;
+    *ec = NULL;
+    if (gen) { /* the generated last step already holds them */
+        j->ec = ss_stencil_gen_edge_corners(gen);
+    } else {
+        *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof **ec);
+        if (!*ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for the limit of level %d", r->levels);
+        ss_edge_corners(t, *ec);
+        j->ec = *ec;
+    }
     ss_result res = child_masks(lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, err);
     if (res != SS_OK) {
         free(*ec);
+        *ec = NULL;
         return res;
     }
-    j->t = t, j->ec = *ec, j->flags = last->vert_flags, j->lm = lm;
+    j->t = t, j->flags = last->vert_flags, j->lm = lm;
     return SS_OK;
 }
 

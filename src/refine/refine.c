@@ -107,6 +107,13 @@ static void cache_free(row_cache *c)
     free(c->rows);
 }
 
+/* i mod k for i < 2 k: a division in these loops sat between two
+ * dependent loads of every generated row (rows are rebuilt on each apply). */
+static inline uint32_t wrap(uint32_t i, uint32_t k)
+{
+    return i >= k ? i - k : i;
+}
+
 /* The layout of v's vertex point row (see vertex_row) into idx (room for
  * 1 + k + the corners of v's faces beyond 3 each); returns its length. */
 static uint32_t vertex_row_index(const ss_topology *t, uint32_t v, ss_scheme scheme, const ss_hood *h, uint32_t *idx)
@@ -119,7 +126,7 @@ static uint32_t vertex_row_index(const ss_topology *t, uint32_t v, ss_scheme sch
         for (uint32_t i = 0; i < nfc; i++) {
             uint32_t f = t->vert_faces[rs + i];
             uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, c = t->vert_in_face[rs + i];
-            for (uint32_t j = 2; j + 1 < kf; j++) idx[n++] = t->face_verts[fs + (c + j) % kf];
+            for (uint32_t j = 2; j + 1 < kf; j++) idx[n++] = t->face_verts[fs + wrap(c + j, kf)];
         }
     return n;
 }
@@ -171,7 +178,7 @@ static uint32_t edge_row_index(const ss_topology *t, const uint32_t *ec, uint32_
         for (uint32_t s = 0; s < 2; s++) {
             uint32_t f = t->edge_faces[2 * e + s];
             uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, ci = ec[2 * e + s] - fs;
-            for (uint32_t j = 2; j < kf; j++) idx[n++] = t->face_verts[fs + (ci + j) % kf];
+            for (uint32_t j = 2; j < kf; j++) idx[n++] = t->face_verts[fs + wrap(ci + j, kf)];
         }
     return n;
 }
@@ -299,6 +306,11 @@ static void fill_rows(void *ctx, uint32_t begin, uint32_t end)
         if (row != out) memcpy(out, row, (c->st->row_start[r + 1] - c->st->row_start[r]) * sizeof *out);
     }
     free(lay);
+}
+
+const uint32_t *ss_stencil_gen_edge_corners(const ss_stencil_gen *g)
+{
+    return g->ec;
 }
 
 void ss_stencil_gen_free(ss_stencil_gen *g)

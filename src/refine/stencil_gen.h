@@ -13,4 +13,7 @@
  * pointing into the parent's faces. */
 const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t *scratch);
 void ss_stencil_gen_free(ss_stencil_gen *g);
+/* The parent's edge corners (ss_edge_corners) the generator keeps: the
+ * limit of a faces-only level reads the same array instead of rebuilding it. */
+const uint32_t *ss_stencil_gen_edge_corners(const ss_stencil_gen *g);
 #endif
