@@ -726,6 +726,30 @@ SS_TEST(results_are_bit_identical_for_any_thread_count)
     ss_mesh_free(&m);
 }
 
+/* Two quads back to back: every area normal is n + (-n) = 0, so every
+ * subdivided normal is zero.  The count and the first vertex named must
+ * be the same whether one thread scans the level or two split it. */
+SS_TEST(zero_subdivided_normals_are_counted_and_named_for_any_thread_count)
+{
+    const char *dir = cli_tmpdir();
+    if (!dir) SS_SKIP("no temporary directory");
+    const char *obj = cli_write_file(dir, "back_to_back.obj",
+                                     "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nf 4 3 2 1\n");
+    char path[600], out[700], args[2048], want[200];
+    snprintf(path, sizeof path, "%s", obj);
+    snprintf(out, sizeof out, "%s/out.ply", dir);
+    /* level 7: 32768 quads, 32770 vertices (a sphere's V = F + 2): more
+     * than one chunk of the parallel scan */
+    snprintf(want, sizeof want, "32770 subdivided normals are zero (first at vertex 0 of level 7)");
+    for (int threads = 1; threads <= 2; threads++) {
+        cli_result r;
+        snprintf(args, sizeof args, "shade '%s' -o '%s' --levels 7 --threads %d", path, out, threads);
+        cli_run(&r, args);
+        CHECK(r.status == 0, "%d threads: status %d: %s", threads, r.status, r.err);
+        CHECK(strstr(r.err, want) != NULL, "%d threads: no '%s' in: %s", threads, want, r.err);
+    }
+}
+
 SS_TEST(p_is_the_exponent_of_b_and_a_constant_p_array_equals_global_p)
 {
     ss_mesh m = { 0 };
@@ -963,6 +987,7 @@ int main(void)
     SS_RUN(a_flat_mesh_has_every_normal_exactly_up);
     SS_RUN(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded);
     SS_RUN(results_are_bit_identical_for_any_thread_count);
+    SS_RUN(zero_subdivided_normals_are_counted_and_named_for_any_thread_count);
     SS_RUN(p_is_the_exponent_of_b_and_a_constant_p_array_equals_global_p);
     SS_RUN(library_rejects_bad_options_with_named_errors);
     SS_RUN(cli_shade_writes_fields_and_exits_2_on_bad_input);

@@ -10,6 +10,8 @@
  *   exp_q(u) = cos|u| q + sin|u| u / |u|   (u tangent at q) */
 #include "shade_internal.h"
 
+#include <pthread.h>
+
 /* Stop when the tangent step is below this angle (radians) ... */
 #define SS_SPHERICAL_TOL 1e-15
 /* ... or after this many rounds (the iteration converges linearly, at a
@@ -169,6 +171,37 @@ void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, doubl
 {
     split_ctx c = { src, width, normals, scalars };
     ss_parallel_for(rows, threads, 8192, split_range, &c);
+}
+
+typedef struct zero_ctx {
+    const double *normals;
+    uint32_t count, first;
+    pthread_mutex_t lock;
+} zero_ctx;
+
+static void zero_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    zero_ctx *c = vctx;
+    uint32_t count = 0, first = SS_NONE;
+    for (uint32_t v = begin; v < end; v++) {
+        const double *n = c->normals + 3 * (size_t)v;
+        if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0 && !count++) first = v;
+    }
+    if (!count) return;
+    /* merged once per chunk; the smallest index wins whatever the split */
+    pthread_mutex_lock(&c->lock);
+    c->count += count;
+    if (first < c->first) c->first = first;
+    pthread_mutex_unlock(&c->lock);
+}
+
+uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, uint32_t *first, int threads)
+{
+    zero_ctx c = { normals, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
+    ss_parallel_for(rows, threads, 16384, zero_range, &c);
+    pthread_mutex_destroy(&c.lock);
+    *first = c.first;
+    return c.count;
 }
 
 static void bundle_range(void *vctx, uint32_t begin, uint32_t end)

@@ -137,11 +137,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                                         run->o.average, threads);
     }
     if (need_ns) {
-        uint32_t zero = 0, first = SS_NONE;
-        for (uint32_t v = 0; v < run->nv; v++) {
-            const double *n = out->subdiv_normals + 3 * (size_t)v;
-            if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0 && !zero++) first = v;
-        }
+        uint32_t first, zero = ss_shade_count_zero_normals(out->subdiv_normals, run->nv, &first, threads);
         if (zero)
             ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)",
                     zero, first, L);

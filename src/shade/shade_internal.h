@@ -62,6 +62,10 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
 void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
                            double *const *scalars, int threads);
 
+/* Vertices whose normal (3 per row) is exactly zero, and the smallest of
+ * them in *first (SS_NONE when none); the same for any thread count. */
+uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, uint32_t *first, int threads);
+
 /* ---- weights.c ---------------------------------------------------------- */
 
 /* Initial weights of approach a (A1, A2 or A4; A3 is built in pipeline.c
