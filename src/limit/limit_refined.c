@@ -106,9 +106,38 @@ static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     return 4;
 }
 
+/* Which limit keys (ss_limit_key_of) the child level's vertex points and
+ * face points hold, marked by a pass over the parent split over threads:
+ * each marker stores the same 1, so the order does not matter. */
+typedef struct keys_job {
+    const ss_topology *t;
+    const uint8_t *flags; /* child vertex flags (vertex points come first) */
+    ss_boundary boundary;
+    uint8_t *present;
+} keys_job;
+
+static void mark_key(uint8_t *present, uint32_t key)
+{
+    if (!__atomic_load_n(&present[key], __ATOMIC_RELAXED)) __atomic_store_n(&present[key], 1, __ATOMIC_RELAXED);
+}
+
+static void keys_of_vertices(void *ctx, uint32_t begin, uint32_t end)
+{
+    keys_job *j = ctx;
+    for (uint32_t v = begin; v < end; v++)
+        mark_key(j->present, ss_limit_key_of(ss_valence(j->t, v), j->flags[v], j->boundary));
+}
+
+static void keys_of_faces(void *ctx, uint32_t begin, uint32_t end)
+{
+    keys_job *j = ctx;
+    for (uint32_t f = begin; f < end; f++)
+        mark_key(j->present, ss_limit_key_of(j->t->face_start[f + 1] - j->t->face_start[f], 0, j->boundary));
+}
+
 /* The masks of every kind the child level can hold. */
 static ss_result child_masks(ss_limit_masks *lm, const ss_topology *t, const uint8_t *flags, ss_scheme scheme,
-                             ss_boundary boundary, ss_error *err)
+                             ss_boundary boundary, int threads, ss_error *err)
 {
     int cc = scheme == SS_SCHEME_CATMARK;
     uint32_t V = t->num_vertices, F = t->num_faces, maxk = cc ? 4 : 6;
@@ -118,9 +147,27 @@ static ss_result child_masks(ss_limit_masks *lm, const ss_topology *t, const uin
         for (uint32_t f = 0; f < F; f++)
             if (t->face_start[f + 1] - t->face_start[f] > maxk) maxk = t->face_start[f + 1] - t->face_start[f];
     ss_result r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
-    for (uint32_t v = 0; v < V && r == SS_OK; v++) r = ss_limit_masks_add(lm, ss_valence(t, v), flags[v], err);
-    for (uint32_t f = 0; cc && f < F && r == SS_OK; f++)
-        r = ss_limit_masks_add(lm, t->face_start[f + 1] - t->face_start[f], 0, err);
+    if (r != SS_OK) return r;
+    size_t nkeys = 4 * (size_t)maxk + 4;
+    uint8_t *present = calloc(nkeys, 1);
+    if (!present) {
+        ss_limit_masks_free(lm);
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit masks");
+    }
+    keys_job j = { t, flags, boundary, present };
+    ss_parallel_for(V, threads, 16384, keys_of_vertices, &j);
+    if (cc) {
+        if (t->all_quads) mark_key(present, ss_limit_key_of(4, 0, boundary));
+        else ss_parallel_for(F, threads, 16384, keys_of_faces, &j);
+    }
+    /* a key is 4 valence + 2 boundary + corner (0: an unused vertex) */
+    for (size_t key = 0; key < nkeys && r == SS_OK; key++) {
+        if (!present[key]) continue;
+        uint8_t fl = key == 0 ? SS_VFLAG_UNUSED
+                              : (uint8_t)(((key & 2) ? SS_VFLAG_BOUNDARY : 0) | ((key & 1) ? SS_VFLAG_CORNER : 0));
+        r = ss_limit_masks_add(lm, (uint32_t)(key / 4), fl, err);
+    }
+    free(present);
     if (r == SS_OK) r = ss_limit_masks_add(lm, cc ? 4 : 6, 0, err);                 /* interior edge points */
     if (r == SS_OK) r = ss_limit_masks_add(lm, cc ? 3 : 4, SS_VFLAG_BOUNDARY, err); /* boundary edge points */
     return r;
@@ -184,10 +231,10 @@ static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec,
     } else {
         *ec = ss_alloc_array(2 * (size_t)t->num_edges + 1, sizeof **ec);
         if (!*ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for the limit of level %d", r->levels);
-        ss_edge_corners(t, *ec);
+        ss_edge_corners(t, *ec, r->opts.threads);
         j->ec = *ec;
     }
-    ss_result res = child_masks(lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, err);
+    ss_result res = child_masks(lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, r->opts.threads, err);
     if (res != SS_OK) {
         free(*ec);
         *ec = NULL;

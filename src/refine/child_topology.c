@@ -24,14 +24,36 @@ static uint32_t half_at(const ss_topology *t, uint32_t e, uint32_t v)
     return 2 * e + (t->edge_verts[2 * e] == v ? 0u : 1u);
 }
 
-void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner)
+typedef struct corners_job {
+    const ss_topology *t;
+    uint32_t *ec;
+} corners_job;
+
+static void corners_clear(void *ctx, uint32_t begin, uint32_t end)
 {
-    for (uint32_t e = 0; e < t->num_edges; e++) edge_corner[2 * e] = edge_corner[2 * e + 1] = SS_NONE;
-    for (uint32_t f = 0; f < t->num_faces; f++)
+    corners_job *j = ctx;
+    for (uint32_t e = begin; e < end; e++) j->ec[2 * e] = j->ec[2 * e + 1] = SS_NONE;
+}
+
+/* Each slot 2e + s is written by the one corner whose leading edge is e on
+ * side s (a manifold level has one face per side), so faces can be split
+ * over threads without locks. */
+static void corners_fill(void *ctx, uint32_t begin, uint32_t end)
+{
+    corners_job *j = ctx;
+    const ss_topology *t = j->t;
+    for (uint32_t f = begin; f < end; f++)
         for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
             uint32_t e = t->face_edges[c];
-            edge_corner[2 * e + (t->face_verts[c] == t->edge_verts[2 * e] ? 0u : 1u)] = c;
+            j->ec[2 * e + (t->face_verts[c] == t->edge_verts[2 * e] ? 0u : 1u)] = c;
         }
+}
+
+void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner, int threads)
+{
+    corners_job j = { t, edge_corner };
+    ss_parallel_for(t->num_edges, threads, 16384, corners_clear, &j);
+    ss_parallel_for(t->num_faces, threads, 8192, corners_fill, &j);
 }
 
 static ss_result alloc_child(ss_topology *ch, uint64_t nv, uint64_t nf, uint64_t nc, uint64_t ne,

@@ -16,8 +16,9 @@ static inline uint32_t ss_corner_prev(const ss_topology *t, uint32_t f, uint32_t
 
 /* edge_corner[2e+s]: the corner whose leading edge is e in the face on side
  * s of e (side 0 runs edge_verts[2e] -> edge_verts[2e+1]), or SS_NONE.
- * edge_corner holds 2 * num_edges entries, caller-allocated. */
-void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner);
+ * edge_corner holds 2 * num_edges entries, caller-allocated; filled with up
+ * to `threads` threads (the same result for any count). */
+void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner, int threads);
 
 /* Build the child level of t, using up to `threads` threads (any polygons -> quads; triangles -> triangles)
  * into ch (overwritten).  edge_corner from ss_edge_corners.  Extraordinary

@@ -447,7 +447,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
     uint32_t *ec = ss_alloc_array((size_t)ne * 2 + 1, sizeof(uint32_t));
     if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
-    ss_edge_corners(t, ec);
+    ss_edge_corners(t, ec, o->threads);
     ss_stencil_builder sb;
     size_t hint = (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne);
     int fixed = cc ? t->all_quads : t->all_triangles;
