@@ -7,7 +7,7 @@
 # SHADE=only (only it), RENDER_ONLY=1 (re-print the tables from the last run's
 # raw results), WARM_MS (repeat budget per warm process, default 1500),
 # COLD_RUNS (cold processes per peer and row, default 2), WARM_RUNS (warm
-# processes per peer and row, default 2: a process's speed depends on how
+# processes per peer and row, default 3: a process's speed depends on how
 # much of its memory the VM backs with huge pages, so one is not enough), COLD_PAUSE
 # (seconds before each cold process, default 2.5), THP=1 (add the thp table).
 #
@@ -44,7 +44,7 @@ SHADE=${SHADE:-1}
 LEVELS=${LEVELS:-"1 2 3"}
 WARM_MS=${WARM_MS:-1500}
 COLD_RUNS=${COLD_RUNS:-2}
-WARM_RUNS=${WARM_RUNS:-2}
+WARM_RUNS=${WARM_RUNS:-3}
 COLD_PAUSE=${COLD_PAUSE:-2.5}
 THP=${THP:-0}
 B=$BUILD/bench

@@ -9,6 +9,7 @@
 #include "core/alloc.h"
 #include "core/parallel.h"
 
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -322,12 +323,144 @@ void ss_stencil_gen_free(ss_stencil_gen *g)
     free(g);
 }
 
+/* Pass 1 of stencils_fixed in three steps: the kinds (keys) present and
+ * the smallest vertex or edge of each, by a scan split over threads; each
+ * kind's weights once, in key order (a handful of kinds, serial); then
+ * every row's length and weight offset, split over threads again. */
+typedef struct kinds_job {
+    const ss_topology *t;
+    const uint32_t *ec;
+    ss_boundary boundary;
+    uint32_t nkeys;
+    uint32_t *vrep;         /* per vertex key: its smallest vertex, or SS_NONE */
+    uint32_t erep[2];       /* per edge kind (interior, boundary): its smallest edge */
+    const row_cache *vcache, *ecache;
+    ss_stencil_builder *sb;
+    uint32_t edge_row0, face_off;
+    int failed;
+    pthread_mutex_t lock;
+} kinds_job;
+
+static void vertex_kinds(void *ctx, uint32_t begin, uint32_t end)
+{
+    kinds_job *j = ctx;
+    uint32_t *first = malloc((size_t)j->nkeys * sizeof *first);
+    if (!first) {
+        __atomic_store_n(&j->failed, 1, __ATOMIC_RELAXED);
+        return;
+    }
+    for (uint32_t k = 0; k < j->nkeys; k++) first[k] = SS_NONE;
+    for (uint32_t v = begin; v < end; v++) {
+        uint32_t key = vertex_key(j->t, v, j->boundary);
+        if (first[key] == SS_NONE) first[key] = v;
+    }
+    pthread_mutex_lock(&j->lock);
+    for (uint32_t k = 0; k < j->nkeys; k++)
+        if (first[k] < j->vrep[k]) j->vrep[k] = first[k];
+    pthread_mutex_unlock(&j->lock);
+    free(first);
+}
+
+static int edge_is_boundary(const uint32_t *ec, uint32_t e)
+{
+    return ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+}
+
+static void edge_kinds(void *ctx, uint32_t begin, uint32_t end)
+{
+    kinds_job *j = ctx;
+    uint32_t first[2] = { SS_NONE, SS_NONE };
+    for (uint32_t e = begin; e < end; e++) {
+        int bnd = edge_is_boundary(j->ec, e);
+        if (first[bnd] == SS_NONE) first[bnd] = e;
+    }
+    pthread_mutex_lock(&j->lock);
+    for (int k = 0; k < 2; k++)
+        if (first[k] < j->erep[k]) j->erep[k] = first[k];
+    pthread_mutex_unlock(&j->lock);
+}
+
+static void vertex_rows(void *ctx, uint32_t begin, uint32_t end)
+{
+    kinds_job *j = ctx;
+    for (uint32_t v = begin; v < end; v++) {
+        const cached_row *cr = &j->vcache->rows[vertex_key(j->t, v, j->boundary)];
+        ss_sb_set_row(j->sb, v, cr->n, cr->offset);
+    }
+}
+
+static void face_rows(void *ctx, uint32_t begin, uint32_t end)
+{
+    kinds_job *j = ctx;
+    for (uint32_t f = begin; f < end; f++) ss_sb_set_row(j->sb, j->t->num_vertices + f, 4, j->face_off);
+}
+
+static void edge_rows(void *ctx, uint32_t begin, uint32_t end)
+{
+    kinds_job *j = ctx;
+    for (uint32_t e = begin; e < end; e++) {
+        const cached_row *cr = &j->ecache->rows[edge_is_boundary(j->ec, e)];
+        ss_sb_set_row(j->sb, j->edge_row0 + e, cr->n, cr->offset);
+    }
+}
+
+static ss_result pass1(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_boundary boundary,
+                       int threads, row_buf *b, row_cache *vcache, row_cache *ecache, ss_stencil_builder *sb,
+                       ss_error *err)
+{
+    uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
+    int cc = scheme == SS_SCHEME_CATMARK;
+    kinds_job j = { t, ec, boundary, vcache->count, NULL, { SS_NONE, SS_NONE }, vcache, ecache, sb,
+                    nv + (cc ? nf : 0), 0, 0, PTHREAD_MUTEX_INITIALIZER };
+    ss_result r = SS_OK;
+    if (!(j.vrep = malloc((size_t)j.nkeys * sizeof *j.vrep))) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    for (uint32_t k = 0; k < j.nkeys; k++) j.vrep[k] = SS_NONE;
+    ss_parallel_for(nv, threads, 16384, vertex_kinds, &j);
+    ss_parallel_for(ne, threads, 16384, edge_kinds, &j);
+    if (j.failed) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    for (uint32_t k = 0; k < j.nkeys && r == SS_OK; k++) {
+        uint32_t v = j.vrep[k], n = 1;
+        if (v == SS_NONE) continue;
+        if (t->vert_flags[v] & SS_VFLAG_UNUSED) {
+            b->idx[0] = v;
+            b->w[0] = 1.0;
+        } else if (vertex_row(t, v, scheme, boundary, 1, b, &n)) {
+            r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+            break;
+        }
+        r = cache_fill(sb, &vcache->rows[k], b, n, err);
+    }
+    for (int k = 0; k < 2 && r == SS_OK; k++) {
+        uint32_t n;
+        if (j.erep[k] == SS_NONE) continue;
+        if (edge_row(t, ec, j.erep[k], cc, b, &n)) r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        else r = cache_fill(sb, &ecache->rows[k], b, n, err);
+    }
+    if (cc && r == SS_OK) {
+        for (int i = 0; i < 4; i++) b->w[i] = 0.25;
+        r = ss_sb_intern(sb, 4, b->w, &j.face_off, err);
+    }
+    if (r != SS_OK) goto done;
+    ss_parallel_for(nv, threads, 16384, vertex_rows, &j);
+    if (cc) ss_parallel_for(nf, threads, 16384, face_rows, &j);
+    ss_parallel_for(ne, threads, 16384, edge_rows, &j);
+done:
+    free(j.vrep);
+    pthread_mutex_destroy(&j.lock);
+    return r;
+}
+
 static ss_result stencils_fixed(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_boundary boundary,
                                 uint32_t maxk, int threads, ss_stencil_builder *sb, ss_stencil_gen *gen,
                                 ss_error *err)
 {
-    uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
-    int cc = scheme == SS_SCHEME_CATMARK;
+    uint32_t edge_row0 = t->num_vertices + (scheme == SS_SCHEME_CATMARK ? t->num_faces : 0);
     row_buf b = { 0 };
     row_cache vcache = { 0 }, ecache = { 0 };
     ss_result r = SS_OK;
@@ -337,41 +470,7 @@ static ss_result stencils_fixed(const ss_topology *t, const uint32_t *ec, ss_sch
         goto done;
     }
     /* pass 1: each key's weights once; every row's length and weights */
-    for (uint32_t v = 0; v < nv && r == SS_OK; v++) {
-        cached_row *cr = &vcache.rows[vertex_key(t, v, boundary)];
-        if (!cr->valid) {
-            uint32_t n = 1;
-            if (t->vert_flags[v] & SS_VFLAG_UNUSED) {
-                b.idx[0] = v;
-                b.w[0] = 1.0;
-            } else if (vertex_row(t, v, scheme, boundary, 1, &b, &n)) {
-                r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
-                break;
-            }
-            if ((r = cache_fill(sb, cr, &b, n, err)) != SS_OK) break;
-        }
-        ss_sb_set_row(sb, v, cr->n, cr->offset);
-    }
-    uint32_t face_off = 0;
-    if (cc && r == SS_OK) {
-        for (int i = 0; i < 4; i++) b.w[i] = 0.25;
-        r = ss_sb_intern(sb, 4, b.w, &face_off, err);
-        for (uint32_t f = 0; f < nf && r == SS_OK; f++) ss_sb_set_row(sb, nv + f, 4, face_off);
-    }
-    uint32_t edge_row0 = nv + (cc ? nf : 0);
-    for (uint32_t e = 0; e < ne && r == SS_OK; e++) {
-        int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
-        cached_row *cr = &ecache.rows[bnd];
-        if (!cr->valid) {
-            uint32_t n;
-            if (edge_row(t, ec, e, cc, &b, &n)) {
-                r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
-                break;
-            }
-            if ((r = cache_fill(sb, cr, &b, n, err)) != SS_OK) break;
-        }
-        ss_sb_set_row(sb, edge_row0 + e, cr->n, cr->offset);
-    }
+    r = pass1(t, ec, scheme, boundary, threads, &b, &vcache, &ecache, sb, err);
     if (r == SS_OK) r = ss_sb_layout(sb, err);
     if (r != SS_OK) goto done;
     ss_stencil_gen rows = { t, ec, scheme, boundary, vcache, ecache, edge_row0 };
