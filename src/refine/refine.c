@@ -85,7 +85,6 @@ static ss_hood vertex_hood(const ss_topology *t, uint32_t v, ss_boundary boundar
  * gather their indices.  Valid where every face is a quad (Catmull-Clark) or
  * a triangle (Loop), so the row layout is fixed by the key. */
 typedef struct cached_row {
-    int       valid;
     uint32_t  offset, n;
     uint32_t *kept;      /* layout positions of the n kept entries (rows can exceed 65535) */
 } cached_row;
@@ -106,6 +105,13 @@ static void cache_free(row_cache *c)
 {
     for (uint32_t i = 0; i < c->count; i++) free(c->rows[i].kept);
     free(c->rows);
+}
+
+/* Edge e lies on the boundary: a side without a face (edge corners, see
+ * ss_edge_corners). */
+static int edge_is_boundary(const uint32_t *ec, uint32_t e)
+{
+    return ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
 }
 
 /* i mod k for i < 2 k: a division in these loops sat between two
@@ -171,7 +177,7 @@ static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_bou
 /* The layout of edge e's row (see edge_row) into idx; returns its length. */
 static uint32_t edge_row_index(const ss_topology *t, const uint32_t *ec, uint32_t e, uint32_t *idx)
 {
-    int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+    int bnd = edge_is_boundary(ec, e);
     idx[0] = t->edge_verts[2 * e];
     idx[1] = t->edge_verts[2 * e + 1];
     uint32_t n = 2;
@@ -188,7 +194,7 @@ static uint32_t edge_row_index(const ss_topology *t, const uint32_t *ec, uint32_
  * on side 0 and on side 1 (Loop: the single opposite corner). */
 static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc, row_buf *b, uint32_t *n_out)
 {
-    int bnd = ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+    int bnd = edge_is_boundary(ec, e);
     size_t need = 2;
     if (!bnd)
         for (uint32_t s = 0; s < 2; s++) {
@@ -235,9 +241,7 @@ static ss_result cache_fill(ss_stencil_builder *sb, cached_row *cr, row_buf *b, 
     cr->kept = malloc((size_t)n * sizeof *cr->kept + 1);
     if (!cr->kept) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
     cr->n = compact(b, n, cr->kept);
-    ss_result r = ss_sb_intern(sb, cr->n, b->w, &cr->offset, err);
-    cr->valid = r == SS_OK;
-    return r;
+    return ss_sb_intern(sb, cr->n, b->w, &cr->offset, err);
 }
 
 /* Where the indices of a fixed-layout table's rows come from: the level,
@@ -273,7 +277,7 @@ static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, u
     } else {
         uint32_t e = r - g->edge_row0;
         edge_row_index(t, g->ec, e, lay);
-        cr = &g->ecache.rows[g->ec[2 * e] == SS_NONE || g->ec[2 * e + 1] == SS_NONE];
+        cr = &g->ecache.rows[edge_is_boundary(g->ec, e)];
     }
     for (uint32_t i = 0; i < cr->n; i++) out[i] = lay[cr->kept[i]];
     return out;
@@ -359,11 +363,6 @@ static void vertex_kinds(void *ctx, uint32_t begin, uint32_t end)
         if (first[k] < j->vrep[k]) j->vrep[k] = first[k];
     pthread_mutex_unlock(&j->lock);
     free(first);
-}
-
-static int edge_is_boundary(const uint32_t *ec, uint32_t e)
-{
-    return ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
 }
 
 static void edge_kinds(void *ctx, uint32_t begin, uint32_t end)
