@@ -1,9 +1,13 @@
 /* bench_shade - the shading pipeline against refinement plus limit alone.
  *
- *   bench_shade MESH.obj catmark|loop LEVEL shade|base [--threads N] [--budget-ms MS]
+ *   bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base [--threads N] [--budget-ms MS]
  *
- * shade: ss_shade with the default fields (n_L, n_S, A4 weights and n_B,
- *        p = 1, K_n = K_w = 0, linear averaging) - the whole pipeline.
+ * shade: ss_shade as `subshade shade` runs it by default: fields = A4 (limit
+ *        positions, n_L, A4's b^p and n_B; p = 1, K_n = K_w = 0, linear
+ *        averaging) - the whole pipeline, with n_S computed where it can
+ *        reach n_B (shade.h, "n_S on the support only").
+ * shade-all: the same with n_S asked for too (the library's default fields
+ *        NL | NS | A4): n_S at every vertex.
  * base:  what the same output costs without shading, by the fastest
  *        public path: ss_refiner_build with a faces-only last level,
  *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined
@@ -57,6 +61,7 @@ static void load(const char *path, ss_mesh *m)
 /* One run; returns its time in ms and adds an order-independent checksum of
  * the normals it produced. */
 static double run_once(const ss_mesh *m, int loop, int level, int shade, int threads, double *check)
+/* shade: 0 base, 1 shade, 2 shade-all */
 {
     ss_error err;
     double t0 = now_ms(), sum = 0.0;
@@ -68,6 +73,7 @@ static double run_once(const ss_mesh *m, int loop, int level, int shade, int thr
         o.scheme = loop ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
         o.levels = level;
         o.threads = threads;
+        o.fields = shade == 2 ? SS_FIELD_NL | SS_FIELD_NS | SS_FIELD_A4 : SS_FIELD_A4;
         if (ss_shade(m, &o, &r, NULL, &err) != SS_OK) die("ss_shade", &err);
         double t1 = now_ms();
         const double *nb = r.blended[SS_APPROACH_A4];
@@ -107,11 +113,11 @@ int main(int argc, char **argv)
 {
     if (argc < 5) {
         fprintf(stderr,
-                "usage: bench_shade MESH.obj catmark|loop LEVEL shade|base [--threads N] [--budget-ms MS]\n");
+                "usage: bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base [--threads N] [--budget-ms MS]\n");
         return 2;
     }
     int loop = strcmp(argv[2], "loop") == 0, level = atoi(argv[3]);
-    int shade = strcmp(argv[4], "shade") == 0, threads = 1;
+    int shade = !strcmp(argv[4], "shade") ? 1 : !strcmp(argv[4], "shade-all") ? 2 : 0, threads = 1;
     double budget = 0.0;
     size_t prefault_mb = 0;
     for (int a = 5; a + 1 < argc; ++a) {
@@ -145,7 +151,7 @@ int main(int argc, char **argv)
     if (reps == 1) best = first;
     printf("RESULT peer=%s threads=%d mesh=%s scheme=%s level=%d first_total_ms=%.3f min_total_ms=%.3f "
            "peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e\n",
-           shade ? "shade" : "base", threads, argv[1], loop ? "loop" : "catmark", level, first, best,
+           shade == 2 ? "shade-all" : shade ? "shade" : "base", threads, argv[1], loop ? "loop" : "catmark", level, first, best,
            peak_kb, base_kb, reps, check);
     ss_mesh_free(&m);
     return 0;

@@ -35,7 +35,9 @@
 # Second section (issue 3): the whole shading pipeline (ss_shade: n_L, n_S,
 # A4 weights, n_B) against refinement plus limit positions and n_L alone by
 # the fastest path (faces-only last level, ss_limit_evaluate_refined)
-# (bench_shade base), at level 3, cold and warm, 1 and 2 threads.
+# (bench_shade base), at level 3, cold and warm, 1 and 2 threads; "shade" as
+# `subshade shade` runs it (n_S on the weights' support only), "shade-all"
+# with n_S asked for as well (n_S at every vertex).
 # Prints markdown tables to stdout and also writes them to $BUILD/bench/results.md.
 set -eu
 BUILD=${BUILD:-build}
@@ -137,7 +139,7 @@ measure_shade() {
             i=0
             while [ $i -lt "$COLD_RUNS" ]; do
                 i=$((i + 1))
-                for what in base shade; do
+                for what in base shade shade-all; do
                     for t in 1 2; do
                         run "$row:$what$t" cold "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t
                     done
@@ -147,7 +149,7 @@ measure_shade() {
             i=0
             while [ $i -lt "$WARM_RUNS" ]; do
                 i=$((i + 1))
-                for what in base shade; do
+                for what in base shade shade-all; do
                     for t in 1 2; do
                         run "$row:$what$t" warm "$B/bench_shade" "$mesh" $scheme 3 $what --threads $t $pf
                     done

@@ -159,7 +159,7 @@ SS_TEST(a3_a4_b_is_one_and_nB_is_nS_at_every_extraordinary_point)
         ss_mesh m = { 0 };
         build_case(c, &m);
         if (!validated(&m)) continue;
-        ss_shade_options o = case_options(c, 3, SS_FIELD_A1 | SS_FIELD_A3 | SS_FIELD_A4);
+        ss_shade_options o = case_options(c, 3, SS_FIELD_NS | SS_FIELD_A1 | SS_FIELD_A3 | SS_FIELD_A4);
         ss_shade_result r = { 0 };
         if (!run_shade(&m, &o, &r)) {
             ss_mesh_free(&m);
@@ -266,7 +266,7 @@ SS_TEST(nB_equals_nL_exactly_outside_the_support)
         build_case(c, &m);
         if (!validated(&m)) continue;
         const int L = 2;
-        ss_shade_options o = case_options(c, L, SS_FIELD_A3 | SS_FIELD_A4);
+        ss_shade_options o = case_options(c, L, SS_FIELD_NL | SS_FIELD_A3 | SS_FIELD_A4);
         ss_shade_result r = { 0 };
         ss_refiner ref = { 0 };
         if (run_shade(&m, &o, &r) && refiner_for(&ref, &m, c->scheme, L)) {
@@ -627,7 +627,7 @@ SS_TEST(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded)
     for (int L = L0; L <= L1; L++) {
         ss_shade_options o = { 0 };
         o.levels = L;
-        o.fields = SS_FIELD_A3 | SS_FIELD_A4;
+        o.fields = SS_FIELD_NL | SS_FIELD_NS | SS_FIELD_A3 | SS_FIELD_A4;
         o.threads = 4;
         ss_shade_result r = { 0 };
         if (!run_shade(&m, &o, &r)) return;
@@ -724,6 +724,82 @@ SS_TEST(results_are_bit_identical_for_any_thread_count)
         ss_shade_result_free(&many);
     }
     ss_mesh_free(&m);
+}
+
+/* With approaches asked for but not NS, n_S is carried into level L and
+ * through the limit mask only near the weights' support (shade.h, "n_S on
+ * the support only"; the margin is argued in src/shade/support.c).  Every
+ * result must still be bit-for-bit the full computation's: a margin one
+ * face too thin changes n_B at the support's rim.  Shapes with much surface
+ * outside the support (so that the shortcut skips something), both schemes,
+ * boundaries under both rules, an EV of valence 12 on a triangle-ringed
+ * pole, EVs of valence 3 and 4 on closed meshes, levels 1 to 3, K_n = K_w =
+ * 1, a per-vertex p (a wider bundle), A2 and A3 too, 1 and 2 threads, with
+ * and without n_L asked for (one approach alone without n_L blends in
+ * place). */
+SS_TEST(nS_on_the_support_only_gives_the_bits_of_nS_everywhere)
+{
+    static const struct {
+        shape_case c;
+        unsigned fields;
+        int levels, k, per_vertex_p;
+    } runs[] = {
+        { { "cc fan n=5", SS_SCHEME_CATMARK, 0, 5, 7 }, SS_FIELD_A4, 3, 0, 0 },
+        { { "cc fan n=8", SS_SCHEME_CATMARK, 0, 8, 7 }, SS_FIELD_A2 | SS_FIELD_A4, 2, 0, 1 },
+        { { "cc boundary fan", SS_SCHEME_CATMARK, 1, 4, 7 }, SS_FIELD_A4, 3, 0, 0 },
+        { { "cc boundary fan, edge rule", SS_SCHEME_CATMARK, 5, 4, 7 }, SS_FIELD_A3 | SS_FIELD_A4, 2, 0, 0 },
+        { { "cc pole n=12", SS_SCHEME_CATMARK, 2, 12, 7 }, SS_FIELD_A4, 3, 1, 0 },
+        { { "cc rounded cube k=8", SS_SCHEME_CATMARK, 3, 8, 0 }, SS_FIELD_A4, 1, 0, 0 },
+        { { "cc rounded cube k=8", SS_SCHEME_CATMARK, 3, 8, 0 }, SS_FIELD_A2, 2, 1, 1 },
+        { { "loop fan n=7", SS_SCHEME_LOOP, 0, 7, 7 }, SS_FIELD_A4, 3, 0, 0 },
+        { { "loop boundary fan", SS_SCHEME_LOOP, 1, 4, 7 }, SS_FIELD_A2 | SS_FIELD_A3 | SS_FIELD_A4, 2, 0, 1 },
+        { { "loop boundary fan, edge rule", SS_SCHEME_LOOP, 5, 4, 7 }, SS_FIELD_A4, 3, 1, 0 },
+        { { "loop rounded octahedron k=8", SS_SCHEME_LOOP, 4, 8, 0 }, SS_FIELD_A4, 2, 0, 0 },
+    };
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        ss_mesh m = { 0 };
+        build_case(&runs[i].c, &m);
+        if (!validated(&m)) continue;
+        double *pv = NULL;
+        ss_shade_options o = case_options(&runs[i].c, runs[i].levels, runs[i].fields);
+        o.weights_level = o.normals_level = runs[i].k;
+        if (runs[i].per_vertex_p) {
+            pv = malloc(m.num_vertices * sizeof *pv);
+            for (uint32_t v = 0; v < m.num_vertices; v++) pv[v] = 0.5 + (v % 7) * 0.5;
+            o.p_vertex = pv;
+        }
+        for (int variant = 0; variant < 4; variant++) {
+            int threads = 1 + variant % 2, with_nl = variant / 2;
+            o.threads = threads;
+            ss_shade_result part = { 0 }, full = { 0 };
+            o.fields = runs[i].fields | (with_nl ? SS_FIELD_NL : 0);
+            int ok = run_shade(&m, &o, &part);
+            o.fields = runs[i].fields | SS_FIELD_NL | SS_FIELD_NS;
+            ok = run_shade(&m, &o, &full) && ok;
+            if (!ok) continue;
+            size_t n = full.num_vertices;
+            uint32_t outside = 0;
+            for (int a = 0; a < SS_NUM_APPROACHES; a++)
+                for (size_t v = 0; full.weight[a] && v < n; v++) outside += full.weight[a][v] == 0.0;
+            CHECK(outside > n / 4, "%s: only %u of %zu weights are 0: nothing to skip", runs[i].c.name, outside, n);
+            CHECK(part.subdiv_normals == NULL && full.subdiv_normals != NULL, "%s: n_S returned %s",
+                  runs[i].c.name, part.subdiv_normals ? "without NS" : "missing with NS");
+            CHECK(!part.limit_normals == !with_nl, "%s: n_L %s", runs[i].c.name,
+                  with_nl ? "missing with NL" : "returned without NL");
+            int same = part.num_vertices == n && same_doubles(part.positions, full.positions, 3 * n) &&
+                       (!with_nl || same_doubles(part.limit_normals, full.limit_normals, 3 * n)) &&
+                       part.num_cancelled == full.num_cancelled;
+            for (int a = 0; a < SS_NUM_APPROACHES && same; a++)
+                same = same_doubles(part.weight[a], full.weight[a], n) &&
+                       same_doubles(part.blended[a], full.blended[a], 3 * n);
+            CHECK(same, "%s, L = %d, K = %d, %d threads%s: results differ from the full computation",
+                  runs[i].c.name, runs[i].levels, runs[i].k, threads, with_nl ? ", with n_L" : "");
+            ss_shade_result_free(&part);
+            ss_shade_result_free(&full);
+        }
+        free(pv);
+        ss_mesh_free(&m);
+    }
 }
 
 /* Two quads back to back: every area normal is n + (-n) = 0, so every
@@ -987,6 +1063,7 @@ int main(void)
     SS_RUN(a_flat_mesh_has_every_normal_exactly_up);
     SS_RUN(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded);
     SS_RUN(results_are_bit_identical_for_any_thread_count);
+    SS_RUN(nS_on_the_support_only_gives_the_bits_of_nS_everywhere);
     SS_RUN(zero_subdivided_normals_are_counted_and_named_for_any_thread_count);
     SS_RUN(p_is_the_exponent_of_b_and_a_constant_p_array_equals_global_p);
     SS_RUN(library_rejects_bad_options_with_named_errors);

@@ -56,6 +56,19 @@
  * K_w, A2 and A3 the 2-ring, A4 the 3-ring.  Outside it b^p is exactly 0 and
  * n_B is bit-for-bit n_L; where b^p is exactly 1, n_B is bit-for-bit n_S.
  *
+ * n_S on the support only: when fields asks for approaches but not for NS,
+ * n_S is not a result (subdiv_normals is NULL) and ss_shade computes it only
+ * where it can reach n_B: the normals are carried into level L, and through
+ * the limit mask, only near the weights' support (a margin of whole faces of
+ * level L-1 around it; src/shade/support.c proves it sufficient), provided
+ * every approach asked for carries its weights with the normals (A2, A3 and
+ * A4 with K_w = K_n; not A1), the averaging is linear and K_n < L.  Every
+ * other result is bit-for-bit what asking for NS as well gives; only
+ * num_degenerate then counts zero n_S where n_S was computed.  Likewise
+ * n_L is a result only when NL is asked for (the blends compute it anyway);
+ * with one of A2 or A4 asked for alone (what `subshade shade` asks for by
+ * default) n_B is blended in place on n_L, so neither field takes memory.
+ *
  * Choices the paper leaves open (made here, deliberately):
  *   - p per vertex: a per-control-vertex p array (p_vertex) is carried to
  *     level L like any vertex data: the scheme's refinement stencils level by
@@ -111,7 +124,8 @@ typedef enum ss_shade_average {
 enum {
     SS_FIELD_NL = 1u << 0,            /* limit normals n_L */
     SS_FIELD_NS = 1u << 1,            /* subdivided normals n_S */
-    SS_FIELD_A1 = 1u << 2,            /* weight and n_B of A1 (implies n_L and n_S) */
+    SS_FIELD_A1 = 1u << 2,            /* weight and n_B of A1 (computes n_L and n_S; they are
+                                         results only when NL, NS are asked for too) */
     SS_FIELD_A2 = 1u << 3,            /* ... of A2 */
     SS_FIELD_A3 = 1u << 4,            /* ... of A3 */
     SS_FIELD_A4 = 1u << 5,            /* ... of A4 */
@@ -163,8 +177,9 @@ typedef struct ss_shade_result {
     uint32_t  *face_start;        /* num_faces + 1 offsets into face_verts */
     uint32_t  *face_verts;        /* level-L faces, counter-clockwise as the control mesh */
     double    *positions;         /* 3 * num_vertices: limit positions (always computed) */
-    double    *limit_normals;     /* 3 * num_vertices: n_L (NL or any approach asked) */
-    double    *subdiv_normals;    /* 3 * num_vertices: n_S (NS or any approach asked) */
+    double    *limit_normals;     /* 3 * num_vertices: n_L (NL asked; NULL otherwise) */
+    double    *subdiv_normals;    /* 3 * num_vertices: n_S (NS asked; NULL otherwise: see
+                                     "n_S on the support only" above) */
     double    *weight[SS_NUM_APPROACHES];  /* num_vertices: b^p per approach asked */
     double    *blended[SS_NUM_APPROACHES]; /* 3 * num_vertices: n_B per approach asked */
     uint32_t   num_extraordinary; /* EVs of the control mesh (level 0) */

@@ -42,6 +42,41 @@ static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const u
     return 1;
 }
 
+/* ss_limit_eval_vertex and ss_limit_eval_data of 4-wide data in one loop
+ * over the row, so that each entry's position and data loads are in flight
+ * together (the data gather otherwise waits behind the positions' misses).
+ * The same operations in the same order per component: the same bits. */
+static inline int ss_limit_eval_vertex_data4(const double *points, uint32_t n, const uint32_t *idx, const double *wp,
+                                             const double *wu, const double *wv, double *position, double *normal,
+                                             size_t o, const double *data, double *data_out)
+{
+    double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
+    double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *q = points + 3 * (size_t)idx[i], *e = data + 4 * (size_t)idx[i];
+        double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
+        p0 += a * x, p1 += a * y, p2 += a * z;
+        u0 += b * x, u1 += b * y, u2 += b * z;
+        v0 += c * x, v1 += c * y, v2 += c * z;
+        d0 += a * e[0], d1 += a * e[1], d2 += a * e[2], d3 += a * e[3];
+    }
+    data_out[0] = d0, data_out[1] = d1, data_out[2] = d2, data_out[3] = d3;
+    double p[3] = { p0, p1, p2 }, u[3] = { u0, u1, u2 }, v[3] = { v0, v1, v2 };
+    if (position) memcpy(position + o, p, sizeof p);
+    if (!normal) return 0;
+    double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+    double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+    double *d = normal + o;
+    if (len > 0.0 && isfinite(len)) {
+        d[0] = nn[0] / len;
+        d[1] = nn[1] / len;
+        d[2] = nn[2] / len;
+        return 0;
+    }
+    d[0] = d[1] = d[2] = 0.0;
+    return 1;
+}
+
 /* Most doubles per vertex that ss_limit_eval_data carries. */
 #define SS_LIMIT_MAX_WIDTH 16
 

@@ -71,6 +71,18 @@ ss_result ss_limit_direct_data(const ss_topology *t, ss_scheme scheme, ss_bounda
                                uint32_t *num_degenerate, const double *data, size_t width, double *data_out,
                                int threads, ss_error *err);
 
+/* ss_limit_evaluate_refined_data on a faces-only last level (r's
+ * level[levels] without rings, levels >= 1), with the data taken only at
+ * the vertices v where (where[v] & bit) != 0: data_out is left untouched
+ * elsewhere and data is read only at those vertices' mask entries.  where
+ * NULL: every vertex, as ss_limit_evaluate_refined_data. */
+struct ss_refiner;
+ss_result ss_limit_refined_data_where(const struct ss_refiner *r, const double *points, double *position,
+                                      double *tangent_u, double *tangent_v, double *normal,
+                                      uint32_t *num_degenerate, const double *data, size_t width,
+                                      double *data_out, const uint8_t *where, uint8_t bit, int threads,
+                                      ss_error *err);
+
 /* Write the kept entries of v's layout to idx (room for the kind's n);
  * returns n. */
 static inline uint32_t ss_limit_gather(const ss_limit_masks *lm, const ss_topology *t, uint32_t v,

@@ -20,6 +20,7 @@
 #include "refine/child_topology.h"
 #include "refine/stencil_gen.h"
 
+#include <assert.h>
 #include <stdlib.h>
 
 typedef struct parent_job {
@@ -32,6 +33,8 @@ typedef struct parent_job {
     const double *data;    /* optional: width doubles per vertex through the position mask */
     size_t width;
     double *data_out;
+    const uint8_t *where;  /* optional: data only where (where[v] & bit) */
+    uint8_t bit;
     uint32_t degenerate;
     int failed;
 } parent_job;
@@ -210,9 +213,17 @@ static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
     for (uint32_t cv = begin; cv < end; cv++) {
         const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
         parent_gather(j, cv, kd, idx, lay);
+        int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
+        if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) { /* the shading bundle */
+            bad += (uint32_t)ss_limit_eval_vertex_data4(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2],
+                                                        j->position, j->normal, 3 * (size_t)cv, j->data,
+                                                        j->data_out + 4 * (size_t)cv);
+            continue;
+        }
         bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
                                               j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
-        if (j->data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
+        if (with_data)
+            ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
     }
     free(lay);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
@@ -276,21 +287,32 @@ ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *poin
                                          double *data_out, int threads, ss_error *err)
 {
     const ss_topology *last = &r->level[r->levels];
-    ss_scheme scheme = r->opts.scheme;
-    ss_boundary boundary = r->opts.boundary;
     if (data && (width < 1 || width > SS_LIMIT_MAX_WIDTH || !data_out))
         return ss_error_set(err, SS_ERR_ARG, "limit data must be 1 to %d doubles wide, with an output",
                             SS_LIMIT_MAX_WIDTH);
     if (last->vert_start || r->levels == 0)
-        return ss_limit_direct_data(last, scheme, boundary, points, position, tangent_u, tangent_v, normal,
-                                    num_degenerate, data, width, data_out, threads, err);
+        return ss_limit_direct_data(last, r->opts.scheme, r->opts.boundary, points, position, tangent_u, tangent_v,
+                                    normal, num_degenerate, data, width, data_out, threads, err);
+    return ss_limit_refined_data_where(r, points, position, tangent_u, tangent_v, normal, num_degenerate, data,
+                                       width, data_out, NULL, 0, threads, err);
+}
+
+ss_result ss_limit_refined_data_where(const ss_refiner *r, const double *points, double *position,
+                                      double *tangent_u, double *tangent_v, double *normal,
+                                      uint32_t *num_degenerate, const double *data, size_t width,
+                                      double *data_out, const uint8_t *where, uint8_t bit, int threads,
+                                      ss_error *err)
+{
+    const ss_topology *last = &r->level[r->levels];
+    assert(!last->vert_start && r->levels >= 1);
+    assert(!data || (width >= 1 && width <= SS_LIMIT_MAX_WIDTH && data_out));
     parent_job j = { 0 };
     uint32_t *ec;
     ss_limit_masks lm;
     ss_result res = parent_setup(r, &j, &ec, &lm, err);
     if (res != SS_OK) return res;
     j.points = points, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v, j.normal = normal;
-    j.data = data, j.width = width, j.data_out = data_out;
+    j.data = data, j.width = width, j.data_out = data_out, j.where = where, j.bit = bit;
     ss_parallel_for(last->num_vertices, threads, 4096, eval_parent_range, &j);
     ss_limit_masks_free(&lm);
     free(ec);

@@ -18,35 +18,10 @@ static uint32_t blend_range_count(blend_ctx *c, uint32_t begin, uint32_t end, ui
 {
     uint32_t cancelled = 0;
     for (uint32_t v = begin; v < end; v++) {
-        double b = c->raw[v];
-        b = b < 0.0 ? 0.0 : b > 1.0 ? 1.0 : b;
-        double p = c->p_vertex ? c->p_vertex[v] : c->p;
-        /* pow(b, 1) is b (the exact result is representable and pow errs by
-         * under one ulp): skip the call for the default p */
-        double beta = (b == 0.0 || b == 1.0 || p == 1.0) ? b : pow(b, p);
-        c->bp[v] = beta;
-        const double *l = c->nL + 3 * (size_t)v, *s = c->nS + 3 * (size_t)v;
-        double *o = c->nB + 3 * (size_t)v;
-        if (beta == 0.0) {
-            o[0] = l[0], o[1] = l[1], o[2] = l[2];
-            continue;
-        }
-        if (beta == 1.0) {
-            o[0] = s[0], o[1] = s[1], o[2] = s[2];
-            continue;
-        }
-        double m[3] = { (1.0 - beta) * l[0] + beta * s[0], (1.0 - beta) * l[1] + beta * s[1],
-                        (1.0 - beta) * l[2] + beta * s[2] };
-        double len = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
-        if (!(len >= SS_SHADE_CANCEL_EPS) || !isfinite(len)) {
-            /* n_L and n_S nearly opposite: no meaningful blend; n_S is the
-             * smoother of the two (the caller warns). */
-            if (!cancelled) *first = v;
-            cancelled++;
-            o[0] = s[0], o[1] = s[1], o[2] = s[2];
-            continue;
-        }
-        o[0] = m[0] / len, o[1] = m[1] / len, o[2] = m[2] / len;
+        int cancel;
+        c->bp[v] = ss_shade_blend_one(c->raw[v], c->p_vertex ? c->p_vertex[v] : c->p, c->nL + 3 * (size_t)v,
+                                      c->nS + 3 * (size_t)v, c->nB + 3 * (size_t)v, &cancel);
+        if (cancel && !cancelled++) *first = v;
     }
     return cancelled;
 }
@@ -74,4 +49,57 @@ uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, d
     pthread_mutex_destroy(&c.lock);
     if (c.cancelled) *first_cancel = c.first;
     return c.cancelled;
+}
+
+typedef struct direct_ctx {
+    const double *lim;
+    size_t width;
+    int slot_w, slot_p;
+    double p, p_lo, p_hi;
+    const uint8_t *need;
+    double *nB, *bp;
+    uint32_t zero, first_zero, cancelled, first_cancel;
+    pthread_mutex_t lock;
+} direct_ctx;
+
+static void direct_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    direct_ctx *c = vctx;
+    uint32_t zero = 0, first_zero = SS_NONE, cancelled = 0, first_cancel = SS_NONE;
+    for (uint32_t v = begin; v < end; v++) {
+        if (!(c->need[v] & SS_SHADE_NEED_LIMIT)) { /* b = 0 exactly: n_B is n_L, already there */
+            c->bp[v] = 0.0;
+            continue;
+        }
+        const double *a = c->lim + c->width * (size_t)v;
+        double s[3] = { a[0], a[1], a[2] }, p = c->p;
+        ss_shade_normalize_linear(s);
+        if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0 && !zero++) first_zero = v;
+        if (c->slot_p >= 0) p = a[c->slot_p] < c->p_lo ? c->p_lo : a[c->slot_p] > c->p_hi ? c->p_hi : a[c->slot_p];
+        double *o = c->nB + 3 * (size_t)v;
+        int cancel;
+        c->bp[v] = ss_shade_blend_one(a[c->slot_w], p, o, s, o, &cancel);
+        if (cancel && !cancelled++) first_cancel = v;
+    }
+    if (!zero && !cancelled) return;
+    pthread_mutex_lock(&c->lock); /* once per chunk; the smallest index wins */
+    c->zero += zero;
+    c->cancelled += cancelled;
+    if (first_zero < c->first_zero) c->first_zero = first_zero;
+    if (first_cancel < c->first_cancel) c->first_cancel = first_cancel;
+    pthread_mutex_unlock(&c->lock);
+}
+
+void ss_shade_finish_direct(uint32_t n, const double *lim, size_t width, int slot_w, int slot_p, double p,
+                            double p_lo, double p_hi, const uint8_t *need, double *nB, double *bp,
+                            uint32_t *zero, uint32_t *first_zero, uint32_t *cancelled, uint32_t *first_cancel,
+                            int threads)
+{
+    direct_ctx c = { lim, width, slot_w, slot_p, p, p_lo, p_hi, need, nB, bp,
+                     0, SS_NONE, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
+    ss_parallel_for(n, threads, 4096, direct_range, &c);
+    pthread_mutex_destroy(&c.lock);
+    *zero = c.zero, *cancelled = c.cancelled;
+    if (c.zero) *first_zero = c.first_zero;
+    if (c.cancelled) *first_cancel = c.first_cancel;
 }

@@ -29,6 +29,7 @@ typedef struct apply_ctx {
     ss_shade_average average;
     const double *psrc;         /* optional: positions (3 per vertex) through the same rows ... */
     double *pdst;               /* ... into pdst, as ss_stencils_apply would */
+    const uint8_t *need;        /* optional: the bundle only at rows with SS_SHADE_NEED_ROW */
 } apply_ctx;
 
 /* log_q(x) for unit q and x, added to acc with weight w. */
@@ -78,16 +79,6 @@ static void spherical_row(const ss_stencils *s, uint32_t r, const uint32_t *ix, 
     out[0] = q[0], out[1] = q[1], out[2] = q[2];
 }
 
-/* Linear averaging's last step for a normal: scale to unit length (one
- * division per row), or to 0 when there is no direction.  Shared by the
- * table path and ss_shade_split_bundle, so both give the same bits. */
-static inline void normalize_linear(double *a)
-{
-    double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
-    a[0] *= inv, a[1] *= inv, a[2] *= inv;
-}
-
 /* Row r of the positions carried along (apply_ctx.psrc): the same
  * operations, in the same order, as ss_stencils_apply's width 3.  Kept out
  * of bundle_rows so that it stays small enough to be inlined per width. */
@@ -126,6 +117,7 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
         const double *w = s->weights + rw[r];
         const uint32_t *ix = ss_stencils_row(s, r, scratch);
         if (c->psrc) positions_row(c, r, ix, rs[r + 1] - rs[r], w);
+        if (c->need && !(c->need[r] & SS_SHADE_NEED_ROW)) continue;
         for (size_t k = 0; k < W; k++) acc[k] = 0.0;
         for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
             const double *p = c->src + W * ix[i];
@@ -134,7 +126,7 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
         if (c->average == SS_AVERAGE_SPHERICAL) {
             spherical_row(s, r, ix, c->src, W, acc);
         } else {
-            normalize_linear(acc); /* the hot loop of the pipeline */
+            ss_shade_normalize_linear(acc); /* the hot loop of the pipeline */
         }
         if (c->dst) {
             double *d = c->dst + W * (size_t)r;
@@ -152,29 +144,35 @@ typedef struct split_ctx {
     size_t width;
     double *normals;
     double *const *scalars;
+    const uint8_t *need;
 } split_ctx;
 
 static void split_range(void *vctx, uint32_t begin, uint32_t end)
 {
     const split_ctx *c = vctx;
     for (uint32_t r = begin; r < end; r++) {
+        if (c->need && !(c->need[r] & SS_SHADE_NEED_LIMIT)) {
+            for (size_t k = 3; k < c->width; k++) c->scalars[k - 3][r] = 0.0;
+            continue;
+        }
         const double *a = c->src + c->width * (size_t)r;
         double *d = c->normals + 3 * (size_t)r;
         d[0] = a[0], d[1] = a[1], d[2] = a[2];
-        normalize_linear(d);
+        ss_shade_normalize_linear(d);
         for (size_t k = 3; k < c->width; k++) c->scalars[k - 3][r] = a[k];
     }
 }
 
 void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
-                           double *const *scalars, int threads)
+                           double *const *scalars, const uint8_t *need, int threads)
 {
-    split_ctx c = { src, width, normals, scalars };
+    split_ctx c = { src, width, normals, scalars, need };
     ss_parallel_for(rows, threads, 8192, split_range, &c);
 }
 
 typedef struct zero_ctx {
     const double *normals;
+    const uint8_t *need;
     uint32_t count, first;
     pthread_mutex_t lock;
 } zero_ctx;
@@ -184,6 +182,7 @@ static void zero_range(void *vctx, uint32_t begin, uint32_t end)
     zero_ctx *c = vctx;
     uint32_t count = 0, first = SS_NONE;
     for (uint32_t v = begin; v < end; v++) {
+        if (c->need && !(c->need[v] & SS_SHADE_NEED_LIMIT)) continue;
         const double *n = c->normals + 3 * (size_t)v;
         if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0 && !count++) first = v;
     }
@@ -195,9 +194,10 @@ static void zero_range(void *vctx, uint32_t begin, uint32_t end)
     pthread_mutex_unlock(&c->lock);
 }
 
-uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, uint32_t *first, int threads)
+uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const uint8_t *need, uint32_t *first,
+                                     int threads)
 {
-    zero_ctx c = { normals, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
+    zero_ctx c = { normals, need, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
     ss_parallel_for(rows, threads, 16384, zero_range, &c);
     pthread_mutex_destroy(&c.lock);
     *first = c.first;
@@ -219,14 +219,15 @@ static void bundle_range(void *vctx, uint32_t begin, uint32_t end)
 void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
                            ss_shade_average average, int threads)
 {
-    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, NULL, NULL };
+    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, NULL, NULL, NULL };
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }
 
 void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
-                                         ss_shade_average average, const double *psrc, double *pdst, int threads)
+                                         ss_shade_average average, const double *psrc, double *pdst,
+                                         const uint8_t *need, int threads)
 {
-    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, psrc, pdst };
+    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, psrc, pdst, need };
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }
 
@@ -234,7 +235,7 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
                                  double *normals, double *const *scalars,
                                  ss_shade_average average, int threads)
 {
-    apply_ctx c = { s, src, NULL, normals, { NULL }, width, average, NULL, NULL };
+    apply_ctx c = { s, src, NULL, normals, { NULL }, width, average, NULL, NULL, NULL };
     for (size_t k = 3; k < width; k++) c.dst_s[k - 3] = scalars[k - 3];
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }

@@ -7,8 +7,13 @@
  *   3. limit positions and n_L from the level-L limit stencils; n_S and the
  *      bundled scalars through the position limit mask;
  *   4. per approach: the blend function b (weights_levels.c; bundled ones
- *      are already there), then b^p and n_B (blend.c). */
+ *      are already there), then b^p and n_B (blend.c).
+ * When n_S is not a result, steps 2 and 3 carry the bundle into level L and
+ * through the limit mask only where b can be non-zero (support.c); with one
+ * of A2 or A4 asked for alone, step 4 is one pass that blends in place on
+ * n_L (finish_direct). */
 #include "shade_internal.h"
+#include "limit/limit_masks.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -33,6 +38,11 @@ typedef struct bundle {
     int slot[CH_COUNT];      /* its component (3 + i) */
     double *limit[CH_COUNT]; /* nv doubles: the channel's limit at L */
     size_t width;            /* 3 + number of channels */
+    int sparse;              /* carry the bundle into level L only where b can be
+                                non-zero (support.c); n_S is then not a result */
+    int direct;              /* sparse, one approach (A2 or A4) asked for alone: its
+                                index (n_L goes straight into its n_B, which the
+                                finish blends in place), else -1 */
 } bundle;
 
 /* Level-K_n initial values of channel c: w (t->num_vertices doubles). */
@@ -42,6 +52,38 @@ static void channel_init(const ss_shade_run *run, const ss_topology *t, int c, d
     else ss_shade_init_weights(t, c == CH_A4 ? SS_APPROACH_A4 : SS_APPROACH_A2, w);
 }
 
+/* Steps 3 and 4 of a direct run (bundle.direct): n_S, b^p and n_B in one
+ * pass over the bundle's limit, in place on n_L; the warnings of the
+ * general path. */
+static void finish_direct(ss_shade_run *run, ss_shade_result *out, const bundle *bd, const double *lim,
+                          const uint8_t *need, uint32_t *degenerate)
+{
+    const int a = bd->direct, slot_w = bd->slot[a == SS_APPROACH_A4 ? CH_A4 : CH_INDICATOR];
+    double lo = run->o.p, hi = run->o.p;
+    if (bd->on[CH_P]) {
+        const double *p0 = run->o.p_vertex;
+        lo = hi = p0[0];
+        for (uint32_t v = 1; v < run->mesh->num_vertices; v++) {
+            if (p0[v] < lo) lo = p0[v];
+            if (p0[v] > hi) hi = p0[v];
+        }
+    }
+    uint32_t zero, first_zero = SS_NONE, cancelled, first_cancel = SS_NONE;
+    ss_shade_finish_direct(run->nv, lim, bd->width, slot_w, bd->on[CH_P] ? bd->slot[CH_P] : -1, run->o.p, lo, hi,
+                           need, out->blended[a], out->weight[a], &zero, &first_zero, &cancelled, &first_cancel,
+                           run->o.threads);
+    if (zero)
+        ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)", zero, first_zero,
+                run->L);
+    *degenerate += zero;
+    if (cancelled)
+        ss_warn(run->warnings,
+                "%s: at %u vertices n_L and n_S nearly cancel; n_B falls back to n_S there "
+                "(first: vertex %u of level %d)",
+                ss_approach_name((ss_approach)a), cancelled, first_cancel, run->L);
+    out->num_cancelled += cancelled;
+}
+
 /* Steps 2 and 3: positions, n_L, n_S into out and the bundle's limits. */
 static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, int need_nl,
                                       int need_ns, bundle *bd, int *step, int steps,
@@ -49,21 +91,33 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
 {
     const size_t n3 = 3 * (size_t)run->nv, W = bd->width;
     const int threads = run->o.threads, K = run->o.normals_level, L = run->L;
+    const int direct = bd->direct;
     out->positions = alloc_doubles(n3);
-    if (need_nl) out->limit_normals = alloc_doubles(n3);
-    if (need_ns) out->subdiv_normals = alloc_doubles(n3);
+    /* n_L, and the level-K scratch for area normals and initial weights:
+     * in direct mode n_B's and b^p's own arrays; else n_L's and n_S's
+     * (free until the end) and each channel's limit array */
+    double *nl_out = NULL, *kbuf = NULL;
+    if (direct >= 0) {
+        nl_out = out->blended[direct] = alloc_doubles(n3);
+        out->weight[direct] = alloc_doubles(run->nv);
+        kbuf = alloc_doubles(3 * (size_t)run->r.level[K].num_vertices);
+    } else {
+        if (need_nl) nl_out = out->limit_normals = alloc_doubles(n3);
+        if (need_ns) kbuf = out->subdiv_normals = alloc_doubles(n3);
+    }
     /* Positions alternate between pa and out->positions, started so that
      * level L ends in pa (the limit reads pa and writes out->positions).
      * The normal bundle alternates between nbig (level L) and nsmall (at
      * most level L-1), started so that level L lands in nbig. */
     double *pa = alloc_doubles(n3), *nbig = NULL, *nsmall = NULL;
+    uint8_t *need = NULL; /* sparse: ss_shade_support_need of level L */
     if (need_ns) {
         nbig = alloc_doubles(W * run->nv);
         nsmall = alloc_doubles(K < L ? W * run->r.level[L - 1].num_vertices : 1);
     }
-    int ok = pa && out->positions && (!need_nl || out->limit_normals) &&
-             (!need_ns || (nbig && nsmall && out->subdiv_normals));
-    for (int c = 0; c < CH_COUNT; c++)
+    int ok = pa && out->positions && (!need_nl || nl_out) && (!need_ns || (nbig && nsmall && kbuf)) &&
+             (direct < 0 || out->weight[direct]);
+    for (int c = 0; c < CH_COUNT && direct < 0; c++)
         if (bd->on[c] && !(bd->limit[c] = alloc_doubles(run->nv))) ok = 0;
     ss_result res = SS_OK;
     if (!ok) {
@@ -75,11 +129,10 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
     double *ncur = (L - K) % 2 ? nsmall : nbig, *nnext = (L - K) % 2 ? nbig : nsmall;
     for (int l = 0;; l++) {
         if (need_ns && l == K) {
-            /* Area normals (into out->subdiv_normals, free until the end)
-             * and the channels' initial values (into their own outputs,
-             * likewise), interleaved into ncur. */
+            /* Area normals and the channels' initial values, one after
+             * the other in scratch, interleaved into ncur. */
             const ss_topology *t = &run->r.level[l];
-            double *an = out->subdiv_normals;
+            double *an = kbuf;
             if (ss_shade_area_normals_mt(t, pcur, an, threads) == UINT32_MAX) {
                 res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for area normals");
                 goto done;
@@ -88,14 +141,25 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                 for (int d = 0; d < 3; d++) ncur[W * v + d] = an[3 * (size_t)v + d];
             for (int c = 0; c < CH_COUNT; c++) {
                 if (!bd->on[c]) continue;
-                channel_init(run, t, c, bd->limit[c]);
-                for (uint32_t v = 0; v < t->num_vertices; v++) ncur[W * v + bd->slot[c]] = bd->limit[c][v];
+                double *w = direct >= 0 ? kbuf : bd->limit[c];
+                channel_init(run, t, c, w);
+                for (uint32_t v = 0; v < t->num_vertices; v++) ncur[W * v + bd->slot[c]] = w[v];
             }
         }
         if (l == L) break;
         if (need_ns && l >= K) { /* positions and the bundle in one pass over the rows */
+            if (bd->sparse && l == L - 1) {
+                int slots[CH_COUNT], ns = 0;
+                for (int c = 0; c < CH_COUNT; c++)
+                    if (bd->on[c] && c != CH_P) slots[ns++] = bd->slot[c];
+                need = ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, threads);
+                if (!need) {
+                    res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the weights' support");
+                    goto done;
+                }
+            }
             ss_shade_apply_bundle_and_positions(&run->r.stencils[l], ncur, nnext, W, run->o.average, pcur, pnext,
-                                                threads);
+                                                need, threads);
             double *t = ncur;
             ncur = nnext, nnext = t;
         } else {
@@ -117,11 +181,16 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
             res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
             goto done;
         }
-        res = ss_limit_evaluate_refined_data(&run->r, pcur, out->positions, NULL, NULL,
-                                             need_nl ? out->limit_normals : NULL, &degenerate,
-                                             need_ns ? ncur : NULL, W, lim, threads, err);
-        if (res == SS_OK && need_ns)
-            ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, threads);
+        if (need)
+            res = ss_limit_refined_data_where(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate, ncur,
+                                              W, lim, need, SS_SHADE_NEED_LIMIT, threads, err);
+        else
+            res = ss_limit_evaluate_refined_data(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate,
+                                                 need_ns ? ncur : NULL, W, lim, threads, err);
+        if (res == SS_OK && direct >= 0)
+            finish_direct(run, out, bd, lim, need, &degenerate);
+        else if (res == SS_OK && need_ns)
+            ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, need, threads);
         free(lim);
         if (res != SS_OK) goto done;
     } else {
@@ -130,14 +199,13 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
             res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the limit stencils");
             goto done;
         }
-        ss_limit_evaluate(&run->ls, pcur, out->positions, NULL, NULL,
-                          need_nl ? out->limit_normals : NULL, &degenerate, threads);
+        ss_limit_evaluate(&run->ls, pcur, out->positions, NULL, NULL, nl_out, &degenerate, threads);
         if (need_ns)
             ss_shade_apply_bundle_split(&run->ls.position, ncur, W, out->subdiv_normals, scalars,
                                         run->o.average, threads);
     }
-    if (need_ns) {
-        uint32_t first, zero = ss_shade_count_zero_normals(out->subdiv_normals, run->nv, &first, threads);
+    if (need_ns && direct < 0) {
+        uint32_t first, zero = ss_shade_count_zero_normals(out->subdiv_normals, run->nv, need, &first, threads);
         if (zero)
             ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)",
                     zero, first, L);
@@ -152,6 +220,8 @@ done:
     free(pa);
     free(nbig);
     free(nsmall);
+    free(need);
+    if (direct >= 0) free(kbuf);
     return res;
 }
 
@@ -283,11 +353,37 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     bd->width = 3;
     for (int c = 0; c < CH_COUNT; c++)
         if (bd->on[c]) bd->slot[c] = (int)bd->width++;
+    /* n_S only where b can be non-zero: when n_S is not asked for, every
+     * approach asked for has its weights in the bundle (A1 never does:
+     * linear refinement), the averaging is linear and level L is refined. */
+    bd->sparse = mask && !(o->fields & SS_FIELD_NS) && o->average == SS_AVERAGE_LINEAR && K < run->L &&
+                 !top->vert_start;
+    for (int a = 0; a < SS_NUM_APPROACHES && bd->sparse; a++) {
+        if (!((mask >> a) & 1)) continue;
+        if (a == SS_APPROACH_A1 || (a == SS_APPROACH_A4 ? !bd->on[CH_A4] : out->weights_level[a] != K))
+            bd->sparse = 0;
+    }
+    /* One approach alone, without n_L: blend in place (A3 builds its weights
+     * in a pass of its own, and a per-vertex p must be in the bundle). */
+    bd->direct = -1;
+    if (bd->sparse && !(o->fields & SS_FIELD_NL) && (!o->p_vertex || bd->on[CH_P]) &&
+        (mask == 1u << SS_APPROACH_A2 || mask == 1u << SS_APPROACH_A4))
+        bd->direct = mask == 1u << SS_APPROACH_A2 ? SS_APPROACH_A2 : SS_APPROACH_A4;
 
     int step = 0, steps = run->L + 1 + nblend;
     res = geometry_and_normals(run, out, need_nl, need_ns, bd, &step, steps, err);
-    if (res == SS_OK && mask) res = blends(run, out, mask, bd, &step, steps, err);
+    if (res == SS_OK && mask && bd->direct < 0) res = blends(run, out, mask, bd, &step, steps, err);
+    if (res == SS_OK && bd->direct >= 0) progress(run, "blend", ++step, steps);
     if (res != SS_OK) return res;
+    /* n_L and n_S were needed by the blends only: not results */
+    if (!(o->fields & SS_FIELD_NL)) {
+        free(out->limit_normals);
+        out->limit_normals = NULL;
+    }
+    if (!(o->fields & SS_FIELD_NS)) {
+        free(out->subdiv_normals);
+        out->subdiv_normals = NULL;
+    }
 
     ss_shade_mark_level(run, 0);
     for (uint32_t v = 0; v < run->r.level[0].num_vertices; v++)

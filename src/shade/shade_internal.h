@@ -23,6 +23,50 @@ static inline int ss_shade_normalize3(double *v)
     return 1;
 }
 
+/* Linear averaging's last step for a normal: scale to unit length (one
+ * division per row), or to 0 when there is no direction.  Every path that
+ * finishes a linearly averaged n_S uses it, so all give the same bits. */
+static inline void ss_shade_normalize_linear(double *a)
+{
+    double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
+    a[0] *= inv, a[1] *= inv, a[2] *= inv;
+}
+
+/* One vertex of equation (1): b = clamp(raw, 0, 1), beta = b^p, o = n_B
+ * from nL = l and nS = s (o may be l itself).  Where beta is 0 or 1 the
+ * result is l or s bit for bit and s is not read when beta is 0.  Returns
+ * beta; *cancel = 1 when the blend nearly cancels (o = s then). */
+static inline double ss_shade_blend_one(double raw, double p, const double *l, const double *s, double *o,
+                                        int *cancel)
+{
+    double b = raw < 0.0 ? 0.0 : raw > 1.0 ? 1.0 : raw;
+    /* pow(b, 1) is b (the exact result is representable and pow errs by
+     * under one ulp): skip the call for the default p */
+    double beta = (b == 0.0 || b == 1.0 || p == 1.0) ? b : pow(b, p);
+    *cancel = 0;
+    if (beta == 0.0) {
+        if (o != l) o[0] = l[0], o[1] = l[1], o[2] = l[2];
+        return beta;
+    }
+    if (beta == 1.0) {
+        o[0] = s[0], o[1] = s[1], o[2] = s[2];
+        return beta;
+    }
+    double m[3] = { (1.0 - beta) * l[0] + beta * s[0], (1.0 - beta) * l[1] + beta * s[1],
+                    (1.0 - beta) * l[2] + beta * s[2] };
+    double len = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    if (!(len >= SS_SHADE_CANCEL_EPS) || !isfinite(len)) {
+        /* n_L and n_S nearly opposite: no meaningful blend; n_S is the
+         * smoother of the two (the caller warns). */
+        *cancel = 1;
+        o[0] = s[0], o[1] = s[1], o[2] = s[2];
+        return beta;
+    }
+    o[0] = m[0] / len, o[1] = m[1] / len, o[2] = m[2] / len;
+    return beta;
+}
+
 /* ---- options.c ------------------------------------------------------------ */
 
 /* Copy in (NULL: zero) to o with defaults resolved and every limit checked. */
@@ -47,8 +91,11 @@ void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst,
                            ss_shade_average average, int threads);
 /* ss_shade_apply_bundle, and in the same pass over the rows positions
  * (3 per vertex) from psrc into pdst, bit for bit as ss_stencils_apply. */
+/* need (or NULL: every row): the bundle only at rows with SS_SHADE_NEED_ROW,
+ * the others' dst left untouched. */
 void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
-                                         ss_shade_average average, const double *psrc, double *pdst, int threads);
+                                         ss_shade_average average, const double *psrc, double *pdst,
+                                         const uint8_t *need, int threads);
 /* The same, writing the normals (3 per row) and each scalar component k
  * (scalars[k - 3], one per row) to separate arrays. */
 void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t width,
@@ -59,12 +106,31 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
  * e.g. by ss_limit_evaluate_refined_data), finished as
  * ss_shade_apply_bundle_split finishes linear averaging: normals normalised
  * (3 per row), scalars split out.  rows rows. */
+/* need (or NULL: every row): rows without SS_SHADE_NEED_LIMIT get scalars 0 and
+ * their normals left untouched (src is not read there). */
 void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
-                           double *const *scalars, int threads);
+                           double *const *scalars, const uint8_t *need, int threads);
 
 /* Vertices whose normal (3 per row) is exactly zero, and the smallest of
  * them in *first (SS_NONE when none); the same for any thread count. */
-uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, uint32_t *first, int threads);
+/* need (or NULL): only rows with SS_SHADE_NEED_LIMIT are counted. */
+uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const uint8_t *need, uint32_t *first,
+                                     int threads);
+
+/* ---- support.c ----------------------------------------------------------- */
+
+/* Bits of ss_shade_support_need's per-row array. */
+#define SS_SHADE_NEED_ROW   1u /* the bundle's level-L row is read by some limit below */
+#define SS_SHADE_NEED_LIMIT 2u /* b may be non-zero here: the bundle's limit is wanted */
+
+/* For each of the child_count vertices of level L (refine.h's child ranges
+ * of the refinement of parent, level L-1 with full topology): which of the
+ * bundle's row and limit the blend can need, given the bundle at level L-1
+ * (width doubles per vertex; the weight channels at slots[0..nslots-1]).
+ * Returns an ss_alloc_array'd array (caller frees), NULL when out of
+ * memory.  The margin and its proof are in support.c. */
+uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                               const int *slots, int nslots, uint32_t child_count, int threads);
 
 /* ---- weights.c ---------------------------------------------------------- */
 
@@ -130,5 +196,18 @@ ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, int k, const double
 uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, double p,
                         const double *nL, const double *nS, double *bp, double *nB,
                         uint32_t *first_cancel, int threads);
+
+/* The pipeline's finish when one approach is asked for alone (no n_L, no
+ * n_S result): n rows of the bundle's limit lim (width doubles; n_S in
+ * components 0..2, the approach's raw weight at slot_w, p at slot_p or -1
+ * for the global p) where need has SS_SHADE_NEED_LIMIT, b^p = 0 elsewhere.
+ * nB holds n_L on entry and n_B on return; bp: n doubles out.  p from the
+ * bundle is clamped to [p_lo, p_hi] as the general path clamps it.  Counts
+ * zero n_S (first in *first_zero) and cancel fallbacks (first in
+ * *first_cancel), firsts untouched when there are none. */
+void ss_shade_finish_direct(uint32_t n, const double *lim, size_t width, int slot_w, int slot_p, double p,
+                            double p_lo, double p_hi, const uint8_t *need, double *nB, double *bp,
+                            uint32_t *zero, uint32_t *first_zero, uint32_t *cancelled, uint32_t *first_cancel,
+                            int threads);
 
 #endif
