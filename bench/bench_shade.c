@@ -8,6 +8,11 @@
  *        reach n_B (shade.h, "n_S on the support only").
  * shade-all: the same with n_S asked for too (the library's default fields
  *        NL | NS | A4): n_S at every vertex.
+ * alternate: the three in one process, one run of each per round, the
+ *        order rotating from round to round; one RESULT line per mode.
+ *        On a shared machine the three then see the same interference,
+ *        so their ratios are far steadier than those of separate
+ *        processes (bench/run.sh uses it for the warm tables).
  * base:  what the same output costs without shading, by the fastest
  *        public path: ss_refiner_build with a faces-only last level,
  *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined
@@ -118,6 +123,7 @@ int main(int argc, char **argv)
     }
     int loop = strcmp(argv[2], "loop") == 0, level = atoi(argv[3]);
     int shade = !strcmp(argv[4], "shade") ? 1 : !strcmp(argv[4], "shade-all") ? 2 : 0, threads = 1;
+    int alternate = !strcmp(argv[4], "alternate");
     double budget = 0.0;
     size_t prefault_mb = 0;
     for (int a = 5; a + 1 < argc; ++a) {
@@ -137,6 +143,29 @@ int main(int argc, char **argv)
     double first = 0.0, best = 1e300, check = 0.0;
     int reps = 0;
     double start = now_ms();
+    if (alternate) {
+        static const char *const names[3] = { "base", "shade", "shade-all" };
+        double afirst[3] = { 0 }, abest[3] = { 1e300, 1e300, 1e300 }, acheck[3] = { 0 };
+        int rounds = 0;
+        do {
+            for (int k = 0; k < 3; k++) {
+                int mode = (rounds + k) % 3;
+                double c, t = run_once(&m, loop, level, mode, threads, &c);
+                if (rounds == 0) afirst[mode] = t;
+                if (t < abest[mode]) abest[mode] = t;
+                acheck[mode] = c;
+            }
+            ++rounds;
+        } while ((rounds < 4 || now_ms() - start < budget) && rounds < 50);
+        if (acheck[1] != acheck[2]) fprintf(stderr, "bench_shade: shade and shade-all differ\n");
+        for (int mode = 0; mode < 3; mode++)
+            printf("RESULT peer=%s threads=%d mesh=%s scheme=%s level=%d first_total_ms=%.3f min_total_ms=%.3f "
+                   "peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e\n",
+                   names[mode], threads, argv[1], loop ? "loop" : "catmark", level, afirst[mode], abest[mode],
+                   maxrss_kb(), base_kb, rounds, acheck[mode]);
+        ss_mesh_free(&m);
+        return 0;
+    }
     do {
         double c, t = run_once(&m, loop, level, shade, threads, &c);
         if (reps == 0) {

@@ -27,3 +27,13 @@ void *ss_alloc_array(size_t count, size_t size)
     if (size && count > SIZE_MAX / size) return NULL;
     return ss_alloc_bytes(count * size);
 }
+
+void ss_alloc_prefer_small_pages(void *p, size_t bytes)
+{
+#ifdef MADV_NOHUGEPAGE
+    uintptr_t lo = ((uintptr_t)p + 4095) & ~(uintptr_t)4095, hi = ((uintptr_t)p + bytes) & ~(uintptr_t)4095;
+    if (hi > lo) madvise((void *)lo, hi - lo, MADV_NOHUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}

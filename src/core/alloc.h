@@ -9,4 +9,10 @@
 
 /* Declared in subshade/core.h (public: callers allocate outputs with them). */
 #include "subshade/core.h"
+
+/* For a large array that will be written only in scattered places (the
+ * shading bundle on the weights' support): small pages from here on, so
+ * that the parts never written are never faulted in.  Pages already touched
+ * stay as they are; advice only, nothing changes where it is refused. */
+void ss_alloc_prefer_small_pages(void *p, size_t bytes);
 #endif

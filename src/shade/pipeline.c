@@ -13,6 +13,7 @@
  * of A2 or A4 asked for alone, step 4 is one pass that blends in place on
  * n_L (finish_direct). */
 #include "shade_internal.h"
+#include "core/alloc.h"
 #include "limit/limit_masks.h"
 
 #include <stdlib.h>
@@ -29,6 +30,11 @@ static double *alloc_doubles(size_t n)
 {
     return ss_alloc_array(n ? n : 1, sizeof(double));
 }
+
+/* Below one row in this many, level L's bundle and its limit ask for small
+ * pages (ss_alloc_prefer_small_pages): first touch of whole huge pages
+ * around scattered rows would cost more than the rows. */
+#define SPARSE_PAGES 4
 
 /* Scalar channels carried along with the normals from level K_n. */
 enum { CH_INDICATOR, CH_A4, CH_P, CH_COUNT };
@@ -111,6 +117,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
      * most level L-1), started so that level L lands in nbig. */
     double *pa = alloc_doubles(n3), *nbig = NULL, *nsmall = NULL;
     uint8_t *need = NULL; /* sparse: ss_shade_support_need of level L */
+    uint32_t rows = run->nv; /* sparse: its rows that need the bundle */
     if (need_ns) {
         nbig = alloc_doubles(W * run->nv);
         nsmall = alloc_doubles(K < L ? W * run->r.level[L - 1].num_vertices : 1);
@@ -152,11 +159,15 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                 int slots[CH_COUNT], ns = 0;
                 for (int c = 0; c < CH_COUNT; c++)
                     if (bd->on[c] && c != CH_P) slots[ns++] = bd->slot[c];
-                need = ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, threads);
+                need = ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, &rows,
+                                             threads);
                 if (!need) {
                     res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the weights' support");
                     goto done;
                 }
+                /* a small support writes level L's bundle (and its limit)
+                 * in scattered places: do not fault in the rest */
+                if (rows < run->nv / SPARSE_PAGES) ss_alloc_prefer_small_pages(nnext, W * run->nv * sizeof *nnext);
             }
             ss_shade_apply_bundle_and_positions(&run->r.stencils[l], ncur, nnext, W, run->o.average, pcur, pnext,
                                                 need, threads);
@@ -177,6 +188,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
         /* One pass, no tables: limit positions, n_L and the bundle's limit
          * (the position mask; bit-identical to the table path). */
         double *lim = need_ns ? alloc_doubles(W * run->nv) : NULL;
+        if (lim && rows < run->nv / SPARSE_PAGES) ss_alloc_prefer_small_pages(lim, W * run->nv * sizeof *lim);
         if (need_ns && !lim) {
             res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
             goto done;

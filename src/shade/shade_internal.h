@@ -128,9 +128,10 @@ uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const
  * bundle's row and limit the blend can need, given the bundle at level L-1
  * (width doubles per vertex; the weight channels at slots[0..nslots-1]).
  * Returns an ss_alloc_array'd array (caller frees), NULL when out of
- * memory.  The margin and its proof are in support.c. */
+ * memory; *rows = the number of rows with SS_SHADE_NEED_ROW.  The margin
+ * and its proof are in support.c. */
 uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                               const int *slots, int nslots, uint32_t child_count, int threads);
+                               const int *slots, int nslots, uint32_t child_count, uint32_t *rows, int threads);
 
 /* ---- weights.c ---------------------------------------------------------- */
 

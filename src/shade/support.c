@@ -39,6 +39,7 @@ typedef struct support_ctx {
     uint8_t *vd, *fd;
     int cc;
     uint8_t *need;
+    uint32_t rows; /* rows with SS_SHADE_NEED_ROW (summed under the atomic) */
 } support_ctx;
 
 static void seed_range(void *vctx, uint32_t begin, uint32_t end)
@@ -88,7 +89,7 @@ static void need_range(void *vctx, uint32_t begin, uint32_t end)
 {
     support_ctx *c = vctx;
     const ss_topology *t = c->t;
-    uint32_t V = t->num_vertices, F = c->cc ? t->num_faces : 0;
+    uint32_t V = t->num_vertices, F = c->cc ? t->num_faces : 0, rows = 0;
     for (uint32_t r = begin; r < end; r++) {
         uint8_t D;
         if (r < V) {
@@ -103,11 +104,13 @@ static void need_range(void *vctx, uint32_t begin, uint32_t end)
             D = c->vd[ev[0]] > c->vd[ev[1]] ? c->vd[ev[0]] : c->vd[ev[1]];
         }
         c->need[r] = need_of(D);
+        rows += D <= 3;
     }
+    __atomic_fetch_add(&c->rows, rows, __ATOMIC_RELAXED);
 }
 
 uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                               const int *slots, int nslots, uint32_t child_count, int threads)
+                               const int *slots, int nslots, uint32_t child_count, uint32_t *rows, int threads)
 {
     uint32_t V = parent->num_vertices, F = parent->num_faces;
     uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? F : 0);
@@ -121,7 +124,7 @@ uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, cons
         free(fd);
         return NULL;
     }
-    support_ctx c = { parent, bundle, width, slots, nslots, vd, fd, scheme == SS_SCHEME_CATMARK, need };
+    support_ctx c = { parent, bundle, width, slots, nslots, vd, fd, scheme == SS_SCHEME_CATMARK, need, 0 };
     ss_parallel_for(V, threads, 16384, seed_range, &c);
     for (int k = 1; k <= 3; k++) {
         ss_parallel_for(F, threads, 16384, face_range, &c);
@@ -130,5 +133,6 @@ uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, cons
     ss_parallel_for(child_count, threads, 16384, need_range, &c);
     free(vd);
     free(fd);
+    *rows = c.rows;
     return need;
 }
