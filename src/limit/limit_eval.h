@@ -8,6 +8,29 @@
 #include <stdint.h>
 #include <string.h>
 
+/* Store one vertex's limit position p and tangents u, v at offset o of
+ * each output that is not NULL, and the normal normalise(u x v) (0,0,0 when
+ * it has no direction: returns 1, else 0). */
+static inline int ss_limit_store_vertex(const double *p, const double *u, const double *v, double *position,
+                                        double *tangent_u, double *tangent_v, double *normal, size_t o)
+{
+    if (position) memcpy(position + o, p, 3 * sizeof *p);
+    if (tangent_u) memcpy(tangent_u + o, u, 3 * sizeof *u);
+    if (tangent_v) memcpy(tangent_v + o, v, 3 * sizeof *v);
+    if (!normal) return 0;
+    double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+    double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+    double *d = normal + o;
+    if (len > 0.0 && isfinite(len)) {
+        d[0] = nn[0] / len;
+        d[1] = nn[1] / len;
+        d[2] = nn[2] / len;
+        return 0;
+    }
+    d[0] = d[1] = d[2] = 0.0;
+    return 1;
+}
+
 /* Position, tangents and normal of one vertex from its row: n entries,
  * source indices idx, weights w[0..2]. */
 static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const uint32_t *idx, const double *wp,
@@ -25,21 +48,7 @@ static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const u
         v0 += c * x, v1 += c * y, v2 += c * z;
     }
     double p[3] = { p0, p1, p2 }, u[3] = { u0, u1, u2 }, v[3] = { v0, v1, v2 };
-    if (position) memcpy(position + o, p, sizeof p);
-    if (tangent_u) memcpy(tangent_u + o, u, sizeof u);
-    if (tangent_v) memcpy(tangent_v + o, v, sizeof v);
-    if (!normal) return 0;
-    double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
-    double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-    double *d = normal + o;
-    if (len > 0.0 && isfinite(len)) {
-        d[0] = nn[0] / len;
-        d[1] = nn[1] / len;
-        d[2] = nn[2] / len;
-        return 0;
-    }
-    d[0] = d[1] = d[2] = 0.0;
-    return 1;
+    return ss_limit_store_vertex(p, u, v, position, tangent_u, tangent_v, normal, o);
 }
 
 /* ss_limit_eval_vertex and ss_limit_eval_data of 4-wide data in one loop
@@ -62,19 +71,7 @@ static inline int ss_limit_eval_vertex_data4(const double *points, uint32_t n, c
     }
     data_out[0] = d0, data_out[1] = d1, data_out[2] = d2, data_out[3] = d3;
     double p[3] = { p0, p1, p2 }, u[3] = { u0, u1, u2 }, v[3] = { v0, v1, v2 };
-    if (position) memcpy(position + o, p, sizeof p);
-    if (!normal) return 0;
-    double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
-    double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-    double *d = normal + o;
-    if (len > 0.0 && isfinite(len)) {
-        d[0] = nn[0] / len;
-        d[1] = nn[1] / len;
-        d[2] = nn[2] / len;
-        return 0;
-    }
-    d[0] = d[1] = d[2] = 0.0;
-    return 1;
+    return ss_limit_store_vertex(p, u, v, position, NULL, NULL, normal, o);
 }
 
 /* Most doubles per vertex that ss_limit_eval_data carries. */

@@ -58,6 +58,35 @@ static void channel_init(const ss_shade_run *run, const ss_topology *t, int c, d
     else ss_shade_init_weights(t, c == CH_A4 ? SS_APPROACH_A4 : SS_APPROACH_A2, w);
 }
 
+/* The range of the control p values (p_vertex): refined p is clamped to it. */
+static void p_range(const ss_shade_run *run, double *lo, double *hi)
+{
+    const double *p0 = run->o.p_vertex;
+    *lo = *hi = p0[0];
+    for (uint32_t v = 1; v < run->mesh->num_vertices; v++) {
+        if (p0[v] < *lo) *lo = p0[v];
+        if (p0[v] > *hi) *hi = p0[v];
+    }
+}
+
+/* The warnings of step 3 (zero n_S) and step 4 (n_B fallbacks), shared by
+ * the general and the direct path. */
+static void warn_zero_ns(ss_shade_run *run, uint32_t count, uint32_t first)
+{
+    if (count)
+        ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)", count, first,
+                run->L);
+}
+
+static void warn_cancelled(ss_shade_run *run, int a, uint32_t count, uint32_t first)
+{
+    if (count)
+        ss_warn(run->warnings,
+                "%s: at %u vertices n_L and n_S nearly cancel; n_B falls back to n_S there "
+                "(first: vertex %u of level %d)",
+                ss_approach_name((ss_approach)a), count, first, run->L);
+}
+
 /* Steps 3 and 4 of a direct run (bundle.direct): n_S, b^p and n_B in one
  * pass over the bundle's limit, in place on n_L; the warnings of the
  * general path. */
@@ -66,27 +95,14 @@ static void finish_direct(ss_shade_run *run, ss_shade_result *out, const bundle 
 {
     const int a = bd->direct, slot_w = bd->slot[a == SS_APPROACH_A4 ? CH_A4 : CH_INDICATOR];
     double lo = run->o.p, hi = run->o.p;
-    if (bd->on[CH_P]) {
-        const double *p0 = run->o.p_vertex;
-        lo = hi = p0[0];
-        for (uint32_t v = 1; v < run->mesh->num_vertices; v++) {
-            if (p0[v] < lo) lo = p0[v];
-            if (p0[v] > hi) hi = p0[v];
-        }
-    }
+    if (bd->on[CH_P]) p_range(run, &lo, &hi);
     uint32_t zero, first_zero = SS_NONE, cancelled, first_cancel = SS_NONE;
     ss_shade_finish_direct(run->nv, lim, bd->width, slot_w, bd->on[CH_P] ? bd->slot[CH_P] : -1, run->o.p, lo, hi,
                            need, out->blended[a], out->weight[a], &zero, &first_zero, &cancelled, &first_cancel,
                            run->o.threads);
-    if (zero)
-        ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)", zero, first_zero,
-                run->L);
+    warn_zero_ns(run, zero, first_zero);
     *degenerate += zero;
-    if (cancelled)
-        ss_warn(run->warnings,
-                "%s: at %u vertices n_L and n_S nearly cancel; n_B falls back to n_S there "
-                "(first: vertex %u of level %d)",
-                ss_approach_name((ss_approach)a), cancelled, first_cancel, run->L);
+    warn_cancelled(run, a, cancelled, first_cancel);
     out->num_cancelled += cancelled;
 }
 
@@ -218,9 +234,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
     }
     if (need_ns && direct < 0) {
         uint32_t first, zero = ss_shade_count_zero_normals(out->subdiv_normals, run->nv, need, &first, threads);
-        if (zero)
-            ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)",
-                    zero, first, L);
+        warn_zero_ns(run, zero, first);
         degenerate += zero;
     }
     if (need_nl && degenerate)
@@ -245,11 +259,8 @@ static double *refine_p(ss_shade_run *run, const double *carried)
     double *pv = alloc_doubles(run->nv);
     if (!pv) return NULL;
     const double *p0 = run->o.p_vertex;
-    double lo = p0[0], hi = p0[0];
-    for (uint32_t v = 1; v < run->mesh->num_vertices; v++) {
-        if (p0[v] < lo) lo = p0[v];
-        if (p0[v] > hi) hi = p0[v];
-    }
+    double lo, hi;
+    p_range(run, &lo, &hi);
     if (carried) {
         memcpy(pv, carried, (size_t)run->nv * sizeof *pv);
     } else if (ss_shade_need_scratch(run) == SS_OK) {
@@ -316,11 +327,7 @@ static ss_result blends(ss_shade_run *run, ss_shade_result *out, unsigned mask, 
         uint32_t c = ss_shade_blend(run->nv, out->weight[a], pv, o->p, out->limit_normals,
                                     out->subdiv_normals, out->weight[a], out->blended[a], &first,
                                     o->threads);
-        if (c)
-            ss_warn(run->warnings,
-                    "%s: at %u vertices n_L and n_S nearly cancel; n_B falls back to n_S there "
-                    "(first: vertex %u of level %d)",
-                    ss_approach_name((ss_approach)a), c, first, run->L);
+        warn_cancelled(run, a, c, first);
         out->num_cancelled += c;
         progress(run, "blend", ++*step, steps);
     }
