@@ -45,6 +45,13 @@ static long maxrss_kb(void)
     return ru.ru_maxrss;
 }
 
+static long minor_faults(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_minflt;
+}
+
 static void die(const char *what, const ss_error *err)
 {
     fprintf(stderr, "bench_shade: %s: %s\n", what, err ? err->message : "failed");
@@ -146,11 +153,14 @@ int main(int argc, char **argv)
     if (alternate) {
         static const char *const names[3] = { "base", "shade", "shade-all" };
         double afirst[3] = { 0 }, abest[3] = { 1e300, 1e300, 1e300 }, acheck[3] = { 0 };
+        long afaults[3] = { 0 }; /* page faults after the first round: 0 when warm is warm */
         int rounds = 0;
         do {
             for (int k = 0; k < 3; k++) {
                 int mode = (rounds + k) % 3;
+                long f0 = minor_faults();
                 double c, t = run_once(&m, loop, level, mode, threads, &c);
+                if (rounds > 0) afaults[mode] += minor_faults() - f0;
                 if (rounds == 0) afirst[mode] = t;
                 if (t < abest[mode]) abest[mode] = t;
                 acheck[mode] = c;
@@ -160,9 +170,9 @@ int main(int argc, char **argv)
         if (acheck[1] != acheck[2]) fprintf(stderr, "bench_shade: shade and shade-all differ\n");
         for (int mode = 0; mode < 3; mode++)
             printf("RESULT peer=%s threads=%d mesh=%s scheme=%s level=%d first_total_ms=%.3f min_total_ms=%.3f "
-                   "peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e\n",
+                   "peak_kb=%ld base_kb=%ld reps=%d warm_faults=%ld checksum=%.12e\n",
                    names[mode], threads, argv[1], loop ? "loop" : "catmark", level, afirst[mode], abest[mode],
-                   maxrss_kb(), base_kb, rounds, acheck[mode]);
+                   maxrss_kb(), base_kb, rounds, afaults[mode], acheck[mode]);
         ss_mesh_free(&m);
         return 0;
     }

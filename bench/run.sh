@@ -66,11 +66,12 @@ SRAW=$B/results_shade.raw
 
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
-# prefault_mb TAG_PREFIX: 1.5 x the largest cold peak recorded for the row,
-# in MB (warm processes first touch that much memory, see bench/prefault.h).
+# prefault_mb TAG_PREFIX [HALVES]: HALVES/2 (default 1.5) x the largest cold
+# peak recorded for the row, in MB (warm processes first touch that much
+# memory, see bench/prefault.h).
 prefault_mb() {
     pk=$(grep "^tag=$1" "$RAW" | grep " mode=cold " | sed 's/.* peak_kb=\([0-9]*\).*/\1/' | sort -n | tail -1)
-    echo $(( ${pk:-0} * 3 / 2048 + 64 ))
+    echo $(( ${pk:-0} * ${2:-3} / 2048 + 64 ))
 }
 
 # run TAG MODE CMD...: append "TAG mode=MODE <RESULT line>" to $RAW.
@@ -163,7 +164,11 @@ measure_shade() {
                     done
                 done
             done
-            pf="--prefault-mb $(prefault_mb "$row:")"
+            # 3 x: one process runs three pipelines whose blocks fragment
+            # the heap; with 1.5 x it still grew into fresh pages after two
+            # rounds (loop_100k/3: 100 faults of 2 MiB per round, rounds
+            # 1.7x slower), with 3 x it settles inside the touched memory
+            pf="--prefault-mb $(prefault_mb "$row:" 6)"
             i=0
             while [ $i -lt "$WARM_RUNS" ]; do
                 i=$((i + 1))
