@@ -1,6 +1,9 @@
 # Tables for bench/run.sh's shading section: reads results_shade.raw lines
 # ("tag=ROW:MODE+THREADS mode=cold|warm key=value ..."), keeps per (tag,
-# mode) the record of the fastest process, prints markdown.
+# mode) the record of the fastest process, prints markdown.  A warm
+# process runs base, shade and shade-all in turn and prints them in that
+# order: its ratios compare like with like, so the warm ratios are the
+# median over the processes of each process's own ratio.
 {
     delete f
     for (i = 1; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
@@ -11,12 +14,35 @@
         best[key] = tot
         for (k in f) v[key, k] = f[k]
     }
+    if (f["mode"] == "warm") { nwarm++; if (f["warm_faults"] + 0 > 0) { nfaulty++; if (f["warm_faults"] + 0 > maxf) maxf = f["warm_faults"] + 0 } }
     split(f["tag"], tp, ":")
+    if (f["mode"] == "warm") {
+        wt = tp[2]; sub(/[0-9]+$/, "", wt); th = substr(tp[2], length(wt) + 1)
+        if (wt == "base") { lastbase[tp[1], th] = f["min_total_ms"] + 0; np[tp[1], th]++ }
+        else if (lastbase[tp[1], th] > 0) { rk = tp[1] SUBSEP tp[2]; ratios[rk, ++nr[rk]] = f["min_total_ms"] / lastbase[tp[1], th] }
+        pt[tp[1], th, np[tp[1], th], wt] = f["min_total_ms"] + 0
+    }
     if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
 }
 function g(row, what, mode, k) { return v[row ":" what, mode, k] + 0 }
 function div(a, b) { return b > 0 ? a / b : 0 }
-function t(row, what, mode) { return g(row, what, mode, mode == "cold" ? "first_total_ms" : "min_total_ms") }
+# median over the warm processes of what/base in each
+function med(row, what,   rk, n, i, j, x, a) {
+    rk = row SUBSEP what; n = nr[rk]
+    if (n == 0) return 0
+    for (i = 1; i <= n; i++) a[i] = ratios[rk, i]
+    for (i = 2; i <= n; i++) { x = a[i]; for (j = i - 1; j >= 1 && a[j] > x; j--) a[j + 1] = a[j]; a[j + 1] = x }
+    return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+}
+function ratio(row, what, mode, a, b) { return mode == "warm" ? med(row, what) : div(a, b) }
+# warm times: all three modes from the process whose base was fastest
+function t(row, what, mode,   wt, th, k, bk) {
+    if (mode == "cold") return g(row, what, mode, "first_total_ms")
+    wt = what; sub(/[0-9]+$/, "", wt); th = substr(what, length(wt) + 1)
+    bk = 0
+    for (k = 1; k <= np[row, th]; k++) if (bk == 0 || pt[row, th, k, "base"] < pt[row, th, bk, "base"]) bk = k
+    return bk ? pt[row, th, bk, wt] : 0
+}
 function table(mode, title,   r, row, b1, s1, a1, b2, s2, a2) {
     printf "\n#### %s\n\n", title
     printf "| input, L = 3 | base 1 thread | shade 1 thread | **shade/base** | shade, n_S everywhere | **n_S everywhere/base** | base 2 threads | shade 2 threads | **shade/base (2 threads)** | n_S everywhere, 2 threads | base speed-up | **shade speed-up** | n_S everywhere speed-up |\n"
@@ -27,13 +53,14 @@ function table(mode, title,   r, row, b1, s1, a1, b2, s2, a2) {
         a1 = t(row, "shade-all1", mode); a2 = t(row, "shade-all2", mode)
         if (b1 == 0) continue  # not measured in this mode
         printf "| %s | %.1f | %.1f | **%.2f** | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.1f | %.2f | **%.2f** | %.2f |\n", row, b1, s1,
-            div(s1, b1), a1, div(a1, b1), b2, s2, div(s2, b2), a2, div(b1, b2), div(s1, s2), div(a1, a2)
+            ratio(row, "shade1", mode, s1, b1), a1, ratio(row, "shade-all1", mode, a1, b1), b2, s2, ratio(row, "shade2", mode, s2, b2), a2, div(b1, b2), div(s1, s2), div(a1, a2)
     }
 }
 END {
     printf "\n### Shading pipeline: results (ms)\n"
     table("cold", "Cold: one run in a fresh process (page faults included)")
-    table("warm", "Warm: minimum over repeats with freed memory kept resident")
+    table("warm", "Warm: minimum over repeats with freed memory kept resident (times: the process with the fastest base; ratios to base: median over the processes of the ratio within each)")
+    printf "\n(page faults after the first round: %d of %d warm runs had any, at most %d)\n", nfaulty, nwarm, maxf
     printf "\n#### Peak memory (cold process, MB)\n\n| input, L = 3 | base | shade | **shade/base** | shade, n_S everywhere | **n_S everywhere/base** |\n|---|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]

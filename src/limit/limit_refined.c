@@ -14,6 +14,7 @@
  * points [V, V + F), edge points after them. */
 #include "subshade/limit.h"
 #include "core/alloc.h"
+#include "core/compiler.h"
 #include "core/parallel.h"
 #include "limit/limit_eval.h"
 #include "limit/limit_masks.h"
@@ -201,33 +202,41 @@ static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd,
     for (uint32_t i = 0; i < kd->n; i++) row[i] = lay[kd->kept[i]];
 }
 
+/* One vertex with data beside: position, normal (and tangents), and the
+ * data where asked. */
+static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, const ss_limit_kind *kd, const uint32_t *idx)
+{
+    int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
+    if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) /* the shading bundle */
+        return (uint32_t)ss_limit_eval_vertex_data4(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                                    j->normal, 3 * (size_t)cv, j->data, j->data_out + 4 * (size_t)cv);
+    uint32_t bad = (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                                  j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
+    if (with_data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
+    return bad;
+}
+
 /* With data beside the positions, each vertex gathers two rows per ring
  * entry from arrays far larger than the caches, and the next vertex's
  * indices are only known after its own gather: the misses of one vertex
  * are all the processor has in flight.  So the rows are gathered this many
  * vertices ahead and their entries prefetched (catmark_10k/3 with the
- * shading bundle: the limit pass 59 -> 40 ms; positions alone gain
- * nothing, the hardware prefetchers keep up with one array). */
+ * shading bundle: the limit pass 59 -> 40 ms).  Positions alone keep the
+ * plain loop: the hardware prefetchers keep up with one array, and the
+ * ring of rows costs them time. */
 #define LOOKAHEAD 4
-#if defined(__GNUC__)
-#define PREFETCH(p) __builtin_prefetch(p)
-#else
-#define PREFETCH(p) ((void)(p))
-#endif
+#define SLOTS 8 /* rows in flight: a power of two above LOOKAHEAD */
 
-/* Gather vertex cv's row into idx (scratch lay) and return its kind; with
- * prefetch, start loading the entries' points and (where it has data)
- * data. */
-static const ss_limit_kind *gather_row(const parent_job *j, uint32_t cv, uint32_t *idx, uint32_t *lay, int prefetch)
+/* Gather vertex cv's row into idx (scratch lay), start loading its entries'
+ * points and (where it has data) data, and return its kind. */
+static const ss_limit_kind *gather_ahead(const parent_job *j, uint32_t cv, uint32_t *idx, uint32_t *lay)
 {
     const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
     parent_gather(j, cv, kd, idx, lay);
-    if (prefetch) {
-        int with_data = !j->where || (j->where[cv] & j->bit);
-        for (uint32_t i = 0; i < kd->n; i++) {
-            PREFETCH(j->points + 3 * (size_t)idx[i]);
-            if (with_data) PREFETCH(j->data + j->width * (size_t)idx[i]);
-        }
+    int with_data = !j->where || (j->where[cv] & j->bit);
+    for (uint32_t i = 0; i < kd->n; i++) {
+        SS_PREFETCH(j->points + 3 * (size_t)idx[i]);
+        if (with_data) SS_PREFETCH(j->data + j->width * (size_t)idx[i]);
     }
     return kd;
 }
@@ -235,35 +244,30 @@ static const ss_limit_kind *gather_row(const parent_job *j, uint32_t cv, uint32_
 static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
 {
     parent_job *j = ctx;
-    const uint32_t ahead = j->data ? LOOKAHEAD : 0, slots = ahead + 1;
     size_t room = 2 * (size_t)j->lm->max_valence + 2;
-    /* lay, then one row per slot: vertex cv's row is in slot cv % slots */
-    uint32_t *lay = malloc((1 + slots) * room * sizeof *lay), bad = 0;
-    const ss_limit_kind *kinds[LOOKAHEAD + 1];
+    /* lay, then the rows: one, or SLOTS in flight with vertex cv's in slot
+     * cv % SLOTS */
+    uint32_t *lay = malloc((j->data ? 1 + SLOTS : 2) * room * sizeof *lay), *rows = lay + room, bad = 0;
     if (!lay) {
         j->failed = 1;
         return;
     }
-    uint32_t *rows = lay + room;
-    for (uint32_t cv = begin; cv < end && cv - begin < ahead; cv++)
-        kinds[cv % slots] = gather_row(j, cv, rows + room * (cv % slots), lay, 1);
-    for (uint32_t cv = begin; cv < end; cv++) {
-        uint32_t nx = cv + ahead;
-        if (nx < end) /* ahead = 0: the vertex itself */
-            kinds[nx % slots] = gather_row(j, nx, rows + room * (nx % slots), lay, ahead > 0);
-        const ss_limit_kind *kd = kinds[cv % slots];
-        const uint32_t *idx = rows + room * (cv % slots);
-        int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
-        if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) { /* the shading bundle */
-            bad += (uint32_t)ss_limit_eval_vertex_data4(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2],
-                                                        j->position, j->normal, 3 * (size_t)cv, j->data,
-                                                        j->data_out + 4 * (size_t)cv);
-            continue;
+    if (!j->data) {
+        for (uint32_t cv = begin; cv < end; cv++) {
+            const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
+            parent_gather(j, cv, kd, rows, lay);
+            bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, rows, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                                  j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
         }
-        bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                              j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
-        if (with_data)
-            ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
+    } else {
+        const ss_limit_kind *kinds[SLOTS];
+        for (uint32_t cv = begin; cv < end && cv - begin < LOOKAHEAD; cv++)
+            kinds[cv % SLOTS] = gather_ahead(j, cv, rows + room * (cv % SLOTS), lay);
+        for (uint32_t cv = begin; cv < end; cv++) {
+            uint32_t nx = cv + LOOKAHEAD;
+            if (nx < end) kinds[nx % SLOTS] = gather_ahead(j, nx, rows + room * (nx % SLOTS), lay);
+            bad += eval_one(j, cv, kinds[cv % SLOTS], rows + room * (cv % SLOTS));
+        }
     }
     free(lay);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);

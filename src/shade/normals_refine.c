@@ -9,6 +9,7 @@
  *   log_q(x) = theta / sin(theta) * (x - cos(theta) q), theta = angle(q, x)
  *   exp_q(u) = cos|u| q + sin|u| u / |u|   (u tangent at q) */
 #include "shade_internal.h"
+#include "core/compiler.h"
 
 #include <pthread.h>
 
@@ -101,11 +102,6 @@ static void positions_row(const apply_ctx *c, uint32_t r, const uint32_t *ix, ui
  * the accumulators stay in registers.  Output: W-wide rows at dst, or (dst
  * NULL) split into the normal (3 per row at dst_n) and the scalars
  * (dst_s[k - 3][row]). */
-#if defined(__GNUC__)
-#define SS_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define SS_ALWAYS_INLINE inline
-#endif
 /* Inlined into each case of bundle_range, so that W is a constant there. */
 static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {
