@@ -48,6 +48,14 @@ static long maxrss_kb(void)
     return ru.ru_maxrss;
 }
 
+/* page faults so far: after the first repeat a warm run should take none */
+static long minor_faults(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_minflt;
+}
+
 static void die(const char *what, const ss_error *err)
 {
     fprintf(stderr, "bench_refine: %s: %s\n", what, err ? err->message : "failed");
@@ -160,8 +168,10 @@ int main(int argc, char **argv)
     unsigned long nverts = 0, nfaces = 0;
     long peak_kb = 0;
     int reps = 0;
+    long faults0 = 0;
     double start = now_ms();
     do {
+        if (reps == 1) faults0 = minor_faults();
         ss_error err;
         ss_refiner r;
         ss_limit_stencils ls;
@@ -216,6 +226,7 @@ int main(int argc, char **argv)
         if (reps == 0) peak_kb = maxrss_kb();
         ++reps;
     } while (budget > 0 && (reps < 4 || now_ms() - start < budget) && reps < 50);
+    long warm_faults = reps > 1 ? minor_faults() - faults0 : 0;
     if (reps == 1)
         for (int k = 0; k < 4; ++k) best[k] = first[k];
 
@@ -242,11 +253,11 @@ int main(int argc, char **argv)
            "first_refine_ms=%.3f first_interp_ms=%.3f first_lbuild_ms=%.3f first_leval_ms=%.3f "
            "first_limit_ms=%.3f first_total_ms=%.3f min_refine_ms=%.3f min_interp_ms=%.3f "
            "min_lbuild_ms=%.3f min_leval_ms=%.3f min_limit_ms=%.3f min_total_ms=%.3f "
-           "validate_ms=%.3f topo0_ms=%.3f peak_kb=%ld base_kb=%ld reps=%d checksum=%.12e sumsq=%.12e\n",
+           "validate_ms=%.3f topo0_ms=%.3f peak_kb=%ld base_kb=%ld reps=%d warm_faults=%ld checksum=%.12e sumsq=%.12e\n",
            tables ? "tables" : faces_only ? "faces" : "direct", threads, path, loop ? "loop" : "catmark", level, nverts, nfaces, first[0], first[1],
            first[2], first[3], first[2] + first[3], first[0] + first[1] + first[2] + first[3],
            best[0], best[1], best[2], best[3], best[2] + best[3], best[0] + best[1] + best[2] + best[3],
-           validate_ms, topo0_ms, peak_kb, base_kb, reps, sum, sumsq);
+           validate_ms, topo0_ms, peak_kb, base_kb, reps, warm_faults, sum, sumsq);
     ss_mesh_free(&m);
     return 0;
 }

@@ -88,6 +88,14 @@ long maxrss_kb()
     return ru.ru_maxrss;
 }
 
+// page faults so far: after the first repeat a warm run should take none
+long minor_faults()
+{
+    rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_minflt;
+}
+
 // Minimal reader for the benchmark's own OBJ files: "v x y z" and "f i j k ..."
 // (a/b/c and negative indices accepted); everything else is skipped.
 bool read_obj(const char *path, std::vector<Vtx> &pos, std::vector<int> &fsize,
@@ -167,8 +175,10 @@ int main(int argc, char **argv)
     double sum = 0.0, sumsq = 0.0;
     long nverts = 0, nfaces = 0;
     int reps = 0;
+    long faults0 = 0;
     double start = now_ms();
     do {
+        if (reps == 1) faults0 = minor_faults();
         double t0 = now_ms();
         Far::TopologyRefiner *ref =
             Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(desc, fopts);
@@ -219,16 +229,17 @@ int main(int argc, char **argv)
         if (reps == 0) peak_kb = maxrss_kb();
         ++reps;
     } while (budget > 0 && (reps < 4 || now_ms() - start < budget) && reps < 50);
+    long warm_faults = reps > 1 ? minor_faults() - faults0 : 0;
 
     if (reps == 1)
         for (int k = 0; k < 4; ++k) best[k] = first[k];
     std::printf("RESULT peer=osd threads=1 mesh=%s scheme=%s level=%d verts_out=%ld faces_out=%ld "
                 "first_create_ms=%.3f first_refine_ms=%.3f first_interp_ms=%.3f first_limit_ms=%.3f "
                 "first_total_ms=%.3f min_create_ms=%.3f min_refine_ms=%.3f min_interp_ms=%.3f "
-                "min_limit_ms=%.3f min_total_ms=%.3f peak_kb=%ld base_kb=%ld reps=%d "
+                "min_limit_ms=%.3f min_total_ms=%.3f peak_kb=%ld base_kb=%ld reps=%d warm_faults=%ld "
                 "checksum=%.12e sumsq=%.12e\n",
                 path, loop ? "loop" : "catmark", level, nverts, nfaces, first[0], first[1], first[2],
                 first[3], first[0] + first[1] + first[2] + first[3], best[0], best[1], best[2],
-                best[3], best[0] + best[1] + best[2] + best[3], peak_kb, base_kb, reps, sum, sumsq);
+                best[3], best[0] + best[1] + best[2] + best[3], peak_kb, base_kb, reps, warm_faults, sum, sumsq);
     return 0;
 }

@@ -12,6 +12,7 @@
         for (k in f) v[key, k] = f[k]
     }
     modes[f["mode"]] = 1
+    if (f["mode"] == "warm") { nwarm++; if (f["warm_faults"] + 0 > 0) { nfaulty++; if (f["warm_faults"] + 0 > maxf) maxf = f["warm_faults"] + 0 } }
     split(f["tag"], tp, ":")
     if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
 }
@@ -45,6 +46,7 @@ END {
     printf "\n### Refinement and limit: results (ms, one thread unless stated)\n"
     timetable("cold", "Cold: one run in a fresh process (page faults included)")
     timetable("warm", "Warm: minimum over repeats with freed memory kept resident")
+    printf "\n(page faults after the first repeat: %d of %d warm processes had any, at most %d)\n", nfaulty, nwarm, maxf
     if (("thp" in modes)) timetable("thp", "Cold with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, both peers; informative)")
 
     printf "\n#### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"

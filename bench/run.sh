@@ -42,7 +42,8 @@
 # shade-all take turns in one process (rotating order, at least 4 rounds,
 # then until SHADE_WARM_MS (6000) ms are spent), so all three see the same
 # interference from other work on the machine; WARM_RUNS such processes per
-# thread count, minimum kept.
+# thread count; ratios to base are the median of each process's own
+# (shade_tables.awk).
 # Prints markdown tables to stdout and also writes them to $BUILD/bench/results.md.
 set -eu
 BUILD=${BUILD:-build}

@@ -60,7 +60,7 @@ END {
     printf "\n### Shading pipeline: results (ms)\n"
     table("cold", "Cold: one run in a fresh process (page faults included)")
     table("warm", "Warm: minimum over repeats with freed memory kept resident (times: the process with the fastest base; ratios to base: median over the processes of the ratio within each)")
-    printf "\n(page faults after the first round: %d of %d warm runs had any, at most %d)\n", nfaulty, nwarm, maxf
+    printf "\n(page faults after the first round: %d of %d warm (process, mode) pairs had any, at most %d)\n", nfaulty, nwarm, maxf
     printf "\n#### Peak memory (cold process, MB)\n\n| input, L = 3 | base | shade | **shade/base** | shade, n_S everywhere | **n_S everywhere/base** |\n|---|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
