@@ -1,6 +1,7 @@
 /* bench_shade - the shading pipeline against refinement plus limit alone.
  *
- *   bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base [--threads N] [--budget-ms MS]
+ *   bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base|alternate [--threads N] [--budget-ms MS]
+ *               [--prefault-mb MB]
  *
  * shade: ss_shade as `subshade shade` runs it by default: fields = A4 (limit
  *        positions, n_L, A4's b^p and n_B; p = 1, K_n = K_w = 0, linear
@@ -8,11 +9,12 @@
  *        reach n_B (shade.h, "n_S on the support only").
  * shade-all: the same with n_S asked for too (the library's default fields
  *        NL | NS | A4): n_S at every vertex.
- * alternate: the three in one process, one run of each per round, the
- *        order rotating from round to round; one RESULT line per mode.
- *        On a shared machine the three then see the same interference,
- *        so their ratios are far steadier than those of separate
- *        processes (bench/run.sh uses it for the warm tables).
+ * alternate: the three in one process, at one thread and (N > 1) at N,
+ *        one run of each per round, the order rotating from round to
+ *        round; one RESULT line per mode and thread count.  On a shared
+ *        machine they then see the same interference, so their ratios and
+ *        speed-ups are far steadier than those of separate processes
+ *        (bench/run.sh uses it for the warm tables).
  * base:  what the same output costs without shading, by the fastest
  *        public path: ss_refiner_build with a faces-only last level,
  *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined
@@ -125,7 +127,8 @@ int main(int argc, char **argv)
 {
     if (argc < 5) {
         fprintf(stderr,
-                "usage: bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base [--threads N] [--budget-ms MS]\n");
+                "usage: bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base|alternate [--threads N] "
+                "[--budget-ms MS] [--prefault-mb MB]\n");
         return 2;
     }
     int loop = strcmp(argv[2], "loop") == 0, level = atoi(argv[3]);
@@ -151,28 +154,34 @@ int main(int argc, char **argv)
     int reps = 0;
     double start = now_ms();
     if (alternate) {
+        /* every mode at one thread and (when --threads T > 1) at T, taking
+         * turns in rotating order: ratios between modes and speed-ups
+         * between thread counts all compare runs of the same process */
         static const char *const names[3] = { "base", "shade", "shade-all" };
-        double afirst[3] = { 0 }, abest[3] = { 1e300, 1e300, 1e300 }, acheck[3] = { 0 };
-        long afaults[3] = { 0 }; /* page faults after the first round: 0 when warm is warm */
+        const int tl[2] = { 1, threads }, combos = threads > 1 ? 6 : 3;
+        double afirst[6] = { 0 }, abest[6], acheck[6] = { 0 };
+        long afaults[6] = { 0 }; /* page faults after the first round: 0 when warm is warm */
+        for (int c = 0; c < 6; c++) abest[c] = 1e300;
         int rounds = 0;
         do {
-            for (int k = 0; k < 3; k++) {
-                int mode = (rounds + k) % 3;
+            for (int k = 0; k < combos; k++) {
+                int c = (rounds + k) % combos;
                 long f0 = minor_faults();
-                double c, t = run_once(&m, loop, level, mode, threads, &c);
-                if (rounds > 0) afaults[mode] += minor_faults() - f0;
-                if (rounds == 0) afirst[mode] = t;
-                if (t < abest[mode]) abest[mode] = t;
-                acheck[mode] = c;
+                double sum, t = run_once(&m, loop, level, c % 3, tl[c / 3], &sum);
+                if (rounds > 0) afaults[c] += minor_faults() - f0;
+                if (rounds == 0) afirst[c] = t;
+                if (t < abest[c]) abest[c] = t;
+                acheck[c] = sum;
             }
             ++rounds;
         } while ((rounds < 4 || now_ms() - start < budget) && rounds < 50);
-        if (acheck[1] != acheck[2]) fprintf(stderr, "bench_shade: shade and shade-all differ\n");
-        for (int mode = 0; mode < 3; mode++)
+        for (int c = 0; c < combos; c += 3)
+            if (acheck[c + 1] != acheck[c + 2]) fprintf(stderr, "bench_shade: shade and shade-all differ\n");
+        for (int c = 0; c < combos; c++)
             printf("RESULT peer=%s threads=%d mesh=%s scheme=%s level=%d first_total_ms=%.3f min_total_ms=%.3f "
                    "peak_kb=%ld base_kb=%ld reps=%d warm_faults=%ld checksum=%.12e\n",
-                   names[mode], threads, argv[1], loop ? "loop" : "catmark", level, afirst[mode], abest[mode],
-                   maxrss_kb(), base_kb, rounds, afaults[mode], acheck[mode]);
+                   names[c % 3], tl[c / 3], argv[1], loop ? "loop" : "catmark", level, afirst[c], abest[c],
+                   maxrss_kb(), base_kb, rounds, afaults[c], acheck[c]);
         ss_mesh_free(&m);
         return 0;
     }

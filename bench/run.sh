@@ -39,11 +39,11 @@
 # `subshade shade` runs it (n_S on the weights' support only), "shade-all"
 # with n_S asked for as well (n_S at every vertex).  Warm numbers of this
 # section come from `bench_shade ... alternate` processes: base, shade and
-# shade-all take turns in one process (rotating order, at least 4 rounds,
-# then until SHADE_WARM_MS (6000) ms are spent), so all three see the same
-# interference from other work on the machine; WARM_RUNS such processes per
-# thread count; ratios to base are the median of each process's own
-# (shade_tables.awk).
+# shade-all at 1 and 2 threads take turns in one process (rotating order, at
+# least 4 rounds, then until SHADE_WARM_MS (12000) ms are spent), so all six
+# see the same interference from other work on the machine; WARM_RUNS such
+# processes; ratios to base and speed-ups are the median of each process's
+# own (shade_tables.awk).
 # Prints markdown tables to stdout and also writes them to $BUILD/bench/results.md.
 set -eu
 BUILD=${BUILD:-build}
@@ -51,7 +51,7 @@ SIZES=${SIZES:-"10k 100k"}
 SHADE=${SHADE:-1}
 LEVELS=${LEVELS:-"1 2 3"}
 WARM_MS=${WARM_MS:-1500}
-SHADE_WARM_MS=${SHADE_WARM_MS:-6000}
+SHADE_WARM_MS=${SHADE_WARM_MS:-12000}
 COLD_RUNS=${COLD_RUNS:-2}
 WARM_RUNS=${WARM_RUNS:-3}
 COLD_PAUSE=${COLD_PAUSE:-2.5}
@@ -94,14 +94,15 @@ run() {
     echo "tag=$tag mode=$mode ${line#RESULT }" >>"$RAW"
 }
 
-# run_alternate ROW THREADS CMD...: a warm `bench_shade ... alternate`
-# process; appends its three lines as ROW:base/shade/shade-all + THREADS.
+# run_alternate ROW CMD...: a warm `bench_shade ... alternate` process;
+# appends its lines as ROW:base/shade/shade-all + threads.
 run_alternate() {
-    row=$1 t=$2
-    shift 2
+    row=$1
+    shift
     MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776 "$@" --budget-ms "$SHADE_WARM_MS" |
         while read -r line; do
             peer=$(echo "$line" | sed 's/.* peer=\([^ ]*\) .*/\1/')
+            t=$(echo "$line" | sed 's/.* threads=\([0-9]*\) .*/\1/')
             echo "tag=$row:$peer$t mode=warm ${line#RESULT }" >>"$RAW"
         done
 }
@@ -173,9 +174,7 @@ measure_shade() {
             i=0
             while [ $i -lt "$WARM_RUNS" ]; do
                 i=$((i + 1))
-                for t in 1 2; do
-                    run_alternate "$row" $t "$B/bench_shade" "$mesh" $scheme 3 alternate --threads $t $pf
-                done
+                run_alternate "$row" "$B/bench_shade" "$mesh" $scheme 3 alternate --threads 2 $pf
             done
         done
     done

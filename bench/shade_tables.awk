@@ -35,6 +35,15 @@ function med(row, what,   rk, n, i, j, x, a) {
     return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
 }
 function ratio(row, what, mode, a, b) { return mode == "warm" ? med(row, what) : div(a, b) }
+# median over the warm processes of what's 1-thread / 2-thread time in each
+function spm(row, what,   n, i, j, x, a) {
+    n = np[row, "1"] < np[row, "2"] ? np[row, "1"] : np[row, "2"]
+    if (n == 0) return 0
+    for (i = 1; i <= n; i++) a[i] = div(pt[row, "1", i, what], pt[row, "2", i, what])
+    for (i = 2; i <= n; i++) { x = a[i]; for (j = i - 1; j >= 1 && a[j] > x; j--) a[j + 1] = a[j]; a[j + 1] = x }
+    return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+}
+function speedup(row, what, mode, a, b) { return mode == "warm" ? spm(row, what) : div(a, b) }
 # warm times: all three modes from the process whose base was fastest
 function t(row, what, mode,   wt, th, k, bk) {
     if (mode == "cold") return g(row, what, mode, "first_total_ms")
@@ -53,13 +62,13 @@ function table(mode, title,   r, row, b1, s1, a1, b2, s2, a2) {
         a1 = t(row, "shade-all1", mode); a2 = t(row, "shade-all2", mode)
         if (b1 == 0) continue  # not measured in this mode
         printf "| %s | %.1f | %.1f | **%.2f** | %.1f | **%.2f** | %.1f | %.1f | **%.2f** | %.1f | %.2f | **%.2f** | %.2f |\n", row, b1, s1,
-            ratio(row, "shade1", mode, s1, b1), a1, ratio(row, "shade-all1", mode, a1, b1), b2, s2, ratio(row, "shade2", mode, s2, b2), a2, div(b1, b2), div(s1, s2), div(a1, a2)
+            ratio(row, "shade1", mode, s1, b1), a1, ratio(row, "shade-all1", mode, a1, b1), b2, s2, ratio(row, "shade2", mode, s2, b2), a2, speedup(row, "base", mode, b1, b2), speedup(row, "shade", mode, s1, s2), speedup(row, "shade-all", mode, a1, a2)
     }
 }
 END {
     printf "\n### Shading pipeline: results (ms)\n"
     table("cold", "Cold: one run in a fresh process (page faults included)")
-    table("warm", "Warm: minimum over repeats with freed memory kept resident (times: the process with the fastest base; ratios to base: median over the processes of the ratio within each)")
+    table("warm", "Warm: minimum over repeats with freed memory kept resident (times: the process with the fastest base; ratios and speed-ups: median over the processes of those within each)")
     printf "\n(page faults after the first round: %d of %d warm (process, mode) pairs had any, at most %d)\n", nfaulty, nwarm, maxf
     printf "\n#### Peak memory (cold process, MB)\n\n| input, L = 3 | base | shade | **shade/base** | shade, n_S everywhere | **n_S everywhere/base** |\n|---|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
