@@ -131,7 +131,10 @@ measure_refine() {
                         run "$row:ours1" thp "$B/bench_refine" "$mesh" $scheme $level --threads 1
                     fi
                 done
-                pf="--prefault-mb $(prefault_mb "$row:")"
+                # 3 x: with 1.5 x the heaps of the loop_100k/2 and /3 runs
+                # still outgrew the touched memory (warm_faults in the raw
+                # lines)
+                pf="--prefault-mb $(prefault_mb "$row:" 6)"
                 i=0
                 while [ $i -lt "$WARM_RUNS" ]; do
                     i=$((i + 1))
