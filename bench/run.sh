@@ -169,10 +169,10 @@ measure_shade() {
                     done
                 done
             done
-            # 3 x: one process runs three pipelines whose blocks fragment
-            # the heap; with 1.5 x it still grew into fresh pages after two
-            # rounds (loop_100k/3: 100 faults of 2 MiB per round, rounds
-            # 1.7x slower), with 3 x it settles inside the touched memory
+            # 3 x: the pipelines' blocks fragment the heap; with 1.5 x it
+            # still grew into fresh pages after two rounds (loop_100k/3:
+            # about 100 MB and 100 faults a round, rounds 1.7x slower),
+            # with 3 x it settles inside the touched memory
             pf="--prefault-mb $(prefault_mb "$row:" 6)"
             i=0
             while [ $i -lt "$WARM_RUNS" ]; do
