@@ -222,13 +222,15 @@ static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, cons
  * are all the processor has in flight.  So the rows are gathered this many
  * vertices ahead and their entries prefetched (catmark_10k/3 with the
  * shading bundle: the limit pass 59 -> 40 ms).  Positions alone keep the
- * plain loop: the hardware prefetchers keep up with one array, and the
- * ring of rows costs them time. */
+ * plain loop: prefetching measured no gain there (the hardware prefetchers
+ * keep up with one array). */
 #define LOOKAHEAD 4
-#define SLOTS 8 /* rows in flight: a power of two above LOOKAHEAD */
+#define SLOTS 8 /* rows in flight: a power of two (cv % SLOTS is a mask) */
+_Static_assert(SLOTS > LOOKAHEAD, "the slot of vertex cv + LOOKAHEAD must not be cv's");
 
 /* Gather vertex cv's row into idx (scratch lay), start loading its entries'
- * points and (where it has data) data, and return its kind. */
+ * points and (where it has data) data, and return its kind.  Only for a job
+ * with data. */
 static const ss_limit_kind *gather_ahead(const parent_job *j, uint32_t cv, uint32_t *idx, uint32_t *lay)
 {
     const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
