@@ -67,12 +67,15 @@ SRAW=$B/results_shade.raw
 
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
-# prefault_mb TAG_PREFIX [HALVES]: HALVES/2 (default 1.5) x the largest cold
-# peak recorded for the row, in MB (warm processes first touch that much
-# memory, see bench/prefault.h).
+# prefault_mb TAG_PREFIX: 3 x the largest cold peak recorded for the row, in
+# MB (warm processes first touch that much memory, see bench/prefault.h).
+# 3 x because the repeats' blocks fragment the heap: with 1.5 x it still grew
+# into fresh pages after two rounds (shading loop_100k/3: about 100 MB and
+# 100 faults a round, rounds 1.7x slower; refinement loop_100k/2 and /3:
+# warm_faults in the raw lines); with 3 x it settles inside the touched memory.
 prefault_mb() {
     pk=$(grep "^tag=$1" "$RAW" | grep " mode=cold " | sed 's/.* peak_kb=\([0-9]*\).*/\1/' | sort -n | tail -1)
-    echo $(( ${pk:-0} * ${2:-3} / 2048 + 64 ))
+    echo $(( ${pk:-0} * 3 / 1024 + 64 ))
 }
 
 # run TAG MODE CMD...: append "TAG mode=MODE <RESULT line>" to $RAW.
@@ -131,10 +134,7 @@ measure_refine() {
                         run "$row:ours1" thp "$B/bench_refine" "$mesh" $scheme $level --threads 1
                     fi
                 done
-                # 3 x: with 1.5 x the heaps of the loop_100k/2 and /3 runs
-                # still outgrew the touched memory (warm_faults in the raw
-                # lines)
-                pf="--prefault-mb $(prefault_mb "$row:" 6)"
+                pf="--prefault-mb $(prefault_mb "$row:")"
                 i=0
                 while [ $i -lt "$WARM_RUNS" ]; do
                     i=$((i + 1))
@@ -169,11 +169,7 @@ measure_shade() {
                     done
                 done
             done
-            # 3 x: the pipelines' blocks fragment the heap; with 1.5 x it
-            # still grew into fresh pages after two rounds (loop_100k/3:
-            # about 100 MB and 100 faults a round, rounds 1.7x slower),
-            # with 3 x it settles inside the touched memory
-            pf="--prefault-mb $(prefault_mb "$row:" 6)"
+            pf="--prefault-mb $(prefault_mb "$row:")"
             i=0
             while [ $i -lt "$WARM_RUNS" ]; do
                 i=$((i + 1))

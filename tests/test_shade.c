@@ -776,7 +776,11 @@ SS_TEST(nS_on_the_support_only_gives_the_bits_of_nS_everywhere)
             int ok = run_shade(&m, &o, &part);
             o.fields = runs[i].fields | SS_FIELD_NL | SS_FIELD_NS;
             ok = run_shade(&m, &o, &full) && ok;
-            if (!ok) continue;
+            if (!ok) { /* run_shade has failed the test */
+                ss_shade_result_free(&part);
+                ss_shade_result_free(&full);
+                continue;
+            }
             size_t n = full.num_vertices;
             uint32_t outside = 0;
             for (int a = 0; a < SS_NUM_APPROACHES; a++)

@@ -90,8 +90,8 @@ uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, do
 void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
                            ss_shade_average average, int threads);
 /* ss_shade_apply_bundle, and in the same pass over the rows positions
- * (3 per vertex) from psrc into pdst, bit for bit as ss_stencils_apply. */
-/* need (or NULL: every row): the bundle only at rows with SS_SHADE_NEED_ROW,
+ * (3 per vertex) from psrc into pdst, bit for bit as ss_stencils_apply.
+ * need (or NULL: every row): the bundle only at rows with SS_SHADE_NEED_ROW,
  * the others' dst left untouched. */
 void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
                                          ss_shade_average average, const double *psrc, double *pdst,
@@ -105,15 +105,15 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
 /* The limits of a bundle computed elsewhere (src: width doubles per row,
  * e.g. by ss_limit_evaluate_refined_data), finished as
  * ss_shade_apply_bundle_split finishes linear averaging: normals normalised
- * (3 per row), scalars split out.  rows rows. */
-/* need (or NULL: every row): rows without SS_SHADE_NEED_LIMIT get scalars 0 and
- * their normals left untouched (src is not read there). */
+ * (3 per row), scalars split out.  rows rows.  need (or NULL: every row):
+ * rows without SS_SHADE_NEED_LIMIT get scalars 0 and their normals left
+ * untouched (src is not read there). */
 void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
                            double *const *scalars, const uint8_t *need, int threads);
 
 /* Vertices whose normal (3 per row) is exactly zero, and the smallest of
- * them in *first (SS_NONE when none); the same for any thread count. */
-/* need (or NULL): only rows with SS_SHADE_NEED_LIMIT are counted. */
+ * them in *first (SS_NONE when none); the same for any thread count.  need
+ * (or NULL): only rows with SS_SHADE_NEED_LIMIT are counted. */
 uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const uint8_t *need, uint32_t *first,
                                      int threads);
 
