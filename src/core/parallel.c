@@ -1,15 +1,154 @@
-/* Splitting index ranges over pthreads (see parallel.h). */
+/* Splitting index ranges over threads (see parallel.h).
+ *
+ * Why a pool: a pipeline run makes dozens of parallel passes of a few
+ * milliseconds each (loop_10k at level 3: 38 with two threads).  On the
+ * benchmark VM creating and joining a thread per pass costs 100-180 us when
+ * the other processor has been idle for a millisecond or more, and a
+ * condition-variable wake of a sleeping worker 60-90 us (most of it waking
+ * the idle virtual CPU), against 0.5 us for a worker that is still spinning.
+ * So the workers persist, spin for SPIN_NS after each chunk, then sleep.
+ *
+ * The pool serves one caller at a time: a caller that finds it busy (another
+ * application thread, or a nested call from inside a chunk) creates its own
+ * threads for that call, as before.  Chunks still depend only on n and the
+ * thread count, so which thread runs a chunk never changes a result.
+ * The workers stay blocked on a condition variable when there is no work;
+ * after fork() the child starts a pool of its own. */
 #include "parallel.h"
 
 #include <pthread.h>
+#include <stdatomic.h>
+#include <time.h>
+#include <unistd.h>
 
 #define SS_MAX_THREADS 64
+/* A worker keeps polling for its next chunk this long before it sleeps:
+ * long enough to span the serial gaps between one pipeline's passes.  Only
+ * while the pool has no more threads than there are processors: else a
+ * spinning thread takes a processor from one with work. */
+#define SPIN_NS 2000000L
 
 typedef struct chunk {
     ss_range_fn fn;
     void *ctx;
     uint32_t begin, end;
 } chunk;
+
+typedef struct worker {
+    _Alignas(64) atomic_uint go; /* bumped by the caller for each chunk handed over */
+    chunk job;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    int sleeping;
+} worker;
+
+static struct {
+    pthread_mutex_t busy; /* held by the caller using the pool */
+    pthread_mutex_t done_mu;
+    pthread_cond_t done_cv;
+    atomic_uint remaining; /* chunks handed to workers and not finished yet */
+    int main_waiting;      /* under done_mu */
+    uint32_t started;      /* workers running (index 1..started) */
+    long cpus;             /* online processors */
+    atomic_long spin_ns;   /* SPIN_NS, or 0 while a call has more threads than processors */
+    pid_t pid;             /* the process the workers belong to */
+    worker w[SS_MAX_THREADS];
+} pool = { PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, 0, 0, 0, 0, 0, 0, { { 0 } } };
+
+static long elapsed_ns(const struct timespec *t0)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (t.tv_sec - t0->tv_sec) * 1000000000L + (t.tv_nsec - t0->tv_nsec);
+}
+
+static void cpu_relax(void)
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+/* Wait until *flag differs from seen: spin for up to SPIN_NS, then sleep on
+ * cv (the waker changes flag and signals under mu when *sleeping). */
+static unsigned wait_change(atomic_uint *flag, unsigned seen, pthread_mutex_t *mu, pthread_cond_t *cv, int *sleeping)
+{
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (unsigned i = 1;; i++) {
+        unsigned g = atomic_load_explicit(flag, memory_order_acquire);
+        if (g != seen) return g;
+        if (i % 64 == 0 && elapsed_ns(&t0) > atomic_load_explicit(&pool.spin_ns, memory_order_relaxed)) break;
+        cpu_relax();
+    }
+    pthread_mutex_lock(mu);
+    unsigned g;
+    while ((g = atomic_load_explicit(flag, memory_order_acquire)) == seen) {
+        *sleeping = 1;
+        pthread_cond_wait(cv, mu);
+    }
+    *sleeping = 0;
+    pthread_mutex_unlock(mu);
+    return g;
+}
+
+static void *worker_main(void *arg)
+{
+    worker *w = arg;
+    unsigned seen = 0; /* go starts at 0 and only the caller bumps it */
+    for (;;) {
+        seen = wait_change(&w->go, seen, &w->mu, &w->cv, &w->sleeping);
+        w->job.fn(w->job.ctx, w->job.begin, w->job.end);
+        if (atomic_fetch_sub_explicit(&pool.remaining, 1, memory_order_acq_rel) == 1) {
+            pthread_mutex_lock(&pool.done_mu);
+            if (pool.main_waiting) pthread_cond_signal(&pool.done_cv);
+            pthread_mutex_unlock(&pool.done_mu);
+        }
+    }
+    return 0;
+}
+
+/* Start workers up to index need - 1; returns how many run. */
+static uint32_t pool_grow(uint32_t need)
+{
+    pid_t me = getpid();
+    if (pool.pid != me) { /* first use, or a forked child: its own workers */
+        pool.started = 0;
+        pool.pid = me;
+        pool.cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    }
+    while (pool.started + 1 < need) {
+        worker *w = &pool.w[pool.started + 1];
+        atomic_init(&w->go, 0);
+        w->sleeping = 0;
+        if (pthread_mutex_init(&w->mu, 0)) break;
+        if (pthread_cond_init(&w->cv, 0)) {
+            pthread_mutex_destroy(&w->mu);
+            break;
+        }
+        pthread_attr_t attr;
+        pthread_t tid;
+        int ok = pthread_attr_init(&attr) == 0;
+        ok = ok && pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED) == 0 &&
+             pthread_create(&tid, &attr, worker_main, w) == 0;
+        pthread_attr_destroy(&attr);
+        if (!ok) {
+            pthread_cond_destroy(&w->cv);
+            pthread_mutex_destroy(&w->mu);
+            break;
+        }
+        pool.started++;
+    }
+    return pool.started;
+}
+
+static void split(uint32_t n, uint32_t t, uint32_t i, ss_range_fn fn, void *ctx, chunk *c)
+{
+    c->fn = fn;
+    c->ctx = ctx;
+    c->begin = (uint32_t)((uint64_t)n * i / t);
+    c->end = (uint32_t)((uint64_t)n * (i + 1) / t);
+}
 
 static void *run_chunk(void *arg)
 {
@@ -18,28 +157,77 @@ static void *run_chunk(void *arg)
     return 0;
 }
 
-void ss_parallel_for(uint32_t n, int threads, uint32_t min_chunk, ss_range_fn fn, void *ctx)
+static void run_pooled(uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
 {
-    uint32_t t = threads > 1 ? (uint32_t)threads : 1u;
-    if (t > SS_MAX_THREADS) t = SS_MAX_THREADS;
-    if (min_chunk && t > n / min_chunk) t = n / min_chunk;
-    if (t <= 1) {
-        if (n) fn(ctx, 0, n);
-        return;
+    uint32_t have = pool_grow(t); /* workers 1..have */
+    uint32_t handed = have < t - 1 ? have : t - 1;
+    atomic_store_explicit(&pool.spin_ns, pool.cpus > 0 && t <= (uint32_t)pool.cpus ? SPIN_NS : 0,
+                          memory_order_relaxed);
+    atomic_store_explicit(&pool.remaining, handed, memory_order_relaxed);
+    for (uint32_t i = 1; i <= handed; i++) {
+        worker *w = &pool.w[i];
+        split(n, t, i, fn, ctx, &w->job);
+        pthread_mutex_lock(&w->mu);
+        atomic_fetch_add_explicit(&w->go, 1, memory_order_release);
+        if (w->sleeping) pthread_cond_signal(&w->cv);
+        pthread_mutex_unlock(&w->mu);
     }
+    chunk c;
+    split(n, t, 0, fn, ctx, &c);
+    run_chunk(&c);
+    for (uint32_t i = handed + 1; i < t; i++) { /* workers that could not be started */
+        split(n, t, i, fn, ctx, &c);
+        run_chunk(&c);
+    }
+    /* the workers' chunks: spin first (they are about as long as ours) */
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (unsigned i = 1; atomic_load_explicit(&pool.remaining, memory_order_acquire); i++) {
+        if (i % 64 == 0 && elapsed_ns(&t0) > atomic_load_explicit(&pool.spin_ns, memory_order_relaxed)) {
+            pthread_mutex_lock(&pool.done_mu);
+            pool.main_waiting = 1;
+            while (atomic_load_explicit(&pool.remaining, memory_order_acquire))
+                pthread_cond_wait(&pool.done_cv, &pool.done_mu);
+            pool.main_waiting = 0;
+            pthread_mutex_unlock(&pool.done_mu);
+            break;
+        }
+        cpu_relax();
+    }
+}
+
+/* The pool is busy: threads of this call's own, joined at the end. */
+static void run_spawned(uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
+{
     chunk c[SS_MAX_THREADS];
     pthread_t tid[SS_MAX_THREADS];
     int started[SS_MAX_THREADS];
-    for (uint32_t i = 0; i < t; i++) {
-        c[i].fn = fn;
-        c[i].ctx = ctx;
-        c[i].begin = (uint32_t)((uint64_t)n * i / t);
-        c[i].end = (uint32_t)((uint64_t)n * (i + 1) / t);
-        started[i] = i > 0 && pthread_create(&tid[i], 0, run_chunk, &c[i]) == 0;
+    split(n, t, 0, fn, ctx, &c[0]);
+    for (uint32_t i = 1; i < t; i++) {
+        split(n, t, i, fn, ctx, &c[i]);
+        started[i] = pthread_create(&tid[i], 0, run_chunk, &c[i]) == 0;
     }
     run_chunk(&c[0]);
     for (uint32_t i = 1; i < t; i++) {
         if (started[i]) pthread_join(tid[i], 0);
         else run_chunk(&c[i]);
+    }
+}
+
+void ss_parallel_for(uint32_t n, int threads, uint32_t min_chunk, ss_range_fn fn, void *ctx)
+{
+    uint32_t t = threads > 1 ? (uint32_t)threads : 1u;
+    if (t > SS_MAX_THREADS) t = SS_MAX_THREADS;
+    if (min_chunk && t > n / min_chunk) t = n / min_chunk;
+    if (t > n) t = n; /* no empty chunks */
+    if (t <= 1) {
+        if (n) fn(ctx, 0, n);
+        return;
+    }
+    if (pthread_mutex_trylock(&pool.busy) == 0) {
+        run_pooled(n, t, fn, ctx);
+        pthread_mutex_unlock(&pool.busy);
+    } else {
+        run_spawned(n, t, fn, ctx);
     }
 }
