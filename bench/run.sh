@@ -23,7 +23,7 @@
 #         command on an idle machine; COLD_RUNS (2) processes per peer,
 #         interleaved, and the fastest one is reported;
 #   warm  a process with glibc told to keep freed memory resident
-#         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) and 1.5 x the
+#         (MALLOC_MMAP_MAX_=0, MALLOC_TRIM_THRESHOLD_ huge) and 3 x the
 #         row's cold peak touched once beforehand (bench/prefault.h) repeats the
 #         pipeline (at least 4 times, then until WARM_MS ms are spent) and keeps
 #         each phase's minimum after the first run: compute time without page

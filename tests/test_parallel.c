@@ -1,5 +1,5 @@
 /* ss_parallel_for (src/core/parallel.c): every index is run exactly once,
- * in the chunks parallel.h promises, on as many threads as asked for; the
+ * in the blocks parallel.h promises, on as many threads as asked for; the
  * pool's workers persist from call to call (also after they have gone to
  * sleep); callers that find the pool busy - nested calls, other application
  * threads - still get every index; a forked child gets workers of its own. */
@@ -13,18 +13,19 @@
 #include <unistd.h>
 
 #define MAXN 100000
-#define MAXCHUNKS 64
+#define MAXCHUNKS 512 /* 8 blocks per thread, 64 threads */
 
-/* Chunks run by this thread so far: a worker that persists keeps counting. */
-static _Thread_local unsigned chunks_on_this_thread;
+/* Blocks run by this thread so far: a worker that persists keeps counting. */
+static _Thread_local unsigned blocks_on_this_thread;
 
 typedef struct record {
     atomic_uchar hits[MAXN];
-    atomic_uint nchunks;
+    atomic_uint nblocks_run;
     uint32_t begin[MAXCHUNKS], end[MAXCHUNKS];
     pthread_t tid[MAXCHUNKS];
-    unsigned seen[MAXCHUNKS]; /* chunks_on_this_thread after this chunk */
-    int nested;               /* each chunk also runs a nested two-thread call */
+    unsigned seen[MAXCHUNKS]; /* blocks_on_this_thread after this block */
+    int nested;               /* each block also runs a nested two-thread call */
+    unsigned slow_us;         /* each block sleeps this long, so that every thread gets some */
     int nested_ok;            /* atomically cleared by a nested call that missed an index */
 } record;
 
@@ -38,56 +39,64 @@ static void mark(void *ctx, uint32_t begin, uint32_t end)
 {
     record *r = ctx;
     for (uint32_t i = begin; i < end; i++) atomic_fetch_add(&r->hits[i], 1);
-    unsigned k = atomic_fetch_add(&r->nchunks, 1);
+    unsigned k = atomic_fetch_add(&r->nblocks_run, 1);
     if (k < MAXCHUNKS) {
         r->begin[k] = begin, r->end[k] = end;
         r->tid[k] = pthread_self();
-        r->seen[k] = ++chunks_on_this_thread;
+        r->seen[k] = ++blocks_on_this_thread;
     }
+    if (r->slow_us) usleep(r->slow_us);
     if (r->nested) {
-        static atomic_uint inner[2][40000];
-        atomic_uint *h = inner[begin == 0 ? 0 : 1]; /* two outer chunks: one array each */
-        for (uint32_t i = 0; i < 40000; i++) atomic_store(&h[i], 0);
+        atomic_uint *h = calloc(40000, sizeof *h);
+        if (!h) {
+            r->nested_ok = 0;
+            return;
+        }
         ss_parallel_for(40000, 2, 1000, count_range, h);
         for (uint32_t i = 0; i < 40000; i++)
             if (atomic_load(&h[i]) != 1) r->nested_ok = 0;
+        free(h);
     }
 }
 
 static record rec;
 
-/* One call; checks coverage and the chunks.  Returns the chunk count. */
-static unsigned run_and_check(uint32_t n, int threads, uint32_t min_chunk)
+/* One call; checks coverage and the blocks.  Returns the block count. */
+static unsigned run_and_check(uint32_t n, int threads, uint32_t min_chunk, unsigned slow_us)
 {
     memset(&rec, 0, sizeof rec);
+    rec.slow_us = slow_us;
     ss_parallel_for(n, threads, min_chunk, mark, &rec);
     uint32_t t = threads > 1 ? (uint32_t)threads : 1;
     if (t > 64) t = 64;
     if (min_chunk && t > n / min_chunk) t = n / min_chunk;
     if (t > n) t = n;
-    if (t < 1) t = 1;
-    unsigned k = atomic_load(&rec.nchunks);
-    CHECK(k == (n ? t : 0), "n %u threads %d min_chunk %u: %u chunks, expected %u", n, threads, min_chunk, k, t);
+    /* parallel.h: one block [0, n) for one thread, else about 8 t equal ones */
+    uint32_t want = t <= 1 ? 1 : 8 * t < n ? 8 * t : n, block = n ? (n + want - 1) / want : 0;
+    uint32_t nblocks = n ? (n + block - 1) / block : 0;
+    unsigned k = atomic_load(&rec.nblocks_run);
+    CHECK(k == nblocks, "n %u threads %d min_chunk %u: %u blocks, expected %u", n, threads, min_chunk, k, nblocks);
     uint32_t bad = 0;
     for (uint32_t i = 0; i < n; i++) bad += atomic_load(&rec.hits[i]) != 1;
     CHECK(bad == 0, "n %u threads %d: %u indices not run exactly once", n, threads, bad);
-    /* the chunks, in order, are parallel.h's: [c n / t, (c + 1) n / t) */
+    /* the blocks, in order, are [b block, min((b + 1) block, n)) */
     uint32_t b[MAXCHUNKS], e[MAXCHUNKS];
-    for (unsigned c = 0; c < k && c < MAXCHUNKS; c++) { /* insertion sort by (begin, end) */
+    for (unsigned c = 0; c < k && c < MAXCHUNKS; c++) { /* insertion sort by begin */
         unsigned j = c;
-        for (; j > 0 && (b[j - 1] > rec.begin[c] || (b[j - 1] == rec.begin[c] && e[j - 1] > rec.end[c])); j--)
-            b[j] = b[j - 1], e[j] = e[j - 1];
+        for (; j > 0 && b[j - 1] > rec.begin[c]; j--) b[j] = b[j - 1], e[j] = e[j - 1];
         b[j] = rec.begin[c], e[j] = rec.end[c];
     }
-    for (unsigned c = 0; c < k && c < MAXCHUNKS; c++)
-        CHECK(b[c] == (uint32_t)((uint64_t)n * c / t) && e[c] == (uint32_t)((uint64_t)n * (c + 1) / t),
-              "n %u threads %d: chunk %u is [%u, %u)", n, threads, c, b[c], e[c]);
+    for (unsigned c = 0; c < k && c < MAXCHUNKS; c++) {
+        uint32_t want_end = n - c * block > block ? (c + 1) * block : n;
+        CHECK(b[c] == c * block && e[c] == want_end, "n %u threads %d: block %u is [%u, %u), expected [%u, %u)", n,
+              threads, c, b[c], e[c], c * block, want_end);
+    }
     return k;
 }
 
 static unsigned distinct_threads(void)
 {
-    unsigned k = atomic_load(&rec.nchunks), d = 0;
+    unsigned k = atomic_load(&rec.nblocks_run), d = 0;
     for (unsigned a = 0; a < k && a < MAXCHUNKS; a++) {
         int dup = 0;
         for (unsigned b = 0; b < a; b++) dup |= pthread_equal(rec.tid[a], rec.tid[b]);
@@ -96,38 +105,38 @@ static unsigned distinct_threads(void)
     return d;
 }
 
-SS_TEST(every_index_runs_once_in_the_promised_chunks)
+SS_TEST(every_index_runs_once_in_the_promised_blocks)
 {
     static const uint32_t ns[] = { 0, 1, 2, 7, 1000, 4097, 99991 };
     static const int ts[] = { 0, 1, 2, 3, 5, 8, 64, 100 };
     for (size_t i = 0; i < sizeof ns / sizeof *ns; i++)
         for (size_t j = 0; j < sizeof ts / sizeof *ts; j++) {
-            run_and_check(ns[i], ts[j], 0);
-            run_and_check(ns[i], ts[j], 1000);
+            run_and_check(ns[i], ts[j], 0, 0);
+            run_and_check(ns[i], ts[j], 1000, 0);
         }
 }
 
-SS_TEST(chunks_run_on_as_many_threads_as_asked_for)
+SS_TEST(blocks_run_on_as_many_threads_as_asked_for)
 {
     for (int t = 2; t <= 6; t++) {
-        run_and_check(60000, t, 1000);
-        CHECK(distinct_threads() == (unsigned)t, "threads %d: chunks ran on %u threads", t, distinct_threads());
+        run_and_check(60000, t, 1000, 2000);
+        CHECK(distinct_threads() == (unsigned)t, "threads %d: blocks ran on %u threads", t, distinct_threads());
     }
 }
 
 /* The point of the pool: no thread per call.  A worker that persists has
- * run chunks before; a fresh thread's count starts at one. */
+ * run blocks before; a fresh thread's count starts at one. */
 SS_TEST(workers_persist_across_calls_and_after_sleeping)
 {
-    run_and_check(60000, 3, 1000); /* the pool has its workers */
+    run_and_check(60000, 3, 1000, 2000); /* the pool has its workers */
     for (int round = 0; round < 3; round++) {
         if (round == 2) usleep(20000); /* longer than the workers spin: they sleep, then are woken */
-        run_and_check(60000, 3, 1000);
-        unsigned k = atomic_load(&rec.nchunks), fresh = 0;
+        run_and_check(60000, 3, 1000, 2000);
+        unsigned k = atomic_load(&rec.nblocks_run), fresh = 0;
         for (unsigned c = 0; c < k; c++)
             if (!pthread_equal(rec.tid[c], pthread_self())) fresh += rec.seen[c] == 1;
         CHECK(distinct_threads() == 3, "round %d: %u threads", round, distinct_threads());
-        CHECK(fresh == 0, "round %d: %u chunks ran on a thread that had never run one", round, fresh);
+        CHECK(fresh == 0, "round %d: %u blocks ran on a thread that had never run one", round, fresh);
     }
 }
 
@@ -179,7 +188,7 @@ SS_TEST(concurrent_callers_each_run_every_index)
 
 SS_TEST(a_forked_child_gets_workers_of_its_own)
 {
-    run_and_check(60000, 2, 1000); /* the parent's pool has a worker */
+    run_and_check(60000, 2, 1000, 0); /* the parent's pool has a worker */
     fflush(NULL);
     pid_t pid = fork();
     CHECK(pid >= 0, "fork failed");
@@ -198,8 +207,8 @@ SS_TEST(a_forked_child_gets_workers_of_its_own)
 
 int main(void)
 {
-    SS_RUN(every_index_runs_once_in_the_promised_chunks);
-    SS_RUN(chunks_run_on_as_many_threads_as_asked_for);
+    SS_RUN(every_index_runs_once_in_the_promised_blocks);
+    SS_RUN(blocks_run_on_as_many_threads_as_asked_for);
     SS_RUN(workers_persist_across_calls_and_after_sleeping);
     SS_RUN(nested_calls_run_every_index);
     SS_RUN(concurrent_callers_each_run_every_index);

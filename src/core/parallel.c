@@ -6,14 +6,19 @@
  * the other processor has been idle for a millisecond or more, and a
  * condition-variable wake of a sleeping worker 60-90 us (most of it waking
  * the idle virtual CPU), against 0.5 us for a worker that is still spinning.
- * So the workers persist, spin for SPIN_NS after each chunk, then sleep.
+ * So the workers persist, spin for SPIN_NS after each job, then sleep.
+ *
+ * Why blocks: with one fixed chunk per thread the caller's chunk took 1.4x
+ * its worker's in loop_10k/3's shade passes (the first rows are the costly
+ * vertex rows, and a virtual processor's speed varies), so the worker idled
+ * for a tenth of the run.  Threads now take
+ * BLOCKS_PER_THREAD blocks each on average, from a shared counter.
  *
  * The pool serves one caller at a time: a caller that finds it busy (another
- * application thread, or a nested call from inside a chunk) creates its own
- * threads for that call, as before.  Chunks still depend only on n and the
- * thread count, so which thread runs a chunk never changes a result.
- * The workers stay blocked on a condition variable when there is no work;
- * after fork() the child starts a pool of its own. */
+ * application thread, or a nested call from inside a block) creates threads
+ * of its own for that call.  The workers stay blocked on a condition
+ * variable when there is no work; after fork() the child starts a pool of
+ * its own. */
 #include "parallel.h"
 
 #include <pthread.h>
@@ -22,21 +27,24 @@
 #include <unistd.h>
 
 #define SS_MAX_THREADS 64
-/* A worker keeps polling for its next chunk this long before it sleeps:
+/* A worker keeps polling for its next job this long before it sleeps:
  * long enough to span the serial gaps between one pipeline's passes.  Only
  * while the pool has no more threads than there are processors: else a
  * spinning thread takes a processor from one with work. */
 #define SPIN_NS 2000000L
+#define BLOCKS_PER_THREAD 8
 
-typedef struct chunk {
+/* One call's work: blocks [b block, (b + 1) block) for b < nblocks, taken
+ * in increasing order by whichever thread is free. */
+typedef struct job {
     ss_range_fn fn;
     void *ctx;
-    uint32_t begin, end;
-} chunk;
+    uint32_t n, block, nblocks;
+    atomic_uint next; /* the next block to take */
+} job;
 
 typedef struct worker {
-    _Alignas(64) atomic_uint go; /* bumped by the caller for each chunk handed over */
-    chunk job;
+    _Alignas(64) atomic_uint go; /* bumped by the caller for each job handed over */
     pthread_mutex_t mu;
     pthread_cond_t cv;
     int sleeping;
@@ -46,14 +54,15 @@ static struct {
     pthread_mutex_t busy; /* held by the caller using the pool */
     pthread_mutex_t done_mu;
     pthread_cond_t done_cv;
-    atomic_uint remaining; /* chunks handed to workers and not finished yet */
+    job job;               /* the pool's current job */
+    atomic_uint remaining; /* workers handed the job and not finished with it */
     int main_waiting;      /* under done_mu */
     uint32_t started;      /* workers running (index 1..started) */
     long cpus;             /* online processors */
     atomic_long spin_ns;   /* SPIN_NS, or 0 while a call has more threads than processors */
     pid_t pid;             /* the process the workers belong to */
     worker w[SS_MAX_THREADS];
-} pool = { PTHREAD_MUTEX_INITIALIZER, PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, 0, 0, 0, 0, 0, 0, { { 0 } } };
+} pool = { .busy = PTHREAD_MUTEX_INITIALIZER, .done_mu = PTHREAD_MUTEX_INITIALIZER, .done_cv = PTHREAD_COND_INITIALIZER };
 
 static long elapsed_ns(const struct timespec *t0)
 {
@@ -92,13 +101,23 @@ static unsigned wait_change(atomic_uint *flag, unsigned seen, pthread_mutex_t *m
     return g;
 }
 
+static void run_blocks(job *j)
+{
+    for (;;) {
+        uint32_t b = atomic_fetch_add_explicit(&j->next, 1, memory_order_relaxed);
+        if (b >= j->nblocks) return;
+        uint32_t begin = b * j->block, end = j->n - begin > j->block ? begin + j->block : j->n;
+        j->fn(j->ctx, begin, end);
+    }
+}
+
 static void *worker_main(void *arg)
 {
     worker *w = arg;
     unsigned seen = 0; /* go starts at 0 and only the caller bumps it */
     for (;;) {
         seen = wait_change(&w->go, seen, &w->mu, &w->cv, &w->sleeping);
-        w->job.fn(w->job.ctx, w->job.begin, w->job.end);
+        run_blocks(&pool.job);
         if (atomic_fetch_sub_explicit(&pool.remaining, 1, memory_order_acq_rel) == 1) {
             pthread_mutex_lock(&pool.done_mu);
             if (pool.main_waiting) pthread_cond_signal(&pool.done_cv);
@@ -142,19 +161,18 @@ static uint32_t pool_grow(uint32_t need)
     return pool.started;
 }
 
-static void split(uint32_t n, uint32_t t, uint32_t i, ss_range_fn fn, void *ctx, chunk *c)
+/* The blocks of n indices for t threads: BLOCKS_PER_THREAD each, so that
+ * a thread with a slow block, or on a processor the host runs less, does
+ * not hold the others up. */
+static void job_init(job *j, uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
 {
-    c->fn = fn;
-    c->ctx = ctx;
-    c->begin = (uint32_t)((uint64_t)n * i / t);
-    c->end = (uint32_t)((uint64_t)n * (i + 1) / t);
-}
-
-static void *run_chunk(void *arg)
-{
-    chunk *c = arg;
-    c->fn(c->ctx, c->begin, c->end);
-    return 0;
+    uint32_t want = t * BLOCKS_PER_THREAD < n ? t * BLOCKS_PER_THREAD : n;
+    j->fn = fn;
+    j->ctx = ctx;
+    j->n = n;
+    j->block = n / want + (n % want != 0);
+    j->nblocks = n / j->block + (n % j->block != 0);
+    atomic_store_explicit(&j->next, 0, memory_order_relaxed);
 }
 
 static void run_pooled(uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
@@ -163,23 +181,17 @@ static void run_pooled(uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
     uint32_t handed = have < t - 1 ? have : t - 1;
     atomic_store_explicit(&pool.spin_ns, pool.cpus > 0 && t <= (uint32_t)pool.cpus ? SPIN_NS : 0,
                           memory_order_relaxed);
+    job_init(&pool.job, n, t, fn, ctx);
     atomic_store_explicit(&pool.remaining, handed, memory_order_relaxed);
     for (uint32_t i = 1; i <= handed; i++) {
         worker *w = &pool.w[i];
-        split(n, t, i, fn, ctx, &w->job);
         pthread_mutex_lock(&w->mu);
-        atomic_fetch_add_explicit(&w->go, 1, memory_order_release);
+        atomic_fetch_add_explicit(&w->go, 1, memory_order_release); /* publishes the job */
         if (w->sleeping) pthread_cond_signal(&w->cv);
         pthread_mutex_unlock(&w->mu);
     }
-    chunk c;
-    split(n, t, 0, fn, ctx, &c);
-    run_chunk(&c);
-    for (uint32_t i = handed + 1; i < t; i++) { /* workers that could not be started */
-        split(n, t, i, fn, ctx, &c);
-        run_chunk(&c);
-    }
-    /* the workers' chunks: spin first (they are about as long as ours) */
+    run_blocks(&pool.job); /* with fewer workers than asked for, the caller takes their share */
+    /* the workers' last blocks: spin first (they are short) */
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     for (unsigned i = 1; atomic_load_explicit(&pool.remaining, memory_order_acquire); i++) {
@@ -196,22 +208,23 @@ static void run_pooled(uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
     }
 }
 
+static void *run_spawned_thread(void *arg)
+{
+    run_blocks(arg);
+    return 0;
+}
+
 /* The pool is busy: threads of this call's own, joined at the end. */
 static void run_spawned(uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
 {
-    chunk c[SS_MAX_THREADS];
+    job j;
+    job_init(&j, n, t, fn, ctx);
     pthread_t tid[SS_MAX_THREADS];
     int started[SS_MAX_THREADS];
-    split(n, t, 0, fn, ctx, &c[0]);
-    for (uint32_t i = 1; i < t; i++) {
-        split(n, t, i, fn, ctx, &c[i]);
-        started[i] = pthread_create(&tid[i], 0, run_chunk, &c[i]) == 0;
-    }
-    run_chunk(&c[0]);
-    for (uint32_t i = 1; i < t; i++) {
+    for (uint32_t i = 1; i < t; i++) started[i] = pthread_create(&tid[i], 0, run_spawned_thread, &j) == 0;
+    run_blocks(&j);
+    for (uint32_t i = 1; i < t; i++)
         if (started[i]) pthread_join(tid[i], 0);
-        else run_chunk(&c[i]);
-    }
 }
 
 void ss_parallel_for(uint32_t n, int threads, uint32_t min_chunk, ss_range_fn fn, void *ctx)
@@ -219,7 +232,7 @@ void ss_parallel_for(uint32_t n, int threads, uint32_t min_chunk, ss_range_fn fn
     uint32_t t = threads > 1 ? (uint32_t)threads : 1u;
     if (t > SS_MAX_THREADS) t = SS_MAX_THREADS;
     if (min_chunk && t > n / min_chunk) t = n / min_chunk;
-    if (t > n) t = n; /* no empty chunks */
+    if (t > n) t = n; /* no empty blocks */
     if (t <= 1) {
         if (n) fn(ctx, 0, n);
         return;
