@@ -133,6 +133,14 @@ uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const
 uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
                                const int *slots, int nslots, uint32_t child_count, uint32_t *rows, int threads);
 
+/* The same by a method chosen (support.c: dense sweeps or a sparse
+ * search; AUTO picks by the seeds' share, as ss_shade_support_need does).
+ * The result does not depend on the method. */
+typedef enum ss_shade_support_method { SS_SUPPORT_AUTO, SS_SUPPORT_DENSE, SS_SUPPORT_SPARSE } ss_shade_support_method;
+uint8_t *ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                                  const int *slots, int nslots, uint32_t child_count, uint32_t *rows,
+                                  int threads, ss_shade_support_method method);
+
 /* ---- weights.c ---------------------------------------------------------- */
 
 /* Initial weights of approach a (A1, A2 or A4; A3 is built in pipeline.c

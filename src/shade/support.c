@@ -21,14 +21,32 @@
  *     L-1 holding both children's elements: b(c) != 0 needs D(c) <= 2;
  *   - the same step again: the limit at every c with D(c) <= 2 reads only
  *     children with D <= 3.
- * So rows are computed where D <= 3 and limits where D <= 2. */
+ * So rows are computed where D <= 3 and limits where D <= 2.
+ *
+ * Two ways to find d and mark the children, with the same result:
+ *   dense  three sweeps over every face and vertex, then one over every
+ *          child (the work follows the level);
+ *   sparse three rounds that expand the previous round's frontier (the
+ *          vertices with d = r - 1, found by a scan of d eight bytes at a
+ *          time, in index order so that neighbouring rows are near in
+ *          memory), then the children of the vertices reached, each edge
+ *          and face by one owner, its first vertex (the work follows the
+ *          support).
+ * Sparse is taken when fewer than one vertex in SPARSE_SEEDS is a seed.
+ * Measured on level 2 of the benchmark meshes with A4's weights, one
+ * thread, both in one process (dense -> sparse): catmark_100k (3.8% of the
+ * vertices are seeds) 46 -> 22 ms, loop_100k 40 -> 6 ms, loop_10k (14%)
+ * 3.1 -> 1.4 ms; catmark_10k (38%) stays dense: sparse took 9.5 ms against
+ * 6.8 there. */
 #include "shade_internal.h"
 #include "core/alloc.h"
 
 #include <assert.h>
 #include <stdlib.h>
+#include <string.h>
 
 enum { FAR = 4 }; /* d is capped here: only d <= 3 matters */
+#define SPARSE_SEEDS 4
 
 typedef struct support_ctx {
     const ss_topology *t;
@@ -36,23 +54,35 @@ typedef struct support_ctx {
     size_t width;
     const int *slots;
     int nslots;
-    uint8_t *vd, *fd;
+    uint8_t *vd, *fd;     /* d per vertex; dense: per face too */
+    const uint8_t *prev;  /* sparse: d before this round (vd is written) */
+    uint8_t round;
     int cc;
     uint8_t *need;
-    uint32_t rows; /* rows with SS_SHADE_NEED_ROW (summed under the atomic) */
+    uint32_t seeds, rows; /* summed under the atomic */
 } support_ctx;
 
 static void seed_range(void *vctx, uint32_t begin, uint32_t end)
 {
     support_ctx *c = vctx;
+    uint32_t seeds = 0;
     for (uint32_t v = begin; v < end; v++) {
         const double *b = c->bundle + c->width * (size_t)v;
         uint8_t d = FAR;
         for (int k = 0; k < c->nslots; k++)
             if (b[c->slots[k]] != 0.0) d = 0;
         c->vd[v] = d;
+        seeds += d == 0;
     }
+    __atomic_fetch_add(&c->seeds, seeds, __ATOMIC_RELAXED);
 }
+
+static uint8_t need_of(uint8_t D)
+{
+    return (uint8_t)((D <= 3 ? SS_SHADE_NEED_ROW : 0) | (D <= 2 ? SS_SHADE_NEED_LIMIT : 0));
+}
+
+/* ---- dense ---- */
 
 static void face_range(void *vctx, uint32_t begin, uint32_t end)
 {
@@ -80,11 +110,6 @@ static void vertex_range(void *vctx, uint32_t begin, uint32_t end)
     }
 }
 
-static uint8_t need_of(uint8_t D)
-{
-    return (uint8_t)((D <= 3 ? SS_SHADE_NEED_ROW : 0) | (D <= 2 ? SS_SHADE_NEED_LIMIT : 0));
-}
-
 static void need_range(void *vctx, uint32_t begin, uint32_t end)
 {
     support_ctx *c = vctx;
@@ -109,30 +134,140 @@ static void need_range(void *vctx, uint32_t begin, uint32_t end)
     __atomic_fetch_add(&c->rows, rows, __ATOMIC_RELAXED);
 }
 
-uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                               const int *slots, int nslots, uint32_t child_count, uint32_t *rows, int threads)
+/* ---- sparse ---- */
+
+/* Eight d values at once: whether any is below n (n <= 128; the classic
+ * "has less" test on a 64-bit word). */
+#define ONES 0x0101010101010101ull
+#define HIGHS 0x8080808080808080ull
+static int word_has_less(const uint8_t *p, uint8_t n)
+{
+    uint64_t x;
+    memcpy(&x, p, 8);
+    return ((x - ONES * n) & ~x & HIGHS) != 0;
+}
+
+static int word_has(const uint8_t *p, uint8_t value)
+{
+    uint64_t x;
+    memcpy(&x, p, 8);
+    x ^= ONES * value;
+    return ((x - ONES) & ~x & HIGHS) != 0;
+}
+
+/* Round r: every vertex of a face around a frontier vertex (prev = r - 1)
+ * that is not reached yet (prev = FAR) gets d = r in vd.  Threads may
+ * write the same byte; they write the same value. */
+static void expand_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    support_ctx *c = vctx;
+    const ss_topology *t = c->t;
+    const uint8_t r = c->round, front = (uint8_t)(r - 1);
+    for (uint32_t v = begin; v < end; v++) {
+        if ((v & 7) == 0 && end - v >= 8 && !word_has(c->prev + v, front)) {
+            v += 7;
+            continue;
+        }
+        if (c->prev[v] != front) continue;
+        for (uint32_t j = t->vert_start[v]; j < t->vert_start[v + 1]; j++) {
+            uint32_t f = t->vert_faces[j];
+            if (f == SS_NONE) continue;
+            for (uint32_t k = t->face_start[f]; k < t->face_start[f + 1]; k++)
+                if (c->prev[t->face_verts[k]] == FAR) __atomic_store_n(&c->vd[t->face_verts[k]], r, __ATOMIC_RELAXED);
+        }
+    }
+}
+
+/* The children of the elements whose vertices all have d <= 3, found
+ * from each such vertex: its own child, and the edges and (Catmull-Clark)
+ * faces it is the first vertex of. */
+static void mark_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    support_ctx *c = vctx;
+    const ss_topology *t = c->t;
+    const uint8_t *vd = c->vd;
+    const uint32_t V = t->num_vertices, edge0 = V + (c->cc ? t->num_faces : 0);
+    uint32_t rows = 0;
+    for (uint32_t v = begin; v < end; v++) {
+        if ((v & 7) == 0 && end - v >= 8 && !word_has_less(vd + v, FAR)) {
+            v += 7;
+            continue;
+        }
+        if (vd[v] >= FAR) continue;
+        c->need[v] = need_of(vd[v]);
+        rows++;
+        for (uint32_t j = t->vert_start[v]; j < t->vert_start[v + 1]; j++) {
+            uint32_t e = t->vert_edges[j];
+            const uint32_t *ev = t->edge_verts + 2 * (size_t)e;
+            if (ev[0] == v) {
+                uint8_t de = vd[ev[0]] > vd[ev[1]] ? vd[ev[0]] : vd[ev[1]];
+                if (de < FAR) c->need[edge0 + e] = need_of(de), rows++;
+            }
+            uint32_t f = c->cc ? t->vert_faces[j] : SS_NONE;
+            if (f == SS_NONE || t->face_verts[t->face_start[f]] != v) continue;
+            uint8_t df = 0;
+            for (uint32_t k = t->face_start[f]; k < t->face_start[f + 1]; k++)
+                if (vd[t->face_verts[k]] > df) df = vd[t->face_verts[k]];
+            if (df < FAR) c->need[V + f] = need_of(df), rows++;
+        }
+    }
+    __atomic_fetch_add(&c->rows, rows, __ATOMIC_RELAXED);
+}
+
+static void clear_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    support_ctx *c = vctx;
+    memset(c->need + begin, 0, end - begin);
+}
+
+uint8_t *ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                                  const int *slots, int nslots, uint32_t child_count, uint32_t *rows,
+                                  int threads, ss_shade_support_method method)
 {
     uint32_t V = parent->num_vertices, F = parent->num_faces;
     uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? F : 0);
     assert(child_count == expect && parent->vert_start);
     (void)expect;
     uint8_t *need = ss_alloc_array(child_count ? child_count : 1, 1);
-    uint8_t *vd = malloc(V ? V : 1), *fd = malloc(F ? F : 1);
-    if (!need || !vd || !fd) {
-        free(need);
-        free(vd);
-        free(fd);
-        return NULL;
-    }
-    support_ctx c = { parent, bundle, width, slots, nslots, vd, fd, scheme == SS_SCHEME_CATMARK, need, 0 };
+    uint8_t *vd = malloc(V ? V : 1), *aux = NULL;
+    if (!need || !vd) goto fail;
+    support_ctx c = { parent, bundle, width, slots, nslots, vd, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK,
+                      need, 0, 0 };
     ss_parallel_for(V, threads, 16384, seed_range, &c);
-    for (int k = 1; k <= 3; k++) {
-        ss_parallel_for(F, threads, 16384, face_range, &c);
-        ss_parallel_for(V, threads, 16384, vertex_range, &c);
+    int sparse = method == SS_SUPPORT_SPARSE ||
+                 (method == SS_SUPPORT_AUTO && (uint64_t)c.seeds * SPARSE_SEEDS < V);
+    if (!sparse) {
+        if (!(aux = c.fd = malloc(F ? F : 1))) goto fail;
+        for (int k = 1; k <= 3; k++) {
+            ss_parallel_for(F, threads, 16384, face_range, &c);
+            ss_parallel_for(V, threads, 16384, vertex_range, &c);
+        }
+        ss_parallel_for(child_count, threads, 16384, need_range, &c);
+    } else {
+        if (!(aux = malloc(V ? V : 1))) goto fail;
+        c.prev = aux;
+        for (uint8_t r = 1; r <= 3; r++) {
+            memcpy(aux, vd, V);
+            c.round = r;
+            ss_parallel_for(V, threads, 16384, expand_range, &c);
+        }
+        ss_parallel_for(child_count, threads, 65536, clear_range, &c);
+        ss_parallel_for(V, threads, 16384, mark_range, &c);
     }
-    ss_parallel_for(child_count, threads, 16384, need_range, &c);
     free(vd);
-    free(fd);
+    free(aux);
     *rows = c.rows;
     return need;
+fail:
+    free(need);
+    free(vd);
+    free(aux);
+    return NULL;
+}
+
+uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                               const int *slots, int nslots, uint32_t child_count, uint32_t *rows, int threads)
+{
+    return ss_shade_support_need_by(parent, scheme, bundle, width, slots, nslots, child_count, rows, threads,
+                                    SS_SUPPORT_AUTO);
 }
