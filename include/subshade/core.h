@@ -4,6 +4,18 @@
  * passes a non-NULL ss_error, fills it with a message that names the place
  * (file:line, face, edge or vertex index).  ss_error is caller-allocated
  * (usually on the stack); passing NULL is always allowed.
+ *
+ * Threads: functions given a thread count above 1 (the threads fields of
+ * the option structs, the threads arguments) split their passes over a
+ * pool of worker threads shared by the whole process.  It starts on first
+ * use with as many workers as asked for (threads - 1, at most 63) and keeps
+ * them between calls; after each pass a worker polls for about 2 ms for the
+ * next one, then sleeps until woken (no polling while a call asks for more
+ * threads than there are processors).  Several application threads may call
+ * at once: one of them uses the pool, the others start threads of their own
+ * for that call.  After fork() the child starts a pool of its own.  Results
+ * never depend on the thread count.  (ss_render has threads of its own for
+ * each call.)
  */
 #ifndef SUBSHADE_CORE_H
 #define SUBSHADE_CORE_H
