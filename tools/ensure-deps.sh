@@ -5,12 +5,20 @@
 set -u
 missing=""
 have_header() { [ -f "/usr/include/$1" ] || [ -f "/usr/include/x86_64-linux-gnu/$1" ] || [ -f "/usr/include/aarch64-linux-gnu/$1" ]; }
+# a library for the linker in any of the usual directories (each tried on its
+# own: one `ls` of several paths fails when any of them is missing)
+have_lib() {
+    for d in /usr/lib/*/ /usr/lib/ /usr/lib64/; do
+        [ -e "$d$1" ] && return 0
+    done
+    return 1
+}
 command -v cc >/dev/null 2>&1 || missing="$missing gcc"
 command -v make >/dev/null 2>&1 || missing="$missing make"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
 have_header png.h || have_header libpng16/png.h || missing="$missing libpng-dev"
 have_header freetype2/ft2build.h || missing="$missing libfreetype-dev"
-ls /usr/lib/*/liblapack.so /usr/lib/liblapack.so >/dev/null 2>&1 || missing="$missing liblapack-dev"
+have_lib liblapack.so || missing="$missing liblapack-dev"
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$missing fonts-dejavu-core"
 [ -z "$missing" ] && exit 0
 echo "subshade: missing build dependencies:$missing"
