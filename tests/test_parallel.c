@@ -2,11 +2,14 @@
  * in the blocks parallel.h promises, on as many threads as asked for; the
  * pool's workers persist from call to call (also after they have gone to
  * sleep); callers that find the pool busy - nested calls, other application
- * threads - still get every index; a forked child gets workers of its own. */
+ * threads - still get every index; a forked child gets workers of its own;
+ * the shared library can be unloaded right after a threaded call. */
 #define _DEFAULT_SOURCE /* usleep */
 #include "check.h"
 #include "core/parallel.h"
 
+#include <dirent.h>
+#include <dlfcn.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <sys/wait.h>
@@ -205,6 +208,46 @@ SS_TEST(a_forked_child_gets_workers_of_its_own)
     CHECK(pid > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0, "the child failed (status %d)", status);
 }
 
+/* Threads of this process (Linux: the entries of /proc/self/task). */
+static int thread_count(void)
+{
+    DIR *d = opendir("/proc/self/task");
+    int n = 0;
+    if (!d) return -1;
+    for (struct dirent *e; (e = readdir(d));) n += e->d_name[0] != '.';
+    closedir(d);
+    return n;
+}
+
+/* dlclose right after a threaded call: the library's destructor must stop
+ * and join its workers first, or they would be left to run (or wake into)
+ * unmapped code.  So no thread of the unloaded copy may remain. */
+SS_TEST(the_shared_library_can_be_unloaded_after_a_threaded_call)
+{
+    int before = thread_count();
+    const char *build = getenv("SS_BUILD");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/libsubshade.so", build ? build : "build");
+    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    CHECK(h != NULL, "cannot load %s: %s", path, dlerror());
+    if (!h) return;
+    void (*pf)(uint32_t, int, uint32_t, ss_range_fn, void *) = NULL;
+    void *sym = dlsym(h, "ss_parallel_for");
+    CHECK(sym != NULL, "no ss_parallel_for in %s", path);
+    if (!sym) return;
+    memcpy(&pf, &sym, sizeof pf);
+    static atomic_uint h60[60000];
+    pf(60000, 2, 1000, count_range, h60);
+    CHECK(thread_count() == before + 1, "%d threads before the call, %d after", before, thread_count());
+    int bad = 0;
+    for (uint32_t i = 0; i < 60000; i++) bad += atomic_load(&h60[i]) != 1;
+    CHECK(bad == 0, "%d indices not run exactly once", bad);
+    CHECK(dlclose(h) == 0, "dlclose: %s", dlerror());
+    CHECK(dlopen(path, RTLD_NOW | RTLD_NOLOAD) == NULL, "%s is still loaded: the test proves nothing", path);
+    CHECK(thread_count() == before, "%d threads before loading, %d after unloading", before, thread_count());
+    usleep(20000); /* a worker left polling in unmapped code would crash the process here */
+}
+
 int main(void)
 {
     SS_RUN(every_index_runs_once_in_the_promised_blocks);
@@ -213,5 +256,6 @@ int main(void)
     SS_RUN(nested_calls_run_every_index);
     SS_RUN(concurrent_callers_each_run_every_index);
     SS_RUN(a_forked_child_gets_workers_of_its_own);
+    SS_RUN(the_shared_library_can_be_unloaded_after_a_threaded_call);
     SS_TEST_EXIT();
 }

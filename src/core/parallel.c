@@ -11,14 +11,14 @@
  * Why blocks: with one fixed chunk per thread the caller's chunk took 1.4x
  * its worker's in loop_10k/3's shade passes (the first rows are the costly
  * vertex rows, and a virtual processor's speed varies), so the worker idled
- * for a tenth of the run.  Threads now take
- * BLOCKS_PER_THREAD blocks each on average, from a shared counter.
+ * for a tenth of the run.  Threads now take BLOCKS_PER_THREAD blocks each
+ * on average, from a shared counter.
  *
  * The pool serves one caller at a time: a caller that finds it busy (another
  * application thread, or a nested call from inside a block) creates threads
  * of its own for that call.  The workers stay blocked on a condition
  * variable when there is no work; after fork() the child starts a pool of
- * its own. */
+ * its own; a destructor stops and joins them (dlclose, exit). */
 #include "parallel.h"
 
 #include <pthread.h>
@@ -29,7 +29,7 @@
 #define SS_MAX_THREADS 64
 /* A worker keeps polling for its next job this long before it sleeps:
  * long enough to span the serial gaps between one pipeline's passes.  Only
- * while the pool has no more threads than there are processors: else a
+ * while a call asks for no more threads than there are processors: else a
  * spinning thread takes a processor from one with work. */
 #define SPIN_NS 2000000L
 #define BLOCKS_PER_THREAD 8
@@ -48,6 +48,7 @@ typedef struct worker {
     pthread_mutex_t mu;
     pthread_cond_t cv;
     int sleeping;
+    pthread_t tid;
 } worker;
 
 static struct {
@@ -61,6 +62,7 @@ static struct {
     long cpus;             /* online processors */
     atomic_long spin_ns;   /* SPIN_NS, or 0 while a call has more threads than processors */
     pid_t pid;             /* the process the workers belong to */
+    atomic_int quit;       /* set by pool_stop: workers leave */
     worker w[SS_MAX_THREADS];
 } pool = { .busy = PTHREAD_MUTEX_INITIALIZER, .done_mu = PTHREAD_MUTEX_INITIALIZER, .done_cv = PTHREAD_COND_INITIALIZER };
 
@@ -117,6 +119,7 @@ static void *worker_main(void *arg)
     unsigned seen = 0; /* go starts at 0 and only the caller bumps it */
     for (;;) {
         seen = wait_change(&w->go, seen, &w->mu, &w->cv, &w->sleeping);
+        if (atomic_load_explicit(&pool.quit, memory_order_acquire)) return 0;
         run_blocks(&pool.job);
         if (atomic_fetch_sub_explicit(&pool.remaining, 1, memory_order_acq_rel) == 1) {
             pthread_mutex_lock(&pool.done_mu);
@@ -145,13 +148,7 @@ static uint32_t pool_grow(uint32_t need)
             pthread_mutex_destroy(&w->mu);
             break;
         }
-        pthread_attr_t attr;
-        pthread_t tid;
-        int ok = pthread_attr_init(&attr) == 0;
-        ok = ok && pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED) == 0 &&
-             pthread_create(&tid, &attr, worker_main, w) == 0;
-        pthread_attr_destroy(&attr);
-        if (!ok) {
+        if (pthread_create(&w->tid, 0, worker_main, w) != 0) {
             pthread_cond_destroy(&w->cv);
             pthread_mutex_destroy(&w->mu);
             break;
@@ -159,6 +156,27 @@ static uint32_t pool_grow(uint32_t need)
         pool.started++;
     }
     return pool.started;
+}
+
+/* When the library is unloaded (dlclose) or the process exits normally:
+ * the workers leave and are joined, so that none runs this code after it is
+ * unmapped.  Skipped while a pass is running (exit() from another thread):
+ * that caller still needs them. */
+__attribute__((destructor)) static void pool_stop(void)
+{
+    if (pool.pid != getpid() || !pool.started || pthread_mutex_trylock(&pool.busy) != 0) return;
+    atomic_store_explicit(&pool.quit, 1, memory_order_release);
+    for (uint32_t i = 1; i <= pool.started; i++) {
+        worker *w = &pool.w[i];
+        pthread_mutex_lock(&w->mu);
+        atomic_fetch_add_explicit(&w->go, 1, memory_order_release);
+        if (w->sleeping) pthread_cond_signal(&w->cv);
+        pthread_mutex_unlock(&w->mu);
+    }
+    for (uint32_t i = 1; i <= pool.started; i++) pthread_join(pool.w[i].tid, 0);
+    pool.started = 0;
+    atomic_store_explicit(&pool.quit, 0, memory_order_relaxed);
+    pthread_mutex_unlock(&pool.busy);
 }
 
 /* The blocks of n indices for t threads: BLOCKS_PER_THREAD each, so that
