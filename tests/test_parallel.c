@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #define MAXN 100000
-#define MAXCHUNKS 512 /* 8 blocks per thread, 64 threads */
+#define MAXBLOCKS 512 /* 8 blocks per thread, 64 threads */
 
 /* Blocks run by this thread so far: a worker that persists keeps counting. */
 static _Thread_local unsigned blocks_on_this_thread;
@@ -24,12 +24,12 @@ static _Thread_local unsigned blocks_on_this_thread;
 typedef struct record {
     atomic_uchar hits[MAXN];
     atomic_uint nblocks_run;
-    uint32_t begin[MAXCHUNKS], end[MAXCHUNKS];
-    pthread_t tid[MAXCHUNKS];
-    unsigned seen[MAXCHUNKS]; /* blocks_on_this_thread after this block */
+    uint32_t begin[MAXBLOCKS], end[MAXBLOCKS];
+    pthread_t tid[MAXBLOCKS];
+    unsigned seen[MAXBLOCKS]; /* blocks_on_this_thread after this block */
     int nested;               /* each block also runs a nested two-thread call */
     unsigned slow_us;         /* each block sleeps this long, so that every thread gets some */
-    int nested_ok;            /* atomically cleared by a nested call that missed an index */
+    atomic_int nested_ok;     /* cleared by a nested call that missed an index */
 } record;
 
 static void count_range(void *ctx, uint32_t begin, uint32_t end)
@@ -43,7 +43,7 @@ static void mark(void *ctx, uint32_t begin, uint32_t end)
     record *r = ctx;
     for (uint32_t i = begin; i < end; i++) atomic_fetch_add(&r->hits[i], 1);
     unsigned k = atomic_fetch_add(&r->nblocks_run, 1);
-    if (k < MAXCHUNKS) {
+    if (k < MAXBLOCKS) {
         r->begin[k] = begin, r->end[k] = end;
         r->tid[k] = pthread_self();
         r->seen[k] = ++blocks_on_this_thread;
@@ -64,8 +64,8 @@ static void mark(void *ctx, uint32_t begin, uint32_t end)
 
 static record rec;
 
-/* One call; checks coverage and the blocks.  Returns the block count. */
-static unsigned run_and_check(uint32_t n, int threads, uint32_t min_chunk, unsigned slow_us)
+/* One call; checks coverage and the blocks. */
+static void run_and_check(uint32_t n, int threads, uint32_t min_chunk, unsigned slow_us)
 {
     memset(&rec, 0, sizeof rec);
     rec.slow_us = slow_us;
@@ -83,24 +83,23 @@ static unsigned run_and_check(uint32_t n, int threads, uint32_t min_chunk, unsig
     for (uint32_t i = 0; i < n; i++) bad += atomic_load(&rec.hits[i]) != 1;
     CHECK(bad == 0, "n %u threads %d: %u indices not run exactly once", n, threads, bad);
     /* the blocks, in order, are [b block, min((b + 1) block, n)) */
-    uint32_t b[MAXCHUNKS], e[MAXCHUNKS];
-    for (unsigned c = 0; c < k && c < MAXCHUNKS; c++) { /* insertion sort by begin */
+    uint32_t b[MAXBLOCKS], e[MAXBLOCKS];
+    for (unsigned c = 0; c < k && c < MAXBLOCKS; c++) { /* insertion sort by begin */
         unsigned j = c;
         for (; j > 0 && b[j - 1] > rec.begin[c]; j--) b[j] = b[j - 1], e[j] = e[j - 1];
         b[j] = rec.begin[c], e[j] = rec.end[c];
     }
-    for (unsigned c = 0; c < k && c < MAXCHUNKS; c++) {
+    for (unsigned c = 0; c < k && c < MAXBLOCKS; c++) {
         uint32_t want_end = n - c * block > block ? (c + 1) * block : n;
         CHECK(b[c] == c * block && e[c] == want_end, "n %u threads %d: block %u is [%u, %u), expected [%u, %u)", n,
               threads, c, b[c], e[c], c * block, want_end);
     }
-    return k;
 }
 
 static unsigned distinct_threads(void)
 {
     unsigned k = atomic_load(&rec.nblocks_run), d = 0;
-    for (unsigned a = 0; a < k && a < MAXCHUNKS; a++) {
+    for (unsigned a = 0; a < k && a < MAXBLOCKS; a++) {
         int dup = 0;
         for (unsigned b = 0; b < a; b++) dup |= pthread_equal(rec.tid[a], rec.tid[b]);
         d += !dup;

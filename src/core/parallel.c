@@ -103,6 +103,16 @@ static unsigned wait_change(atomic_uint *flag, unsigned seen, pthread_mutex_t *m
     return g;
 }
 
+/* Bump w's go (release: what was written before it is visible to w) and
+ * wake w if it sleeps. */
+static void wake(worker *w)
+{
+    pthread_mutex_lock(&w->mu);
+    atomic_fetch_add_explicit(&w->go, 1, memory_order_release);
+    if (w->sleeping) pthread_cond_signal(&w->cv);
+    pthread_mutex_unlock(&w->mu);
+}
+
 static void run_blocks(job *j)
 {
     for (;;) {
@@ -166,13 +176,7 @@ __attribute__((destructor)) static void pool_stop(void)
 {
     if (pool.pid != getpid() || !pool.started || pthread_mutex_trylock(&pool.busy) != 0) return;
     atomic_store_explicit(&pool.quit, 1, memory_order_release);
-    for (uint32_t i = 1; i <= pool.started; i++) {
-        worker *w = &pool.w[i];
-        pthread_mutex_lock(&w->mu);
-        atomic_fetch_add_explicit(&w->go, 1, memory_order_release);
-        if (w->sleeping) pthread_cond_signal(&w->cv);
-        pthread_mutex_unlock(&w->mu);
-    }
+    for (uint32_t i = 1; i <= pool.started; i++) wake(&pool.w[i]);
     for (uint32_t i = 1; i <= pool.started; i++) pthread_join(pool.w[i].tid, 0);
     pool.started = 0;
     atomic_store_explicit(&pool.quit, 0, memory_order_relaxed);
@@ -201,13 +205,7 @@ static void run_pooled(uint32_t n, uint32_t t, ss_range_fn fn, void *ctx)
                           memory_order_relaxed);
     job_init(&pool.job, n, t, fn, ctx);
     atomic_store_explicit(&pool.remaining, handed, memory_order_relaxed);
-    for (uint32_t i = 1; i <= handed; i++) {
-        worker *w = &pool.w[i];
-        pthread_mutex_lock(&w->mu);
-        atomic_fetch_add_explicit(&w->go, 1, memory_order_release); /* publishes the job */
-        if (w->sleeping) pthread_cond_signal(&w->cv);
-        pthread_mutex_unlock(&w->mu);
-    }
+    for (uint32_t i = 1; i <= handed; i++) wake(&pool.w[i]); /* publishes the job */
     run_blocks(&pool.job); /* with fewer workers than asked for, the caller takes their share */
     /* the workers' last blocks: spin first (they are short) */
     struct timespec t0;
