@@ -67,6 +67,7 @@ static int make_kind(const ss_limit_masks *lm, uint32_t valence, uint8_t fl, ss_
     }
     kd->kept = kept;
     kd->n = m;
+    kd->full = m == n;
     kd->valid = 1;
     return 0;
 }

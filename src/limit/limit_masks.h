@@ -14,6 +14,7 @@ typedef struct ss_limit_kind {
     int       valid;
     uint32_t  n;        /* entries kept */
     uint32_t *kept;     /* n layout positions (a valence-k layout has up to 2k + 1) */
+    int       full;     /* every layout position kept (kept[i] = i): the layout is the row */
     double   *w[3];     /* n weights each: position, tangent u, tangent v */
 } ss_limit_kind;
 

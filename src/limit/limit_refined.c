@@ -40,6 +40,38 @@ typedef struct parent_job {
     int failed;
 } parent_job;
 
+/* The face and edge points of catmark_layout on an all-quad parent (every
+ * level after the first), where face f starts at corner 4 f: the same
+ * entries without loading face_start or edge_faces. */
+static uint32_t catmark_layout_quads(const parent_job *j, uint32_t cv, uint32_t *lay)
+{
+    const ss_topology *t = j->t;
+    const uint32_t *fe = t->face_edges;
+    uint32_t V = t->num_vertices, F = t->num_faces, ev0 = V + F;
+    if (cv < ev0) {
+        uint32_t fs = 4 * (cv - V);
+        for (uint32_t i = 0; i < 4; i++) {
+            lay[1 + i] = ev0 + fe[fs + ((i + 3) & 3u)];
+            lay[5 + i] = t->face_verts[fs + i];
+        }
+        return 4;
+    }
+    uint32_t e = cv - ev0, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
+    if (c0 != SS_NONE && c1 != SS_NONE) {
+        lay[1] = V + c0 / 4, lay[2] = t->edge_verts[2 * e], lay[3] = V + c1 / 4, lay[4] = t->edge_verts[2 * e + 1];
+        lay[5] = ev0 + fe[ss_quad_step(c0, 3)];
+        lay[6] = ev0 + fe[ss_quad_step(c1, 1)];
+        lay[7] = ev0 + fe[ss_quad_step(c1, 3)];
+        lay[8] = ev0 + fe[ss_quad_step(c0, 1)];
+        return 4;
+    }
+    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0;
+    lay[1] = t->edge_verts[2 * e + 1 - s], lay[2] = V + c / 4, lay[3] = t->edge_verts[2 * e + s];
+    lay[4] = ev0 + fe[ss_quad_step(c, 1)];
+    lay[5] = ev0 + fe[ss_quad_step(c, 3)];
+    return 3;
+}
+
 /* The full layout of child vertex cv of a Catmull-Clark refinement of t in
  * lay; returns its valence. */
 static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
@@ -55,6 +87,7 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
         }
         return k;
     }
+    if (t->all_quads) return catmark_layout_quads(j, cv, lay);
     if (cv < ev0) { /* face point: edge points of the previous corners' edges, the corners */
         uint32_t f = cv - V, fs = t->face_start[f], n = t->face_start[f + 1] - fs;
         for (uint32_t i = 0; i < n; i++) {
@@ -81,11 +114,13 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     return 3;
 }
 
-/* The same for Loop (no diagonals). */
+/* The same for Loop (no diagonals).  Loop levels are all triangles, so
+ * the faces beside an edge are its corners' c / 3. */
 static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
 {
     const ss_topology *t = j->t;
     uint32_t V = t->num_vertices;
+    assert(t->all_triangles);
     lay[0] = cv;
     if (cv < V) {
         uint32_t rs = t->vert_start[cv], k = ss_valence(t, cv);
@@ -95,17 +130,14 @@ static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     uint32_t e = cv - V, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
     const uint32_t *fe = t->face_edges;
     if (c0 != SS_NONE && c1 != SS_NONE) {
-        uint32_t f0 = t->edge_faces[2 * e], f1 = t->edge_faces[2 * e + 1];
-        uint32_t s0 = t->face_start[f0], s1 = t->face_start[f1], j0 = c0 - s0, j1 = c1 - s1;
-        lay[1] = V + fe[s0 + (j0 + 2) % 3], lay[2] = t->edge_verts[2 * e];
-        lay[3] = V + fe[s1 + (j1 + 1) % 3], lay[4] = V + fe[s1 + (j1 + 2) % 3];
-        lay[5] = t->edge_verts[2 * e + 1], lay[6] = V + fe[s0 + (j0 + 1) % 3];
+        lay[1] = V + fe[ss_tri_prev(c0)], lay[2] = t->edge_verts[2 * e];
+        lay[3] = V + fe[ss_tri_next(c1)], lay[4] = V + fe[ss_tri_prev(c1)];
+        lay[5] = t->edge_verts[2 * e + 1], lay[6] = V + fe[ss_tri_next(c0)];
         return 6;
     }
-    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = t->edge_faces[2 * e + s];
-    uint32_t fs = t->face_start[f], jj = c - fs;
+    uint32_t c = c0 != SS_NONE ? c0 : c1, s = c0 != SS_NONE ? 0 : 1;
     lay[1] = t->edge_verts[2 * e + 1 - s];
-    lay[2] = V + fe[fs + (jj + 1) % 3], lay[3] = V + fe[fs + (jj + 2) % 3];
+    lay[2] = V + fe[ss_tri_next(c)], lay[3] = V + fe[ss_tri_prev(c)];
     lay[4] = t->edge_verts[2 * e + s];
     return 4;
 }
@@ -197,9 +229,11 @@ static uint32_t parent_key(const void *ctx, uint32_t cv)
 static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd, uint32_t *row, uint32_t *lay)
 {
     const parent_job *j = ctx;
+    if (kd->full) lay = row; /* row has room for the whole layout (2 k + 1) */
     if (j->lm->cc) catmark_layout(j, cv, lay);
     else loop_layout(j, cv, lay);
-    for (uint32_t i = 0; i < kd->n; i++) row[i] = lay[kd->kept[i]];
+    if (!kd->full)
+        for (uint32_t i = 0; i < kd->n; i++) row[i] = lay[kd->kept[i]];
 }
 
 /* One vertex with data beside: position, normal (and tangents), and the
@@ -216,26 +250,25 @@ static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, cons
     return bad;
 }
 
-/* With data beside the positions, each vertex gathers two rows per ring
- * entry from arrays far larger than the caches, and the next vertex's
- * indices are only known after its own gather: the misses of one vertex
- * are all the processor has in flight.  So the rows are gathered this many
- * vertices ahead and their entries prefetched (catmark_10k/3 with the
- * shading bundle: the limit pass 59 -> 40 ms).  Positions alone keep the
- * plain loop: prefetching measured no gain there (the hardware prefetchers
- * keep up with one array). */
+/* Each vertex gathers its ring entries from arrays larger than the caches
+ * (with data beside the positions, two rows per entry), and the next
+ * vertex's indices are only known after its own gather: the misses of one
+ * vertex are all the processor has in flight.  So the rows are gathered
+ * this many vertices ahead and their entries prefetched.  Measured, one
+ * thread: catmark_10k/3 with the shading bundle, the limit pass 59 -> 40 ms;
+ * positions alone (with the all-quad and all-triangle layouts),
+ * catmark_10k/3 30.5 -> 24.5 ms and loop_10k/3 10.8 -> 9.2 ms. */
 #define LOOKAHEAD 4
 #define SLOTS 8 /* rows in flight: a power of two (cv % SLOTS is a mask) */
 _Static_assert(SLOTS > LOOKAHEAD, "the slot of vertex cv + LOOKAHEAD must not be cv's");
 
 /* Gather vertex cv's row into idx (scratch lay), start loading its entries'
- * points and (where it has data) data, and return its kind.  Only for a job
- * with data. */
+ * points and (where it has data) data, and return its kind. */
 static const ss_limit_kind *gather_ahead(const parent_job *j, uint32_t cv, uint32_t *idx, uint32_t *lay)
 {
     const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
     parent_gather(j, cv, kd, idx, lay);
-    int with_data = !j->where || (j->where[cv] & j->bit);
+    int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
     for (uint32_t i = 0; i < kd->n; i++) {
         SS_PREFETCH(j->points + 3 * (size_t)idx[i]);
         if (with_data) SS_PREFETCH(j->data + j->width * (size_t)idx[i]);
@@ -249,27 +282,18 @@ static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
     size_t room = 2 * (size_t)j->lm->max_valence + 2;
     /* lay, then the rows: one, or SLOTS in flight with vertex cv's in slot
      * cv % SLOTS */
-    uint32_t *lay = malloc((j->data ? 1 + SLOTS : 2) * room * sizeof *lay), *rows = lay + room, bad = 0;
+    uint32_t *lay = malloc((1 + SLOTS) * room * sizeof *lay), *rows = lay + room, bad = 0;
     if (!lay) {
         j->failed = 1;
         return;
     }
-    if (!j->data) {
-        for (uint32_t cv = begin; cv < end; cv++) {
-            const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
-            parent_gather(j, cv, kd, rows, lay);
-            bad += (uint32_t)ss_limit_eval_vertex(j->points, kd->n, rows, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                                  j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
-        }
-    } else {
-        const ss_limit_kind *kinds[SLOTS];
-        for (uint32_t cv = begin; cv < end && cv - begin < LOOKAHEAD; cv++)
-            kinds[cv % SLOTS] = gather_ahead(j, cv, rows + room * (cv % SLOTS), lay);
-        for (uint32_t cv = begin; cv < end; cv++) {
-            uint32_t nx = cv + LOOKAHEAD;
-            if (nx < end) kinds[nx % SLOTS] = gather_ahead(j, nx, rows + room * (nx % SLOTS), lay);
-            bad += eval_one(j, cv, kinds[cv % SLOTS], rows + room * (cv % SLOTS));
-        }
+    const ss_limit_kind *kinds[SLOTS];
+    for (uint32_t cv = begin; cv < end && cv - begin < LOOKAHEAD; cv++)
+        kinds[cv % SLOTS] = gather_ahead(j, cv, rows + room * (cv % SLOTS), lay);
+    for (uint32_t cv = begin; cv < end; cv++) {
+        uint32_t nx = cv + LOOKAHEAD;
+        if (nx < end) kinds[nx % SLOTS] = gather_ahead(j, nx, rows + room * (nx % SLOTS), lay);
+        bad += eval_one(j, cv, kinds[cv % SLOTS], rows + room * (cv % SLOTS));
     }
     free(lay);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);

@@ -14,6 +14,23 @@ static inline uint32_t ss_corner_prev(const ss_topology *t, uint32_t f, uint32_t
     return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
 }
 
+/* The same on an all-triangle or all-quad level, where face f starts at
+ * corner 3 f or 4 f: no face_start load (a cache miss in the per-vertex
+ * loops that rebuild rows from a level). */
+static inline uint32_t ss_tri_next(uint32_t c)
+{
+    return c % 3 == 2 ? c - 2 : c + 1;
+}
+static inline uint32_t ss_tri_prev(uint32_t c)
+{
+    return c % 3 == 0 ? c + 2 : c - 1;
+}
+/* Corner i + j of the quad holding corner c (its i-th). */
+static inline uint32_t ss_quad_step(uint32_t c, uint32_t j)
+{
+    return (c & ~3u) | ((c + j) & 3u);
+}
+
 /* edge_corner[2e+s]: the corner whose leading edge is e in the face on side
  * s of e (side 0 runs edge_verts[2e] -> edge_verts[2e+1]), or SS_NONE.
  * edge_corner holds 2 * num_edges entries, caller-allocated; filled with up

@@ -87,6 +87,7 @@ static ss_hood vertex_hood(const ss_topology *t, uint32_t v, ss_boundary boundar
 typedef struct cached_row {
     uint32_t  offset, n;
     uint32_t *kept;      /* layout positions of the n kept entries (rows can exceed 65535) */
+    int       full;      /* every layout entry kept: the layout is the row */
 } cached_row;
 
 typedef struct row_cache {
@@ -129,12 +130,17 @@ static uint32_t vertex_row_index(const ss_topology *t, uint32_t v, ss_scheme sch
     idx[0] = v;
     for (uint32_t i = 0; i < k; i++) idx[1 + i] = ss_edge_other(t, t->vert_edges[rs + i], v);
     uint32_t n = 1 + k;
-    if (scheme == SS_SCHEME_CATMARK)
-        for (uint32_t i = 0; i < nfc; i++) {
-            uint32_t f = t->vert_faces[rs + i];
-            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, c = t->vert_in_face[rs + i];
-            for (uint32_t j = 2; j + 1 < kf; j++) idx[n++] = t->face_verts[fs + wrap(c + j, kf)];
-        }
+    if (scheme != SS_SCHEME_CATMARK) return n;
+    if (t->all_quads) { /* face f starts at corner 4 f */
+        for (uint32_t i = 0; i < nfc; i++)
+            idx[n++] = t->face_verts[4 * (size_t)t->vert_faces[rs + i] + ((t->vert_in_face[rs + i] + 2u) & 3u)];
+        return n;
+    }
+    for (uint32_t i = 0; i < nfc; i++) {
+        uint32_t f = t->vert_faces[rs + i];
+        uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, c = t->vert_in_face[rs + i];
+        for (uint32_t j = 2; j + 1 < kf; j++) idx[n++] = t->face_verts[fs + wrap(c + j, kf)];
+    }
     return n;
 }
 
@@ -177,16 +183,27 @@ static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_bou
 /* The layout of edge e's row (see edge_row) into idx; returns its length. */
 static uint32_t edge_row_index(const ss_topology *t, const uint32_t *ec, uint32_t e, uint32_t *idx)
 {
-    int bnd = edge_is_boundary(ec, e);
+    uint32_t c0 = ec[2 * e], c1 = ec[2 * e + 1];
     idx[0] = t->edge_verts[2 * e];
     idx[1] = t->edge_verts[2 * e + 1];
+    if (c0 == SS_NONE || c1 == SS_NONE) return 2;
+    const uint32_t *fv = t->face_verts;
+    if (t->all_triangles) { /* the corner opposite e precedes its leading corner */
+        idx[2] = fv[ss_tri_prev(c0)];
+        idx[3] = fv[ss_tri_prev(c1)];
+        return 4;
+    }
+    if (t->all_quads) {
+        idx[2] = fv[ss_quad_step(c0, 2)], idx[3] = fv[ss_quad_step(c0, 3)];
+        idx[4] = fv[ss_quad_step(c1, 2)], idx[5] = fv[ss_quad_step(c1, 3)];
+        return 6;
+    }
     uint32_t n = 2;
-    if (!bnd)
-        for (uint32_t s = 0; s < 2; s++) {
-            uint32_t f = t->edge_faces[2 * e + s];
-            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, ci = ec[2 * e + s] - fs;
-            for (uint32_t j = 2; j < kf; j++) idx[n++] = t->face_verts[fs + wrap(ci + j, kf)];
-        }
+    for (uint32_t s = 0; s < 2; s++) {
+        uint32_t f = t->edge_faces[2 * e + s];
+        uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, ci = ec[2 * e + s] - fs;
+        for (uint32_t j = 2; j < kf; j++) idx[n++] = fv[fs + wrap(ci + j, kf)];
+    }
     return n;
 }
 
@@ -241,6 +258,7 @@ static ss_result cache_fill(ss_stencil_builder *sb, cached_row *cr, row_buf *b, 
     cr->kept = malloc((size_t)n * sizeof *cr->kept + 1);
     if (!cr->kept) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
     cr->n = compact(b, n, cr->kept);
+    cr->full = cr->n == n;
     return ss_sb_intern(sb, cr->n, b->w, &cr->offset, err);
 }
 
@@ -270,15 +288,16 @@ static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, u
             return out;
         }
         ss_hood h = vertex_hood(t, r, g->boundary);
-        vertex_row_index(t, r, g->scheme, &h, lay);
         cr = &g->vcache.rows[vertex_key(t, r, g->boundary)];
+        vertex_row_index(t, r, g->scheme, &h, cr->full ? out : lay);
     } else if (r < g->edge_row0) { /* Catmull-Clark face point: the quad's corners */
         return t->face_verts + t->face_start[r - nv];
     } else {
         uint32_t e = r - g->edge_row0;
-        edge_row_index(t, g->ec, e, lay);
         cr = &g->ecache.rows[edge_is_boundary(g->ec, e)];
+        edge_row_index(t, g->ec, e, cr->full ? out : lay);
     }
+    if (cr->full) return out; /* out has room: the row is the whole layout */
     for (uint32_t i = 0; i < cr->n; i++) out[i] = lay[cr->kept[i]];
     return out;
 }
