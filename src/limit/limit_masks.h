@@ -84,6 +84,19 @@ ss_result ss_limit_refined_data_where(const struct ss_refiner *r, const double *
                                       double *data_out, const uint8_t *where, uint8_t bit, int threads,
                                       ss_error *err);
 
+/* ss_limit_refined_data_where with the data's limit handed to a consumer
+ * instead of stored: sink(ctx, v, lim) is called once for every vertex v
+ * of the last level, by the thread that evaluated v, after v's position
+ * and normal are stored; lim holds v's `width` limit values, or is NULL
+ * where v is outside `where` (where NULL: never), and is valid only during
+ * the call.  For a consumer that would read the stored array back once:
+ * it saves writing and re-reading width doubles per vertex. */
+typedef void (*ss_limit_data_sink)(void *ctx, uint32_t v, const double *lim);
+ss_result ss_limit_refined_data_sink(const struct ss_refiner *r, const double *points, double *position,
+                                     double *normal, uint32_t *num_degenerate, const double *data, size_t width,
+                                     const uint8_t *where, uint8_t bit, ss_limit_data_sink sink, void *sink_ctx,
+                                     int threads, ss_error *err);
+
 /* Write the kept entries of v's layout to idx (room for the kind's n);
  * returns n. */
 static inline uint32_t ss_limit_gather(const ss_limit_masks *lm, const ss_topology *t, uint32_t v,

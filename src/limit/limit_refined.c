@@ -36,6 +36,8 @@ typedef struct parent_job {
     double *data_out;
     const uint8_t *where;  /* optional: data only where (where[v] & bit) */
     uint8_t bit;
+    ss_limit_data_sink sink; /* optional: the data's limit goes to it, not to data_out */
+    void *sink_ctx;
     uint32_t degenerate;
     int failed;
 } parent_job;
@@ -241,12 +243,18 @@ static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd,
 static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, const ss_limit_kind *kd, const uint32_t *idx)
 {
     int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
-    if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) /* the shading bundle */
-        return (uint32_t)ss_limit_eval_vertex_data4(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                                    j->normal, 3 * (size_t)cv, j->data, j->data_out + 4 * (size_t)cv);
-    uint32_t bad = (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                                  j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
-    if (with_data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], j->data_out + j->width * (size_t)cv);
+    double local[SS_LIMIT_MAX_WIDTH];
+    double *dout = j->sink ? local : with_data ? j->data_out + j->width * (size_t)cv : NULL;
+    uint32_t bad;
+    if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) { /* the shading bundle */
+        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                                   j->normal, 3 * (size_t)cv, j->data, dout);
+    } else {
+        bad = (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                             j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
+        if (with_data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], dout);
+    }
+    if (j->sink) j->sink(j->sink_ctx, cv, with_data ? local : NULL);
     return bad;
 }
 
@@ -367,26 +375,46 @@ ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *poin
                                        width, data_out, NULL, 0, threads, err);
 }
 
-ss_result ss_limit_refined_data_where(const ss_refiner *r, const double *points, double *position,
-                                      double *tangent_u, double *tangent_v, double *normal,
-                                      uint32_t *num_degenerate, const double *data, size_t width,
-                                      double *data_out, const uint8_t *where, uint8_t bit, int threads,
-                                      ss_error *err)
+/* The pass behind both entry points below: j holds the outputs. */
+static ss_result refined_pass(const ss_refiner *r, parent_job *jo, uint32_t *num_degenerate, int threads,
+                              ss_error *err)
 {
     const ss_topology *last = &r->level[r->levels];
     assert(!last->vert_start && r->levels >= 1);
-    assert(!data || (width >= 1 && width <= SS_LIMIT_MAX_WIDTH && data_out));
-    parent_job j = { 0 };
+    parent_job j = *jo;
     uint32_t *ec;
     ss_limit_masks lm;
     ss_result res = parent_setup(r, &j, &ec, &lm, err);
     if (res != SS_OK) return res;
-    j.points = points, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v, j.normal = normal;
-    j.data = data, j.width = width, j.data_out = data_out, j.where = where, j.bit = bit;
     ss_parallel_for(last->num_vertices, threads, 4096, eval_parent_range, &j);
     ss_limit_masks_free(&lm);
     free(ec);
     if (j.failed) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");
     if (num_degenerate) *num_degenerate = j.degenerate;
     return SS_OK;
+}
+
+ss_result ss_limit_refined_data_where(const ss_refiner *r, const double *points, double *position,
+                                      double *tangent_u, double *tangent_v, double *normal,
+                                      uint32_t *num_degenerate, const double *data, size_t width,
+                                      double *data_out, const uint8_t *where, uint8_t bit, int threads,
+                                      ss_error *err)
+{
+    assert(!data || (width >= 1 && width <= SS_LIMIT_MAX_WIDTH && data_out));
+    parent_job j = { 0 };
+    j.points = points, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v, j.normal = normal;
+    j.data = data, j.width = width, j.data_out = data_out, j.where = where, j.bit = bit;
+    return refined_pass(r, &j, num_degenerate, threads, err);
+}
+
+ss_result ss_limit_refined_data_sink(const ss_refiner *r, const double *points, double *position, double *normal,
+                                     uint32_t *num_degenerate, const double *data, size_t width,
+                                     const uint8_t *where, uint8_t bit, ss_limit_data_sink sink, void *sink_ctx,
+                                     int threads, ss_error *err)
+{
+    assert(data && width >= 1 && width <= SS_LIMIT_MAX_WIDTH && sink);
+    parent_job j = { 0 };
+    j.points = points, j.position = position, j.normal = normal;
+    j.data = data, j.width = width, j.where = where, j.bit = bit, j.sink = sink, j.sink_ctx = sink_ctx;
+    return refined_pass(r, &j, num_degenerate, threads, err);
 }

@@ -51,55 +51,28 @@ uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, d
     return c.cancelled;
 }
 
-typedef struct direct_ctx {
-    const double *lim;
-    size_t width;
-    int slot_w, slot_p;
-    double p, p_lo, p_hi;
-    const uint8_t *need;
-    double *nB, *bp;
-    uint32_t zero, first_zero, cancelled, first_cancel;
-    pthread_mutex_t lock;
-} direct_ctx;
-
-static void direct_range(void *vctx, uint32_t begin, uint32_t end)
+/* One more at vertex v: the smallest index wins, whatever the threads. */
+static void count_first(uint32_t *count, uint32_t *first, uint32_t v)
 {
-    direct_ctx *c = vctx;
-    uint32_t zero = 0, first_zero = SS_NONE, cancelled = 0, first_cancel = SS_NONE;
-    for (uint32_t v = begin; v < end; v++) {
-        if (!(c->need[v] & SS_SHADE_NEED_LIMIT)) { /* b = 0 exactly: n_B is n_L, already there */
-            c->bp[v] = 0.0;
-            continue;
-        }
-        const double *a = c->lim + c->width * (size_t)v;
-        double s[3] = { a[0], a[1], a[2] }, p = c->p;
-        ss_shade_normalize_linear(s);
-        if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0 && !zero++) first_zero = v;
-        if (c->slot_p >= 0) p = a[c->slot_p] < c->p_lo ? c->p_lo : a[c->slot_p] > c->p_hi ? c->p_hi : a[c->slot_p];
-        double *o = c->nB + 3 * (size_t)v;
-        int cancel;
-        c->bp[v] = ss_shade_blend_one(a[c->slot_w], p, o, s, o, &cancel);
-        if (cancel && !cancelled++) first_cancel = v;
+    __atomic_fetch_add(count, 1, __ATOMIC_RELAXED);
+    uint32_t cur = __atomic_load_n(first, __ATOMIC_RELAXED);
+    while (v < cur && !__atomic_compare_exchange_n(first, &cur, v, 1, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
     }
-    if (!zero && !cancelled) return;
-    pthread_mutex_lock(&c->lock); /* once per chunk; the smallest index wins */
-    c->zero += zero;
-    c->cancelled += cancelled;
-    if (first_zero < c->first_zero) c->first_zero = first_zero;
-    if (first_cancel < c->first_cancel) c->first_cancel = first_cancel;
-    pthread_mutex_unlock(&c->lock);
 }
 
-void ss_shade_finish_direct(uint32_t n, const double *lim, size_t width, int slot_w, int slot_p, double p,
-                            double p_lo, double p_hi, const uint8_t *need, double *nB, double *bp,
-                            uint32_t *zero, uint32_t *first_zero, uint32_t *cancelled, uint32_t *first_cancel,
-                            int threads)
+void ss_shade_direct_sink(void *ctx, uint32_t v, const double *a)
 {
-    direct_ctx c = { lim, width, slot_w, slot_p, p, p_lo, p_hi, need, nB, bp,
-                     0, SS_NONE, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
-    ss_parallel_for(n, threads, 4096, direct_range, &c);
-    pthread_mutex_destroy(&c.lock);
-    *zero = c.zero, *cancelled = c.cancelled;
-    if (c.zero) *first_zero = c.first_zero;
-    if (c.cancelled) *first_cancel = c.first_cancel;
+    ss_shade_direct *c = ctx;
+    if (!a) { /* outside the support: b = 0 exactly, n_B is n_L, already in place */
+        c->bp[v] = 0.0;
+        return;
+    }
+    double s[3] = { a[0], a[1], a[2] }, p = c->p;
+    ss_shade_normalize_linear(s);
+    if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0) count_first(&c->zero, &c->first_zero, v);
+    if (c->slot_p >= 0) p = a[c->slot_p] < c->p_lo ? c->p_lo : a[c->slot_p] > c->p_hi ? c->p_hi : a[c->slot_p];
+    double *o = c->nB + 3 * (size_t)v;
+    int cancel;
+    c->bp[v] = ss_shade_blend_one(a[c->slot_w], p, o, s, o, &cancel);
+    if (cancel) count_first(&c->cancelled, &c->first_cancel, v);
 }

@@ -10,8 +10,8 @@
  *      are already there), then b^p and n_B (blend.c).
  * When n_S is not a result, steps 2 and 3 carry the bundle into level L and
  * through the limit mask only where b can be non-zero (support.c); with one
- * of A2 or A4 asked for alone, step 4 is one pass that blends in place on
- * n_L (finish_direct). */
+ * of A2 or A4 asked for alone, steps 3 and 4 are one pass that blends in
+ * place on n_L (limit_direct). */
 #include "shade_internal.h"
 #include "core/alloc.h"
 #include "limit/limit_masks.h"
@@ -87,23 +87,27 @@ static void warn_cancelled(ss_shade_run *run, int a, uint32_t count, uint32_t fi
                 ss_approach_name((ss_approach)a), count, first, run->L);
 }
 
-/* Steps 3 and 4 of a direct run (bundle.direct): n_S, b^p and n_B in one
- * pass over the bundle's limit, in place on n_L; the warnings of the
+/* Steps 3 and 4 of a direct run (bundle.direct): the limit pass hands
+ * each vertex's bundle limit to ss_shade_direct_sink, which blends n_B in
+ * place on n_L (no stored limit of the bundle); the warnings of the
  * general path. */
-static void finish_direct(ss_shade_run *run, ss_shade_result *out, const bundle *bd, const double *lim,
-                          const uint8_t *need, uint32_t *degenerate)
+static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bundle *bd, const double *points,
+                              const double *ncur, const uint8_t *need, uint32_t *degenerate, ss_error *err)
 {
-    const int a = bd->direct, slot_w = bd->slot[a == SS_APPROACH_A4 ? CH_A4 : CH_INDICATOR];
-    double lo = run->o.p, hi = run->o.p;
-    if (bd->on[CH_P]) p_range(run, &lo, &hi);
-    uint32_t zero, first_zero = SS_NONE, cancelled, first_cancel = SS_NONE;
-    ss_shade_finish_direct(run->nv, lim, bd->width, slot_w, bd->on[CH_P] ? bd->slot[CH_P] : -1, run->o.p, lo, hi,
-                           need, out->blended[a], out->weight[a], &zero, &first_zero, &cancelled, &first_cancel,
-                           run->o.threads);
-    warn_zero_ns(run, zero, first_zero);
-    *degenerate += zero;
-    warn_cancelled(run, a, cancelled, first_cancel);
-    out->num_cancelled += cancelled;
+    const int a = bd->direct;
+    ss_shade_direct d = { bd->width, bd->slot[a == SS_APPROACH_A4 ? CH_A4 : CH_INDICATOR],
+                          bd->on[CH_P] ? bd->slot[CH_P] : -1, run->o.p, run->o.p, run->o.p,
+                          out->blended[a], out->weight[a], 0, SS_NONE, 0, SS_NONE };
+    if (bd->on[CH_P]) p_range(run, &d.p_lo, &d.p_hi);
+    ss_result res = ss_limit_refined_data_sink(&run->r, points, out->positions, out->blended[a], degenerate, ncur,
+                                               bd->width, need, SS_SHADE_NEED_LIMIT, ss_shade_direct_sink, &d,
+                                               run->o.threads, err);
+    if (res != SS_OK) return res;
+    warn_zero_ns(run, d.zero, d.first_zero);
+    *degenerate += d.zero;
+    warn_cancelled(run, a, d.cancelled, d.first_cancel);
+    out->num_cancelled += d.cancelled;
+    return SS_OK;
 }
 
 /* Steps 2 and 3: positions, n_L, n_S into out and the bundle's limits. */
@@ -203,24 +207,27 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
     if (run->o.average == SS_AVERAGE_LINEAR) {
         /* One pass, no tables: limit positions, n_L and the bundle's limit
          * (the position mask; bit-identical to the table path). */
-        double *lim = need_ns ? alloc_doubles(W * run->nv) : NULL;
-        if (lim && rows < run->nv / SPARSE_PAGES) ss_alloc_prefer_small_pages(lim, W * run->nv * sizeof *lim);
-        if (need_ns && !lim) {
-            res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
-            goto done;
+        if (direct >= 0) { /* sparse, so need is set */
+            res = limit_direct(run, out, bd, pcur, ncur, need, &degenerate, err);
+            if (res != SS_OK) goto done;
+        } else {
+            double *lim = need_ns ? alloc_doubles(W * run->nv) : NULL;
+            if (lim && rows < run->nv / SPARSE_PAGES) ss_alloc_prefer_small_pages(lim, W * run->nv * sizeof *lim);
+            if (need_ns && !lim) {
+                res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
+                goto done;
+            }
+            if (need)
+                res = ss_limit_refined_data_where(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate,
+                                                  ncur, W, lim, need, SS_SHADE_NEED_LIMIT, threads, err);
+            else
+                res = ss_limit_evaluate_refined_data(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate,
+                                                     need_ns ? ncur : NULL, W, lim, threads, err);
+            if (res == SS_OK && need_ns)
+                ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, need, threads);
+            free(lim);
+            if (res != SS_OK) goto done;
         }
-        if (need)
-            res = ss_limit_refined_data_where(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate, ncur,
-                                              W, lim, need, SS_SHADE_NEED_LIMIT, threads, err);
-        else
-            res = ss_limit_evaluate_refined_data(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate,
-                                                 need_ns ? ncur : NULL, W, lim, threads, err);
-        if (res == SS_OK && direct >= 0)
-            finish_direct(run, out, bd, lim, need, &degenerate);
-        else if (res == SS_OK && need_ns)
-            ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, need, threads);
-        free(lim);
-        if (res != SS_OK) goto done;
     } else {
         /* spherical averaging of the bundle needs the rows: the tables */
         if (ss_shade_need_scratch(run) != SS_OK) {

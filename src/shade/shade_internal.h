@@ -207,16 +207,21 @@ uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, d
                         uint32_t *first_cancel, int threads);
 
 /* The pipeline's finish when one approach is asked for alone (no n_L, no
- * n_S result): n rows of the bundle's limit lim (width doubles; n_S in
- * components 0..2, the approach's raw weight at slot_w, p at slot_p or -1
- * for the global p) where need has SS_SHADE_NEED_LIMIT, b^p = 0 elsewhere.
- * nB holds n_L on entry and n_B on return; bp: n doubles out.  p from the
- * bundle is clamped to [p_lo, p_hi] as the general path clamps it.  Counts
- * zero n_S (first in *first_zero) and cancel fallbacks (first in
- * *first_cancel), firsts untouched when there are none. */
-void ss_shade_finish_direct(uint32_t n, const double *lim, size_t width, int slot_w, int slot_p, double p,
-                            double p_lo, double p_hi, const uint8_t *need, double *nB, double *bp,
-                            uint32_t *zero, uint32_t *first_zero, uint32_t *cancelled, uint32_t *first_cancel,
-                            int threads);
+ * n_S result), as the consumer of the limit pass (ss_limit_data_sink):
+ * from vertex v's bundle limit lim (width doubles; n_S in components 0..2,
+ * the approach's raw weight at slot_w, p at slot_p or -1 for the global
+ * p), n_B over n_L in place and b^p; lim NULL (v outside the support):
+ * b^p = 0 and n_B stays n_L.  p from the bundle is clamped to [p_lo, p_hi]
+ * as the general path clamps it.  Counts zero n_S (first in first_zero)
+ * and cancel fallbacks (first in first_cancel): the counts must start at 0
+ * and the firsts at SS_NONE; the smallest index wins, whatever the threads. */
+typedef struct ss_shade_direct {
+    size_t width;
+    int slot_w, slot_p;
+    double p, p_lo, p_hi;
+    double *nB, *bp; /* n_L on entry, n_B on return; b^p out */
+    uint32_t zero, first_zero, cancelled, first_cancel;
+} ss_shade_direct;
+void ss_shade_direct_sink(void *ctx, uint32_t v, const double *lim);
 
 #endif
