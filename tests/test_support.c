@@ -3,10 +3,13 @@
  * nearest vertex with a non-zero weight, and D of a child the largest d over
  * the vertices of the element it is born on, a child's row is needed iff
  * D <= 3 and its limit iff D <= 2.  The reference here computes d by dense
- * relaxation over the faces; the library's dense sweeps and its sparse
- * search (and the choice between them) must both give it, on Catmull-Clark and Loop levels with boundaries, corners,
- * faces holding several extraordinary vertices and a triangle-ringed pole,
- * for one to three threads; the row count must match too. */
+ * relaxation over the faces; the library's frontier search must give it,
+ * on Catmull-Clark and Loop levels with boundaries, corners, faces holding
+ * several extraordinary vertices and a triangle-ringed pole, for one to
+ * three threads; the row count must match too.  With the automatic choice
+ * it must decline (no array: compute everywhere) exactly when a quarter or
+ * more of the level's vertices are seeds, and find the same marks
+ * otherwise. */
 #include "check.h"
 #include "subshade.h"
 #include "support/shade_shapes.h"
@@ -74,14 +77,25 @@ static void check_level(const char *name, const ss_topology *t, ss_scheme scheme
         want_rows += D <= 3;
     }
     static const int slots[2] = { 3, 4 };
-    static const char *const method_name[] = { "auto", "dense", "sparse" };
-    for (int method = SS_SUPPORT_AUTO; method <= SS_SUPPORT_SPARSE; method++)
+    uint32_t nseeds = 0;
+    for (uint32_t v = 0; v < V; v++) nseeds += seed[v];
+    static const char *const method_name[] = { "auto", "find" };
+    for (int method = SS_SUPPORT_AUTO; method <= SS_SUPPORT_FIND; method++)
         for (int threads = 1; threads <= 3; threads++) {
             uint32_t rows = 0;
-            uint8_t *need = ss_shade_support_need_by(t, scheme, bundle, W, slots, 2, children, &rows, threads,
-                                                     (ss_shade_support_method)method);
-            CHECK(need != NULL, "%s: out of memory", name);
-            if (!need) continue;
+            uint8_t *need = NULL;
+            ss_result res = ss_shade_support_need_by(t, scheme, bundle, W, slots, 2, children, &need, &rows,
+                                                     threads, (ss_shade_support_method)method);
+            CHECK(res == SS_OK, "%s: out of memory", name);
+            /* the quarter rule: AUTO declines exactly when 4 seeds >= V */
+            int declines = method == SS_SUPPORT_AUTO && 4ull * nseeds >= V;
+            CHECK((need == NULL) == declines, "%s, seeds %d (%u of %u), %s: support %s", name, seeds, nseeds, V,
+                  method_name[method], need ? "found, should decline" : "declined");
+            if (!need) {
+                CHECK(rows == children, "%s, seeds %d: declined with %u rows, not all %u", name, seeds, rows,
+                      children);
+                continue;
+            }
             uint32_t wrong = 0, first = UINT32_MAX;
             for (uint32_t r = 0; r < children; r++)
                 if (need[r] != want[r] && !wrong++) first = r;

@@ -67,6 +67,11 @@ void ss_shade_direct_sink(void *ctx, uint32_t v, const double *a)
         c->bp[v] = 0.0;
         return;
     }
+    double b = ss_shade_clamp01(a[c->slot_w]);
+    if (b == 0.0) { /* as ss_shade_blend_one gives it (b^p = b), without normalising an unused n_S */
+        c->bp[v] = b;
+        return;
+    }
     double s[3] = { a[0], a[1], a[2] }, p = c->p;
     ss_shade_normalize_linear(s);
     if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0) count_first(&c->zero, &c->first_zero, v);

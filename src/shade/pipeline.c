@@ -99,9 +99,9 @@ static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bun
                           bd->on[CH_P] ? bd->slot[CH_P] : -1, run->o.p, run->o.p, run->o.p,
                           out->blended[a], out->weight[a], 0, SS_NONE, 0, SS_NONE };
     if (bd->on[CH_P]) p_range(run, &d.p_lo, &d.p_hi);
-    ss_result res = ss_limit_refined_data_sink(&run->r, points, out->positions, out->blended[a], degenerate, ncur,
-                                               bd->width, need, SS_SHADE_NEED_LIMIT, ss_shade_direct_sink, &d,
-                                               run->o.threads, err);
+    ss_result res = ss_limit_refined_data_sink(&run->r, points, 3, out->positions, out->blended[a], degenerate,
+                                               ncur, bd->width, bd->width, need, SS_SHADE_NEED_LIMIT,
+                                               ss_shade_direct_sink, &d, run->o.threads, err);
     if (res != SS_OK) return res;
     warn_zero_ns(run, d.zero, d.first_zero);
     *degenerate += d.zero;
@@ -136,7 +136,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
      * The normal bundle alternates between nbig (level L) and nsmall (at
      * most level L-1), started so that level L lands in nbig. */
     double *pa = alloc_doubles(n3), *nbig = NULL, *nsmall = NULL;
-    uint8_t *need = NULL; /* sparse: ss_shade_support_need of level L */
+    uint8_t *need = NULL; /* sparse: ss_shade_support_need of level L (NULL: every vertex) */
     uint32_t rows = run->nv; /* sparse: its rows that need the bundle */
     if (need_ns) {
         nbig = alloc_doubles(W * run->nv);
@@ -179,9 +179,8 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                 int slots[CH_COUNT], ns = 0;
                 for (int c = 0; c < CH_COUNT; c++)
                     if (bd->on[c] && c != CH_P) slots[ns++] = bd->slot[c];
-                need = ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, &rows,
-                                             threads);
-                if (!need) {
+                if (ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, &need,
+                                          &rows, threads) != SS_OK) {
                     res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the weights' support");
                     goto done;
                 }
@@ -207,7 +206,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
     if (run->o.average == SS_AVERAGE_LINEAR) {
         /* One pass, no tables: limit positions, n_L and the bundle's limit
          * (the position mask; bit-identical to the table path). */
-        if (direct >= 0) { /* sparse, so need is set */
+        if (direct >= 0) { /* need may be NULL: the support is most of level L */
             res = limit_direct(run, out, bd, pcur, ncur, need, &degenerate, err);
             if (res != SS_OK) goto done;
         } else {

@@ -37,10 +37,14 @@ static inline void ss_shade_normalize_linear(double *a)
  * from nL = l and nS = s (o may be l itself).  Where beta is 0 or 1 the
  * result is l or s bit for bit and s is not read when beta is 0.  Returns
  * beta; *cancel = 1 when the blend nearly cancels (o = s then). */
+static inline double ss_shade_clamp01(double raw)
+{
+    return raw < 0.0 ? 0.0 : raw > 1.0 ? 1.0 : raw;
+}
 static inline double ss_shade_blend_one(double raw, double p, const double *l, const double *s, double *o,
                                         int *cancel)
 {
-    double b = raw < 0.0 ? 0.0 : raw > 1.0 ? 1.0 : raw;
+    double b = ss_shade_clamp01(raw);
     /* pow(b, 1) is b (the exact result is representable and pow errs by
      * under one ulp): skip the call for the default p */
     double beta = (b == 0.0 || b == 1.0 || p == 1.0) ? b : pow(b, p);
@@ -127,19 +131,22 @@ uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const
  * of the refinement of parent, level L-1 with full topology): which of the
  * bundle's row and limit the blend can need, given the bundle at level L-1
  * (width doubles per vertex; the weight channels at slots[0..nslots-1]).
- * Returns an ss_alloc_array'd array (caller frees), NULL when out of
- * memory; *rows = the number of rows with SS_SHADE_NEED_ROW.  The margin
+ * On SS_OK *need is an ss_alloc_array'd array (caller frees) and *rows the
+ * number of rows with SS_SHADE_NEED_ROW; or *need is NULL (and *rows =
+ * child_count) when a quarter or more of the parent's vertices carry a
+ * weight: the support is then most of level L, and the caller computes
+ * everywhere.  SS_ERR_NOMEM when out of memory (*need NULL).  The margin
  * and its proof are in support.c. */
-uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                               const int *slots, int nslots, uint32_t child_count, uint32_t *rows, int threads);
+ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                                const int *slots, int nslots, uint32_t child_count, uint8_t **need,
+                                uint32_t *rows, int threads);
 
-/* The same by a method chosen (support.c: dense sweeps or a sparse
- * search; AUTO picks by the seeds' share, as ss_shade_support_need does).
- * The result does not depend on the method. */
-typedef enum ss_shade_support_method { SS_SUPPORT_AUTO, SS_SUPPORT_DENSE, SS_SUPPORT_SPARSE } ss_shade_support_method;
-uint8_t *ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                                  const int *slots, int nslots, uint32_t child_count, uint32_t *rows,
-                                  int threads, ss_shade_support_method method);
+/* The same, with the quarter rule (AUTO) or always finding the support
+ * (FIND: for tests). */
+typedef enum ss_shade_support_method { SS_SUPPORT_AUTO, SS_SUPPORT_FIND } ss_shade_support_method;
+ss_result ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                                   const int *slots, int nslots, uint32_t child_count, uint8_t **need,
+                                   uint32_t *rows, int threads, ss_shade_support_method method);
 
 /* ---- weights.c ---------------------------------------------------------- */
 
@@ -210,8 +217,8 @@ uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, d
  * n_S result), as the consumer of the limit pass (ss_limit_data_sink):
  * from vertex v's bundle limit lim (width doubles; n_S in components 0..2,
  * the approach's raw weight at slot_w, p at slot_p or -1 for the global
- * p), n_B over n_L in place and b^p; lim NULL (v outside the support):
- * b^p = 0 and n_B stays n_L.  p from the bundle is clamped to [p_lo, p_hi]
+ * p), n_B over n_L in place and b^p; where b = 0 (lim NULL: v outside
+ * the support) b^p = 0 and n_B stays n_L, and n_S is not looked at.  p from the bundle is clamped to [p_lo, p_hi]
  * as the general path clamps it.  Counts zero n_S (first in first_zero)
  * and cancel fallbacks (first in first_cancel): the counts must start at 0
  * and the firsts at SS_NONE; the smallest index wins, whatever the threads. */

@@ -23,21 +23,22 @@
  *     children with D <= 3.
  * So rows are computed where D <= 3 and limits where D <= 2.
  *
- * Two ways to find d and mark the children, with the same result:
- *   dense  three sweeps over every face and vertex, then one over every
- *          child (the work follows the level);
- *   sparse three rounds that expand the previous round's frontier (the
- *          vertices with d = r - 1, found by a scan of d eight bytes at a
- *          time, in index order so that neighbouring rows are near in
- *          memory), then the children of the vertices reached, each edge
- *          and face by one owner, its first vertex (the work follows the
- *          support).
- * Sparse is taken when fewer than one vertex in SPARSE_SEEDS is a seed.
- * Measured on level 2 of the benchmark meshes with A4's weights, one
- * thread, both in one process (dense -> sparse): catmark_100k (3.8% of the
- * vertices are seeds) 46 -> 22 ms, loop_100k 40 -> 6 ms, loop_10k (14%)
- * 3.1 -> 1.4 ms; catmark_10k (38%) stays dense: sparse took 9.5 ms against
- * 6.8 there. */
+ * d is found by three rounds that expand the previous round's frontier
+ * (the vertices with d = r - 1, found by a scan of d eight bytes at a time,
+ * in index order so that neighbouring rows are near in memory), then the
+ * children of the vertices reached are marked, each edge and face by one
+ * owner, its first vertex: the work follows the support, not the level.
+ *
+ * When a quarter or more of level L-1's vertices are seeds the support
+ * covers most of level L and is not worth finding: the caller computes
+ * everywhere (same results, b = 0 exactly outside).  Measured, one thread,
+ * the default shade run at L = 3 in one process, both ways alternating
+ * (support -> everywhere): catmark_10k (38% of level 2 are seeds, 60% of
+ * level 3 in the support) 81.3 -> 78.1 ms; loop_10k (14%) 30.9 -> 32.3;
+ * catmark_100k (3.8%) 676 -> 832.  Finding the support itself, level 2 of
+ * the same meshes with A4's weights (before: three sweeps over every face
+ * and vertex): catmark_100k 46 -> 22 ms, loop_100k 40 -> 6, loop_10k 3.1
+ * -> 1.4. */
 #include "shade_internal.h"
 #include "core/alloc.h"
 
@@ -46,7 +47,9 @@
 #include <string.h>
 
 enum { FAR = 4 }; /* d is capped here: only d <= 3 matters */
-#define SPARSE_SEEDS 4
+/* the support is found only when fewer than one vertex in this many of
+ * level L-1 is a seed */
+#define SUPPORT_SEEDS 4
 
 typedef struct support_ctx {
     const ss_topology *t;
@@ -54,8 +57,8 @@ typedef struct support_ctx {
     size_t width;
     const int *slots;
     int nslots;
-    uint8_t *vd, *fd;     /* d per vertex; dense: per face too */
-    const uint8_t *prev;  /* sparse: d before this round (vd is written) */
+    uint8_t *vd;          /* d per vertex */
+    const uint8_t *prev;  /* d before this round (vd is written) */
     uint8_t round;
     int cc;
     uint8_t *need;
@@ -81,60 +84,6 @@ static uint8_t need_of(uint8_t D)
 {
     return (uint8_t)((D <= 3 ? SS_SHADE_NEED_ROW : 0) | (D <= 2 ? SS_SHADE_NEED_LIMIT : 0));
 }
-
-/* ---- dense ---- */
-
-static void face_range(void *vctx, uint32_t begin, uint32_t end)
-{
-    support_ctx *c = vctx;
-    const ss_topology *t = c->t;
-    for (uint32_t f = begin; f < end; f++) {
-        uint8_t m = FAR;
-        for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++)
-            if (c->vd[t->face_verts[i]] < m) m = c->vd[t->face_verts[i]];
-        c->fd[f] = m;
-    }
-}
-
-static void vertex_range(void *vctx, uint32_t begin, uint32_t end)
-{
-    support_ctx *c = vctx;
-    const ss_topology *t = c->t;
-    for (uint32_t v = begin; v < end; v++) {
-        uint8_t d = c->vd[v];
-        for (uint32_t i = t->vert_start[v]; i < t->vert_start[v + 1]; i++) {
-            uint32_t f = t->vert_faces[i];
-            if (f != SS_NONE && c->fd[f] + 1 < d) d = (uint8_t)(c->fd[f] + 1);
-        }
-        c->vd[v] = d;
-    }
-}
-
-static void need_range(void *vctx, uint32_t begin, uint32_t end)
-{
-    support_ctx *c = vctx;
-    const ss_topology *t = c->t;
-    uint32_t V = t->num_vertices, F = c->cc ? t->num_faces : 0, rows = 0;
-    for (uint32_t r = begin; r < end; r++) {
-        uint8_t D;
-        if (r < V) {
-            D = c->vd[r];
-        } else if (r < V + F) {
-            uint32_t f = r - V;
-            D = 0;
-            for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++)
-                if (c->vd[t->face_verts[i]] > D) D = c->vd[t->face_verts[i]];
-        } else {
-            const uint32_t *ev = t->edge_verts + 2 * (size_t)(r - V - F);
-            D = c->vd[ev[0]] > c->vd[ev[1]] ? c->vd[ev[0]] : c->vd[ev[1]];
-        }
-        c->need[r] = need_of(D);
-        rows += D <= 3;
-    }
-    __atomic_fetch_add(&c->rows, rows, __ATOMIC_RELAXED);
-}
-
-/* ---- sparse ---- */
 
 /* Eight d values at once: whether any is below n (n <= 128; the classic
  * "has less" test on a 64-bit word). */
@@ -220,54 +169,50 @@ static void clear_range(void *vctx, uint32_t begin, uint32_t end)
     memset(c->need + begin, 0, end - begin);
 }
 
-uint8_t *ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                                  const int *slots, int nslots, uint32_t child_count, uint32_t *rows,
-                                  int threads, ss_shade_support_method method)
+ss_result ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                                   const int *slots, int nslots, uint32_t child_count, uint8_t **need_out,
+                                   uint32_t *rows, int threads, ss_shade_support_method method)
 {
-    uint32_t V = parent->num_vertices, F = parent->num_faces;
-    uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? F : 0);
+    uint32_t V = parent->num_vertices;
+    uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? parent->num_faces : 0);
     assert(child_count == expect && parent->vert_start);
     (void)expect;
-    uint8_t *need = ss_alloc_array(child_count ? child_count : 1, 1);
-    uint8_t *vd = malloc(V ? V : 1), *aux = NULL;
-    if (!need || !vd) goto fail;
-    support_ctx c = { parent, bundle, width, slots, nslots, vd, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK,
-                      need, 0, 0 };
+    *need_out = NULL;
+    *rows = child_count;
+    uint8_t *need = NULL, *vd = malloc(V ? V : 1), *aux = NULL;
+    if (!vd) goto fail;
+    support_ctx c = { parent, bundle, width, slots, nslots, vd, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL, 0, 0 };
     ss_parallel_for(V, threads, 16384, seed_range, &c);
-    int sparse = method == SS_SUPPORT_SPARSE ||
-                 (method == SS_SUPPORT_AUTO && (uint64_t)c.seeds * SPARSE_SEEDS < V);
-    if (!sparse) {
-        if (!(aux = c.fd = malloc(F ? F : 1))) goto fail;
-        for (int k = 1; k <= 3; k++) {
-            ss_parallel_for(F, threads, 16384, face_range, &c);
-            ss_parallel_for(V, threads, 16384, vertex_range, &c);
-        }
-        ss_parallel_for(child_count, threads, 16384, need_range, &c);
-    } else {
-        if (!(aux = malloc(V ? V : 1))) goto fail;
-        c.prev = aux;
-        for (uint8_t r = 1; r <= 3; r++) {
-            memcpy(aux, vd, V);
-            c.round = r;
-            ss_parallel_for(V, threads, 16384, expand_range, &c);
-        }
-        ss_parallel_for(child_count, threads, 65536, clear_range, &c);
-        ss_parallel_for(V, threads, 16384, mark_range, &c);
+    if (method == SS_SUPPORT_AUTO && (uint64_t)c.seeds * SUPPORT_SEEDS >= V) { /* most of the level: not worth it */
+        free(vd);
+        return SS_OK;
     }
+    need = c.need = ss_alloc_array(child_count ? child_count : 1, 1);
+    if (!need || !(aux = malloc(V ? V : 1))) goto fail;
+    c.prev = aux;
+    for (uint8_t r = 1; r <= 3; r++) {
+        memcpy(aux, vd, V);
+        c.round = r;
+        ss_parallel_for(V, threads, 16384, expand_range, &c);
+    }
+    ss_parallel_for(child_count, threads, 65536, clear_range, &c);
+    ss_parallel_for(V, threads, 16384, mark_range, &c);
     free(vd);
     free(aux);
+    *need_out = need;
     *rows = c.rows;
-    return need;
+    return SS_OK;
 fail:
     free(need);
     free(vd);
     free(aux);
-    return NULL;
+    return SS_ERR_NOMEM;
 }
 
-uint8_t *ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                               const int *slots, int nslots, uint32_t child_count, uint32_t *rows, int threads)
+ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                                const int *slots, int nslots, uint32_t child_count, uint8_t **need,
+                                uint32_t *rows, int threads)
 {
-    return ss_shade_support_need_by(parent, scheme, bundle, width, slots, nslots, child_count, rows, threads,
+    return ss_shade_support_need_by(parent, scheme, bundle, width, slots, nslots, child_count, need, rows, threads,
                                     SS_SUPPORT_AUTO);
 }
