@@ -37,21 +37,22 @@ typedef struct ss_stencils {
     uint32_t  num_rows;
     uint32_t  num_src;      /* number of source vertices rows refer to */
     uint32_t *row_start;    /* num_rows + 1 */
-    uint32_t *index;        /* row_start[num_rows] source indices; NULL when gen is set */
+    uint32_t *index;        /* row_start[num_rows] source indices; NULL when rows are generated */
     uint32_t *row_weights;  /* num_rows: offset of the row's run in weights */
     double   *weights;      /* num_weights interned weights */
     uint32_t  num_weights;
     int       shares_rows;  /* 1: row_start and index belong to another table (not freed) */
     ss_stencil_gen *gen;    /* non-NULL for the step into a faces-only last level
-                               (faces_only_last_level): no index array is kept, each
-                               row's indices are generated from the parent level when
+                               (faces_only_last_level): what the limit needs of the
+                               parent level, and unless keep_last_stencils (index
+                               NULL) each row's indices are generated from it when
                                needed; read rows through ss_stencils_row */
 } ss_stencils;
 
 void ss_stencils_free(ss_stencils *s);
 
 /* Source indices of row r (row_start[r + 1] - row_start[r] of them): a
- * pointer into s->index, or for a generated table (s->gen) the row written
+ * pointer into s->index, or for a generated table (index NULL) the row written
  * to scratch (or a pointer into the parent's faces).  scratch must hold
  * SS_STENCILS_ROW_SCRATCH entries; it may be NULL for a stored table.
  * Generated tables have rows of at most that many entries (they are only

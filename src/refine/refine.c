@@ -593,6 +593,14 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         ec_owned = 1;
     } else if (gen) {
         ss_stencil_gen_free(gen);
+    } else if (r == SS_OK && faces_only) {
+        /* stored rows into a faces-only level: a generator that only keeps
+         * ec, for the limit off this level (ss_limit_evaluate_refined
+         * would rebuild it: a pass over every edge) */
+        if ((st->gen = calloc(1, sizeof *st->gen))) {
+            st->gen->t = t, st->gen->ec = ec, st->gen->scheme = o->scheme, st->gen->boundary = o->boundary;
+            ec_owned = 1;
+        }
     }
     if (r == SS_OK) {
         if (faces_only) r = ss_child_faces_only(t, ec, o->scheme, child, o->threads, err);

@@ -23,7 +23,7 @@ void ss_stencils_free(ss_stencils *s)
 
 const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch)
 {
-    return s->gen ? ss_stencil_gen_row(s->gen, r, scratch) : s->index + s->row_start[r];
+    return s->index ? s->index + s->row_start[r] : ss_stencil_gen_row(s->gen, r, scratch);
 }
 
 typedef struct apply_job {
