@@ -154,7 +154,7 @@ static void eval_table_range(void *ctx, uint32_t begin, uint32_t end)
     uint32_t bad = 0;
     for (uint32_t r = begin; r < end; r++) {
         uint32_t s = sp->row_start[r];
-        bad += (uint32_t)ss_limit_eval_vertex(j->points, 3, sp->row_start[r + 1] - s, sp->index + s, sp->weights + sp->row_weights[r],
+        bad += (uint32_t)ss_limit_eval_vertex(j->points, sp->row_start[r + 1] - s, sp->index + s, sp->weights + sp->row_weights[r],
                                      j->ls->tangent_u.weights + j->ls->tangent_u.row_weights[r],
                                      j->ls->tangent_v.weights + j->ls->tangent_v.row_weights[r], j->position,
                                      j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)r);
@@ -182,9 +182,9 @@ static void eval_direct_range(void *ctx, uint32_t begin, uint32_t end)
     for (uint32_t v = begin; v < end; v++) {
         const ss_limit_kind *k = &j->lm->kind[ss_limit_key(j->t, v, j->lm->boundary)];
         uint32_t n = ss_limit_gather(j->lm, j->t, v, k, idx);
-        bad += (uint32_t)ss_limit_eval_vertex(j->points, 3, n, idx, k->w[0], k->w[1], k->w[2], j->position, j->tangent_u,
+        bad += (uint32_t)ss_limit_eval_vertex(j->points, n, idx, k->w[0], k->w[1], k->w[2], j->position, j->tangent_u,
                                      j->tangent_v, j->normal, 3 * (size_t)v);
-        if (j->data) ss_limit_eval_data(j->data, j->width, j->width, n, idx, k->w[0], j->data_out + j->width * (size_t)v);
+        if (j->data) ss_limit_eval_data(j->data, j->width, n, idx, k->w[0], j->data_out + j->width * (size_t)v);
     }
     free(idx);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);

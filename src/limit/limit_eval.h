@@ -32,16 +32,16 @@ static inline int ss_limit_store_vertex(const double *p, const double *u, const 
 }
 
 /* Position, tangents and normal of one vertex from its row: n entries,
- * source indices idx, weights w[0..2]; point i at points + ps * i. */
-static inline int ss_limit_eval_vertex(const double *points, size_t ps, uint32_t n, const uint32_t *idx,
-                                       const double *wp, const double *wu, const double *wv, double *position,
-                                       double *tangent_u, double *tangent_v, double *normal, size_t o)
+ * source indices idx, weights w[0..2]. */
+static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const uint32_t *idx, const double *wp,
+                                       const double *wu, const double *wv, double *position, double *tangent_u,
+                                       double *tangent_v, double *normal, size_t o)
 {
     /* nine scalar accumulators, so that they stay in registers (arrays
      * indexed in an inner loop went through the stack at -O2) */
     double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
     for (uint32_t i = 0; i < n; i++) {
-        const double *q = points + ps * idx[i];
+        const double *q = points + 3 * (size_t)idx[i];
         double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
         p0 += a * x, p1 += a * y, p2 += a * z;
         u0 += b * x, u1 += b * y, u2 += b * z;
@@ -54,17 +54,15 @@ static inline int ss_limit_eval_vertex(const double *points, size_t ps, uint32_t
 /* ss_limit_eval_vertex and ss_limit_eval_data of 4-wide data in one loop
  * over the row, so that each entry's position and data loads are in flight
  * together (the data gather otherwise waits behind the positions' misses).
- * The same operations in the same order per component: the same bits.
- * Entry i's data at data + ds * i (the data may share the points' rows). */
-static inline int ss_limit_eval_vertex_data4(const double *points, size_t ps, uint32_t n, const uint32_t *idx,
-                                             const double *wp, const double *wu, const double *wv, double *position,
-                                             double *normal, size_t o, const double *data, size_t ds,
-                                             double *data_out)
+ * The same operations in the same order per component: the same bits. */
+static inline int ss_limit_eval_vertex_data4(const double *points, uint32_t n, const uint32_t *idx, const double *wp,
+                                             const double *wu, const double *wv, double *position, double *normal,
+                                             size_t o, const double *data, double *data_out)
 {
     double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
     double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
     for (uint32_t i = 0; i < n; i++) {
-        const double *q = points + ps * idx[i], *e = data + ds * idx[i];
+        const double *q = points + 3 * (size_t)idx[i], *e = data + 4 * (size_t)idx[i];
         double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
         p0 += a * x, p1 += a * y, p2 += a * z;
         u0 += b * x, u1 += b * y, u2 += b * z;
@@ -79,32 +77,31 @@ static inline int ss_limit_eval_vertex_data4(const double *points, size_t ps, ui
 /* Most doubles per vertex that ss_limit_eval_data carries. */
 #define SS_LIMIT_MAX_WIDTH 16
 
-/* The position mask wp over n gathered rows of `width`-wide data (`stride`
- * doubles apart), into out.
+/* The position mask wp over n gathered rows of `width`-wide data, into out.
  * Row order and operations as ss_stencils_apply over a limit position
  * table, so the two give the same bits. */
-static inline void ss_limit_eval_data_w(const double *data, size_t width, size_t stride, uint32_t n,
-                                        const uint32_t *idx, const double *wp, double *out)
+static inline void ss_limit_eval_data_w(const double *data, size_t width, uint32_t n, const uint32_t *idx,
+                                        const double *wp, double *out)
 {
     double acc[SS_LIMIT_MAX_WIDTH];
     for (size_t k = 0; k < width; k++) acc[k] = 0.0;
     for (uint32_t i = 0; i < n; i++) {
-        const double *p = data + stride * idx[i];
+        const double *p = data + width * (size_t)idx[i];
         for (size_t k = 0; k < width; k++) acc[k] += wp[i] * p[k];
     }
     for (size_t k = 0; k < width; k++) out[k] = acc[k];
 }
 /* The same with the common widths as constants (accumulators in registers). */
-static inline void ss_limit_eval_data(const double *data, size_t width, size_t stride, uint32_t n,
-                                      const uint32_t *idx, const double *wp, double *out)
+static inline void ss_limit_eval_data(const double *data, size_t width, uint32_t n, const uint32_t *idx,
+                                      const double *wp, double *out)
 {
     switch (width) {
-    case 1: ss_limit_eval_data_w(data, 1, stride, n, idx, wp, out); break;
-    case 3: ss_limit_eval_data_w(data, 3, stride, n, idx, wp, out); break;
-    case 4: ss_limit_eval_data_w(data, 4, stride, n, idx, wp, out); break;
-    case 5: ss_limit_eval_data_w(data, 5, stride, n, idx, wp, out); break;
-    case 6: ss_limit_eval_data_w(data, 6, stride, n, idx, wp, out); break;
-    default: ss_limit_eval_data_w(data, width, stride, n, idx, wp, out); break;
+    case 1: ss_limit_eval_data_w(data, 1, n, idx, wp, out); break;
+    case 3: ss_limit_eval_data_w(data, 3, n, idx, wp, out); break;
+    case 4: ss_limit_eval_data_w(data, 4, n, idx, wp, out); break;
+    case 5: ss_limit_eval_data_w(data, 5, n, idx, wp, out); break;
+    case 6: ss_limit_eval_data_w(data, 6, n, idx, wp, out); break;
+    default: ss_limit_eval_data_w(data, width, n, idx, wp, out); break;
     }
 }
 

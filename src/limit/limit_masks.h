@@ -90,14 +90,12 @@ ss_result ss_limit_refined_data_where(const struct ss_refiner *r, const double *
  * and normal are stored; lim holds v's `width` limit values, or is NULL
  * where v is outside `where` (where NULL: never), and is valid only during
  * the call.  For a consumer that would read the stored array back once:
- * it saves writing and re-reading width doubles per vertex.  Point v is
- * at points + point_stride * v and its data at data + data_stride * v, so
- * the data may share the points' rows (one cache line per ring entry). */
+ * it saves writing and re-reading width doubles per vertex. */
 typedef void (*ss_limit_data_sink)(void *ctx, uint32_t v, const double *lim);
-ss_result ss_limit_refined_data_sink(const struct ss_refiner *r, const double *points, size_t point_stride,
-                                     double *position, double *normal, uint32_t *num_degenerate, const double *data,
-                                     size_t width, size_t data_stride, const uint8_t *where, uint8_t bit,
-                                     ss_limit_data_sink sink, void *sink_ctx, int threads, ss_error *err);
+ss_result ss_limit_refined_data_sink(const struct ss_refiner *r, const double *points, double *position,
+                                     double *normal, uint32_t *num_degenerate, const double *data, size_t width,
+                                     const uint8_t *where, uint8_t bit, ss_limit_data_sink sink, void *sink_ctx,
+                                     int threads, ss_error *err);
 
 /* Write the kept entries of v's layout to idx (room for the kind's n);
  * returns n. */

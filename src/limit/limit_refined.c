@@ -29,11 +29,10 @@ typedef struct parent_job {
     const uint32_t *ec;    /* its edge corners (ss_edge_corners) */
     const uint8_t *flags;  /* child vertex flags */
     const ss_limit_masks *lm;
-    const double *points;  /* child level points, pstride doubles apart */
-    size_t pstride;
+    const double *points;  /* child level points */
     double *position, *tangent_u, *tangent_v, *normal;
-    const double *data;    /* optional: width doubles per vertex through the position mask, */
-    size_t width, dstride; /* dstride apart */
+    const double *data;    /* optional: width doubles per vertex through the position mask */
+    size_t width;
     double *data_out;
     const uint8_t *where;  /* optional: data only where (where[v] & bit) */
     uint8_t bit;
@@ -248,12 +247,12 @@ static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, cons
     double *dout = j->sink ? local : with_data ? j->data_out + j->width * (size_t)cv : NULL;
     uint32_t bad;
     if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) { /* the shading bundle */
-        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, j->pstride, kd->n, idx, kd->w[0], kd->w[1], kd->w[2],
-                                                   j->position, j->normal, 3 * (size_t)cv, j->data, j->dstride, dout);
+        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                                   j->normal, 3 * (size_t)cv, j->data, dout);
     } else {
-        bad = (uint32_t)ss_limit_eval_vertex(j->points, j->pstride, kd->n, idx, kd->w[0], kd->w[1], kd->w[2],
-                                             j->position, j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
-        if (with_data) ss_limit_eval_data(j->data, j->width, j->dstride, kd->n, idx, kd->w[0], dout);
+        bad = (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                             j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
+        if (with_data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], dout);
     }
     if (j->sink) j->sink(j->sink_ctx, cv, with_data ? local : NULL);
     return bad;
@@ -279,8 +278,8 @@ static const ss_limit_kind *gather_ahead(const parent_job *j, uint32_t cv, uint3
     parent_gather(j, cv, kd, idx, lay);
     int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
     for (uint32_t i = 0; i < kd->n; i++) {
-        SS_PREFETCH(j->points + j->pstride * idx[i]);
-        if (with_data) SS_PREFETCH(j->data + j->dstride * idx[i]);
+        SS_PREFETCH(j->points + 3 * (size_t)idx[i]);
+        if (with_data) SS_PREFETCH(j->data + j->width * (size_t)idx[i]);
     }
     return kd;
 }
@@ -403,20 +402,19 @@ ss_result ss_limit_refined_data_where(const ss_refiner *r, const double *points,
 {
     assert(!data || (width >= 1 && width <= SS_LIMIT_MAX_WIDTH && data_out));
     parent_job j = { 0 };
-    j.points = points, j.pstride = 3, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v;
-    j.normal = normal, j.data = data, j.width = j.dstride = width, j.data_out = data_out, j.where = where, j.bit = bit;
+    j.points = points, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v, j.normal = normal;
+    j.data = data, j.width = width, j.data_out = data_out, j.where = where, j.bit = bit;
     return refined_pass(r, &j, num_degenerate, threads, err);
 }
 
-ss_result ss_limit_refined_data_sink(const ss_refiner *r, const double *points, size_t point_stride,
-                                     double *position, double *normal, uint32_t *num_degenerate, const double *data,
-                                     size_t width, size_t data_stride, const uint8_t *where, uint8_t bit,
-                                     ss_limit_data_sink sink, void *sink_ctx, int threads, ss_error *err)
+ss_result ss_limit_refined_data_sink(const ss_refiner *r, const double *points, double *position, double *normal,
+                                     uint32_t *num_degenerate, const double *data, size_t width,
+                                     const uint8_t *where, uint8_t bit, ss_limit_data_sink sink, void *sink_ctx,
+                                     int threads, ss_error *err)
 {
-    assert(data && width >= 1 && width <= SS_LIMIT_MAX_WIDTH && data_stride >= width && point_stride >= 3 && sink);
+    assert(data && width >= 1 && width <= SS_LIMIT_MAX_WIDTH && sink);
     parent_job j = { 0 };
-    j.points = points, j.pstride = point_stride, j.position = position, j.normal = normal;
-    j.data = data, j.width = width, j.dstride = data_stride, j.where = where, j.bit = bit;
-    j.sink = sink, j.sink_ctx = sink_ctx;
+    j.points = points, j.position = position, j.normal = normal;
+    j.data = data, j.width = width, j.where = where, j.bit = bit, j.sink = sink, j.sink_ctx = sink_ctx;
     return refined_pass(r, &j, num_degenerate, threads, err);
 }

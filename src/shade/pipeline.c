@@ -99,9 +99,9 @@ static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bun
                           bd->on[CH_P] ? bd->slot[CH_P] : -1, run->o.p, run->o.p, run->o.p,
                           out->blended[a], out->weight[a], 0, SS_NONE, 0, SS_NONE };
     if (bd->on[CH_P]) p_range(run, &d.p_lo, &d.p_hi);
-    ss_result res = ss_limit_refined_data_sink(&run->r, points, 3, out->positions, out->blended[a], degenerate,
-                                               ncur, bd->width, bd->width, need, SS_SHADE_NEED_LIMIT,
-                                               ss_shade_direct_sink, &d, run->o.threads, err);
+    ss_result res = ss_limit_refined_data_sink(&run->r, points, out->positions, out->blended[a], degenerate, ncur,
+                                               bd->width, need, SS_SHADE_NEED_LIMIT, ss_shade_direct_sink, &d,
+                                               run->o.threads, err);
     if (res != SS_OK) return res;
     warn_zero_ns(run, d.zero, d.first_zero);
     *degenerate += d.zero;
