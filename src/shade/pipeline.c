@@ -9,7 +9,8 @@
  *   4. per approach: the blend function b (weights_levels.c; bundled ones
  *      are already there), then b^p and n_B (blend.c).
  * When n_S is not a result, steps 2 and 3 carry the bundle into level L and
- * through the limit mask only where b can be non-zero (support.c); with one
+ * through the limit mask only where b can be non-zero (support.c; unless
+ * that is most of level L, when finding it would cost more); with one
  * of A2 or A4 asked for alone, steps 3 and 4 are one pass that blends in
  * place on n_L (limit_direct). */
 #include "shade_internal.h"
