@@ -87,9 +87,9 @@ ss_result ss_limit_refined_data_where(const struct ss_refiner *r, const double *
 /* ss_limit_refined_data_where with the data's limit handed to a consumer
  * instead of stored: sink(ctx, v, lim) is called once for every vertex v
  * of the last level, by the thread that evaluated v, after v's position
- * and normal are stored; lim holds v's `width` limit values, or is NULL
- * where v is outside `where` (where NULL: never), and is valid only during
- * the call.  For a consumer that would read the stored array back once:
+ * and normal are stored (possibly a few vertices later, in index order);
+ * lim holds v's `width` limit values, or is NULL where v is outside
+ * `where` (where NULL: never), and is valid only during the call.  For a consumer that would read the stored array back once:
  * it saves writing and re-reading width doubles per vertex. */
 typedef void (*ss_limit_data_sink)(void *ctx, uint32_t v, const double *lim);
 ss_result ss_limit_refined_data_sink(const struct ss_refiner *r, const double *points, double *position,
