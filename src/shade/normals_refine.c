@@ -102,6 +102,20 @@ static void positions_row(const apply_ctx *c, uint32_t r, const uint32_t *ix, ui
  * the accumulators stay in registers.  Output: W-wide rows at dst, or (dst
  * NULL) split into the normal (3 per row at dst_n) and the scalars
  * (dst_s[k - 3][row]). */
+/* With linear averaging into W-wide rows, each row's normal is stored
+ * first and normalised in place ROW_BATCH rows later, the same operations
+ * on the same values: a normalisation (a square root, then a division)
+ * waits on its row's sums, and between two rows' gathers these ran one
+ * after the other, while in a batch the processor overlaps them (the
+ * default shade run, in one process, alternating: catmark_10k/3 3.4-4.3%
+ * faster at one thread, 3.5% at two; loop_10k/3 2%). */
+#define ROW_BATCH 32
+
+static void normalize_rows(double *const *rows, int n)
+{
+    for (int i = 0; i < n; i++) ss_shade_normalize_linear(rows[i]);
+}
+
 /* Inlined into each case of bundle_range, so that W is a constant there. */
 static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {
@@ -109,6 +123,9 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
     const uint32_t *rs = s->row_start, *rw = s->row_weights;
     double acc[SS_SHADE_MAX_BUNDLE];
     uint32_t scratch[SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
+    const int batch = c->dst && c->average == SS_AVERAGE_LINEAR;
+    double *held[ROW_BATCH]; /* stored rows whose normal is not normalised yet */
+    int nheld = 0;
     for (uint32_t r = begin; r < end; r++) {
         const double *w = s->weights + rw[r];
         const uint32_t *ix = ss_stencils_row(s, r, scratch);
@@ -121,18 +138,23 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
         }
         if (c->average == SS_AVERAGE_SPHERICAL) {
             spherical_row(s, r, ix, c->src, W, acc);
-        } else {
+        } else if (!batch) {
             ss_shade_normalize_linear(acc); /* the hot loop of the pipeline */
         }
         if (c->dst) {
             double *d = c->dst + W * (size_t)r;
             for (size_t k = 0; k < W; k++) d[k] = acc[k];
+            if (batch && (held[nheld++] = d, nheld == ROW_BATCH)) {
+                normalize_rows(held, nheld);
+                nheld = 0;
+            }
         } else {
             double *d = c->dst_n + 3 * (size_t)r;
             d[0] = acc[0], d[1] = acc[1], d[2] = acc[2];
             for (size_t k = 3; k < W; k++) c->dst_s[k - 3][r] = acc[k];
         }
     }
+    normalize_rows(held, nheld);
 }
 
 typedef struct split_ctx {
