@@ -96,12 +96,6 @@ static void positions_row(const apply_ctx *c, uint32_t r, const uint32_t *ix, ui
     d[0] = x, d[1] = y, d[2] = z;
 }
 
-/* Rows [begin, end) of a bundle: each row's affine combination of all
- * `W` components, the first three then normalised (linear) or replaced by
- * their spherical mean.  W is a compile-time constant in the callers below so
- * the accumulators stay in registers.  Output: W-wide rows at dst, or (dst
- * NULL) split into the normal (3 per row at dst_n) and the scalars
- * (dst_s[k - 3][row]). */
 /* With linear averaging into W-wide rows, each row's normal is stored
  * first and normalised in place ROW_BATCH rows later, the same operations
  * on the same values: a normalisation (a square root, then a division)
@@ -116,6 +110,12 @@ static void normalize_rows(double *const *rows, int n)
     for (int i = 0; i < n; i++) ss_shade_normalize_linear(rows[i]);
 }
 
+/* Rows [begin, end) of a bundle: each row's affine combination of all
+ * `W` components, the first three then normalised (linear) or replaced by
+ * their spherical mean.  W is a compile-time constant in the callers below so
+ * the accumulators stay in registers.  Output: W-wide rows at dst, or (dst
+ * NULL) split into the normal (3 per row at dst_n) and the scalars
+ * (dst_s[k - 3][row]). */
 /* Inlined into each case of bundle_range, so that W is a constant there. */
 static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {

@@ -33,14 +33,16 @@ static inline void ss_shade_normalize_linear(double *a)
     a[0] *= inv, a[1] *= inv, a[2] *= inv;
 }
 
-/* One vertex of equation (1): b = clamp(raw, 0, 1), beta = b^p, o = n_B
- * from nL = l and nS = s (o may be l itself).  Where beta is 0 or 1 the
- * result is l or s bit for bit and s is not read when beta is 0.  Returns
- * beta; *cancel = 1 when the blend nearly cancels (o = s then). */
+/* b = clamp(raw, 0, 1) of equation (1). */
 static inline double ss_shade_clamp01(double raw)
 {
     return raw < 0.0 ? 0.0 : raw > 1.0 ? 1.0 : raw;
 }
+
+/* One vertex of equation (1): b = clamp(raw, 0, 1), beta = b^p, o = n_B
+ * from nL = l and nS = s (o may be l itself).  Where beta is 0 or 1 the
+ * result is l or s bit for bit and s is not read when beta is 0.  Returns
+ * beta; *cancel = 1 when the blend nearly cancels (o = s then). */
 static inline double ss_shade_blend_one(double raw, double p, const double *l, const double *s, double *o,
                                         int *cancel)
 {
@@ -218,10 +220,11 @@ uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, d
  * from vertex v's bundle limit lim (width doubles; n_S in components 0..2,
  * the approach's raw weight at slot_w, p at slot_p or -1 for the global
  * p), n_B over n_L in place and b^p; where b = 0 (lim NULL: v outside
- * the support) b^p = 0 and n_B stays n_L, and n_S is not looked at.  p from the bundle is clamped to [p_lo, p_hi]
- * as the general path clamps it.  Counts zero n_S (first in first_zero)
- * and cancel fallbacks (first in first_cancel): the counts must start at 0
- * and the firsts at SS_NONE; the smallest index wins, whatever the threads. */
+ * the support) b^p = 0 and n_B stays n_L, and n_S is not looked at.  p
+ * from the bundle is clamped to [p_lo, p_hi] as the general path clamps
+ * it.  Counts zero n_S (first in first_zero) and cancel fallbacks (first
+ * in first_cancel): the counts must start at 0 and the firsts at SS_NONE;
+ * the smallest index wins, whatever the threads. */
 typedef struct ss_shade_direct {
     size_t width;
     int slot_w, slot_p;
