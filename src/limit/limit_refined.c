@@ -42,40 +42,10 @@ typedef struct parent_job {
     int failed;
 } parent_job;
 
-/* The face and edge points of catmark_layout on an all-quad parent (every
- * level after the first), where face f starts at corner 4 f: the same
- * entries without loading face_start or edge_faces. */
-static uint32_t catmark_layout_quads(const parent_job *j, uint32_t cv, uint32_t *lay)
-{
-    const ss_topology *t = j->t;
-    const uint32_t *fe = t->face_edges;
-    uint32_t V = t->num_vertices, F = t->num_faces, ev0 = V + F;
-    if (cv < ev0) {
-        uint32_t fs = 4 * (cv - V);
-        for (uint32_t i = 0; i < 4; i++) {
-            lay[1 + i] = ev0 + fe[fs + ((i + 3) & 3u)];
-            lay[5 + i] = t->face_verts[fs + i];
-        }
-        return 4;
-    }
-    uint32_t e = cv - ev0, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
-    if (c0 != SS_NONE && c1 != SS_NONE) {
-        lay[1] = V + c0 / 4, lay[2] = t->edge_verts[2 * e], lay[3] = V + c1 / 4, lay[4] = t->edge_verts[2 * e + 1];
-        lay[5] = ev0 + fe[ss_quad_step(c0, 3)];
-        lay[6] = ev0 + fe[ss_quad_step(c1, 1)];
-        lay[7] = ev0 + fe[ss_quad_step(c1, 3)];
-        lay[8] = ev0 + fe[ss_quad_step(c0, 1)];
-        return 4;
-    }
-    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0;
-    lay[1] = t->edge_verts[2 * e + 1 - s], lay[2] = V + c / 4, lay[3] = t->edge_verts[2 * e + s];
-    lay[4] = ev0 + fe[ss_quad_step(c, 1)];
-    lay[5] = ev0 + fe[ss_quad_step(c, 3)];
-    return 3;
-}
-
 /* The full layout of child vertex cv of a Catmull-Clark refinement of t in
- * lay; returns its valence. */
+ * lay; returns its valence.  On an all-quad parent (every level after the
+ * first) the corner and face helpers load neither face_start nor
+ * edge_faces. */
 static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
 {
     const ss_topology *t = j->t;
@@ -89,9 +59,9 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
         }
         return k;
     }
-    if (t->all_quads) return catmark_layout_quads(j, cv, lay);
     if (cv < ev0) { /* face point: edge points of the previous corners' edges, the corners */
-        uint32_t f = cv - V, fs = t->face_start[f], n = t->face_start[f + 1] - fs;
+        uint32_t f = cv - V, fs = t->all_quads ? 4 * f : t->face_start[f];
+        uint32_t n = t->all_quads ? 4 : t->face_start[f + 1] - fs;
         for (uint32_t i = 0; i < n; i++) {
             uint32_t c = fs + i;
             lay[1 + i] = ev0 + t->face_edges[ss_corner_prev(t, f, c)];
@@ -101,7 +71,7 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     }
     uint32_t e = cv - ev0, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
     if (c0 != SS_NONE && c1 != SS_NONE) { /* interior edge point */
-        uint32_t f0 = t->edge_faces[2 * e], f1 = t->edge_faces[2 * e + 1];
+        uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
         lay[1] = V + f0, lay[2] = t->edge_verts[2 * e], lay[3] = V + f1, lay[4] = t->edge_verts[2 * e + 1];
         lay[5] = ev0 + t->face_edges[ss_corner_prev(t, f0, c0)];
         lay[6] = ev0 + t->face_edges[ss_corner_next(t, f1, c1)];
@@ -109,20 +79,18 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
         lay[8] = ev0 + t->face_edges[ss_corner_next(t, f0, c0)];
         return 4;
     }
-    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = t->edge_faces[2 * e + s];
+    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = ss_edge_side_face(t, e, s, c);
     lay[1] = t->edge_verts[2 * e + 1 - s], lay[2] = V + f, lay[3] = t->edge_verts[2 * e + s];
     lay[4] = ev0 + t->face_edges[ss_corner_next(t, f, c)];
     lay[5] = ev0 + t->face_edges[ss_corner_prev(t, f, c)];
     return 3;
 }
 
-/* The same for Loop (no diagonals).  Loop levels are all triangles, so
- * the faces beside an edge are its corners' c / 3. */
+/* The same for Loop (no diagonals; Loop levels are all triangles). */
 static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
 {
     const ss_topology *t = j->t;
     uint32_t V = t->num_vertices;
-    assert(t->all_triangles);
     lay[0] = cv;
     if (cv < V) {
         uint32_t rs = t->vert_start[cv], k = ss_valence(t, cv);
@@ -132,14 +100,15 @@ static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     uint32_t e = cv - V, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
     const uint32_t *fe = t->face_edges;
     if (c0 != SS_NONE && c1 != SS_NONE) {
-        lay[1] = V + fe[ss_tri_prev(c0)], lay[2] = t->edge_verts[2 * e];
-        lay[3] = V + fe[ss_tri_next(c1)], lay[4] = V + fe[ss_tri_prev(c1)];
-        lay[5] = t->edge_verts[2 * e + 1], lay[6] = V + fe[ss_tri_next(c0)];
+        uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
+        lay[1] = V + fe[ss_corner_prev(t, f0, c0)], lay[2] = t->edge_verts[2 * e];
+        lay[3] = V + fe[ss_corner_next(t, f1, c1)], lay[4] = V + fe[ss_corner_prev(t, f1, c1)];
+        lay[5] = t->edge_verts[2 * e + 1], lay[6] = V + fe[ss_corner_next(t, f0, c0)];
         return 6;
     }
-    uint32_t c = c0 != SS_NONE ? c0 : c1, s = c0 != SS_NONE ? 0 : 1;
+    uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = ss_edge_side_face(t, e, s, c);
     lay[1] = t->edge_verts[2 * e + 1 - s];
-    lay[2] = V + fe[ss_tri_next(c)], lay[3] = V + fe[ss_tri_prev(c)];
+    lay[2] = V + fe[ss_corner_next(t, f, c)], lay[3] = V + fe[ss_corner_prev(t, f, c)];
     lay[4] = t->edge_verts[2 * e + s];
     return 4;
 }
@@ -238,13 +207,19 @@ static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd,
         for (uint32_t i = 0; i < kd->n; i++) row[i] = lay[kd->kept[i]];
 }
 
+/* Whether vertex cv carries the job's data through the mask. */
+static int has_data(const parent_job *j, uint32_t cv)
+{
+    return j->data && (!j->where || (j->where[cv] & j->bit));
+}
+
 /* One vertex with data beside: position, normal (and tangents), and the
  * data where asked: to data_out, to the sink, or (held not NULL) to held
  * for the caller to hand to the sink later. */
 static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, const ss_limit_kind *kd, const uint32_t *idx,
                                           double *held)
 {
-    int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
+    int with_data = has_data(j, cv);
     double local[SS_LIMIT_MAX_WIDTH];
     double *dout = held ? held : j->sink ? local : with_data ? j->data_out + j->width * (size_t)cv : NULL;
     uint32_t bad;
@@ -288,7 +263,7 @@ static const ss_limit_kind *gather_ahead(const parent_job *j, uint32_t cv, uint3
 {
     const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
     parent_gather(j, cv, kd, idx, lay);
-    int with_data = j->data && (!j->where || (j->where[cv] & j->bit));
+    int with_data = has_data(j, cv);
     for (uint32_t i = 0; i < kd->n; i++) {
         SS_PREFETCH(j->points + 3 * (size_t)idx[i]);
         if (with_data) SS_PREFETCH(j->data + j->width * (size_t)idx[i]);
@@ -300,8 +275,7 @@ static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
 {
     parent_job *j = ctx;
     size_t room = 2 * (size_t)j->lm->max_valence + 2;
-    /* lay, then the rows: one, or SLOTS in flight with vertex cv's in slot
-     * cv % SLOTS */
+    /* lay, then SLOTS rows in flight, vertex cv's in slot cv % SLOTS */
     uint32_t *lay = malloc((1 + SLOTS) * room * sizeof *lay), *rows = lay + room, bad = 0;
     if (!lay) {
         j->failed = 1;

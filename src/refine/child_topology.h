@@ -4,19 +4,9 @@
 #define SS_CHILD_TOPOLOGY_H
 #include "subshade/mesh.h"
 
-/* The next and the previous corner of corner c in face f of t. */
-static inline uint32_t ss_corner_next(const ss_topology *t, uint32_t f, uint32_t c)
-{
-    return c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
-}
-static inline uint32_t ss_corner_prev(const ss_topology *t, uint32_t f, uint32_t c)
-{
-    return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
-}
-
-/* The same on an all-triangle or all-quad level, where face f starts at
- * corner 3 f or 4 f: no face_start load (a cache miss in the per-vertex
- * loops that rebuild rows from a level). */
+/* On an all-triangle or all-quad level face f starts at corner 3 f or 4 f:
+ * neighbouring corners without a face_start load (a cache miss in the
+ * per-vertex loops that rebuild rows from a level). */
 static inline uint32_t ss_tri_next(uint32_t c)
 {
     return c % 3 == 2 ? c - 2 : c + 1;
@@ -29,6 +19,28 @@ static inline uint32_t ss_tri_prev(uint32_t c)
 static inline uint32_t ss_quad_step(uint32_t c, uint32_t j)
 {
     return (c & ~3u) | ((c + j) & 3u);
+}
+
+/* The next and the previous corner of corner c in face f of t (f is not
+ * read on all-quad and all-triangle levels). */
+static inline uint32_t ss_corner_next(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    if (t->all_quads) return ss_quad_step(c, 1);
+    if (t->all_triangles) return ss_tri_next(c);
+    return c + 1 == t->face_start[f + 1] ? t->face_start[f] : c + 1;
+}
+static inline uint32_t ss_corner_prev(const ss_topology *t, uint32_t f, uint32_t c)
+{
+    if (t->all_quads) return ss_quad_step(c, 3);
+    if (t->all_triangles) return ss_tri_prev(c);
+    return c == t->face_start[f] ? t->face_start[f + 1] - 1 : c - 1;
+}
+
+/* The face on side s of edge e, whose corner c (edge_corner[2e+s], not
+ * SS_NONE) leads along e: no edge_faces load on those levels either. */
+static inline uint32_t ss_edge_side_face(const ss_topology *t, uint32_t e, uint32_t s, uint32_t c)
+{
+    return t->all_quads ? c / 4 : t->all_triangles ? c / 3 : t->edge_faces[2 * e + s];
 }
 
 /* edge_corner[2e+s]: the corner whose leading edge is e in the face on side
