@@ -25,10 +25,13 @@ TEST_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
 TEST_SUPPORT_OBJ := $(TEST_SUPPORT_SRC:%.c=$(BUILD)/%.o)
 OSD_SRC  := $(sort $(wildcard tests/osd/*.cpp))
 OSD_BIN  := $(if $(filter 1,$(HAVE_OSD)),$(OSD_SRC:tests/osd/%.cpp=$(BUILD)/tests/osd/%))
-BENCH_SRC := $(sort $(wildcard bench/*.c))
+# bench/peers/: the refinement peers' pipelines, shared by the programs that
+# run one peer per process and by pair_refine, which runs both in one.
+BENCH_SRC := $(filter-out bench/pair_refine.c,$(sort $(wildcard bench/*.c)))
 BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 BENCH_OSD_SRC := $(sort $(wildcard bench/*.cpp))
-BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUILD)/bench/%))
+BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUILD)/bench/%) $(BUILD)/bench/pair_refine)
+BENCH_PEERS_H := $(wildcard bench/peers/*.h) bench/prefault.h
 
 .PHONY: all all-tests demo test test-san lib cli bench fuzz install clean deps
 all: $(BUILD)/libsubshade.a $(BUILD)/libsubshade.so $(BUILD)/subshade
@@ -59,6 +62,26 @@ $(BUILD)/bench/%: bench/%.c $(BUILD)/libsubshade.a
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -O3 -o $@ $< $(BUILD)/libsubshade.a $(LDLIBS)
 
+$(BUILD)/bench/bench_refine: bench/bench_refine.c $(BUILD)/bench/peers/ours_refine.o \
+		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a $(BENCH_PEERS_H)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Ibench -O3 -o $@ $< $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/bench_run.o \
+		$(BUILD)/libsubshade.a $(LDLIBS)
+
+$(BUILD)/bench/peers/%.o: bench/peers/%.c $(BENCH_PEERS_H) $(wildcard include/subshade/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -O3 -c $< -o $@
+
+$(BUILD)/bench/peers/osd_refine.o: bench/peers/osd_refine.cpp $(BENCH_PEERS_H)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++14 -O3 -Wall -Wextra -c $< -o $@
+
+$(BUILD)/bench/pair_refine: bench/pair_refine.c $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/osd_refine.o \
+		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a $(BENCH_PEERS_H)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Ibench -O3 -o $@ $< $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/osd_refine.o \
+		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a $(LDLIBS) -losdCPU -lstdc++
+
 # The renderer's peer draws through Mesa (EGL + OpenGL ES); only it links them.
 $(BUILD)/bench/render_peer: bench/render_peer.c bench/render_bench.h $(BUILD)/libsubshade.a
 	@mkdir -p $(dir $@)
@@ -67,6 +90,12 @@ $(BUILD)/bench/render_peer: bench/render_peer.c bench/render_bench.h $(BUILD)/li
 $(BUILD)/bench/%: bench/%.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) -std=c++14 -O3 -Wall -o $@ $< -losdCPU
+
+$(BUILD)/bench/osd_peer: bench/osd_peer.cpp $(BUILD)/bench/peers/osd_refine.o $(BUILD)/bench/peers/bench_run.o \
+		$(BENCH_PEERS_H)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++14 -O3 -Wall -Wextra -Ibench -o $@ $< $(BUILD)/bench/peers/osd_refine.o \
+		$(BUILD)/bench/peers/bench_run.o -losdCPU
 
 deps:
 	@sh tools/ensure-deps.sh

@@ -4,6 +4,15 @@
 {
     delete f
     for (i = 1; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
+    if (f["mode"] == "pair") {
+        # paired processes (pair_refine): per row and process, each peer's total
+        split(f["tag"], tp, ":")
+        pt[tp[1], f["proc"], tp[2]] = f["min_total_ms"] + 0
+        if (!((tp[1], f["proc"]) in pseen)) { pseen[tp[1], f["proc"]] = 1; pn[tp[1]]++; pproc[tp[1], pn[tp[1]]] = f["proc"] }
+        npair++
+        if (f["warm_faults"] + 0 > 0) { npfaulty++; if (f["warm_faults"] + 0 > pmaxf) pmaxf = f["warm_faults"] + 0 }
+        next
+    }
     # keep, per (tag, mode), the whole record of the fastest process
     key = f["tag"] SUBSEP f["mode"]
     tot = (f["mode"] == "warm") ? f["min_total_ms"] + 0 : f["first_total_ms"] + 0
@@ -17,6 +26,32 @@
     if (!(tp[1] in seen)) { seen[tp[1]] = 1; order[++nrows] = tp[1] }
 }
 function div(a, b) { return b > 0 ? a / b : 0 }
+# median of x[1..n] (sorted in place)
+function median(x, n,   i, j, t) {
+    for (i = 2; i <= n; i++) for (j = i; j > 1 && x[j - 1] > x[j]; j--) { t = x[j]; x[j] = x[j - 1]; x[j - 1] = t }
+    return n % 2 ? x[(n + 1) / 2] : (x[n / 2] + x[n / 2 + 1]) / 2
+}
+function pairtable(   r, row, n, k, p, rs, ss, list, o, s1, s2, bo) {
+    printf "\n#### Warm, paired: both peers in turn in one process (ratios within each process, median of the processes)\n\n"
+    printf "| row | processes | OSD total | ours total | ours 2 threads | **ours/OSD** (median) | ours/OSD per process | **2-thread speed-up** (median) |\n"
+    printf "|---|---:|---:|---:|---:|---:|---|---:|\n"
+    for (r = 1; r <= nrows; r++) {
+        row = order[r]
+        n = pn[row] + 0
+        if (!n) continue
+        list = ""; bo = 1e300
+        for (k = 1; k <= n; k++) {
+            p = pproc[row, k]
+            o = pt[row, p, "posd"]; s1 = pt[row, p, "pours1"]; s2 = pt[row, p, "pours2"]
+            rs[k] = div(s1, o); ss[k] = div(s1, s2)
+            list = list (k > 1 ? ", " : "") sprintf("%.2f", rs[k])
+            if (o < bo) { bo = o; bt[1] = o; bt[2] = s1; bt[3] = s2 }
+        }
+        printf "| %s | %d | %.1f | %.1f | %.1f | **%.2f** | %s | **%.2f** |\n", row, n, bt[1], bt[2], bt[3],
+            median(rs, n), list, median(ss, n)
+    }
+    printf "\n(times: the process with the fastest OpenSubdiv run; page faults after the first round: %d of %d paired lines had any, at most %d)\n", npfaulty, npair, pmaxf
+}
 function g(row, peer, mode, k) { return v[row ":" peer, mode, k] + 0 }
 function ph(row, peer, mode, p,   pre) {
     pre = (mode == "warm") ? "min_" : "first_"
@@ -47,6 +82,7 @@ END {
     timetable("cold", "Cold: one run in a fresh process (page faults included)")
     timetable("warm", "Warm: minimum over repeats with freed memory kept resident")
     printf "\n(page faults after the first repeat: %d of %d warm processes had any, at most %d)\n", nfaulty, nwarm, maxf
+    if (npair) pairtable()
     if (("thp" in modes)) timetable("thp", "Cold with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, both peers; informative)")
 
     printf "\n#### Peak memory (ru_maxrss of a cold process, MB; \"delta\" subtracts the rss before the first phase)\n\n"

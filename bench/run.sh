@@ -9,7 +9,9 @@
 # COLD_RUNS (cold processes per peer and row, default 2), WARM_RUNS (warm
 # processes per peer and row, default 3: a process's speed depends on how
 # much of its memory the VM backs with huge pages, so one is not enough), COLD_PAUSE
-# (seconds before each cold process, default 2.5), THP=1 (add the thp table).
+# (seconds before each cold process, default 2.5), THP=1 (add the thp table),
+# PAIR_RUNS (paired processes per row, default 3), PAIR_MS (their budget,
+# default 4000).
 #
 # Every measurement is its own process, so ru_maxrss is that row's peak.
 # "ours" builds the last level with faces only and reads the limit's rings
@@ -28,6 +30,12 @@
 #         pipeline (at least 4 times, then until WARM_MS ms are spent) and keeps
 #         each phase's minimum after the first run: compute time without page
 #         faults;
+#   pair  (when OpenSubdiv is there) bench/pair_refine: OpenSubdiv, ours on
+#         one thread and ours on two take turns in one warm process, the
+#         order rotating (at least 4 rounds, then until PAIR_MS); ratios are
+#         taken within each process, and the median of PAIR_RUNS (3)
+#         processes is reported, so that the peers compared always met the
+#         same conditions of this shared VM;
 #   thp   (only with THP=1) as cold, but glibc's malloc asks for transparent huge pages
 #         (GLIBC_TUNABLES=glibc.malloc.hugetlb=1): first touch costs far less
 #         on this VM (one table, informative; both peers alike).
@@ -54,6 +62,8 @@ WARM_MS=${WARM_MS:-1500}
 SHADE_WARM_MS=${SHADE_WARM_MS:-12000}
 COLD_RUNS=${COLD_RUNS:-2}
 WARM_RUNS=${WARM_RUNS:-3}
+PAIR_RUNS=${PAIR_RUNS:-3}
+PAIR_MS=${PAIR_MS:-4000}
 COLD_PAUSE=${COLD_PAUSE:-2.5}
 THP=${THP:-0}
 B=$BUILD/bench
@@ -110,6 +120,21 @@ run_alternate() {
         done
 }
 
+# run_pair ROW N CMD...: a warm `pair_refine` process (both peers in turn in
+# one process); appends its lines as ROW:posd, ROW:pours1, ROW:pours2 with
+# mode=pair and proc=N.
+run_pair() {
+    row=$1 n=$2
+    shift 2
+    MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=1099511627776 "$@" --budget-ms "$PAIR_MS" |
+        while read -r line; do
+            peer=$(echo "$line" | sed 's/.* peer=\([^ ]*\) .*/\1/')
+            t=$(echo "$line" | sed 's/.* threads=\([0-9]*\) .*/\1/')
+            [ "$peer" = osd ] && t=
+            echo "tag=$row:p$peer$t mode=pair proc=$n ${line#RESULT }" >>"$RAW"
+        done
+}
+
 measure_refine() {
     : >"$RAW"
     load0=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -143,6 +168,11 @@ measure_refine() {
                     run "$row:ours2" warm "$B/bench_refine" "$mesh" $scheme $level --threads 2 $pf
                     run "$row:ours1f" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit direct $pf
                     run "$row:ours1t" warm "$B/bench_refine" "$mesh" $scheme $level --threads 1 --limit tables $pf
+                done
+                i=0
+                while [ -x "$B/pair_refine" ] && [ $i -lt "$PAIR_RUNS" ]; do
+                    i=$((i + 1))
+                    run_pair "$row" $i "$B/pair_refine" "$mesh" $scheme $level $pf
                 done
             done
         done

@@ -2,6 +2,7 @@
  * and stride (see subshade/refine.h). */
 #include "subshade/refine.h"
 
+#include "core/compiler.h"
 #include "core/parallel.h"
 #include "refine/stencil_gen.h"
 
@@ -34,16 +35,48 @@ typedef struct apply_job {
     uint32_t row_begin, row_end;
 } apply_job;
 
-static void apply_rows(const apply_job *j, uint32_t *scratch)
+/* Each row gathers its sources from an array larger than the caches, and
+ * the next row's indices are only known after its own (generated rows
+ * read the parent's topology): the misses of one row would be all the
+ * processor has in flight.  So each row is fetched this many rows ahead
+ * and its sources prefetched, as the limit pass does (limit_refined.c).
+ * Measured in one process, alternating with the loop without it, one
+ * thread, ss_refine_data of xyz from level 0: catmark_10k/3 19.3 -> 14.2
+ * ms, loop_10k/3 8.6 -> 6.2, catmark_10k/2 4.7 -> 3.2, loop_100k/2 21.2 ->
+ * 14.5, catmark_100k/1 10.4 -> 7.2 (bit-identical). */
+#define LOOKAHEAD 4
+#define SLOTS 8 /* rows in flight: a power of two */
+_Static_assert(SLOTS > LOOKAHEAD, "the slot of row r + LOOKAHEAD must not be r's");
+
+static const uint32_t *row_ahead(const apply_job *j, uint32_t r, uint32_t *slot)
+{
+    const ss_stencils *s = j->s;
+    const uint32_t *ix = ss_stencils_row(s, r, slot);
+    for (uint32_t i = 0, n = s->row_start[r + 1] - s->row_start[r]; i < n; i++)
+        SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
+    return ix;
+}
+
+static void apply_rows(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH])
 {
     const ss_stencils *s = j->s;
     const uint32_t *rs = s->row_start, *rw = s->row_weights;
     const double *wt = s->weights;
     size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
+    const uint32_t *rows[SLOTS];
+    const uint32_t begin = j->row_begin, end = j->row_end;
+    for (uint32_t r = begin; r < end && r - begin < LOOKAHEAD; r++) rows[r % SLOTS] = row_ahead(j, r, slots[r % SLOTS]);
+/* fetch row r + LOOKAHEAD; row r's indices are then rows[r % SLOTS] */
+#define NEXT_ROW(r)                                                                                     \
+    do {                                                                                                \
+        uint32_t nx_ = (r) + LOOKAHEAD;                                                                 \
+        if (nx_ < end) rows[nx_ % SLOTS] = row_ahead(j, nx_, slots[nx_ % SLOTS]);                      \
+    } while (0)
     if (width == 3) { /* positions and normals: the common case, kept in registers */
-        for (uint32_t r = j->row_begin; r < j->row_end; r++) {
+        for (uint32_t r = begin; r < end; r++) {
+            NEXT_ROW(r);
             const double *w = wt + rw[r];
-            const uint32_t *ix = ss_stencils_row(s, r, scratch);
+            const uint32_t *ix = rows[r % SLOTS];
             double x = 0, y = 0, z = 0;
             for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
                 const double *p = j->src + (size_t)ix[i] * ss;
@@ -59,18 +92,20 @@ static void apply_rows(const apply_job *j, uint32_t *scratch)
         return;
     }
     if (width == 1) { /* blend weights and exponents */
-        for (uint32_t r = j->row_begin; r < j->row_end; r++) {
+        for (uint32_t r = begin; r < end; r++) {
+            NEXT_ROW(r);
             const double *w = wt + rw[r];
-            const uint32_t *ix = ss_stencils_row(s, r, scratch);
+            const uint32_t *ix = rows[r % SLOTS];
             double x = 0;
             for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) x += w[i] * j->src[(size_t)ix[i] * ss];
             j->dst[(size_t)r * ds] = x;
         }
         return;
     }
-    for (uint32_t r = j->row_begin; r < j->row_end; r++) {
+    for (uint32_t r = begin; r < end; r++) {
+        NEXT_ROW(r);
         const double *w = wt + rw[r];
-        const uint32_t *ix = ss_stencils_row(s, r, scratch);
+        const uint32_t *ix = rows[r % SLOTS];
         double *d = j->dst + (size_t)r * ds;
         for (size_t c = 0; c < width; c++) d[c] = 0.0;
         for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
@@ -78,6 +113,7 @@ static void apply_rows(const apply_job *j, uint32_t *scratch)
             for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
         }
     }
+#undef NEXT_ROW
 }
 
 static void apply_range(void *ctx, uint32_t begin, uint32_t end)
@@ -85,8 +121,8 @@ static void apply_range(void *ctx, uint32_t begin, uint32_t end)
     apply_job j = *(const apply_job *)ctx;
     j.row_begin = begin;
     j.row_end = end;
-    uint32_t scratch[SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
-    apply_rows(&j, scratch);
+    uint32_t slots[SLOTS][SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
+    apply_rows(&j, slots);
 }
 
 void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
