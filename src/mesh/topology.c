@@ -35,6 +35,33 @@ static int cmp_hi(const void *a, const void *b)
     return x->corner < y->corner ? -1 : (x->corner > y->corner);
 }
 
+/* cmp_hi's order (a total one: corners are unique) */
+static int before_hi(const half_edge *x, const half_edge *y)
+{
+    return x->hi != y->hi ? x->hi < y->hi : x->corner < y->corner;
+}
+
+/* A bucket holds a vertex's edges to higher vertices, about half its
+ * valence: insertion sort for those, qsort only for the rare large ones (so
+ * a vertex of huge valence costs n log n).  glibc's qsort, a merge sort
+ * through a comparison callback and memcpy per element, took about 15% of
+ * a level-1 refinement of loop_10k; this loop a tenth of that. */
+#define SMALL_BUCKET 16
+
+static void sort_bucket(half_edge *h, uint32_t n)
+{
+    if (n > SMALL_BUCKET) {
+        qsort(h, n, sizeof *h, cmp_hi);
+        return;
+    }
+    for (uint32_t i = 1; i < n; i++) {
+        half_edge x = h[i];
+        uint32_t j = i;
+        for (; j > 0 && before_hi(&x, &h[j - 1]); j--) h[j] = h[j - 1];
+        h[j] = x;
+    }
+}
+
 static uint32_t next_corner(const uint32_t *fs, uint32_t f, uint32_t c)
 {
     return c + 1 == fs[f + 1] ? fs[f] : c + 1;
@@ -73,7 +100,7 @@ static ss_result build_edges(ss_topology *t, const uint32_t *corner_face, uint32
     uint32_t ne = 0, start = 0;
     for (uint32_t v = 0; v < nv; v++) {
         uint32_t end = bucket[v];
-        if (end - start > 1) qsort(he + start, end - start, sizeof *he, cmp_hi);
+        if (end - start > 1) sort_bucket(he + start, end - start);
         for (uint32_t i = start; i < end;) {
             uint32_t j = i + 1;
             while (j < end && he[j].hi == he[i].hi) j++;
