@@ -14,9 +14,13 @@
 static inline int ss_limit_store_vertex(const double *p, const double *u, const double *v, double *position,
                                         double *tangent_u, double *tangent_v, double *normal, size_t o)
 {
-    if (position) memcpy(position + o, p, 3 * sizeof *p);
-    if (tangent_u) memcpy(tangent_u + o, u, 3 * sizeof *u);
-    if (tangent_v) memcpy(tangent_v + o, v, 3 * sizeof *v);
+    /* component by component: a memcpy of the 24 bytes was compiled into
+     * stores of the sums to the stack and 16-byte loads back, which the
+     * processor cannot forward from two 8-byte stores (a stall per output,
+     * the hottest spot of the positions-only limit pass) */
+    if (position) position[o] = p[0], position[o + 1] = p[1], position[o + 2] = p[2];
+    if (tangent_u) tangent_u[o] = u[0], tangent_u[o + 1] = u[1], tangent_u[o + 2] = u[2];
+    if (tangent_v) tangent_v[o] = v[0], tangent_v[o + 1] = v[1], tangent_v[o + 2] = v[2];
     if (!normal) return 0;
     double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
     double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
