@@ -87,10 +87,6 @@ $(BUILD)/bench/render_peer: bench/render_peer.c bench/render_bench.h $(BUILD)/li
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -O3 -o $@ $< $(BUILD)/libsubshade.a $(LDLIBS) -lEGL -lGLESv2
 
-$(BUILD)/bench/%: bench/%.cpp
-	@mkdir -p $(dir $@)
-	$(CXX) -std=c++14 -O3 -Wall -o $@ $< -losdCPU
-
 $(BUILD)/bench/osd_peer: bench/osd_peer.cpp $(BUILD)/bench/peers/osd_refine.o $(BUILD)/bench/peers/bench_run.o \
 		$(BENCH_PEERS_H)
 	@mkdir -p $(dir $@)

@@ -28,25 +28,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
 
 #include "peers/ours_refine.h"
 #include "prefault.h"
-
-static long maxrss_kb(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    return ru.ru_maxrss;
-}
-
-/* page faults so far: after the first repeat a warm run should take none */
-static long minor_faults(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    return ru.ru_minflt;
-}
 
 static void die(const char *what, const ss_error *err)
 {
@@ -84,7 +68,7 @@ int main(int argc, char **argv)
     memset(&m, 0, sizeof m);
     bench_read_obj(path, &m);
     bench_prefault(prefault_mb);
-    long base_kb = maxrss_kb();
+    long base_kb = bench_maxrss_kb();
     const bench_limit_path lpath = tables ? BENCH_LIMIT_TABLES : faces_only ? BENCH_LIMIT_FACES : BENCH_LIMIT_DIRECT;
 
     /* phases: refine, interp, lbuild, leval */
@@ -95,7 +79,7 @@ int main(int argc, char **argv)
     long faults0 = 0;
     double start = bench_now_ms();
     do {
-        if (reps == 1) faults0 = minor_faults();
+        if (reps == 1) faults0 = bench_minor_faults();
         bench_run run;
         bench_ours_run(&m, loop, level, threads, lpath, &run);
         for (int k = 0; k < 4; ++k) {
@@ -104,11 +88,11 @@ int main(int argc, char **argv)
         }
         if (reps == 0) {
             first_run = run;
-            peak_kb = maxrss_kb();
+            peak_kb = bench_maxrss_kb();
         }
         ++reps;
     } while (budget > 0 && (reps < 4 || bench_now_ms() - start < budget) && reps < 50);
-    long warm_faults = reps > 1 ? minor_faults() - faults0 : 0;
+    long warm_faults = reps > 1 ? bench_minor_faults() - faults0 : 0;
     if (reps == 1)
         for (int k = 0; k < 4; ++k) best[k] = first[k];
 

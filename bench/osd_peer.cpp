@@ -13,8 +13,6 @@
 // Prints one "RESULT key=value ..." line that bench/run.sh parses, and a
 // checksum of the limit positions (order-independent) so the two peers can
 // be compared.
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -25,21 +23,6 @@
 #include "prefault.h"
 
 namespace {
-
-long maxrss_kb()
-{
-    rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    return ru.ru_maxrss;
-}
-
-// page faults so far: after the first repeat a warm run should take none
-long minor_faults()
-{
-    rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    return ru.ru_minflt;
-}
 
 // Minimal reader for the benchmark's own OBJ files: "v x y z" and "f i j k ..."
 // (a/b/c and negative indices accepted); everything else is skipped.
@@ -112,7 +95,7 @@ int main(int argc, char **argv)
     std::vector<int>().swap(fsize);
     std::vector<int>().swap(fverts);
     bench_prefault(prefault_mb);
-    long base_kb = maxrss_kb();
+    long base_kb = bench_maxrss_kb();
 
     double first[4] = {0, 0, 0, 0}, best[4] = {1e300, 1e300, 1e300, 1e300};
     long peak_kb = 0;
@@ -121,7 +104,7 @@ int main(int argc, char **argv)
     long faults0 = 0;
     double start = bench_now_ms();
     do {
-        if (reps == 1) faults0 = minor_faults();
+        if (reps == 1) faults0 = bench_minor_faults();
         bench_run run;
         bench_osd_run(peer, level, &run);
         for (int k = 0; k < 4; ++k) {
@@ -130,11 +113,11 @@ int main(int argc, char **argv)
         }
         if (reps == 0) {
             first_run = run;
-            peak_kb = maxrss_kb();
+            peak_kb = bench_maxrss_kb();
         }
         ++reps;
     } while (budget > 0 && (reps < 4 || bench_now_ms() - start < budget) && reps < 50);
-    long warm_faults = reps > 1 ? minor_faults() - faults0 : 0;
+    long warm_faults = reps > 1 ? bench_minor_faults() - faults0 : 0;
     bench_osd_free(peer);
 
     if (reps == 1)

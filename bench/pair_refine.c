@@ -20,20 +20,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
 
 #include "peers/osd_refine.h"
 #include "peers/ours_refine.h"
 #include "prefault.h"
 
 enum { PEER_OSD, PEER_OURS1, PEER_OURS2, NUM_PEERS };
-
-static long minor_faults(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_SELF, &ru);
-    return ru.ru_minflt;
-}
 
 int main(int argc, char **argv)
 {
@@ -79,7 +71,7 @@ int main(int argc, char **argv)
     int rounds = 0;
     double start = bench_now_ms();
     for (;; rounds++) {
-        if (rounds == 1) faults0 = minor_faults();
+        if (rounds == 1) faults0 = bench_minor_faults();
         for (int i = 0; i < NUM_PEERS; i++) {
             int p = (i + rounds) % NUM_PEERS;
             bench_run run;
@@ -93,7 +85,7 @@ int main(int argc, char **argv)
         }
         if (rounds >= 4 && (bench_now_ms() - start >= budget || rounds >= 1000)) break;
     }
-    long warm_faults = minor_faults() - faults0;
+    long warm_faults = bench_minor_faults() - faults0;
     bench_osd_free(osd);
 
     const char *scheme = loop ? "loop" : "catmark";

@@ -31,7 +31,7 @@ function median(x, n,   i, j, t) {
     for (i = 2; i <= n; i++) for (j = i; j > 1 && x[j - 1] > x[j]; j--) { t = x[j]; x[j] = x[j - 1]; x[j - 1] = t }
     return n % 2 ? x[(n + 1) / 2] : (x[n / 2] + x[n / 2 + 1]) / 2
 }
-function pairtable(   r, row, n, k, p, rs, ss, list, o, s1, s2, bo) {
+function pairtable(   r, row, n, k, p, rs, ss, bt, list, o, s1, s2, bo) {
     printf "\n#### Warm, paired: both peers in turn in one process (ratios within each process, median of the processes)\n\n"
     printf "| row | processes | OSD total | ours total | ours 2 threads | **ours/OSD** (median) | ours/OSD per process | **2-thread speed-up** (median) |\n"
     printf "|---|---:|---:|---:|---:|---:|---|---:|\n"

@@ -21,6 +21,11 @@ typedef struct bench_run {
 
 /* Milliseconds of CLOCK_MONOTONIC. */
 double bench_now_ms(void);
+/* The process's peak resident memory so far (ru_maxrss, KiB). */
+long bench_maxrss_kb(void);
+/* The process's minor page faults so far: after its first repeat a warm
+ * run should take none. */
+long bench_minor_faults(void);
 
 #ifdef __cplusplus
 }
