@@ -146,12 +146,14 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     /* the step into the faces-only level may keep no index array (rows
      * generated from the parent): the same rows, the same refined data */
     const ss_stencils *sf = &full.stencils[levels - 1], *sl = &lite.stencils[levels - 1];
-    int rows_same = sf->num_rows == sl->num_rows &&
-                    memcmp(sf->row_start, sl->row_start, (sf->num_rows + 1) * sizeof(uint32_t)) == 0;
+    int rows_same = sf->num_rows == sl->num_rows && (sl->index || (!sl->row_start && !sl->row_weights));
     uint32_t scratch[SS_STENCILS_ROW_SCRATCH];
-    for (uint32_t r = 0; rows_same && r < sf->num_rows; r++)
-        rows_same = memcmp(ss_stencils_row(sf, r, NULL), ss_stencils_row(sl, r, scratch),
-                           (sf->row_start[r + 1] - sf->row_start[r]) * sizeof(uint32_t)) == 0;
+    for (uint32_t r = 0; rows_same && r < sf->num_rows; r++) {
+        uint32_t nf, nl;
+        const double *wf, *wl;
+        const uint32_t *xf = ss_stencils_row(sf, r, NULL, &nf, &wf), *xl = ss_stencils_row(sl, r, scratch, &nl, &wl);
+        rows_same = nf == nl && memcmp(xf, xl, nf * sizeof(uint32_t)) == 0 && memcmp(wf, wl, nf * sizeof(double)) == 0;
+    }
     CHECK(rows_same, "%s %s %s level %d: generated stencil rows differ", name, ss_scheme_name(scheme),
           ss_boundary_name(boundary), levels);
     CHECK(ss_refine_data(&lite, 0, levels, m->positions, 3, &pl, &e) == SS_OK &&

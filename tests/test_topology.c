@@ -118,6 +118,46 @@ SS_TEST(refined_levels_are_consistent_for_both_schemes)
     ss_mesh_free(&dm);
 }
 
+/* edge_corners of a level-0 topology: side s of edge e names the corner of
+ * face edge_faces[2e+s] whose half-edge is e, starting at edge_verts[2e+s]
+ * (side 0 runs v0 -> v1), and SS_NONE exactly on an open side. */
+static int edge_corners_consistent(const ss_topology *t, char *why, size_t n)
+{
+    if (!t->edge_corners) return snprintf(why, n, "no edge_corners"), 0;
+    for (uint32_t e = 0; e < t->num_edges; e++)
+        for (int s = 0; s < 2; s++) {
+            uint32_t c = t->edge_corners[2 * e + s], f = t->edge_faces[2 * e + s];
+            if ((c == SS_NONE) != (f == SS_NONE)) return snprintf(why, n, "edge %u side %d: open on one list", e, s), 0;
+            if (c == SS_NONE) continue;
+            if (c < t->face_start[f] || c >= t->face_start[f + 1] || t->face_edges[c] != e ||
+                t->face_verts[c] != t->edge_verts[2 * e + s])
+                return snprintf(why, n, "edge %u side %d: corner %u is not face %u's half-edge", e, s, c, f), 0;
+        }
+    return 1;
+}
+
+SS_TEST(level0_edge_corners_name_each_sides_corner)
+{
+    static const uint32_t quad4[4] = { 4, 4, 4, 4 }, cube_sizes[6] = { 4, 4, 4, 4, 4, 4 }, tri3[8] = { 3, 3, 3, 3, 3, 3, 3, 3 };
+    static const uint32_t cube[24] = { 0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 1, 2, 6, 5, 2, 3, 7, 6, 3, 0, 4, 7 };
+    static const uint32_t octa[24] = { 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5 };
+    static const uint32_t grid[16] = { 0, 1, 4, 3, 1, 2, 5, 4, 3, 4, 7, 6, 4, 5, 8, 7 }; /* open 2x2 quads */
+    ss_mesh ms[4] = { { 0 } };
+    make_mesh(&ms[0], 8, 6, cube_sizes, cube);   /* every face 4 corners */
+    make_mesh(&ms[1], 6, 8, tri3, octa);         /* every face 3 corners */
+    make_mesh(&ms[2], 9, 4, quad4, grid);        /* quads with a boundary */
+    ss_error e;
+    CHECK(ss_default_mesh(&ms[3], &e) == SS_OK, "default mesh"); /* quads and triangles */
+    for (int i = 0; i < 4; i++) {
+        ss_topology t;
+        char why[160];
+        CHECK(ss_topology_build(&t, &ms[i], &e) == SS_OK, "mesh %d: %s", i, e.message);
+        CHECK(edge_corners_consistent(&t, why, sizeof why), "mesh %d: %s", i, why);
+        ss_topology_free(&t);
+        ss_mesh_free(&ms[i]);
+    }
+}
+
 SS_TEST(default_mesh_rings_flags_and_euler_characteristic)
 {
     ss_mesh m = { 0 };
@@ -249,6 +289,7 @@ SS_TEST(triangulation_keeps_area_orientation_and_sharpness)
 int main(void)
 {
     SS_RUN(default_mesh_rings_flags_and_euler_characteristic);
+    SS_RUN(level0_edge_corners_name_each_sides_corner);
     SS_RUN(refined_levels_are_consistent_for_both_schemes);
     SS_RUN(open_grid_boundary_and_corner_flags);
     SS_RUN(non_manifold_and_misoriented_input_is_refused);

@@ -110,6 +110,10 @@ typedef struct ss_topology {
     uint32_t *vert_faces;     /* ring faces, same offsets; SS_NONE in a boundary's last slot */
     uint16_t *vert_in_face;   /* for ring face i: the corner index of v in that face */
     uint8_t  *vert_flags;     /* SS_VFLAG_* */
+    uint32_t *edge_corners;   /* 2 * num_edges: per side of an edge (as edge_faces), the corner
+                                 (index into face_verts) of that face's half-edge, SS_NONE on
+                                 the boundary; may be NULL (refined levels), then refinement
+                                 derives it from face_edges */
     int       all_quads;      /* every face has 4 corners */
     int       all_triangles;  /* every face has 3 corners */
 } ss_topology;

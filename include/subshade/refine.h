@@ -36,9 +36,10 @@ typedef struct ss_stencil_gen ss_stencil_gen; /* opaque: rows generated on deman
 typedef struct ss_stencils {
     uint32_t  num_rows;
     uint32_t  num_src;      /* number of source vertices rows refer to */
-    uint32_t *row_start;    /* num_rows + 1 */
+    uint32_t *row_start;    /* num_rows + 1; NULL when rows are generated */
     uint32_t *index;        /* row_start[num_rows] source indices; NULL when rows are generated */
-    uint32_t *row_weights;  /* num_rows: offset of the row's run in weights */
+    uint32_t *row_weights;  /* num_rows: offset of the row's run in weights; NULL when rows
+                               are generated */
     double   *weights;      /* num_weights interned weights */
     uint32_t  num_weights;
     int       shares_rows;  /* 1: row_start and index belong to another table (not freed) */
@@ -46,19 +47,23 @@ typedef struct ss_stencils {
                                (faces_only_last_level): what the limit needs of the
                                parent level, and unless keep_last_stencils (index
                                NULL) each row's indices are generated from it when
-                               needed; read rows through ss_stencils_row */
+                               needed, with their lengths and weights (row_start and
+                               row_weights NULL too: each row kind's are known); read
+                               rows through ss_stencils_row */
 } ss_stencils;
 
 void ss_stencils_free(ss_stencils *s);
 
-/* Source indices of row r (row_start[r + 1] - row_start[r] of them): a
- * pointer into s->index, or for a generated table (index NULL) the row written
- * to scratch (or a pointer into the parent's faces).  scratch must hold
+/* Row r of any table: returns its source indices, a pointer into s->index,
+ * or for a generated table (index NULL) the row written to scratch (or a
+ * pointer into the parent's faces); *n gets their number and *w points at
+ * the row's weights in s->weights (n and w may be NULL).  scratch must hold
  * SS_STENCILS_ROW_SCRATCH entries; it may be NULL for a stored table.
  * Generated tables have rows of at most that many entries (they are only
  * made where every vertex has valence 32 or less). */
 #define SS_STENCILS_ROW_SCRATCH 72
-const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch);
+const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,
+                                const double **w);
 
 /* Apply s to width doubles per vertex.  src points at the first component
  * of source vertex 0, with src_stride doubles between vertices (>= width);

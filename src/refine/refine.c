@@ -268,22 +268,27 @@ static ss_result cache_fill(ss_stencil_builder *sb, cached_row *cr, row_buf *b, 
  * keeps it and rebuilds rows when they are applied. */
 struct ss_stencil_gen {
     const ss_topology *t;   /* parent level (owned by the refiner) */
-    const uint32_t *ec;     /* its edge corners (owned by a generator, freed with it) */
+    const uint32_t *ec;     /* its edge corners: the level's own (edge_corners) or owned */
+    int owns_ec;            /* 1: ec was computed for the generator and is freed with it */
     ss_scheme scheme;
     ss_boundary boundary;
     row_cache vcache, ecache;
     uint32_t edge_row0;     /* first edge row */
+    uint32_t face_off;      /* weights of a Catmull-Clark face row (4 x 1/4) */
 };
 
 /* Row r's indices: written to out, or (face rows) a pointer into the
- * level's faces.  lay: room for the row's full layout (1 + 2 k + 8). */
-static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, uint32_t *out, uint32_t *lay)
+ * level's faces; *n its length and *woff its weights' offset.  lay: room
+ * for the row's full layout (1 + 2 k + 8). */
+static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, uint32_t *out, uint32_t *lay,
+                                          uint32_t *n, uint32_t *woff)
 {
     const ss_topology *t = g->t;
     uint32_t nv = t->num_vertices;
     const cached_row *cr;
     if (r < nv) {
-        if (t->vert_flags[r] & SS_VFLAG_UNUSED) { /* valence 0: the row is the vertex itself */
+        if (t->vert_flags[r] & SS_VFLAG_UNUSED) { /* valence 0: the row is the vertex itself (key 0) */
+            *n = g->vcache.rows[0].n, *woff = g->vcache.rows[0].offset;
             out[0] = r;
             return out;
         }
@@ -291,21 +296,24 @@ static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, u
         cr = &g->vcache.rows[vertex_key(t, r, g->boundary)];
         vertex_row_index(t, r, g->scheme, &h, cr->full ? out : lay);
     } else if (r < g->edge_row0) { /* Catmull-Clark face point: the quad's corners */
+        *n = 4, *woff = g->face_off;
         return t->face_verts + t->face_start[r - nv];
     } else {
         uint32_t e = r - g->edge_row0;
         cr = &g->ecache.rows[edge_is_boundary(g->ec, e)];
         edge_row_index(t, g->ec, e, cr->full ? out : lay);
     }
+    *n = cr->n, *woff = cr->offset;
     if (cr->full) return out; /* out has room: the row is the whole layout */
     for (uint32_t i = 0; i < cr->n; i++) out[i] = lay[cr->kept[i]];
     return out;
 }
 
-const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t *scratch)
+const uint32_t *ss_stencil_gen_row(const ss_stencil_gen *g, uint32_t r, uint32_t *scratch, uint32_t *n,
+                                   uint32_t *weight_offset)
 {
     uint32_t lay[SS_STENCILS_ROW_SCRATCH]; /* full layouts fit: valence <= SS_STENCIL_GEN_MAX_VALENCE */
-    return cached_row_indices(g, r, scratch, lay);
+    return cached_row_indices(g, r, scratch, lay, n, weight_offset);
 }
 
 typedef struct fill_ctx {
@@ -325,9 +333,9 @@ static void fill_rows(void *ctx, uint32_t begin, uint32_t end)
         return;
     }
     for (uint32_t r = begin; r < end; r++) {
-        uint32_t *out = c->st->index + c->st->row_start[r];
-        const uint32_t *row = cached_row_indices(c->g, r, out, lay);
-        if (row != out) memcpy(out, row, (c->st->row_start[r + 1] - c->st->row_start[r]) * sizeof *out);
+        uint32_t *out = c->st->index + c->st->row_start[r], n, woff;
+        const uint32_t *row = cached_row_indices(c->g, r, out, lay, &n, &woff);
+        if (row != out) memcpy(out, row, n * sizeof *out);
     }
     free(lay);
 }
@@ -340,7 +348,7 @@ const uint32_t *ss_stencil_gen_edge_corners(const ss_stencil_gen *g)
 void ss_stencil_gen_free(ss_stencil_gen *g)
 {
     if (!g) return;
-    free((void *)g->ec);
+    if (g->owns_ec) free((void *)g->ec);
     cache_free(&g->vcache);
     cache_free(&g->ecache);
     free(g);
@@ -424,7 +432,7 @@ static void edge_rows(void *ctx, uint32_t begin, uint32_t end)
 
 static ss_result pass1(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_boundary boundary,
                        int threads, row_buf *b, row_cache *vcache, row_cache *ecache, ss_stencil_builder *sb,
-                       ss_error *err)
+                       uint32_t *face_off, ss_error *err)
 {
     uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
     int cc = scheme == SS_SCHEME_CATMARK;
@@ -464,7 +472,8 @@ static ss_result pass1(const ss_topology *t, const uint32_t *ec, ss_scheme schem
         for (int i = 0; i < 4; i++) b->w[i] = 0.25;
         r = ss_sb_intern(sb, 4, b->w, &j.face_off, err);
     }
-    if (r != SS_OK) goto done;
+    *face_off = j.face_off;
+    if (r != SS_OK || !sb->s->row_start) goto done; /* a generated table keeps no row lengths */
     ss_parallel_for(nv, threads, 16384, vertex_rows, &j);
     if (cc) ss_parallel_for(nf, threads, 16384, face_rows, &j);
     ss_parallel_for(ne, threads, 16384, edge_rows, &j);
@@ -488,10 +497,12 @@ static ss_result stencils_fixed(const ss_topology *t, const uint32_t *ec, ss_sch
         goto done;
     }
     /* pass 1: each key's weights once; every row's length and weights */
-    r = pass1(t, ec, scheme, boundary, threads, &b, &vcache, &ecache, sb, err);
-    if (r == SS_OK) r = ss_sb_layout(sb, err);
+    uint32_t face_off = 0;
+    r = pass1(t, ec, scheme, boundary, threads, &b, &vcache, &ecache, sb, &face_off, err);
+    if (r == SS_OK && !gen) r = ss_sb_layout(sb, err);
     if (r != SS_OK) goto done;
-    ss_stencil_gen rows = { t, ec, scheme, boundary, vcache, ecache, edge_row0 };
+    ss_stencil_gen rows = { .t = t, .ec = ec, .scheme = scheme, .boundary = boundary, .vcache = vcache,
+                            .ecache = ecache, .edge_row0 = edge_row0, .face_off = face_off };
     if (gen) { /* no stored indices: the caches move to the generator (it takes ec in refine_level) */
         *gen = rows;
         vcache = (row_cache){ 0 }, ecache = (row_cache){ 0 };
@@ -562,9 +573,15 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
     uint32_t maxk = 0;
     for (uint32_t v = 0; v < nv; v++)
         if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
-    uint32_t *ec = ss_alloc_array((size_t)ne * 2 + 1, sizeof(uint32_t));
-    if (!ec) return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
-    ss_edge_corners(t, ec, o->threads);
+    /* Edge corners: the level's own when it has them (level 0), else derived. */
+    uint32_t *ec_made = NULL;
+    const uint32_t *ec = t->edge_corners;
+    if (!ec) {
+        if (!(ec_made = ss_alloc_array((size_t)ne * 2 + 1, sizeof(uint32_t))))
+            return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
+        ss_edge_corners(t, ec_made, o->threads);
+        ec = ec_made;
+    }
     ss_stencil_builder sb;
     size_t hint = (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne);
     int fixed = cc ? t->all_quads : t->all_triangles;
@@ -574,10 +591,10 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
     ss_stencil_gen *gen = NULL;
     if (faces_only && fixed && !o->keep_last_stencils && maxk <= SS_STENCIL_GEN_MAX_VALENCE &&
         !(gen = calloc(1, sizeof *gen))) {
-        free(ec);
+        free(ec_made);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
     }
-    ss_result r = gen ? ss_sb_init_weights_only(&sb, st, (uint32_t)cnv, nv, err)
+    ss_result r = gen ? ss_sb_init_generated(&sb, st, (uint32_t)cnv, nv, err)
                       : ss_sb_init(&sb, st, (uint32_t)cnv, nv, fixed ? 1 : hint, err);
     if (r == SS_OK) {
         if (fixed) r = stencils_fixed(t, ec, o->scheme, o->boundary, maxk, o->threads, &sb, gen, err);
@@ -585,12 +602,12 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         if (r == SS_OK) ss_sb_finish(&sb);
         else ss_sb_abort(&sb);
     }
-    int ec_owned = 0; /* ec belongs to the generator (freed with st) */
     if (gen && r == SS_OK) {
         free(st->index);
         st->index = NULL;
-        st->gen = gen; /* stencils_fixed filled it; ec is its own now */
-        ec_owned = 1;
+        st->gen = gen; /* stencils_fixed filled it */
+        gen->owns_ec = ec_made != NULL; /* ec_made is the generator's now (freed with st) */
+        ec_made = NULL;
     } else if (gen) {
         ss_stencil_gen_free(gen);
     } else if (r == SS_OK && faces_only) {
@@ -599,7 +616,8 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
          * would rebuild it: a pass over every edge) */
         if ((st->gen = calloc(1, sizeof *st->gen))) {
             st->gen->t = t, st->gen->ec = ec, st->gen->scheme = o->scheme, st->gen->boundary = o->boundary;
-            ec_owned = 1;
+            st->gen->owns_ec = ec_made != NULL;
+            ec_made = NULL;
         }
     }
     if (r == SS_OK) {
@@ -608,7 +626,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
                     : ss_child_topology_loop(t, ec, child, o->threads, err);
         if (r != SS_OK) ss_stencils_free(st);
     }
-    if (!ec_owned) free(ec);
+    free(ec_made);
     return r;
 }
 
@@ -722,10 +740,22 @@ ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *sr
     if (from < 0 || to < from || to > r->levels || width == 0)
         return ss_error_set(err, SS_ERR_ARG, "cannot refine data from level %d to level %d of %d", from, to,
                             r->levels);
-    size_t n = (size_t)r->level[from].num_vertices * width;
-    double *cur = malloc(n * sizeof *cur + 1);
-    if (!cur) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
-    memcpy(cur, src, n * sizeof *cur);
+    /* the last level has the most vertices: no product below can overflow */
+    if (width > (SIZE_MAX / sizeof(double) - 1) / ((size_t)r->level[to].num_vertices + 1))
+        return ss_error_set(err, SS_ERR_LIMIT, "%zu values per vertex at %u vertices do not fit in memory", width,
+                            r->level[to].num_vertices);
+    if (from == to) { /* nothing to refine: the caller still gets its own copy */
+        size_t n = (size_t)r->level[from].num_vertices * width;
+        double *copy = ss_alloc_array(n + 1, sizeof *copy);
+        if (!copy) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        memcpy(copy, src, n * sizeof *copy);
+        *out = copy;
+        return SS_OK;
+    }
+    /* The first step reads src itself: a copy of it would only add its
+     * pages (first touches are most of a small cold run). */
+    const double *prev = src;
+    double *cur = NULL;
     for (int l = from; l < to; l++) {
         size_t m = (size_t)r->level[l + 1].num_vertices * width;
         double *next = ss_alloc_array(m + 1, sizeof *next);
@@ -733,9 +763,9 @@ ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *sr
             free(cur);
             return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining data to level %d", l + 1);
         }
-        ss_stencils_apply(&r->stencils[l], cur, width, next, width, width, r->opts.threads);
+        ss_stencils_apply(&r->stencils[l], prev, width, next, width, width, r->opts.threads);
         free(cur);
-        cur = next;
+        prev = cur = next;
     }
     *out = cur;
     return SS_OK;

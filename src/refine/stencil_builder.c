@@ -18,29 +18,50 @@ static uint64_t hash_run(uint32_t n, const double *w)
     return h;
 }
 
-ss_result ss_sb_init(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows, uint32_t num_src,
-                     size_t entries_hint, ss_error *err)
+/* rows: allocate row_start and row_weights; entries_hint 0: no index array */
+static ss_result init_table(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows, uint32_t num_src,
+                            int rows, size_t entries_hint, ss_error *err)
 {
     memset(b, 0, sizeof *b);
     memset(out, 0, sizeof *out);
     b->s = out;
     out->num_rows = num_rows;
     out->num_src = num_src;
-    out->row_start = ss_alloc_array((size_t)num_rows + 1, sizeof(uint32_t));
-    out->row_weights = ss_alloc_array((size_t)num_rows + 1, sizeof(uint32_t));
-    b->cap_index = entries_hint ? entries_hint : 16;
-    out->index = malloc(b->cap_index * sizeof(uint32_t));
+    int bad = 0;
+    if (rows) {
+        out->row_start = ss_alloc_array((size_t)num_rows + 1, sizeof(uint32_t));
+        out->row_weights = ss_alloc_array((size_t)num_rows + 1, sizeof(uint32_t));
+        bad = !out->row_start || !out->row_weights;
+    }
+    if (entries_hint) {
+        b->cap_index = entries_hint;
+        bad |= !(out->index = malloc(b->cap_index * sizeof(uint32_t)));
+    }
     b->cap_weights = 256;
     out->weights = malloc(b->cap_weights * sizeof(double));
     b->num_slots = 256;
     b->slots = calloc(b->num_slots, sizeof(uint32_t));
     b->slot_len = calloc(b->num_slots, sizeof(uint32_t));
-    if (!out->row_start || !out->row_weights || !out->index || !out->weights || !b->slots || !b->slot_len) {
+    if (bad || !out->weights || !b->slots || !b->slot_len) {
         ss_sb_abort(b);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for a stencil table of %u rows", num_rows);
     }
-    out->row_start[0] = 0;
+    if (rows) out->row_start[0] = 0;
     return SS_OK;
+}
+
+ss_result ss_sb_init(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows, uint32_t num_src,
+                     size_t entries_hint, ss_error *err)
+{
+    return init_table(b, out, num_rows, num_src, 1, entries_hint ? entries_hint : 16, err);
+}
+
+ss_result ss_sb_init_generated(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows, uint32_t num_src,
+                               ss_error *err)
+{
+    ss_result r = init_table(b, out, num_rows, num_src, 0, 0, err);
+    b->weights_only = 1;
+    return r;
 }
 
 static int grow_slots(ss_stencil_builder *b)

@@ -23,6 +23,11 @@ ss_result ss_sb_init(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows,
  * with the same lengths as the table whose row_start/index it will share. */
 ss_result ss_sb_init_weights_only(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows,
                                   uint32_t num_src, ss_error *err);
+/* Start a table whose rows will be generated (ss_stencils.gen): weights
+ * only, interned with ss_sb_intern; no row_start, row_weights or index.
+ * Then ss_sb_finish. */
+ss_result ss_sb_init_generated(ss_stencil_builder *b, ss_stencils *out, uint32_t num_rows, uint32_t num_src,
+                               ss_error *err);
 /* Append the next row: n entries (idx[i], w[i]) (idx unused when weights_only). */
 ss_result ss_sb_add_row(ss_stencil_builder *b, uint32_t n, const uint32_t *idx, const double *w,
                         ss_error *err);

@@ -22,9 +22,20 @@ void ss_stencils_free(ss_stencils *s)
     memset(s, 0, sizeof *s);
 }
 
-const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch)
+const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,
+                                const double **w)
 {
-    return s->index ? s->index + s->row_start[r] : ss_stencil_gen_row(s->gen, r, scratch);
+    uint32_t len, off;
+    const uint32_t *ix;
+    if (s->index) {
+        len = s->row_start[r + 1] - s->row_start[r], off = s->row_weights[r];
+        ix = s->index + s->row_start[r];
+    } else {
+        ix = ss_stencil_gen_row(s->gen, r, scratch, &len, &off);
+    }
+    if (n) *n = len;
+    if (w) *w = s->weights + off;
+    return ix;
 }
 
 typedef struct apply_job {
@@ -48,37 +59,54 @@ typedef struct apply_job {
 #define SLOTS 8 /* rows in flight: a power of two */
 _Static_assert(SLOTS > LOOKAHEAD, "the slot of row r + LOOKAHEAD must not be r's");
 
-static const uint32_t *row_ahead(const apply_job *j, uint32_t r, uint32_t *slot)
+/* The rows in flight: indices, weights and length of each, in separate
+ * arrays written and read one scalar at a time.  (As one struct, copied
+ * whole, the compiler moved it with 16-byte loads of what were two 8-byte
+ * stores, which cannot be forwarded: interpolation 10-15% slower.) */
+typedef struct rows_ahead {
+    const uint32_t *ix[SLOTS];
+    const double *w[SLOTS];
+    uint32_t n[SLOTS];
+} rows_ahead;
+
+static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, rows_ahead *ra)
 {
     const ss_stencils *s = j->s;
-    const uint32_t *ix = ss_stencils_row(s, r, slot);
-    for (uint32_t i = 0, n = s->row_start[r + 1] - s->row_start[r]; i < n; i++)
-        SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
-    return ix;
+    uint32_t n, off;
+    const uint32_t *ix;
+    if (s->index) { /* stored (ss_stencils_row, inlined) */
+        uint32_t a = s->row_start[r];
+        n = s->row_start[r + 1] - a, off = s->row_weights[r];
+        ix = s->index + a;
+    } else {
+        ix = ss_stencil_gen_row(s->gen, r, slot, &n, &off);
+    }
+    const double *w = s->weights + off;
+    for (uint32_t i = 0; i < n; i++) SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
+    uint32_t k = r % SLOTS;
+    ra->ix[k] = ix;
+    ra->w[k] = w;
+    ra->n[k] = n;
 }
 
 static void apply_rows(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH])
 {
-    const ss_stencils *s = j->s;
-    const uint32_t *rs = s->row_start, *rw = s->row_weights;
-    const double *wt = s->weights;
     size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
-    const uint32_t *rows[SLOTS];
+    rows_ahead ra;
     const uint32_t begin = j->row_begin, end = j->row_end;
-    for (uint32_t r = begin; r < end && r - begin < LOOKAHEAD; r++) rows[r % SLOTS] = row_ahead(j, r, slots[r % SLOTS]);
-/* fetch row r + LOOKAHEAD; row r's indices are then rows[r % SLOTS] */
+    for (uint32_t r = begin; r < end && r - begin < LOOKAHEAD; r++) row_ahead(j, r, slots[r % SLOTS], &ra);
+/* fetch row r + LOOKAHEAD; then row r's indices, weights and length */
 #define NEXT_ROW(r)                                                                                     \
-    do {                                                                                                \
-        uint32_t nx_ = (r) + LOOKAHEAD;                                                                 \
-        if (nx_ < end) rows[nx_ % SLOTS] = row_ahead(j, nx_, slots[nx_ % SLOTS]);                      \
-    } while (0)
+    uint32_t nx_ = (r) + LOOKAHEAD;                                                                     \
+    if (nx_ < end) row_ahead(j, nx_, slots[nx_ % SLOTS], &ra);                                          \
+    const uint32_t *ix = ra.ix[(r) % SLOTS];                                                            \
+    const double *w = ra.w[(r) % SLOTS];                                                                \
+    const uint32_t n = ra.n[(r) % SLOTS]
     if (width == 3) { /* positions and normals: the common case, kept in registers */
         for (uint32_t r = begin; r < end; r++) {
             NEXT_ROW(r);
-            const double *w = wt + rw[r];
-            const uint32_t *ix = rows[r % SLOTS];
             double x = 0, y = 0, z = 0;
-            for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
+            for (uint32_t i = 0; i < n; i++) {
                 const double *p = j->src + (size_t)ix[i] * ss;
                 x += w[i] * p[0];
                 y += w[i] * p[1];
@@ -94,21 +122,17 @@ static void apply_rows(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCR
     if (width == 1) { /* blend weights and exponents */
         for (uint32_t r = begin; r < end; r++) {
             NEXT_ROW(r);
-            const double *w = wt + rw[r];
-            const uint32_t *ix = rows[r % SLOTS];
             double x = 0;
-            for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) x += w[i] * j->src[(size_t)ix[i] * ss];
+            for (uint32_t i = 0; i < n; i++) x += w[i] * j->src[(size_t)ix[i] * ss];
             j->dst[(size_t)r * ds] = x;
         }
         return;
     }
     for (uint32_t r = begin; r < end; r++) {
         NEXT_ROW(r);
-        const double *w = wt + rw[r];
-        const uint32_t *ix = rows[r % SLOTS];
         double *d = j->dst + (size_t)r * ds;
         for (size_t c = 0; c < width; c++) d[c] = 0.0;
-        for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
+        for (uint32_t i = 0; i < n; i++) {
             const double *p = j->src + (size_t)ix[i] * ss;
             for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
         }

@@ -46,11 +46,9 @@ static void add_log(const double *q, const double *x, double w, double *acc)
 }
 
 /* The spherical mean of row r's normals (3 doubles every `width`). */
-static void spherical_row(const ss_stencils *s, uint32_t r, const uint32_t *ix, const double *src, size_t width,
+static void spherical_row(uint32_t n, const uint32_t *ix, const double *w, const double *src, size_t width,
                           double *out)
 {
-    uint32_t n = s->row_start[r + 1] - s->row_start[r];
-    const double *w = s->weights + s->row_weights[r];
     double q[3] = { 0, 0, 0 };
     for (uint32_t j = 0; j < n; j++) {
         const double *x = src + width * ix[j];
@@ -120,24 +118,24 @@ static void normalize_rows(double *const *rows, int n)
 static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {
     const ss_stencils *s = c->s;
-    const uint32_t *rs = s->row_start, *rw = s->row_weights;
     double acc[SS_SHADE_MAX_BUNDLE];
     uint32_t scratch[SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
     const int batch = c->dst && c->average == SS_AVERAGE_LINEAR;
     double *held[ROW_BATCH]; /* stored rows whose normal is not normalised yet */
     int nheld = 0;
     for (uint32_t r = begin; r < end; r++) {
-        const double *w = s->weights + rw[r];
-        const uint32_t *ix = ss_stencils_row(s, r, scratch);
-        if (c->psrc) positions_row(c, r, ix, rs[r + 1] - rs[r], w);
+        uint32_t n;
+        const double *w;
+        const uint32_t *ix = ss_stencils_row(s, r, scratch, &n, &w);
+        if (c->psrc) positions_row(c, r, ix, n, w);
         if (c->need && !(c->need[r] & SS_SHADE_NEED_ROW)) continue;
         for (size_t k = 0; k < W; k++) acc[k] = 0.0;
-        for (uint32_t i = 0, n = rs[r + 1] - rs[r]; i < n; i++) {
+        for (uint32_t i = 0; i < n; i++) {
             const double *p = c->src + W * ix[i];
             for (size_t k = 0; k < W; k++) acc[k] += w[i] * p[k];
         }
         if (c->average == SS_AVERAGE_SPHERICAL) {
-            spherical_row(s, r, ix, c->src, W, acc);
+            spherical_row(n, ix, w, c->src, W, acc);
         } else if (!batch) {
             ss_shade_normalize_linear(acc); /* the hot loop of the pipeline */
         }
