@@ -2,6 +2,7 @@
  * (see subshade/mesh.h for the ring order). */
 #include "subshade/mesh.h"
 #include "topology_internal.h"
+#include "core/alloc.h"
 
 #include <stdint.h>
 #include <stdlib.h>
@@ -126,6 +127,11 @@ static ss_result build_edges(ss_topology *t, const corner_faces *cf, half_edge *
     t->face_edges = malloc((size_t)fs[nf] * sizeof(uint32_t) + 1);
     if (!t->edge_verts || !t->edge_faces || !t->edge_corners || !t->face_edges)
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory building edges");
+    /* written in full below (core/alloc.h: cheaper than a fault per page) */
+    ss_alloc_populate(t->edge_verts, (size_t)ne * 2 * sizeof(uint32_t), 1);
+    ss_alloc_populate(t->edge_faces, (size_t)ne * 2 * sizeof(uint32_t), 1);
+    ss_alloc_populate(t->edge_corners, (size_t)ne * 2 * sizeof(uint32_t), 1);
+    ss_alloc_populate(t->face_edges, (size_t)fs[nf] * sizeof(uint32_t), 1);
     uint32_t e = 0, *ec = t->edge_corners;
     start = 0;
     for (uint32_t v = 0; v < nv; v++) {
@@ -178,6 +184,7 @@ static ss_result build_rings(ss_topology *t, const corner_faces *cf, uint32_t *s
     memset(scratch, 0, 2 * ((size_t)nv + 1) * sizeof *scratch);
     t->vert_flags = calloc((size_t)nv + 1, 1);
     t->vert_start = malloc(((size_t)nv + 1) * sizeof(uint32_t));
+    ss_alloc_populate(t->vert_start, ((size_t)nv + 1) * sizeof(uint32_t), 1);
     if (!t->vert_flags || !t->vert_start) return ss_error_set(err, SS_ERR_NOMEM, "out of memory building vertex rings");
     for (uint32_t v = 0; v < nv; v++) first[v] = SS_NONE;
     /* a start corner per vertex: one whose leading edge is on the boundary, if any */
@@ -222,6 +229,9 @@ static ss_result build_rings(ss_topology *t, const corner_faces *cf, uint32_t *s
     t->vert_in_face = malloc((size_t)total * sizeof(uint16_t) + 1);
     if (!t->vert_edges || !t->vert_faces || !t->vert_in_face)
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory building vertex rings");
+    ss_alloc_populate(t->vert_edges, (size_t)total * sizeof(uint32_t), 1);
+    ss_alloc_populate(t->vert_faces, (size_t)total * sizeof(uint32_t), 1);
+    ss_alloc_populate(t->vert_in_face, (size_t)total * sizeof(uint16_t), 1);
     for (uint32_t v = 0; v < nv; v++) {
         if (ncorner[v] == 0) continue;
         uint32_t slot = t->vert_start[v], end = t->vert_start[v + 1];
@@ -303,6 +313,7 @@ ss_result ss_topology_build_arrays(ss_topology *t, uint32_t nv, uint32_t nf, uin
     size_t edges_bytes = (size_t)nc * sizeof(half_edge) + ((size_t)nv + 1) * sizeof(uint32_t);
     size_t rings_bytes = 3 * ((size_t)nv + 1) * sizeof(uint32_t);
     half_edge *scratch = malloc(edges_bytes > rings_bytes ? edges_bytes : rings_bytes);
+    ss_alloc_populate(scratch, edges_bytes, 1);
     ss_result r;
     if (!scratch || (!cf.k && !table)) r = ss_error_set(err, SS_ERR_NOMEM, "out of memory building topology");
     else r = build_edges(t, &cf, scratch, (uint32_t *)(scratch + nc), err);
@@ -326,6 +337,8 @@ ss_result ss_topology_build(ss_topology *t, const ss_mesh *m, ss_error *err)
         free(fv);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory building topology");
     }
+    ss_alloc_populate(fs, ((size_t)nf + 1) * sizeof(uint32_t), 1);
+    ss_alloc_populate(fv, (size_t)nc * sizeof(uint32_t), 1);
     memcpy(fs, m->face_start, ((size_t)nf + 1) * sizeof(uint32_t));
     memcpy(fv, m->face_verts, (size_t)nc * sizeof(uint32_t));
     return ss_topology_build_arrays(t, m->num_vertices, nf, fs, fv, err);

@@ -57,7 +57,7 @@ void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner, int threads)
 }
 
 static ss_result alloc_child(ss_topology *ch, uint64_t nv, uint64_t nf, uint64_t nc, uint64_t ne,
-                             uint64_t nring, ss_error *err)
+                             uint64_t nring, int threads, ss_error *err)
 {
     memset(ch, 0, sizeof *ch);
     if (nv > SS_MAX_INDEX || nf > SS_MAX_INDEX || nc > SS_MAX_INDEX || ne > SS_MAX_INDEX / 2 ||
@@ -82,6 +82,17 @@ static ss_result alloc_child(ss_topology *ch, uint64_t nv, uint64_t nf, uint64_t
         ss_topology_free(ch);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for a refined level of %u faces", (uint32_t)nf);
     }
+    /* every array is written in full by the passes that follow */
+    ss_alloc_populate(ch->face_start, (size_t)(nf + 1) * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->face_verts, (size_t)nc * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->face_edges, (size_t)nc * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->edge_verts, (size_t)ne * 2 * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->edge_faces, (size_t)ne * 2 * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->vert_start, (size_t)(nv + 1) * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->vert_edges, (size_t)nring * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->vert_faces, (size_t)nring * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->vert_in_face, (size_t)nring * sizeof(uint16_t), threads);
+    ss_alloc_populate(ch->vert_flags, (size_t)nv, threads);
     return SS_OK;
 }
 
@@ -212,7 +223,7 @@ ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *ec, ss
     uint64_t nring = (uint64_t)t->vert_start[V] + C, nbe = 0;
     for (uint32_t e = 0; e < E; e++) nbe += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
     nring += 4ull * (E - nbe) + 3ull * nbe;
-    ss_result r = alloc_child(ch, (uint64_t)V + F + E, C, 4ull * C, 2ull * E + C, nring, err);
+    ss_result r = alloc_child(ch, (uint64_t)V + F + E, C, 4ull * C, 2ull * E + C, nring, threads, err);
     if (r != SS_OK) return r;
     child_ctx x = { t, ec, ch, 1, V, V + F, 2 * E };
     ch->all_quads = 1;
@@ -303,7 +314,7 @@ ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *ec, ss_to
     uint64_t nring = (uint64_t)t->vert_start[V], nbe = 0;
     for (uint32_t e = 0; e < E; e++) nbe += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
     nring += 6ull * (E - nbe) + 4ull * nbe;
-    ss_result r = alloc_child(ch, (uint64_t)V + E, 4ull * F, 12ull * F, 2ull * E + 3ull * F, nring, err);
+    ss_result r = alloc_child(ch, (uint64_t)V + E, 4ull * F, 12ull * F, 2ull * E + 3ull * F, nring, threads, err);
     if (r != SS_OK) return r;
     child_ctx x = { t, ec, ch, 0, 0, V, 2 * E };
     ch->all_quads = 0;
@@ -371,6 +382,9 @@ ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_schem
         ss_topology_free(ch);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for a refined level of %u faces", (uint32_t)nf);
     }
+    ss_alloc_populate(ch->face_start, (size_t)(nf + 1) * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->face_verts, (size_t)nc * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->vert_flags, (size_t)nv, threads);
     ch->all_quads = cc;
     ch->all_triangles = !cc;
     ch->face_start[nf] = (uint32_t)nc;

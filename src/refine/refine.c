@@ -763,6 +763,7 @@ ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *sr
             free(cur);
             return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining data to level %d", l + 1);
         }
+        ss_alloc_populate(next, m * sizeof *next, r->opts.threads); /* the apply writes all of it */
         ss_stencils_apply(&r->stencils[l], prev, width, next, width, width, r->opts.threads);
         free(cur);
         prev = cur = next;
