@@ -52,6 +52,10 @@ void ss_limit_evaluate(const ss_limit_stencils *ls, const double *points,
  * tables: for a one-off evaluation of positions this saves the tables'
  * memory and time.  Results are bit-identical to ss_limit_stencils_build +
  * ss_limit_evaluate.  Outputs as for ss_limit_evaluate (each may be NULL).
+ * Outputs of 128 KiB or more whose memory is fresh (not yet resident) are
+ * faulted in at once before the pass (madvise MADV_POPULATE_WRITE, where
+ * the kernel has it: cheaper than a fault per page); their contents are
+ * all overwritten anyway.  The same for ss_limit_evaluate_refined.
  * Errors: SS_ERR_SCHEME when t does not suit the scheme, SS_ERR_NOMEM. */
 ss_result ss_limit_evaluate_direct(const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
                                    const double *points, double *position, double *tangent_u,
