@@ -207,12 +207,8 @@ ss_result ss_limit_direct_data(const ss_topology *t, ss_scheme scheme, ss_bounda
     ss_result r = ss_limit_masks_build(&lm, t, scheme, boundary, err);
     if (r != SS_OK) return r;
     eval_job j = { NULL, t, &lm, points, position, tangent_u, tangent_v, normal, data, width, data_out, 0, 0 };
-    size_t out3 = 3 * (size_t)t->num_vertices * sizeof(double); /* outputs written at every vertex */
-    ss_alloc_populate(position, out3, threads);
-    ss_alloc_populate(tangent_u, out3, threads);
-    ss_alloc_populate(tangent_v, out3, threads);
-    ss_alloc_populate(normal, out3, threads);
-    if (data) ss_alloc_populate(data_out, width * (size_t)t->num_vertices * sizeof(double), threads);
+    ss_limit_populate_outputs(t->num_vertices, position, tangent_u, tangent_v, normal, data ? data_out : NULL, width,
+                              threads);
     ss_parallel_for(t->num_vertices, threads, 4096, eval_direct_range, &j);
     ss_limit_masks_free(&lm);
     if (j.failed) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");

@@ -8,6 +8,22 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "core/alloc.h"
+
+/* Before a pass that writes every vertex's outputs (each may be NULL), and
+ * data_out (width doubles a vertex) when every vertex has data: fault the
+ * fresh ones in at once (core/alloc.h). */
+static inline void ss_limit_populate_outputs(uint32_t nv, double *position, double *tangent_u, double *tangent_v,
+                                             double *normal, double *data_out, size_t width, int threads)
+{
+    size_t out3 = 3 * (size_t)nv * sizeof(double);
+    ss_alloc_populate(position, out3, threads);
+    ss_alloc_populate(tangent_u, out3, threads);
+    ss_alloc_populate(tangent_v, out3, threads);
+    ss_alloc_populate(normal, out3, threads);
+    ss_alloc_populate(data_out, width * (size_t)nv * sizeof(double), threads);
+}
+
 /* Store one vertex's limit position p and tangents u, v at offset o of
  * each output that is not NULL, and the normal normalise(u x v) (0,0,0 when
  * it has no direction: returns 1, else 0). */

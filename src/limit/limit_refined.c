@@ -380,13 +380,9 @@ static ss_result refined_pass(const ss_refiner *r, parent_job *jo, uint32_t *num
     ss_limit_masks lm;
     ss_result res = parent_setup(r, &j, &ec, &lm, err);
     if (res != SS_OK) return res;
-    /* outputs written at every vertex (data_out may be written only where asked) */
-    size_t out3 = 3 * (size_t)last->num_vertices * sizeof(double);
-    ss_alloc_populate(j.position, out3, threads);
-    ss_alloc_populate(j.tangent_u, out3, threads);
-    ss_alloc_populate(j.tangent_v, out3, threads);
-    ss_alloc_populate(j.normal, out3, threads);
-    if (!j.where) ss_alloc_populate(j.data_out, j.width * (size_t)last->num_vertices * sizeof(double), threads);
+    /* data_out is written only where asked when there is a `where` */
+    ss_limit_populate_outputs(last->num_vertices, j.position, j.tangent_u, j.tangent_v, j.normal,
+                              j.where ? NULL : j.data_out, j.width, threads);
     ss_parallel_for(last->num_vertices, threads, 4096, eval_parent_range, &j);
     ss_limit_masks_free(&lm);
     free(ec);

@@ -22,17 +22,22 @@ void ss_stencils_free(ss_stencils *s)
     memset(s, 0, sizeof *s);
 }
 
+/* Row r: its indices, *n entries, weights at s->weights + *off (inlined
+ * into the apply loop below, which calls it for every row). */
+static inline const uint32_t *row_of(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,
+                                     uint32_t *off)
+{
+    if (!s->index) return ss_stencil_gen_row(s->gen, r, scratch, n, off);
+    uint32_t a = s->row_start[r];
+    *n = s->row_start[r + 1] - a, *off = s->row_weights[r];
+    return s->index + a;
+}
+
 const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,
                                 const double **w)
 {
     uint32_t len, off;
-    const uint32_t *ix;
-    if (s->index) {
-        len = s->row_start[r + 1] - s->row_start[r], off = s->row_weights[r];
-        ix = s->index + s->row_start[r];
-    } else {
-        ix = ss_stencil_gen_row(s->gen, r, scratch, &len, &off);
-    }
+    const uint32_t *ix = row_of(s, r, scratch, &len, &off);
     if (n) *n = len;
     if (w) *w = s->weights + off;
     return ix;
@@ -71,17 +76,9 @@ typedef struct rows_ahead {
 
 static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, rows_ahead *ra)
 {
-    const ss_stencils *s = j->s;
     uint32_t n, off;
-    const uint32_t *ix;
-    if (s->index) { /* stored (ss_stencils_row, inlined) */
-        uint32_t a = s->row_start[r];
-        n = s->row_start[r + 1] - a, off = s->row_weights[r];
-        ix = s->index + a;
-    } else {
-        ix = ss_stencil_gen_row(s->gen, r, slot, &n, &off);
-    }
-    const double *w = s->weights + off;
+    const uint32_t *ix = row_of(j->s, r, slot, &n, &off);
+    const double *w = j->s->weights + off;
     for (uint32_t i = 0; i < n; i++) SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
     uint32_t k = r % SLOTS;
     ra->ix[k] = ix;
