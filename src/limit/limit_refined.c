@@ -18,6 +18,7 @@
 #include "core/parallel.h"
 #include "limit/limit_eval.h"
 #include "limit/limit_masks.h"
+#include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
 #include "refine/stencil_gen.h"
 
@@ -148,8 +149,8 @@ static ss_result child_masks(ss_limit_masks *lm, const ss_topology *t, const uin
 {
     int cc = scheme == SS_SCHEME_CATMARK;
     uint32_t V = t->num_vertices, F = t->num_faces, maxk = cc ? 4 : 6;
-    for (uint32_t v = 0; v < V; v++)
-        if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
+    uint32_t kv = ss_topology_max_valence(t, threads);
+    maxk = kv > maxk ? kv : maxk;
     if (cc)
         for (uint32_t f = 0; f < F; f++)
             if (t->face_start[f + 1] - t->face_start[f] > maxk) maxk = t->face_start[f + 1] - t->face_start[f];

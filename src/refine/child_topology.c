@@ -150,13 +150,78 @@ static void half_edges(void *ctx, uint32_t begin, uint32_t end)
 }
 
 /* Ring offsets of the edge points (4 or 3 entries for Catmull-Clark, 6 or
- * 4 for Loop, as the edge is interior or on the boundary): a running sum. */
-static uint32_t edge_point_offsets(const child_ctx *x, uint32_t slot, uint32_t interior, uint32_t boundary)
+ * 4 for Loop, as the edge is interior or on the boundary) are a running
+ * sum over the edges: two parallel passes over EDGE_CHUNKS fixed chunks,
+ * the first counting each chunk's boundary edges (edge_scan_count, before
+ * the child is allocated: the ring size needs the total), the second
+ * writing the offsets from each chunk's start (edge_scan_offsets). */
+#define EDGE_CHUNKS 64
+
+typedef struct edge_scan {
+    const uint32_t *ec;
+    uint32_t num_edges;
+    uint32_t boundary_in[EDGE_CHUNKS]; /* boundary edges per chunk */
+    uint32_t slot0[EDGE_CHUNKS];       /* pass 2: the chunk's first offset */
+    uint32_t *offsets;                 /* pass 2: the edge points' vert_start */
+    uint32_t interior, boundary;       /* ring entries of an interior / boundary edge point */
+} edge_scan;
+
+static uint32_t chunk_begin(uint32_t n, uint32_t k)
 {
-    for (uint32_t e = 0; e < x->t->num_edges; e++) {
-        x->ch->vert_start[x->ev0 + e] = slot;
-        slot += (x->ec[2 * e] == SS_NONE || x->ec[2 * e + 1] == SS_NONE) ? boundary : interior;
+    return (uint32_t)((uint64_t)n * k / EDGE_CHUNKS);
+}
+
+static int threads_for(uint32_t n, int threads)
+{
+    return n >= 32768 ? threads : 1; /* a small level is not worth waking threads for */
+}
+
+static void count_chunks(void *ctx, uint32_t begin, uint32_t end)
+{
+    edge_scan *x = ctx;
+    for (uint32_t k = begin; k < end; k++) {
+        uint32_t n = 0;
+        for (uint32_t e = chunk_begin(x->num_edges, k); e < chunk_begin(x->num_edges, k + 1); e++)
+            n += x->ec[2 * e] == SS_NONE || x->ec[2 * e + 1] == SS_NONE;
+        x->boundary_in[k] = n;
     }
+}
+
+static void offset_chunks(void *ctx, uint32_t begin, uint32_t end)
+{
+    const edge_scan *x = ctx;
+    for (uint32_t k = begin; k < end; k++) {
+        uint32_t slot = x->slot0[k];
+        for (uint32_t e = chunk_begin(x->num_edges, k); e < chunk_begin(x->num_edges, k + 1); e++) {
+            x->offsets[e] = slot;
+            slot += (x->ec[2 * e] == SS_NONE || x->ec[2 * e + 1] == SS_NONE) ? x->boundary : x->interior;
+        }
+    }
+}
+
+/* Pass 1; returns the number of boundary edges. */
+static uint64_t edge_scan_count(edge_scan *x, const ss_topology *t, const uint32_t *ec, int threads)
+{
+    x->ec = ec;
+    x->num_edges = t->num_edges;
+    ss_parallel_for(EDGE_CHUNKS, threads_for(t->num_edges, threads), 1, count_chunks, x);
+    uint64_t n = 0;
+    for (int k = 0; k < EDGE_CHUNKS; k++) n += x->boundary_in[k];
+    return n;
+}
+
+/* Pass 2: offsets[e] for every edge, from slot; returns the end.  The sums
+ * fit: the caller checked the child's ring size. */
+static uint32_t edge_scan_offsets(edge_scan *x, uint32_t *offsets, uint32_t slot, uint32_t interior,
+                                  uint32_t boundary, int threads)
+{
+    x->offsets = offsets, x->interior = interior, x->boundary = boundary;
+    for (uint32_t k = 0; k < EDGE_CHUNKS; k++) {
+        uint32_t nb = x->boundary_in[k], n = chunk_begin(x->num_edges, k + 1) - chunk_begin(x->num_edges, k);
+        x->slot0[k] = slot;
+        slot += (n - nb) * interior + nb * boundary;
+    }
+    ss_parallel_for(EDGE_CHUNKS, threads_for(x->num_edges, threads), 1, offset_chunks, x);
     return slot;
 }
 
@@ -167,7 +232,10 @@ static void cc_faces(void *ctx, uint32_t begin, uint32_t end)
     const child_ctx *x = ctx;
     const ss_topology *t = x->t;
     ss_topology *ch = x->ch;
-    for (uint32_t f = begin; f < end; f++)
+    for (uint32_t f = begin; f < end; f++) {
+        /* the face point: interior, one ring entry per corner */
+        ch->vert_start[x->fv0 + f] = t->vert_start[t->num_vertices] + t->face_start[f];
+        ch->vert_flags[x->fv0 + f] = 0;
         for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
             uint32_t v = t->face_verts[c], p = ss_corner_prev(t, f, c);
             uint32_t e = t->face_edges[c], ep = t->face_edges[p];
@@ -187,6 +255,7 @@ static void cc_faces(void *ctx, uint32_t begin, uint32_t end)
             ch->vert_faces[slot] = c;
             ch->vert_in_face[slot] = 2;
         }
+    }
 }
 
 static void cc_edge_point_rings(void *ctx, uint32_t begin, uint32_t end)
@@ -220,20 +289,16 @@ ss_result ss_child_topology_catmark(const ss_topology *t, const uint32_t *ec, ss
                                     ss_error *err)
 {
     uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges, C = t->face_start[F];
-    uint64_t nring = (uint64_t)t->vert_start[V] + C, nbe = 0;
-    for (uint32_t e = 0; e < E; e++) nbe += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
-    nring += 4ull * (E - nbe) + 3ull * nbe;
+    edge_scan scan;
+    uint64_t nbe = edge_scan_count(&scan, t, ec, threads);
+    uint64_t nring = (uint64_t)t->vert_start[V] + C + 4ull * (E - nbe) + 3ull * nbe;
     ss_result r = alloc_child(ch, (uint64_t)V + F + E, C, 4ull * C, 2ull * E + C, nring, threads, err);
     if (r != SS_OK) return r;
     child_ctx x = { t, ec, ch, 1, V, V + F, 2 * E };
     ch->all_quads = 1;
     ch->all_triangles = 0;
     ch->face_start[C] = 4 * C;
-    for (uint32_t f = 0; f < F; f++) { /* face points: interior, one ring entry per corner */
-        ch->vert_start[V + f] = t->vert_start[V] + t->face_start[f];
-        ch->vert_flags[V + f] = 0;
-    }
-    ch->vert_start[V + F + E] = edge_point_offsets(&x, t->vert_start[V] + C, 4, 3);
+    ch->vert_start[V + F + E] = edge_scan_offsets(&scan, ch->vert_start + V + F, t->vert_start[V] + C, 4, 3, threads);
     ss_parallel_for(F, threads, 4096, cc_faces, &x);
     ss_parallel_for(E, threads, 4096, half_edges, &x);
     ss_parallel_for(V, threads, 4096, vertex_point_rings, &x);
@@ -311,16 +376,16 @@ ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *ec, ss_to
                                  ss_error *err)
 {
     uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges;
-    uint64_t nring = (uint64_t)t->vert_start[V], nbe = 0;
-    for (uint32_t e = 0; e < E; e++) nbe += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
-    nring += 6ull * (E - nbe) + 4ull * nbe;
+    edge_scan scan;
+    uint64_t nbe = edge_scan_count(&scan, t, ec, threads);
+    uint64_t nring = (uint64_t)t->vert_start[V] + 6ull * (E - nbe) + 4ull * nbe;
     ss_result r = alloc_child(ch, (uint64_t)V + E, 4ull * F, 12ull * F, 2ull * E + 3ull * F, nring, threads, err);
     if (r != SS_OK) return r;
     child_ctx x = { t, ec, ch, 0, 0, V, 2 * E };
     ch->all_quads = 0;
     ch->all_triangles = 1;
     ch->face_start[4 * F] = 12 * F;
-    ch->vert_start[V + E] = edge_point_offsets(&x, t->vert_start[V], 6, 4);
+    ch->vert_start[V + E] = edge_scan_offsets(&scan, ch->vert_start + V, t->vert_start[V], 6, 4, threads);
     ss_parallel_for(F, threads, 4096, loop_faces, &x);
     ss_parallel_for(E, threads, 4096, half_edges, &x);
     ss_parallel_for(V, threads, 4096, vertex_point_rings, &x);
@@ -363,6 +428,34 @@ static void faces_only_faces(void *ctx, uint32_t begin, uint32_t end)
     }
 }
 
+/* The flags as the full child level and ss_topology_mark_extraordinary give
+ * them: vertex points keep the parent's (same valence and boundary), face
+ * points are extraordinary when the face is not a quad, edge points are
+ * regular (valence 4 / 3, Loop 6 / 4) and on the boundary when their edge
+ * is. */
+static void vertex_point_flags(void *ctx, uint32_t begin, uint32_t end)
+{
+    const faces_ctx *x = ctx;
+    memcpy(x->ch->vert_flags + begin, x->t->vert_flags + begin, end - begin);
+}
+
+static void face_point_flags(void *ctx, uint32_t begin, uint32_t end)
+{
+    const faces_ctx *x = ctx;
+    const uint32_t *fs = x->t->face_start;
+    uint8_t *fl = x->ch->vert_flags + x->t->num_vertices;
+    for (uint32_t f = begin; f < end; f++) fl[f] = fs[f + 1] - fs[f] != 4 ? SS_VFLAG_EXTRAORDINARY : 0;
+}
+
+static void edge_point_flags(void *ctx, uint32_t begin, uint32_t end)
+{
+    const faces_ctx *x = ctx;
+    const uint32_t *ec = x->ec;
+    uint8_t *fl = x->ch->vert_flags + x->t->num_vertices + (x->scheme == SS_SCHEME_CATMARK ? x->t->num_faces : 0);
+    for (uint32_t e = begin; e < end; e++)
+        fl[e] = (ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE) ? SS_VFLAG_BOUNDARY : 0;
+}
+
 ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,
                               int threads, ss_error *err)
 {
@@ -390,17 +483,8 @@ ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_schem
     ch->face_start[nf] = (uint32_t)nc;
     faces_ctx x = { t, ec, ch, scheme };
     ss_parallel_for(F, threads, 4096, faces_only_faces, &x);
-    /* flags as the full child level and ss_topology_mark_extraordinary give
-     * them: vertex points keep the parent's (same valence and boundary),
-     * face points are extraordinary when the face is not a quad, edge points
-     * are regular (valence 4 / 3, Loop 6 / 4) and on the boundary when their
-     * edge is */
-    memcpy(ch->vert_flags, t->vert_flags, V);
-    if (cc)
-        for (uint32_t f = 0; f < F; f++)
-            ch->vert_flags[V + f] = t->face_start[f + 1] - t->face_start[f] != 4 ? SS_VFLAG_EXTRAORDINARY : 0;
-    uint32_t ev0 = V + (cc ? F : 0);
-    for (uint32_t e = 0; e < E; e++)
-        ch->vert_flags[ev0 + e] = (ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE) ? SS_VFLAG_BOUNDARY : 0;
+    ss_parallel_for(V, threads, 65536, vertex_point_flags, &x);
+    if (cc) ss_parallel_for(F, threads, 65536, face_point_flags, &x);
+    ss_parallel_for(E, threads, 65536, edge_point_flags, &x);
     return SS_OK;
 }

@@ -2,6 +2,7 @@
  * a level's vertices to its children, from the rules in src/rules/.
  * Child vertex and face order are documented in subshade/refine.h. */
 #include "subshade/refine.h"
+#include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
 #include "refine/stencil_builder.h"
 #include "refine/stencil_gen.h"
@@ -570,9 +571,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
     if (cnv > SS_MAX_INDEX || (cc ? 4ull * nc : 12ull * nf) > SS_MAX_INDEX)
         return ss_error_set(err, SS_ERR_LIMIT,
                             "refining %u faces would exceed %u vertices, faces or corners", nf, SS_MAX_INDEX);
-    uint32_t maxk = 0;
-    for (uint32_t v = 0; v < nv; v++)
-        if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
+    uint32_t maxk = ss_topology_max_valence(t, o->threads);
     /* Edge corners: the level's own when it has them (level 0), else derived. */
     uint32_t *ec_made = NULL;
     const uint32_t *ec = t->edge_corners;
@@ -714,12 +713,12 @@ ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
         ss_refiner_free(r);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
     }
-    ss_result res = ss_topology_build(&r->level[0], m, err);
+    ss_result res = ss_topology_build_mt(&r->level[0], m, o.threads, err);
     if (res != SS_OK) {
         ss_refiner_free(r);
         return res;
     }
-    ss_topology_mark_extraordinary(&r->level[0], o.scheme);
+    ss_topology_mark_extraordinary_mt(&r->level[0], o.scheme, o.threads);
     for (int l = 0; l < o.levels; l++) {
         int faces_only = o.faces_only_last_level && l + 1 == o.levels;
         res = refine_level(&r->level[l], &o, faces_only, &r->level[l + 1], &r->stencils[l], err);
@@ -728,7 +727,7 @@ ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
             return res;
         }
         r->levels = l + 1;
-        if (!faces_only) ss_topology_mark_extraordinary(&r->level[l + 1], o.scheme); /* else set already */
+        if (!faces_only) ss_topology_mark_extraordinary_mt(&r->level[l + 1], o.scheme, o.threads); /* else set already */
     }
     return SS_OK;
 }
