@@ -8,6 +8,11 @@
         # paired processes (pair_refine): per row and process, each peer's total
         split(f["tag"], tp, ":")
         pt[tp[1], f["proc"], tp[2]] = f["min_total_ms"] + 0
+        if (tp[2] ~ /^pours1cpu/) { # one thread pinned to a processor: the fastest and slowest per process
+            k = tp[1] SUBSEP f["proc"]
+            if (!(k in pfast) || f["min_total_ms"] + 0 < pfast[k]) pfast[k] = f["min_total_ms"] + 0
+            if (!(k in pslow) || f["min_total_ms"] + 0 > pslow[k]) pslow[k] = f["min_total_ms"] + 0
+        }
         if (!((tp[1], f["proc"]) in pseen)) { pseen[tp[1], f["proc"]] = 1; pn[tp[1]]++; pproc[tp[1], pn[tp[1]]] = f["proc"] }
         npair++
         if (f["warm_faults"] + 0 > 0) { npfaulty++; if (f["warm_faults"] + 0 > pmaxf) pmaxf = f["warm_faults"] + 0 }
@@ -31,24 +36,30 @@ function median(x, n,   i, j, t) {
     for (i = 2; i <= n; i++) for (j = i; j > 1 && x[j - 1] > x[j]; j--) { t = x[j]; x[j] = x[j - 1]; x[j - 1] = t }
     return n % 2 ? x[(n + 1) / 2] : (x[n / 2] + x[n / 2 + 1]) / 2
 }
-function pairtable(   r, row, n, k, p, rs, ss, bt, list, o, s1, s2, bo) {
+function pairtable(   r, row, n, k, p, rs, ss, sf, cap, bt, list, o, s1, s2, bo, pinned) {
     printf "\n#### Warm, paired: both peers in turn in one process (ratios within each process, median of the processes)\n\n"
-    printf "| row | processes | OSD total | ours total | ours 2 threads | **ours/OSD** (median) | ours/OSD per process | **2-thread speed-up** (median) |\n"
-    printf "|---|---:|---:|---:|---:|---:|---|---:|\n"
+    printf "| row | processes | OSD total | ours total | ours 2 threads | **ours/OSD** (median) | ours/OSD per process | 2-thread speed-up over the unpinned run (median) | ours 1 thread pinned: fastest / slowest processor | **2-thread speed-up over the fastest processor** (median) | two-processor bound 1 + fastest/slowest (median) |\n"
+    printf "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
         n = pn[row] + 0
         if (!n) continue
-        list = ""; bo = 1e300
+        list = ""; bo = 1e300; pinned = 1
         for (k = 1; k <= n; k++) {
             p = pproc[row, k]
             o = pt[row, p, "posd"]; s1 = pt[row, p, "pours1"]; s2 = pt[row, p, "pours2"]
             rs[k] = div(s1, o); ss[k] = div(s1, s2)
+            if ((row, p) in pfast) { sf[k] = div(pfast[row, p], s2); cap[k] = 1 + div(pfast[row, p], pslow[row, p]) }
+            else pinned = 0
             list = list (k > 1 ? ", " : "") sprintf("%.2f", rs[k])
-            if (o < bo) { bo = o; bt[1] = o; bt[2] = s1; bt[3] = s2 }
+            if (o < bo) { bo = o; bt[1] = o; bt[2] = s1; bt[3] = s2; bt[4] = pfast[row, p]; bt[5] = pslow[row, p] }
         }
-        printf "| %s | %d | %.1f | %.1f | %.1f | **%.2f** | %s | **%.2f** |\n", row, n, bt[1], bt[2], bt[3],
-            median(rs, n), list, median(ss, n)
+        if (pinned)
+            printf "| %s | %d | %.1f | %.1f | %.1f | **%.2f** | %s | %.2f | %.1f / %.1f | **%.2f** | %.2f |\n", row, n, bt[1], bt[2],
+                bt[3], median(rs, n), list, median(ss, n), bt[4], bt[5], median(sf, n), median(cap, n)
+        else
+            printf "| %s | %d | %.1f | %.1f | %.1f | **%.2f** | %s | %.2f | - | - | - |\n", row, n, bt[1], bt[2], bt[3],
+                median(rs, n), list, median(ss, n)
     }
     printf "\n(times: the process with the fastest OpenSubdiv run; page faults after the first round: %d of %d paired lines had any, at most %d)\n", npfaulty, npair, pmaxf
 }

@@ -121,8 +121,9 @@ run_alternate() {
 }
 
 # run_pair ROW N CMD...: a warm `pair_refine` process (both peers in turn in
-# one process); appends its lines as ROW:posd, ROW:pours1, ROW:pours2 with
-# mode=pair and proc=N.
+# one process); appends its lines as ROW:posd, ROW:pours1, ROW:pours2 and
+# ROW:pours1cpuC (one thread pinned to processor C) with mode=pair and
+# proc=N.
 run_pair() {
     row=$1 n=$2
     shift 2
@@ -130,8 +131,9 @@ run_pair() {
         while read -r line; do
             peer=$(echo "$line" | sed 's/.* peer=\([^ ]*\) .*/\1/')
             t=$(echo "$line" | sed 's/.* threads=\([0-9]*\) .*/\1/')
+            c=$(echo "$line" | sed -n 's/.* cpu=\([0-9]*\) .*/cpu\1/p')
             [ "$peer" = osd ] && t=
-            echo "tag=$row:p$peer$t mode=pair proc=$n ${line#RESULT }" >>"$RAW"
+            echo "tag=$row:p$peer$t$c mode=pair proc=$n ${line#RESULT }" >>"$RAW"
         done
 }
 
