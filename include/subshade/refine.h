@@ -78,7 +78,9 @@ typedef struct ss_refine_options {
     ss_scheme   scheme;    /* default SS_SCHEME_CATMARK */
     ss_boundary boundary;  /* default SS_BOUNDARY_CORNER */
     int         levels;    /* default 0; 0..SS_MAX_LEVEL */
-    int         threads;   /* default 0 (one thread) */
+    int         threads;   /* default 0 (one thread); every level's topology (level 0 from
+                              65,536 corners) and stencils are built on up to this many
+                              threads, bit-identical for any count */
     int         faces_only_last_level; /* default 0: full topology at every level.  1: the last
                                           level (levels >= 1) keeps only its counts, faces
                                           (face_start, face_verts) and vertex flags, about a

@@ -179,10 +179,11 @@ static int threads_for(uint32_t n, int threads)
 static void count_chunks(void *ctx, uint32_t begin, uint32_t end)
 {
     edge_scan *x = ctx;
+    const uint32_t *ec = x->ec;
     for (uint32_t k = begin; k < end; k++) {
         uint32_t n = 0;
-        for (uint32_t e = chunk_begin(x->num_edges, k); e < chunk_begin(x->num_edges, k + 1); e++)
-            n += x->ec[2 * e] == SS_NONE || x->ec[2 * e + 1] == SS_NONE;
+        for (uint32_t e = chunk_begin(x->num_edges, k), e1 = chunk_begin(x->num_edges, k + 1); e < e1; e++)
+            n += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
         x->boundary_in[k] = n;
     }
 }
@@ -190,11 +191,14 @@ static void count_chunks(void *ctx, uint32_t begin, uint32_t end)
 static void offset_chunks(void *ctx, uint32_t begin, uint32_t end)
 {
     const edge_scan *x = ctx;
+    /* in locals: the stores below could alias x's fields */
+    const uint32_t *ec = x->ec, interior = x->interior, boundary = x->boundary;
+    uint32_t *offsets = x->offsets;
     for (uint32_t k = begin; k < end; k++) {
         uint32_t slot = x->slot0[k];
-        for (uint32_t e = chunk_begin(x->num_edges, k); e < chunk_begin(x->num_edges, k + 1); e++) {
-            x->offsets[e] = slot;
-            slot += (x->ec[2 * e] == SS_NONE || x->ec[2 * e + 1] == SS_NONE) ? x->boundary : x->interior;
+        for (uint32_t e = chunk_begin(x->num_edges, k), e1 = chunk_begin(x->num_edges, k + 1); e < e1; e++) {
+            offsets[e] = slot;
+            slot += (ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE) ? boundary : interior;
         }
     }
 }
