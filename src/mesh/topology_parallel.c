@@ -2,12 +2,13 @@
  * (topology_build.h) split so that every array comes out bit for bit as
  * the serial build makes it.
  *
- * Corners are cut into fixed blocks of faces, one per thread, each with
- * counters of its own (no atomics: a locked add per corner would cost as
- * much as the serial build).  Edges: each block counts its keys per bucket, the
- * buckets are laid out block after block, each block writes its keys, and
- * every bucket is sorted on its own (keys are unique, so the order of
- * writing does not matter), counted and filled from its first edge.
+ * Corners are cut into fixed blocks of faces, one per thread (at most 4),
+ * each with counters of its own (no atomics: a locked add per corner would
+ * cost as much as the serial build).  Edges: each block counts its keys per
+ * bucket, the buckets are laid out block after block, each block writes
+ * its keys, and every bucket is sorted on its own (keys are unique, so the
+ * order of writing does not matter), counted and filled from its first
+ * edge.
  * Rings: each block counts its corners and boundary edges per vertex and
  * notes its last boundary corner and its first corner there; merged in
  * block order these are the serial start corners.  On any fault the
@@ -19,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_BLOCKS 8
+#define MAX_BLOCKS 4 /* more would cost 16 bytes a vertex each for little: the passes they split are short */
 
 typedef struct par_job {
     ss_topology *t;
