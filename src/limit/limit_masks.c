@@ -1,6 +1,7 @@
 /* The limit masks of a level's vertex kinds, from src/rules/ (see
  * limit_masks.h). */
 #include "limit_masks.h"
+#include "mesh/topology_internal.h"
 #include "rules/rules.h"
 
 #include <stdlib.h>
@@ -114,9 +115,8 @@ ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_sche
                             "Catmull-Clark limit masks need an all-quad level: refine at least once");
     if (!cc && !t->all_triangles)
         return ss_error_set(err, SS_ERR_SCHEME, "Loop limit masks need an all-triangle level");
-    uint32_t maxk = 1;
-    for (uint32_t v = 0; v < t->num_vertices; v++)
-        if (ss_valence(t, v) > maxk) maxk = ss_valence(t, v);
+    uint32_t maxk = ss_topology_max_valence(t, 1);
+    if (maxk < 1) maxk = 1;
     ss_result r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
     for (uint32_t v = 0; v < t->num_vertices && r == SS_OK; v++)
         r = ss_limit_masks_add(lm, ss_valence(t, v), t->vert_flags[v], err);

@@ -183,7 +183,7 @@ static void count_chunks(void *ctx, uint32_t begin, uint32_t end)
     for (uint32_t k = begin; k < end; k++) {
         uint32_t n = 0;
         for (uint32_t e = chunk_begin(x->num_edges, k), e1 = chunk_begin(x->num_edges, k + 1); e < e1; e++)
-            n += ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
+            n += ss_edge_is_boundary(ec, e);
         x->boundary_in[k] = n;
     }
 }
@@ -198,7 +198,7 @@ static void offset_chunks(void *ctx, uint32_t begin, uint32_t end)
         uint32_t slot = x->slot0[k];
         for (uint32_t e = chunk_begin(x->num_edges, k), e1 = chunk_begin(x->num_edges, k + 1); e < e1; e++) {
             offsets[e] = slot;
-            slot += (ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE) ? boundary : interior;
+            slot += ss_edge_is_boundary(ec, e) ? boundary : interior;
         }
     }
 }
@@ -457,7 +457,7 @@ static void edge_point_flags(void *ctx, uint32_t begin, uint32_t end)
     const uint32_t *ec = x->ec;
     uint8_t *fl = x->ch->vert_flags + x->t->num_vertices + (x->scheme == SS_SCHEME_CATMARK ? x->t->num_faces : 0);
     for (uint32_t e = begin; e < end; e++)
-        fl[e] = (ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE) ? SS_VFLAG_BOUNDARY : 0;
+        fl[e] = ss_edge_is_boundary(ec, e) ? SS_VFLAG_BOUNDARY : 0;
 }
 
 ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,

@@ -49,6 +49,12 @@ static inline uint32_t ss_edge_side_face(const ss_topology *t, uint32_t e, uint3
  * to `threads` threads (the same result for any count). */
 void ss_edge_corners(const ss_topology *t, uint32_t *edge_corner, int threads);
 
+/* Edge e lies on the boundary: a side without a face in edge_corner. */
+static inline int ss_edge_is_boundary(const uint32_t *edge_corner, uint32_t e)
+{
+    return edge_corner[2 * e] == SS_NONE || edge_corner[2 * e + 1] == SS_NONE;
+}
+
 /* Build the child level of t, using up to `threads` threads (any polygons -> quads; triangles -> triangles)
  * into ch (overwritten).  edge_corner from ss_edge_corners.  Extraordinary
  * flags are left clear (call ss_topology_mark_extraordinary). */

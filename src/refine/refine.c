@@ -109,13 +109,6 @@ static void cache_free(row_cache *c)
     free(c->rows);
 }
 
-/* Edge e lies on the boundary: a side without a face (edge corners, see
- * ss_edge_corners). */
-static int edge_is_boundary(const uint32_t *ec, uint32_t e)
-{
-    return ec[2 * e] == SS_NONE || ec[2 * e + 1] == SS_NONE;
-}
-
 /* i mod k for i < 2 k: a division in these loops sat between two
  * dependent loads of every generated row (rows are rebuilt on each apply). */
 static inline uint32_t wrap(uint32_t i, uint32_t k)
@@ -212,7 +205,7 @@ static uint32_t edge_row_index(const ss_topology *t, const uint32_t *ec, uint32_
  * on side 0 and on side 1 (Loop: the single opposite corner). */
 static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc, row_buf *b, uint32_t *n_out)
 {
-    int bnd = edge_is_boundary(ec, e);
+    int bnd = ss_edge_is_boundary(ec, e);
     size_t need = 2;
     if (!bnd)
         for (uint32_t s = 0; s < 2; s++) {
@@ -301,7 +294,7 @@ static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, u
         return t->face_verts + t->face_start[r - nv];
     } else {
         uint32_t e = r - g->edge_row0;
-        cr = &g->ecache.rows[edge_is_boundary(g->ec, e)];
+        cr = &g->ecache.rows[ss_edge_is_boundary(g->ec, e)];
         edge_row_index(t, g->ec, e, cr->full ? out : lay);
     }
     *n = cr->n, *woff = cr->offset;
@@ -398,7 +391,7 @@ static void edge_kinds(void *ctx, uint32_t begin, uint32_t end)
     kinds_job *j = ctx;
     uint32_t first[2] = { SS_NONE, SS_NONE };
     for (uint32_t e = begin; e < end; e++) {
-        int bnd = edge_is_boundary(j->ec, e);
+        int bnd = ss_edge_is_boundary(j->ec, e);
         if (first[bnd] == SS_NONE) first[bnd] = e;
     }
     pthread_mutex_lock(&j->lock);
@@ -426,7 +419,7 @@ static void edge_rows(void *ctx, uint32_t begin, uint32_t end)
 {
     kinds_job *j = ctx;
     for (uint32_t e = begin; e < end; e++) {
-        const cached_row *cr = &j->ecache->rows[edge_is_boundary(j->ec, e)];
+        const cached_row *cr = &j->ecache->rows[ss_edge_is_boundary(j->ec, e)];
         ss_sb_set_row(j->sb, j->edge_row0 + e, cr->n, cr->offset);
     }
 }
