@@ -149,7 +149,8 @@ SS_TEST(threaded_build_names_faults_as_the_serial_one)
             uint32_t far = fv[m.face_start[f + 4000]];
             q[0] = far;
             what = "non-manifold";
-        } else { /* a vertex index out of range */
+        } else { /* a vertex index out of range: caught before either build, by the shared check
+                  * (this case found that its message read a freed array) */
             q[2] = m.num_vertices;
             what = "refers to vertex";
         }
