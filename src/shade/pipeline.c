@@ -16,7 +16,9 @@
 #include "shade_internal.h"
 #include "core/alloc.h"
 #include "limit/limit_masks.h"
+#include "refine/refiner_steps.h"
 
+#include <assert.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -185,6 +187,12 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                     res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the weights' support");
                     goto done;
                 }
+                /* level L, deferred (run_pipeline): stored rows where the
+                 * bundle goes through all of them */
+                if (run->r.levels < L) {
+                    if ((res = ss_refiner_next_level(&run->r, need == NULL, err)) != SS_OK) goto done;
+                    assert(run->r.level[L].num_vertices == run->nv);
+                }
                 /* a small support writes level L's bundle (and its limit)
                  * in scattered places: do not fault in the rest */
                 if (rows < run->nv / SPARSE_PAGES) ss_alloc_prefer_small_pages(nnext, W * run->nv * sizeof *nnext);
@@ -345,23 +353,49 @@ static ss_result blends(ss_shade_run *run, ss_shade_result *out, unsigned mask, 
 static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *bd, ss_error *err)
 {
     const ss_shade_options *o = &run->o;
-    /* Level L needs its rings only for area normals taken there (K_n = L);
-     * weights read faces and flags, and the limit tables come off level
-     * L - 1 (ss_limit_stencils_build_refined): so keep only L's faces. */
-    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, o->normals_level < run->L, 1 };
-    ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
-    if (res != SS_OK) return res;
-    const ss_topology *top = &run->r.level[run->L];
-    /* A level L that cannot carry limit masks fails here, before any work */
-    if (o->scheme == SS_SCHEME_CATMARK ? !top->all_quads : !top->all_triangles)
-        return ss_error_set(err, SS_ERR_SCHEME,
-                            o->scheme == SS_SCHEME_CATMARK
-                                ? "shade: Catmull-Clark limit masks need an all-quad level: use 1 or more levels"
-                                : "shade: Loop limit masks need an all-triangle level");
-    run->nv = out->num_vertices = top->num_vertices;
-
     unsigned mask = (o->fields >> 2) & 0xfu;
     int need_nl = (o->fields & SS_FIELD_NL) || mask, need_ns = (o->fields & SS_FIELD_NS) || mask;
+    const int K = o->normals_level;
+    /* Level L needs its rings only for area normals taken there (K_n = L);
+     * weights read faces and flags, and the limit tables come off level
+     * L - 1 (ss_limit_stencils_build_refined): so keep only L's faces.
+     * The step into L stores its rows where the bundle goes through all of
+     * them (positions and bundle read each row: generating it twice costs
+     * more, BENCHMARKS.md), else generates them (refine.h) as positions
+     * alone do.  Where the bundle goes through few rows (the support at
+     * L - 1, bd->sparse below) generated rows save the refiner 40 bytes a
+     * vertex (catmark_100k/3: peak 1320 -> 1115 MB) for the same time; but
+     * the support is known only once the bundle has reached L - 1, so level
+     * L is built then (geometry_and_normals).  Sparse is decided here,
+     * before level L exists, where that can be done: no A1 or A3 (A3's
+     * weights level may look at level L), every weight starting at K_n. */
+    const int kw = o->weights_level == SS_SHADE_LEVEL_AUTO ? 0 : o->weights_level;
+    const int defer = mask && !(mask & (1u << SS_APPROACH_A1 | 1u << SS_APPROACH_A3)) && kw == K &&
+                      !(o->fields & SS_FIELD_NS) && o->average == SS_AVERAGE_LINEAR && K < run->L;
+    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, K < run->L, need_ns };
+    ss_result res = SS_OK;
+    if (defer) {
+        res = ss_refiner_begin(&run->r, run->mesh, &ro, err);
+        while (res == SS_OK && run->r.levels < run->L - 1) res = ss_refiner_next_level(&run->r, 1, err);
+        if (res != SS_OK) return res;
+        /* level L's vertex count from L - 1's (refine.h's child order); it
+         * is all quads (all triangles) as L >= 1 */
+        const ss_topology *t = &run->r.level[run->L - 1];
+        run->nv = t->num_vertices + t->num_edges + (o->scheme == SS_SCHEME_CATMARK ? t->num_faces : 0);
+    } else {
+        res = ss_refiner_build(&run->r, run->mesh, &ro, err);
+        if (res != SS_OK) return res;
+        const ss_topology *top = &run->r.level[run->L];
+        /* A level L that cannot carry limit masks fails here, before any work */
+        if (o->scheme == SS_SCHEME_CATMARK ? !top->all_quads : !top->all_triangles)
+            return ss_error_set(err, SS_ERR_SCHEME,
+                                o->scheme == SS_SCHEME_CATMARK
+                                    ? "shade: Catmull-Clark limit masks need an all-quad level: use 1 or more levels"
+                                    : "shade: Loop limit masks need an all-triangle level");
+        run->nv = top->num_vertices;
+    }
+    out->num_vertices = run->nv;
+
     int nblend = 0;
     for (int a = 0; a < SS_NUM_APPROACHES; a++) {
         if (!((mask >> a) & 1)) continue;
@@ -371,7 +405,6 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     }
     /* Bundle what starts at K_n: the EV indicator (A2, and A3's w_n), A4's
      * weights, and p when K_n = 0. */
-    const int K = o->normals_level;
     bd->on[CH_INDICATOR] = (((mask >> SS_APPROACH_A2) & 1) && out->weights_level[SS_APPROACH_A2] == K) ||
                            (((mask >> SS_APPROACH_A3) & 1) && out->weights_level[SS_APPROACH_A3] == K);
     bd->on[CH_A4] = ((mask >> SS_APPROACH_A4) & 1) && out->weights_level[SS_APPROACH_A4] == K;
@@ -382,8 +415,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     /* n_S only where b can be non-zero: when n_S is not asked for, every
      * approach asked for has its weights in the bundle (A1 never does:
      * linear refinement), the averaging is linear and level L is refined. */
-    bd->sparse = mask && !(o->fields & SS_FIELD_NS) && o->average == SS_AVERAGE_LINEAR && K < run->L &&
-                 !top->vert_start;
+    bd->sparse = mask && !(o->fields & SS_FIELD_NS) && o->average == SS_AVERAGE_LINEAR && K < run->L;
     for (int a = 0; a < SS_NUM_APPROACHES && bd->sparse; a++) {
         if (!((mask >> a) & 1)) continue;
         if (a == SS_APPROACH_A1 || (a == SS_APPROACH_A4 ? !bd->on[CH_A4] : out->weights_level[a] != K))
@@ -395,6 +427,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     if (bd->sparse && !(o->fields & SS_FIELD_NL) && (!o->p_vertex || bd->on[CH_P]) &&
         (mask == 1u << SS_APPROACH_A2 || mask == 1u << SS_APPROACH_A4))
         bd->direct = mask == 1u << SS_APPROACH_A2 ? SS_APPROACH_A2 : SS_APPROACH_A4;
+    assert(!defer || bd->sparse);
 
     int step = 0, steps = run->L + 1 + nblend;
     res = geometry_and_normals(run, out, need_nl, need_ns, bd, &step, steps, err);
