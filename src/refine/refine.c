@@ -556,16 +556,27 @@ nomem:
     return ss_error_set(err, SS_ERR_NOMEM, "out of memory refining %u faces", nf);
 }
 
+ss_result ss_refine_child_vertices(const ss_topology *t, ss_scheme scheme, uint32_t *num_vertices, ss_error *err)
+{
+    uint32_t nf = t->num_faces, nc = t->face_start[nf];
+    int cc = scheme == SS_SCHEME_CATMARK;
+    uint64_t cnv = (uint64_t)t->num_vertices + (cc ? nf : 0) + t->num_edges;
+    if (cnv > SS_MAX_INDEX || (cc ? 4ull * nc : 12ull * nf) > SS_MAX_INDEX)
+        return ss_error_set(err, SS_ERR_LIMIT,
+                            "refining %u faces would exceed %u vertices, faces or corners", nf, SS_MAX_INDEX);
+    *num_vertices = (uint32_t)cnv;
+    return SS_OK;
+}
+
 static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, int faces_only, ss_topology *child,
                               ss_stencils *st, ss_error *err)
 {
     uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
     uint32_t nc = t->face_start[nf];
     int cc = o->scheme == SS_SCHEME_CATMARK;
-    uint64_t cnv = (uint64_t)nv + (cc ? nf : 0) + ne;
-    if (cnv > SS_MAX_INDEX || (cc ? 4ull * nc : 12ull * nf) > SS_MAX_INDEX)
-        return ss_error_set(err, SS_ERR_LIMIT,
-                            "refining %u faces would exceed %u vertices, faces or corners", nf, SS_MAX_INDEX);
+    uint32_t cnv;
+    ss_result lim = ss_refine_child_vertices(t, o->scheme, &cnv, err);
+    if (lim != SS_OK) return lim;
     uint32_t maxk = ss_topology_max_valence(t, o->threads);
     /* Edge corners: the level's own when it has them (level 0), else derived. */
     uint32_t *ec_made = NULL;

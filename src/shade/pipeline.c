@@ -377,11 +377,10 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     if (defer) {
         res = ss_refiner_begin(&run->r, run->mesh, &ro, err);
         while (res == SS_OK && run->r.levels < run->L - 1) res = ss_refiner_next_level(&run->r, 1, err);
+        /* level L's vertex count (and its limits) from L - 1's: it sizes
+         * the arrays; level L is all quads (all triangles) as L >= 1 */
+        if (res == SS_OK) res = ss_refine_child_vertices(&run->r.level[run->L - 1], o->scheme, &run->nv, err);
         if (res != SS_OK) return res;
-        /* level L's vertex count from L - 1's (refine.h's child order); it
-         * is all quads (all triangles) as L >= 1 */
-        const ss_topology *t = &run->r.level[run->L - 1];
-        run->nv = t->num_vertices + t->num_edges + (o->scheme == SS_SCHEME_CATMARK ? t->num_faces : 0);
     } else {
         res = ss_refiner_build(&run->r, run->mesh, &ro, err);
         if (res != SS_OK) return res;
