@@ -16,6 +16,7 @@ ss_result ss_refiner_begin(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
  * r->opts.keep_last_stencils.  On failure r keeps its levels so far (the
  * caller frees it). */
 ss_result ss_refiner_next_level(ss_refiner *r, int keep_stencils, ss_error *err);
+
 /* The number of vertices one refinement of t gives (refine.h's child
  * order), or SS_ERR_LIMIT, with ss_refiner_build's message, when that
  * level's vertices, faces or corners would exceed SS_MAX_INDEX. */
