@@ -43,7 +43,10 @@ SS_TEST(building_one_level_at_a_time_gives_the_bits_of_ss_refiner_build)
                     o.scheme = (ss_scheme)scheme, o.levels = levels;
                     o.faces_only_last_level = variant / 2, o.keep_last_stencils = variant % 2;
                     ss_refiner whole, steps;
-                    CHECK(ss_refiner_build(&whole, &m, &o, &e) == SS_OK, "%s: %s", ss_test_shapes[si].name, e.message);
+                    if (ss_refiner_build(&whole, &m, &o, &e) != SS_OK) { /* whole is freed: nothing to compare */
+                        CHECK(0, "%s: %s", ss_test_shapes[si].name, e.message);
+                        continue;
+                    }
                     ss_result res = ss_refiner_begin(&steps, &m, &o, &e);
                     while (res == SS_OK && steps.levels < levels - 1) res = ss_refiner_next_level(&steps, 1, &e);
                     uint32_t nv = 0;

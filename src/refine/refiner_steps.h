@@ -11,7 +11,7 @@
  * opts->levels levels.  On failure r is freed. */
 ss_result ss_refiner_begin(ss_refiner *r, const ss_mesh *m, const ss_refine_options *opts, ss_error *err);
 
-/* Build level r->levels + 1 (< r->opts.levels + 1) and the stencils into
+/* Build level r->levels + 1 (at most r->opts.levels) and the stencils into
  * it, as ss_refiner_build does, with keep_stencils in place of
  * r->opts.keep_last_stencils.  On failure r keeps its levels so far (the
  * caller frees it). */
