@@ -3,8 +3,58 @@
  * level) the same bits as from the full last level; the vertex's own weight w_n is n/(n+5) for
  * interior Catmull-Clark vertices and 2/3 on a boundary; unused vertices stay. */
 #include "check.h"
+#include "limit/limit_masks.h"
 #include "shapes.h"
 #include "subshade.h"
+
+/* The sink of ss_limit_refined_data_sink below: each vertex's limit data
+ * into an array. */
+typedef struct store_sink {
+    double *out;
+    uint32_t calls;
+} store_sink;
+
+static void store_lim(void *ctx, uint32_t v, const double *lim)
+{
+    store_sink *s = ctx;
+    if (lim) memcpy(s->out + 4 * (size_t)v, lim, 4 * sizeof(double));
+    __atomic_fetch_add(&s->calls, 1, __ATOMIC_RELAXED);
+}
+
+/* SS_LIMIT_INTERLEAVED4 (each vertex's point, then its 4-wide data, in one
+ * 7-double row: the shading bundle on a dense last level) gives the bits
+ * of the separate arrays: the data's limit (t4, by the table), limit
+ * positions and normals (pos, nrm), stored or handed to a sink. */
+static int interleaved_gives_the_bits(const char *name, ss_scheme scheme, ss_boundary boundary, int levels,
+                                      const ss_refiner *lite, const double *p, const double *d4, const double *t4,
+                                      const double *pos, const double *nrm)
+{
+    ss_error e;
+    size_t nv = lite->level[levels].num_vertices;
+    double *rows = malloc(7 * nv * sizeof(double)), *o = malloc(4 * nv * sizeof(double) + 8),
+           *s = malloc(4 * nv * sizeof(double) + 8), *yp = malloc(3 * nv * sizeof(double) + 8),
+           *yn = malloc(3 * nv * sizeof(double) + 8), *zp = malloc(3 * nv * sizeof(double) + 8),
+           *zn = malloc(3 * nv * sizeof(double) + 8);
+    for (size_t v = 0; v < nv; v++) {
+        memcpy(rows + 7 * v, p + 3 * v, 3 * sizeof(double));
+        memcpy(rows + 7 * v + 3, d4 + 4 * v, 4 * sizeof(double));
+    }
+    uint32_t dy = 0, dz = 0;
+    CHECK(ss_limit_refined_data_where(lite, rows, yp, NULL, NULL, yn, &dy, rows + 3, 4, o, NULL, 0,
+                                      SS_LIMIT_INTERLEAVED4, 2, &e) == SS_OK,
+          "%s", e.message);
+    store_sink sk = { s, 0 };
+    CHECK(ss_limit_refined_data_sink(lite, rows, zp, zn, &dz, rows + 3, 4, NULL, 0, SS_LIMIT_INTERLEAVED4, store_lim,
+                                     &sk, 1, &e) == SS_OK,
+          "%s", e.message);
+    size_t b3 = 3 * nv * sizeof(double), b4 = 4 * nv * sizeof(double);
+    int same = memcmp(o, t4, b4) == 0 && memcmp(s, t4, b4) == 0 && sk.calls == nv && memcmp(yp, pos, b3) == 0 &&
+               memcmp(zp, pos, b3) == 0 && memcmp(yn, nrm, b3) == 0 && memcmp(zn, nrm, b3) == 0 && dy == dz;
+    CHECK(same, "%s %s %s level %d: interleaved points and data differ from separate arrays", name,
+          ss_scheme_name(scheme), ss_boundary_name(boundary), levels);
+    free(rows), free(o), free(s), free(yp), free(yn), free(zp), free(zn);
+    return same;
+}
 
 static void grid(ss_mesh *m, uint32_t n, int triangles)
 {
@@ -211,6 +261,7 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     bad |= !same;
     CHECK(ss_limit_evaluate_refined_data(&lite, p, NULL, NULL, NULL, NULL, NULL, d4, 17, o4, 1, &e) == SS_ERR_ARG,
           "width 17 accepted");
+    bad |= !interleaved_gives_the_bits(name, scheme, boundary, levels, &lite, p, d4, t4, x[0], x[3]);
     free(d4), free(t4), free(o4), free(f4);
     ss_limit_stencils_free(&lf);
     ss_limit_stencils_free(&lp);

@@ -806,6 +806,59 @@ SS_TEST(nS_on_the_support_only_gives_the_bits_of_nS_everywhere)
     }
 }
 
+/* A dense last level with a 4-wide bundle (n_S and one weight: A2 or A4
+ * alone, with or without n_L and n_S) keeps each vertex's position and
+ * bundle in one row (pipeline.c, "interleaved"); a 5-wide bundle (A2 and
+ * A4 together) keeps separate arrays.  Every component is computed by the
+ * same operations either way, so A4's weights and n_B, the positions, n_L
+ * and n_S must agree bit for bit.  Shapes whose weights cover every
+ * vertex (the cube and octahedron, all of whose vertices are
+ * extraordinary) or most of them (small fans, boundaries under both
+ * rules), levels 1 to 3, 1 and 2 threads. */
+SS_TEST(a_dense_last_level_in_one_row_per_vertex_gives_the_bits_of_separate_arrays)
+{
+    static const shape_case cases[] = {
+        { "cc cube", SS_SCHEME_CATMARK, 3, 1, 0 },
+        { "cc fan n=5", SS_SCHEME_CATMARK, 0, 5, 2 },
+        { "cc boundary fan, edge rule", SS_SCHEME_CATMARK, 5, 4, 2 },
+        { "loop octahedron", SS_SCHEME_LOOP, 4, 1, 0 },
+        { "loop fan n=7", SS_SCHEME_LOOP, 0, 7, 2 },
+        { "loop boundary fan", SS_SCHEME_LOOP, 1, 4, 2 },
+    };
+    static const unsigned extra[] = { 0, SS_FIELD_NL, SS_FIELD_NL | SS_FIELD_NS };
+    int compared = 0;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ss_mesh m = { 0 };
+        build_case(&cases[i], &m);
+        if (!validated(&m)) continue;
+        for (int levels = 1; levels <= 3; levels++)
+            for (int variant = 0; variant < 6; variant++) {
+                ss_shade_options o = case_options(&cases[i], levels, 0);
+                o.weights_level = 0;
+                o.threads = 1 + variant % 2;
+                unsigned f = extra[variant / 2];
+                ss_shade_result one = { 0 }, two = { 0 };
+                o.fields = f | SS_FIELD_A4;
+                int ok = run_shade(&m, &o, &one);
+                o.fields = f | SS_FIELD_A2 | SS_FIELD_A4;
+                ok = run_shade(&m, &o, &two) && ok;
+                size_t n = one.num_vertices;
+                int same = ok && n == two.num_vertices && same_doubles(one.positions, two.positions, 3 * n) &&
+                           same_doubles(one.limit_normals, two.limit_normals, 3 * n) &&
+                           same_doubles(one.subdiv_normals, two.subdiv_normals, 3 * n) &&
+                           same_doubles(one.weight[SS_APPROACH_A4], two.weight[SS_APPROACH_A4], n) &&
+                           same_doubles(one.blended[SS_APPROACH_A4], two.blended[SS_APPROACH_A4], 3 * n);
+                CHECK(same, "%s, L = %d, %d threads, fields %#x: A4 alone and A2 with A4 differ", cases[i].name,
+                      levels, o.threads, f | SS_FIELD_A4);
+                compared += same;
+                ss_shade_result_free(&one);
+                ss_shade_result_free(&two);
+            }
+        ss_mesh_free(&m);
+    }
+    CHECK(compared == 6 * 3 * 6, "%d of %d comparisons made", compared, 6 * 3 * 6);
+}
+
 /* Two quads back to back: every area normal is n + (-n) = 0, so every
  * subdivided normal is zero.  The count and the first vertex named must
  * be the same whether one thread scans the level or two split it. */
@@ -1068,6 +1121,7 @@ int main(void)
     SS_RUN(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded);
     SS_RUN(results_are_bit_identical_for_any_thread_count);
     SS_RUN(nS_on_the_support_only_gives_the_bits_of_nS_everywhere);
+    SS_RUN(a_dense_last_level_in_one_row_per_vertex_gives_the_bits_of_separate_arrays);
     SS_RUN(zero_subdivided_normals_are_counted_and_named_for_any_thread_count);
     SS_RUN(p_is_the_exponent_of_b_and_a_constant_p_array_equals_global_p);
     SS_RUN(library_rejects_bad_options_with_named_errors);

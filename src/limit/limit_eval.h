@@ -74,15 +74,18 @@ static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const u
 /* ss_limit_eval_vertex and ss_limit_eval_data of 4-wide data in one loop
  * over the row, so that each entry's position and data loads are in flight
  * together (the data gather otherwise waits behind the positions' misses).
- * The same operations in the same order per component: the same bits. */
-static inline int ss_limit_eval_vertex_data4(const double *points, uint32_t n, const uint32_t *idx, const double *wp,
-                                             const double *wu, const double *wv, double *position, double *normal,
-                                             size_t o, const double *data, double *data_out)
+ * The same operations in the same order per component: the same bits.
+ * Point i at points + ps * i, its data at data + ds * i: (3, 4) for
+ * separate arrays, (7, 7) with each vertex's data right after its point
+ * (data == points + 3); the callers pass constants. */
+static inline int ss_limit_eval_vertex_data4(const double *points, size_t ps, uint32_t n, const uint32_t *idx,
+                                             const double *wp, const double *wu, const double *wv, double *position,
+                                             double *normal, size_t o, const double *data, size_t ds, double *data_out)
 {
     double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
     double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
     for (uint32_t i = 0; i < n; i++) {
-        const double *q = points + 3 * (size_t)idx[i], *e = data + 4 * (size_t)idx[i];
+        const double *q = points + ps * (size_t)idx[i], *e = data + ds * (size_t)idx[i];
         double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
         p0 += a * x, p1 += a * y, p2 += a * z;
         u0 += b * x, u1 += b * y, u2 += b * z;

@@ -34,6 +34,7 @@ typedef struct parent_job {
     double *position, *tangent_u, *tangent_v, *normal;
     const double *data;    /* optional: width doubles per vertex through the position mask */
     size_t width;
+    size_t stride;         /* SS_LIMIT_SEPARATE or SS_LIMIT_INTERLEAVED4 (limit_masks.h) */
     double *data_out;
     const uint8_t *where;  /* optional: data only where (where[v] & bit) */
     uint8_t bit;
@@ -224,9 +225,12 @@ static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, cons
     double local[SS_LIMIT_MAX_WIDTH];
     double *dout = held ? held : j->sink ? local : with_data ? j->data_out + j->width * (size_t)cv : NULL;
     uint32_t bad;
-    if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) { /* the shading bundle */
-        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                                   j->normal, 3 * (size_t)cv, j->data, dout);
+    if (j->stride == SS_LIMIT_INTERLEAVED4) { /* the shading bundle in the points' rows */
+        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, 7, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                                   j->normal, 3 * (size_t)cv, j->data, 7, dout);
+    } else if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) { /* the shading bundle */
+        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, 3, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
+                                                   j->normal, 3 * (size_t)cv, j->data, 4, dout);
     } else {
         bad = (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
                                              j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
@@ -265,6 +269,14 @@ static const ss_limit_kind *gather_ahead(const parent_job *j, uint32_t cv, uint3
     const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
     parent_gather(j, cv, kd, idx, lay);
     int with_data = has_data(j, cv);
+    if (j->stride == SS_LIMIT_INTERLEAVED4) { /* a 56-byte row: one cache line or two */
+        for (uint32_t i = 0; i < kd->n; i++) {
+            const double *row = j->points + 7 * (size_t)idx[i];
+            SS_PREFETCH(row);
+            SS_PREFETCH(row + 6);
+        }
+        return kd;
+    }
     for (uint32_t i = 0; i < kd->n; i++) {
         SS_PREFETCH(j->points + 3 * (size_t)idx[i]);
         if (with_data) SS_PREFETCH(j->data + j->width * (size_t)idx[i]);
@@ -367,7 +379,7 @@ ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *poin
         return ss_limit_direct_data(last, r->opts.scheme, r->opts.boundary, points, position, tangent_u, tangent_v,
                                     normal, num_degenerate, data, width, data_out, threads, err);
     return ss_limit_refined_data_where(r, points, position, tangent_u, tangent_v, normal, num_degenerate, data,
-                                       width, data_out, NULL, 0, threads, err);
+                                       width, data_out, NULL, 0, SS_LIMIT_SEPARATE, threads, err);
 }
 
 /* The pass behind both entry points below: j holds the outputs. */
@@ -395,24 +407,29 @@ static ss_result refined_pass(const ss_refiner *r, parent_job *jo, uint32_t *num
 ss_result ss_limit_refined_data_where(const ss_refiner *r, const double *points, double *position,
                                       double *tangent_u, double *tangent_v, double *normal,
                                       uint32_t *num_degenerate, const double *data, size_t width,
-                                      double *data_out, const uint8_t *where, uint8_t bit, int threads,
-                                      ss_error *err)
+                                      double *data_out, const uint8_t *where, uint8_t bit, size_t stride,
+                                      int threads, ss_error *err)
 {
     assert(!data || (width >= 1 && width <= SS_LIMIT_MAX_WIDTH && data_out));
+    assert(stride == SS_LIMIT_SEPARATE || (stride == SS_LIMIT_INTERLEAVED4 && data == points + 3 && width == 4 &&
+                                           !where && !tangent_u && !tangent_v));
     parent_job j = { 0 };
     j.points = points, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v, j.normal = normal;
-    j.data = data, j.width = width, j.data_out = data_out, j.where = where, j.bit = bit;
+    j.data = data, j.width = width, j.data_out = data_out, j.where = where, j.bit = bit, j.stride = stride;
     return refined_pass(r, &j, num_degenerate, threads, err);
 }
 
 ss_result ss_limit_refined_data_sink(const ss_refiner *r, const double *points, double *position, double *normal,
                                      uint32_t *num_degenerate, const double *data, size_t width,
-                                     const uint8_t *where, uint8_t bit, ss_limit_data_sink sink, void *sink_ctx,
-                                     int threads, ss_error *err)
+                                     const uint8_t *where, uint8_t bit, size_t stride, ss_limit_data_sink sink,
+                                     void *sink_ctx, int threads, ss_error *err)
 {
     assert(data && width >= 1 && width <= SS_LIMIT_MAX_WIDTH && sink);
+    assert(stride == SS_LIMIT_SEPARATE ||
+           (stride == SS_LIMIT_INTERLEAVED4 && data == points + 3 && width == 4 && !where));
     parent_job j = { 0 };
     j.points = points, j.position = position, j.normal = normal;
-    j.data = data, j.width = width, j.where = where, j.bit = bit, j.sink = sink, j.sink_ctx = sink_ctx;
+    j.data = data, j.width = width, j.where = where, j.bit = bit, j.stride = stride, j.sink = sink,
+    j.sink_ctx = sink_ctx;
     return refined_pass(r, &j, num_degenerate, threads, err);
 }

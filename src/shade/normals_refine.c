@@ -11,6 +11,7 @@
 #include "shade_internal.h"
 #include "core/compiler.h"
 
+#include <assert.h>
 #include <pthread.h>
 
 /* Stop when the tangent step is below this angle (radians) ... */
@@ -31,6 +32,8 @@ typedef struct apply_ctx {
     const double *psrc;         /* optional: positions (3 per vertex) through the same rows ... */
     double *pdst;               /* ... into pdst, as ss_stencils_apply would */
     const uint8_t *need;        /* optional: the bundle only at rows with SS_SHADE_NEED_ROW */
+    size_t pstride, dstride;    /* doubles from one output row to the next: 3 and width, or
+                                   both 3 + width (interleaved, dst == pdst + 3) */
 } apply_ctx;
 
 /* log_q(x) for unit q and x, added to acc with weight w. */
@@ -90,7 +93,7 @@ static void positions_row(const apply_ctx *c, uint32_t r, const uint32_t *ix, ui
         y += w[i] * q[1];
         z += w[i] * q[2];
     }
-    double *d = c->pdst + 3 * (size_t)r;
+    double *d = c->pdst + c->pstride * r;
     d[0] = x, d[1] = y, d[2] = z;
 }
 
@@ -140,7 +143,7 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
             ss_shade_normalize_linear(acc); /* the hot loop of the pipeline */
         }
         if (c->dst) {
-            double *d = c->dst + W * (size_t)r;
+            double *d = c->dst + c->dstride * r;
             for (size_t k = 0; k < W; k++) d[k] = acc[k];
             if (batch && (held[nheld++] = d, nheld == ROW_BATCH)) {
                 normalize_rows(held, nheld);
@@ -235,15 +238,17 @@ static void bundle_range(void *vctx, uint32_t begin, uint32_t end)
 void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
                            ss_shade_average average, int threads)
 {
-    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, NULL, NULL, NULL };
+    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, NULL, NULL, NULL, 3, width };
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }
 
 void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
                                          ss_shade_average average, const double *psrc, double *pdst,
-                                         const uint8_t *need, int threads)
+                                         int interleaved, const uint8_t *need, int threads)
 {
-    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, psrc, pdst, need };
+    assert(!interleaved || dst == pdst + 3);
+    size_t ps = interleaved ? 3 + width : 3, ds = interleaved ? 3 + width : width;
+    apply_ctx c = { s, src, dst, NULL, { NULL }, width, average, psrc, pdst, need, ps, ds };
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }
 
@@ -251,7 +256,7 @@ void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t
                                  double *normals, double *const *scalars,
                                  ss_shade_average average, int threads)
 {
-    apply_ctx c = { s, src, NULL, normals, { NULL }, width, average, NULL, NULL, NULL };
+    apply_ctx c = { s, src, NULL, normals, { NULL }, width, average, NULL, NULL, NULL, 3, width };
     for (size_t k = 3; k < width; k++) c.dst_s[k - 3] = scalars[k - 3];
     ss_parallel_for(s->num_rows, threads, 4096, bundle_range, &c);
 }

@@ -95,7 +95,8 @@ static void warn_cancelled(ss_shade_run *run, int a, uint32_t count, uint32_t fi
  * place on n_L (no stored limit of the bundle); the warnings of the
  * general path. */
 static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bundle *bd, const double *points,
-                              const double *ncur, const uint8_t *need, uint32_t *degenerate, ss_error *err)
+                              const double *ncur, size_t stride, const uint8_t *need, uint32_t *degenerate,
+                              ss_error *err)
 {
     const int a = bd->direct;
     ss_shade_direct d = { bd->width, bd->slot[a == SS_APPROACH_A4 ? CH_A4 : CH_INDICATOR],
@@ -103,8 +104,8 @@ static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bun
                           out->blended[a], out->weight[a], 0, SS_NONE, 0, SS_NONE };
     if (bd->on[CH_P]) p_range(run, &d.p_lo, &d.p_hi);
     ss_result res = ss_limit_refined_data_sink(&run->r, points, out->positions, out->blended[a], degenerate, ncur,
-                                               bd->width, need, SS_SHADE_NEED_LIMIT, ss_shade_direct_sink, &d,
-                                               run->o.threads, err);
+                                               bd->width, need, SS_SHADE_NEED_LIMIT, stride, ss_shade_direct_sink,
+                                               &d, run->o.threads, err);
     if (res != SS_OK) return res;
     warn_zero_ns(run, d.zero, d.first_zero);
     *degenerate += d.zero;
@@ -137,15 +138,21 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
     /* Positions alternate between pa and out->positions, started so that
      * level L ends in pa (the limit reads pa and writes out->positions).
      * The normal bundle alternates between nbig (level L) and nsmall (at
-     * most level L-1), started so that level L lands in nbig. */
-    double *pa = alloc_doubles(n3), *nbig = NULL, *nsmall = NULL;
+     * most level L-1), started so that level L lands in nbig.  pa and nbig
+     * are one block, so that a dense level L can hold each vertex's
+     * position and bundle in one row instead (interleaved, below); nbig
+     * starts on a cache line, as its own block would (a 4-wide row
+     * across two lines costs a second miss). */
+    const size_t pa_len = (n3 + 7) & ~(size_t)7;
+    double *pa = alloc_doubles(pa_len + (need_ns ? W * (size_t)run->nv : 0)), *nbig = NULL, *nsmall = NULL;
     uint8_t *need = NULL; /* sparse: ss_shade_support_need of level L (NULL: every vertex) */
     uint32_t rows = run->nv; /* sparse: its rows that need the bundle */
+    size_t stride = SS_LIMIT_SEPARATE; /* level L's layout for the limit */
     if (need_ns) {
-        nbig = alloc_doubles(W * run->nv);
+        nbig = pa ? pa + pa_len : NULL;
         nsmall = alloc_doubles(K < L ? W * run->r.level[L - 1].num_vertices : 1);
     }
-    int ok = pa && out->positions && (!need_nl || nl_out) && (!need_ns || (nbig && nsmall && kbuf)) &&
+    int ok = pa && out->positions && (!need_nl || nl_out) && (!need_ns || (nsmall && kbuf)) &&
              (direct < 0 || out->weight[direct]);
     for (int c = 0; c < CH_COUNT && direct < 0; c++)
         if (bd->on[c] && !(bd->limit[c] = alloc_doubles(run->nv))) ok = 0;
@@ -197,8 +204,22 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                  * in scattered places: do not fault in the rest */
                 if (rows < run->nv / SPARSE_PAGES) ss_alloc_prefer_small_pages(nnext, W * run->nv * sizeof *nnext);
             }
+            /* A dense level L of 4-wide bundles: each vertex's position and
+             * bundle in one 7-double row, so that the limit's gathers fetch
+             * one cache line or two per mask entry instead of two or three
+             * (the level-L rows of pa and nbig hold level L - 2, no longer
+             * read).  The default shade run on catmark_10k/3, in one
+             * process, alternating: 74.6 -> 71.0 ms at one thread, 43.0 ->
+             * 40.6 at two.  Only level L: interleaving the coarser levels
+             * too measured slower (76.5 -> 76.2 ms against 72.7 at one
+             * thread, 43.8 -> 46.5 against 42.9 at two). */
+            int interleaved = l == L - 1 && !need && W == 4 && run->o.average == SS_AVERAGE_LINEAR;
+            if (interleaved) {
+                assert(pnext == pa && nnext == nbig);
+                nnext = pa + 3, stride = SS_LIMIT_INTERLEAVED4;
+            }
             ss_shade_apply_bundle_and_positions(&run->r.stencils[l], ncur, nnext, W, run->o.average, pcur, pnext,
-                                                need, threads);
+                                                interleaved, need, threads);
             double *t = ncur;
             ncur = nnext, nnext = t;
         } else {
@@ -216,7 +237,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
         /* One pass, no tables: limit positions, n_L and the bundle's limit
          * (the position mask; bit-identical to the table path). */
         if (direct >= 0) { /* need may be NULL: the support is most of level L */
-            res = limit_direct(run, out, bd, pcur, ncur, need, &degenerate, err);
+            res = limit_direct(run, out, bd, pcur, ncur, stride, need, &degenerate, err);
             if (res != SS_OK) goto done;
         } else {
             double *lim = need_ns ? alloc_doubles(W * run->nv) : NULL;
@@ -225,9 +246,9 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                 res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for %u vertices", run->nv);
                 goto done;
             }
-            if (need)
+            if (need || stride != SS_LIMIT_SEPARATE)
                 res = ss_limit_refined_data_where(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate,
-                                                  ncur, W, lim, need, SS_SHADE_NEED_LIMIT, threads, err);
+                                                  ncur, W, lim, need, SS_SHADE_NEED_LIMIT, stride, threads, err);
             else
                 res = ss_limit_evaluate_refined_data(&run->r, pcur, out->positions, NULL, NULL, nl_out, &degenerate,
                                                      need_ns ? ncur : NULL, W, lim, threads, err);
@@ -258,8 +279,7 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
     out->num_degenerate = degenerate;
     progress(run, "limit", ++*step, steps);
 done:
-    free(pa);
-    free(nbig);
+    free(pa); /* and nbig */
     free(nsmall);
     free(need);
     if (direct >= 0) free(kbuf);

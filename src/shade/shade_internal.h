@@ -97,11 +97,14 @@ void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst,
                            ss_shade_average average, int threads);
 /* ss_shade_apply_bundle, and in the same pass over the rows positions
  * (3 per vertex) from psrc into pdst, bit for bit as ss_stencils_apply.
- * need (or NULL: every row): the bundle only at rows with SS_SHADE_NEED_ROW,
- * the others' dst left untouched. */
+ * interleaved: one output row of 3 + width doubles per vertex, its position
+ * then its bundle (dst == pdst + 3), else pdst and dst are separate
+ * arrays (3 and width doubles per row).  need (or NULL: every row): the
+ * bundle only at rows with SS_SHADE_NEED_ROW, the others' dst left
+ * untouched. */
 void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
                                          ss_shade_average average, const double *psrc, double *pdst,
-                                         const uint8_t *need, int threads);
+                                         int interleaved, const uint8_t *need, int threads);
 /* The same, writing the normals (3 per row) and each scalar component k
  * (scalars[k - 3], one per row) to separate arrays. */
 void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t width,
