@@ -81,9 +81,9 @@ static void spherical_row(uint32_t n, const uint32_t *ix, const double *w, const
     out[0] = q[0], out[1] = q[1], out[2] = q[2];
 }
 
-/* Row r of the positions carried along (apply_ctx.psrc): the same
- * operations, in the same order, as ss_stencils_apply's width 3.  Kept out
- * of bundle_rows so that it stays small enough to be inlined per width. */
+/* Row r of the positions carried along (apply_ctx.psrc), where the row
+ * has no bundle: the same operations, in the same order, as
+ * ss_stencils_apply's width 3. */
 static void positions_row(const apply_ctx *c, uint32_t r, const uint32_t *ix, uint32_t n, const double *w)
 {
     double x = 0, y = 0, z = 0;
@@ -130,12 +130,31 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
         uint32_t n;
         const double *w;
         const uint32_t *ix = ss_stencils_row(s, r, scratch, &n, &w);
-        if (c->psrc) positions_row(c, r, ix, n, w);
-        if (c->need && !(c->need[r] & SS_SHADE_NEED_ROW)) continue;
+        if (c->need && !(c->need[r] & SS_SHADE_NEED_ROW)) {
+            if (c->psrc) positions_row(c, r, ix, n, w);
+            continue;
+        }
         for (size_t k = 0; k < W; k++) acc[k] = 0.0;
-        for (uint32_t i = 0; i < n; i++) {
-            const double *p = c->src + W * ix[i];
-            for (size_t k = 0; k < W; k++) acc[k] += w[i] * p[k];
+        if (c->psrc) {
+            /* positions and bundle in one loop over the row, each sum in
+             * positions_row's order: each entry's two loads are in flight
+             * together (the default shade run on catmark_10k/3, in one
+             * process, alternating: 1-5% faster at one thread, 3-4% at two) */
+            double x = 0, y = 0, z = 0;
+            for (uint32_t i = 0; i < n; i++) {
+                const double *q = c->psrc + 3 * (size_t)ix[i], *p = c->src + W * ix[i];
+                x += w[i] * q[0];
+                y += w[i] * q[1];
+                z += w[i] * q[2];
+                for (size_t k = 0; k < W; k++) acc[k] += w[i] * p[k];
+            }
+            double *d = c->pdst + c->pstride * r;
+            d[0] = x, d[1] = y, d[2] = z;
+        } else {
+            for (uint32_t i = 0; i < n; i++) {
+                const double *p = c->src + W * ix[i];
+                for (size_t k = 0; k < W; k++) acc[k] += w[i] * p[k];
+            }
         }
         if (c->average == SS_AVERAGE_SPHERICAL) {
             spherical_row(n, ix, w, c->src, W, acc);
