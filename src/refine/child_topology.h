@@ -68,4 +68,10 @@ ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *edge_corn
  * and flags equal the full child's; num_edges is 0, the other arrays NULL. */
 ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,
                               int threads, ss_error *err);
+
+/* The number of vertices one refinement of t gives (refine.h's child
+ * order), or SS_ERR_LIMIT, with ss_refiner_build's message, when that
+ * level's vertices, faces or corners would exceed SS_MAX_INDEX (counted in
+ * 64 bits, before anything is sized from them). */
+ss_result ss_refine_child_vertices(const ss_topology *t, ss_scheme scheme, uint32_t *num_vertices, ss_error *err);
 #endif

@@ -4,14 +4,12 @@
 #include "subshade/refine.h"
 #include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
-#include "refine/refiner_steps.h"
 #include "refine/stencil_builder.h"
 #include "refine/stencil_gen.h"
 #include "rules/rules.h"
 #include "core/alloc.h"
 #include "core/parallel.h"
 
-#include <assert.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -688,7 +686,7 @@ uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opt
     return total > 1.8e19 ? UINT64_MAX : (uint64_t)total;
 }
 
-ss_result ss_refiner_begin(ss_refiner *r, const ss_mesh *m, const ss_refine_options *opts, ss_error *err)
+ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_options *opts, ss_error *err)
 {
     memset(r, 0, sizeof *r);
     ss_refine_options o = opts ? *opts : (ss_refine_options){ 0 };
@@ -725,29 +723,17 @@ ss_result ss_refiner_begin(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
         return res;
     }
     ss_topology_mark_extraordinary_mt(&r->level[0], o.scheme, o.threads);
+    for (int l = 0; l < o.levels; l++) {
+        int faces_only = o.faces_only_last_level && l + 1 == o.levels;
+        res = refine_level(&r->level[l], &o, faces_only, &r->level[l + 1], &r->stencils[l], err);
+        if (res != SS_OK) {
+            ss_refiner_free(r);
+            return res;
+        }
+        r->levels = l + 1;
+        if (!faces_only) ss_topology_mark_extraordinary_mt(&r->level[l + 1], o.scheme, o.threads); /* else set already */
+    }
     return SS_OK;
-}
-
-ss_result ss_refiner_next_level(ss_refiner *r, int keep_stencils, ss_error *err)
-{
-    const int l = r->levels;
-    assert(l < r->opts.levels);
-    ss_refine_options o = r->opts;
-    o.keep_last_stencils = keep_stencils;
-    int faces_only = o.faces_only_last_level && l + 1 == o.levels;
-    ss_result res = refine_level(&r->level[l], &o, faces_only, &r->level[l + 1], &r->stencils[l], err);
-    if (res != SS_OK) return res;
-    r->levels = l + 1;
-    if (!faces_only) ss_topology_mark_extraordinary_mt(&r->level[l + 1], o.scheme, o.threads); /* else set already */
-    return SS_OK;
-}
-
-ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_options *opts, ss_error *err)
-{
-    ss_result res = ss_refiner_begin(r, m, opts, err);
-    while (res == SS_OK && r->levels < r->opts.levels) res = ss_refiner_next_level(r, r->opts.keep_last_stencils, err);
-    if (res != SS_OK) ss_refiner_free(r);
-    return res;
 }
 
 ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *src, size_t width,

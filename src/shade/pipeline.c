@@ -16,7 +16,6 @@
 #include "shade_internal.h"
 #include "core/alloc.h"
 #include "limit/limit_masks.h"
-#include "refine/refiner_steps.h"
 
 #include <assert.h>
 #include <stdlib.h>
@@ -193,12 +192,6 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                                           &rows, threads) != SS_OK) {
                     res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the weights' support");
                     goto done;
-                }
-                /* level L, deferred (run_pipeline): stored rows where the
-                 * bundle goes through all of them */
-                if (run->r.levels < L) {
-                    if ((res = ss_refiner_next_level(&run->r, need == NULL, err)) != SS_OK) goto done;
-                    assert(run->r.level[L].num_vertices == run->nv);
                 }
                 /* a small support writes level L's bundle (and its limit)
                  * in scattered places: do not fault in the rest */
@@ -379,40 +372,23 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     /* Level L needs its rings only for area normals taken there (K_n = L);
      * weights read faces and flags, and the limit tables come off level
      * L - 1 (ss_limit_stencils_build_refined): so keep only L's faces.
-     * The step into L stores its rows where the bundle goes through all of
-     * them (positions and bundle read each row: generating it twice costs
-     * more, BENCHMARKS.md), else generates them (refine.h) as positions
-     * alone do.  Where the bundle goes through few rows (the support at
-     * L - 1, bd->sparse below) generated rows save the refiner 40 bytes a
-     * vertex (catmark_100k/3: peak 1320 -> 1115 MB) for the same time; but
-     * the support is known only once the bundle has reached L - 1, so level
-     * L is built then (geometry_and_normals).  Sparse is decided here,
-     * before level L exists, where that can be done: no A1 or A3 (A3's
-     * weights level may look at level L), every weight starting at K_n. */
-    const int kw = o->weights_level == SS_SHADE_LEVEL_AUTO ? 0 : o->weights_level;
-    const int defer = mask && !(mask & (1u << SS_APPROACH_A1 | 1u << SS_APPROACH_A3)) && kw == K &&
-                      !(o->fields & SS_FIELD_NS) && o->average == SS_AVERAGE_LINEAR && K < run->L;
-    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, K < run->L, need_ns };
-    ss_result res = SS_OK;
-    if (defer) {
-        res = ss_refiner_begin(&run->r, run->mesh, &ro, err);
-        while (res == SS_OK && run->r.levels < run->L - 1) res = ss_refiner_next_level(&run->r, 1, err);
-        /* level L's vertex count (and its limits) from L - 1's: it sizes
-         * the arrays; level L is all quads (all triangles) as L >= 1 */
-        if (res == SS_OK) res = ss_refine_child_vertices(&run->r.level[run->L - 1], o->scheme, &run->nv, err);
-        if (res != SS_OK) return res;
-    } else {
-        res = ss_refiner_build(&run->r, run->mesh, &ro, err);
-        if (res != SS_OK) return res;
-        const ss_topology *top = &run->r.level[run->L];
-        /* A level L that cannot carry limit masks fails here, before any work */
-        if (o->scheme == SS_SCHEME_CATMARK ? !top->all_quads : !top->all_triangles)
-            return ss_error_set(err, SS_ERR_SCHEME,
-                                o->scheme == SS_SCHEME_CATMARK
-                                    ? "shade: Catmull-Clark limit masks need an all-quad level: use 1 or more levels"
-                                    : "shade: Loop limit masks need an all-triangle level");
-        run->nv = top->num_vertices;
-    }
+     * The step into L generates its rows (refine.h) instead of storing
+     * them, also where the bundle goes through every row: fetched ahead
+     * (normals_refine.c), generating them costs the bundle pass what
+     * storing them cost the refiner, and saves 40 bytes a vertex
+     * (catmark_10k/3, default run: peak 146 -> 125 MB; where the bundle
+     * goes through few rows, catmark_100k/3: 1320 -> 1115 MB). */
+    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, K < run->L, 0 };
+    ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
+    if (res != SS_OK) return res;
+    const ss_topology *top = &run->r.level[run->L];
+    /* A level L that cannot carry limit masks fails here, before any work */
+    if (o->scheme == SS_SCHEME_CATMARK ? !top->all_quads : !top->all_triangles)
+        return ss_error_set(err, SS_ERR_SCHEME,
+                            o->scheme == SS_SCHEME_CATMARK
+                                ? "shade: Catmull-Clark limit masks need an all-quad level: use 1 or more levels"
+                                : "shade: Loop limit masks need an all-triangle level");
+    run->nv = top->num_vertices;
     out->num_vertices = run->nv;
 
     int nblend = 0;
@@ -446,7 +422,6 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
     if (bd->sparse && !(o->fields & SS_FIELD_NL) && (!o->p_vertex || bd->on[CH_P]) &&
         (mask == 1u << SS_APPROACH_A2 || mask == 1u << SS_APPROACH_A4))
         bd->direct = mask == 1u << SS_APPROACH_A2 ? SS_APPROACH_A2 : SS_APPROACH_A4;
-    assert(!defer || bd->sparse);
 
     int step = 0, steps = run->L + 1 + nblend;
     res = geometry_and_normals(run, out, need_nl, need_ns, bd, &step, steps, err);
