@@ -15,6 +15,7 @@
 #include "subshade/io.h"
 #include "support/cli_run.h"
 #include "support/shade_shapes.h"
+#include "shade/shade_internal.h"
 
 #include <stdint.h>
 #include <sys/stat.h>
@@ -859,6 +860,82 @@ SS_TEST(a_dense_last_level_in_one_row_per_vertex_gives_the_bits_of_separate_arra
     CHECK(compared == 6 * 3 * 6, "%d of %d comparisons made", compared, 6 * 3 * 6);
 }
 
+/* The pipeline against its public layers composed by hand, bit for bit:
+ * positions and n_L from ss_refine_data and ss_limit_evaluate_refined,
+ * n_S from ss_area_normals at level 0, ss_normals_apply at every step and
+ * the limit position table (ss_limit_stencils_build_refined,
+ * ss_stencils_apply), normalised as linear averaging finishes it.  The
+ * layers here read stored rows (keep_last_stencils) through tables; the
+ * pipeline generates the last step's rows as it goes, carries n_S with
+ * A4's weight in one bundle and (4 wide, every vertex) in one row with the
+ * positions, and takes the limits in one pass.  Levels 1 to 3, 1 and 2
+ * threads. */
+SS_TEST(pipeline_equals_its_layers_composed_by_hand)
+{
+    static const shape_case cases[] = {
+        { "cc fan n=5", SS_SCHEME_CATMARK, 0, 5, 3 },
+        { "cc boundary fan", SS_SCHEME_CATMARK, 1, 4, 3 },
+        { "loop fan n=7", SS_SCHEME_LOOP, 0, 7, 3 },
+        { "loop octahedron", SS_SCHEME_LOOP, 4, 1, 0 },
+    };
+    int compared = 0;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ss_mesh m = { 0 };
+        build_case(&cases[i], &m);
+        if (!validated(&m)) continue;
+        for (int levels = 1; levels <= 3; levels++) {
+            ss_error e = { 0 };
+            ss_refine_options ro = { 0 };
+            ro.scheme = cases[i].scheme;
+            ro.levels = levels;
+            ro.faces_only_last_level = 1;
+            ro.keep_last_stencils = 1;
+            ss_refiner r;
+            if (ss_refiner_build(&r, &m, &ro, &e) != SS_OK) {
+                CHECK(0, "%s: refiner: %s", cases[i].name, e.message);
+                continue;
+            }
+            size_t n = r.level[levels].num_vertices;
+            double *pts = NULL, *pos = malloc(3 * n * sizeof *pos), *nl = malloc(3 * n * sizeof *nl),
+                   *ns = malloc(3 * n * sizeof *ns), *cur = malloc(3 * n * sizeof *cur),
+                   *next = malloc(3 * n * sizeof *next);
+            int ok = ss_refine_data(&r, 0, levels, m.positions, 3, &pts, &e) == SS_OK &&
+                     ss_limit_evaluate_refined(&r, pts, pos, NULL, NULL, nl, NULL, 1, &e) == SS_OK;
+            ss_area_normals(&r.level[0], m.positions, cur);
+            for (int l = 0; l < levels; l++) {
+                ss_normals_apply(&r.stencils[l], cur, next, SS_AVERAGE_LINEAR, 1);
+                double *t = cur;
+                cur = next, next = t;
+            }
+            ss_limit_stencils ls;
+            ok = ok && ss_limit_stencils_build_refined(&ls, &r, 1, &e) == SS_OK;
+            CHECK(ok, "%s, L = %d: the layers failed: %s", cases[i].name, levels, e.message);
+            if (ok) {
+                ss_stencils_apply(&ls.position, cur, 3, ns, 3, 3, 1);
+                for (size_t v = 0; v < n; v++) ss_shade_normalize_linear(ns + 3 * v);
+                ss_limit_stencils_free(&ls);
+                for (int threads = 1; threads <= 2; threads++) {
+                    ss_shade_options o = case_options(&cases[i], levels, SS_FIELD_NL | SS_FIELD_NS | SS_FIELD_A4);
+                    o.weights_level = 0;
+                    o.threads = threads;
+                    ss_shade_result sr = { 0 };
+                    if (!run_shade(&m, &o, &sr)) continue;
+                    int same = sr.num_vertices == n && same_doubles(sr.positions, pos, 3 * n) &&
+                               same_doubles(sr.limit_normals, nl, 3 * n) && same_doubles(sr.subdiv_normals, ns, 3 * n);
+                    CHECK(same, "%s, L = %d, %d threads: positions, n_L or n_S differ from the layers'",
+                          cases[i].name, levels, threads);
+                    compared += same;
+                    ss_shade_result_free(&sr);
+                }
+            }
+            free(pts), free(pos), free(nl), free(ns), free(cur), free(next);
+            ss_refiner_free(&r);
+        }
+        ss_mesh_free(&m);
+    }
+    CHECK(compared == 4 * 3 * 2, "%d of %d comparisons made", compared, 4 * 3 * 2);
+}
+
 /* Two quads back to back: every area normal is n + (-n) = 0, so every
  * subdivided normal is zero.  The count and the first vertex named must
  * be the same whether one thread scans the level or two split it. */
@@ -1122,6 +1199,7 @@ int main(void)
     SS_RUN(results_are_bit_identical_for_any_thread_count);
     SS_RUN(nS_on_the_support_only_gives_the_bits_of_nS_everywhere);
     SS_RUN(a_dense_last_level_in_one_row_per_vertex_gives_the_bits_of_separate_arrays);
+    SS_RUN(pipeline_equals_its_layers_composed_by_hand);
     SS_RUN(zero_subdivided_normals_are_counted_and_named_for_any_thread_count);
     SS_RUN(p_is_the_exponent_of_b_and_a_constant_p_array_equals_global_p);
     SS_RUN(library_rejects_bad_options_with_named_errors);
