@@ -111,12 +111,6 @@ static void normalize_rows(double *const *rows, int n)
     for (int i = 0; i < n; i++) ss_shade_normalize_linear(rows[i]);
 }
 
-/* Rows [begin, end) of a bundle: each row's affine combination of all
- * `W` components, the first three then normalised (linear) or replaced by
- * their spherical mean.  W is a compile-time constant in the callers below so
- * the accumulators stay in registers.  Output: W-wide rows at dst, or (dst
- * NULL) split into the normal (3 per row at dst_n) and the scalars
- * (dst_s[k - 3][row]). */
 /* A generated table (the step into a faces-only last level, refine.h)
  * builds each row from the parent's topology when it is read, and the
  * row's sources are known only then: built just before its sums, each
@@ -152,6 +146,12 @@ static SS_ALWAYS_INLINE void fetch_row(const apply_ctx *c, uint32_t r, rows_ahea
     }
 }
 
+/* Rows [begin, end) of a bundle: each row's affine combination of all
+ * `W` components, the first three then normalised (linear) or replaced by
+ * their spherical mean.  W is a compile-time constant in the callers below so
+ * the accumulators stay in registers.  Output: rows at dst (dstride apart), or (dst
+ * NULL) split into the normal (3 per row at dst_n) and the scalars
+ * (dst_s[k - 3][row]). */
 /* Inlined into each case of bundle_range, so that W is a constant there. */
 static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uint32_t end, size_t W)
 {
