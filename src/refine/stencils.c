@@ -4,7 +4,7 @@
 
 #include "core/compiler.h"
 #include "core/parallel.h"
-#include "refine/stencil_gen.h"
+#include "refine/rows_ahead.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -22,22 +22,11 @@ void ss_stencils_free(ss_stencils *s)
     memset(s, 0, sizeof *s);
 }
 
-/* Row r: its indices, *n entries, weights at s->weights + *off (inlined
- * into the apply loop below, which calls it for every row). */
-static inline const uint32_t *row_of(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,
-                                     uint32_t *off)
-{
-    if (!s->index) return ss_stencil_gen_row(s->gen, r, scratch, n, off);
-    uint32_t a = s->row_start[r];
-    *n = s->row_start[r + 1] - a, *off = s->row_weights[r];
-    return s->index + a;
-}
-
 const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,
                                 const double **w)
 {
     uint32_t len, off;
-    const uint32_t *ix = row_of(s, r, scratch, &len, &off);
+    const uint32_t *ix = ss_stencils_row_of(s, r, scratch, &len, &off);
     if (n) *n = len;
     if (w) *w = s->weights + off;
     return ix;
@@ -51,54 +40,32 @@ typedef struct apply_job {
     uint32_t row_begin, row_end;
 } apply_job;
 
-/* Each row gathers its sources from an array larger than the caches, and
- * the next row's indices are only known after its own (generated rows
- * read the parent's topology): the misses of one row would be all the
- * processor has in flight.  So each row is fetched this many rows ahead
- * and its sources prefetched, as the limit pass does (limit_refined.c).
- * Measured in one process, alternating with the loop without it, one
- * thread, ss_refine_data of xyz from level 0: catmark_10k/3 19.3 -> 14.2
- * ms, loop_10k/3 8.6 -> 6.2, catmark_10k/2 4.7 -> 3.2, loop_100k/2 21.2 ->
+/* Rows are fetched SS_ROWS_AHEAD ahead and their sources prefetched
+ * (rows_ahead.h), as the limit pass does (limit_refined.c).  Measured in
+ * one process, alternating with the loop without it, one thread,
+ * ss_refine_data of xyz from level 0: catmark_10k/3 19.3 -> 14.2 ms,
+ * loop_10k/3 8.6 -> 6.2, catmark_10k/2 4.7 -> 3.2, loop_100k/2 21.2 ->
  * 14.5, catmark_100k/1 10.4 -> 7.2 (bit-identical). */
-#define LOOKAHEAD 4
-#define SLOTS 8 /* rows in flight: a power of two */
-_Static_assert(SLOTS > LOOKAHEAD, "the slot of row r + LOOKAHEAD must not be r's");
-
-/* The rows in flight: indices, weights and length of each, in separate
- * arrays written and read one scalar at a time.  (As one struct, copied
- * whole, the compiler moved it with 16-byte loads of what were two 8-byte
- * stores, which cannot be forwarded: interpolation 10-15% slower.) */
-typedef struct rows_ahead {
-    const uint32_t *ix[SLOTS];
-    const double *w[SLOTS];
-    uint32_t n[SLOTS];
-} rows_ahead;
-
-static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, rows_ahead *ra)
+static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, ss_rows_ahead *ra)
 {
-    uint32_t n, off;
-    const uint32_t *ix = row_of(j->s, r, slot, &n, &off);
-    const double *w = j->s->weights + off;
+    uint32_t k = ss_rows_ahead_fetch(ra, j->s, r, slot);
+    const uint32_t *ix = ra->ix[k], n = ra->n[k];
     for (uint32_t i = 0; i < n; i++) SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
-    uint32_t k = r % SLOTS;
-    ra->ix[k] = ix;
-    ra->w[k] = w;
-    ra->n[k] = n;
 }
 
 static void apply_rows(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH])
 {
     size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
-    rows_ahead ra;
+    ss_rows_ahead ra;
     const uint32_t begin = j->row_begin, end = j->row_end;
-    for (uint32_t r = begin; r < end && r - begin < LOOKAHEAD; r++) row_ahead(j, r, slots[r % SLOTS], &ra);
-/* fetch row r + LOOKAHEAD; then row r's indices, weights and length */
+    for (uint32_t r = begin; r < end && r - begin < SS_ROWS_AHEAD; r++) row_ahead(j, r, slots[r % SS_ROWS_SLOTS], &ra);
+/* fetch row r + SS_ROWS_AHEAD; then row r's indices, weights and length */
 #define NEXT_ROW(r)                                                                                     \
-    uint32_t nx_ = (r) + LOOKAHEAD;                                                                     \
-    if (nx_ < end) row_ahead(j, nx_, slots[nx_ % SLOTS], &ra);                                          \
-    const uint32_t *ix = ra.ix[(r) % SLOTS];                                                            \
-    const double *w = ra.w[(r) % SLOTS];                                                                \
-    const uint32_t n = ra.n[(r) % SLOTS]
+    uint32_t nx_ = (r) + SS_ROWS_AHEAD;                                                                 \
+    if (nx_ < end) row_ahead(j, nx_, slots[nx_ % SS_ROWS_SLOTS], &ra);                                  \
+    const uint32_t *ix = ra.ix[(r) % SS_ROWS_SLOTS];                                                    \
+    const double *w = ra.w[(r) % SS_ROWS_SLOTS];                                                        \
+    const uint32_t n = ra.n[(r) % SS_ROWS_SLOTS]
     if (width == 3) { /* positions and normals: the common case, kept in registers */
         for (uint32_t r = begin; r < end; r++) {
             NEXT_ROW(r);
@@ -142,7 +109,7 @@ static void apply_range(void *ctx, uint32_t begin, uint32_t end)
     apply_job j = *(const apply_job *)ctx;
     j.row_begin = begin;
     j.row_end = end;
-    uint32_t slots[SLOTS][SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
+    uint32_t slots[SS_ROWS_SLOTS][SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
     apply_rows(&j, slots);
 }
 

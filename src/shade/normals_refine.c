@@ -10,6 +10,7 @@
  *   exp_q(u) = cos|u| q + sin|u| u / |u|   (u tangent at q) */
 #include "shade_internal.h"
 #include "core/compiler.h"
+#include "refine/rows_ahead.h"
 
 #include <assert.h>
 #include <pthread.h>
@@ -114,35 +115,25 @@ static void normalize_rows(double *const *rows, int n)
 /* A generated table (the step into a faces-only last level, refine.h)
  * builds each row from the parent's topology when it is read, and the
  * row's sources are known only then: built just before its sums, each
- * row's topology and source misses came one after the other.  So rows are
- * built AHEAD rows early and their sources prefetched, as ss_stencils_apply
- * does.  The default shade run on catmark_10k/3 (every row has a bundle)
- * with generated instead of stored last-step rows: the last step 12.7 ->
- * 30.7 ms without this, and with it the whole run as fast as with stored
- * rows (in one process, alternating: 72.5 against 72.8 and 72.7 against
- * 71.3 ms at one thread, 40.2 against 40.2 and 39.8 against 40.9 at two),
- * without their 40 bytes a vertex.  Stored rows are read in order:
- * prefetching measured 0-3% slower there. */
-#define AHEAD 4
-#define AHEAD_SLOTS 8 /* rows in flight: a power of two */
-_Static_assert(AHEAD_SLOTS > AHEAD, "the slot of row r + AHEAD must not be r's");
-typedef struct rows_ahead {
-    const uint32_t *ix[AHEAD_SLOTS];
-    const double *w[AHEAD_SLOTS];
-    uint32_t n[AHEAD_SLOTS];
-    uint32_t scratch[AHEAD_SLOTS][SS_STENCILS_ROW_SCRATCH];
-} rows_ahead;
-
-/* Build row r into its slot; with prefetch, start loading its sources. */
-static SS_ALWAYS_INLINE void fetch_row(const apply_ctx *c, uint32_t r, rows_ahead *a, size_t W, int prefetch)
+ * row's topology and source misses came one after the other.  So its rows
+ * are fetched SS_ROWS_AHEAD early and their sources prefetched
+ * (rows_ahead.h), as ss_stencils_apply does.  The default shade run on
+ * catmark_10k/3 (every row has a bundle) with generated instead of stored
+ * last-step rows: the last step 12.7 -> 30.7 ms without this, and with it
+ * the whole run as fast as with stored rows (in one process, alternating:
+ * 72.5 against 72.8 and 72.7 against 71.3 ms at one thread, 40.2 against
+ * 40.2 and 39.8 against 40.9 at two), without their 40 bytes a vertex.
+ * Stored rows are read in order: prefetching measured 0-3% slower there. */
+static SS_ALWAYS_INLINE void fetch_row(const apply_ctx *c, uint32_t r, ss_rows_ahead *ra, uint32_t *scratch,
+                                       size_t W, int prefetch)
 {
-    uint32_t k = r % AHEAD_SLOTS;
-    a->ix[k] = ss_stencils_row(c->s, r, a->scratch[k], &a->n[k], &a->w[k]);
+    uint32_t k = ss_rows_ahead_fetch(ra, c->s, r, scratch);
     if (!prefetch) return;
+    const uint32_t *ix = ra->ix[k], n = ra->n[k];
     int with_bundle = !c->need || (c->need[r] & SS_SHADE_NEED_ROW);
-    for (uint32_t i = 0; i < a->n[k]; i++) {
-        if (c->psrc) SS_PREFETCH(c->psrc + 3 * (size_t)a->ix[k][i]);
-        if (with_bundle) SS_PREFETCH(c->src + W * a->ix[k][i]);
+    for (uint32_t i = 0; i < n; i++) {
+        if (c->psrc) SS_PREFETCH(c->psrc + 3 * (size_t)ix[i]);
+        if (with_bundle) SS_PREFETCH(c->src + W * ix[i]);
     }
 }
 
@@ -157,17 +148,20 @@ static SS_ALWAYS_INLINE void bundle_rows(const apply_ctx *c, uint32_t begin, uin
 {
     const ss_stencils *s = c->s;
     double acc[SS_SHADE_MAX_BUNDLE];
-    rows_ahead ra;
-    const uint32_t ahead = s->index ? 0 : AHEAD; /* stored rows: looked up when used */
+    ss_rows_ahead ra;
+    uint32_t scratch[SS_ROWS_SLOTS][SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
+    const uint32_t ahead = s->index ? 0 : SS_ROWS_AHEAD; /* stored rows: looked up when used */
     const int batch = c->dst && c->average == SS_AVERAGE_LINEAR;
     double *held[ROW_BATCH]; /* stored rows whose normal is not normalised yet */
     int nheld = 0;
-    for (uint32_t r = begin; r < end && r - begin < ahead; r++) fetch_row(c, r, &ra, W, 1);
+    for (uint32_t r = begin; r < end && r - begin < ahead; r++)
+        fetch_row(c, r, &ra, scratch[r % SS_ROWS_SLOTS], W, 1);
     for (uint32_t r = begin; r < end; r++) {
-        if (r + ahead < end) fetch_row(c, r + ahead, &ra, W, ahead != 0);
-        const uint32_t n = ra.n[r % AHEAD_SLOTS];
-        const double *w = ra.w[r % AHEAD_SLOTS];
-        const uint32_t *ix = ra.ix[r % AHEAD_SLOTS];
+        uint32_t nx = r + ahead;
+        if (nx < end) fetch_row(c, nx, &ra, scratch[nx % SS_ROWS_SLOTS], W, ahead != 0);
+        const uint32_t n = ra.n[r % SS_ROWS_SLOTS];
+        const double *w = ra.w[r % SS_ROWS_SLOTS];
+        const uint32_t *ix = ra.ix[r % SS_ROWS_SLOTS];
         if (c->need && !(c->need[r] & SS_SHADE_NEED_ROW)) {
             if (c->psrc) positions_row(c, r, ix, n, w);
             continue;
