@@ -106,7 +106,14 @@ static int word_has(const uint8_t *p, uint8_t value)
 
 /* Round r: every vertex of a face around a frontier vertex (prev = r - 1)
  * that is not reached yet (prev = FAR) gets d = r in vd.  Threads may
- * write the same byte; they write the same value. */
+ * write the same byte; they write the same value.  On a triangle level the
+ * vertices sharing a face with v are the ends of v's edges, one edge row
+ * each instead of a face's offsets and corners twice over; an all-quad
+ * level's corners are at 4 f.  Finding the support, one process, both ways
+ * alternating, 1 -> 2 threads: loop_10k/3 1.65 -> 1.10 ms and 1.12 -> 0.81
+ * (expansion 0.87 -> 0.67 ms; the marking after it then finds the edges in
+ * cache, 0.59 -> 0.26); catmark_100k/3 expansion 12.3 -> 9.2 ms and 8.3 ->
+ * 6.1. */
 static void expand_range(void *vctx, uint32_t begin, uint32_t end)
 {
     support_ctx *c = vctx;
@@ -118,10 +125,19 @@ static void expand_range(void *vctx, uint32_t begin, uint32_t end)
             continue;
         }
         if (c->prev[v] != front) continue;
+        if (t->all_triangles) {
+            for (uint32_t j = t->vert_start[v]; j < t->vert_start[v + 1]; j++) {
+                const uint32_t *ev = t->edge_verts + 2 * (size_t)t->vert_edges[j];
+                uint32_t w = ev[0] ^ ev[1] ^ v;
+                if (c->prev[w] == FAR) __atomic_store_n(&c->vd[w], r, __ATOMIC_RELAXED);
+            }
+            continue;
+        }
         for (uint32_t j = t->vert_start[v]; j < t->vert_start[v + 1]; j++) {
             uint32_t f = t->vert_faces[j];
             if (f == SS_NONE) continue;
-            for (uint32_t k = t->face_start[f]; k < t->face_start[f + 1]; k++)
+            uint32_t k0 = t->all_quads ? 4 * f : t->face_start[f], k1 = t->all_quads ? k0 + 4 : t->face_start[f + 1];
+            for (uint32_t k = k0; k < k1; k++)
                 if (c->prev[t->face_verts[k]] == FAR) __atomic_store_n(&c->vd[t->face_verts[k]], r, __ATOMIC_RELAXED);
         }
     }
