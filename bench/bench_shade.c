@@ -1,7 +1,7 @@
 /* bench_shade - the shading pipeline against refinement plus limit alone.
  *
  *   bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base|alternate [--threads N] [--budget-ms MS]
- *               [--prefault-mb MB]
+ *               [--prefault-mb MB] [--settle-ms MS]
  *
  * shade: ss_shade as `subshade shade` runs it by default: fields = A4 (limit
  *        positions, n_L, A4's b^p and n_B; p = 1, K_n = K_w = 0, linear
@@ -14,7 +14,17 @@
  *        round; one RESULT line per mode and thread count.  On a shared
  *        machine they then see the same interference, so their ratios and
  *        speed-ups are far steadier than those of separate processes
- *        (bench/run.sh uses it for the warm tables).
+ *        (bench/run.sh uses it for the warm tables).  Each run starts
+ *        after a pause of --settle-ms (default 100) with no work: on the
+ *        benchmark VM a run that follows a two-thread run right away is
+ *        slower for tens of milliseconds (loop_10k/3's base, minima in
+ *        one process: one thread 22.6 ms after a one-thread run, 31.4
+ *        after a two-thread run; two threads 13.0 and 15.7; with a 60 ms
+ *        pause 21.1 and 21.5, 12.5 and 12.7; with 100 ms 21.3 and 21.7,
+ *        12.5 and 12.5).  In the rotation each mode follows the same
+ *        neighbour in almost every round, so without the pause the base
+ *        at one thread, which follows a two-thread run, was measured
+ *        slow, and the pipeline at one thread, which follows it, was not.
  * base:  what the same output costs without shading, by the fastest
  *        public path: ss_refiner_build with a faces-only last level,
  *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined
@@ -28,6 +38,13 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
+
+static void pause_ms(double ms)
+{
+    struct timespec ts = { (time_t)(ms / 1000), (long)((ms - 1000.0 * (double)(time_t)(ms / 1000)) * 1e6) };
+    while (ms > 0 && nanosleep(&ts, &ts) != 0) {
+    }
+}
 
 #include "prefault.h"
 #include "subshade.h"
@@ -128,18 +145,19 @@ int main(int argc, char **argv)
     if (argc < 5) {
         fprintf(stderr,
                 "usage: bench_shade MESH.obj catmark|loop LEVEL shade|shade-all|base|alternate [--threads N] "
-                "[--budget-ms MS] [--prefault-mb MB]\n");
+                "[--budget-ms MS] [--prefault-mb MB] [--settle-ms MS]\n");
         return 2;
     }
     int loop = strcmp(argv[2], "loop") == 0, level = atoi(argv[3]);
     int shade = !strcmp(argv[4], "shade") ? 1 : !strcmp(argv[4], "shade-all") ? 2 : 0, threads = 1;
     int alternate = !strcmp(argv[4], "alternate");
-    double budget = 0.0;
+    double budget = 0.0, settle = 100.0;
     size_t prefault_mb = 0;
     for (int a = 5; a + 1 < argc; ++a) {
         if (strcmp(argv[a], "--threads") == 0) threads = atoi(argv[a + 1]);
         if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
         if (strcmp(argv[a], "--prefault-mb") == 0) prefault_mb = (size_t)atol(argv[a + 1]);
+        if (strcmp(argv[a], "--settle-ms") == 0) settle = atof(argv[a + 1]);
     }
     if (level < 1 || level > SS_MAX_LEVEL || threads < 1) {
         fprintf(stderr, "bench_shade: bad level or thread count\n");
@@ -166,6 +184,7 @@ int main(int argc, char **argv)
         do {
             for (int k = 0; k < combos; k++) {
                 int c = (rounds + k) % combos;
+                pause_ms(settle);
                 long f0 = minor_faults();
                 double sum, t = run_once(&m, loop, level, c % 3, tl[c / 3], &sum);
                 if (rounds > 0) afaults[c] += minor_faults() - f0;

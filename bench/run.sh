@@ -48,7 +48,9 @@
 # with n_S asked for as well (n_S at every vertex).  Warm numbers of this
 # section come from `bench_shade ... alternate` processes: base, shade and
 # shade-all at 1 and 2 threads take turns in one process (rotating order, at
-# least 4 rounds, then until SHADE_WARM_MS (12000) ms are spent), so all six
+# least 4 rounds, then until SHADE_WARM_MS (12000) ms are spent; each run
+# after a 100 ms pause, as a run right after a two-thread run is slower on
+# this VM: see bench_shade.c), so all six
 # see the same interference from other work on the machine; WARM_RUNS such
 # processes; ratios to base and speed-ups are the median of each process's
 # own (shade_tables.awk).
