@@ -23,8 +23,10 @@
  *        pause 21.1 and 21.5, 12.5 and 12.7; with 100 ms 21.3 and 21.7,
  *        12.5 and 12.5).  In the rotation each mode follows the same
  *        neighbour in almost every round, so without the pause the base
- *        at one thread, which follows a two-thread run, was measured
- *        slow, and the pipeline at one thread, which follows it, was not.
+ *        at one thread (after the two-thread n_S everywhere run) and the
+ *        pipeline at two threads (after the base's two-thread run) were
+ *        measured slow, the base at two threads (after a one-thread run)
+ *        was not.
  * base:  what the same output costs without shading, by the fastest
  *        public path: ss_refiner_build with a faces-only last level,
  *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined
@@ -39,13 +41,6 @@
 #include <sys/resource.h>
 #include <time.h>
 
-static void pause_ms(double ms)
-{
-    struct timespec ts = { (time_t)(ms / 1000), (long)((ms - 1000.0 * (double)(time_t)(ms / 1000)) * 1e6) };
-    while (ms > 0 && nanosleep(&ts, &ts) != 0) {
-    }
-}
-
 #include "prefault.h"
 #include "subshade.h"
 #include "subshade/shade.h"
@@ -55,6 +50,14 @@ static double now_ms(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+/* Sleep for ms milliseconds (none when ms <= 0), resumed after signals. */
+static void pause_ms(double ms)
+{
+    struct timespec ts = { (time_t)(ms / 1000), (long)((ms - 1000.0 * (double)(time_t)(ms / 1000)) * 1e6) };
+    while (ms > 0 && nanosleep(&ts, &ts) != 0) {
+    }
 }
 
 static long maxrss_kb(void)
