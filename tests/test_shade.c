@@ -807,6 +807,53 @@ SS_TEST(nS_on_the_support_only_gives_the_bits_of_nS_everywhere)
     }
 }
 
+/* At two threads, when the support is found, the last level's faces are
+ * written beside it, in shares taken by whichever thread is free
+ * (pipeline.c, faces_beside_support).  They must be the faces of the
+ * refiner's full last level (ss_child_topology_*, another code path).  The
+ * shade run comes first on each shape, so that no block freed in this
+ * process holds those faces from an earlier run and hides a share left
+ * unwritten.  Open and closed, both schemes, levels 1 to 3. */
+SS_TEST(last_level_faces_written_beside_the_support_are_the_refiners)
+{
+    static const struct {
+        shape_case c;
+        int levels;
+    } runs[] = {
+        { { "cc fan n=6, 9 rings", SS_SCHEME_CATMARK, 0, 6, 9 }, 3 },
+        { { "cc open fan n=5, 9 rings", SS_SCHEME_CATMARK, 1, 5, 9 }, 1 },
+        { { "loop fan n=9, 9 rings", SS_SCHEME_LOOP, 0, 9, 9 }, 3 },
+        { { "loop open fan n=7, 9 rings", SS_SCHEME_LOOP, 1, 7, 9 }, 2 },
+    };
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        ss_mesh m = { 0 };
+        build_case(&runs[i].c, &m);
+        if (!validated(&m)) continue;
+        ss_shade_options o = case_options(&runs[i].c, runs[i].levels, SS_FIELD_A4);
+        o.threads = 2;
+        ss_shade_result res = { 0 };
+        ss_refiner r = { 0 };
+        ss_refine_options ro = { o.scheme, o.boundary, runs[i].levels, 1, 0, 0 };
+        ss_error err;
+        if (run_shade(&m, &o, &res) && ss_refiner_build(&r, &m, &ro, &err) == SS_OK) {
+            const ss_topology *t = &r.level[runs[i].levels];
+            uint32_t zero = 0;
+            for (uint32_t v = 0; v < res.num_vertices; v++) zero += res.weight[SS_APPROACH_A4][v] == 0.0;
+            CHECK(zero > res.num_vertices / 4, "%s: only %u of %u weights are 0: no support to find", runs[i].c.name,
+                  zero, res.num_vertices);
+            int same = res.num_faces == t->num_faces &&
+                       !memcmp(res.face_start, t->face_start, (t->num_faces + 1) * sizeof *t->face_start) &&
+                       !memcmp(res.face_verts, t->face_verts, t->face_start[t->num_faces] * sizeof *t->face_verts);
+            CHECK(same, "%s, L = %d: the level-L faces differ from the refiner's", runs[i].c.name, runs[i].levels);
+        } else {
+            CHECK(0, "%s: shade or refiner failed", runs[i].c.name);
+        }
+        ss_refiner_free(&r);
+        ss_shade_result_free(&res);
+        ss_mesh_free(&m);
+    }
+}
+
 /* A dense last level with a 4-wide bundle (n_S and one weight: A2 or A4
  * alone, with or without n_L and n_S) keeps each vertex's position and
  * bundle in one row (pipeline.c, "interleaved"); a 5-wide bundle (A2 and
@@ -1198,6 +1245,7 @@ int main(void)
     SS_RUN(theorem1_nL_diverges_by_mu_over_lambda_squared_nS_and_nB_stay_bounded);
     SS_RUN(results_are_bit_identical_for_any_thread_count);
     SS_RUN(nS_on_the_support_only_gives_the_bits_of_nS_everywhere);
+    SS_RUN(last_level_faces_written_beside_the_support_are_the_refiners);
     SS_RUN(a_dense_last_level_in_one_row_per_vertex_gives_the_bits_of_separate_arrays);
     SS_RUN(pipeline_equals_its_layers_composed_by_hand);
     SS_RUN(zero_subdivided_normals_are_counted_and_named_for_any_thread_count);

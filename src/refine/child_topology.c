@@ -406,18 +406,15 @@ typedef struct faces_ctx {
     ss_scheme scheme;
 } faces_ctx;
 
-static void faces_only_faces(void *ctx, uint32_t begin, uint32_t end)
+void ss_child_faces_write(const ss_topology *t, ss_scheme scheme, ss_topology *ch, uint32_t begin, uint32_t end)
 {
-    const faces_ctx *x = ctx;
-    const ss_topology *t = x->t;
-    ss_topology *ch = x->ch;
     uint32_t V = t->num_vertices, F = t->num_faces;
     for (uint32_t f = begin; f < end; f++) {
         uint32_t fs = t->face_start[f], fe = t->face_start[f + 1];
         for (uint32_t c = fs; c < fe; c++) {
             uint32_t v = t->face_verts[c], p = ss_corner_prev(t, f, c);
             uint32_t e = t->face_edges[c], ep = t->face_edges[p];
-            if (x->scheme == SS_SCHEME_CATMARK) { /* as cc_faces */
+            if (scheme == SS_SCHEME_CATMARK) { /* as cc_faces */
                 uint32_t *q = ch->face_verts + 4 * (size_t)c;
                 ch->face_start[c] = 4 * c;
                 q[0] = v, q[1] = V + F + e, q[2] = V + f, q[3] = V + F + ep;
@@ -430,6 +427,12 @@ static void faces_only_faces(void *ctx, uint32_t begin, uint32_t end)
             }
         }
     }
+}
+
+static void faces_only_faces(void *ctx, uint32_t begin, uint32_t end)
+{
+    const faces_ctx *x = ctx;
+    ss_child_faces_write(x->t, x->scheme, x->ch, begin, end);
 }
 
 /* The flags as the full child level and ss_topology_mark_extraordinary give
@@ -460,8 +463,8 @@ static void edge_point_flags(void *ctx, uint32_t begin, uint32_t end)
         fl[e] = ss_edge_is_boundary(ec, e) ? SS_VFLAG_BOUNDARY : 0;
 }
 
-ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,
-                              int threads, ss_error *err)
+ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, int write_faces,
+                              ss_topology *ch, int threads, ss_error *err)
 {
     int cc = scheme == SS_SCHEME_CATMARK;
     uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges, C = t->face_start[F];
@@ -479,14 +482,16 @@ ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_schem
         ss_topology_free(ch);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for a refined level of %u faces", (uint32_t)nf);
     }
-    ss_alloc_populate(ch->face_start, (size_t)(nf + 1) * sizeof(uint32_t), threads);
-    ss_alloc_populate(ch->face_verts, (size_t)nc * sizeof(uint32_t), threads);
     ss_alloc_populate(ch->vert_flags, (size_t)nv, threads);
     ch->all_quads = cc;
     ch->all_triangles = !cc;
-    ch->face_start[nf] = (uint32_t)nc;
     faces_ctx x = { t, ec, ch, scheme };
-    ss_parallel_for(F, threads, 4096, faces_only_faces, &x);
+    if (write_faces) {
+        ss_alloc_populate(ch->face_start, (size_t)(nf + 1) * sizeof(uint32_t), threads);
+        ss_alloc_populate(ch->face_verts, (size_t)nc * sizeof(uint32_t), threads);
+        ss_parallel_for(F, threads, 4096, faces_only_faces, &x);
+    }
+    ch->face_start[nf] = (uint32_t)nc;
     ss_parallel_for(V, threads, 65536, vertex_point_flags, &x);
     if (cc) ss_parallel_for(F, threads, 65536, face_point_flags, &x);
     ss_parallel_for(E, threads, 65536, edge_point_flags, &x);

@@ -16,6 +16,8 @@
 #include "shade_internal.h"
 #include "core/alloc.h"
 #include "limit/limit_masks.h"
+#include "refine/refiner_internal.h"
+#include "core/parallel.h"
 
 #include <assert.h>
 #include <stdlib.h>
@@ -113,6 +115,76 @@ static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bun
     return SS_OK;
 }
 
+/* At two threads, level L's faces are written beside the support.  The
+ * support's six short passes share out poorly (loop_10k/3: 0.97 ms on one
+ * thread, 0.85 on two), the step into level L waits for it, and nothing
+ * but the result reads level L's faces (1.0 ms on one thread, 0.54 on
+ * two): so one thread finds the support alone while the other writes the
+ * faces (deferred by the refiner for this), and takes the rest of them once
+ * done.  The default shade run at two threads, in one process, both ways
+ * alternating: loop_10k/3 14.4 -> 14.1 ms, loop_100k/3 133.6 -> 130.5;
+ * catmark_10k/3 (no support: a quarter of level 2 are seeds) and
+ * catmark_100k/3 unchanged within the noise.  Not with more threads: there
+ * the support alone could be the longer side, and it is not measured. */
+#define FACE_CHUNKS 15 /* with the support: 16 items, 8 blocks per thread */
+
+/* Whether that will happen, from the options alone (before the refiner is
+ * built): the support is found (bd->sparse) when every approach asked for
+ * is A2 or A4 with its weights in the bundle (K_w = K_n < L), n_S is not a
+ * result and the averaging is linear.  Then nothing reads level L's faces
+ * before the support: not the weights (level K_w), not the area normals
+ * (level K_n), not A3's search for a separating level. */
+static int faces_beside_support(const ss_shade_options *o, int L)
+{
+    const unsigned mask = (o->fields >> 2) & 0xfu, a24 = (1u << SS_APPROACH_A2) | (1u << SS_APPROACH_A4);
+    const int kw = o->weights_level == SS_SHADE_LEVEL_AUTO ? 0 : o->weights_level;
+    return o->threads == 2 && mask && !(mask & ~a24) && !(o->fields & SS_FIELD_NS) &&
+           o->average == SS_AVERAGE_LINEAR && o->normals_level < L && kw == o->normals_level;
+}
+
+typedef struct beside_ctx {
+    ss_shade_run *run;
+    const ss_topology *parent; /* level L - 1 */
+    const double *bundle;
+    size_t width;
+    const int *slots;
+    int nslots;
+    uint8_t *need; /* the support's results */
+    uint32_t rows;
+    ss_result res;
+} beside_ctx;
+
+/* Item 0: the support on this thread; items 1..FACE_CHUNKS: a share of
+ * level L's faces each. */
+static void beside_range(void *vctx, uint32_t begin, uint32_t end)
+{
+    beside_ctx *x = vctx;
+    const uint32_t F = x->parent->num_faces;
+    for (uint32_t i = begin; i < end; i++) {
+        if (i == 0) {
+            x->res = ss_shade_support_need(x->parent, x->run->o.scheme, x->bundle, x->width, x->slots, x->nslots,
+                                           x->run->nv, &x->need, &x->rows, 1);
+            continue;
+        }
+        uint32_t c = i - 1, f0 = (uint32_t)((uint64_t)F * c / FACE_CHUNKS);
+        uint32_t f1 = (uint32_t)((uint64_t)F * (c + 1) / FACE_CHUNKS);
+        ss_refiner_write_last_faces(&x->run->r, f0, f1);
+    }
+}
+
+static void faces_range(void *ctx, uint32_t begin, uint32_t end)
+{
+    ss_refiner_write_last_faces(ctx, begin, end);
+}
+
+/* Level L's faces, if not written yet. */
+static void write_pending_faces(ss_shade_run *run)
+{
+    if (!run->faces_pending) return;
+    ss_parallel_for(run->r.level[run->L - 1].num_faces, run->o.threads, 4096, faces_range, &run->r);
+    run->faces_pending = 0;
+}
+
 /* Steps 2 and 3: positions, n_L, n_S into out and the bundle's limits. */
 static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, int need_nl,
                                       int need_ns, bundle *bd, int *step, int steps,
@@ -188,8 +260,17 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                 int slots[CH_COUNT], ns = 0;
                 for (int c = 0; c < CH_COUNT; c++)
                     if (bd->on[c] && c != CH_P) slots[ns++] = bd->slot[c];
-                if (ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, &need,
-                                          &rows, threads) != SS_OK) {
+                ss_result sr;
+                if (run->faces_pending) {
+                    beside_ctx x = { run, &run->r.level[l], ncur, W, slots, ns, NULL, 0, SS_OK };
+                    ss_parallel_for(1 + FACE_CHUNKS, threads, 1, beside_range, &x);
+                    run->faces_pending = 0;
+                    sr = x.res, need = x.need, rows = x.rows;
+                } else {
+                    sr = ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, &need,
+                                               &rows, threads);
+                }
+                if (sr != SS_OK) {
                     res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the weights' support");
                     goto done;
                 }
@@ -379,7 +460,8 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
      * (catmark_10k/3, default run: peak 146 -> 125 MB; where the bundle
      * goes through few rows, catmark_100k/3: 1320 -> 1115 MB). */
     ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, K < run->L, 0 };
-    ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
+    run->faces_pending = faces_beside_support(o, run->L);
+    ss_result res = ss_refiner_build_faces_later(&run->r, run->mesh, &ro, run->faces_pending, err);
     if (res != SS_OK) return res;
     const ss_topology *top = &run->r.level[run->L];
     /* A level L that cannot carry limit masks fails here, before any work */
@@ -438,6 +520,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
         out->subdiv_normals = NULL;
     }
 
+    write_pending_faces(run); /* (none: a fallback) */
     ss_shade_mark_level(run, 0);
     for (uint32_t v = 0; v < run->r.level[0].num_vertices; v++)
         out->num_extraordinary += (run->r.level[0].vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;

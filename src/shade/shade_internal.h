@@ -182,6 +182,8 @@ typedef struct ss_shade_run {
     uint32_t nv;              /* vertices of level L */
     double *scratch[2];       /* nv doubles each */
     unsigned marked;          /* bit k: level k's EV flags are set */
+    int faces_pending;        /* level L's faces are not written yet (pipeline.c,
+                                 faces_beside_support) */
     ss_warnings *warnings;
 } ss_shade_run;
 
