@@ -124,8 +124,16 @@ static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bun
  * done.  The default shade run at two threads, in one process, both ways
  * alternating: loop_10k/3 14.4 -> 14.1 ms, loop_100k/3 133.6 -> 130.5;
  * catmark_10k/3 (no support: a quarter of level 2 are seeds) and
- * catmark_100k/3 unchanged within the noise.  Not with more threads: there
- * the support alone could be the longer side, and it is not measured. */
+ * catmark_100k/3 unchanged within the noise.  Only the distances go beside
+ * the faces; the marking after them runs on both threads, so that a large
+ * support (catmark_100k/3: distances 14-17 ms, marking 9-10 ms on one
+ * thread, faces about 14) does not make its thread the long side: two
+ * threads, same process, alternating, marking on both threads against
+ * beside the faces: catmark_100k/3 334.6 against 350.2 ms and 343.9
+ * against 353.0, loop_100k/3 140.7 against 142.3 and 134.2 against 136.0,
+ * loop_10k/3 the same (14.30 against 14.41, 14.65 against 14.61).  Not with
+ * more threads: there the distances alone could be the longer side, and
+ * that is not measured. */
 #define FACE_CHUNKS 15 /* with the support: 16 items, 8 blocks per thread */
 
 /* Whether that will happen, from the options alone (before the refiner is
@@ -149,21 +157,20 @@ typedef struct beside_ctx {
     size_t width;
     const int *slots;
     int nslots;
-    uint8_t *need; /* the support's results */
-    uint32_t rows;
+    ss_shade_support sup; /* item 0's result */
     ss_result res;
 } beside_ctx;
 
-/* Item 0: the support on this thread; items 1..FACE_CHUNKS: a share of
- * level L's faces each. */
+/* Item 0: the support's distances on this thread (the marking comes after,
+ * on every thread); items 1..FACE_CHUNKS: a share of level L's faces each. */
 static void beside_range(void *vctx, uint32_t begin, uint32_t end)
 {
     beside_ctx *x = vctx;
     const uint32_t F = x->parent->num_faces;
     for (uint32_t i = begin; i < end; i++) {
         if (i == 0) {
-            x->res = ss_shade_support_need(x->parent, x->run->o.scheme, x->bundle, x->width, x->slots, x->nslots,
-                                           x->run->nv, &x->need, &x->rows, 1);
+            x->res = ss_shade_support_find(&x->sup, x->parent, x->run->o.scheme, x->bundle, x->width, x->slots,
+                                           x->nslots, x->run->nv, 1, SS_SUPPORT_AUTO);
             continue;
         }
         uint32_t c = i - 1, f0 = (uint32_t)((uint64_t)F * c / FACE_CHUNKS);
@@ -262,10 +269,11 @@ static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, i
                     if (bd->on[c] && c != CH_P) slots[ns++] = bd->slot[c];
                 ss_result sr;
                 if (run->faces_pending) {
-                    beside_ctx x = { run, &run->r.level[l], ncur, W, slots, ns, NULL, 0, SS_OK };
+                    beside_ctx x = { run, &run->r.level[l], ncur, W, slots, ns, { 0 }, SS_OK };
                     ss_parallel_for(1 + FACE_CHUNKS, threads, 1, beside_range, &x);
                     run->faces_pending = 0;
-                    sr = x.res, need = x.need, rows = x.rows;
+                    sr = x.res;
+                    if (sr == SS_OK) ss_shade_support_mark(&x.sup, &need, &rows, threads);
                 } else {
                     sr = ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, ns, run->nv, &need,
                                                &rows, threads);

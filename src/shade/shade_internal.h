@@ -153,6 +153,32 @@ ss_result ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, 
                                    const int *slots, int nslots, uint32_t child_count, uint8_t **need,
                                    uint32_t *rows, int threads, ss_shade_support_method method);
 
+/* The same in two steps, so that the first can run on one thread beside
+ * other work (pipeline.c) and the marking on every thread: find computes
+ * each parent vertex's face distance d from the weights (or finds the level
+ * dense: then c->need stays NULL), mark turns d into the need array and
+ * frees the rest.  After find returns SS_OK, call mark exactly once (it
+ * hands *need to the caller); on an error find has freed everything. */
+typedef struct ss_shade_support {
+    const ss_topology *t; /* the parent level */
+    const double *bundle;
+    size_t width;
+    const int *slots;
+    int nslots;
+    uint8_t *vd;         /* d per parent vertex */
+    const uint8_t *prev; /* during a round: d before it (vd is written) */
+    uint8_t round;
+    int cc;              /* Catmull-Clark: face children too */
+    uint8_t *need;       /* child_count bytes, or NULL (dense) */
+    uint32_t seeds;      /* parent vertices with a weight (summed under an atomic) */
+    uint32_t child_count;
+    uint32_t rows;       /* rows with SS_SHADE_NEED_ROW (summed under an atomic) */
+} ss_shade_support;
+ss_result ss_shade_support_find(ss_shade_support *c, const ss_topology *parent, ss_scheme scheme,
+                                const double *bundle, size_t width, const int *slots, int nslots,
+                                uint32_t child_count, int threads, ss_shade_support_method method);
+void ss_shade_support_mark(ss_shade_support *c, uint8_t **need, uint32_t *rows, int threads);
+
 /* ---- weights.c ---------------------------------------------------------- */
 
 /* Initial weights of approach a (A1, A2 or A4; A3 is built in pipeline.c

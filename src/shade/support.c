@@ -51,23 +51,10 @@ enum { FAR = 4 }; /* d is capped here: only d <= 3 matters */
  * level L-1 is a seed */
 #define SUPPORT_SEEDS 4
 
-typedef struct support_ctx {
-    const ss_topology *t;
-    const double *bundle;
-    size_t width;
-    const int *slots;
-    int nslots;
-    uint8_t *vd;          /* d per vertex */
-    const uint8_t *prev;  /* d before this round (vd is written) */
-    uint8_t round;
-    int cc;
-    uint8_t *need;
-    uint32_t seeds, rows; /* summed under the atomic */
-} support_ctx;
 
 static void seed_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    support_ctx *c = vctx;
+    ss_shade_support *c = vctx;
     uint32_t seeds = 0;
     for (uint32_t v = begin; v < end; v++) {
         const double *b = c->bundle + c->width * (size_t)v;
@@ -116,7 +103,7 @@ static int word_has(const uint8_t *p, uint8_t value)
  * 6.1. */
 static void expand_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    support_ctx *c = vctx;
+    ss_shade_support *c = vctx;
     const ss_topology *t = c->t;
     const uint8_t r = c->round, front = (uint8_t)(r - 1);
     for (uint32_t v = begin; v < end; v++) {
@@ -148,7 +135,7 @@ static void expand_range(void *vctx, uint32_t begin, uint32_t end)
  * faces it is the first vertex of. */
 static void mark_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    support_ctx *c = vctx;
+    ss_shade_support *c = vctx;
     const ss_topology *t = c->t;
     const uint8_t *vd = c->vd;
     const uint32_t V = t->num_vertices, edge0 = V + (c->cc ? t->num_faces : 0);
@@ -181,48 +168,70 @@ static void mark_range(void *vctx, uint32_t begin, uint32_t end)
 
 static void clear_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    support_ctx *c = vctx;
+    ss_shade_support *c = vctx;
     memset(c->need + begin, 0, end - begin);
+}
+
+ss_result ss_shade_support_find(ss_shade_support *c, const ss_topology *parent, ss_scheme scheme,
+                                const double *bundle, size_t width, const int *slots, int nslots,
+                                uint32_t child_count, int threads, ss_shade_support_method method)
+{
+    uint32_t V = parent->num_vertices;
+    uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? parent->num_faces : 0);
+    assert(child_count == expect && parent->vert_start);
+    (void)expect;
+    *c = (ss_shade_support){ parent, bundle, width, slots, nslots, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL,
+                             0, child_count, child_count };
+    uint8_t *aux = NULL;
+    if (!(c->vd = malloc(V ? V : 1))) goto fail;
+    ss_parallel_for(V, threads, 16384, seed_range, c);
+    if (method == SS_SUPPORT_AUTO && (uint64_t)c->seeds * SUPPORT_SEEDS >= V) { /* most of the level: not worth it */
+        free(c->vd);
+        c->vd = NULL;
+        return SS_OK;
+    }
+    c->need = ss_alloc_array(child_count ? child_count : 1, 1);
+    if (!c->need || !(aux = malloc(V ? V : 1))) goto fail;
+    c->prev = aux;
+    for (uint8_t r = 1; r <= 3; r++) {
+        memcpy(aux, c->vd, V);
+        c->round = r;
+        ss_parallel_for(V, threads, 16384, expand_range, c);
+    }
+    c->prev = NULL;
+    free(aux);
+    ss_parallel_for(child_count, threads, 65536, clear_range, c);
+    c->rows = 0;
+    return SS_OK;
+fail:
+    free(c->need);
+    free(c->vd);
+    free(aux);
+    c->need = c->vd = NULL;
+    return SS_ERR_NOMEM;
+}
+
+void ss_shade_support_mark(ss_shade_support *c, uint8_t **need, uint32_t *rows, int threads)
+{
+    if (c->need) ss_parallel_for(c->t->num_vertices, threads, 16384, mark_range, c);
+    free(c->vd);
+    c->vd = NULL;
+    *need = c->need; /* NULL: every row */
+    *rows = c->rows;
+    c->need = NULL;
 }
 
 ss_result ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
                                    const int *slots, int nslots, uint32_t child_count, uint8_t **need_out,
                                    uint32_t *rows, int threads, ss_shade_support_method method)
 {
-    uint32_t V = parent->num_vertices;
-    uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? parent->num_faces : 0);
-    assert(child_count == expect && parent->vert_start);
-    (void)expect;
+    ss_shade_support c;
     *need_out = NULL;
     *rows = child_count;
-    uint8_t *need = NULL, *vd = malloc(V ? V : 1), *aux = NULL;
-    if (!vd) goto fail;
-    support_ctx c = { parent, bundle, width, slots, nslots, vd, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL, 0, 0 };
-    ss_parallel_for(V, threads, 16384, seed_range, &c);
-    if (method == SS_SUPPORT_AUTO && (uint64_t)c.seeds * SUPPORT_SEEDS >= V) { /* most of the level: not worth it */
-        free(vd);
-        return SS_OK;
-    }
-    need = c.need = ss_alloc_array(child_count ? child_count : 1, 1);
-    if (!need || !(aux = malloc(V ? V : 1))) goto fail;
-    c.prev = aux;
-    for (uint8_t r = 1; r <= 3; r++) {
-        memcpy(aux, vd, V);
-        c.round = r;
-        ss_parallel_for(V, threads, 16384, expand_range, &c);
-    }
-    ss_parallel_for(child_count, threads, 65536, clear_range, &c);
-    ss_parallel_for(V, threads, 16384, mark_range, &c);
-    free(vd);
-    free(aux);
-    *need_out = need;
-    *rows = c.rows;
-    return SS_OK;
-fail:
-    free(need);
-    free(vd);
-    free(aux);
-    return SS_ERR_NOMEM;
+    ss_result res = ss_shade_support_find(&c, parent, scheme, bundle, width, slots, nslots, child_count, threads,
+                                          method);
+    if (res == SS_OK) ss_shade_support_mark(&c, need_out, rows, threads);
+    return res;
 }
 
 ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
