@@ -179,19 +179,6 @@ static void beside_range(void *vctx, uint32_t begin, uint32_t end)
     }
 }
 
-static void faces_range(void *ctx, uint32_t begin, uint32_t end)
-{
-    ss_refiner_write_last_faces(ctx, begin, end);
-}
-
-/* Level L's faces, if not written yet. */
-static void write_pending_faces(ss_shade_run *run)
-{
-    if (!run->faces_pending) return;
-    ss_parallel_for(run->r.level[run->L - 1].num_faces, run->o.threads, 4096, faces_range, &run->r);
-    run->faces_pending = 0;
-}
-
 /* Steps 2 and 3: positions, n_L, n_S into out and the bundle's limits. */
 static ss_result geometry_and_normals(ss_shade_run *run, ss_shade_result *out, int need_nl,
                                       int need_ns, bundle *bd, int *step, int steps,
@@ -506,6 +493,9 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
         if (a == SS_APPROACH_A1 || (a == SS_APPROACH_A4 ? !bd->on[CH_A4] : out->weights_level[a] != K))
             bd->sparse = 0;
     }
+    /* faces_beside_support promised this: the support branch writes level
+     * L's faces */
+    assert(!run->faces_pending || bd->sparse);
     /* One approach alone, without n_L: blend in place (A3 builds its weights
      * in a pass of its own, and a per-vertex p must be in the bundle). */
     bd->direct = -1;
@@ -528,7 +518,6 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, bundle *b
         out->subdiv_normals = NULL;
     }
 
-    write_pending_faces(run); /* (none: a fallback) */
     ss_shade_mark_level(run, 0);
     for (uint32_t v = 0; v < run->r.level[0].num_vertices; v++)
         out->num_extraordinary += (run->r.level[0].vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
