@@ -1,8 +1,8 @@
 /* ss_shade_support_need (src/shade/support.c) marks exactly what its proof
  * asks for: with d(v) the number of "shares a face" steps from v to the
  * nearest vertex with a non-zero weight, and D of a child the largest d over
- * the vertices of the element it is born on, a child's row is needed iff
- * D <= 3 and its limit iff D <= 2.  The reference here computes d by dense
+ * the vertices of the element it is born on and m the least, a child's row
+ * is needed iff D <= 2 and its limit iff m <= 1.  The reference here computes d by dense
  * relaxation over the faces; the library's frontier search must give it,
  * on Catmull-Clark and Loop levels with boundaries, corners, faces holding
  * several extraordinary vertices and a triangle-ringed pole, for one to
@@ -17,18 +17,18 @@
 
 enum { W = 5 }; /* bundle width: a normal, then two weight channels at 3 and 4 */
 
-/* d by relaxation: d = 0 at seeds, then three times d(v) = min(d(v),
+/* d by relaxation: d = 0 at seeds, then twice d(v) = min(d(v),
  * 1 + min over the vertices u of v's faces of d(u)), from a copy so that
- * each round sees the last one's values; capped at 4. */
+ * each round sees the last one's values; capped at 3. */
 static void reference_d(const ss_topology *t, const uint8_t *seed, uint8_t *d)
 {
     uint32_t V = t->num_vertices;
     uint8_t *prev = malloc(V);
-    for (uint32_t v = 0; v < V; v++) d[v] = seed[v] ? 0 : 4;
-    for (int round = 0; round < 3; round++) {
+    for (uint32_t v = 0; v < V; v++) d[v] = seed[v] ? 0 : 3;
+    for (int round = 0; round < 2; round++) {
         memcpy(prev, d, V);
         for (uint32_t f = 0; f < t->num_faces; f++) {
-            uint8_t m = 4;
+            uint8_t m = 3;
             for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++)
                 if (prev[t->face_verts[i]] < m) m = prev[t->face_verts[i]];
             for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++)
@@ -38,9 +38,9 @@ static void reference_d(const ss_topology *t, const uint8_t *seed, uint8_t *d)
     free(prev);
 }
 
-static uint8_t expected_need(uint8_t D)
+static uint8_t expected_need(uint8_t D, uint8_t m)
 {
-    return (uint8_t)((D <= 3 ? SS_SHADE_NEED_ROW : 0) | (D <= 2 ? SS_SHADE_NEED_LIMIT : 0));
+    return (uint8_t)((D <= 2 ? SS_SHADE_NEED_ROW : 0) | (m <= 1 ? SS_SHADE_NEED_LIMIT : 0));
 }
 
 /* seeds: 0 none, 1 every vertex, 2 a scattered pattern in both channels */
@@ -62,19 +62,22 @@ static void check_level(const char *name, const ss_topology *t, ss_scheme scheme
     reference_d(t, seed, d);
     uint32_t want_rows = 0;
     for (uint32_t r = 0; r < children; r++) {
-        uint8_t D = 0;
+        uint8_t D = 0, m = 3;
         if (r < V) {
-            D = d[r];
+            D = m = d[r];
         } else if (cc && r < V + F) {
             uint32_t f = r - V;
-            for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++)
+            for (uint32_t i = t->face_start[f]; i < t->face_start[f + 1]; i++) {
                 if (d[t->face_verts[i]] > D) D = d[t->face_verts[i]];
+                if (d[t->face_verts[i]] < m) m = d[t->face_verts[i]];
+            }
         } else {
             const uint32_t *ev = t->edge_verts + 2 * (size_t)(r - V - (cc ? F : 0));
             D = d[ev[0]] > d[ev[1]] ? d[ev[0]] : d[ev[1]];
+            m = d[ev[0]] < d[ev[1]] ? d[ev[0]] : d[ev[1]];
         }
-        want[r] = expected_need(D);
-        want_rows += D <= 3;
+        want[r] = expected_need(D, m);
+        want_rows += D <= 2;
     }
     static const int slots[2] = { 3, 4 };
     uint32_t nseeds = 0;

@@ -12,18 +12,34 @@
  * 1 + the least d over the vertices of v's faces (so "d <= k" is the
  * k-fold face dilation).  For a child vertex c of level L born on element e
  * of level L-1 (a vertex, an edge, a Catmull-Clark face: refine.h's child
- * ranges) let D(c) = the largest d over e's vertices.  Then:
- *   - every refinement row of a child of e reads only vertices of the faces
- *     around e (Catmull-Clark and Loop, interior, boundary and corner rules
- *     alike), so a child whose weight is non-zero has D <= 1;
- *   - the level-L limit position mask of c reads c and vertices sharing a
- *     level-L face with it, and a level-L face lies inside one face of level
- *     L-1 holding both children's elements: b(c) != 0 needs D(c) <= 2;
- *   - the same step again: the limit at every c with D(c) <= 2 reads only
- *     children with D <= 3.
- * So rows are computed where D <= 3 and limits where D <= 2.
+ * ranges) let D(c) be the largest and m(c) the least d over e's vertices.
+ * Two facts about one step of refinement, both schemes, interior, boundary
+ * and corner rules alike:
+ *   (a) every refinement row of a child of e reads only vertices of the
+ *       faces that contain e, and each of those shares a face with every
+ *       vertex of e;
+ *   (b) the children in one level-L face are born on elements of one level
+ *       L-1 face F that share a vertex pairwise: a Catmull-Clark corner quad
+ *       (v_k, E(e_k), F(f), E(e_k-1)) and a Loop corner triangle are born on
+ *       corner k, the edges at k and F; the Loop centre triangle on F's
+ *       three edges.
+ * Then:
+ *   - a child whose weight is non-zero has D <= 1 (by (a): a seed shares a
+ *     face with each vertex of e);
+ *   - the level-L limit position mask of c reads c and children c' that
+ *     share a level-L face with it.  If one of them has a non-zero weight,
+ *     a seed shares a face with every vertex of e(c'), among them one of
+ *     e(c) (by (b)): b(c) != 0 needs m(c) <= 1;
+ *   - every vertex of such a c' lies in F with a vertex of e(c) whose d is
+ *     at most 1: the limits at the children with m <= 1 read only rows with
+ *     D <= 2.
+ * So rows are computed where D <= 2 and limits where m <= 1, and d is only
+ * needed up to 2.  (The first version asked for D <= 3 and D <= 2, a ring
+ * more: on loop_10k/3 and loop_100k/3 69533 rows and 59435 limits against
+ * 59435 and 54683 now, on catmark_100k/3 404498 and 345746 against 345746
+ * and 318098.)
  *
- * d is found by three rounds that expand the previous round's frontier
+ * d is found by two rounds that expand the previous round's frontier
  * (the vertices with d = r - 1, found by a scan of d eight bytes at a time,
  * in index order so that neighbouring rows are near in memory), then the
  * children of the vertices reached are marked, each edge and face by one
@@ -46,7 +62,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { FAR = 4 }; /* d is capped here: only d <= 3 matters */
+enum { FAR = 3 }; /* d is capped here: only d <= 2 matters */
 /* the support is found only when fewer than one vertex in this many of
  * level L-1 is a seed */
 #define SUPPORT_SEEDS 4
@@ -67,9 +83,10 @@ static void seed_range(void *vctx, uint32_t begin, uint32_t end)
     __atomic_fetch_add(&c->seeds, seeds, __ATOMIC_RELAXED);
 }
 
-static uint8_t need_of(uint8_t D)
+/* The marks of a child with D <= 2 (its row is read) and m = lo. */
+static uint8_t need_of(uint8_t lo)
 {
-    return (uint8_t)((D <= 3 ? SS_SHADE_NEED_ROW : 0) | (D <= 2 ? SS_SHADE_NEED_LIMIT : 0));
+    return (uint8_t)(SS_SHADE_NEED_ROW | (lo <= 1 ? SS_SHADE_NEED_LIMIT : 0));
 }
 
 /* Eight d values at once: whether any is below n (n <= 128; the classic
@@ -130,7 +147,7 @@ static void expand_range(void *vctx, uint32_t begin, uint32_t end)
     }
 }
 
-/* The children of the elements whose vertices all have d <= 3, found
+/* The children of the elements whose vertices all have d <= 2, found
  * from each such vertex: its own child, and the edges and (Catmull-Clark)
  * faces it is the first vertex of. */
 static void mark_range(void *vctx, uint32_t begin, uint32_t end)
@@ -152,15 +169,17 @@ static void mark_range(void *vctx, uint32_t begin, uint32_t end)
             uint32_t e = t->vert_edges[j];
             const uint32_t *ev = t->edge_verts + 2 * (size_t)e;
             if (ev[0] == v) {
-                uint8_t de = vd[ev[0]] > vd[ev[1]] ? vd[ev[0]] : vd[ev[1]];
-                if (de < FAR) c->need[edge0 + e] = need_of(de), rows++;
+                uint8_t a = vd[ev[0]], b = vd[ev[1]], hi = a > b ? a : b, lo = a < b ? a : b;
+                if (hi < FAR) c->need[edge0 + e] = need_of(lo), rows++;
             }
             uint32_t f = c->cc ? t->vert_faces[j] : SS_NONE;
             if (f == SS_NONE || t->face_verts[t->face_start[f]] != v) continue;
-            uint8_t df = 0;
-            for (uint32_t k = t->face_start[f]; k < t->face_start[f + 1]; k++)
-                if (vd[t->face_verts[k]] > df) df = vd[t->face_verts[k]];
-            if (df < FAR) c->need[V + f] = need_of(df), rows++;
+            uint8_t hi = 0, lo = FAR;
+            for (uint32_t k = t->face_start[f]; k < t->face_start[f + 1]; k++) {
+                uint8_t d = vd[t->face_verts[k]];
+                hi = d > hi ? d : hi, lo = d < lo ? d : lo;
+            }
+            if (hi < FAR) c->need[V + f] = need_of(lo), rows++;
         }
     }
     __atomic_fetch_add(&c->rows, rows, __ATOMIC_RELAXED);
@@ -193,7 +212,7 @@ ss_result ss_shade_support_find(ss_shade_support *c, const ss_topology *parent, 
     c->need = ss_alloc_array(child_count ? child_count : 1, 1);
     if (!c->need || !(aux = malloc(V ? V : 1))) goto fail;
     c->prev = aux;
-    for (uint8_t r = 1; r <= 3; r++) {
+    for (uint8_t r = 1; r < FAR; r++) {
         memcpy(aux, c->vd, V);
         c->round = r;
         ss_parallel_for(V, threads, 16384, expand_range, c);
