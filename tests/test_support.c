@@ -2,11 +2,12 @@
  * asks for: with d(v) the number of "shares a face" steps from v to the
  * nearest vertex with a non-zero weight, and D of a child the largest d over
  * the vertices of the element it is born on and m the least, a child's row
- * is needed iff D <= 2 and its limit iff m <= 1.  The reference here computes d by dense
- * relaxation over the faces; the library's frontier search must give it,
- * on Catmull-Clark and Loop levels with boundaries, corners, faces holding
- * several extraordinary vertices and a triangle-ringed pole, for one to
- * three threads; the row count must match too.  With the automatic choice
+ * is needed iff D <= 2 and its limit iff m <= 1.  The reference here
+ * computes d by dense relaxation over the faces; the library's frontier
+ * search must give it, on Catmull-Clark and Loop levels with boundaries,
+ * corners, faces holding several extraordinary vertices and a
+ * triangle-ringed pole, for one to three threads; the row count must match
+ * too.  With the automatic choice
  * it must decline (no array: compute everywhere) exactly when a quarter or
  * more of the level's vertices are seeds, and find the same marks
  * otherwise. */
