@@ -116,7 +116,7 @@ static ss_result limit_direct(ss_shade_run *run, ss_shade_result *out, const bun
 }
 
 /* At two threads, level L's faces are written beside the support.  The
- * support's six short passes share out poorly (loop_10k/3: 0.97 ms on one
+ * support's short passes share out poorly (loop_10k/3: 0.97 ms on one
  * thread, 0.85 on two), the step into level L waits for it, and nothing
  * but the result reads level L's faces (1.0 ms on one thread, 0.54 on
  * two): so one thread finds the support alone while the other writes the

@@ -171,8 +171,8 @@ typedef struct ss_shade_support {
     int cc;              /* Catmull-Clark: face children too */
     uint8_t *need;       /* child_count bytes, or NULL (dense) */
     uint32_t seeds;      /* parent vertices with a weight (summed under an atomic) */
-    uint32_t child_count;
-    uint32_t rows;       /* rows with SS_SHADE_NEED_ROW (summed under an atomic) */
+    uint32_t rows;       /* rows with SS_SHADE_NEED_ROW (summed under an atomic; every
+                            row while need is NULL) */
 } ss_shade_support;
 ss_result ss_shade_support_find(ss_shade_support *c, const ss_topology *parent, ss_scheme scheme,
                                 const double *bundle, size_t width, const int *slots, int nslots,

@@ -67,7 +67,6 @@ enum { FAR = 3 }; /* d is capped here: only d <= 2 matters */
  * level L-1 is a seed */
 #define SUPPORT_SEEDS 4
 
-
 static void seed_range(void *vctx, uint32_t begin, uint32_t end)
 {
     ss_shade_support *c = vctx;
@@ -200,7 +199,7 @@ ss_result ss_shade_support_find(ss_shade_support *c, const ss_topology *parent, 
     assert(child_count == expect && parent->vert_start);
     (void)expect;
     *c = (ss_shade_support){ parent, bundle, width, slots, nslots, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL,
-                             0, child_count, child_count };
+                             0, child_count };
     uint8_t *aux = NULL;
     if (!(c->vd = malloc(V ? V : 1))) goto fail;
     ss_parallel_for(V, threads, 16384, seed_range, c);
