@@ -103,6 +103,7 @@ demo: deps
 
 test: deps
 	$(MAKE) all-tests
+	$(if $(SAN),,$(MAKE) python)
 	BUILD=$(BUILD) HAVE_OSD=$(HAVE_OSD) sh tests/run_tests.sh
 
 all-tests: all $(TEST_BIN) $(OSD_BIN)
@@ -124,6 +125,10 @@ install: all
 	install -m 644 include/subshade/*.h $(DESTDIR)$(PREFIX)/include/subshade/
 	install -m 755 $(BUILD)/subshade $(DESTDIR)$(PREFIX)/bin/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' subshade.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/subshade.pc
+	if $(PYTHON) -c 'import numpy' 2>/dev/null; then $(MAKE) python-install; \
+	else echo "subshade: $(PYTHON) has no numpy (python3-numpy): Python package not installed"; fi
 
 clean:
 	rm -rf build build-san out
+
+include python/python.mk
