@@ -18,7 +18,8 @@ static const char usage_head[] =
     "  --all-fields                 PLY only: also every field, as properties nl_x nl_y nl_z (n_L),\n"
     "                               ns_x ns_y ns_z (n_S), and for k = 1..4 ak_x ak_y ak_z (n_B of Ak)\n"
     "                               and ak_weight (its b^p); without --weights-level, A3 uses auto\n"
-    "  --ascii                      PLY as text (default binary little endian)\n";
+    "  --ascii                      PLY as text (default binary little endian)\n"
+    "  --double                     PLY values as float64 (default float32)\n";
 
 /* PLY property list for --all-fields: weight, then 3 + 3 + 4 * 4 entries. */
 enum { MAX_PROPS = 1 + 3 + 3 + 4 * 4 };
@@ -68,6 +69,8 @@ int ss_cmd_shade(int argc, char **argv)
             all_fields = 1;
         } else if (!strcmp(a, "--ascii")) {
             wopts.ascii = 1;
+        } else if (!strcmp(a, "--double")) {
+            wopts.double_precision = 1;
         } else if (a[0] == '-' && a[1]) {
             return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade shade --help')", a);
         } else if (!in) {

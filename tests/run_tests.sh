@@ -1,5 +1,6 @@
 #!/bin/sh
-# Runs every test binary in $BUILD/tests and prints one closing line
+# Runs every test binary in $BUILD/tests, then the Python package's tests
+# (tests/python/run.sh), and prints one closing line
 # "N passed, N failed, N skipped".  Exit status 1 if anything failed.
 BUILD=${BUILD:-build}
 export SS_BUILD="$BUILD"
@@ -15,6 +16,10 @@ for t in "$BUILD"/tests/test_*; do
     cat "$log.one"
     cat "$log.one" >>"$log"
 done
+echo "== python (pytest)"
+sh "$(dirname "$0")/python/run.sh" >"$log.one" 2>&1 || status=1
+cat "$log.one"
+cat "$log.one" >>"$log"
 passed=$(grep -c '^PASS' "$log")
 failed=$(grep -c '^FAIL' "$log")
 skipped=$(grep -c '^SKIP' "$log")

@@ -1,0 +1,67 @@
+"""Resources: nothing leaks across 1,000 calls (resident memory stays flat),
+and the GIL is released while the library works."""
+import os
+import threading
+import time
+
+import numpy as np
+
+import subshade
+
+
+def rss_bytes():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_no_leak_across_1000_calls(tmp_path, default_mesh):
+    p = np.full(default_mesh.num_vertices, 0.5)
+    png = tmp_path / "x.png"
+
+    def calls():
+        s = subshade.shade(default_mesh, fields="all", levels=2, p=p, weights_level="auto")
+        subshade.subdivide(default_mesh, levels=2, limit=True)
+        subshade.render(s, "A4", size=(24, 16), samples=1, threads=1).save(png)
+        try:
+            subshade.shade(default_mesh, fields=("A3",), weights_level=0)  # an error path too
+        except subshade.Error:
+            pass
+
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", subshade.SubshadeWarning)
+        for _ in range(100):  # warm up: allocator pools, the thread pool, the font
+            calls()
+        before = rss_bytes()
+        for _ in range(1000):
+            calls()
+        grown = rss_bytes() - before
+    # One call allocates about 1.5 MB; a leak of even a few hundred bytes per call
+    # (one array's header) would show as growth over 1000 calls.
+    assert grown < 4 << 20, f"resident memory grew by {grown / 1048576:.1f} MiB over 1000 calls"
+
+
+def test_gil_is_released_during_a_long_shade(default_mesh):
+    """A pure-Python loop in the main thread keeps running while another thread shades."""
+    done = threading.Event()
+    result = {}
+
+    def work():
+        t = time.perf_counter()
+        result["shade"] = subshade.shade(default_mesh, fields=("A4",), levels=8)
+        result["seconds"] = time.perf_counter() - t
+        done.set()
+
+    th = threading.Thread(target=work)
+    ticks, gap, last = 0, 0.0, time.perf_counter()
+    th.start()
+    while not done.is_set():  # runs only while the other thread does not hold the GIL
+        now = time.perf_counter()
+        gap, last = max(gap, now - last), now
+        ticks += 1
+    th.join()
+    # Holding the GIL through the call would stop this loop for the whole run: one gap as
+    # long as the call.  Released, the loop only waits for switch intervals (5 ms).
+    assert result["seconds"] > 0.1, "the shading run is too short to tell"
+    assert gap < result["seconds"] / 4, f"the main loop stalled {gap:.3f} s of a {result['seconds']:.3f} s run"
+    assert ticks > 1000
