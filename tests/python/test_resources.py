@@ -3,6 +3,8 @@ and the GIL is released while the library works."""
 import os
 import threading
 import time
+import tracemalloc
+import warnings
 
 import numpy as np
 
@@ -22,23 +24,30 @@ def test_no_leak_across_1000_calls(tmp_path, default_mesh):
         s = subshade.shade(default_mesh, fields="all", levels=2, p=p, weights_level="auto")
         subshade.subdivide(default_mesh, levels=2, limit=True)
         subshade.render(s, "A4", size=(24, 16), samples=1, threads=1).save(png)
+        default_mesh.info()
+        subshade.eigen("loop", 5, p=1.0)
         try:
             subshade.shade(default_mesh, fields=("A3",), weights_level=0)  # an error path too
         except subshade.Error:
             pass
 
-    import warnings
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", subshade.SubshadeWarning)
         for _ in range(100):  # warm up: allocator pools, the thread pool, the font
             calls()
-        before = rss_bytes()
-        for _ in range(1000):
-            calls()
-        grown = rss_bytes() - before
-    # One call allocates about 1.5 MB; a leak of even a few hundred bytes per call
-    # (one array's header) would show as growth over 1000 calls.
-    assert grown < 4 << 20, f"resident memory grew by {grown / 1048576:.1f} MiB over 1000 calls"
+        tracemalloc.start()
+        try:
+            before, traced = rss_bytes(), tracemalloc.get_traced_memory()[0]
+            for _ in range(1000):
+                calls()
+            grown, traced = rss_bytes() - before, tracemalloc.get_traced_memory()[0] - traced
+        finally:
+            tracemalloc.stop()
+    # One round allocates about 1.5 MB in the library (resident memory) and numpy arrays
+    # and dicts in Python (traced): a lost buffer shows in the first, one lost Python
+    # object per call (28 bytes or more) as 28 KB in the second.
+    assert grown < 1 << 20, f"resident memory grew by {grown / 1024:.0f} KiB over 1000 rounds"
+    assert traced < 16 << 10, f"Python objects grew by {traced / 1024:.1f} KiB over 1000 rounds"
 
 
 def test_gil_is_released_during_a_long_shade(default_mesh):
