@@ -1,7 +1,8 @@
 #!/bin/sh
 # Checks the build dependencies of subshade and, when run as root on Debian,
 # installs the missing ones with apt-get.  Called by `make demo` and
-# `make test`; OpenSubdiv (libosd-dev, the tests' oracle) is optional here.
+# `make test` (and the Python package: python3-dev, -numpy, -pytest);
+# OpenSubdiv (libosd-dev, the tests' oracle) is optional here.
 set -u
 missing=""
 have_header() { [ -f "/usr/include/$1" ] || [ -f "/usr/include/x86_64-linux-gnu/$1" ] || [ -f "/usr/include/aarch64-linux-gnu/$1" ]; }
@@ -20,6 +21,11 @@ have_header png.h || have_header libpng16/png.h || missing="$missing libpng-dev"
 have_header freetype2/ft2build.h || missing="$missing libfreetype-dev"
 have_lib liblapack.so || missing="$missing liblapack-dev"
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$missing fonts-dejavu-core"
+# the Python package (make python, its tests): Debian's interpreter, not one on PATH
+py_has() { [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import $1" 2>/dev/null; }
+ls /usr/include/python3*/Python.h >/dev/null 2>&1 || missing="$missing python3-dev"
+py_has numpy || missing="$missing python3-numpy"
+py_has pytest || missing="$missing python3-pytest"
 [ -z "$missing" ] && exit 0
 echo "subshade: missing build dependencies:$missing"
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
