@@ -130,9 +130,33 @@ PyObject *ss_py_default_mesh(PyObject *self, PyObject *args)
     return d;
 }
 
+static uint32_t uf_find(uint32_t *parent, uint32_t x)
+{
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+/* Connected components of the used vertices joined by the edges (or of the
+ * boundary vertices joined by the boundary edges: the boundary loops). */
+static uint32_t count_components(const ss_topology *t, int boundary_only, uint32_t *parent)
+{
+    for (uint32_t v = 0; v < t->num_vertices; v++) parent[v] = v;
+    for (uint32_t e = 0; e < t->num_edges; e++) {
+        if (boundary_only && t->edge_faces[2 * e] != SS_NONE && t->edge_faces[2 * e + 1] != SS_NONE) continue;
+        uint32_t a = uf_find(parent, t->edge_verts[2 * e]), b = uf_find(parent, t->edge_verts[2 * e + 1]);
+        if (a != b) parent[a < b ? b : a] = a < b ? a : b;
+    }
+    uint32_t n = 0;
+    for (uint32_t v = 0; v < t->num_vertices; v++) {
+        int counted = boundary_only ? (t->vert_flags[v] & SS_VFLAG_BOUNDARY) != 0 : !(t->vert_flags[v] & SS_VFLAG_UNUSED);
+        n += counted && uf_find(parent, v) == v;
+    }
+    return n;
+}
+
 /* topology(positions, face_start, face_verts) -> dict: edges (E, 2),
  * valence, boundary, corner, unused, extraordinary_catmark, extraordinary_loop
- * (bool per vertex). */
+ * (bool per vertex), components, boundary_loops and boundary_edges (counts). */
 PyObject *ss_py_topology(PyObject *self, PyObject *args)
 {
     (void)self;
@@ -171,9 +195,19 @@ PyObject *ss_py_topology(PyObject *self, PyObject *args)
             for (uint32_t v = 0; v < t.num_vertices; v++)
                 b[3 + s][v] = (t.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && !(t.vert_flags[v] & SS_VFLAG_UNUSED);
         }
-        d = Py_BuildValue("{sOsOsOsOsOsOsO}", "edges", edges, "valence", flags[0], "boundary", flags[1], "corner",
-                          flags[2], "unused", flags[3], "extraordinary_catmark", flags[4], "extraordinary_loop",
-                          flags[5]);
+        uint32_t *parent = malloc(sizeof *parent * ((size_t)t.num_vertices + 1));
+        if (!parent) {
+            PyErr_NoMemory();
+        } else {
+            uint32_t comps = count_components(&t, 0, parent), loops = count_components(&t, 1, parent), nb = 0;
+            free(parent);
+            for (uint32_t e = 0; e < t.num_edges; e++)
+                nb += t.edge_faces[2 * e] == SS_NONE || t.edge_faces[2 * e + 1] == SS_NONE;
+            d = Py_BuildValue("{sOsOsOsOsOsOsOsIsIsI}", "edges", edges, "valence", flags[0], "boundary", flags[1],
+                              "corner", flags[2], "unused", flags[3], "extraordinary_catmark", flags[4],
+                              "extraordinary_loop", flags[5], "components", comps, "boundary_loops", loops,
+                              "boundary_edges", nb);
+        }
     }
     Py_XDECREF(edges);
     for (int i = 0; i < 6; i++) Py_XDECREF(flags[i]);

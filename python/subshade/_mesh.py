@@ -132,15 +132,9 @@ class Mesh:
         val = t["valence"]
         bnd = t["boundary"]
         sizes = self.face_sizes
-        # a boundary edge is the one undirected edge used by a single face's corners
-        nxt = _next_corner(self.face_offsets)
-        a = self.face_indices.astype(np.int64)
-        b = self.face_indices[nxt].astype(np.int64)
-        key = np.minimum(a, b) * self.num_vertices + np.maximum(a, b)
-        _, counts = np.unique(key, return_counts=True)
-        boundary_edges = int((counts == 1).sum())
-        comps = _components(self.num_vertices, edges, used)
-        loops = _boundary_loops(self.num_vertices, a, b, key, counts)
+        boundary_edges = int(t["boundary_edges"])
+        comps = int(t["components"])
+        loops = int(t["boundary_loops"])
         euler = int(used.sum()) - int(len(edges)) + self.num_faces
         closed = boundary_edges == 0
         return {
@@ -223,45 +217,6 @@ def _uint32(a, name: str) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.uint32)
 
 
-def _next_corner(offsets: np.ndarray) -> np.ndarray:
-    """For every corner, the index of the next corner of its face."""
-    n = int(offsets[-1])
-    nxt = np.arange(1, n + 1, dtype=np.int64)
-    ends = offsets[1:].astype(np.int64) - 1
-    nxt[ends] = offsets[:-1]
-    return nxt
-
-
 def _histogram(values: np.ndarray) -> Dict[int, int]:
     k, c = np.unique(values, return_counts=True)
     return {int(a): int(b) for a, b in zip(k, c)}
-
-
-def _components(nv: int, edges: np.ndarray, used: np.ndarray) -> int:
-    """Connected components of the used vertices (label propagation with pointer jumping)."""
-    label = np.arange(nv, dtype=np.int64)
-    if len(edges):
-        a = edges[:, 0].astype(np.int64)
-        b = edges[:, 1].astype(np.int64)
-        while True:
-            m = np.minimum(label[a], label[b])
-            new = label.copy()
-            np.minimum.at(new, a, m)
-            np.minimum.at(new, b, m)
-            new = new[new]
-            if np.array_equal(new, label):
-                break
-            label = new
-    return int(len(np.unique(label[used])))
-
-
-def _boundary_loops(nv: int, a: np.ndarray, b: np.ndarray, key: np.ndarray, counts: np.ndarray) -> int:
-    """Boundary loops: components of the graph of boundary edges."""
-    keys, inverse = np.unique(key, return_inverse=True)
-    on = counts[inverse] == 1
-    if not on.any():
-        return 0
-    e = np.stack([a[on], b[on]], axis=1)
-    used = np.zeros(nv, dtype=bool)
-    used[e.reshape(-1)] = True
-    return _components(nv, e, used)

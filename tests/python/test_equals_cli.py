@@ -124,3 +124,33 @@ def test_render_equals_command_png(tmp_path, default_mesh):
     img = subshade.render(default_mesh, "A4", mode="reflection", size=(160, 120), view=(40, 25), p=2.0,
                           levels=2, wire="control")
     assert np.array_equal(img, subshade.read_png(out))
+
+
+@pytest.mark.parametrize("name", sorted(MESHES) + ["two_cubes"])
+def test_info_equals_command_json(tmp_path, name):
+    import json
+    if name == "two_cubes":
+        v, f = cube()
+        mesh = subshade.Mesh.from_arrays(np.vstack([v, v + 5]), np.vstack([f, f + 8]))
+    else:
+        mesh = MESHES[name]()
+    src = tmp_path / "in.obj"
+    mesh.save(src)
+    r = run_cli("info", src, "--json")
+    assert r.returncode == 0, r.stderr
+    want = json.loads(r.stdout)
+    got = mesh.info()
+    for key in ("vertices", "faces", "edges", "corners", "euler"):
+        assert got[key] == want[key], key
+    assert got["unused"] == want["unused_vertices"]
+    assert got["face_sizes"] == {int(k): v for k, v in want["face_sizes"].items()}
+    assert got["valences_interior"] == {int(k): v for k, v in want["valence_interior"].items()}
+    assert got["valences_boundary"] == {int(k): v for k, v in want["valence_boundary"].items()}
+    for s in ("catmark", "loop"):
+        ev = want["extraordinary_" + s]
+        assert len(got["extraordinary"][s]) == ev["count"]
+        assert got["extraordinary"][s][:20].tolist() == ev["first"]
+    assert got["boundary_loops"] == len(want["boundary_loops"])
+    assert got["components"] == len(want["components"])
+    if got["genus"] is not None:
+        assert got["genus"] == want["components"][0]["genus"]
