@@ -66,6 +66,7 @@ PyObject *ss_py_default_mesh(PyObject *self, PyObject *args);
 PyObject *ss_py_topology(PyObject *self, PyObject *args);
 PyObject *ss_py_write_mesh(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *ss_py_subdivide(PyObject *self, PyObject *args, PyObject *kw);
+PyObject *ss_py_estimate(PyObject *self, PyObject *args);
 PyObject *ss_py_shade(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *ss_py_smoothness(PyObject *self, PyObject *args, PyObject *kw);
 PyObject *ss_py_eigen(PyObject *self, PyObject *args, PyObject *kw);

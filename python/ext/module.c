@@ -230,6 +230,7 @@ static PyMethodDef methods[] = {
     { "topology", ss_py_topology, METH_VARARGS, "edges, valences and flags of a mesh" },
     { "write_mesh", (PyCFunction)(void (*)(void))ss_py_write_mesh, KW, "write OBJ or PLY" },
     { "subdivide", (PyCFunction)(void (*)(void))ss_py_subdivide, KW, "uniform refinement, optionally to the limit" },
+    { "estimate", ss_py_estimate, METH_VARARGS, "the refiner's memory estimate in bytes" },
     { "shade", (PyCFunction)(void (*)(void))ss_py_shade, KW, "the shading pipeline (ss_shade)" },
     { "smoothness", (PyCFunction)(void (*)(void))ss_py_smoothness, KW, "ss_smooth_measure" },
     { "eigen", (PyCFunction)(void (*)(void))ss_py_eigen, KW, "ss_eigen_analyze for one valence" },

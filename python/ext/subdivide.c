@@ -1,6 +1,7 @@
-/* subdivide(): uniform refinement and, on request, the limit surface.  The
- * only file of the extension that calls refine.h and limit.h: everything
- * they are asked for is in refine_to_limit() below. */
+/* subdivide(): uniform refinement and, on request, the limit surface, and
+ * the memory estimate shade() checks first.  The only file of the extension
+ * that calls refine.h and limit.h: refine_to_limit() below does all the
+ * refining and limit evaluation. */
 #include "ext.h"
 
 #include <stdlib.h>
@@ -106,4 +107,27 @@ PyObject *ss_py_subdivide(PyObject *self, PyObject *args, PyObject *kw)
     Py_XDECREF(a);
     Py_XDECREF(b);
     return d;
+}
+
+/* estimate(positions, face_start, face_verts, scheme, boundary, levels) -> the
+ * refiner's estimate in bytes of refining the mesh (ss_refine_estimate_bytes). */
+PyObject *ss_py_estimate(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pos, *fs, *fv;
+    int scheme, boundary, levels;
+    if (!PyArg_ParseTuple(args, "OOOiii", &pos, &fs, &fv, &scheme, &boundary, &levels)) return NULL;
+    if (scheme < 0 || scheme > 1 || boundary < 0 || boundary > 1 || levels < 0 || levels > SS_MAX_LEVEL)
+        return ss_py_fail("scheme, boundary or levels out of range");
+    ss_py_mesh pm;
+    if (ss_py_mesh_borrow(&pm, pos, fs, fv, Py_None, Py_None) < 0) return NULL;
+    ss_refine_options ro = { 0 };
+    ro.scheme = (ss_scheme)scheme;
+    ro.boundary = (ss_boundary)boundary;
+    ro.levels = levels;
+    ro.faces_only_last_level = 1;
+    ro.keep_last_stencils = 1; /* as the commands' shading estimate */
+    uint64_t need = ss_refine_estimate_bytes(&pm.mesh, &ro);
+    ss_py_mesh_release(&pm);
+    return PyLong_FromUnsignedLongLong(need);
 }

@@ -179,10 +179,28 @@ def _shade_options(mesh: Mesh, *, scheme: str, boundary: str, normals_level: int
     return o
 
 
+def _check_memory(mesh: Mesh, o: Dict[str, Any], levels: int, max_memory: Optional[int]) -> None:
+    """The commands' estimate: the refiner's plus 28 doubles per level-L vertex (40 for
+    every field); refuse above the budget."""
+    budget = half_physical_memory() if max_memory is None else whole("max_memory", max_memory, 0, 2 ** 64 - 1)
+    if not budget:
+        return
+    corners, nf = float(mesh.face_offsets[-1]), float(mesh.num_faces)
+    final_v = nf * 4.0 ** levels / 2 if o["scheme"] == 1 else mesh.num_vertices if levels == 0 \
+        else corners * 4.0 ** (levels - 1)
+    per_vertex = 40 if o["fields"] == 0x3F else 28
+    need = _c.estimate(mesh.vertices, mesh.face_offsets, mesh.face_indices, o["scheme"], o["boundary"], levels) \
+        + final_v * 8.0 * per_vertex
+    if need > budget:
+        raise Error(f"shading {mesh.num_faces} faces at {levels} levels would need about {need / 1048576:.1f} MiB, "
+                    f"above the memory budget of {budget / 1048576:.1f} MiB: use fewer levels "
+                    f"(or raise max_memory)")
+
+
 def shade(mesh: Mesh, fields: Union[str, Iterable[str]] = ("nL", "nS", "A4"), levels: int = 3,
           normals_level: int = 0, weights_level: Union[int, str] = 0, average: str = "linear",
           p: Union[float, np.ndarray] = 1.0, *, scheme: str = "auto", boundary: str = "corner",
-          threads: int = 0) -> Shade:
+          threads: int = 0, max_memory: Optional[int] = None) -> Shade:
     """Smooth blended subdivision shading (the library's ss_shade; `subshade shade`).
 
     mesh           the control Mesh (subshade.read, Mesh.from_arrays, Mesh.default).
@@ -201,6 +219,8 @@ def shade(mesh: Mesh, fields: Union[str, Iterable[str]] = ("nL", "nS", "A4"), le
     scheme         "auto" (Loop for all-triangle meshes), "catmark" or "loop".
     boundary       "corner" or "edge" (see subdivide).
     threads        0 or 1: the calling thread; more: the library's pool (identical results).
+    max_memory     refuse (subshade.Error), before any work, a job estimated above this many
+                   bytes; default half the physical memory, as the commands.
 
     Returns a Shade: .positions (n, 3), .faces, .n_L, .n_S, .weight["A4"] (n,),
     .blended["A4"] (n, 3), .weights_level, .warnings; all float64, C-contiguous, the
@@ -219,6 +239,7 @@ def shade(mesh: Mesh, fields: Union[str, Iterable[str]] = ("nL", "nS", "A4"), le
         raise Error(f"weights_level {o['weights_level']} is above levels {levels}")
     o["levels"] = _c.SHADE_NO_REFINEMENT if levels == 0 else levels
     o["fields"] = _fields_mask(fields)
+    _check_memory(mesh, o, levels, max_memory)
     d = _c.shade(mesh.vertices, mesh.face_offsets, mesh.face_indices, **o)
     warn_all(d["warnings"])
     return Shade(d, mesh)

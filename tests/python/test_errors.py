@@ -92,6 +92,11 @@ def test_loop_on_quads_is_refused():
 def test_memory_budget_refuses_huge_jobs(default_mesh):
     with pytest.raises(subshade.Error, match="memory budget"):
         subshade.subdivide(default_mesh, levels=12, max_memory=1 << 20)
+    with pytest.raises(subshade.Error, match="memory budget"):
+        subshade.shade(default_mesh, levels=6, max_memory=1 << 20)
+    with pytest.raises(subshade.Error, match="memory budget"):  # the default: half the machine
+        subshade.shade(default_mesh, levels=12)
+    assert subshade.shade(default_mesh, levels=2, max_memory=1 << 30).levels == 2
 
 
 def test_failed_writes_leave_nothing(tmp_path, default_mesh):
