@@ -76,7 +76,8 @@ class Mesh:
         edges or vertices, inconsistent orientation, non-finite coordinates, ...).
         """
         if face_offsets is not None:
-            offsets, indices = _uint32(face_offsets, "face offsets"), _uint32(faces, "face indices")
+            offsets = _uint32(face_offsets, "face offsets").reshape(-1)
+            indices = _uint32(faces, "face indices").reshape(-1)
         else:
             offsets, indices = _faces_to_offsets(faces)
         d = _c.prepare_mesh(np.asarray(vertices, dtype=np.float64), offsets, indices,

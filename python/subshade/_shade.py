@@ -222,6 +222,14 @@ def shade(mesh: Mesh, fields: Union[str, Iterable[str]] = ("nL", "nS", "A4"), le
     max_memory     refuse (subshade.Error), before any work, a job estimated above this many
                    bytes; default half the physical memory, as the commands.
 
+    The approaches (the paper's; include/subshade/shade.h has every choice): blend weights
+    start at K_w on its extraordinary vertices (EVs).  A1: 1 at EVs, refined linearly, no
+    limit mask (b = 1 at each EP, only C0).  A2: 1 at EVs, refined by the scheme's masks,
+    limit mask at L (b < 1 at the EP).  A3: 1/w_n at each EV (w_n its own limit-mask weight)
+    so b = 1 with zero gradient at the EP; needs separated EVs.  A4: 1 at EVs and every
+    vertex of their faces, so n_B = n_S on a neighbourhood of each EP (the recommendation).
+    Outside the support b^p is exactly 0 and n_B is n_L bit for bit.
+
     Returns a Shade: .positions (n, 3), .faces, .n_L, .n_S, .weight["A4"] (n,),
     .blended["A4"] (n, 3), .weights_level, .warnings; all float64, C-contiguous, the
     library's buffers without copies.  The results equal `subshade shade` bit for bit.
