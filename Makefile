@@ -18,7 +18,7 @@ HAVE_OSD := $(if $(wildcard $(OSD_INC)),1,0)
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_SRC  := $(sort $(wildcard cli/*.c))
-CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o) $(BUILD)/viewer/page.o
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
@@ -92,6 +92,15 @@ $(BUILD)/bench/osd_peer: bench/osd_peer.cpp $(BUILD)/bench/peers/osd_refine.o $(
 	@mkdir -p $(dir $@)
 	$(CXX) -std=c++14 -O3 -Wall -Wextra -Ibench -o $@ $< $(BUILD)/bench/peers/osd_refine.o \
 		$(BUILD)/bench/peers/bench_run.o -losdCPU
+
+# The viewer page of `subshade view`: three.js and lil-gui from npm (pinned in
+# viewer/package-lock.json) and viewer/viewer.js, bundled into a C source.
+$(BUILD)/viewer/page.c: viewer/build.sh viewer/bundle.mjs viewer/page.html viewer/viewer.js \
+		viewer/package.json viewer/package-lock.json
+	sh viewer/build.sh $(BUILD)/viewer
+
+$(BUILD)/viewer/page.o: $(BUILD)/viewer/page.c cli/view_page.h
+	$(CC) $(ALL_CFLAGS) -Icli -c $< -o $@
 
 deps:
 	@sh tools/ensure-deps.sh

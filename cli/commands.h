@@ -10,4 +10,5 @@
     X(analyze,   "eigen|profile|smoothness ...: Theorem 1's eigenvalues, Figures 2-3, C1 measured") \
     X(render,    "MESH -o OUT.png [--mode shaded|isophotes|reflection|weights|angle|ev] ...: a picture") \
     X(compare,   "MESH -o SHEET.png [--fields nL,nS,A1..A4] [--modes ..] [--sweep p=..]: a sheet") \
+    X(view,      "MESH -o VIEW.html [shade options]: one HTML file, the blend live in a browser") \
     X(demo,      "--out DIR: shade the built-in mesh, write its limit OBJ and a comparison sheet")

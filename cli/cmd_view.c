@@ -1,0 +1,377 @@
+/* subshade view: shade a mesh once with p = 1 (so the stored weights are the
+ * blend functions b of A1-A4 before the power) and write one self-contained
+ * HTML page in which the browser blends n_B = normalize((1 - b^p) n_L +
+ * b^p n_S) per fragment for any p (viewer/viewer.js). */
+#include "render_cli.h"
+#include "view_page.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* Browsers refuse strings much beyond 2^29 characters: the page's base64. */
+#define VIEW_MAX_BLOB ((size_t)384 << 20)
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: subshade view MESH -o VIEW.html [options]\n"
+               "Writes one HTML file (no server, no network needed) that shows the level-L limit\n"
+               "surface with n_L, n_S and the blend weights of A1-A4; the blend runs per fragment on\n"
+               "the GPU, so p moves live.  Options give the page's initial state:\n"
+               "  --mode shaded|isophotes|reflection|weights|angle|ev   (default shaded)\n"
+               "  --against nL|nS|A1|A2|A3|A4  angle mode: the field compared with --normals (nL)\n"
+               "  --normals F, --p P           the field shown and the initial p (the weights are\n"
+               "                               stored before the power; --p-file is not supported)\n"
+               "shading options:\n%s"
+               "picture options (--size, --samples, --range and --no-colorbar do not apply):\n%s",
+            ss_shade_cli_help, ss_render_cli_help);
+}
+
+/* ---- the binary block: little-endian arrays, each 4-byte aligned ---- */
+
+typedef struct blob {
+    unsigned char *p;
+    size_t len, cap;
+} blob;
+
+static int blob_reserve(blob *b, size_t n)
+{
+    if (n > VIEW_MAX_BLOB - b->len) return -1;
+    if (b->len + n <= b->cap) return 0;
+    size_t cap = b->cap ? b->cap : 1 << 16;
+    while (cap < b->len + n) cap *= 2;
+    unsigned char *q = realloc(b->p, cap);
+    if (!q) return -1;
+    b->p = q;
+    b->cap = cap;
+    return 0;
+}
+
+static void put32(blob *b, uint32_t v)
+{
+    for (int i = 0; i < 4; i++) b->p[b->len++] = (unsigned char)(v >> (8 * i));
+}
+static void put16(blob *b, uint16_t v)
+{
+    b->p[b->len++] = (unsigned char)v;
+    b->p[b->len++] = (unsigned char)(v >> 8);
+}
+static void putf(blob *b, double x)
+{
+    float f = (float)x;
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    put32(b, u);
+}
+static void align4(blob *b)
+{
+    while (b->len % 4) b->p[b->len++] = 0;
+}
+
+/* Octahedral map of a unit vector to two snorm16 (Cigolle et al. 2014,
+ * "A Survey of Efficient Representations for Independent Unit Vectors"):
+ * at most about 3e-5 rad of error, invisible in reflection lines. */
+static void put_oct(blob *b, const double n[3])
+{
+    double s = fabs(n[0]) + fabs(n[1]) + fabs(n[2]);
+    double x = s > 0 ? n[0] / s : 0, y = s > 0 ? n[1] / s : 0;
+    if (n[2] < 0) {
+        double ox = (1 - fabs(y)) * (x >= 0 ? 1 : -1), oy = (1 - fabs(x)) * (y >= 0 ? 1 : -1);
+        x = ox;
+        y = oy;
+    }
+    put16(b, (uint16_t)(int16_t)lround(x * 32767));
+    put16(b, (uint16_t)(int16_t)lround(y * 32767));
+}
+
+/* One named array in the JSON index: byte offset, element count, type. */
+typedef struct entry {
+    const char *name, *type;
+    size_t offset, count;
+} entry;
+
+typedef struct view_data {
+    blob b;
+    entry e[12];
+    int ne;
+    double center[3], radius;
+} view_data;
+
+static int begin(view_data *d, const char *name, const char *type, size_t count, size_t bytes_each)
+{
+    if (count > VIEW_MAX_BLOB / (bytes_each ? bytes_each : 1) || blob_reserve(&d->b, count * bytes_each + 4))
+        return -1;
+    d->e[d->ne++] = (entry){ name, type, d->b.len, count };
+    return 0;
+}
+
+/* Everything the page needs from the shading result and the control mesh. */
+static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const ss_topology *top)
+{
+    uint32_t nv = r->num_vertices, ne = top->num_edges, nev = 0;
+    for (uint32_t v = 0; v < top->num_vertices; v++)
+        nev += (top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv;
+    if (begin(d, "position", "f32", 3 * (size_t)nv, 4)) return -1;
+    for (size_t i = 0; i < 3 * (size_t)nv; i++) putf(&d->b, r->positions[i]);
+    if (begin(d, "nL", "i16", 2 * (size_t)nv, 2)) return -1;
+    for (uint32_t v = 0; v < nv; v++) put_oct(&d->b, r->limit_normals + 3 * (size_t)v);
+    if (begin(d, "nS", "i16", 2 * (size_t)nv, 2)) return -1;
+    for (uint32_t v = 0; v < nv; v++) put_oct(&d->b, r->subdiv_normals + 3 * (size_t)v);
+    /* b of A1..A4 interleaved per vertex as unorm16 (b = 0 and b = 1 exact). */
+    if (begin(d, "b", "u16", 4 * (size_t)nv, 2)) return -1;
+    for (uint32_t v = 0; v < nv; v++)
+        for (int a = 0; a < SS_NUM_APPROACHES; a++) {
+            double w = r->weight[a][v];
+            put16(&d->b, (uint16_t)lround((w < 0 ? 0 : w > 1 ? 1 : w) * 65535));
+        }
+    if (begin(d, "faceStart", "u32", (size_t)r->num_faces + 1, 4)) return -1;
+    for (uint32_t f = 0; f <= r->num_faces; f++) put32(&d->b, r->face_start[f]);
+    if (begin(d, "faceVerts", "u32", r->face_start[r->num_faces], 4)) return -1;
+    for (uint32_t i = 0; i < r->face_start[r->num_faces]; i++) put32(&d->b, r->face_verts[i]);
+    if (begin(d, "controlPosition", "f32", 3 * (size_t)m->num_vertices, 4)) return -1;
+    for (size_t i = 0; i < 3 * (size_t)m->num_vertices; i++) putf(&d->b, m->positions[i]);
+    if (begin(d, "controlEdges", "u32", 2 * (size_t)ne, 4)) return -1;
+    for (size_t i = 0; i < 2 * (size_t)ne; i++) put32(&d->b, top->edge_verts[i]);
+    /* Extraordinary vertices: vertex v of the control mesh is vertex v of
+     * level L, so its limit position is r->positions[v]. */
+    if (begin(d, "evVertex", "u32", nev, 4)) return -1;
+    for (uint32_t v = 0; v < top->num_vertices; v++)
+        if ((top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv) put32(&d->b, v);
+    if (begin(d, "evValence", "u32", nev, 4)) return -1;
+    for (uint32_t v = 0; v < top->num_vertices; v++)
+        if ((top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv) put32(&d->b, ss_valence(top, v));
+    align4(&d->b);
+    return 0;
+}
+
+/* ---- writing the page ---- */
+
+static void base64(FILE *f, const unsigned char *p, size_t n)
+{
+    static const char al[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    char line[4 * 1024 + 1];
+    size_t o = 0;
+    for (size_t i = 0; i < n; i += 3) {
+        uint32_t v = (uint32_t)p[i] << 16 | (i + 1 < n ? (uint32_t)p[i + 1] << 8 : 0) | (i + 2 < n ? p[i + 2] : 0);
+        line[o++] = al[v >> 18 & 63];
+        line[o++] = al[v >> 12 & 63];
+        line[o++] = i + 1 < n ? al[v >> 6 & 63] : '=';
+        line[o++] = i + 2 < n ? al[v & 63] : '=';
+        if (o == sizeof line - 1) { fwrite(line, 1, o, f); o = 0; }
+    }
+    fwrite(line, 1, o, f);
+}
+
+/* A JSON string; '<' escaped so that no text can close the script element. */
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+        else if (c < 0x20 || c == '<' || c == '>' || c == '&') fprintf(f, "\\u%04x", c);
+        else fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+typedef struct view_state {
+    const char *field, *against, *mode;
+    double p;
+    const ss_render_options *ro;
+    int wire;
+} view_state;
+
+static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, const char *source,
+                       const view_state *s)
+{
+    const ss_render_options *o = s->ro;
+    fprintf(f, "<script type=\"application/json\" id=\"ss-meta\">{\"format\": 1, \"source\": ");
+    json_string(f, source);
+    fprintf(f, ", \"scheme\": \"%s\", \"levels\": %d, \"numVertices\": %u, \"numFaces\": %u,\n"
+               " \"center\": [%.17g, %.17g, %.17g], \"radius\": %.17g,\n \"arrays\": {",
+            ss_scheme_name(r->scheme), r->levels, r->num_vertices, r->num_faces, d->center[0],
+            d->center[1], d->center[2], d->radius);
+    for (int i = 0; i < d->ne; i++)
+        fprintf(f, "%s\"%s\": [%zu, %zu, \"%s\"]", i ? ", " : "", d->e[i].name, d->e[i].offset,
+                d->e[i].count, d->e[i].type);
+    /* Defaults of the page state; the URL fragment overrides them. */
+    double az = o->view_given ? o->view_az_deg : 30, el = o->view_given ? o->view_el_deg : 20;
+    const double *ld = o->light_dir, *sd = o->stripe_dir;
+    int ld0 = ld[0] == 0 && ld[1] == 0 && ld[2] == 0, sd0 = sd[0] == 0 && sd[1] == 0 && sd[2] == 0;
+    int c0 = o->color[0] == 0 && o->color[1] == 0 && o->color[2] == 0;
+    fprintf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
+               "\"view\": [%.17g, %.17g], \"zoom\": %.17g, \"fov\": %.17g, \"ortho\": %d, "
+               "\"stripes\": %u, \"light\": [%.17g, %.17g, %.17g], \"dir\": [%.17g, %.17g, %.17g], "
+               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\"}}</script>\n",
+            s->field, s->against, s->mode, s->p, az, el, o->zoom ? o->zoom : 1, o->fov_deg ? o->fov_deg : 30,
+            o->ortho, o->stripes ? o->stripes : 16, ld0 ? 0.3 : ld[0], ld0 ? 0.45 : ld[1], ld0 ? 1 : ld[2],
+            sd0 ? 0 : sd[0], sd0 ? 1 : sd[1], sd0 ? 0 : sd[2], c0 ? 0.78 : o->color[0],
+            c0 ? 0.78 : o->color[1], c0 ? 0.76 : o->color[2],
+            s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none");
+}
+
+/* Write the page to a temporary name beside out and rename it into place. */
+static int write_page(const char *cmd, const char *out, const view_data *d, const ss_shade_result *r,
+                      const char *source, const view_state *s)
+{
+    size_t n = strlen(out);
+    char *tmp = malloc(n + sizeof ".tmpXXXXXX");
+    if (!tmp) return ss_cli_fail(cmd, "out of memory"), SS_EXIT_FAIL;
+    memcpy(tmp, out, n);
+    memcpy(tmp + n, ".tmpXXXXXX", sizeof ".tmpXXXXXX");
+    int fd = mkstemp(tmp);
+    if (fd >= 0) (void)fchmod(fd, 0644); /* mkstemp's 0600 would hide the page from a web server */
+    FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
+    if (!f) {
+        int e = errno;
+        if (fd >= 0) { close(fd); unlink(tmp); }
+        free(tmp);
+        return ss_cli_fail(cmd, "%s: cannot create the output file: %s", out, strerror(e));
+    }
+    fwrite(ss_view_page, 1, ss_view_page_data_at, f);
+    write_meta(f, d, r, source, s);
+    fprintf(f, "<script type=\"application/octet-stream\" id=\"ss-data\">");
+    base64(f, d->b.p, d->b.len);
+    fprintf(f, "</script>\n");
+    fwrite(ss_view_page + ss_view_page_data_at, 1, ss_view_page_len - ss_view_page_data_at, f);
+    int bad = ferror(f) != 0;
+    if (fclose(f) != 0) bad = 1;
+    if (!bad && rename(tmp, out) != 0) bad = 1;
+    int e = errno;
+    if (bad) unlink(tmp);
+    free(tmp);
+    if (bad) return ss_cli_fail(cmd, "%s: cannot write the output file: %s", out, strerror(e));
+    return SS_EXIT_OK;
+}
+
+int ss_cmd_view(int argc, char **argv)
+{
+    const char *cmd = "view", *in = NULL, *out = NULL, *v;
+    ss_render_cli rc;
+    ss_shade_cli sc;
+    ss_render_cli_init(&rc);
+    ss_shade_cli_init(&sc);
+    int against = SS_SHADE_CLI_NL, status = SS_EXIT_OK;
+    ss_render_mode mode = SS_RENDER_SHADED;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--size") || !strcmp(a, "--samples") || !strcmp(a, "--range") ||
+            !strcmp(a, "--no-colorbar")) {
+            status = ss_cli_fail(cmd, "%s does not apply to the viewer (the page fills the browser "
+                                 "window and draws on the GPU)", a);
+            goto done;
+        }
+        int k = ss_render_cli_parse(&rc, cmd, argc, argv, &i);
+        if (k < 0) { status = SS_EXIT_USAGE; goto done; }
+        if (k > 0) continue;
+        k = ss_shade_cli_parse(&sc, cmd, argc, argv, &i);
+        if (k < 0) { status = SS_EXIT_USAGE; goto done; }
+        if (k > 0) continue;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            goto done;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            if (!(out = ss_cli_value(cmd, argc, argv, &i))) { status = SS_EXIT_USAGE; goto done; }
+        } else if (!strcmp(a, "--mode")) {
+            ss_error err = { 0 };
+            if (!(v = ss_cli_value(cmd, argc, argv, &i))) { status = SS_EXIT_USAGE; goto done; }
+            if (ss_render_mode_parse(v, &mode, &err) != SS_OK) {
+                status = ss_cli_fail(cmd, "--mode: %s", err.message);
+                goto done;
+            }
+        } else if (!strcmp(a, "--against")) {
+            if (!(v = ss_cli_value(cmd, argc, argv, &i))) { status = SS_EXIT_USAGE; goto done; }
+            if ((against = ss_cli_field_parse(v)) < -2) {
+                status = ss_cli_fail(cmd, "--against must be nL, nS, A1, A2, A3 or A4 (got '%s')", v);
+                goto done;
+            }
+        } else if (a[0] == '-' && a[1]) {
+            status = ss_cli_fail(cmd, "unknown option '%s' (see 'subshade view --help')", a);
+            goto done;
+        } else if (!in) {
+            in = a;
+        } else {
+            status = ss_cli_fail(cmd, "more than one input mesh ('%s' and '%s')", in, a);
+            goto done;
+        }
+    }
+    if (!in) { status = ss_cli_fail(cmd, "no input mesh given (see 'subshade view --help')"); goto done; }
+    if (!out) { status = ss_cli_fail(cmd, "no output file given: use -o VIEW.html"); goto done; }
+    const char *dot = strrchr(out, '.');
+    if (!dot || (strcasecmp(dot, ".html") && strcasecmp(dot, ".htm"))) {
+        status = ss_cli_fail(cmd, "output '%s' must end in .html", out);
+        goto done;
+    }
+    if (sc.p_file) {
+        status = ss_cli_fail(cmd, "--p-file is not supported by the viewer: its p slider is global "
+                             "(use 'subshade render' for per-vertex p)");
+        goto done;
+    }
+    if (ss_view_page_len == 0) {
+        status = ss_cli_fail(cmd, "this subshade was built without the viewer: %s", ss_view_page_missing);
+        goto done;
+    }
+
+    ss_mesh mesh = { 0 };
+    ss_warnings warn = { 0 };
+    ss_error err = { 0 };
+    ss_shade_result res = { 0 };
+    ss_topology top;
+    view_data d;
+    memset(&top, 0, sizeof top);
+    memset(&d, 0, sizeof d);
+    ss_result r;
+    if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
+    ss_render_cli_apply(&rc, &sc);
+    if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 40)) != SS_EXIT_OK) goto free_all;
+    /* p = 1: the weights are then b itself (clamped); the page applies p. */
+    double p = sc.opts.p > 0 ? sc.opts.p : 1;
+    sc.opts.p = 1;
+    sc.opts.fields = SS_FIELD_ALL;
+    r = ss_shade(&mesh, &sc.opts, &res, &warn, &err);
+    ss_cli_print_warnings(&warn);
+    ss_warnings_free(&warn);
+    if (r == SS_OK) r = ss_topology_build(&top, &mesh, &err);
+    if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
+    ss_topology_mark_extraordinary(&top, res.scheme);
+
+    /* The renderer's auto-fit sphere: centre and radius from ss_camera_fit
+     * (orthographic, default view: the eye sits 3R along back). */
+    ss_scene scene;
+    memset(&scene, 0, sizeof scene);
+    scene.num_vertices = res.num_vertices;
+    scene.positions = res.positions;
+    ss_render_options fit = { 0 };
+    fit.ortho = 1;
+    ss_camera cam;
+    if ((r = ss_camera_fit(&scene, &fit, &cam, &err)) != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
+    d.radius = cam.scene_radius;
+    for (int k = 0; k < 3; k++) d.center[k] = cam.eye[k] - 3 * cam.scene_radius * cam.back[k];
+
+    if (pack(&d, &res, &mesh, &top)) {
+        status = ss_cli_fail(cmd, "%s: the page's data would exceed %zu MiB (or memory ran out); "
+                             "use fewer --levels", in, VIEW_MAX_BLOB >> 20);
+        goto free_all;
+    }
+    const char *base = strrchr(in, '/');
+    view_state st = { ss_shade_cli_normals_name(sc.normals), ss_shade_cli_normals_name(against),
+                      ss_render_mode_name(mode), p, &rc.ro, rc.wire };
+    if ((status = write_page(cmd, out, &d, &res, base ? base + 1 : in, &st)) != SS_EXIT_OK) goto free_all;
+    printf("%s: %u vertices, %u faces at level %d (%s), %zu bytes of mesh data\n", out, res.num_vertices,
+           res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len);
+free_all:
+    free(d.b.p);
+    ss_topology_free(&top);
+    ss_shade_result_free(&res);
+    ss_mesh_free(&mesh);
+done:
+    ss_shade_cli_free(&sc);
+    return status;
+}
