@@ -50,7 +50,7 @@ function subshadeBoot() {
 
 function ssParseState(defaults, hash) {
     const s = JSON.parse(JSON.stringify(defaults));
-    s.left = 'nL'; s.split = 0; s.ui = 1; s.shin = 48; s.blend = 'fragment'; s.range = 0;
+    s.left = 'nL'; s.split = 0; s.ui = 1; s.bar = 1; s.shin = 48; s.blend = 'fragment'; s.range = 0;
     const nums = (v, n) => { const a = v.split(',').map(Number); return a.length === n && a.every(isFinite) ? a : null; };
     for (const kv of hash.replace(/^#/, '').split('&')) {
         if (!kv) continue;
@@ -63,7 +63,7 @@ function ssParseState(defaults, hash) {
         else if (k === 'view' && nums(v, 2)) { s.view = nums(v, 2); s.view[1] = Math.max(-90, Math.min(90, s.view[1])); }
         else if ((k === 'light' || k === 'dir') && nums(v, 3)) s[k] = nums(v, 3);
         else if (['p', 'zoom', 'fov', 'stripes', 'shin', 'range'].includes(k) && isFinite(+v) && +v >= 0) s[k] = +v;
-        else if (['split', 'ui', 'ortho'].includes(k)) s[k] = v === '1' ? 1 : 0;
+        else if (['split', 'ui', 'ortho', 'bar'].includes(k)) s[k] = v === '1' ? 1 : 0;
     }
     if (!(s.p > 0)) s.p = 1;
     if (!(s.zoom > 0)) s.zoom = 1;
@@ -78,7 +78,7 @@ function ssFormatState(s) {
         '&zoom=' + r(s.zoom) + '&stripes=' + s.stripes + '&light=' + s.light.map(r).join(',') +
         '&dir=' + s.dir.map(r).join(',') + '&shin=' + r(s.shin) + '&against=' + s.against + '&wire=' + s.wire +
         '&split=' + s.split + '&left=' + s.left + '&blend=' + s.blend + (s.ortho ? '&ortho=1' : '') +
-        (s.fov !== 30 ? '&fov=' + r(s.fov) : '') + (s.range ? '&range=' + r(s.range) : '') + (s.ui ? '' : '&ui=0');
+        (s.fov !== 30 ? '&fov=' + r(s.fov) : '') + (s.range ? '&range=' + r(s.range) : '') + (s.bar ? '' : '&bar=0') + (s.ui ? '' : '&ui=0');
 }
 
 /* ---- shaders ---- */
@@ -388,7 +388,7 @@ function ssStart(THREE, GUI, meta, buffer) {
         controlWire.visible = state.wire === 'control';
         evGroup.visible = state.mode === 'ev';
         const views = state.split ? [state.left, state.field] : [state.field];
-        const cbar = (state.mode === 'weights' || state.mode === 'angle');
+        const cbar = (state.mode === 'weights' || state.mode === 'angle') && state.bar;
         /* As the renderer, a colour bar takes the right 16% of the picture. */
         const vw = cbar ? Math.round(W * 0.84) : W;
         renderer.setScissorTest(true);
@@ -474,6 +474,7 @@ function ssStart(THREE, GUI, meta, buffer) {
         views.add(state, 'wire', ['none', 'control', 'level']).name('wireframe').onChange(changed);
         views.add(state, 'split', { off: 0, on: 1 }).name('side by side').onChange(changed);
         views.add(state, 'left', SS_FIELDS).name('left field').onChange(changed);
+        views.add(state, 'bar', { off: 0, on: 1 }).name('colour bar').onChange(changed);
         views.add(state, 'ortho', { perspective: 0, orthographic: 1 }).name('camera').onChange(changed);
         views.add({ reset: () => { state.view = meta.state.view.slice(); state.zoom = meta.state.zoom; changed(); } }, 'reset').name('reset view');
         views.add({ png: savePng }, 'png').name('save PNG');

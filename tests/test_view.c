@@ -1,0 +1,428 @@
+/* `subshade view` in a real browser: headless Chromium with software WebGL
+ * (SwiftShader) opens the page with the state in the URL fragment and takes
+ * screenshots, which are compared with `subshade render` of the same state
+ * (the two renderers agree), with each other (p changes the picture only
+ * where b > 0; A4 at p -> 0 is n_S there and n_L where b = 0), and checked
+ * for coverage and console errors.  SKIP when Chromium is absent or the
+ * build had no node/npm (the page could not be bundled). */
+#include "check.h"
+#include "cli_run.h"
+
+#include <subshade.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#define SIZE 480
+
+static const char *dir;
+static const char *page = "view"; /* dir/PAGE.html is what the browser opens */
+static char chromium[256];
+static char skip_why[200];
+static int run_count;
+
+static int have_cmd(const char *name)
+{
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
+    return system(cmd) == 0;
+}
+
+static int sh(const char *cmd)
+{
+    int s = system(cmd);
+    return s != -1 && WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+/* Run Chromium headless on the page with a fragment; out is a PNG to write
+ * (screenshot) or, with dom, a file receiving the DOM.  A fresh profile per
+ * run; no network services; software GL. */
+static int browse(const char *fragment, const char *out, int dom)
+{
+    char cmd[4400], action[700];
+    int k = run_count++;
+    if (dom) snprintf(action, sizeof action, "--dump-dom 'file://%s/%s.html#%s' >'%s'", dir, page, fragment, out);
+    else snprintf(action, sizeof action, "--screenshot='%s' 'file://%s/%s.html#%s'", out, dir, page, fragment);
+    snprintf(cmd, sizeof cmd,
+             "timeout 120 %s --headless --no-sandbox --disable-gpu --use-angle=swiftshader "
+             "--enable-unsafe-swiftshader --disable-background-networking --disable-component-update "
+             "--disable-sync --no-first-run --disable-extensions --user-data-dir='%s/profile%d' "
+             "--window-size=%d,%d --hide-scrollbars --force-device-scale-factor=1 "
+             "--virtual-time-budget=20000 --enable-logging=stderr --v=0 %s 2>'%s/chromium%d.log'",
+             chromium, dir, k, SIZE, SIZE, action, dir, k);
+    return sh(cmd);
+}
+
+static int shot(const char *fragment, ss_image *img)
+{
+    char png[600];
+    snprintf(png, sizeof png, "%s/shot%d.png", dir, run_count);
+    ss_error err = { 0 };
+    if (browse(fragment, png, 0) != 0) return -1;
+    return ss_png_read(img, png, &err) == SS_OK && img->width == SIZE && img->height == SIZE ? 0 : -1;
+}
+
+static int render(const char *args, ss_image *img)
+{
+    char a[1200], png[600];
+    snprintf(png, sizeof png, "%s/render%d.png", dir, run_count++);
+    snprintf(a, sizeof a, "render '%s/default.obj' -o '%s' --size %dx%d %s", dir, png, SIZE, SIZE, args);
+    cli_result r;
+    if (cli_run(&r, a) != 0) { fprintf(stderr, "  render %s: %s\n", args, r.err); return -1; }
+    ss_error err = { 0 };
+    return ss_png_read(img, png, &err) == SS_OK ? 0 : -1;
+}
+
+static int is_bg(const uint8_t *p) { return p[0] >= 250 && p[1] >= 250 && p[2] >= 250; }
+
+static int pdiff(const uint8_t *a, const uint8_t *b)
+{
+    int m = 0;
+    for (int i = 0; i < 3; i++) {
+        int d = abs((int)a[i] - (int)b[i]);
+        if (d > m) m = d;
+    }
+    return m;
+}
+
+/* Colour difference (largest channel, 0..255) over the pixels in mask (or,
+ * with mask NULL, where either image shows the surface): mean, 99th
+ * percentile, maximum; returns the pixel count. */
+typedef struct stats { double mean; int p99, max; long n; } stats;
+static stats compare(const ss_image *a, const ss_image *b, const unsigned char *mask)
+{
+    stats s = { 0, 0, 0, 0 };
+    long hist[256] = { 0 };
+    double sum = 0;
+    for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) {
+        const uint8_t *pa = a->rgb + 3 * i, *pb = b->rgb + 3 * i;
+        if (mask ? !mask[i] : (is_bg(pa) && is_bg(pb))) continue;
+        int d = pdiff(pa, pb);
+        hist[d]++;
+        sum += d;
+        s.n++;
+        if (d > s.max) s.max = d;
+    }
+    if (!s.n) return s;
+    s.mean = sum / s.n;
+    long acc = 0;
+    for (int d = 0; d < 256; d++) {
+        acc += hist[d];
+        if (acc >= 0.99 * s.n) { s.p99 = d; break; }
+    }
+    return s;
+}
+
+static double coverage(const ss_image *a)
+{
+    long n = 0;
+    for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) n += !is_bg(a->rgb + 3 * i);
+    return (double)n / ((double)SIZE * SIZE);
+}
+
+/* A cube with k x k quads per side pushed onto the unit sphere: eight
+ * valence-3 vertices and regular quads between them, so that A4's b is 0
+ * in the middle of every side. */
+static int write_box(const char *path, int k)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    static int id[17][17][17];
+    int n = 0;
+    for (int x = 0; x <= k; x++)
+        for (int y = 0; y <= k; y++)
+            for (int z = 0; z <= k; z++) {
+                id[x][y][z] = 0;
+                if (x && y && z && x < k && y < k && z < k) continue;
+                double c[3] = { x - k / 2.0, y - k / 2.0, z - k / 2.0 }, l = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+                fprintf(f, "v %.9f %.9f %.9f\n", c[0] / l, c[1] / l, c[2] / l);
+                id[x][y][z] = ++n;
+            }
+    for (int a = 0; a < 3; a++)
+        for (int side = 0; side <= k; side += k)
+            for (int i = 0; i < k; i++)
+                for (int j = 0; j < k; j++) {
+                    int q[4][2] = { { i, j }, { i + 1, j }, { i + 1, j + 1 }, { i, j + 1 } }, v[4];
+                    for (int c = 0; c < 4; c++) {
+                        int p[3];
+                        p[a] = side;
+                        p[(a + 1) % 3] = q[c][0];
+                        p[(a + 2) % 3] = q[c][1];
+                        v[c] = id[p[0]][p[1]][p[2]];
+                    }
+                    if (side) fprintf(f, "f %d %d %d %d\n", v[0], v[1], v[2], v[3]);
+                    else fprintf(f, "f %d %d %d %d\n", v[3], v[2], v[1], v[0]);
+                }
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+/* Set up once: the default mesh as OBJ, its page, and whether the browser
+ * can run; skip_why says why not. */
+static int setup(void)
+{
+    static int done = 0, ok = 0;
+    if (done) return ok;
+    done = 1;
+    if (have_cmd("chromium")) snprintf(chromium, sizeof chromium, "chromium");
+    else if (have_cmd("chromium-browser")) snprintf(chromium, sizeof chromium, "chromium-browser");
+    else {
+        snprintf(skip_why, sizeof skip_why, "chromium not found (Debian: apt-get install chromium; .ci/run installs it)");
+        return 0;
+    }
+    dir = cli_tmpdir();
+    ss_mesh m = { 0 };
+    ss_error err = { 0 };
+    char path[100];
+    snprintf(path, sizeof path, "%.80s/default.obj", dir);
+    ss_write_mesh w;
+    if (ss_default_mesh(&m, &err) != SS_OK) { snprintf(skip_why, sizeof skip_why, "no default mesh"); return 0; }
+    w = ss_write_mesh_of(&m);
+    ss_result r = ss_write_obj(path, &w, NULL, &err);
+    ss_mesh_free(&m);
+    if (r != SS_OK) { snprintf(skip_why, sizeof skip_why, "cannot write %.100s", path); return 0; }
+    cli_result cr;
+    char args[1400], box[100];
+    snprintf(box, sizeof box, "%.80s/box.obj", dir);
+    if (write_box(box, 8)) { snprintf(skip_why, sizeof skip_why, "cannot write %.100s", box); return 0; }
+    snprintf(args, sizeof args, "view '%s' -o '%s/box.html'", box, dir);
+    if (cli_run(&cr, args) != 0) {
+        ok = -1;
+        fprintf(stderr, "  subshade view of the box failed: %s\n", cr.err);
+        return ok;
+    }
+    snprintf(args, sizeof args, "view '%s' -o '%s/view.html'", path, dir);
+    if (cli_run(&cr, args) != 0) {
+        if (strstr(cr.err, "built without the viewer") && !(have_cmd("node") && have_cmd("npm"))) {
+            snprintf(skip_why, sizeof skip_why, "the build had no node/npm, so the viewer page was not bundled");
+            return 0;
+        }
+        ok = -1; /* a real failure: reported by the cases */
+        fprintf(stderr, "  subshade view failed: %s\n", cr.err);
+        return ok;
+    }
+    return ok = 1;
+}
+
+#define NEED_BROWSER()                                   \
+    do {                                                 \
+        int s_ = setup();                                \
+        if (s_ == 0) SS_SKIP("%.200s", skip_why);        \
+        CHECK(s_ == 1, "subshade view failed");          \
+        if (s_ != 1) return;                             \
+    } while (0)
+
+/* The page loads, draws and reports no error; the console stays clean. */
+SS_TEST(view_page_loads_without_errors)
+{
+    NEED_BROWSER();
+    char domf[600], logf[600];
+    snprintf(domf, sizeof domf, "%s/dom.html", dir);
+    int k = run_count;
+    CHECK(browse("mode=ev&wire=control&split=1", domf, 1) == 0, "chromium --dump-dom failed");
+    FILE *f = fopen(domf, "rb");
+    static char buf[1 << 16];
+    size_t n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+    if (f) fclose(f);
+    buf[n] = 0;
+    CHECK(strstr(buf, "data-state=\"ready\"") != NULL, "the page did not reach its ready state");
+    CHECK(strstr(buf, "data-errors") == NULL, "the page reported errors: %.300s",
+          strstr(buf, "ss-status") ? strstr(buf, "ss-status") : "");
+    snprintf(logf, sizeof logf, "%s/chromium%d.log", dir, k);
+    f = fopen(logf, "rb");
+    n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+    if (f) fclose(f);
+    buf[n] = 0;
+    /* Console messages are logged as "CONSOLE..." lines; SwiftShader's own
+     * performance notes ("GL Driver Message") come from the browser, not
+     * from the page. */
+    for (char *line = strtok(buf, "\n"); line; line = strtok(NULL, "\n"))
+        CHECK(!strstr(line, "CONSOLE") || strstr(line, "GL Driver Message"), "console output: %.400s", line);
+}
+
+/* The surface is drawn and covers what the software renderer covers. */
+SS_TEST(view_draws_the_mesh_where_render_does)
+{
+    NEED_BROWSER();
+    ss_image v = { 0 }, r = { 0 };
+    CHECK(shot("field=A4&mode=shaded&ui=0", &v) == 0, "screenshot failed");
+    CHECK(render("--normals A4", &r) == 0, "render failed");
+    if (v.rgb && r.rgb) {
+        double cv = coverage(&v), cr = coverage(&r);
+        CHECK(cv > 0.2, "the mesh covers only %.3f of the screenshot", cv);
+        CHECK(fabs(cv - cr) < 0.01, "coverage %.4f (view) against %.4f (render)", cv, cr);
+    }
+    ss_image_free(&v);
+    ss_image_free(&r);
+}
+
+/* Same state, same picture: shaded, isophotes and reflection lines of n_L,
+ * A3 and A4 against `subshade render`, with the blend at the vertices as the
+ * renderer does it (and per fragment, looser).  Tolerances (largest channel
+ * difference, 0..255, over the pixels either picture covers): shaded mean
+ * <= 1 and p99 <= 4, i.e. 8-bit rounding of float32 against double
+ * arithmetic, with the silhouette's anti-aliasing (GPU multisampling
+ * against 4 supersamples) in the last percent; band modes mean <= 1.5 and
+ * p99 <= 40, because a pixel on a band edge is grey in proportion to the
+ * band's coverage and the two filters measure the derivative differently
+ * (the GPU's 2x2 pixel quads, the renderer's one-sided sample differences):
+ * a few percent of the pixels sit on edges and may differ by up to a sixth
+ * of the bands' contrast (0.015 .. 0.92 linear, about 240 levels). */
+SS_TEST(view_matches_render_shaded_isophotes_reflection)
+{
+    NEED_BROWSER();
+    static const struct { const char *frag, *args; double mean; int p99; } cases[] = {
+        { "field=nL&mode=shaded&view=30,20", "--normals nL --mode shaded", 1.0, 4 },
+        { "field=A4&p=1&mode=shaded&view=30,20", "--normals A4 --mode shaded", 1.0, 4 },
+        { "field=A3&p=0.5&mode=shaded&view=-60,35&zoom=1.3", "--normals A3 --p 0.5 --view -60,35 --zoom 1.3", 1.0, 4 },
+        { "field=A4&p=1&mode=isophotes&stripes=16", "--normals A4 --mode isophotes --stripes 16", 1.5, 40 },
+        { "field=nL&mode=isophotes&stripes=12", "--normals nL --mode isophotes --stripes 12", 1.5, 40 },
+        { "field=A4&p=1&mode=reflection&stripes=16", "--normals A4 --mode reflection --stripes 16", 1.5, 40 },
+        { "field=A3&p=2&mode=reflection&stripes=10&dir=1,0,0", "--normals A3 --p 2 --mode reflection --stripes 10 --stripe-dir 1,0,0", 1.5, 40 },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ss_image v = { 0 }, r = { 0 };
+        char frag[300];
+        snprintf(frag, sizeof frag, "%s&blend=vertex&ui=0", cases[i].frag);
+        CHECK(shot(frag, &v) == 0, "screenshot %s failed", frag);
+        CHECK(render(cases[i].args, &r) == 0, "render %s failed", cases[i].args);
+        if (!v.rgb || !r.rgb) continue;
+        stats s = compare(&v, &r, NULL);
+        printf("  %-60s mean %.3f p99 %d max %d over %ld px\n", cases[i].frag, s.mean, s.p99, s.max, s.n);
+        CHECK(s.mean <= cases[i].mean && s.p99 <= cases[i].p99, "%s: mean %.3f (<= %.1f), p99 %d (<= %d)",
+              cases[i].frag, s.mean, cases[i].mean, s.p99, cases[i].p99);
+        /* per fragment against the renderer's per-vertex blend: close too */
+        ss_image f = { 0 };
+        snprintf(frag, sizeof frag, "%s&blend=fragment&ui=0", cases[i].frag);
+        if (shot(frag, &f) == 0) {
+            stats t = compare(&f, &r, NULL);
+            printf("  %-60s (per fragment) mean %.3f p99 %d\n", "", t.mean, t.p99);
+            CHECK(t.mean <= 2 * cases[i].mean, "per fragment %s: mean %.3f", cases[i].frag, t.mean);
+        }
+        ss_image_free(&f);
+        ss_image_free(&v);
+        ss_image_free(&r);
+    }
+}
+
+/* Mask of b > 0 (support) and b = 0 from the weights map at a tiny p
+ * (b^p ~ 1 wherever b > 0: yellow; 0 elsewhere: violet), eroded by two
+ * pixels so the classes' edges are left out. */
+static void masks(const ss_image *w, unsigned char *support, unsigned char *zero)
+{
+    static unsigned char cls[SIZE * SIZE];
+    for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) {
+        const uint8_t *p = w->rgb + 3 * i;
+        cls[i] = is_bg(p) ? 0 : p[1] > p[2] ? 1 : 2;
+    }
+    for (int y = 0; y < SIZE; y++)
+        for (int x = 0; x < SIZE; x++) {
+            int c = cls[y * SIZE + x], same = c != 0;
+            for (int dy = -2; dy <= 2 && same; dy++)
+                for (int dx = -2; dx <= 2 && same; dx++) {
+                    int X = x + dx, Y = y + dy;
+                    same = X >= 0 && Y >= 0 && X < SIZE && Y < SIZE && cls[Y * SIZE + X] == c;
+                }
+            support[y * SIZE + x] = same && c == 1;
+            zero[y * SIZE + x] = same && c == 2;
+        }
+}
+
+static long count(const unsigned char *m)
+{
+    long n = 0;
+    for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) n += m[i];
+    return n;
+}
+
+/* The b > 0 and b = 0 masks of a field, seen with the reflection-line
+ * camera (no colour bar, so the framing is the same). */
+static int field_masks(const char *field, const char *view, unsigned char *sup, unsigned char *zero)
+{
+    ss_image w = { 0 };
+    char f[300];
+    snprintf(f, sizeof f, "field=%s&p=0.000001&mode=weights&bar=0%s", field, view);
+    if (shot(f, &w) != 0) return -1;
+    masks(&w, sup, zero);
+    ss_image_free(&w);
+    printf("  %s: b > 0 on %ld px, b = 0 on %ld px\n", field, count(sup), count(zero));
+    return 0;
+}
+
+static const char *const VIEW = "&stripes=20&view=30,20&ui=0";
+
+/* p changes the picture near the extraordinary points and nowhere b = 0
+ * (A3: b falls smoothly from 1 at each extraordinary point to 0 on the
+ * 2-ring, so every p gives another picture there). */
+SS_TEST(view_p_changes_pixels_only_where_b_is_positive)
+{
+    NEED_BROWSER();
+    static unsigned char sup[SIZE * SIZE], zero[SIZE * SIZE];
+    ss_image lo = { 0 }, hi = { 0 };
+    char f[300];
+    CHECK(field_masks("A3", VIEW, sup, zero) == 0, "weights screenshot failed");
+    snprintf(f, sizeof f, "field=A3&p=0.5&mode=reflection%s", VIEW);
+    CHECK(shot(f, &lo) == 0, "p = 0.5 screenshot");
+    snprintf(f, sizeof f, "field=A3&p=3&mode=reflection%s", VIEW);
+    CHECK(shot(f, &hi) == 0, "p = 3 screenshot");
+    if (lo.rgb && hi.rgb) {
+        long nsup = count(sup), nzero = count(zero), changed = 0;
+        CHECK(nsup > 2000 && nzero > 2000, "A3 shows b > 0 on %ld px and b = 0 on %ld px", nsup, nzero);
+        for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) changed += sup[i] && pdiff(lo.rgb + 3 * i, hi.rgb + 3 * i) > 16;
+        stats out0 = compare(&lo, &hi, zero);
+        printf("  p 0.5 vs 3: %ld of %ld px where b > 0 changed by > 16; where b = 0 max %d\n", changed, nsup, out0.max);
+        CHECK(changed > nsup / 20, "p = 0.5 and p = 3 differ in only %ld of %ld pixels where b > 0", changed, nsup);
+        CHECK(out0.max == 0, "p changed pixels where b = 0 (max difference %d)", out0.max);
+    }
+    ss_image_free(&lo);
+    ss_image_free(&hi);
+}
+
+/* A4 at p -> 0 is n_S wherever b > 0 (b^p -> 1) and n_L where b = 0. */
+SS_TEST(view_a4_at_p_to_zero_is_ns_and_at_b_zero_is_nl)
+{
+    NEED_BROWSER();
+    static unsigned char sup[SIZE * SIZE], zero[SIZE * SIZE];
+    ss_image tiny = { 0 }, ns = { 0 }, nl = { 0 };
+    char f[300];
+    const char *view = "&stripes=20&view=30,20&ui=0";
+    page = "box";
+    CHECK(field_masks("A4", view, sup, zero) == 0, "weights screenshot failed");
+    snprintf(f, sizeof f, "field=A4&p=0.000001&mode=reflection%s", view);
+    CHECK(shot(f, &tiny) == 0, "p -> 0 screenshot");
+    snprintf(f, sizeof f, "field=nS&mode=reflection%s", view);
+    CHECK(shot(f, &ns) == 0, "nS screenshot");
+    snprintf(f, sizeof f, "field=nL&mode=reflection%s", view);
+    CHECK(shot(f, &nl) == 0, "nL screenshot");
+    if (tiny.rgb && ns.rgb && nl.rgb) {
+        CHECK(count(sup) > 2000 && count(zero) > 2000, "A4 shows b > 0 on %ld px and b = 0 on %ld px",
+              count(sup), count(zero));
+        stats a = compare(&tiny, &ns, sup), b = compare(&tiny, &nl, zero), c = compare(&ns, &nl, sup);
+        /* the comparison can tell the fields apart where b > 0 */
+        CHECK(c.p99 > 16, "n_S and n_L look alike where b > 0 (p99 %d): the test would not see a wrong blend", c.p99);
+        printf("  A4 p->0 vs nS where b > 0: mean %.3f p99 %d; vs nL where b = 0: max %d\n", a.mean, a.p99, b.max);
+        CHECK(a.mean <= 0.5 && a.p99 <= 2, "A4 at p -> 0 against n_S where b > 0: mean %.3f p99 %d", a.mean, a.p99);
+        CHECK(b.max == 0, "A4 against n_L where b = 0: max difference %d", b.max);
+    }
+    ss_image_free(&tiny);
+    ss_image_free(&ns);
+    ss_image_free(&nl);
+    page = "view";
+}
+
+int main(void)
+{
+    SS_RUN(view_page_loads_without_errors);
+    SS_RUN(view_draws_the_mesh_where_render_does);
+    SS_RUN(view_matches_render_shaded_isophotes_reflection);
+    SS_RUN(view_p_changes_pixels_only_where_b_is_positive);
+    SS_RUN(view_a4_at_p_to_zero_is_ns_and_at_b_zero_is_nl);
+    if (dir) {
+        char cmd[700];
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+        if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    }
+    SS_TEST_EXIT();
+}
