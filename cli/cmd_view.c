@@ -126,7 +126,7 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
     if (begin(d, "b", "u16", 4 * (size_t)nv, 2)) return -1;
     for (uint32_t v = 0; v < nv; v++)
         for (int a = 0; a < SS_NUM_APPROACHES; a++) {
-            double w = r->weight[a][v];
+            double w = r->weight[a] ? r->weight[a][v] : 0;
             put16(&d->b, (uint16_t)lround((w < 0 ? 0 : w > 1 ? 1 : w) * 65535));
         }
     if (begin(d, "faceStart", "u32", (size_t)r->num_faces + 1, 4)) return -1;
@@ -182,6 +182,7 @@ static void json_string(FILE *f, const char *s)
 
 typedef struct view_state {
     const char *field, *against, *mode;
+    int no_a3;                  /* A3 could not be computed at this level */
     double p;
     const ss_render_options *ro;
     int wire;
@@ -191,7 +192,8 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
                        const view_state *s)
 {
     const ss_render_options *o = s->ro;
-    fprintf(f, "<script type=\"application/json\" id=\"ss-meta\">{\"format\": 1, \"source\": ");
+    fprintf(f, "<script type=\"application/json\" id=\"ss-meta\">{\"format\": 1, \"missing\": [%s], \"source\": ",
+            s->no_a3 ? "\"A3\"" : "");
     json_string(f, source);
     fprintf(f, ", \"scheme\": \"%s\", \"levels\": %d, \"numVertices\": %u, \"numFaces\": %u,\n"
                " \"center\": [%.17g, %.17g, %.17g], \"radius\": %.17g,\n \"arrays\": {",
@@ -336,6 +338,16 @@ int ss_cmd_view(int argc, char **argv)
     sc.opts.p = 1;
     sc.opts.fields = SS_FIELD_ALL;
     r = ss_shade(&mesh, &sc.opts, &res, &warn, &err);
+    int no_a3 = 0;
+    if (r == SS_ERR_ARG && strstr(err.message, "A3")) {
+        /* A3 needs its extraordinary vertices separated below L; the page
+         * still shows every other field. */
+        fprintf(stderr, "subshade view: warning: A3 left out of the page: %s\n", err.message);
+        no_a3 = 1;
+        sc.opts.fields = SS_FIELD_ALL & ~SS_FIELD_A3;
+        memset(&err, 0, sizeof err);
+        r = ss_shade(&mesh, &sc.opts, &res, &warn, &err);
+    }
     ss_cli_print_warnings(&warn);
     ss_warnings_free(&warn);
     if (r == SS_OK) r = ss_topology_build(&top, &mesh, &err);
@@ -361,8 +373,12 @@ int ss_cmd_view(int argc, char **argv)
         goto free_all;
     }
     const char *base = strrchr(in, '/');
+    if (no_a3 && (sc.normals == SS_APPROACH_A3 || against == SS_APPROACH_A3)) {
+        status = ss_cli_fail(cmd, "%s: A3 was asked for but cannot be computed at level %d", in, res.levels);
+        goto free_all;
+    }
     view_state st = { ss_shade_cli_normals_name(sc.normals), ss_shade_cli_normals_name(against),
-                      ss_render_mode_name(mode), p, &rc.ro, rc.wire };
+                      ss_render_mode_name(mode), no_a3, p, &rc.ro, rc.wire };
     if ((status = write_page(cmd, out, &d, &res, base ? base + 1 : in, &st)) != SS_EXIT_OK) goto free_all;
     printf("%s: %u vertices, %u faces at level %d (%s), %zu bytes of mesh data\n", out, res.num_vertices,
            res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len);

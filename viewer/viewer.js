@@ -199,7 +199,14 @@ function ssStart(THREE, GUI, meta, buffer) {
         return new T(buffer, off, count);
     };
     const unit = v => { const l = Math.hypot(v[0], v[1], v[2]); return l > 1e-12 ? v.map(x => x / l) : null; };
-    let state = ssParseState(meta.state, location.hash);
+    /* a field the page lacks (A3 below its level) shows as n_L, and says so */
+    const parse = h => {
+        const s = ssParseState(meta.state, h);
+        for (const k of ['field', 'left', 'against'])
+            if (meta.missing.includes(s[k])) { console.warn(s[k] + ' is not in this page'); s[k] = 'nL'; }
+        return s;
+    };
+    let state = parse(location.hash);
     const canvas = document.getElementById('ss-canvas');
     const renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
     renderer.setPixelRatio(window.devicePixelRatio || 1);
@@ -438,7 +445,7 @@ function ssStart(THREE, GUI, meta, buffer) {
     canvas.addEventListener('wheel', e => { e.preventDefault(); state.zoom *= Math.exp(-0.001 * e.deltaY); changed(); }, { passive: false });
     window.addEventListener('resize', changed);
     window.addEventListener('hashchange', () => {
-        if (location.hash !== ssFormatState(state)) { state = ssParseState(meta.state, location.hash); bindGui(); changed(); }
+        if (location.hash !== ssFormatState(state)) { state = parse(location.hash); bindGui(); changed(); }
     });
 
     let gui = null;
@@ -454,12 +461,13 @@ function ssStart(THREE, GUI, meta, buffer) {
         gui.domElement.style.right = '0'; gui.domElement.style.top = '0';
         Object.defineProperty(proxy, 'log10p', { get: () => Math.log10(state.p), set: v => { state.p = Math.pow(10, v); }, configurable: true });
         Object.defineProperty(proxy, 'pValue', { get: () => +state.p.toPrecision(4), set: v => { if (v > 0) state.p = v; }, configurable: true });
-        gui.add(state, 'field', SS_FIELDS).onChange(changed);
+        const fields = SS_FIELDS.filter(f => !meta.missing.includes(f));
+        gui.add(state, 'field', fields).onChange(changed);
         gui.add(proxy, 'log10p', -1, Math.log10(5), 0.001).name('log10 p').onChange(changed);
         gui.add(proxy, 'pValue').name('p').onFinishChange(changed);
         gui.add(state, 'mode', SS_MODES).onChange(changed);
         gui.add(state, 'blend', ['fragment', 'vertex']).name('blend at').onChange(changed);
-        const look = gui.addFolder('mode settings');
+        const look = gui.addFolder('mode settings').close();
         look.add(state, 'shin', 1, 256, 1).name('shininess').onChange(changed);
         look.add(state, 'stripes', 1, 100, 1).onChange(changed);
         look.add(state.dir, '0', -1, 1, 0.01).name('stripe dir x').onChange(changed);
@@ -468,12 +476,12 @@ function ssStart(THREE, GUI, meta, buffer) {
         look.add(state.light, '0', -1, 1, 0.01).name('light x').onChange(changed);
         look.add(state.light, '1', -1, 1, 0.01).name('light y').onChange(changed);
         look.add(state.light, '2', -1, 1, 0.01).name('light z').onChange(changed);
-        look.add(state, 'against', SS_FIELDS).name('angle against').onChange(changed);
+        look.add(state, 'against', fields).name('angle against').onChange(changed);
         look.add(state, 'range', 0, 90, 0.1).name('angle range (0 auto)').onChange(changed);
         const views = gui.addFolder('views');
         views.add(state, 'wire', ['none', 'control', 'level']).name('wireframe').onChange(changed);
         views.add(state, 'split', { off: 0, on: 1 }).name('side by side').onChange(changed);
-        views.add(state, 'left', SS_FIELDS).name('left field').onChange(changed);
+        views.add(state, 'left', fields).name('left field').onChange(changed);
         views.add(state, 'bar', { off: 0, on: 1 }).name('colour bar').onChange(changed);
         views.add(state, 'ortho', { perspective: 0, orthographic: 1 }).name('camera').onChange(changed);
         views.add({ reset: () => { state.view = meta.state.view.slice(); state.zoom = meta.state.zoom; changed(); } }, 'reset').name('reset view');
