@@ -159,6 +159,23 @@ static int write_box(const char *path, int k)
     return fclose(f) == 0 ? 0 : -1;
 }
 
+/* subshade view MESH -o dir/NAME.html: 1 done, 0 skip (skip_why says
+ * why), -1 failed. */
+static int make_page(const char *mesh, const char *name)
+{
+    cli_result cr;
+    char args[1400];
+    snprintf(args, sizeof args, "view '%s' -o '%s/%s.html'", mesh, dir, name);
+    if (cli_run(&cr, args) == 0) return 1;
+    /* node/npm absent at build time: SKIP; a failed npm ci or bundle: FAIL */
+    if (strstr(cr.err, "built without the viewer: node and npm were not found")) {
+        snprintf(skip_why, sizeof skip_why, "the build had no node/npm, so the viewer page was not bundled");
+        return 0;
+    }
+    fprintf(stderr, "  subshade %s failed: %s\n", args, cr.err);
+    return -1;
+}
+
 /* Set up once: the default mesh as OBJ, its page, and whether the browser
  * can run; skip_why says why not. */
 static int setup(void)
@@ -178,39 +195,24 @@ static int setup(void)
     char path[100];
     snprintf(path, sizeof path, "%.80s/default.obj", dir);
     ss_write_mesh w;
-    if (ss_default_mesh(&m, &err) != SS_OK) { snprintf(skip_why, sizeof skip_why, "no default mesh"); return 0; }
+    if (!dir || ss_default_mesh(&m, &err) != SS_OK) { fprintf(stderr, "  no temporary directory or default mesh\n"); return ok = -1; }
     w = ss_write_mesh_of(&m);
     ss_result r = ss_write_obj(path, &w, NULL, &err);
     ss_mesh_free(&m);
-    if (r != SS_OK) { snprintf(skip_why, sizeof skip_why, "cannot write %.100s", path); return 0; }
-    cli_result cr;
-    char args[1400], box[100];
+    if (r != SS_OK) { fprintf(stderr, "  cannot write %s\n", path); return ok = -1; }
+    char box[100];
     snprintf(box, sizeof box, "%.80s/box.obj", dir);
-    if (write_box(box, 8)) { snprintf(skip_why, sizeof skip_why, "cannot write %.100s", box); return 0; }
-    snprintf(args, sizeof args, "view '%s' -o '%s/box.html'", box, dir);
-    if (cli_run(&cr, args) != 0) {
-        ok = -1;
-        fprintf(stderr, "  subshade view of the box failed: %s\n", cr.err);
-        return ok;
-    }
-    snprintf(args, sizeof args, "view '%s' -o '%s/view.html'", path, dir);
-    if (cli_run(&cr, args) != 0) {
-        if (strstr(cr.err, "built without the viewer") && !(have_cmd("node") && have_cmd("npm"))) {
-            snprintf(skip_why, sizeof skip_why, "the build had no node/npm, so the viewer page was not bundled");
-            return 0;
-        }
-        ok = -1; /* a real failure: reported by the cases */
-        fprintf(stderr, "  subshade view failed: %s\n", cr.err);
-        return ok;
-    }
-    return ok = 1;
+    if (write_box(box, 8)) { fprintf(stderr, "  cannot write %s\n", box); return ok = -1; }
+    if ((ok = make_page(path, "view")) != 1) return ok;
+    ok = make_page(box, "box");
+    return ok;
 }
 
 #define NEED_BROWSER()                                   \
     do {                                                 \
         int s_ = setup();                                \
         if (s_ == 0) SS_SKIP("%.200s", skip_why);        \
-        CHECK(s_ == 1, "subshade view failed");          \
+        CHECK(s_ == 1, "setting up the pages failed");   \
         if (s_ != 1) return;                             \
     } while (0)
 

@@ -13,6 +13,7 @@ missing() {
     printf 'const unsigned char ss_view_page[1] = { 0 };\nconst size_t ss_view_page_len = 0;\n' >>"$out/page.c.tmp"
     printf 'const size_t ss_view_page_data_at = 0;\nconst char ss_view_page_missing[] = "%s";\n' "$1" >>"$out/page.c.tmp"
     mv "$out/page.c.tmp" "$out/page.c"
+    touch -d @0 "$out/page.c" # older than its sources: the next make tries again
     echo "subshade: viewer not built: $1 ('subshade view' will say so)" >&2
     exit 0
 }
