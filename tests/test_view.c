@@ -414,8 +414,57 @@ SS_TEST(view_a4_at_p_to_zero_is_ns_and_at_b_zero_is_nl)
     page = "view";
 }
 
+/* Bad use is refused with status 2 before any work, naming the problem,
+ * and leaves no file behind (needs no browser). */
+SS_TEST(view_refuses_bad_use)
+{
+    const char *tmp = cli_tmpdir();
+    CHECK(tmp != NULL, "no temporary directory");
+    if (!tmp) return;
+    char mesh[200], args[700], out[220];
+    snprintf(mesh, sizeof mesh, "%s", cli_write_file(tmp, "cube.obj",
+             "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+             "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"));
+    snprintf(out, sizeof out, "%s/out.html", tmp);
+    static const struct { const char *opts, *says; } bad[] = {
+        { "-o OUT --size 100x100", "--size does not apply" },
+        { "-o OUT --samples 4", "--samples does not apply" },
+        { "-o OUT --p-file PFILE", "--p-file is not supported" },
+        { "-o OUT --mode zebra", "unknown render mode 'zebra'" },
+        { "-o OUT --against A7", "--against must be" },
+        { "-o OUT --p -1", "--p" },
+        { "", "no output file given" },
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char opts[400];
+        snprintf(opts, sizeof opts, "%s", bad[i].opts);
+        char *o = strstr(opts, "OUT");
+        if (o) {
+            char rest[400];
+            snprintf(rest, sizeof rest, "%s", o + 3);
+            snprintf(o, sizeof opts - (size_t)(o - opts), "'%s'%s", out, rest);
+        }
+        o = strstr(opts, "PFILE");
+        if (o) snprintf(o, sizeof opts - (size_t)(o - opts), "'%s'", cli_write_file(tmp, "p.txt", "0 2\n"));
+        cli_result r;
+        snprintf(args, sizeof args, "view '%s' %s", mesh, opts);
+        CHECK(cli_run(&r, args) == 2, "%s: status %d", bad[i].opts, r.status);
+        CHECK(strstr(r.err, bad[i].says) != NULL, "%s: message '%s'", bad[i].opts, r.err);
+        CHECK(access(out, F_OK) != 0, "%s left %s behind", bad[i].opts, out);
+    }
+    cli_result r;
+    snprintf(args, sizeof args, "view '%s' -o '%s/out.png'", mesh, tmp);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "must end in .html"), "a .png output: %d %s", r.status, r.err);
+    snprintf(args, sizeof args, "view '%s/missing.obj' -o '%s'", tmp, out);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "missing.obj"), "a missing mesh: %d %s", r.status, r.err);
+    CHECK(access(out, F_OK) != 0, "a failed run left %s behind", out);
+    snprintf(args, sizeof args, "rm -rf '%s'", tmp);
+    CHECK(system(args) == 0, "could not remove %s", tmp);
+}
+
 int main(void)
 {
+    SS_RUN(view_refuses_bad_use);
     SS_RUN(view_page_loads_without_errors);
     SS_RUN(view_draws_the_mesh_where_render_does);
     SS_RUN(view_matches_render_shaded_isophotes_reflection);
