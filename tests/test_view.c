@@ -261,12 +261,14 @@ SS_TEST(view_draws_the_mesh_where_render_does)
 }
 
 /* Same state, same picture: shaded, isophotes and reflection lines of n_L,
- * A3 and A4 against `subshade render`, with the blend at the vertices as the
+ * A3 and A4 (and the weight and angle maps) against `subshade render`, with the blend at the vertices as the
  * renderer does it (and per fragment, looser).  Tolerances (largest channel
  * difference, 0..255, over the pixels either picture covers): shaded mean
  * <= 1 and p99 <= 4, i.e. 8-bit rounding of float32 against double
  * arithmetic, with the silhouette's anti-aliasing (GPU multisampling
- * against 4 supersamples) in the last percent; band modes mean <= 1.5 and
+ * against 4 supersamples) in the last percent; colour maps p99 <= 6, as their
+ * steep channels (up to 6.6 levels per percent of the mapped value) turn
+ * float32 rounding of b or of the angle into a level or two more; band modes mean <= 1.5 and
  * p99 <= 40, because a pixel on a band edge is grey in proportion to the
  * band's coverage and the two filters measure the derivative differently
  * (the GPU's 2x2 pixel quads, the renderer's one-sided sample differences):
@@ -283,6 +285,8 @@ SS_TEST(view_matches_render_shaded_isophotes_reflection)
         { "field=nL&mode=isophotes&stripes=12", "--normals nL --mode isophotes --stripes 12", 1.5, 40 },
         { "field=A4&p=1&mode=reflection&stripes=16", "--normals A4 --mode reflection --stripes 16", 1.5, 40 },
         { "field=A3&p=2&mode=reflection&stripes=10&dir=1,0,0", "--normals A3 --p 2 --mode reflection --stripes 10 --stripe-dir 1,0,0", 1.5, 40 },
+        { "field=A3&p=1&mode=weights&bar=0", "--normals A3 --mode weights --no-colorbar", 1.0, 6 },
+        { "field=A4&p=0.5&mode=angle&against=nL&range=10&bar=0", "--normals A4 --p 0.5 --mode angle --against nL --range 0,10 --no-colorbar", 1.0, 6 },
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         ss_image v = { 0 }, r = { 0 };
