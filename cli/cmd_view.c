@@ -7,6 +7,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -218,6 +219,23 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
             s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none");
 }
 
+/* The temporary file being written, removed if a signal ends the run. */
+static char *volatile tmp_in_progress;
+
+static void remove_tmp_and_die(int sig)
+{
+    char *t = tmp_in_progress;
+    if (t) unlink(t);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void guard_signals(void (*handler)(int))
+{
+    static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGPIPE };
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) signal(sigs[i], handler);
+}
+
 /* Write the page to a temporary name beside out and rename it into place. */
 static int write_page(const char *cmd, const char *out, const view_data *d, const ss_shade_result *r,
                       const char *source, const view_state *s)
@@ -229,6 +247,10 @@ static int write_page(const char *cmd, const char *out, const view_data *d, cons
     memcpy(tmp + n, ".tmpXXXXXX", sizeof ".tmpXXXXXX");
     int fd = mkstemp(tmp);
     if (fd >= 0) (void)fchmod(fd, 0644); /* mkstemp's 0600 would hide the page from a web server */
+    if (fd >= 0) {
+        tmp_in_progress = tmp;
+        guard_signals(remove_tmp_and_die);
+    }
     FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
     if (!f) {
         int e = errno;
@@ -247,6 +269,8 @@ static int write_page(const char *cmd, const char *out, const view_data *d, cons
     if (!bad && rename(tmp, out) != 0) bad = 1;
     int e = errno;
     if (bad) unlink(tmp);
+    guard_signals(SIG_DFL);
+    tmp_in_progress = NULL;
     free(tmp);
     if (bad) return ss_cli_fail(cmd, "%s: cannot write the output file: %s", out, strerror(e));
     return SS_EXIT_OK;
