@@ -333,7 +333,13 @@ function ssStart(THREE, GUI, meta, buffer) {
     const slot = f => f === 'nL' ? -1 : f === 'nS' ? -2 : SS_FIELDS.indexOf(f) - 2;
     /* Largest vertex angle between two fields at this p, rounded up to a
      * 1-2-5 step (the colour range of angle mode, as the renderer's). */
+    const rangeCache = {};
     function angleRange(f1, f2) {
+        const key = f1 + ' ' + f2 + ' ' + state.p;
+        if (!(key in rangeCache)) rangeCache[key] = angleRangeOf(f1, f2);
+        return rangeCache[key];
+    }
+    function angleRangeOf(f1, f2) {
         const B = arr('b'), NL = arr('nL'), NS = arr('nS'), nv = meta.numVertices;
         const dec = (q, v) => {
             let x = q[2 * v] / 32767, y = q[2 * v + 1] / 32767, z = 1 - Math.abs(x) - Math.abs(y);
