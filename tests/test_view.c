@@ -161,11 +161,11 @@ static int write_box(const char *path, int k)
 
 /* subshade view MESH -o dir/NAME.html: 1 done, 0 skip (skip_why says
  * why), -1 failed. */
-static int make_page(const char *mesh, const char *name)
+static int make_page(const char *mesh, const char *name, const char *opts)
 {
     cli_result cr;
     char args[1400];
-    snprintf(args, sizeof args, "view '%s' -o '%s/%s.html'", mesh, dir, name);
+    snprintf(args, sizeof args, "view '%s' -o '%s/%s.html' %s", mesh, dir, name, opts);
     if (cli_run(&cr, args) == 0) return 1;
     /* node/npm absent at build time: SKIP; a failed npm ci or bundle: FAIL */
     if (strstr(cr.err, "built without the viewer: node and npm were not found")) {
@@ -203,8 +203,9 @@ static int setup(void)
     char box[100];
     snprintf(box, sizeof box, "%.80s/box.obj", dir);
     if (write_box(box, 8)) { fprintf(stderr, "  cannot write %s\n", box); return ok = -1; }
-    if ((ok = make_page(path, "view")) != 1) return ok;
-    ok = make_page(box, "box");
+    if ((ok = make_page(path, "view", "")) != 1) return ok;
+    if ((ok = make_page(box, "box", "")) != 1) return ok;
+    ok = make_page(box, "box1", "--levels 1");
     return ok;
 }
 
@@ -466,6 +467,34 @@ SS_TEST(view_refuses_bad_use)
     CHECK(system(args) == 0, "could not remove %s", tmp);
 }
 
+/* The blend is per fragment: on the coarse level-1 box, where a face spans
+ * much of b's ramp, raising the interpolated b to the power p differs from
+ * interpolating the vertices' b^p inside the support, and nowhere b = 0. */
+SS_TEST(view_blends_per_fragment_not_per_vertex)
+{
+    NEED_BROWSER();
+    static unsigned char sup[SIZE * SIZE], zero[SIZE * SIZE];
+    ss_image fr = { 0 }, vx = { 0 };
+    const char *view = "&stripes=24&view=30,20&ui=0";
+    page = "box1";
+    CHECK(field_masks("A4", view, sup, zero) == 0, "weights screenshot failed");
+    CHECK(shot("field=A4&p=0.3&mode=reflection&blend=fragment&stripes=24&view=30,20&ui=0", &fr) == 0, "screenshot");
+    CHECK(shot("field=A4&p=0.3&mode=reflection&blend=vertex&stripes=24&view=30,20&ui=0", &vx) == 0, "screenshot");
+    if (fr.rgb && vx.rgb) {
+        long changed = 0, nsup = count(sup);
+        for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) changed += sup[i] && pdiff(fr.rgb + 3 * i, vx.rgb + 3 * i) > 16;
+        stats out0 = compare(&fr, &vx, zero);
+        printf("  per fragment vs per vertex: %ld of %ld px where b > 0 differ by > 16; where b = 0 max %d\n",
+               changed, nsup, out0.max);
+        CHECK(changed >= 100, "per fragment and per vertex differ in only %ld of %ld pixels", changed, nsup);
+        /* where b = 0 both are normalize(n_L), up to float rounding */
+        CHECK(out0.max <= 1 && out0.n > 2000, "where b = 0 (%ld px) they differ by up to %d", out0.n, out0.max);
+    }
+    ss_image_free(&fr);
+    ss_image_free(&vx);
+    page = "view";
+}
+
 int main(void)
 {
     SS_RUN(view_refuses_bad_use);
@@ -474,6 +503,7 @@ int main(void)
     SS_RUN(view_matches_render_shaded_isophotes_reflection);
     SS_RUN(view_p_changes_pixels_only_where_b_is_positive);
     SS_RUN(view_a4_at_p_to_zero_is_ns_and_at_b_zero_is_nl);
+    SS_RUN(view_blends_per_fragment_not_per_vertex);
     if (dir) {
         char cmd[700];
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
