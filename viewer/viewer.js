@@ -272,16 +272,20 @@ function ssStart(THREE, GUI, meta, buffer) {
             g.fillStyle = '#141414'; g.font = 'bold 30px sans-serif'; g.textBaseline = 'middle';
             g.fillText(String(val), 46, 33);
             labelTex[val] = new THREE.CanvasTexture(c);
+            labelTex[val].colorSpace = THREE.SRGBColorSpace;
         }
-        const sp = new THREE.Sprite(new THREE.SpriteMaterial({ map: labelTex[val], sizeAttenuation: false }));
+        /* no depth test (the label would sink into the surface beside the
+         * point); markers on the far side are hidden by their normal instead */
+        const sp = new THREE.Sprite(new THREE.SpriteMaterial({ map: labelTex[val], sizeAttenuation: false, depthTest: false }));
         const v = evV[i];
         /* lifted off the surface along n_L so the depth test keeps it visible */
         let ex = nlq[2 * v] / 32767, ey = nlq[2 * v + 1] / 32767, ez = 1 - Math.abs(ex) - Math.abs(ey);
         if (ez < 0) { const ox = ex; ex = (1 - Math.abs(ey)) * Math.sign(ox || 1); ey = (1 - Math.abs(ox)) * Math.sign(ey || 1); }
         const n = unit([ex, ey, ez]) || [0, 0, 0], lift = 0.01 * meta.radius;
         sp.position.set(pos[3 * v] + lift * n[0], pos[3 * v + 1] + lift * n[1], pos[3 * v + 2] + lift * n[2]);
+        sp.userData.normal = n;
         sp.center.set(0.25, 0.5);
-        sp.scale.set(0.08, 0.04, 1);
+        sp.scale.set(0.11, 0.055, 1);
         evGroup.add(sp);
     }
     evGroup.visible = false;
@@ -411,6 +415,13 @@ function ssStart(THREE, GUI, meta, buffer) {
         views.forEach((f, k) => {
             const x0 = Math.round(k * vw / views.length), x1 = Math.round((k + 1) * vw / views.length);
             const cam = placeCamera(x1 - x0, H);
+            if (evGroup.visible)
+                for (const sp of evGroup.children) {
+                    const n = sp.userData.normal, q = sp.position, e = cam.position;
+                    const toEye = state.ortho ? cam.getWorldDirection(new THREE.Vector3()).negate()
+                        : new THREE.Vector3(e.x - q.x, e.y - q.y, e.z - q.z);
+                    sp.visible = n[0] * toEye.x + n[1] * toEye.y + n[2] * toEye.z > 0;
+                }
             u.uSel1.value.set(slot(f), 0);
             u.uSel2.value.set(slot(state.against), 0);
             if (state.mode === 'angle') range = state.range > 0 ? state.range : angleRange(f, state.against);
