@@ -461,7 +461,9 @@ SS_TEST(view_refuses_bad_use)
     snprintf(args, sizeof args, "view '%s' -o '%s/out.png'", mesh, tmp);
     CHECK(cli_run(&r, args) == 2 && strstr(r.err, "must end in .html"), "a .png output: %d %s", r.status, r.err);
     snprintf(args, sizeof args, "view '%s/missing.obj' -o '%s'", tmp, out);
-    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "missing.obj"), "a missing mesh: %d %s", r.status, r.err);
+    /* (a build without the viewer refuses before reading the mesh) */
+    CHECK(cli_run(&r, args) == 2 && (strstr(r.err, "missing.obj") || strstr(r.err, "built without the viewer")),
+          "a missing mesh: %d %s", r.status, r.err);
     CHECK(access(out, F_OK) != 0, "a failed run left %s behind", out);
     snprintf(args, sizeof args, "rm -rf '%s'", tmp);
     CHECK(system(args) == 0, "could not remove %s", tmp);
