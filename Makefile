@@ -10,13 +10,33 @@ WARN    := -Wall -Wextra -Wpedantic -Werror
 FT_CFLAGS := $(shell pkg-config --cflags freetype2 2>/dev/null)
 FT_LIBS   := $(shell pkg-config --libs freetype2 2>/dev/null || echo -lfreetype)
 CFLAGS  ?= $(OPT) -g
-ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -Iinclude -Isrc $(FT_CFLAGS) -fPIC -pthread
-LDLIBS  := -lpng $(FT_LIBS) -llapack -lm -pthread
+# Every object lists the headers it includes in its .d file (-MMD -MP).
+BASE_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -fPIC -pthread -MMD -MP
+LIB_CFLAGS  := $(BASE_CFLAGS) -Iinclude -Isrc
+TEST_CFLAGS := $(LIB_CFLAGS) -Itests -Itests/support
+BENCH_CFLAGS := $(LIB_CFLAGS) -Ibench -O3
 OSD_INC := /usr/include/opensubdiv/far/topologyRefiner.h
 HAVE_OSD := $(if $(wildcard $(OSD_INC)),1,0)
 
-LIB_SRC  := $(sort $(wildcard src/*/*.c))
-LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+# Three libraries, split by what they link: the core (libc, libm and
+# pthreads only), the renderer (libpng, FreeType) and the analysis (LAPACK;
+# its plots draw through the renderer).
+CORE_DIRS     := core mesh io rules refine limit shade
+CORE_SRC      := $(sort $(foreach d,$(CORE_DIRS),$(wildcard src/$(d)/*.c)))
+RENDER_SRC    := $(sort $(wildcard src/render/*.c))
+ANALYSIS_SRC  := $(sort $(wildcard src/analysis/*.c))
+CORE_OBJ      := $(CORE_SRC:%.c=$(BUILD)/%.o)
+RENDER_OBJ    := $(RENDER_SRC:%.c=$(BUILD)/%.o)
+ANALYSIS_OBJ  := $(ANALYSIS_SRC:%.c=$(BUILD)/%.o)
+CORE_LIBS     := -lm -pthread
+RENDER_LIBS   := -lpng $(FT_LIBS)
+ANALYSIS_LIBS := -llapack
+# Static archives in link order, and everything they need.
+LIB_A  := $(BUILD)/libsubshade-analysis.a $(BUILD)/libsubshade-render.a $(BUILD)/libsubshade.a
+LIB_SO := $(BUILD)/libsubshade.so $(BUILD)/libsubshade-render.so $(BUILD)/libsubshade-analysis.so
+LDLIBS := $(ANALYSIS_LIBS) $(RENDER_LIBS) $(CORE_LIBS)
+PC_IN  := $(wildcard pkgconfig/*.pc.in)
+
 CLI_SRC  := $(sort $(wildcard cli/*.c))
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
@@ -31,66 +51,90 @@ BENCH_SRC := $(filter-out bench/pair_refine.c,$(sort $(wildcard bench/*.c)))
 BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 BENCH_OSD_SRC := $(sort $(wildcard bench/*.cpp))
 BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUILD)/bench/%) $(BUILD)/bench/pair_refine)
-BENCH_PEERS_H := $(wildcard bench/peers/*.h) bench/prefault.h
 
 .PHONY: all all-tests demo test test-san lib cli bench fuzz install clean deps
-all: $(BUILD)/libsubshade.a $(BUILD)/libsubshade.so $(BUILD)/subshade
+# Keep the test support and bench peer objects between runs.
+.SECONDARY:
+all: lib $(BUILD)/subshade
+lib: $(LIB_A) $(LIB_SO)
 
-$(BUILD)/%.o: %.c $(wildcard include/*.h include/subshade/*.h src/*/*.h cli/*.h tests/*.h tests/support/*.h)
+$(BUILD)/src/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -Itests/support -c $< -o $@
+	$(CC) $(LIB_CFLAGS) $(OBJ_CFLAGS) -c $< -o $@
+$(RENDER_OBJ): OBJ_CFLAGS := $(FT_CFLAGS)
 
-$(BUILD)/libsubshade.a: $(LIB_OBJ)
+$(BUILD)/cli/%.o: cli/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(LIB_CFLAGS) -c $< -o $@
+
+$(BUILD)/tests/support/%.o: tests/support/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -c $< -o $@
+
+$(BUILD)/libsubshade.a: $(CORE_OBJ)
+$(BUILD)/libsubshade-render.a: $(RENDER_OBJ)
+$(BUILD)/libsubshade-analysis.a: $(ANALYSIS_OBJ)
+$(LIB_A):
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
-$(BUILD)/libsubshade.so: $(LIB_OBJ)
-	$(CC) $(SAN) -shared -o $@ $^ $(LDLIBS)
+# Shared libraries: --no-undefined proves each links with only what it names.
+SO_LINK = $(CC) $(SAN) -shared -Wl,--no-undefined -Wl,-soname,$(notdir $@) -o $@
+$(BUILD)/libsubshade.so: $(CORE_OBJ)
+	$(SO_LINK) $^ $(CORE_LIBS)
+$(BUILD)/libsubshade-render.so: $(RENDER_OBJ) $(BUILD)/libsubshade.so
+	$(SO_LINK) $(RENDER_OBJ) -L$(BUILD) -lsubshade $(RENDER_LIBS) $(CORE_LIBS)
+$(BUILD)/libsubshade-analysis.so: $(ANALYSIS_OBJ) $(BUILD)/libsubshade-render.so $(BUILD)/libsubshade.so
+	$(SO_LINK) $(ANALYSIS_OBJ) -L$(BUILD) -lsubshade-render -lsubshade $(ANALYSIS_LIBS) $(CORE_LIBS)
 
-$(BUILD)/subshade: $(CLI_OBJ) $(BUILD)/libsubshade.a
-	$(CC) $(SAN) -o $@ $(CLI_OBJ) $(BUILD)/libsubshade.a $(LDLIBS)
+$(BUILD)/subshade: $(CLI_OBJ) $(LIB_A)
+	$(CC) $(SAN) -o $@ $(CLI_OBJ) $(LIB_A) $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(BUILD)/libsubshade.a tests/check.h
+$(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -Itests/support -o $@ $< $(TEST_SUPPORT_OBJ) $(BUILD)/libsubshade.a $(LDLIBS)
+	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_SUPPORT_OBJ) $(LIB_A) $(LDLIBS)
+
+# Linked against the core library and its three system libraries alone.
+$(BUILD)/tests/test_core_only: tests/test_core_only.c $(BUILD)/libsubshade.a $(BUILD)/libsubshade.so
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -o $@ $< $(BUILD)/libsubshade.a $(CORE_LIBS)
 
 $(BUILD)/tests/osd/%: tests/osd/%.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) -std=c++14 -O2 -Wall -Wextra -o $@ $< -losdCPU
+	$(CXX) -std=c++14 -O2 -Wall -Wextra -MMD -MP -o $@ $< -losdCPU
 
-$(BUILD)/bench/%: bench/%.c $(BUILD)/libsubshade.a
+$(BUILD)/bench/%: bench/%.c $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -O3 -o $@ $< $(BUILD)/libsubshade.a $(LDLIBS)
+	$(CC) $(BENCH_CFLAGS) -o $@ $< $(LIB_A) $(LDLIBS)
 
 $(BUILD)/bench/bench_refine: bench/bench_refine.c $(BUILD)/bench/peers/ours_refine.o \
-		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a $(BENCH_PEERS_H)
+		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Ibench -O3 -o $@ $< $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/bench_run.o \
-		$(BUILD)/libsubshade.a $(LDLIBS)
+	$(CC) $(BENCH_CFLAGS) -o $@ $< $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/bench_run.o \
+		$(BUILD)/libsubshade.a $(CORE_LIBS)
 
-$(BUILD)/bench/peers/%.o: bench/peers/%.c $(BENCH_PEERS_H) $(wildcard include/subshade/*.h)
+$(BUILD)/bench/peers/%.o: bench/peers/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -O3 -c $< -o $@
+	$(CC) $(BENCH_CFLAGS) -c $< -o $@
 
-$(BUILD)/bench/peers/osd_refine.o: bench/peers/osd_refine.cpp $(BENCH_PEERS_H)
+$(BUILD)/bench/peers/osd_refine.o: bench/peers/osd_refine.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) -std=c++14 -O3 -Wall -Wextra -c $< -o $@
+	$(CXX) -std=c++14 -O3 -Wall -Wextra -MMD -MP -c $< -o $@
 
 $(BUILD)/bench/pair_refine: bench/pair_refine.c $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/osd_refine.o \
-		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a $(BENCH_PEERS_H)
+		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Ibench -O3 -o $@ $< $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/osd_refine.o \
-		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a $(LDLIBS) -losdCPU -lstdc++
+	$(CC) $(BENCH_CFLAGS) -o $@ $< $(BUILD)/bench/peers/ours_refine.o $(BUILD)/bench/peers/osd_refine.o \
+		$(BUILD)/bench/peers/bench_run.o $(BUILD)/libsubshade.a $(CORE_LIBS) -losdCPU -lstdc++
 
 # The renderer's peer draws through Mesa (EGL + OpenGL ES); only it links them.
-$(BUILD)/bench/render_peer: bench/render_peer.c bench/render_bench.h $(BUILD)/libsubshade.a
+$(BUILD)/bench/render_peer: bench/render_peer.c $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -O3 -o $@ $< $(BUILD)/libsubshade.a $(LDLIBS) -lEGL -lGLESv2
+	$(CC) $(BENCH_CFLAGS) -o $@ $< $(LIB_A) $(LDLIBS) -lEGL -lGLESv2
 
-$(BUILD)/bench/osd_peer: bench/osd_peer.cpp $(BUILD)/bench/peers/osd_refine.o $(BUILD)/bench/peers/bench_run.o \
-		$(BENCH_PEERS_H)
+$(BUILD)/bench/osd_peer: bench/osd_peer.cpp $(BUILD)/bench/peers/osd_refine.o $(BUILD)/bench/peers/bench_run.o
 	@mkdir -p $(dir $@)
-	$(CXX) -std=c++14 -O3 -Wall -Wextra -Ibench -o $@ $< $(BUILD)/bench/peers/osd_refine.o \
+	$(CXX) -std=c++14 -O3 -Wall -Wextra -MMD -MP -Ibench -o $@ $< $(BUILD)/bench/peers/osd_refine.o \
 		$(BUILD)/bench/peers/bench_run.o -losdCPU
 
 deps:
@@ -118,12 +162,16 @@ fuzz:
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/subshade $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 $(BUILD)/libsubshade.a $(DESTDIR)$(PREFIX)/lib/
-	install -m 755 $(BUILD)/libsubshade.so $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/subshade.h $(DESTDIR)$(PREFIX)/include/
 	install -m 644 include/subshade/*.h $(DESTDIR)$(PREFIX)/include/subshade/
 	install -m 755 $(BUILD)/subshade $(DESTDIR)$(PREFIX)/bin/
-	sed -e 's|@PREFIX@|$(PREFIX)|g' subshade.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/subshade.pc
+	for pc in $(PC_IN); do \
+		sed -e 's|@PREFIX@|$(PREFIX)|g' $$pc > $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$(basename $$pc .in); \
+	done
 
 clean:
 	rm -rf build build-san out
+
+-include $(wildcard $(BUILD)/*/*.d $(BUILD)/*/*/*.d $(BUILD)/*/*/*/*.d)
