@@ -1,10 +1,12 @@
 /* PLY writer: binary little endian (default) or ascii, float32 (default) or
  * float64, positions, optional normals and extra per-vertex properties. */
 #include "io/atomic.h"
+#include "io/out_buffer.h"
 #include "io/write.h"
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static void put_le(unsigned char *q, uint64_t u, unsigned n)
@@ -12,7 +14,6 @@ static void put_le(unsigned char *q, uint64_t u, unsigned n)
     for (unsigned i = 0; i < n; i++) q[i] = (unsigned char)(u >> (8 * i));
 }
 
-/* One value: ascii %.9g (float) / %.17g (double) round-trip; binary LE. */
 /* double -> float without undefined behaviour: out-of-range values become
  * infinities (the conversion itself is undefined for them in C). */
 static float to_float(double v)
@@ -21,33 +22,48 @@ static float to_float(double v)
     return (float)v;
 }
 
-static void put_real(FILE *f, double v, const ss_write_options *o, int first)
+/* One value: ascii %.9g (float) / %.17g (double) round-trip; binary LE. */
+static void put_real(ss_out *out, double v, const ss_write_options *o, int first)
 {
     if (o->ascii) {
-        fprintf(f, o->double_precision ? "%s%.17g" : "%s%.9g", first ? "" : " ", o->double_precision ? v : (double)to_float(v));
+        char *q = ss_out_room(out, 32);
+        int n = snprintf(q, 32, o->double_precision ? "%s%.17g" : "%s%.9g", first ? "" : " ",
+                         o->double_precision ? v : (double)to_float(v));
+        ss_out_commit(out, (size_t)n);
         return;
     }
-    unsigned char b[8];
+    unsigned char *q = (unsigned char *)ss_out_room(out, 8);
     if (o->double_precision) {
         uint64_t u;
         memcpy(&u, &v, 8);
-        put_le(b, u, 8);
-        fwrite(b, 1, 8, f);
+        put_le(q, u, 8);
+        ss_out_commit(out, 8);
     } else {
         float x = to_float(v);
         uint32_t u;
         memcpy(&u, &x, 4);
-        put_le(b, u, 4);
-        fwrite(b, 1, 4, f);
+        put_le(q, u, 4);
+        ss_out_commit(out, 4);
     }
 }
 
-static void put_int(FILE *f, uint32_t v, unsigned bytes, const ss_write_options *o)
+/* One face: its corner count, then the indices (ascii: one line). */
+static void put_face(ss_out *out, const uint32_t *verts, uint32_t n, unsigned count_bytes, int ascii)
 {
-    if (o->ascii) { fprintf(f, " %lu", (unsigned long)v); return; }
-    unsigned char b[4];
-    put_le(b, v, bytes);
-    fwrite(b, 1, bytes, f);
+    char *q = ss_out_room(out, 11 * (size_t)n + 8), *q0 = q;
+    if (ascii) {
+        q += ss_out_u32(q, n);
+        for (uint32_t c = 0; c < n; c++) {
+            *q++ = ' ';
+            q += ss_out_u32(q, verts[c]);
+        }
+        *q++ = '\n';
+    } else {
+        put_le((unsigned char *)q, n, count_bytes);
+        q += count_bytes;
+        for (uint32_t c = 0; c < n; c++, q += 4) put_le((unsigned char *)q, verts[c], 4);
+    }
+    ss_out_commit(out, (size_t)(q - q0));
 }
 
 ss_result ss_write_ply(const char *path, const ss_write_mesh *m, const ss_write_options *opts,
@@ -76,19 +92,20 @@ ss_result ss_write_ply(const char *path, const ss_write_mesh *m, const ss_write_
     for (size_t i = 0; i < m->num_properties; i++) fprintf(f, "property %s %s\n", real, m->properties[i].name);
     fprintf(f, "element face %lu\nproperty list %s %s vertex_indices\nend_header\n", (unsigned long)m->num_faces,
             count_bytes == 1 ? "uchar" : "ushort", big_index ? "uint" : "int");
-    for (uint32_t v = 0; v < m->num_vertices && !ferror(f); v++) {
-        for (int k = 0; k < 3; k++) put_real(f, m->positions[3 * (size_t)v + k], &o, k == 0);
+    ss_out out;
+    if ((r = ss_out_open(&out, f, path, err))) {
+        ss_atomic_close(&a, 0, NULL);
+        return r;
+    }
+    for (uint32_t v = 0; v < m->num_vertices && !out.failed; v++) {
+        for (int k = 0; k < 3; k++) put_real(&out, m->positions[3 * (size_t)v + k], &o, k == 0);
         if (m->normals)
-            for (int k = 0; k < 3; k++) put_real(f, m->normals[3 * (size_t)v + k], &o, 0);
-        for (size_t i = 0; i < m->num_properties; i++) put_real(f, ss_write_prop(&m->properties[i], v), &o, 0);
-        if (o.ascii) fputc('\n', f);
+            for (int k = 0; k < 3; k++) put_real(&out, m->normals[3 * (size_t)v + k], &o, 0);
+        for (size_t i = 0; i < m->num_properties; i++) put_real(&out, ss_write_prop(&m->properties[i], v), &o, 0);
+        if (o.ascii) ss_out_bytes(&out, "\n", 1);
     }
-    for (uint32_t i = 0; i < m->num_faces && !ferror(f); i++) {
-        uint32_t b = m->face_start[i], e = m->face_start[i + 1];
-        if (o.ascii) fprintf(f, "%lu", (unsigned long)(e - b));
-        else put_int(f, e - b, count_bytes, &o);
-        for (uint32_t c = b; c < e; c++) put_int(f, m->face_verts[c], 4, &o);
-        if (o.ascii) fputc('\n', f);
-    }
+    for (uint32_t i = 0; i < m->num_faces && !out.failed; i++)
+        put_face(&out, m->face_verts + m->face_start[i], m->face_start[i + 1] - m->face_start[i], count_bytes, o.ascii);
+    ss_out_close(&out);
     return ss_atomic_close(&a, 1, err);
 }
