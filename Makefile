@@ -52,7 +52,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 BENCH_OSD_SRC := $(sort $(wildcard bench/*.cpp))
 BENCH_OSD_BIN := $(if $(filter 1,$(HAVE_OSD)),$(BENCH_OSD_SRC:bench/%.cpp=$(BUILD)/bench/%) $(BUILD)/bench/pair_refine)
 
-.PHONY: all all-tests demo test test-san lib cli bench fuzz install clean deps
+.PHONY: all all-tests demo test test-san lib cli bench bench-programs fuzz install clean deps
 # Keep the test support and bench peer objects between runs.
 .SECONDARY:
 all: lib $(BUILD)/subshade
@@ -155,7 +155,10 @@ all-tests: all $(TEST_BIN) $(OSD_BIN)
 test-san:
 	$(MAKE) BUILD=build-san OPT=-O1 SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
 
-bench: all $(BENCH_BIN) $(BENCH_OSD_BIN)
+# `make bench` builds the benchmark programs and prints the tables (bench/run.sh).
+bench-programs: all $(BENCH_BIN) $(BENCH_OSD_BIN)
+bench: bench-programs
+	BUILD=$(BUILD) SKIP_BUILD=1 sh bench/run.sh
 
 fuzz:
 	$(MAKE) -f fuzz/Makefile
