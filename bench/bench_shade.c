@@ -15,18 +15,9 @@
  *        machine they then see the same interference, so their ratios and
  *        speed-ups are far steadier than those of separate processes
  *        (bench/run.sh uses it for the warm tables).  Each run starts
- *        after a pause of --settle-ms (default 100) with no work: on the
- *        benchmark VM a run that follows a two-thread run right away is
- *        slower for tens of milliseconds (loop_10k/3's base, minima in
- *        one process: one thread 22.6 ms after a one-thread run, 31.4
- *        after a two-thread run; two threads 13.0 and 15.7; with a 60 ms
- *        pause 21.1 and 21.5, 12.5 and 12.7; with 100 ms 21.3 and 21.7,
- *        12.5 and 12.5).  In the rotation each mode follows the same
- *        neighbour in almost every round, so without the pause the base
- *        at one thread (after the two-thread n_S everywhere run) and the
- *        pipeline at two threads (after the base's two-thread run) were
- *        measured slow, the base at two threads (after a one-thread run)
- *        was not.
+ *        after a pause of --settle-ms (default 100) with no work, because
+ *        on a VM a run right after a two-thread run starts slow, and in
+ *        the rotation each mode follows the same neighbour.
  * base:  what the same output costs without shading, by the fastest
  *        public path: ss_refiner_build with a faces-only last level,
  *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined

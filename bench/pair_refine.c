@@ -13,9 +13,9 @@
  * (default 4000 ms) is spent, at most 1000.  Reported per peer: each phase's
  * minimum (the same keys as the standalone programs' "min_" fields).
  *
- * The processors of a shared VM need not run at the same speed (on this
- * project's machine the second one has spells at 0.6x the first's, when
- * the host is busy), and a lone thread stays on whichever it started on.
+ * The processors of a shared VM need not run at the same speed (one can
+ * have slow spells while the host is busy), and a lone thread stays on
+ * whichever it started on.
  * So each round also runs subshade on one thread pinned to each processor
  * the process may use (at most MAX_PINNED); the two-thread speed-up is
  * then taken over the fastest of them, and the pinned times say how much

@@ -3,10 +3,9 @@
  *
  * bench/run.sh runs warm processes with MALLOC_MMAP_MAX_=0 and a huge
  * MALLOC_TRIM_THRESHOLD_, so glibc serves every block from one heap and
- * never gives memory back.  That alone is not enough: the 2 MiB-aligned
+ * never gives memory back.  That alone is not enough: the
  * blocks of both peers leave gaps, the heap keeps growing into fresh pages
- * and the repeats still pay first-touch faults (perf showed the kernel
- * clearing pages for more than half of a "warm" run).  Touching a block as
+ * and the repeats still pay first-touch faults.  Touching a block as
  * large as the run's peak once, before the first run, and freeing it leaves
  * that much resident memory at the top of the heap for every later block. */
 #ifndef BENCH_PREFAULT_H
@@ -23,7 +22,7 @@ static void bench_prefault(size_t mb)
     if (!p) return; /* a colder warm run, nothing worse */
 #ifdef MADV_HUGEPAGE
     {
-        /* fault the interior in 2 MiB pages: far cheaper on this VM */
+        /* fault the interior in 2 MiB pages: fewer faults for this setup step */
         size_t lo = ((size_t)p + huge - 1) & ~(huge - 1), hi = ((size_t)p + bytes) & ~(huge - 1);
         if (hi > lo) madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
     }

@@ -6,7 +6,6 @@
 #include <opensubdiv/far/topologyRefiner.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
-#include <sys/mman.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -29,21 +28,11 @@ struct Vtx {
 };
 
 // Client-side buffers (refined positions, limit outputs) are allocated as
-// subshade's ss_alloc_array does - 2 MiB aligned and marked for transparent
-// huge pages when large - so the comparison is library against library, not
-// one client's allocation strategy against another's.
+// subshade's ss_alloc_array does (plain malloc), so the comparison is
+// library against library, not one allocation strategy against another.
 Vtx *alloc_vtx(size_t n)
 {
-    size_t bytes = n * sizeof(Vtx) + 1, huge = (size_t)2 << 20;
-    void *p = nullptr;
-    if (bytes < huge) {
-        p = std::malloc(bytes);
-    } else {
-        if (posix_memalign(&p, huge, bytes) != 0) p = nullptr;
-#ifdef MADV_HUGEPAGE
-        if (p) madvise(p, bytes & ~(huge - 1), MADV_HUGEPAGE);
-#endif
-    }
+    void *p = std::malloc(n * sizeof(Vtx) + 1);
     if (!p) {
         std::fprintf(stderr, "osd_peer: out of memory\n");
         std::exit(1);

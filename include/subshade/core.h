@@ -76,11 +76,10 @@ void ss_warn(ss_warnings *w, const char *fmt, ...)
     ;
 void ss_warnings_free(ss_warnings *w);
 
-/* Allocation of large arrays (outputs for the limit or refined data, say):
- * malloc-compatible memory (release with free()), aligned and marked for
- * transparent huge pages when 2 MiB or larger, because first touch of fresh
- * memory dominates the cost of most passes over big meshes.  NULL when out
- * of memory or when count * size overflows. */
+/* Allocation of arrays (outputs for the limit or refined data, say): plain
+ * malloc memory (release with free()); ss_alloc_array checks count * size
+ * for overflow.  NULL when out of memory or on overflow; a zero size gives
+ * a valid one-byte block. */
 void *ss_alloc_array(size_t count, size_t size);
 void *ss_alloc_bytes(size_t bytes);
 

@@ -1,18 +1,14 @@
 /* Splitting index ranges over threads (see parallel.h).
  *
- * Why a pool: a pipeline run makes dozens of parallel passes of a few
- * milliseconds each (loop_10k at level 3: 38 with two threads).  On the
- * benchmark VM creating and joining a thread per pass costs 100-180 us when
- * the other processor has been idle for a millisecond or more, and a
- * condition-variable wake of a sleeping worker 60-90 us (most of it waking
- * the idle virtual CPU), against 0.5 us for a worker that is still spinning.
- * So the workers persist, spin for SPIN_NS after each job, then sleep.
+ * Why a pool: a pipeline run makes dozens of short parallel passes, and
+ * creating a thread or waking a sleeping one costs far more than handing a
+ * job to a worker that is still spinning.  So the workers persist, spin for
+ * SPIN_NS after each job, then sleep.
  *
- * Why blocks: with one fixed chunk per thread the caller's chunk took 1.4x
- * its worker's in loop_10k/3's shade passes (the first rows are the costly
- * vertex rows, and a virtual processor's speed varies), so the worker idled
- * for a tenth of the run.  Threads now take BLOCKS_PER_THREAD blocks each
- * on average, from a shared counter.
+ * Why blocks: rows differ in cost (vertex rows first) and a virtual
+ * processor's speed varies, so one fixed chunk per thread leaves a thread
+ * idle; threads take BLOCKS_PER_THREAD blocks each on average, from a
+ * shared counter.
  *
  * The pool serves one caller at a time: a caller that finds it busy (another
  * application thread, or a nested call from inside a block) creates threads
