@@ -52,25 +52,22 @@ function t(row, what, mode,   wt, th, k, bk) {
     for (k = 1; k <= np[row, th]; k++) if (bk == 0 || pt[row, th, k, "base"] < pt[row, th, bk, "base"]) bk = k
     return bk ? pt[row, th, bk, wt] : 0
 }
-function ms(x) { return x > 0 ? sprintf("%.1f", x) : "-" }
-function rt(x) { return x > 0 ? sprintf("%.2f", x) : "-" }
-function table(mode, title,   r, row, b1, s1, a1, b2, s2, a2) {
+function table(mode, title,   r, row, b1, s1, b2, s2) {
     printf "\n#### %s\n\n", title
-    printf "| input, L = 3 | base 1 thread | shade 1 thread | **shade/base** | shade, n_S everywhere | **n_S everywhere/base** | base 2 threads | shade 2 threads | **shade/base (2 threads)** | n_S everywhere, 2 threads | base speed-up | **shade speed-up** | n_S everywhere speed-up |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    printf "| input, L = 3 | base | shade | **shade/base** (<= 1.5) | base, 2 threads | shade, 2 threads | shade/base, 2 threads | base speed-up | shade speed-up |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
         b1 = t(row, "base1", mode); s1 = t(row, "shade1", mode); b2 = t(row, "base2", mode); s2 = t(row, "shade2", mode)
-        a1 = t(row, "shade-all1", mode); a2 = t(row, "shade-all2", mode)
         if (b1 == 0) continue  # not measured in this mode
-        printf "| %s | %.1f | %.1f | **%.2f** | %s | **%s** | %.1f | %.1f | **%.2f** | %s | %.2f | **%.2f** | %s |\n", row, b1, s1,
-            ratio(row, "shade1", mode, s1, b1), ms(a1), rt(ratio(row, "shade-all1", mode, a1, b1)), b2, s2, ratio(row, "shade2", mode, s2, b2), ms(a2), speedup(row, "base", mode, b1, b2), speedup(row, "shade", mode, s1, s2), rt(speedup(row, "shade-all", mode, a1, a2))
+        printf "| %s | %.1f | %.1f | **%.2f** | %.1f | %.1f | %.2f | %.2f | %.2f |\n", row, b1, s1, ratio(row, "shade1", mode, s1, b1),
+            b2, s2, ratio(row, "shade2", mode, s2, b2), speedup(row, "base", mode, b1, b2), speedup(row, "shade", mode, s1, s2)
     }
 }
 END {
     printf "\n### Shading: `ss_shade` (A4) against refinement + limit + n_L (\"base\"), level 3 (ms; target shade/base <= 1.5)\n"
     table("cold", "Cold: a fresh process per run (fastest run)")
-    table("warm", "Warm: the modes in turn in one process (times: the process with the fastest base; ratios and speed-ups: median over the processes)")
+    table("warm", "Warm: the modes in turn in one process (times: the process with the fastest base; ratios: median over the processes)")
     printf "\n(page faults after the first round: %d of %d warm (process, mode) pairs had any, at most %d)\n", nfaulty, nwarm, maxf
     printf "\n#### Peak memory (cold process, MB)\n\n| input, L = 3 | base | shade | **shade/base** |\n|---|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {

@@ -9,9 +9,14 @@
 /* One "TAG x y z" line of three %.17g numbers (each at most 24 bytes). */
 static void put_vector(ss_out *out, const char *tag, const double *p)
 {
-    char *q = ss_out_room(out, 96);
-    int n = snprintf(q, 96, "%s %.17g %.17g %.17g\n", tag, p[0], p[1], p[2]);
-    ss_out_commit(out, (size_t)n);
+    char *q = ss_out_room(out, 96), *q0 = q;
+    while (*tag) *q++ = *tag++;
+    for (int k = 0; k < 3; k++) {
+        *q++ = ' ';
+        q += ss_out_g17(q, p[k]);
+    }
+    *q++ = '\n';
+    ss_out_commit(out, (size_t)(q - q0));
 }
 
 /* "f i j k ..." (1-based), or "f i//i j//j ..." when normals are written. */

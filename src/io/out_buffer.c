@@ -1,6 +1,8 @@
 /* Output buffer of the mesh writers (see out_buffer.h). */
 #include "io/out_buffer.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -47,4 +49,72 @@ size_t ss_out_u32(char *q, uint32_t v)
     do tmp[n++] = (char)('0' + v % 10); while (v /= 10);
     for (size_t i = 0; i < n; i++) q[i] = tmp[n - 1 - i];
     return n;
+}
+
+#if defined(__SIZEOF_INT128__)
+__extension__ typedef unsigned __int128 u128;
+
+/* "%.17g" of a in [1e-4, 1e15) in exact integer arithmetic: a = m 2^e with
+ * e < 0, so D = round(a 10^s) = round(m 10^s / 2^-e) (ties to even, as
+ * printf rounds), s = 16 - X for the decimal exponent X of a rounded to 17
+ * digits.  Then %g's fixed style: 16 - X decimals, trailing zeros dropped.
+ * Returns 0 when it cannot decide (the caller uses snprintf). */
+static size_t g17_fixed(char *q, double a)
+{
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    uint64_t m = (bits & (((uint64_t)1 << 52) - 1)) | ((uint64_t)1 << 52);
+    int sh = 1075 - (int)((bits >> 52) & 0x7ff); /* a = m / 2^sh */
+    if (sh <= 0 || sh >= 120) return 0;
+    static const uint64_t e16 = 10000000000000000ull, e17 = 100000000000000000ull;
+    int x = (int)floor(log10(a));
+    uint64_t d = 0;
+    for (int tries = 0;; tries++) {
+        int s = 16 - x;
+        if (tries == 3 || s < 0 || s > 21) return 0;
+        u128 n = m;
+        for (int i = 0; i < s; i++) n *= 10;
+        u128 qt = n >> sh, r = n & ((((u128)1) << sh) - 1), half = ((u128)1) << (sh - 1);
+        if (r > half || (r == half && (qt & 1))) qt++;
+        if (qt >= e17) x++;
+        else if (qt < e16) x--;
+        else { d = (uint64_t)qt; break; }
+    }
+    if (x < -4 || x >= 17) return 0;
+    char dig[17];
+    for (int i = 16; i >= 0; i--, d /= 10) dig[i] = (char)('0' + d % 10);
+    int last = 16; /* last significant digit kept after dropping trailing zeros */
+    while (last > 0 && dig[last] == '0' && last > x) last--;
+    size_t n = 0;
+    if (x >= 0) {
+        for (int i = 0; i <= x; i++) q[n++] = dig[i];
+        if (last > x) {
+            q[n++] = '.';
+            for (int i = x + 1; i <= last; i++) q[n++] = dig[i];
+        }
+    } else {
+        q[n++] = '0', q[n++] = '.';
+        for (int i = -1; i > x; i--) q[n++] = '0';
+        for (int i = 0; i <= last; i++) q[n++] = dig[i];
+    }
+    return n;
+}
+#endif
+
+size_t ss_out_g17(char *q, double v)
+{
+#if defined(__SIZEOF_INT128__)
+    double a = fabs(v);
+    if (a >= 1e-4 && a < 1e15) {
+        size_t n = g17_fixed(q + (v < 0), a);
+        if (n) {
+            if (v < 0) q[0] = '-';
+            return n + (v < 0);
+        }
+    }
+#endif
+    char tmp[32];
+    int n = snprintf(tmp, sizeof tmp, "%.17g", v);
+    memcpy(q, tmp, (size_t)n);
+    return (size_t)n;
 }

@@ -42,4 +42,7 @@ int ss_out_close(ss_out *o);
 
 /* Decimal digits of v at q (no terminator); returns their count (<= 10). */
 size_t ss_out_u32(char *q, uint32_t v);
+/* v as printf's "%.17g" would print it, at q (no terminator, at most 24
+ * bytes); returns the length. */
+size_t ss_out_g17(char *q, double v);
 #endif

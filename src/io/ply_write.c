@@ -26,10 +26,11 @@ static float to_float(double v)
 static void put_real(ss_out *out, double v, const ss_write_options *o, int first)
 {
     if (o->ascii) {
-        char *q = ss_out_room(out, 32);
-        int n = snprintf(q, 32, o->double_precision ? "%s%.17g" : "%s%.9g", first ? "" : " ",
-                         o->double_precision ? v : (double)to_float(v));
-        ss_out_commit(out, (size_t)n);
+        char *q = ss_out_room(out, 32), *q0 = q;
+        if (!first) *q++ = ' ';
+        if (o->double_precision) q += ss_out_g17(q, v);
+        else q += snprintf(q, 26, "%.9g", (double)to_float(v));
+        ss_out_commit(out, (size_t)(q - q0));
         return;
     }
     unsigned char *q = (unsigned char *)ss_out_room(out, 8);

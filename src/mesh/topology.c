@@ -35,9 +35,8 @@ static int cmp_key(const void *a, const void *b)
 
 /* A bucket holds a vertex's edges to higher vertices, about half its
  * valence: insertion sort for those, qsort only for the rare large ones (so
- * a vertex of huge valence costs n log n).  glibc's qsort, a merge sort
- * through a comparison callback and memcpy per element, took about 15% of
- * a level-1 refinement of loop_10k; this loop a tenth of that. */
+ * a vertex of huge valence costs n log n): glibc's qsort goes through a
+ * callback and a memcpy per element, far too slow for buckets this small. */
 #define SMALL_BUCKET 16
 
 void ss_topo_sort_bucket(ss_half_edge *h, uint32_t n)
