@@ -1,6 +1,6 @@
 /* pair_refine - both peers of the refinement benchmark in one warm process.
  *
- *   pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB]
+ *   pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB] [--no-pin]
  *
  * Separate warm processes (bench_refine, osd_peer) compare two processes
  * that can meet different conditions on a shared VM: other work in a slow
@@ -17,7 +17,7 @@
  * have slow spells while the host is busy), and a lone thread stays on
  * whichever it started on.
  * So each round also runs subshade on one thread pinned to each processor
- * the process may use (at most MAX_PINNED); the two-thread speed-up is
+ * the process may use (at most MAX_PINNED; none with --no-pin); the two-thread speed-up is
  * then taken over the fastest of them, and the pinned times say how much
  * two processors can give at all (1 + fastest / slowest).  A pinned run
  * may find the data in the other processor's cache and share its
@@ -44,7 +44,7 @@ enum { PEER_OSD, PEER_OURS1, PEER_OURS2, PEER_PINNED0, MAX_PINNED = 4, MAX_PEERS
 int main(int argc, char **argv)
 {
     if (argc < 4) {
-        fprintf(stderr, "usage: pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB]\n");
+        fprintf(stderr, "usage: pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB] [--no-pin]\n");
         return 2;
     }
     const char *path = argv[1];
@@ -52,6 +52,9 @@ int main(int argc, char **argv)
     int level = atoi(argv[3]);
     double budget = 4000.0;
     size_t prefault_mb = 0;
+    int pin = 1;
+    for (int a = 4; a < argc; ++a)
+        if (strcmp(argv[a], "--no-pin") == 0) pin = 0;
     for (int a = 4; a + 1 < argc; ++a) {
         if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
         if (strcmp(argv[a], "--prefault-mb") == 0) prefault_mb = (size_t)atol(argv[a + 1]);
@@ -81,7 +84,7 @@ int main(int argc, char **argv)
     if (sched_getaffinity(0, sizeof all, &all) == 0)
         for (int c = 0; c < CPU_SETSIZE && npinned < MAX_PINNED; c++)
             if (CPU_ISSET(c, &all)) cpus[npinned++] = c;
-    if (npinned < 2) npinned = 0; /* one processor: nothing to compare */
+    if (npinned < 2 || !pin) npinned = 0; /* one processor: nothing to compare */
     const int num_peers = PEER_PINNED0 + npinned;
 
     double best[MAX_PEERS][4];

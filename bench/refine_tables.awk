@@ -12,6 +12,7 @@
         t = f["first_total_ms"] + 0
         if (!((row, peer) in ct) || t < ct[row, peer]) ct[row, peer] = t
         if (f["peak_kb"] + 0 > cp[row, peer]) cp[row, peer] = f["peak_kb"] + 0
+        if (f["status"] != "" && f["status"] != 0) failed[row, peer] = 1
         if (peer == "osd") { faces[row] = f["faces_out"]; osum[row] = f["checksum"] + 0; osq[row] = f["sumsq"] + 0 }
         if (peer == "ours") { ssum[row] = f["checksum"] + 0; ssq[row] = f["sumsq"] + 0 }
     } else if (f["mode"] == "pair") {
@@ -41,8 +42,9 @@ END {
     for (r = 1; r <= nrows; r++) {
         row = order[r]; o = ct[row, "osd"]; s = ct[row, "ours"]; w = ct[row, "sub"]
         op = cp[row, "osd"] / 1024; sp = cp[row, "ours"] / 1024
-        printf "| %s | %d | %.1f | %.1f | **%s** | %.0f | %.0f | **%s** | %.0f | **%s** | %s |\n", row, faces[row], o, s,
-            mark(div(s, o), 0.5), op, sp, mark(div(sp, op), 0.5), w, mark(div(w, o), 1.0), agree(row)
+        printf "| %s | %d | %.1f | %.1f | **%s** | %.0f | %.0f | **%s** | %s | **%s** | %s |\n", row, faces[row], o, s,
+            mark(div(s, o), 0.5), op, sp, mark(div(sp, op), 0.5), ((row, "sub") in failed) ? "FAILED" : sprintf("%.0f", w),
+            mark(div(w, o), 1.0), agree(row)
     }
     if (npair) {
         printf "\n#### Warm: both peers in turn in one process (ms: minimum per peer; ratios: median over %d processes per row)\n\n", pn[order[1]]

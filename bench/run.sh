@@ -9,7 +9,7 @@
 # Rows: catmark and loop inputs of 10k and 100k faces (bench/gen_meshes),
 # levels 1-3; the shading section at level 3.  Per row:
 #   cold   a fresh process per run, COLD_RUNS (3) of each, the peers
-#          interleaved, each after a pause of COLD_PAUSE (1.5) s so that it
+#          interleaved, each after a pause of COLD_PAUSE (1) s so that it
 #          starts from the same state of the machine; the fastest run of
 #          each is kept, peak memory is the process's ru_maxrss:
 #            osd   OpenSubdiv's refinement, interpolation and limit
@@ -36,7 +36,7 @@ SIZES=${SIZES:-"10k 100k"}
 LEVELS=${LEVELS:-"1 2 3"}
 SHADE=${SHADE:-1}
 COLD_RUNS=${COLD_RUNS:-3}
-COLD_PAUSE=${COLD_PAUSE:-1.5}
+COLD_PAUSE=${COLD_PAUSE:-1}
 PAIR_RUNS=${PAIR_RUNS:-3}
 PAIR_MS=${PAIR_MS:-2000}
 SHADE_RUNS=${SHADE_RUNS:-2}
@@ -65,15 +65,10 @@ cold() {
     echo "tag=$tag mode=cold ${line#RESULT }" >>"$RAW"
 }
 
-# cold_subdivide TAG MESH SCHEME LEVEL: the whole command, timed from outside.
+# cold_subdivide TAG MESH SCHEME LEVEL: the whole command (bench/time_process).
 cold_subdivide() {
-    sleep "$COLD_PAUSE"
-    t0=$(now_ms)
-    log=$("$BUILD/subshade" subdivide "$2" -o "$B/out.ply" --scheme "$3" --levels "$4" --limit --timings 2>&1 >/dev/null)
-    t1=$(now_ms)
+    cold "$1" "$B/time_process" "$BUILD/subshade" subdivide "$2" -o "$B/out.ply" --scheme "$3" --levels "$4" --limit
     rm -f "$B/out.ply"
-    peak=$(echo "$log" | sed -n 's/.*peak memory \([0-9.]*\) MiB.*/\1/p')
-    echo "tag=$1 mode=cold first_total_ms=$((t1 - t0)) peak_kb=$(awk -v m="${peak:-0}" 'BEGIN { printf "%d", m * 1024 }')" >>"$RAW"
 }
 
 # warm MODE TAG CMD...: a warm process printing one RESULT line per peer;
@@ -119,7 +114,7 @@ measure_refine() {
                 while [ -x "$B/pair_refine" ] && [ $i -lt "$PAIR_RUNS" ]; do
                     i=$((i + 1))
                     warm pair "$row" $i "$B/pair_refine" "$mesh" $scheme $level --budget-ms "$PAIR_MS" \
-                        --prefault-mb "$(prefault_mb "$row")"
+                        --prefault-mb "$(prefault_mb "$row")" --no-pin
                 done
             done
         done

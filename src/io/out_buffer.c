@@ -67,13 +67,20 @@ static size_t g17_fixed(char *q, double a)
     int sh = 1075 - (int)((bits >> 52) & 0x7ff); /* a = m / 2^sh */
     if (sh <= 0 || sh >= 120) return 0;
     static const uint64_t e16 = 10000000000000000ull, e17 = 100000000000000000ull;
-    int x = (int)floor(log10(a));
+    static const uint64_t pow10[20] = { 1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull,
+                                        10000000ull, 100000000ull, 1000000000ull, 10000000000ull,
+                                        100000000000ull, 1000000000000ull, 10000000000000ull,
+                                        100000000000000ull, 1000000000000000ull, e16, e17,
+                                        1000000000000000000ull, 10000000000000000000ull };
+    /* floor(log10 a) is floor(e2 log10 2) or one more, e2 the binary exponent */
+    int e2 = (int)((bits >> 52) & 0x7ff) - 1023;
+    int x = (int)floor(e2 * 0.30102999566398120);
     uint64_t d = 0;
     for (int tries = 0;; tries++) {
         int s = 16 - x;
-        if (tries == 3 || s < 0 || s > 21) return 0;
-        u128 n = m;
-        for (int i = 0; i < s; i++) n *= 10;
+        if (tries == 4 || s < 0 || s > 21) return 0;
+        u128 n = (u128)m * pow10[s < 19 ? s : 19];
+        if (s > 19) n *= pow10[s - 19];
         u128 qt = n >> sh, r = n & ((((u128)1) << sh) - 1), half = ((u128)1) << (sh - 1);
         if (r > half || (r == half && (qt & 1))) qt++;
         if (qt >= e17) x++;
