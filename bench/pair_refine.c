@@ -15,11 +15,12 @@
  *
  * The processors of a shared VM need not run at the same speed (one can
  * have slow spells while the host is busy), and a lone thread stays on
- * whichever it started on.
- * So each round also runs subshade on one thread pinned to each processor
- * the process may use (at most MAX_PINNED; none with --no-pin); the two-thread speed-up is
- * then taken over the fastest of them, and the pinned times say how much
- * two processors can give at all (1 + fastest / slowest).  A pinned run
+ * whichever it started on.  So each round also runs subshade on one
+ * thread pinned to each processor the process may use (at most
+ * MAX_PINNED; none with --no-pin, as bench/run.sh runs it); the two-thread
+ * speed-up can then be taken over the fastest of them, and the pinned
+ * times say how much two processors can give at all (1 + fastest /
+ * slowest).  A pinned run
  * may find the data in the other processor's cache and share its
  * processor with a pool worker that still polls (for 2 ms after a pass):
  * both only make it slower, so the speed-up over it errs low, on small

@@ -37,31 +37,32 @@ function agree(row,   d, d2) {
 }
 END {
     printf "\n### Refinement, interpolation and limit against OpenSubdiv\n\n#### Cold: a fresh process per run, one thread (fastest run, ms; peak MB)\n\n"
-    printf "| row | faces out | OSD | ours | **ours/OSD** (<= 0.5) | OSD peak | ours peak | **peak ratio** (<= 0.5) | `subdivide` process | **process/OSD** (<= 1.0) | limit agrees |\n"
-    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n"
+    printf "| row | OSD | ours | **ours/OSD** (<= 0.5) | OSD peak | ours peak | **peak ratio** (<= 0.5) | `subdivide` process | **process/OSD** (<= 1.0) |\n"
+    printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]; o = ct[row, "osd"]; s = ct[row, "ours"]; w = ct[row, "sub"]
         op = cp[row, "osd"] / 1024; sp = cp[row, "ours"] / 1024
-        printf "| %s | %d | %.1f | %.1f | **%s** | %.0f | %.0f | **%s** | %s | **%s** | %s |\n", row, faces[row], o, s,
+        printf "| %s | %.1f | %.1f | **%s** | %.0f | %.0f | **%s** | %s | **%s** |\n", row, o, s,
             mark(div(s, o), 0.5), op, sp, mark(div(sp, op), 0.5), ((row, "sub") in failed) ? "FAILED" : sprintf("%.0f", w),
-            mark(div(w, o), 1.0), agree(row)
+            mark(div(w, o), 1.0)
+        if (agree(row) == "yes") nagree++
     }
+    printf "\n(limit positions agree with OpenSubdiv's on %d of %d rows)\n", nagree, nrows
     if (npair) {
         printf "\n#### Warm: both peers in turn in one process (ms: minimum per peer; ratios: median over %d processes per row)\n\n", pn[order[1]]
-        printf "| row | OSD | ours | ours, 2 threads | **ours/OSD** (<= 0.5) | ours/OSD per process | 2-thread speed-up |\n"
-        printf "|---|---:|---:|---:|---:|---|---:|\n"
+        printf "| row | OSD | ours | ours, 2 threads | **ours/OSD** (<= 0.5) | 2-thread speed-up |\n"
+        printf "|---|---:|---:|---:|---:|---:|\n"
         for (r = 1; r <= nrows; r++) {
             row = order[r]; n = pn[row] + 0
             if (!n) continue
-            list = ""; bo = 1e300
+            bo = 1e300
             for (k = 1; k <= n; k++) {
                 p = pproc[row, k]
                 o = pt[row, p, "osd1"]; s1 = pt[row, p, "ours1"]; s2 = pt[row, p, "ours2"]
                 rs[k] = div(s1, o); ss[k] = div(s1, s2)
-                list = list (k > 1 ? ", " : "") sprintf("%.2f", rs[k])
                 if (o < bo) { bo = o; b1 = s1; b2 = s2 }
             }
-            printf "| %s | %.1f | %.1f | %.1f | **%s** | %s | %.2f |\n", row, bo, b1, b2, mark(median(rs, n), 0.5), list, median(ss, n)
+            printf "| %s | %.1f | %.1f | %.1f | **%s** | %.2f |\n", row, bo, b1, b2, mark(median(rs, n), 0.5), median(ss, n)
         }
         printf "\n(%d of %d warm lines had page faults after the first round)\n", nfaulty, npair
     }

@@ -54,7 +54,7 @@ function t(row, what, mode,   wt, th, k, bk) {
 }
 function table(mode, title,   r, row, b1, s1, b2, s2) {
     printf "\n#### %s\n\n", title
-    printf "| input, L = 3 | base | shade | **shade/base** (<= 1.5) | base, 2 threads | shade, 2 threads | shade/base, 2 threads | base speed-up | shade speed-up |\n"
+    printf "| input, L = 3 | base | shade | **shade/base** (<= 1.5) | base, 2 thr. | shade, 2 thr. | shade/base, 2 thr. | base speed-up | shade speed-up |\n"
     printf "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     for (r = 1; r <= nrows; r++) {
         row = order[r]
