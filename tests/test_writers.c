@@ -7,6 +7,7 @@
  *     the longest OBJ line there is). */
 #include "check.h"
 #include "subshade/io.h"
+#include "support/cli_run.h"
 
 #include <stdarg.h>
 #include <stdint.h>
@@ -58,27 +59,14 @@ static double *test_values(size_t n)
     return v;
 }
 
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    *len = b ? fread(b, 1, (size_t)n, f) : 0;
-    fclose(f);
-    return b;
-}
-
-static char dir[64];
+static char dir[256];
 
 static const char *out_path(const char *name)
 {
-    static char p[128];
+    static char p[300];
     if (!dir[0]) {
-        strcpy(dir, "/tmp/ss_writers_XXXXXX");
-        if (!mkdtemp(dir)) return NULL;
+        const char *t = cli_tmpdir();
+        snprintf(dir, sizeof dir, "%s", t ? t : "/tmp");
     }
     snprintf(p, sizeof p, "%s/%s", dir, name);
     return p;
@@ -106,34 +94,48 @@ static void put(text *t, const char *fmt, ...)
     t->len += (size_t)n;
 }
 
+/* The file at path holds exactly want[0..want_len); compared block by block. */
 static void check_file(const char *path, const char *want, size_t want_len)
 {
-    size_t len = 0;
-    char *got = slurp(path, &len);
-    CHECK(got != NULL, "%s not written", path);
-    if (!got) return;
-    size_t i = 0;
-    while (i < len && i < want_len && got[i] == want[i]) i++;
-    CHECK(len == want_len && i == len, "%s differs at byte %zu of %zu (%zu expected)", path, i, len, want_len);
-    if (i < len && i < want_len) {
-        size_t from = i > 40 ? i - 40 : 0;
-        fprintf(stderr, "  got  '%.80s'\n  want '%.80s'\n", got + from, want + from);
+    FILE *f = fopen(path, "rb");
+    CHECK(f != NULL, "%s not written", path);
+    if (!f) return;
+    char block[1 << 16];
+    size_t at = 0, n;
+    while ((n = fread(block, 1, sizeof block, f)) > 0) {
+        size_t same = 0, cmp = n < want_len - at ? n : want_len - at;
+        while (same < cmp && block[same] == want[at + same]) same++;
+        if (same < n) {
+            CHECK(0, "%s differs at byte %zu (%zu expected in all)", path, at + same, want_len);
+            if (same < cmp) fprintf(stderr, "  got '%.40s'\n  want '%.40s'\n", block + same, want + at + same);
+            fclose(f);
+            return;
+        }
+        at += n;
     }
-    free(got);
+    fclose(f);
+    CHECK(at == want_len, "%s has %zu bytes, %zu expected", path, at, want_len);
 }
 
 enum { NV = 60000 };
+
+/* Write m as OBJ to name; t starts with the header line it should have. */
+static const char *write_obj(const ss_write_mesh *m, const char *name, text *t)
+{
+    ss_error err = { 0 };
+    const char *path = out_path(name);
+    CHECK(ss_write_obj(path, m, NULL, &err) == SS_OK, "%s", err.message);
+    put(t, "# written by subshade: %u vertices, %u faces\n", m->num_vertices, m->num_faces);
+    return path;
+}
 
 SS_TEST(obj_numbers_are_printf_17g_byte_for_byte)
 {
     double *p = test_values(3 * NV), *n = test_values(3 * NV);
     uint32_t fs[2] = { 0, 3 }, fv[3] = { 0, 1, NV - 1 };
     ss_write_mesh m = { NV, p, n, 1, fs, fv, 0, NULL };
-    ss_error err = { 0 };
-    const char *path = out_path("values.obj");
-    CHECK(ss_write_obj(path, &m, NULL, &err) == SS_OK, "%s", err.message);
     text t = { 0 };
-    put(&t, "# written by subshade: %u vertices, %u faces\n", NV, 1u);
+    const char *path = write_obj(&m, "values.obj", &t);
     for (size_t v = 0; v < NV; v++) put(&t, "v %.17g %.17g %.17g\n", p[3 * v], p[3 * v + 1], p[3 * v + 2]);
     for (size_t v = 0; v < NV; v++) put(&t, "vn %.17g %.17g %.17g\n", n[3 * v], n[3 * v + 1], n[3 * v + 2]);
     put(&t, "f 1//1 2//2 %u//%u\n", NV, NV);
@@ -189,11 +191,8 @@ SS_TEST(largest_face_is_written_whole)
     uint32_t *fv = malloc(k * sizeof *fv), fs[2] = { 0, k };
     for (uint32_t i = 0; i < k; i++) fv[i] = k - 1 - i;
     ss_write_mesh m = { k, p, p, 1, fs, fv, 0, NULL };
-    ss_error err = { 0 };
-    const char *path = out_path("big_face.obj");
-    CHECK(ss_write_obj(path, &m, NULL, &err) == SS_OK, "%s", err.message);
     text t = { 0 };
-    put(&t, "# written by subshade: %u vertices, %u faces\n", k, 1u);
+    const char *path = write_obj(&m, "big_face.obj", &t);
     for (uint32_t v = 0; v < k; v++) put(&t, "v 0 0 0\n");
     for (uint32_t v = 0; v < k; v++) put(&t, "vn 0 0 0\n");
     put(&t, "f");
@@ -209,6 +208,6 @@ int main(void)
     SS_RUN(obj_numbers_are_printf_17g_byte_for_byte);
     SS_RUN(ply_ascii_double_and_binary_values_exact);
     SS_RUN(largest_face_is_written_whole);
-    if (dir[0]) rmdir(dir);
+    if (dir[0] && strcmp(dir, "/tmp")) rmdir(dir);
     SS_TEST_EXIT();
 }
