@@ -1,6 +1,6 @@
 /* pair_refine - both peers of the refinement benchmark in one warm process.
  *
- *   pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB]
+ *   pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB] [--no-pin]
  *
  * Separate warm processes (bench_refine, osd_peer) compare two processes
  * that can meet different conditions on a shared VM: other work in a slow
@@ -13,13 +13,14 @@
  * (default 4000 ms) is spent, at most 1000.  Reported per peer: each phase's
  * minimum (the same keys as the standalone programs' "min_" fields).
  *
- * The processors of a shared VM need not run at the same speed (on this
- * project's machine the second one has spells at 0.6x the first's, when
- * the host is busy), and a lone thread stays on whichever it started on.
- * So each round also runs subshade on one thread pinned to each processor
- * the process may use (at most MAX_PINNED); the two-thread speed-up is
- * then taken over the fastest of them, and the pinned times say how much
- * two processors can give at all (1 + fastest / slowest).  A pinned run
+ * The processors of a shared VM need not run at the same speed (one can
+ * have slow spells while the host is busy), and a lone thread stays on
+ * whichever it started on.  So each round also runs subshade on one
+ * thread pinned to each processor the process may use (at most
+ * MAX_PINNED; none with --no-pin, as bench/run.sh runs it); the two-thread
+ * speed-up can then be taken over the fastest of them, and the pinned
+ * times say how much two processors can give at all (1 + fastest /
+ * slowest).  A pinned run
  * may find the data in the other processor's cache and share its
  * processor with a pool worker that still polls (for 2 ms after a pass):
  * both only make it slower, so the speed-up over it errs low, on small
@@ -44,7 +45,7 @@ enum { PEER_OSD, PEER_OURS1, PEER_OURS2, PEER_PINNED0, MAX_PINNED = 4, MAX_PEERS
 int main(int argc, char **argv)
 {
     if (argc < 4) {
-        fprintf(stderr, "usage: pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB]\n");
+        fprintf(stderr, "usage: pair_refine MESH.obj catmark|loop LEVEL [--budget-ms MS] [--prefault-mb MB] [--no-pin]\n");
         return 2;
     }
     const char *path = argv[1];
@@ -52,6 +53,9 @@ int main(int argc, char **argv)
     int level = atoi(argv[3]);
     double budget = 4000.0;
     size_t prefault_mb = 0;
+    int pin = 1;
+    for (int a = 4; a < argc; ++a)
+        if (strcmp(argv[a], "--no-pin") == 0) pin = 0;
     for (int a = 4; a + 1 < argc; ++a) {
         if (strcmp(argv[a], "--budget-ms") == 0) budget = atof(argv[a + 1]);
         if (strcmp(argv[a], "--prefault-mb") == 0) prefault_mb = (size_t)atol(argv[a + 1]);
@@ -81,7 +85,7 @@ int main(int argc, char **argv)
     if (sched_getaffinity(0, sizeof all, &all) == 0)
         for (int c = 0; c < CPU_SETSIZE && npinned < MAX_PINNED; c++)
             if (CPU_ISSET(c, &all)) cpus[npinned++] = c;
-    if (npinned < 2) npinned = 0; /* one processor: nothing to compare */
+    if (npinned < 2 || !pin) npinned = 0; /* one processor: nothing to compare */
     const int num_peers = PEER_PINNED0 + npinned;
 
     double best[MAX_PEERS][4];

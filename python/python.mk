@@ -16,10 +16,10 @@ PY_OUT  := $(PY_SRC:python/%=$(BUILD)/python/%) $(BUILD)/python/subshade/_subsha
 .PHONY: python python-install
 python: $(PY_OUT)
 
-# libsubshade.a linked in: the module needs no library path at run time.
-$(BUILD)/python/subshade/_subshade.so: $(PY_EXT_SRC) python/ext/ext.h $(BUILD)/libsubshade.a $(wildcard include/subshade/*.h)
+# The static libraries linked in: the module needs no library path at run time.
+$(BUILD)/python/subshade/_subshade.so: $(PY_EXT_SRC) python/ext/ext.h $(LIB_A) $(wildcard include/subshade/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(PY_CFLAGS) -shared -o $@ $(PY_EXT_SRC) $(BUILD)/libsubshade.a $(LDLIBS)
+	$(CC) $(PY_CFLAGS) -shared -o $@ $(PY_EXT_SRC) $(LIB_A) $(LDLIBS)
 
 $(BUILD)/python/subshade/%.py: python/subshade/%.py
 	@mkdir -p $(dir $@)
