@@ -125,7 +125,7 @@ SS_TEST(bad_inputs_exit_2_naming_the_place)
         { "trunc2.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                         "property float z\nend_header\n0 0 0\n1 0 0\n0 1   ", "trunc2.ply:10: file ends in vertex 2" },
         { "count.off", "OFF\n2000000000 1 0\n0 0 0\n", "count.off:2: header announces" },
-        { "sharp.obj", CUBE_V "f 1 4 3 2\nfs 1 1 1\n", "sharp.obj:10: 3 sharpness values but face 0 (line 9) has 4" },
+        { "sharp.obj", CUBE_V "f 1 4 3 2\nfs 1 1 1\nfs 1 1 1\n", "sharp.obj:11: sharpness given for face 1 but the mesh has only 1" },
         { "crease.obj", CUBE_V "f 1 4 3 2\nt crease 2/1/0 0 6 1\n", "crease.obj:10: crease edge (0,6)" },
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

@@ -77,9 +77,9 @@ SS_TEST(obj_unknown_statement_warns_with_line)
     ss_mesh m = { 0 };
     ss_warnings w = { 0 };
     ss_error err = { 0 };
-    const char *text = "OFF 0\n" TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    const char *text = "bevel 0\n" TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
     CHECK(ss_read_obj_memory(text, strlen(text), "x.obj", &m, &w, &err) == SS_OK, "%s", err.message);
-    CHECK(w.count == 1 && contains(w.lines[0], "x.obj:1") && contains(w.lines[0], "OFF"),
+    CHECK(w.count == 1 && contains(w.lines[0], "x.obj:1") && contains(w.lines[0], "bevel"),
           "warning: %s", w.count ? w.lines[0] : "(none)");
     ss_warnings_free(&w);
     ss_mesh_free(&m);
@@ -100,10 +100,14 @@ SS_TEST(obj_bad_input_names_the_line)
         { TET_V "\nf 1/2/3/4 2 3\n", SS_ERR_PARSE, "t.obj:6:", "bad face vertex" },
         { TET_V "f 1 two 3\n", SS_ERR_PARSE, "t.obj:5:", "bad face vertex" },
         { TET_V "f 1 2 99999999999\n", SS_ERR_LIMIT, "t.obj:5:", "limit" },
-        { TET_V "f 1 2 3\nfs 1 1\n", SS_ERR_PARSE, "t.obj:6:", "face 0 (line 5) has 3 corners" },
         { TET_V "f 1 2 3\nfs 1 -1 1\n", SS_ERR_PARSE, "t.obj:6:", "negative" },
         { TET_V "f 1 2 3\nfs 1 nan 1\n", SS_ERR_PARSE, "t.obj:6:", "not finite" },
-        { TET_V "f 1 2 3\nfs 1 1e39 1\n", SS_ERR_PARSE, "t.obj:6:", "not finite" },
+        { TET_V "f 1 2 3\nfs 1 1e309 1\n", SS_ERR_PARSE, "t.obj:6:", "not finite" },
+        { TET_V "f 1 2 3\nt creasemethod 0/0/1 smooth\n", SS_ERR_PARSE, "t.obj:6:", "unknown method 'smooth'" },
+        { TET_V "f 1 2 3\nt creasemethod 1/0/0 1\n", SS_ERR_PARSE, "t.obj:6:", "expected 0/0/1" },
+        { TET_V "f 1 2 3\nt interpolateboundary 1/0/0 3\n", SS_ERR_PARSE, "t.obj:6:", "0, 1 or 2" },
+        { "OFF 2\n" TET_V "f 0 1 2\n", SS_ERR_PARSE, "t.obj:1:", "'OFF 0' or 'OFF 1'" },
+        { "OFF 0\n" TET_V "f 0 1 -5\n", SS_ERR_PARSE, "t.obj:6:", "relative" },
         { TET_V "f 1 2 3\nfs 1 1 1\nfs 1 1 1\n", SS_ERR_PARSE, "t.obj:7:", "only 1 faces" },
         { TET_V "f 1 2 3\nas 2 1 1 1\n", SS_ERR_PARSE, "t.obj:6:", "only 1 faces" },
         { TET_V "f 1 2 3\nas 0 1 1 1\n", SS_ERR_PARSE, "t.obj:6:", "N >= 1" },
@@ -148,22 +152,148 @@ SS_TEST(obj_huge_face_is_rejected)
 
 SS_TEST(obj_sharpness_lines_fill_corners)
 {
+    /* the ssss rule: value j of a face v0..v(k-1) belongs to edge (v[j-2], v[j-1]), which
+     * starts at corner j - 2 (mod k); an edge given two values keeps the larger */
     const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
                        "fs 1 2 3\nas 2 0.5 0 0\n"     /* faces 0, 1, 2; face 3 not covered */
-                       "t crease 2/1/0 1 2 7\n"        /* edge (1,2): face 0 corner 2 (2->1) and face 3 corner 0 */
+                       "t crease 2/1/0 1 2 7\n"        /* edge (1,2): face 0 corner 1 (2->1) and face 3 corner 0 */
                        "t corner 1/1/0 3 4.5\nt corner 2/2/0 0 1 1.5 2.5\n"
-                       "t interpolateboundary 1/0/0 1\n";
+                       "t interpolateboundary 1/0/0 2\nt creasemethod 0/0/1 chaikin\n";
     ss_mesh m = { 0 };
     ss_warnings w = { 0 };
     ss_error err = { 0 };
     CHECK(ss_read_obj_memory(text, strlen(text), "s.obj", &m, &w, &err) == SS_OK, "%s", err.message);
     if (!m.edge_sharpness || !m.vertex_sharpness) { CHECK(0, "sharpness arrays missing"); ss_mesh_free(&m); return; }
-    const float want[12] = { 1, 7, 3, 0.5f, 0, 0, 0.5f, 0, 0, 7, 0, 0 };
+    /* face 0 (0,2,1): values 1 2 3 go to corners 1, 2, 0; corner 1 is edge (2,1), creased 7;
+     * faces 1 (0,1,3) and 2 (0,3,2): 0.5 on corner 1, edges (1,3) and (3,2); each value
+     * reaches the other face of its edge too */
+    const float want[12] = { 3, 7, 2, 2, 0.5f, 0, 0, 0.5f, 3, 7, 0.5f, 0.5f };
     for (int c = 0; c < 12; c++) CHECK(m.edge_sharpness[c] == want[c], "corner %d: %g want %g", c, m.edge_sharpness[c], want[c]);
     const float vwant[4] = { 1.5f, 2.5f, 0, 4.5f };
     for (int v = 0; v < 4; v++) CHECK(m.vertex_sharpness[v] == vwant[v], "vertex %d: %g", v, m.vertex_sharpness[v]);
-    CHECK(w.count == 1 && contains(w.lines[0], "s.obj:14") && contains(w.lines[0], "interpolateboundary"),
-          "tag warning: %s", w.count ? w.lines[0] : "(none)");
+    CHECK(m.crease_method == SS_CREASE_CHAIKIN, "creasemethod chaikin not recorded");
+    CHECK(m.boundary_request == SS_BOUNDARY_REQUEST_EDGE_ONLY && m.boundary_request_line == 14,
+          "interpolateboundary 2: %d at line %u", (int)m.boundary_request, m.boundary_request_line);
+    CHECK(w.count == 0, "warnings: %s", w.count ? w.lines[0] : "");
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+}
+
+/* The same cube (cube4Dart's) with its sharpness as ssss face lines and as
+ * OpenSubdiv tags must read to the same edge sharpness. */
+#define CUBE_V "v 1 1 -1\nv 1 -1 -1\nv 1 1 1\nv 1 -1 1\nv -1 1 -1\nv -1 -1 -1\nv -1 1 1\nv -1 -1 1\n"
+#define CUBE_F "f 1 5 7 3\nf 4 3 7 8\nf 8 7 5 6\nf 6 2 4 8\nf 2 1 3 4\nf 6 5 1 2\n"
+
+static int same_sharpness(const char *a, const char *b, char *why, size_t n)
+{
+    ss_mesh ma = { 0 }, mb = { 0 };
+    ss_error err = { 0 };
+    int ok = obj(a, &ma, &err) == SS_OK && obj(b, &mb, &err) == SS_OK;
+    if (!ok) snprintf(why, n, "read: %.100s", err.message);
+    else if (!ma.edge_sharpness || !mb.edge_sharpness) snprintf(why, n, "no sharpness"), ok = 0;
+    for (uint32_t c = 0; ok && c < ma.face_start[ma.num_faces]; c++)
+        if (ma.edge_sharpness[c] != mb.edge_sharpness[c]) {
+            snprintf(why, n, "corner %u (face %u): %g against %g", c, c / 4, ma.edge_sharpness[c], mb.edge_sharpness[c]);
+            ok = 0;
+        }
+    ss_mesh_free(&ma);
+    ss_mesh_free(&mb);
+    return ok;
+}
+
+SS_TEST(obj_ssss_face_lines_equal_crease_tags)
+{
+    struct { const char *ssss, *tags; } cases[] = {
+        /* cube4Dart: "fs 4 4 4 0" on face 6 5 1 2 creases (1,2), (2,6), (6,5) (1-based) */
+        { CUBE_V CUBE_F "fs 0 0 0 0\nfs 0 0 0 0\nfs 0 0 0 0\nfs 0 0 0 0\nfs 0 0 0 0\nfs 4 4 4 0\n",
+          CUBE_V CUBE_F "t crease 6/1/0 0 1 1 5 5 4 4\n" },
+        /* distinct values on the first face, 1 5 7 3: value j on (v[j-2], v[j-1]) */
+        { CUBE_V CUBE_F "fs 1 2 3 4\n", CUBE_V CUBE_F "t crease 8/4/0 6 2 2 0 0 4 4 6 1 2 3 4\n" },
+        /* "as 2" stands for two such lines */
+        { CUBE_V CUBE_F "as 2 0 1.5 0 2.5\n", CUBE_V CUBE_F "t crease 8/4/0 2 0 4 6 7 3 2 6 1.5 2.5 1.5 2.5\n" },
+        /* an edge given two values by its faces takes the larger, in either order */
+        { CUBE_V CUBE_F "fs 2 0 0 0\nfs 0 0 0 5\n", CUBE_V CUBE_F "t crease 2/1/0 6 2 5\n" },
+        { CUBE_V CUBE_F "fs 5 0 0 0\nfs 0 0 0 2\n", CUBE_V CUBE_F "t crease 2/1/0 2 6 5\n" },
+        /* too few values: the rest stay smooth; extra values wrap round */
+        { CUBE_V CUBE_F "fs 0 0 3\n", CUBE_V CUBE_F "t crease 2/1/0 0 4 3\n" },
+        { CUBE_V CUBE_F "fs 0 0 0 0 0 0 6\n", CUBE_V CUBE_F "t crease 2/1/0 0 4 6\n" },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char why[160] = "";
+        CHECK(same_sharpness(cases[i].ssss, cases[i].tags, why, sizeof why), "case %zu: %s", i, why);
+    }
+}
+
+SS_TEST(obj_ssss_short_and_long_lines_warn)
+{
+    const char *text = CUBE_V CUBE_F "fs 0 0 3\nas 2 1 1 1 1 1\n";
+    ss_mesh m = { 0 };
+    ss_warnings w = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(text, strlen(text), "c.obj", &m, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(w.count == 2, "%zu warnings, want one per short or long line", w.count);
+    CHECK(w.count > 0 && contains(w.lines[0], "c.obj:15") && contains(w.lines[0], "3 sharpness values for face 0") &&
+          contains(w.lines[0], "stay smooth"), "short line: %s", w.count ? w.lines[0] : "");
+    CHECK(w.count > 1 && contains(w.lines[1], "c.obj:16") && contains(w.lines[1], "wrap round"),
+          "long line: %s", w.count > 1 ? w.lines[1] : "");
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(obj_sharpness_beyond_float_is_infinitely_sharp)
+{
+    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nfs 1e39 0 0\n";
+    ss_mesh m = { 0 };
+    ss_warnings w = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(text, strlen(text), "b.obj", &m, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(m.edge_sharpness && m.edge_sharpness[1] == SS_INFINITELY_SHARP, "1e39 not taken as infinitely sharp");
+    CHECK(w.count == 1 && contains(w.lines[0], "b.obj:9") && contains(w.lines[0], "beyond float range"),
+          "warning: %s", w.count ? w.lines[0] : "(none)");
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+}
+
+/* The ssss dialect's "OFF 0" first line makes face indices 0-based. */
+SS_TEST(obj_off0_header_means_zero_based)
+{
+    const char *one = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    const char *zero = "OFF 0\n" TET_V "f 0 2 1\nf 0 1 3\nf 0 3 2\nf 1 2 3\n";
+    const char *one_h = "OFF 1\n" TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    const char *texts[3] = { one, zero, one_h };
+    for (int i = 0; i < 3; i++) {
+        ss_mesh m = { 0 };
+        ss_warnings w = { 0 };
+        ss_error err = { 0 };
+        CHECK(ss_read_obj_memory(texts[i], strlen(texts[i]), "z.obj", &m, &w, &err) == SS_OK, "%d: %s", i, err.message);
+        CHECK(is_tet(&m), "text %d differs from the tetrahedron", i);
+        CHECK(w.count == 0, "text %d: warning %s", i, w.count ? w.lines[0] : "");
+        ss_warnings_free(&w);
+        ss_mesh_free(&m);
+    }
+    /* anywhere but the first statement it is an unknown statement */
+    const char *late = TET_V "OFF 0\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    ss_mesh m = { 0 };
+    ss_warnings w = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(late, strlen(late), "z.obj", &m, &w, &err) == SS_OK && is_tet(&m), "%s", err.message);
+    CHECK(w.count == 1 && contains(w.lines[0], "z.obj:5") && contains(w.lines[0], "OFF"), "late OFF: %s",
+          w.count ? w.lines[0] : "(none)");
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(obj_unknown_tag_is_warned_by_name)
+{
+    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nt hole 1/0/0 2\nt interpolateboundary 0/0/0\n";
+    ss_mesh m = { 0 };
+    ss_warnings w = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(text, strlen(text), "h.obj", &m, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(w.count == 1 && contains(w.lines[0], "h.obj:9") && contains(w.lines[0], "'hole'"),
+          "warning: %s", w.count ? w.lines[0] : "(none)");
+    CHECK(m.boundary_request == SS_BOUNDARY_REQUEST_EDGE_AND_CORNER, "interpolateboundary without argument: %d",
+          (int)m.boundary_request);
     ss_warnings_free(&w);
     ss_mesh_free(&m);
 }
@@ -638,12 +768,15 @@ SS_TEST(writer_is_atomic_and_fails_cleanly)
 SS_TEST(mesh_copy_is_deep)
 {
     ss_mesh a = { 0 }, b = { 0 };
-    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nfs 1 2 3\nt corner 1/1/0 2 3\n";
+    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nfs 1 2 3\nt corner 1/1/0 2 3\n"
+                       "t creasemethod 0/0/1 chaikin\nt interpolateboundary 1/0/0 0\n";
     ss_error err = { 0 };
     CHECK(obj(text, &a, &err) == SS_OK, "%s", err.message);
     CHECK(ss_mesh_copy(&b, &a, &err) == SS_OK, "%s", err.message);
     CHECK(is_tet(&b) && b.positions != a.positions && b.face_verts != a.face_verts, "copy");
-    CHECK(b.edge_sharpness && b.edge_sharpness != a.edge_sharpness && b.edge_sharpness[1] == 2, "edge sharpness copied");
+    CHECK(b.edge_sharpness && b.edge_sharpness != a.edge_sharpness && b.edge_sharpness[1] == 1, "edge sharpness copied");
+    CHECK(b.crease_method == SS_CREASE_CHAIKIN && b.boundary_request == SS_BOUNDARY_REQUEST_NONE &&
+          b.boundary_request_line == 12, "crease method and boundary request copied");
     CHECK(b.vertex_sharpness && b.vertex_sharpness[2] == 3, "vertex sharpness copied");
     CHECK(b.face_line && b.face_line[3] == 8 && b.source_name && !strcmp(b.source_name, "t.obj"), "lines and name copied");
     ss_mesh_free(&a);
@@ -662,6 +795,11 @@ int main(void)
     SS_RUN(obj_huge_face_is_rejected);
     SS_RUN(obj_sharpness_lines_fill_corners);
     SS_RUN(obj_crease_pairs_and_per_pair_values);
+    SS_RUN(obj_ssss_face_lines_equal_crease_tags);
+    SS_RUN(obj_ssss_short_and_long_lines_warn);
+    SS_RUN(obj_sharpness_beyond_float_is_infinitely_sharp);
+    SS_RUN(obj_off0_header_means_zero_based);
+    SS_RUN(obj_unknown_tag_is_warned_by_name);
     SS_RUN(number_parser_matches_strtod);
     SS_RUN(ply_round_trips_ascii_binary_float_double);
     SS_RUN(obj_writer_round_trips_doubles_and_normals);

@@ -14,19 +14,32 @@
  *        vt vn vp o g s l p usemtl mtllib and comments are ignored; other
  *        statements are ignored with a warning.  CRLF, a UTF-8 byte-order
  *        mark and backslash line continuation are accepted.
+ *        A first line "OFF 0" (the ssss viewer's dialect) makes face indices
+ *        0-based ("OFF 1": 1-based); elsewhere "OFF" is an unknown statement.
  *        Sharpness (kept in mesh->edge_sharpness / vertex_sharpness):
  *          "t crease 2/1/0 v0 v1 s"          edge sharpness (0-based vertices,
  *                                             as OpenSubdiv's shape files;
  *                                             2K/1/0 or 2K/K/0: K vertex pairs
  *                                             with one value or one per pair)
  *          "t corner N/1/0 v.. s" or "N/N/0"  vertex sharpness
- *          "fs s1 .. sk"    the k edges of the next face, in file order
- *          "as N s1 .. sk"  the same k values for the next N faces
- *        Faces not covered get 0; where values meet on a corner the
- *        larger is kept.  Other "t" tags are ignored with a warning.
- *        Errors: count mismatch with the face size, a negative or
- *        non-finite value, more sharpness lines than faces, a crease on a
- *        pair of vertices that is not an edge.
+ *          "t creasemethod 0/0/1 chaikin|normal"  mesh->crease_method
+ *          "t interpolateboundary 1/0/0 N"    mesh->boundary_request: N = 0 none,
+ *                                             1 edge and corner, 2 edge only (as
+ *                                             OpenSubdiv's regression shapes)
+ *          "fs s0 .. s(k-1)"  the next face's edges, read as the ssss viewer
+ *                             reads them: value j of a face v0..v(k-1) belongs
+ *                             to the edge (v[j-2], v[j-1]), indices mod k (its
+ *                             walk starts at the face's last half-edge)
+ *          "as N s0 .. s(k-1)"  the same values for the next N faces
+ *        Faces not covered get 0; an edge given two values (by its two faces,
+ *        or a line and a tag) takes the larger on both sides.  A line with
+ *        fewer values than its face has corners leaves the other edges at 0,
+ *        extra values wrap round; both with a warning.  Values beyond float
+ *        range are infinitely sharp (SS_INFINITELY_SHARP), with a warning.
+ *        Other "t" tags are ignored with a warning naming them.
+ *        Errors: a negative or non-finite value, more sharpness lines than
+ *        faces, a crease on a pair of vertices that is not an edge, bad
+ *        creasemethod / interpolateboundary arguments.
  *   PLY  ascii, binary_little_endian, binary_big_endian; element "vertex"
  *        with scalar x y z of any numeric type; element "face" with a list
  *        "vertex_indices" or "vertex_index" of any count/index types; other

@@ -13,6 +13,22 @@
 extern "C" {
 #endif
 
+/* Sharpness at or above this is infinite (OpenSubdiv's Sdc::Crease::SHARPNESS_INFINITE). */
+#define SS_INFINITELY_SHARP 10.0f
+
+/* How semi-sharp edge sharpness decays from level to level (Sdc::Options::CreasingMethod):
+ * uniform, each child edge s - 1; Chaikin, each child edge from 3/4 s + 1/4 of its
+ * neighbour along the crease, minus 1. */
+typedef enum ss_crease_method { SS_CREASE_UNIFORM = 0, SS_CREASE_CHAIKIN = 1 } ss_crease_method;
+
+/* "t interpolateboundary 1/0/0 N" as OpenSubdiv's regression shapes read it. */
+typedef enum ss_boundary_request {
+    SS_BOUNDARY_REQUEST_NONE_GIVEN = 0,
+    SS_BOUNDARY_REQUEST_NONE,            /* N = 0: VTX_BOUNDARY_NONE (not supported by subshade) */
+    SS_BOUNDARY_REQUEST_EDGE_AND_CORNER, /* N = 1 (or no argument): SS_BOUNDARY_CORNER */
+    SS_BOUNDARY_REQUEST_EDGE_ONLY        /* N = 2: SS_BOUNDARY_EDGE */
+} ss_boundary_request;
+
 /* A polygon mesh: positions plus faces as index lists.
  * Face f has corners face_verts[face_start[f] .. face_start[f+1]), listed
  * counter-clockwise seen from outside; edge i of face f runs from corner i to
@@ -24,12 +40,20 @@ typedef struct ss_mesh {
     uint32_t *face_start;       /* num_faces + 1 offsets; face_start[0] == 0 */
     uint32_t *face_verts;       /* face_start[num_faces] vertex indices (0-based) */
 
-    /* Optional data, NULL when absent. */
+    /* Optional data, NULL when absent.  Sharpness follows OpenSubdiv's Sdc: 0 is smooth,
+       values in (0, 10) are semi-sharp (they decay by 1 per level), SS_INFINITELY_SHARP (10)
+       and above are infinitely sharp. */
     float    *edge_sharpness;   /* per face corner: sharpness of the face edge starting at that
-                                   corner (OBJ "fs"/"as" lines, "t crease"); kept, not yet applied */
-    float    *vertex_sharpness; /* per vertex ("t corner"); kept, not yet applied */
+                                   corner (OBJ "fs"/"as" lines, "t crease", --sharpen-angle);
+                                   both corners of an interior edge hold the same value */
+    float    *vertex_sharpness; /* per vertex ("t corner") */
     uint32_t *face_line;        /* per face: 1-based source line, for messages (0 = unknown) */
     char     *source_name;      /* file name for messages, or NULL */
+
+    /* What the file asks for (OBJ "t creasemethod" / "t interpolateboundary"); zero: nothing. */
+    ss_crease_method    crease_method;
+    ss_boundary_request boundary_request;
+    uint32_t            boundary_request_line; /* its source line (0 = none) */
 } ss_mesh;
 
 /* Allocate arrays for nv vertices, nf faces, nc corners (face_start[nf] = nc

@@ -13,6 +13,8 @@ typedef struct obj_reader {
     ss_sharp    sharp;
     ss_warnings *w;
     uint64_t    unknown;  /* ignored unknown statements (warned about individually up to a cap) */
+    uint64_t    statements;
+    int         zero_based; /* the ssss dialect's first line "OFF 0": face indices start at 0 */
 } obj_reader;
 
 /* Warn about the first few unknown statements only: a file full of them
@@ -51,8 +53,9 @@ static int skip_ref(const char *w, size_t n, size_t *i)
     return 0;
 }
 
-/* One corner "a", "a/b", "a//c" or "a/b/c": resolve a (1-based, or
- * negative = relative to the vertices read so far) to a 0-based index. */
+/* One corner "a", "a/b", "a//c" or "a/b/c": resolve a (1-based, 0-based
+ * after "OFF 0", or negative = relative to the vertices read so far) to a
+ * 0-based index. */
 static ss_result read_corner(obj_reader *r, const char *w, size_t n, ss_error *err)
 {
     size_t i = 0, parts = 1;
@@ -66,7 +69,11 @@ static ss_result read_corner(obj_reader *r, const char *w, size_t n, ss_error *e
             return ss_text_error(&r->t, err, SS_ERR_PARSE, "bad face vertex '%.*s'", (int)(n < 40 ? n : 40), w);
     }
     int64_t idx;
-    if (v > 0) {
+    if (r->zero_based && v >= 0) {
+        if (v >= (int64_t)SS_MAX_INDEX)
+            return ss_text_error(&r->t, err, SS_ERR_LIMIT, "vertex index %lld exceeds the limit", (long long)v);
+        idx = v;
+    } else if (v > 0) {
         if (v > (int64_t)SS_MAX_INDEX)
             return ss_text_error(&r->t, err, SS_ERR_LIMIT, "vertex index %lld exceeds the limit", (long long)v);
         idx = v - 1; /* forward references are left to ss_mesh_validate */
@@ -105,14 +112,27 @@ static int is_ignored(const char *w, size_t n)
     return 0;
 }
 
+/* The ssss viewer's dialect starts with "OFF 0" (0-based face indices) or
+ * "OFF 1" (1-based, as plain OBJ). */
+static ss_result ssss_header(obj_reader *r, ss_error *err)
+{
+    int64_t base;
+    if (ss_text_i64(&r->t, &base) || (base != 0 && base != 1) || ss_text_more(&r->t))
+        return ss_text_error(&r->t, err, SS_ERR_PARSE, "'OFF' first line: expected 'OFF 0' or 'OFF 1' (index base)");
+    r->zero_based = base == 0;
+    return SS_OK;
+}
+
 static ss_result statement(obj_reader *r, ss_error *err)
 {
     const char *w;
     size_t n = ss_text_word(&r->t, &w);
+    r->statements++;
     if (ss_word_is(w, n, "v")) return read_vertex(r, err);
     if (ss_word_is(w, n, "f")) return read_face(r, err);
-    if (ss_word_is(w, n, "fs")) return ss_sharp_face_line(&r->sharp, &r->t, 0, err);
-    if (ss_word_is(w, n, "as")) return ss_sharp_face_line(&r->sharp, &r->t, 1, err);
+    if (ss_word_is(w, n, "fs")) return ss_sharp_face_line(&r->sharp, &r->t, 0, r->w, err);
+    if (ss_word_is(w, n, "as")) return ss_sharp_face_line(&r->sharp, &r->t, 1, r->w, err);
+    if (ss_word_is(w, n, "OFF") && r->statements == 1) return ssss_header(r, err);
     if (ss_word_is(w, n, "t")) return ss_sharp_tag_line(&r->sharp, &r->t, r->w, err);
     if (!is_ignored(w, n) && r->unknown++ < MAX_UNKNOWN_WARNINGS)
         ss_warn(r->w, "%s:%u: unknown statement '%.*s' ignored", r->t.name, (unsigned)r->t.line,
@@ -141,7 +161,7 @@ ss_result ss_read_obj_memory(const char *buf, size_t len, const char *name, ss_m
         ss_warn(w, "%s: %llu more unknown statements ignored", r.t.name,
                 (unsigned long long)(r.unknown - MAX_UNKNOWN_WARNINGS));
     if (!res) res = ss_builder_finish(&r.b, name, out, err);
-    if (!res) res = ss_sharp_apply(&r.sharp, out, r.t.name, err);
+    if (!res) res = ss_sharp_apply(&r.sharp, out, r.t.name, w, err);
     if (res) {
         ss_builder_free(&r.b);
         ss_mesh_free(out);

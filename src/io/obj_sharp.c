@@ -2,6 +2,7 @@
 #include "io/obj_sharp.h"
 #include "io/builder.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,22 +13,26 @@ static ss_result nomem(const ss_text *t, ss_error *err)
     return ss_text_error(t, err, SS_ERR_NOMEM, "out of memory");
 }
 
-/* A sharpness value: finite and >= 0 (OpenSubdiv treats >= 10 as infinitely
- * sharp, so large finite values are allowed). */
-static ss_result read_sharpness(ss_text *t, const char *what, float *out, ss_error *err)
+/* A sharpness value: finite and >= 0.  OpenSubdiv takes 10 and above as
+ * infinitely sharp, so a value beyond float range means that too. */
+static ss_result read_sharpness(ss_text *t, const char *what, float *out, ss_warnings *w, ss_error *err)
 {
     double v;
     int rc = ss_text_double(t, &v);
     if (rc == -1) return ss_text_error(t, err, SS_ERR_PARSE, "%s: missing sharpness value", what);
     if (rc == -2) return ss_text_error(t, err, SS_ERR_PARSE, "%s: sharpness is not a number", what);
-    if (!isfinite(v) || v > 3.0e38)
-        return ss_text_error(t, err, SS_ERR_PARSE, "%s: sharpness %g is not finite", what, v);
+    if (!isfinite(v)) return ss_text_error(t, err, SS_ERR_PARSE, "%s: sharpness %g is not finite", what, v);
     if (v < 0) return ss_text_error(t, err, SS_ERR_PARSE, "%s: negative sharpness %g", what, v);
+    if (v > FLT_MAX) {
+        ss_warn(w, "%s:%u: %s: sharpness %g is beyond float range, taken as infinitely sharp (%g)", t->name,
+                (unsigned)t->line, what, v, (double)SS_INFINITELY_SHARP);
+        v = SS_INFINITELY_SHARP;
+    }
     *out = (float)v;
     return SS_OK;
 }
 
-ss_result ss_sharp_face_line(ss_sharp *s, ss_text *t, int is_as, ss_error *err)
+ss_result ss_sharp_face_line(ss_sharp *s, ss_text *t, int is_as, ss_warnings *w, ss_error *err)
 {
     const char *what = is_as ? "'as'" : "'fs'";
     ss_sharp_rec rec = { t->line, 0, 1, s->nval };
@@ -42,7 +47,7 @@ ss_result ss_sharp_face_line(ss_sharp *s, ss_text *t, int is_as, ss_error *err)
         if (rec.k >= SS_MAX_FACE_SIZE)
             return ss_text_error(t, err, SS_ERR_LIMIT, "%s: more than %u values", what, SS_MAX_FACE_SIZE);
         float v;
-        ss_result r = read_sharpness(t, what, &v, err);
+        ss_result r = read_sharpness(t, what, &v, w, err);
         if (r) return r;
         if (ss_io_grow(&s->vals, &s->cap_val, s->nval + 1, sizeof *s->vals, 0)) return nomem(t, err);
         s->vals[s->nval++] = v;
@@ -76,6 +81,33 @@ static ss_result push_tag(ss_sharp_tag **a, size_t *n, size_t *cap, ss_sharp_tag
     return SS_OK;
 }
 
+/* "t creasemethod 0/0/1 chaikin|normal" (also "uniform"). */
+static ss_result creasemethod_tag(ss_sharp *s, ss_text *t, const char *sw, size_t sn, const int64_t c[3],
+                                  ss_error *err)
+{
+    if (c[0] || c[1] || c[2] != 1)
+        return ss_text_error(t, err, SS_ERR_PARSE, "tag 'creasemethod': expected 0/0/1 and chaikin or normal");
+    if (ss_word_is(sw, sn, "chaikin")) s->crease_method = SS_CREASE_CHAIKIN;
+    else if (ss_word_is(sw, sn, "normal") || ss_word_is(sw, sn, "uniform")) s->crease_method = SS_CREASE_UNIFORM;
+    else
+        return ss_text_error(t, err, SS_ERR_PARSE, "tag 'creasemethod': unknown method '%.*s' (chaikin or normal)",
+                             (int)(sn < 40 ? sn : 40), sw);
+    return SS_OK;
+}
+
+/* "t interpolateboundary 1/0/0 N": 0 none, 1 edge and corner, 2 edge only, as
+ * OpenSubdiv's regression shapes; without an argument edge and corner. */
+static ss_result boundary_tag(ss_sharp *s, ss_text *t, const int64_t *iv, const int64_t c[3], ss_error *err)
+{
+    if (c[0] > 1 || c[1] || c[2] || (c[0] == 1 && (iv[0] < 0 || iv[0] > 2)))
+        return ss_text_error(t, err, SS_ERR_PARSE, "tag 'interpolateboundary': expected 1/0/0 and 0, 1 or 2");
+    static const ss_boundary_request req[3] = { SS_BOUNDARY_REQUEST_NONE, SS_BOUNDARY_REQUEST_EDGE_AND_CORNER,
+                                                SS_BOUNDARY_REQUEST_EDGE_ONLY };
+    s->boundary = c[0] ? req[iv[0]] : SS_BOUNDARY_REQUEST_EDGE_AND_CORNER;
+    s->boundary_line = t->line;
+    return SS_OK;
+}
+
 ss_result ss_sharp_tag_line(ss_sharp *s, ss_text *t, ss_warnings *w, ss_error *err)
 {
     const char *name, *cw;
@@ -88,6 +120,8 @@ ss_result ss_sharp_tag_line(ss_sharp *s, ss_text *t, ss_warnings *w, ss_error *e
     if (!cn || parse_counts(cw, cn, c))
         return ss_text_error(t, err, SS_ERR_PARSE, "tag '%s': expected argument counts 'ints/floats/strings'", tag);
     int is_crease = ss_word_is(name, nn, "crease"), is_corner = ss_word_is(name, nn, "corner");
+    int is_method = ss_word_is(name, nn, "creasemethod"), is_bnd = ss_word_is(name, nn, "interpolateboundary");
+    int known = is_crease || is_corner || is_method || is_bnd;
     /* Integers and floats are kept only for the tags we use; the counts
      * are bounded by the words actually present on the line. */
     size_t ni = 0, nf = 0;
@@ -96,8 +130,8 @@ ss_result ss_sharp_tag_line(ss_sharp *s, ss_text *t, ss_warnings *w, ss_error *e
         int rc = ss_text_i64(t, &v);
         if (rc) return ss_text_error(t, err, SS_ERR_PARSE, "tag '%s': %s integer argument %lld", tag,
                                      rc == -1 ? "missing" : "bad", (long long)i + 1);
-        if (!(is_crease || is_corner)) continue;
-        if (v < 0 || v > (int64_t)SS_MAX_INDEX)
+        if (!known) continue;
+        if ((is_crease || is_corner) && (v < 0 || v > (int64_t)SS_MAX_INDEX))
             return ss_text_error(t, err, SS_ERR_PARSE, "tag '%s': vertex %lld out of range", tag, (long long)v);
         if (ss_io_grow(&s->tmp_i, &s->cap_tmp_i, ni + 1, sizeof *s->tmp_i, 0)) return nomem(t, err);
         s->tmp_i[ni++] = v;
@@ -110,15 +144,18 @@ ss_result ss_sharp_tag_line(ss_sharp *s, ss_text *t, ss_warnings *w, ss_error *e
             continue;
         }
         float v;
-        ss_result r = read_sharpness(t, is_crease ? "crease" : "corner", &v, err);
+        ss_result r = read_sharpness(t, is_crease ? "crease" : "corner", &v, w, err);
         if (r) return r;
         if (ss_io_grow(&s->tmp_f, &s->cap_tmp_f, nf + 1, sizeof *s->tmp_f, 0)) return nomem(t, err);
         s->tmp_f[nf++] = v;
     }
+    const char *first_str = "";
+    size_t sn = 0;
     for (int64_t i = 0; i < c[2]; i++) {
         const char *sw;
-        if (!ss_text_word(t, &sw))
-            return ss_text_error(t, err, SS_ERR_PARSE, "tag '%s': missing string argument %lld", tag, (long long)i + 1);
+        size_t n = ss_text_word(t, &sw);
+        if (!n) return ss_text_error(t, err, SS_ERR_PARSE, "tag '%s': missing string argument %lld", tag, (long long)i + 1);
+        if (i == 0) first_str = sw, sn = n;
     }
     if (ss_text_more(t)) return ss_text_error(t, err, SS_ERR_PARSE, "tag '%s': more arguments than its counts say", tag);
     if (is_crease) {
@@ -140,8 +177,12 @@ ss_result ss_sharp_tag_line(ss_sharp *s, ss_text *t, ss_warnings *w, ss_error *e
             ss_result r = push_tag(&s->corners, &s->ncorner, &s->cap_corner, e, t, err);
             if (r) return r;
         }
+    } else if (is_method) {
+        return creasemethod_tag(s, t, first_str, sn, c, err);
+    } else if (is_bnd) {
+        return boundary_tag(s, t, s->tmp_i, c, err);
     } else {
-        ss_warn(w, "%s:%u: tag '%s' ignored", t->name, (unsigned)t->line, tag);
+        ss_warn(w, "%s:%u: tag '%s' not supported, ignored", t->name, (unsigned)t->line, tag);
     }
     return SS_OK;
 }
@@ -171,11 +212,12 @@ static size_t lower_bound(const corner_key *a, size_t n, uint64_t k)
     return lo;
 }
 
-static ss_result apply_creases(const ss_sharp *s, ss_mesh *m, const char *name, ss_error *err)
+/* The face corners as edge keys, sorted: the corners of one edge are adjacent. */
+static corner_key *sorted_corner_keys(const ss_mesh *m)
 {
     size_t nc = m->face_start[m->num_faces];
     corner_key *keys = malloc((nc ? nc : 1) * sizeof *keys);
-    if (!keys) return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", name);
+    if (!keys) return NULL;
     for (uint32_t f = 0; f < m->num_faces; f++) {
         uint32_t b = m->face_start[f], e = m->face_start[f + 1];
         for (uint32_t c = b; c < e; c++) {
@@ -185,54 +227,98 @@ static ss_result apply_creases(const ss_sharp *s, ss_mesh *m, const char *name, 
         }
     }
     qsort(keys, nc, sizeof *keys, cmp_key);
+    return keys;
+}
+
+static ss_result apply_creases(const ss_sharp *s, ss_mesh *m, const corner_key *keys, const char *name,
+                               ss_error *err)
+{
+    size_t nc = m->face_start[m->num_faces];
     for (size_t i = 0; i < s->ncrease; i++) {
         const ss_sharp_tag *cr = &s->creases[i];
         uint64_t k = edge_key(cr->v0, cr->v1);
         size_t j = lower_bound(keys, nc, k);
-        if (j == nc || keys[j].key != k) {
-            free(keys);
+        if (j == nc || keys[j].key != k)
             return ss_error_set(err, SS_ERR_PARSE, "%s:%u: crease edge (%u,%u) is not an edge of the mesh",
                                 name, (unsigned)cr->line, cr->v0, cr->v1);
-        }
         for (; j < nc && keys[j].key == k; j++) {
             float *e = &m->edge_sharpness[keys[j].corner];
             if (cr->s > *e) *e = cr->s;
         }
     }
-    free(keys);
     return SS_OK;
 }
 
-ss_result ss_sharp_apply(const ss_sharp *s, ss_mesh *m, const char *name, ss_error *err)
+/* An edge given two values (by its two faces) takes the larger on both corners. */
+static void unify_edges(ss_mesh *m, const corner_key *keys)
 {
     size_t nc = m->face_start[m->num_faces];
-    if (s->nrec || s->ncrease) {
-        if (!(m->edge_sharpness = calloc(nc ? nc : 1, sizeof *m->edge_sharpness)))
-            return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", name);
+    for (size_t i = 0; i < nc;) {
+        size_t j = i;
+        float v = 0.0f;
+        for (; j < nc && keys[j].key == keys[i].key; j++)
+            if (m->edge_sharpness[keys[j].corner] > v) v = m->edge_sharpness[keys[j].corner];
+        for (; i < j; i++) m->edge_sharpness[keys[i].corner] = v;
     }
+}
+
+/* Where a face line's values go, as the ssss viewer reads them: its walk
+ * starts at the face's last half-edge, so value j belongs to the edge
+ * (v[j-2], v[j-1]) (indices mod k), which starts at corner j - 2.  Too few
+ * values leave the other edges as they are, extra values wrap round. */
+static void face_values(const ss_sharp *s, const ss_sharp_rec *r, ss_mesh *m, uint32_t face)
+{
+    uint32_t b = m->face_start[face], k = m->face_start[face + 1] - b;
+    for (uint32_t j = 0; j < r->k; j++) {
+        float v = s->vals[r->first + j], *e = &m->edge_sharpness[b + (j + 2u * k - 2u) % k];
+        if (v > *e) *e = v;
+    }
+}
+
+static ss_result apply_face_lines(const ss_sharp *s, ss_mesh *m, const char *name, ss_warnings *w, ss_error *err)
+{
     uint64_t face = 0;
     for (size_t i = 0; i < s->nrec; i++) {
         const ss_sharp_rec *r = &s->recs[i];
         if (face + r->repeat > m->num_faces)
             return ss_error_set(err, SS_ERR_PARSE, "%s:%u: sharpness given for face %llu but the mesh has only %u faces",
                                 name, (unsigned)r->line, (unsigned long long)(face + r->repeat - 1), m->num_faces);
+        int warned = 0;
         for (uint32_t j = 0; j < r->repeat; j++, face++) {
-            uint32_t b = m->face_start[face], k = m->face_start[face + 1] - b;
-            if (k != r->k) {
+            uint32_t k = m->face_start[face + 1] - m->face_start[face];
+            if (k != r->k && !warned && k >= 3) {
                 char where[64] = "";
                 if (m->face_line && m->face_line[face]) snprintf(where, sizeof where, " (line %u)", m->face_line[face]);
-                return ss_error_set(err, SS_ERR_PARSE, "%s:%u: %u sharpness values but face %llu%s has %u corners",
-                                    name, (unsigned)r->line, r->k, (unsigned long long)face, where, k);
+                ss_warn(w, "%s:%u: %u sharpness values for face %llu%s with %u corners: %s", name, (unsigned)r->line,
+                        r->k, (unsigned long long)face, where, k,
+                        r->k < k ? "its other edges stay smooth" : "the extra values wrap round (the larger wins)");
+                warned = 1;
             }
-            for (uint32_t c = 0; c < k; c++) {
-                float v = s->vals[r->first + c], *e = &m->edge_sharpness[b + c];
-                if (v > *e) *e = v;
-            }
+            if (k >= 3) face_values(s, r, m, (uint32_t)face);
         }
     }
-    if (s->ncrease) {
-        ss_result r = apply_creases(s, m, name, err);
-        if (r) return r;
+    return SS_OK;
+}
+
+ss_result ss_sharp_apply(const ss_sharp *s, ss_mesh *m, const char *name, ss_warnings *w, ss_error *err)
+{
+    size_t nc = m->face_start[m->num_faces];
+    m->crease_method = s->crease_method;
+    m->boundary_request = s->boundary;
+    m->boundary_request_line = s->boundary_line;
+    if (s->nrec || s->ncrease) {
+        if (!(m->edge_sharpness = calloc(nc ? nc : 1, sizeof *m->edge_sharpness)))
+            return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", name);
+    }
+    ss_result res = apply_face_lines(s, m, name, w, err);
+    if (res) return res;
+    if (m->edge_sharpness) {
+        corner_key *keys = sorted_corner_keys(m);
+        if (!keys) return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", name);
+        res = apply_creases(s, m, keys, name, err);
+        if (!res) unify_edges(m, keys);
+        free(keys);
+        if (res) return res;
     }
     if (s->ncorner) {
         if (!(m->vertex_sharpness = calloc(m->num_vertices ? m->num_vertices : 1, sizeof *m->vertex_sharpness)))

@@ -63,6 +63,9 @@ ss_result ss_mesh_copy(ss_mesh *dst, const ss_mesh *src, ss_error *err)
     size_t nc = src->face_start ? src->face_start[nf] : 0;
     dst->num_vertices = src->num_vertices;
     dst->num_faces = src->num_faces;
+    dst->crease_method = src->crease_method;
+    dst->boundary_request = src->boundary_request;
+    dst->boundary_request_line = src->boundary_request_line;
     if (dup_array(&dst->positions, src->positions, 3 * nv, sizeof *src->positions) ||
         dup_array(&dst->face_start, src->face_start, nf + 1, sizeof *src->face_start) ||
         dup_array(&dst->face_verts, src->face_verts, nc, sizeof *src->face_verts) ||

@@ -20,6 +20,9 @@ ss_result ss_mesh_triangulate(ss_mesh *dst, const ss_mesh *src, ss_error *err)
     ss_result r = ss_mesh_alloc(dst, src->num_vertices, (uint32_t)nt, (uint32_t)(3 * nt), err);
     if (r != SS_OK) return r;
     memcpy(dst->positions, src->positions, (size_t)src->num_vertices * 3 * sizeof(double));
+    dst->crease_method = src->crease_method;
+    dst->boundary_request = src->boundary_request;
+    dst->boundary_request_line = src->boundary_request_line;
     if (src->edge_sharpness) dst->edge_sharpness = calloc(3 * nt + 1, sizeof(float));
     if (src->face_line) dst->face_line = calloc(nt + 1, sizeof(uint32_t));
     if (src->vertex_sharpness) {
