@@ -39,8 +39,16 @@ void ss_cli_print_warnings(const ss_warnings *w);
 typedef struct ss_cli_mesh_options {
     int fix_orientation; /* --fix-orientation: flip faces so orientation agrees */
     int triangulate;     /* --triangulate: fan-split polygons into triangles */
+    int ignore_sharpness; /* --ignore-sharpness: drop every sharpness tag */
+    int sharpen;          /* --sharpen-angle given: */
+    double sharpen_degrees; /* edges with a larger dihedral angle become infinitely sharp */
 } ss_cli_mesh_options;
 int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh);
+
+/* The sharpness options of commands that refine: consumes argv[*i] (and its
+ * value) when it is --sharpen-angle DEG or --ignore-sharpness and returns
+ * 1, 0 when it is neither, -1 after printing an error. */
+int ss_cli_sharpness_option(const char *cmd, int argc, char **argv, int *i, ss_cli_mesh_options *o);
 
 /* Physical memory in bytes (0 if unknown). */
 unsigned long long ss_cli_physical_memory(void);

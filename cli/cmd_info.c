@@ -2,6 +2,7 @@
  * histograms, extraordinary vertices, boundary loops, components, Euler
  * characteristic and genus, and every warning - as text or JSON. */
 #include "cli.h"
+#include "info_sharp.h"
 #include "subshade/io.h"
 
 #include <stdio.h>
@@ -9,9 +10,13 @@
 #include <string.h>
 
 static const char *const usage_text =
-    "usage: subshade info MESH [--json] [--fix-orientation]\n"
+    "usage: subshade info MESH [--json] [--fix-orientation] [--sharpen-angle DEG] [--ignore-sharpness]\n"
     "  --json             print one JSON object instead of text\n"
-    "  --fix-orientation  flip faces so orientation agrees instead of failing\n";
+    "  --fix-orientation  flip faces so orientation agrees instead of failing\n"
+    "  --sharpen-angle DEG, --ignore-sharpness  as for subdivide, before the report\n"
+    "Sharp features: tagged edges and corners with a histogram of their sharpness, and the\n"
+    "vertices they touch by OpenSubdiv's rule (dart: one sharp edge, crease: two, corner:\n"
+    "more, or a sharp vertex; boundary edges count as sharp).\n";
 
 /* Lists (extraordinary vertices, components) are cut after this many. */
 #define MAX_LISTED 20
@@ -33,6 +38,7 @@ typedef struct info {
     uint32_t *vcomp;          /* vertex -> component (SS_NONE unused) */
     component *comps; size_t ncomps;
     uint32_t *extra[2]; size_t nextra[2]; /* catmark, loop: first MAX_LISTED and the count */
+    ss_info_sharp sharp;
 } info;
 
 static uint32_t uf_find(uint32_t *p, uint32_t x)
@@ -243,6 +249,7 @@ static void print_text(FILE *f, const info *in, const char *path, const ss_warni
     }
     if (in->ncomps > MAX_LISTED) fprintf(f, "  ... %zu more components\n", in->ncomps - MAX_LISTED);
     fprintf(f, "euler characteristic: %lld\n", chi);
+    ss_info_sharp_text(f, &in->sharp, in->m);
     fprintf(f, "warnings: %zu\n", w->count + w->dropped);
     for (size_t i = 0; i < w->count; i++) fprintf(f, "  %s\n", w->lines[i]);
     if (w->dropped) fprintf(f, "  (%zu more)\n", w->dropped);
@@ -279,7 +286,9 @@ static void print_json(FILE *f, const info *in, const char *path, const ss_warni
                 (unsigned long long)k->faces, (unsigned long long)k->loops, k->loops ? "false" : "true",
                 chi_of(k), genus_of(k), k->volume6 / 6);
     }
-    fprintf(f, "],\n \"euler\": %lld,\n \"warnings\": [", chi);
+    fprintf(f, "],\n \"euler\": %lld", chi);
+    ss_info_sharp_json(f, &in->sharp, in->m);
+    fprintf(f, ",\n \"warnings\": [");
     for (size_t i = 0; i < w->count; i++) {
         fprintf(f, "%s", i ? ", " : "");
         json_string(f, w->lines[i]);
@@ -305,7 +314,11 @@ int ss_cmd_info(int argc, char **argv)
     const char *cmd = "info", *path = NULL;
     int json = 0;
     ss_validate_options vopts = { 0 };
+    ss_cli_mesh_options mopts = { 0 };
     for (int i = 1; i < argc; i++) {
+        int sharp = ss_cli_sharpness_option(cmd, argc, argv, &i, &mopts);
+        if (sharp < 0) return SS_EXIT_USAGE;
+        if (sharp) continue;
         if (!strcmp(argv[i], "--json")) json = 1;
         else if (!strcmp(argv[i], "--fix-orientation")) vopts.fix_orientation = 1;
         else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { fputs(usage_text, stdout); return SS_EXIT_OK; }
@@ -325,6 +338,8 @@ int ss_cmd_info(int argc, char **argv)
     ss_result r = ss_read_mesh(path, &mesh, &warn, &err);
     if (!r) r = ss_mesh_validate(&mesh, &vopts, &warn, &err);
     if (!r) r = ss_topology_build(&topo, &mesh, &err);
+    if (!r && mopts.ignore_sharpness) ss_mesh_drop_sharpness(&mesh);
+    if (!r && mopts.sharpen) r = ss_mesh_sharpen_angle(&mesh, &topo, mopts.sharpen_degrees, NULL, &err);
     if (r) {
         status = ss_cli_report(cmd, r, &err);
         ss_cli_print_warnings(&warn);
@@ -332,6 +347,7 @@ int ss_cmd_info(int argc, char **argv)
     }
     in.m = &mesh;
     in.t = &topo;
+    ss_info_sharp_collect(&in.sharp, &topo, &mesh);
     if (histograms(&in) || extraordinary(&in, &topo) || boundary_loops(&in) || components(&in)) {
         status = ss_cli_report(cmd, SS_ERR_NOMEM, NULL);
         goto done;

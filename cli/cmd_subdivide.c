@@ -23,7 +23,9 @@ static const char *const usage_text =
     "  --fix-orientation           flip faces so orientation agrees instead of failing\n"
     "  --triangulate               split polygons into triangle fans first (for Loop)\n"
     "  --threads N                 threads for refinement and limit evaluation (default 1)\n"
-    "  --timings                   print the time of each phase and the peak memory to stderr\n";
+    "  --timings                   print the time of each phase and the peak memory to stderr\n"
+    "  --sharpen-angle DEG         edges whose dihedral angle exceeds DEG become infinitely sharp\n"
+    "  --ignore-sharpness          drop the file's sharpness tags (fs/as lines, t crease/corner)\n";
 
 static double now_seconds(void)
 {
@@ -61,8 +63,8 @@ int ss_cmd_subdivide(int argc, char **argv)
     const char *cmd = "subdivide", *in = NULL, *out = NULL;
     const char *scheme_s = "auto";
     long levels = 2, threads = 1;
-    int limit = 0, timings = 0;
-    ss_cli_mesh_options mopts = { 0, 0 };
+    int limit = 0, timings = 0, sharp;
+    ss_cli_mesh_options mopts = { 0 };
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
     unsigned long long max_memory = ss_cli_physical_memory() / 2;
@@ -106,6 +108,8 @@ int ss_cmd_subdivide(int argc, char **argv)
             mopts.fix_orientation = 1;
         } else if (!strcmp(a, "--triangulate")) {
             mopts.triangulate = 1;
+        } else if ((sharp = ss_cli_sharpness_option(cmd, argc, argv, &i, &mopts)) != 0) {
+            if (sharp < 0) return SS_EXIT_USAGE;
         } else if (a[0] == '-' && a[1]) {
             return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade subdivide --help')", a);
         } else if (!in) {

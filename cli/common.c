@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 int ss_cli_fail(const char *cmd, const char *fmt, ...)
@@ -65,6 +66,33 @@ void ss_cli_print_warnings(const ss_warnings *w)
     if (w->dropped) fprintf(stderr, "subshade: warning: (%zu more warnings)\n", w->dropped);
 }
 
+int ss_cli_sharpness_option(const char *cmd, int argc, char **argv, int *i, ss_cli_mesh_options *o)
+{
+    const char *a = argv[*i], *v;
+    if (!strcmp(a, "--ignore-sharpness")) {
+        o->ignore_sharpness = 1;
+        return 1;
+    }
+    if (strcmp(a, "--sharpen-angle")) return 0;
+    if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+    if (ss_cli_parse_double(v, 0.0, 180.0, &o->sharpen_degrees))
+        return ss_cli_fail(cmd, "--sharpen-angle must be a number of degrees from 0 to 180 (got '%s')", v), -1;
+    o->sharpen = 1;
+    return 1;
+}
+
+/* --sharpen-angle on a validated mesh (its level-0 topology built for it). */
+static ss_result sharpen(ss_mesh *mesh, double degrees, ss_warnings *w, ss_error *err)
+{
+    ss_topology t = { 0 };
+    ss_result r = ss_topology_build(&t, mesh, err);
+    uint32_t marked = 0;
+    if (r == SS_OK) r = ss_mesh_sharpen_angle(mesh, &t, degrees, &marked, err);
+    if (r == SS_OK) ss_warn(w, "--sharpen-angle %g: %u edges made infinitely sharp", degrees, marked);
+    ss_topology_free(&t);
+    return r;
+}
+
 int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh)
 {
     ss_warnings warn = { 0 };
@@ -72,6 +100,8 @@ int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_option
     ss_validate_options vopts = { o ? o->fix_orientation : 0 };
     ss_result r = ss_read_mesh(path, mesh, &warn, &err);
     if (r == SS_OK) r = ss_mesh_validate(mesh, &vopts, &warn, &err);
+    if (r == SS_OK && o && o->ignore_sharpness) ss_mesh_drop_sharpness(mesh);
+    if (r == SS_OK && o && o->sharpen) r = sharpen(mesh, o->sharpen_degrees, &warn, &err);
     if (r == SS_OK && o && o->triangulate) {
         ss_mesh tri = { 0 };
         r = ss_mesh_triangulate(&tri, mesh, &err);

@@ -24,7 +24,9 @@ const char ss_shade_cli_help[] =
     "  --average linear|spherical   how normals are averaged (default linear)\n"
     "  --threads N                  threads, 1..64 (default 1)\n"
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
-    "  --triangulate                split polygons into triangle fans first (for Loop)\n";
+    "  --triangulate                split polygons into triangle fans first (for Loop)\n"
+    "  --sharpen-angle DEG          edges whose dihedral angle exceeds DEG become infinitely sharp\n"
+    "  --ignore-sharpness           drop the file's sharpness tags (fs/as lines, t crease/corner)\n";
 
 void ss_shade_cli_init(ss_shade_cli *c)
 {
@@ -115,7 +117,7 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
             return ss_cli_fail(cmd, "--threads must be a whole number from 1 to 64 (got '%s')", v), -1;
         c->opts.threads = (int)n;
     } else {
-        return 0;
+        return ss_cli_sharpness_option(cmd, argc, argv, i, &c->mesh);
     }
     return 1;
 }

@@ -141,6 +141,34 @@ SS_TEST(bad_inputs_exit_2_naming_the_place)
     CHECK(cli_run(&r, "info x.obj --bogus") == 2 && contains(r.err, "--bogus"), "bad option: %d %s", r.status, r.err);
 }
 
+/* The sharpness report: tagged edges and corners with their histogram, and
+ * OpenSubdiv's rule at the vertices they touch; --sharpen-angle and
+ * --ignore-sharpness change the report as they say. */
+SS_TEST(sharp_features_are_reported)
+{
+    /* cube edges (0,1) and (1,2) of sharpness 2 and 10, vertex 6 a corner of 3.5:
+     * 0 and 2 are darts, 1 a crease, 6 a corner */
+    char text[1024];
+    snprintf(text, sizeof text, "%st crease 4/2/0 0 1 1 2 2 10\nt corner 1/1/0 6 3.5\n", cube);
+    cli_result r;
+    CHECK(info(&r, "sharp.obj", text, "") == 0, "status %d: %s", r.status, r.err);
+    CHECK(contains(r.out, "sharp edges: 2 (sharpness:count (1,2]:1 inf:1), sharp corners: 1 ((3,4]:1)"),
+          "edges: %s", r.out);
+    CHECK(contains(r.out, "dart 2 (0 2), crease 1 (1), corner 1 (6)"), "rules: %s", r.out);
+    CHECK(info(&r, "sharp.obj", text, "--json") == 0 &&
+              contains(r.out, "\"sharpness\": {\"edges\": 2, \"edge_histogram\": {\"(1,2]\": 1, \"inf\": 1}") &&
+              contains(r.out, "\"dart\": {\"count\": 2, \"first\": [0, 2]}"),
+          "json: %s", r.out);
+    CHECK(info(&r, "sharp.obj", text, "--ignore-sharpness") == 0 &&
+              contains(r.out, "sharp edges: 0 (sharpness:count -), sharp corners: 0 (-)") &&
+              contains(r.out, "dart 0, crease 0, corner 0"), "ignored: %s", r.out);
+    /* a cube's dihedral angles are 90 degrees: all 12 edges above 89, none above 91 */
+    CHECK(info(&r, "sharp.obj", cube, "--sharpen-angle 89") == 0 && contains(r.out, "sharp edges: 12 (sharpness:count inf:12)") &&
+              contains(r.out, "corner 8 (0 1 2 3 4 5 6 7)"), "sharpened 89: %s", r.out);
+    CHECK(info(&r, "sharp.obj", cube, "--sharpen-angle 91") == 0 && contains(r.out, "sharp edges: 0"), "sharpened 91: %s", r.out);
+    CHECK(info(&r, "sharp.obj", cube, "--sharpen-angle 200") == 2 && contains(r.err, "--sharpen-angle"), "bad angle: %s", r.err);
+}
+
 int main(void)
 {
     dir = cli_tmpdir();
@@ -151,6 +179,7 @@ int main(void)
     SS_RUN(warnings_are_reported);
     SS_RUN(orientation_error_and_repair);
     SS_RUN(bad_inputs_exit_2_naming_the_place);
+    SS_RUN(sharp_features_are_reported);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);

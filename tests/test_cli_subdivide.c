@@ -6,6 +6,7 @@
 #include "shapes.h"
 #include "subshade.h"
 
+#include <stdlib.h>
 #include <unistd.h>
 
 static const char *cube_obj =
@@ -203,6 +204,37 @@ SS_TEST(triangulate_lets_loop_refine_polygons)
           count_prefix(out, "f "));
 }
 
+/* Sharpness the rules do not apply yet is refused naming the edge, never
+ * refined smooth in silence; --ignore-sharpness gives the untagged surface
+ * bit for bit; --sharpen-angle marks edges (refused the same way). */
+SS_TEST(sharpness_is_refused_or_ignored_never_dropped_silently)
+{
+    const char *dir = cli_tmpdir();
+    char tagged[1024], in[512], plain[512], out[600], ref[600], args[2000];
+    /* value 0 of face 1 (4 5 6 7) belongs to its edge (v2, v3) = (6,7) */
+    snprintf(tagged, sizeof tagged, "%sfs 0 0 0 0\nfs 3 0 0 0\n", cube_obj);
+    snprintf(in, sizeof in, "%s", cli_write_file(dir, "tagged.obj", tagged));
+    snprintf(plain, sizeof plain, "%s", cli_write_file(dir, "cube.obj", cube_obj));
+    snprintf(out, sizeof out, "%s/t.obj", dir);
+    snprintf(ref, sizeof ref, "%s/p.obj", dir);
+    cli_result r;
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s'", in, out);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "edge (6,7) (face 1, ") && strstr(r.err, "tagged.obj:11)") &&
+              strstr(r.err, "has sharpness 3") && strstr(r.err, "--ignore-sharpness"),
+          "status %d: %s", r.status, r.err);
+    CHECK(access(out, F_OK) != 0, "output left behind");
+    snprintf(args, sizeof args, "shade '%s' -o '%s.ply' --levels 1", in, out);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "edge (6,7)"), "shade: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --sharpen-angle 45", plain, out);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "has sharpness 10"), "sharpen: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --ignore-sharpness", in, out);
+    CHECK(cli_run(&r, args) == 0, "ignored: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit", plain, ref);
+    CHECK(cli_run(&r, args) == 0, "plain: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "cmp -s '%s' '%s'", out, ref);
+    CHECK(system(args) == 0, "--ignore-sharpness output differs from the untagged cube's");
+}
+
 int main(void)
 {
     SS_RUN(catmark_levels_give_expected_counts);
@@ -212,5 +244,6 @@ int main(void)
     SS_RUN(huge_polygon_is_refused_by_the_memory_estimate);
     SS_RUN(level0_limit_needs_quads);
     SS_RUN(triangulate_lets_loop_refine_polygons);
+    SS_RUN(sharpness_is_refused_or_ignored_never_dropped_silently);
     SS_TEST_EXIT();
 }

@@ -166,6 +166,35 @@ static inline uint32_t ss_edge_other(const ss_topology *t, uint32_t e, uint32_t 
     return t->edge_verts[2 * e] == v ? t->edge_verts[2 * e + 1] : t->edge_verts[2 * e];
 }
 
+/* ---- sharpness ----------------------------------------------------------
+ * The functions below take a topology t built by ss_topology_build from the
+ * mesh m itself (level 0: its edge_corners map edges to m's corners). */
+
+/* OpenSubdiv's vertex rules (Sdc::Crease::Rule). */
+typedef enum ss_vertex_rule { SS_RULE_SMOOTH = 0, SS_RULE_DART, SS_RULE_CREASE, SS_RULE_CORNER } ss_vertex_rule;
+
+/* The tagged sharpness of edge e (the larger of its two corners' values; 0
+ * without m->edge_sharpness).  Boundary edges are not sharpened here. */
+float ss_edge_sharpness(const ss_topology *t, const ss_mesh *m, uint32_t e);
+
+/* The rule OpenSubdiv applies at vertex v of level 0: boundary edges count
+ * as infinitely sharp, a boundary vertex with one face is an infinitely sharp
+ * corner under SS_BOUNDARY_CORNER; then a sharp vertex or more than two sharp
+ * edges is a corner, two a crease, one a dart, none smooth.  Unused: smooth. */
+ss_vertex_rule ss_vertex_rule_at(const ss_topology *t, const ss_mesh *m, ss_boundary boundary, uint32_t v);
+
+/* Mark every interior edge whose dihedral angle (between the two faces'
+ * Newell normals) exceeds `degrees` as infinitely sharp, keeping larger tags
+ * (for CAD meshes without tags).  Allocates m->edge_sharpness when absent.
+ * *marked (may be NULL) receives the number of edges marked.  Fails with
+ * SS_ERR_ARG for degrees outside [0, 180], SS_ERR_NOMEM. */
+ss_result ss_mesh_sharpen_angle(ss_mesh *m, const ss_topology *t, double degrees, uint32_t *marked,
+                                ss_error *err);
+
+/* Drop all sharpness: frees edge_sharpness and vertex_sharpness and resets
+ * crease_method (the boundary request stays). */
+void ss_mesh_drop_sharpness(ss_mesh *m);
+
 #ifdef __cplusplus
 }
 #endif

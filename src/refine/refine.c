@@ -5,6 +5,7 @@
 #include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
 #include "refine/refiner_internal.h"
+#include "mesh/sharpness.h"
 #include "refine/stencil_builder.h"
 #include "refine/stencil_gen.h"
 #include "rules/rules.h"
@@ -726,6 +727,7 @@ ss_result ss_refiner_build_faces_later(ss_refiner *r, const ss_mesh *m, const ss
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
     }
     ss_result res = ss_topology_build_mt(&r->level[0], m, o.threads, err);
+    if (res == SS_OK) res = ss_sharpness_unsupported(&r->level[0], m, o.boundary, err);
     if (res != SS_OK) {
         ss_refiner_free(r);
         return res;

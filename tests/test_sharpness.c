@@ -1,0 +1,127 @@
+/* Sharpness at level 0: OpenSubdiv's vertex rules (smooth, dart, crease,
+ * corner from the sharp edges and the vertex's sharpness, boundary edges
+ * infinitely sharp, corners per boundary mode), sharpening by dihedral angle,
+ * dropping, and the refiner's refusal of sharpness its rules do not apply yet
+ * (naming the place; tags that change nothing are accepted). */
+#include "check.h"
+#include "subshade.h"
+
+static void read_obj(const char *text, ss_mesh *m, ss_topology *t)
+{
+    ss_error err = { 0 };
+    ss_result r = ss_read_obj_memory(text, strlen(text), "s.obj", m, NULL, &err);
+    if (r == SS_OK) r = ss_mesh_validate(m, NULL, NULL, &err);
+    if (r == SS_OK) r = ss_topology_build(t, m, &err);
+    if (r != SS_OK) {
+        fprintf(stderr, "test mesh: %s\n", err.message);
+        abort();
+    }
+}
+
+#define CUBE "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n" \
+             "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"
+/* a 2 x 2 grid of quads: vertices j*3+i at (i, j) */
+#define GRID "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 0 2 0\nv 1 2 0\nv 2 2 0\n" \
+             "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n"
+
+SS_TEST(vertex_rules_follow_sdc)
+{
+    /* vertex 0 meets edges (0,1) sharp and (0,3) sharp: crease; 1 has one: dart;
+     * 2 meets (1,2), (2,3), (2,6) all sharp: corner; 4 has vertex sharpness: corner */
+    ss_mesh m = { 0 };
+    ss_topology t = { 0 };
+    read_obj(CUBE "t crease 8/4/0 0 1 0 3 1 2 2 3 0.5 1 2 3\nt crease 2/1/0 2 6 0.25\nt corner 1/1/0 4 0.1\n", &m, &t);
+    const ss_vertex_rule want[8] = { SS_RULE_CREASE, SS_RULE_CREASE, SS_RULE_CORNER, SS_RULE_CREASE,
+                                     SS_RULE_CORNER, SS_RULE_SMOOTH, SS_RULE_DART, SS_RULE_SMOOTH };
+    for (uint32_t v = 0; v < 8; v++)
+        CHECK(ss_vertex_rule_at(&t, &m, SS_BOUNDARY_CORNER, v) == want[v], "vertex %u: rule %d, want %d", v,
+              (int)ss_vertex_rule_at(&t, &m, SS_BOUNDARY_CORNER, v), (int)want[v]);
+    for (uint32_t e = 0; e < t.num_edges; e++) {
+        uint32_t a = t.edge_verts[2 * e], b = t.edge_verts[2 * e + 1];
+        float s = ss_edge_sharpness(&t, &m, e);
+        if ((a == 2 && b == 6) || (a == 6 && b == 2)) CHECK(s == 0.25f, "edge (2,6): %g", s);
+    }
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+
+    /* open grid: boundary vertices are creases, its four corners corners only
+     * under SS_BOUNDARY_CORNER; a crease across the middle makes 4 a crease and
+     * 3, 5 (boundary, one more sharp edge) corners */
+    read_obj(GRID "t crease 4/1/0 3 4 4 5 1\n", &m, &t);
+    for (uint32_t v = 0; v < 9; v++) {
+        int corner = v == 0 || v == 2 || v == 6 || v == 8;
+        ss_vertex_rule rc = ss_vertex_rule_at(&t, &m, SS_BOUNDARY_CORNER, v);
+        ss_vertex_rule re = ss_vertex_rule_at(&t, &m, SS_BOUNDARY_EDGE, v);
+        ss_vertex_rule w = v == 4 ? SS_RULE_CREASE : (v == 3 || v == 5) ? SS_RULE_CORNER : SS_RULE_CREASE;
+        CHECK(rc == (corner ? SS_RULE_CORNER : w), "vertex %u corner mode: %d", v, (int)rc);
+        CHECK(re == w, "vertex %u edge mode: %d", v, (int)re);
+    }
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(sharpen_angle_marks_edges_above_the_angle)
+{
+    ss_mesh m = { 0 };
+    ss_topology t = { 0 };
+    ss_error err = { 0 };
+    /* a cube's faces meet at dihedral angles of 90 degrees */
+    read_obj(CUBE, &m, &t);
+    uint32_t marked = 99;
+    CHECK(ss_mesh_sharpen_angle(&m, &t, 89.0, &marked, &err) == SS_OK && marked == 12, "89: %u marked", marked);
+    for (uint32_t e = 0; e < t.num_edges; e++)
+        CHECK(ss_edge_sharpness(&t, &m, e) == SS_INFINITELY_SHARP, "edge %u not infinitely sharp", e);
+    ss_mesh_drop_sharpness(&m);
+    CHECK(!m.edge_sharpness && !m.vertex_sharpness, "drop left arrays");
+    CHECK(ss_mesh_sharpen_angle(&m, &t, 91.0, &marked, &err) == SS_OK && marked == 0, "91: %u marked", marked);
+    CHECK(ss_mesh_sharpen_angle(&m, &t, -1.0, &marked, &err) == SS_ERR_ARG, "negative angle accepted");
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+    /* a flat grid has no angle at all; its boundary edges are left as they are */
+    read_obj(GRID, &m, &t);
+    CHECK(ss_mesh_sharpen_angle(&m, &t, 0.0, &marked, &err) == SS_OK && marked == 0, "flat grid: %u marked", marked);
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+}
+
+static ss_result refine(ss_mesh *m, ss_boundary b, ss_error *err)
+{
+    ss_refine_options o = { 0 };
+    o.levels = 1;
+    o.boundary = b;
+    ss_refiner r;
+    ss_result res = ss_refiner_build(&r, m, &o, err);
+    if (res == SS_OK) ss_refiner_free(&r);
+    return res;
+}
+
+SS_TEST(refiner_refuses_sharpness_it_cannot_apply_yet)
+{
+    ss_mesh m = { 0 };
+    ss_topology t = { 0 };
+    ss_error err = { 0 };
+    read_obj(GRID "t crease 2/1/0 1 4 0.5\n", &m, &t);
+    ss_result r = refine(&m, SS_BOUNDARY_CORNER, &err);
+    CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "edge (1,4) (face 0, s.obj:10) has sharpness 0.5"),
+          "interior crease: %d %s", (int)r, err.message);
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+    /* tags on boundary edges and on corners kept sharp by the boundary mode change nothing */
+    read_obj(GRID "t crease 2/1/0 0 1 3\nt corner 1/1/0 0 2\n", &m, &t);
+    CHECK(refine(&m, SS_BOUNDARY_CORNER, &err) == SS_OK, "boundary tags refused: %s", err.message);
+    r = refine(&m, SS_BOUNDARY_EDGE, &err);
+    CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "vertex 0 has corner sharpness 2"),
+          "corner under edge-only: %d %s", (int)r, err.message);
+    ss_mesh_drop_sharpness(&m);
+    CHECK(refine(&m, SS_BOUNDARY_EDGE, &err) == SS_OK, "dropped: %s", err.message);
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+}
+
+int main(void)
+{
+    SS_RUN(vertex_rules_follow_sdc);
+    SS_RUN(sharpen_angle_marks_edges_above_the_angle);
+    SS_RUN(refiner_refuses_sharpness_it_cannot_apply_yet);
+    SS_TEST_EXIT();
+}
