@@ -537,6 +537,147 @@ SS_TEST(osd_comparison_catches_a_wrong_boundary_rule)
     CHECK(f == 0, "the boundary rule changed a closed cube (%d levels differ)", f);
 }
 
+/* ---- the oracle takes OpenSubdiv's sharpness tags ------------------------ */
+
+/* Run the oracle on m written with its tags. */
+static int oracle_on(const ss_mesh *m, const char *name, ss_scheme s, ss_boundary b, int level, vdata *d)
+{
+    char obj[512];
+    snprintf(obj, sizeof obj, "%s/%s.obj", tmpdir, name);
+    if (sst_write_obj(m, obj) != 0) {
+        printf("  cannot write %s\n", obj);
+        return -1;
+    }
+    int r = run_oracle(obj, s, b, level, d);
+    remove(obj);
+    return r;
+}
+
+static const ss_test_shape *shape_named(const char *name)
+{
+    for (size_t i = 0; i < ss_test_num_shapes; i++)
+        if (!strcmp(ss_test_shapes[i].name, name))
+            return &ss_test_shapes[i];
+    return NULL;
+}
+
+/* Points off the cube [-1,1]^3's surface (max-norm not 1). */
+static uint32_t off_cube(const double *p, uint32_t n)
+{
+    uint32_t off = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        double m = 0;
+        for (int c = 0; c < 3; c++)
+            m = fabs(p[3 * (size_t)i + c]) > m ? fabs(p[3 * (size_t)i + c]) : m;
+        off += fabs(m - 1) > 1e-12;
+    }
+    return off;
+}
+
+#define NEED_ORACLE()                                                                  \
+    do {                                                                               \
+        if (!find_oracle())                                                            \
+            SS_SKIP("OpenSubdiv (libosd-dev) not found: no oracle binary %.120s; "     \
+                    "install it and rebuild", oracle);                                 \
+        if (!make_tmpdir())                                                            \
+            SS_SKIP("cannot create a temporary directory: %s", strerror(errno));      \
+    } while (0)
+
+/* Every edge of a cube infinitely sharp: OpenSubdiv keeps every refined and
+ * limit point on the cube's faces (each face is bounded by straight creases
+ * between corners); without the tags none stays. */
+SS_TEST(oracle_takes_crease_tags)
+{
+    NEED_ORACLE();
+    const ss_test_shape *cube = shape_named("cube");
+    CHECK(cube != NULL, "no cube shape");
+    if (!cube)
+        return;
+    ss_mesh m = {0};
+    cube->build(&m);
+    uint32_t bound = 0;
+    for (uint32_t i = 0; i < 3 * m.num_vertices; i++)
+        bound += fabs(fabs(m.positions[i]) - 1) > 0;
+    CHECK(bound == 0, "the cube shape is not [-1,1]^3");
+    vdata smooth = {0}, sharp = {0};
+    if (oracle_on(&m, "cube_smooth", SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 3, &smooth) == 0) {
+        CHECK(off_cube(smooth.p, smooth.n) > smooth.n / 2, "the smooth cube stays on its faces");
+    } else
+        CHECK(0, "oracle failed on the smooth cube");
+    for (uint32_t f = 0; f < m.num_faces; f++)
+        for (uint32_t c = m.face_start[f]; c < m.face_start[f + 1]; c++) {
+            uint32_t d = c + 1 < m.face_start[f + 1] ? c + 1 : m.face_start[f];
+            sst_sharp_edge(&m, m.face_verts[c], m.face_verts[d], SS_INFINITELY_SHARP);
+        }
+    if (oracle_on(&m, "cube_sharp", SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 3, &sharp) == 0) {
+        CHECK(off_cube(sharp.p, sharp.n) == 0, "%u refined points off the sharp cube", off_cube(sharp.p, sharp.n));
+        CHECK(off_cube(sharp.l, sharp.n) == 0, "%u limit points off the sharp cube", off_cube(sharp.l, sharp.n));
+    } else
+        CHECK(0, "oracle failed on the sharp cube");
+    vdata_free(&smooth);
+    vdata_free(&sharp);
+    ss_mesh_free(&m);
+}
+
+/* An infinitely sharp corner tag keeps its vertex in place at the limit;
+ * untagged, the limit moves away. */
+SS_TEST(oracle_takes_corner_tags)
+{
+    NEED_ORACLE();
+    ss_mesh m = {0};
+    sst_grid(&m, 4, 4, 0);
+    const uint32_t v = 2 * 5 + 2; /* the middle vertex (2, 2) */
+    m.positions[3 * v + 2] = 1.0;
+    const double want[3] = {2, 2, 1};
+    for (int tagged = 0; tagged < 2; tagged++) {
+        if (tagged)
+            sst_sharp_vertex(&m, v, SS_INFINITELY_SHARP);
+        vdata d = {0};
+        if (oracle_on(&m, "corner", SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 2, &d) != 0) {
+            CHECK(0, "oracle failed (tagged %d)", tagged);
+            continue;
+        }
+        int fixed = 0;
+        for (uint32_t i = 0; i < d.n; i++)
+            fixed += dist3(d.l + 3 * (size_t)i, want) < 1e-14;
+        CHECK(fixed == tagged, "tagged %d: %d limit points at the tagged vertex", tagged, fixed);
+        vdata_free(&d);
+    }
+    ss_mesh_free(&m);
+}
+
+/* Chaikin's rule changes the surface where the sharpness varies along a
+ * crease, and only there: with equal values it is the uniform rule. */
+SS_TEST(oracle_takes_the_creasing_method)
+{
+    NEED_ORACLE();
+    for (int uneven = 0; uneven < 2; uneven++) {
+        ss_mesh m = {0};
+        sst_grid(&m, 4, 4, 0);
+        for (uint32_t i = 0; i < m.num_vertices; i++)
+            m.positions[3 * i + 2] = sst_noise(7, i);
+        for (uint32_t i = 0; i < 4; i++) /* the row j = 2 */
+            sst_sharp_edge(&m, 2 * 5 + i, 2 * 5 + i + 1, uneven ? 0.5f + 1.0f * (float)i : 2.0f);
+        vdata a = {0}, b = {0};
+        int ok = oracle_on(&m, "uniform", SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 3, &a) == 0;
+        m.crease_method = SS_CREASE_CHAIKIN;
+        ok = ok && oracle_on(&m, "chaikin", SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 3, &b) == 0;
+        CHECK(ok && a.n == b.n, "oracle failed (uneven %d)", uneven);
+        double diff = 0;
+        for (uint32_t i = 0; ok && a.n == b.n && i < a.n; i++) {
+            double dp = dist3(a.p + 3 * (size_t)i, b.p + 3 * (size_t)i);
+            diff = dp > diff ? dp : diff;
+        }
+        if (uneven)
+            CHECK(diff > 1e-6, "Chaikin equals uniform on uneven sharpness (%g)", diff);
+        else
+            CHECK(diff == 0, "Chaikin differs from uniform on even sharpness (%g)", diff);
+        vdata_free(&a);
+        vdata_free(&b);
+        ss_mesh_free(&m);
+    }
+}
+
 static void report_worst(void)
 {
     for (int s = 0; s < 2; s++) {
@@ -559,6 +700,9 @@ int main(void)
     SS_RUN(osd_loop_edge);
     SS_RUN(osd_loop_corner);
     SS_RUN(osd_comparison_catches_a_wrong_boundary_rule);
+    SS_RUN(oracle_takes_crease_tags);
+    SS_RUN(oracle_takes_corner_tags);
+    SS_RUN(oracle_takes_the_creasing_method);
     report_worst();
     if (tmpdir[0])
         rmdir(tmpdir);

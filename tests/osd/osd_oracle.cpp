@@ -3,8 +3,12 @@
 //
 // Usage: osd_oracle MESH.obj catmark|loop edge|corner LEVEL
 // MESH.obj is a plain OBJ: "v x y z" and "f i j k ..." lines (1-based,
-// positive indices, optionally "i/t/n" forms whose first number is used);
-// other lines are ignored.
+// positive indices, optionally "i/t/n" forms whose first number is used),
+// and OpenSubdiv's shape tags with 0-based vertices: "t crease 2K/1/0 or
+// 2K/K/0 v0 v1 .. s..", "t corner N/1/0 or N/N/0 v.. s..", "t creasemethod
+// 0/0/1 chaikin|normal" (passed on as Far::TopologyDescriptor's crease and
+// corner arrays and Sdc::Options::SetCreasingMethod); other lines and tags
+// are ignored.
 //
 // Refines uniformly to LEVEL (0 = no refinement) with Far::TopologyRefiner (full topology in the
 // last level, as Limit needs), interpolates positions level by level with
@@ -47,7 +51,56 @@ struct ObjMesh {
     std::vector<double> pos;
     std::vector<int> face_sizes;
     std::vector<int> face_verts;
+    std::vector<int> crease_pairs, corner_verts;
+    std::vector<float> crease_weights, corner_weights;
+    bool chaikin = false;
 };
+
+// "t NAME ni/nf/ns ints.. floats.. strings..": crease, corner, creasemethod.
+bool read_tag(std::istringstream &ls, ObjMesh &m)
+{
+    std::string name, counts;
+    int n[3];
+    char s1, s2;
+    if (!(ls >> name >> counts))
+        return false;
+    std::istringstream cs(counts);
+    if (!(cs >> n[0] >> s1 >> n[1] >> s2 >> n[2]) || s1 != '/' || s2 != '/' || n[0] < 0 || n[1] < 0 || n[2] < 0)
+        return false;
+    std::vector<int> iv((size_t)n[0]);
+    std::vector<float> fv((size_t)n[1]);
+    std::vector<std::string> sv((size_t)n[2]);
+    for (int &x : iv)
+        if (!(ls >> x) || x < 0)
+            return false;
+    for (float &x : fv)
+        if (!(ls >> x))
+            return false;
+    for (std::string &x : sv)
+        if (!(ls >> x))
+            return false;
+    if (name == "crease") {
+        if (iv.size() < 2 || iv.size() % 2 || !(fv.size() == 1 || fv.size() == iv.size() / 2))
+            return false;
+        for (size_t i = 0; i < iv.size(); i += 2) {
+            m.crease_pairs.push_back(iv[i]);
+            m.crease_pairs.push_back(iv[i + 1]);
+            m.crease_weights.push_back(fv[fv.size() == 1 ? 0 : i / 2]);
+        }
+    } else if (name == "corner") {
+        if (iv.empty() || !(fv.size() == 1 || fv.size() == iv.size()))
+            return false;
+        for (size_t i = 0; i < iv.size(); ++i) {
+            m.corner_verts.push_back(iv[i]);
+            m.corner_weights.push_back(fv[fv.size() == 1 ? 0 : i]);
+        }
+    } else if (name == "creasemethod") {
+        if (sv.size() != 1 || (sv[0] != "chaikin" && sv[0] != "normal"))
+            return false;
+        m.chaikin = sv[0] == "chaikin";
+    }
+    return true;
+}
 
 bool read_obj(const char *path, ObjMesh &m)
 {
@@ -90,12 +143,27 @@ bool read_obj(const char *path, ObjMesh &m)
                 return false;
             }
             m.face_sizes.push_back(n);
+        } else if (tag == "t") {
+            if (!read_tag(ls, m)) {
+                std::fprintf(stderr, "osd_oracle: %s:%d: bad tag\n", path, lineno);
+                return false;
+            }
         }
     }
     const long nv = (long)(m.pos.size() / 3);
     for (int v : m.face_verts)
         if (v >= nv) {
             std::fprintf(stderr, "osd_oracle: %s: index %d out of range\n", path, v + 1);
+            return false;
+        }
+    for (int v : m.crease_pairs)
+        if (v >= nv) {
+            std::fprintf(stderr, "osd_oracle: %s: crease vertex %d out of range\n", path, v);
+            return false;
+        }
+    for (int v : m.corner_verts)
+        if (v >= nv) {
+            std::fprintf(stderr, "osd_oracle: %s: corner vertex %d out of range\n", path, v);
             return false;
         }
     return true;
@@ -144,6 +212,13 @@ int main(int argc, char **argv)
     desc.numFaces = (int)m.face_sizes.size();
     desc.numVertsPerFace = m.face_sizes.data();
     desc.vertIndicesPerFace = m.face_verts.data();
+    desc.numCreases = (int)m.crease_weights.size();
+    desc.creaseVertexIndexPairs = m.crease_pairs.data();
+    desc.creaseWeights = m.crease_weights.data();
+    desc.numCorners = (int)m.corner_weights.size();
+    desc.cornerVertexIndices = m.corner_verts.data();
+    desc.cornerWeights = m.corner_weights.data();
+    opts.SetCreasingMethod(m.chaikin ? Sdc::Options::CREASE_CHAIKIN : Sdc::Options::CREASE_UNIFORM);
 
     typedef Far::TopologyRefinerFactory<Far::TopologyDescriptor> Factory;
     Far::TopologyRefiner *refiner =

@@ -87,6 +87,31 @@ void sst_finish(sst_builder *b, ss_mesh *m)
     memset(b, 0, sizeof *b);
 }
 
+void sst_sharp_edge(ss_mesh *m, uint32_t a, uint32_t b, float s)
+{
+    size_t nc = m->face_start[m->num_faces];
+    if (!m->edge_sharpness && !(m->edge_sharpness = calloc(nc, sizeof *m->edge_sharpness)))
+        abort();
+    int found = 0;
+    for (uint32_t f = 0; f < m->num_faces; f++)
+        for (uint32_t c = m->face_start[f], e = m->face_start[f + 1]; c < e; c++) {
+            uint32_t u = m->face_verts[c], w = m->face_verts[c + 1 < e ? c + 1 : m->face_start[f]];
+            if ((u == a && w == b) || (u == b && w == a))
+                m->edge_sharpness[c] = s, found = 1;
+        }
+    if (!found) {
+        fprintf(stderr, "shapes: (%u,%u) is not an edge\n", a, b);
+        abort();
+    }
+}
+
+void sst_sharp_vertex(ss_mesh *m, uint32_t v, float s)
+{
+    if (!m->vertex_sharpness && !(m->vertex_sharpness = calloc(m->num_vertices, sizeof *m->vertex_sharpness)))
+        abort();
+    m->vertex_sharpness[v] = s;
+}
+
 /* Turn every face so that its Newell normal points away from (cx,cy,cz):
  * correct winding for shapes star-shaped about that point. */
 static void orient_outward(sst_builder *b, double cx, double cy, double cz)
@@ -895,6 +920,16 @@ int sst_write_obj(const ss_mesh *m, const char *path)
             fprintf(f, " %u", m->face_verts[c] + 1u);
         fputc('\n', f);
     }
+    /* sharpness as OpenSubdiv's shape files tag it (0-based vertices); an
+     * interior edge is written from both faces, which OpenSubdiv takes once */
+    for (uint32_t fc = 0; m->edge_sharpness && fc < m->num_faces; fc++)
+        for (uint32_t c = m->face_start[fc], e = m->face_start[fc + 1]; c < e; c++)
+            if (m->edge_sharpness[c] > 0)
+                fprintf(f, "t crease 2/1/0 %u %u %.9g\n", m->face_verts[c], m->face_verts[c + 1 < e ? c + 1 : m->face_start[fc]],
+                        (double)m->edge_sharpness[c]);
+    for (uint32_t v = 0; m->vertex_sharpness && v < m->num_vertices; v++)
+        if (m->vertex_sharpness[v] > 0) fprintf(f, "t corner 1/1/0 %u %.9g\n", v, (double)m->vertex_sharpness[v]);
+    if (m->crease_method == SS_CREASE_CHAIKIN) fprintf(f, "t creasemethod 0/0/1 chaikin\n");
     int bad = ferror(f);
     if (fclose(f) != 0 || bad)
         return -1;

@@ -27,7 +27,9 @@ extern const ss_test_shape ss_test_shapes[];
 extern const size_t        ss_test_num_shapes;
 
 /* Write m as "v x y z" / "f a b c ..." lines (1-based, %.17g so the doubles
- * round-trip exactly).  Returns 0 on success, -1 on any I/O failure. */
+ * round-trip exactly), its sharpness as "t crease 2/1/0 a b s", "t corner
+ * 1/1/0 v s" and "t creasemethod 0/0/1 chaikin" (%.9g: floats round-trip).
+ * Returns 0 on success, -1 on any I/O failure. */
 int sst_write_obj(const ss_mesh *m, const char *path);
 
 /* Deterministic pseudo-random number in [-1, 1] from (seed, i): a
@@ -54,5 +56,11 @@ void     sst_finish(sst_builder *b, ss_mesh *m);
  * (i,j),(i+1,j),(i+1,j+1) and (i,j),(i+1,j+1),(i,j+1): the three-direction
  * lattice (directions (1,0), (0,1), (1,1)) of the Loop box spline. */
 void sst_grid(ss_mesh *m, int nx, int ny, int triangles);
+
+/* Sharpness on a finished mesh: edge (a, b) on every face corner that runs
+ * along it (allocating edge_sharpness; aborts if no face has the edge), and
+ * vertex v's corner sharpness. */
+void sst_sharp_edge(ss_mesh *m, uint32_t a, uint32_t b, float s);
+void sst_sharp_vertex(ss_mesh *m, uint32_t v, float s);
 
 #endif
