@@ -204,10 +204,11 @@ SS_TEST(triangulate_lets_loop_refine_polygons)
           count_prefix(out, "f "));
 }
 
-/* Sharpness the rules do not apply yet is refused naming the edge, never
- * refined smooth in silence; --ignore-sharpness gives the untagged surface
- * bit for bit; --sharpen-angle marks edges (refused the same way). */
-SS_TEST(sharpness_is_refused_or_ignored_never_dropped_silently)
+/* Sharpness changes the refined surface; limits at creases it brings are
+ * refused (naming the vertex) until it has decayed, never evaluated smooth in
+ * silence; --ignore-sharpness gives the untagged surface bit for bit;
+ * --sharpen-angle marks edges. */
+SS_TEST(sharpness_refines_and_unsupported_limits_are_refused)
 {
     const char *dir = cli_tmpdir();
     char tagged[1024], in[512], plain[512], out[600], ref[600], args[2000];
@@ -219,14 +220,26 @@ SS_TEST(sharpness_is_refused_or_ignored_never_dropped_silently)
     snprintf(ref, sizeof ref, "%s/p.obj", dir);
     cli_result r;
     snprintf(args, sizeof args, "subdivide '%s' -o '%s'", in, out);
-    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "edge (6,7) (face 1, ") && strstr(r.err, "tagged.obj:11)") &&
-              strstr(r.err, "has sharpness 3") && strstr(r.err, "--ignore-sharpness"),
-          "status %d: %s", r.status, r.err);
+    CHECK(cli_run(&r, args) == 0, "refine: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s'", plain, ref);
+    CHECK(cli_run(&r, args) == 0, "plain: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "cmp -s '%s' '%s'", out, ref);
+    CHECK(system(args) != 0, "the crease did not change the refined cube");
+    remove(out);
+    /* sharpness 3 at level 2 is 1: its ends are creases, refused; at level 3 it has decayed */
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit", in, out);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "of level 2 is at a crease or corner") &&
+              strstr(r.err, "refine more levels"),
+          "limit: status %d: %s", r.status, r.err);
     CHECK(access(out, F_OK) != 0, "output left behind");
-    snprintf(args, sizeof args, "shade '%s' -o '%s.ply' --levels 1", in, out);
-    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "edge (6,7)"), "shade: status %d: %s", r.status, r.err);
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --sharpen-angle 45", plain, out);
-    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "has sharpness 10"), "sharpen: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "shade '%s' -o '%s.ply' --levels 2", in, out);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "of level 2 is at a crease or corner"), "shade: status %d: %s",
+          r.status, r.err);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --levels 3", in, out);
+    CHECK(cli_run(&r, args) == 0, "decayed: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --sharpen-angle 45", plain, out);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "is at a crease or corner"), "sharpen: status %d: %s", r.status,
+          r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --ignore-sharpness", in, out);
     CHECK(cli_run(&r, args) == 0, "ignored: status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit", plain, ref);
@@ -244,6 +257,6 @@ int main(void)
     SS_RUN(huge_polygon_is_refused_by_the_memory_estimate);
     SS_RUN(level0_limit_needs_quads);
     SS_RUN(triangulate_lets_loop_refine_polygons);
-    SS_RUN(sharpness_is_refused_or_ignored_never_dropped_silently);
+    SS_RUN(sharpness_refines_and_unsupported_limits_are_refused);
     SS_TEST_EXIT();
 }

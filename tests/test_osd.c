@@ -18,6 +18,7 @@
  * binary every case is skipped, saying why. */
 #include "check.h"
 #include "support/shapes.h"
+#include "support/sharp_shapes.h"
 
 #include <subshade/limit.h>
 
@@ -36,8 +37,13 @@ typedef struct worst {
     double refined, limit, normal;
     char refined_at[128], limit_at[128], normal_at[128];
     int cases, shapes;
+    int refined_only; /* sharp shapes: levels whose limit subshade refuses (sharpness not decayed) */
 } worst;
-static worst worst_by_scheme[2];
+static worst worst_by_scheme[2], worst_sharp[2];
+/* Self-tests of the sharp comparison: subshade refines the shape with its
+ * sharpness dropped, or with the other creasing method, than OpenSubdiv's. */
+enum { TAMPER_NONE, TAMPER_DROP, TAMPER_METHOD };
+static int tamper;
 
 static int find_oracle(void)
 {
@@ -58,6 +64,15 @@ static int make_tmpdir(void)
     }
     return 1;
 }
+
+#define NEED_ORACLE()                                                                  \
+    do {                                                                               \
+        if (!find_oracle())                                                            \
+            SS_SKIP("OpenSubdiv (libosd-dev) not found: no oracle binary %.120s; "     \
+                    "install it and rebuild", oracle);                                 \
+        if (!make_tmpdir())                                                            \
+            SS_SKIP("cannot create a temporary directory: %s", strerror(errno));      \
+    } while (0)
 
 /* ---- oracle output ------------------------------------------------------ */
 
@@ -265,9 +280,21 @@ static void note_worst(worst *w, double e, double *slot, char *at, const char *s
  * The oracle runs with boundary mode osd_b (normally b; different only in
  * the self-test that shows a wrong rule is caught).  quiet: no messages and
  * no worst-error bookkeeping. */
+static int compare_shape_in(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss_boundary osd_b,
+                            int quiet, worst *w);
 static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss_boundary osd_b,
                          int quiet)
 {
+    return compare_shape_in(sh, s, b, osd_b, quiet, &worst_by_scheme[s]);
+}
+
+/* w: where the worst errors go; for the sharp shapes (w in worst_sharp) a
+ * level whose limit subshade refuses as not yet supported (SS_ERR_UNSUPPORTED:
+ * crease or corner masks needed) has its refined positions compared only. */
+static int compare_shape_in(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss_boundary osd_b,
+                            int quiet, worst *w)
+{
+    const int sharp = w == &worst_sharp[s];
     ss_mesh m = {0};
     sh->build(&m);
     ss_error err = {0};
@@ -279,6 +306,10 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss
         ss_mesh_free(&m);
         return 1;
     }
+    if (tamper == TAMPER_DROP)
+        ss_mesh_drop_sharpness(&m);
+    else if (tamper == TAMPER_METHOD)
+        m.crease_method = m.crease_method == SS_CREASE_CHAIKIN ? SS_CREASE_UNIFORM : SS_CREASE_CHAIKIN;
     const double diag = bbox_diagonal(&m);
     ss_refine_options o = {0};
     o.scheme = s;
@@ -300,7 +331,6 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss
         ss_mesh_free(&m);
         return 1;
     }
-    worst *w = &worst_by_scheme[s];
     /* Level 0 too where the control mesh suits the limit masks (all quads
      * for Catmull-Clark, all triangles for Loop). */
     const int first = s == SS_SCHEME_CATMARK ? !r.level[0].all_quads : !r.level[0].all_triangles;
@@ -315,8 +345,10 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss
         double *pts = NULL;
         ss_limit_stencils ls = {0};
         uint32_t ndeg = 0;
+        ss_result lr = SS_ERR_ARG;
         if (ss_refine_data(&r, 0, level, m.positions, 3, &pts, &err) != SS_OK ||
-            ss_limit_stencils_build(&ls, t, s, b, &err) != SS_OK) {
+            ((lr = ss_limit_stencils_build(&ls, t, s, b, &err)) != SS_OK &&
+             !(sharp && lr == SS_ERR_UNSUPPORTED))) {
             printf("  %s %s %s level %d: %s\n", sh->name, ss_scheme_name(s),
                    ss_boundary_name(b), level, err.message);
             free(pts);
@@ -330,7 +362,16 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss
         ours.nr = malloc(3 * sizeof(double) * ours.n);
         if (!ours.l || !ours.nr)
             abort();
-        ss_limit_evaluate(&ls, pts, ours.l, NULL, NULL, ours.nr, &ndeg, 1);
+        const int has_limit = lr == SS_OK;
+        if (has_limit)
+            ss_limit_evaluate(&ls, pts, ours.l, NULL, NULL, ours.nr, &ndeg, 1);
+        else { /* refined positions only: the matcher's tie-break then uses them */
+            memcpy(ours.l, pts, 3 * sizeof(double) * ours.n);
+            memcpy(osd.l, osd.p, 3 * sizeof(double) * osd.n);
+            memset(ours.nr, 0, 3 * sizeof(double) * ours.n);
+            memset(osd.nr, 0, 3 * sizeof(double) * osd.n);
+            w->refined_only += !quiet;
+        }
 
         double er = 0, el = 0, en = 0;
         uint32_t unmatched = 0, wrong_side = 0, ties = 0;
@@ -351,7 +392,7 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss
                  * corner-like tangents (which subshade follows) give a normal that
                  * flips from level to level, so no side is defined. */
                 int v2 = ss_valence(t, i) == 2 && !(t->vert_flags[i] & SS_VFLAG_BOUNDARY);
-                if (!v2 && n[0] * fn[0] + n[1] * fn[1] + n[2] * fn[2] <= 0)
+                if (has_limit && !v2 && n[0] * fn[0] + n[1] * fn[1] + n[2] * fn[2] <= 0)
                     wrong_side++;
                 uint32_t j = match[i];
                 if (j == UINT32_MAX) {
@@ -407,6 +448,33 @@ static void run_scheme_mode(ss_scheme s, ss_boundary b, int *failed, int *ran)
     }
 }
 
+/* The sharp shapes: refined positions at every level, limit positions and
+ * normals wherever subshade evaluates them (where sharpness that needs
+ * crease or corner limit masks has decayed). */
+static void run_sharp(ss_scheme s, ss_boundary b, int *failed, int *ran)
+{
+    for (size_t i = 0; i < ss_sharp_num_shapes; i++) {
+        const ss_test_shape *sh = &ss_sharp_shapes[i];
+        if (!(sh->schemes & (1u << s)))
+            continue;
+        (*ran)++;
+        if (b == SS_BOUNDARY_CORNER)
+            worst_sharp[s].shapes++;
+        if (compare_shape_in(sh, s, b, b, 0, &worst_sharp[s]))
+            (*failed)++;
+    }
+}
+
+#define OSD_SHARP_CASE(fn, scheme, boundary, min_shapes)                                  \
+    SS_TEST(fn)                                                                        \
+    {                                                                                  \
+        NEED_ORACLE();                                                                 \
+        int failed = 0, ran = 0;                                                       \
+        run_sharp(scheme, boundary, &failed, &ran);                                    \
+        CHECK(failed == 0, "%d of %d sharp shapes disagree with OpenSubdiv", failed, ran); \
+        CHECK(ran >= min_shapes, "only %d sharp shapes suit this scheme", ran);         \
+    }
+
 #define OSD_CASE(fn, scheme, boundary)                                               \
     SS_TEST(fn)                                                                        \
     {                                                                                  \
@@ -424,6 +492,10 @@ OSD_CASE(osd_catmark_edge, SS_SCHEME_CATMARK, SS_BOUNDARY_EDGE)
 OSD_CASE(osd_catmark_corner, SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER)
 OSD_CASE(osd_loop_edge, SS_SCHEME_LOOP, SS_BOUNDARY_EDGE)
 OSD_CASE(osd_loop_corner, SS_SCHEME_LOOP, SS_BOUNDARY_CORNER)
+OSD_SHARP_CASE(osd_sharp_catmark_edge, SS_SCHEME_CATMARK, SS_BOUNDARY_EDGE, 25)
+OSD_SHARP_CASE(osd_sharp_catmark_corner, SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 25)
+OSD_SHARP_CASE(osd_sharp_loop_edge, SS_SCHEME_LOOP, SS_BOUNDARY_EDGE, 12)
+OSD_SHARP_CASE(osd_sharp_loop_corner, SS_SCHEME_LOOP, SS_BOUNDARY_CORNER, 12)
 
 /* The shapes themselves: valid, closed ones wound outward (positive signed
  * volume), Loop shapes all triangles, plate tori of the genus they claim. */
@@ -574,14 +646,6 @@ static uint32_t off_cube(const double *p, uint32_t n)
     return off;
 }
 
-#define NEED_ORACLE()                                                                  \
-    do {                                                                               \
-        if (!find_oracle())                                                            \
-            SS_SKIP("OpenSubdiv (libosd-dev) not found: no oracle binary %.120s; "     \
-                    "install it and rebuild", oracle);                                 \
-        if (!make_tmpdir())                                                            \
-            SS_SKIP("cannot create a temporary directory: %s", strerror(errno));      \
-    } while (0)
 
 /* Every edge of a cube infinitely sharp: OpenSubdiv keeps every refined and
  * limit point on the cube's faces (each face is bounded by straight creases
@@ -678,15 +742,40 @@ SS_TEST(oracle_takes_the_creasing_method)
     }
 }
 
+/* The sharp comparison must catch sharpness ignored or creased by the wrong
+ * method (quiet runs: nothing is counted). */
+SS_TEST(osd_sharp_comparison_catches_wrong_sharpness)
+{
+    NEED_ORACLE();
+    const char *names[] = {"grid_crease_0.5", "grid_crease_inf", "cube_vertex_corners", "tri_grid_crease_1.5",
+                           "grid_uneven_chaikin", "cube_face_loop_chaikin", "tri_grid_chaikin"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        const ss_test_shape *sh = NULL;
+        for (size_t j = 0; j < ss_sharp_num_shapes; j++)
+            if (!strcmp(ss_sharp_shapes[j].name, names[i]))
+                sh = &ss_sharp_shapes[j];
+        CHECK(sh != NULL, "no sharp shape %s", names[i]);
+        if (!sh)
+            continue;
+        ss_scheme s = (sh->schemes & SST_CATMARK) && strncmp(names[i], "tri_", 4) ? SS_SCHEME_CATMARK : SS_SCHEME_LOOP;
+        tamper = i < 4 ? TAMPER_DROP : TAMPER_METHOD;
+        int f = compare_shape_in(sh, s, SS_BOUNDARY_CORNER, SS_BOUNDARY_CORNER, 1, &worst_sharp[s]);
+        tamper = TAMPER_NONE;
+        CHECK(f > 0, "%s: %s passed", names[i], i < 4 ? "dropping the sharpness" : "the other creasing method");
+    }
+}
+
 static void report_worst(void)
 {
-    for (int s = 0; s < 2; s++) {
-        const worst *w = &worst_by_scheme[s];
+    for (int s = 0; s < 4; s++) {
+        const worst *w = s < 2 ? &worst_by_scheme[s] : &worst_sharp[s - 2];
+        if (s >= 2 && w->cases)
+            printf("sharp shapes, %d of the comparisons refined positions only (limit refused): ", w->refined_only);
         if (!w->cases)
             continue;
         printf("worst %s over %d shapes, %d comparisons (shape x boundary x level): refined %.3g (%s), limit %.3g (%s), "
                "normal %.3g (%s)\n",
-               ss_scheme_name((ss_scheme)s), w->shapes, w->cases, w->refined, w->refined_at, w->limit,
+               ss_scheme_name((ss_scheme)(s & 1)), w->shapes, w->cases, w->refined, w->refined_at, w->limit,
                w->limit_at, w->normal, w->normal_at);
     }
 }
@@ -700,6 +789,11 @@ int main(void)
     SS_RUN(osd_loop_edge);
     SS_RUN(osd_loop_corner);
     SS_RUN(osd_comparison_catches_a_wrong_boundary_rule);
+    SS_RUN(osd_sharp_catmark_edge);
+    SS_RUN(osd_sharp_catmark_corner);
+    SS_RUN(osd_sharp_loop_edge);
+    SS_RUN(osd_sharp_loop_corner);
+    SS_RUN(osd_sharp_comparison_catches_wrong_sharpness);
     SS_RUN(oracle_takes_crease_tags);
     SS_RUN(oracle_takes_corner_tags);
     SS_RUN(oracle_takes_the_creasing_method);

@@ -1,8 +1,10 @@
 /* Sharpness at level 0: OpenSubdiv's vertex rules (smooth, dart, crease,
  * corner from the sharp edges and the vertex's sharpness, boundary edges
  * infinitely sharp, corners per boundary mode), sharpening by dihedral angle,
- * dropping, and the refiner's refusal of sharpness its rules do not apply yet
- * (naming the place; tags that change nothing are accepted). */
+ * dropping, and the limit's refusal of creases and corners that sharpness
+ * brings (naming the vertex; darts and tags that change nothing are
+ * evaluated).  Refinement with sharpness is checked against OpenSubdiv in
+ * test_osd.c. */
 #include "check.h"
 #include "subshade.h"
 
@@ -84,36 +86,57 @@ SS_TEST(sharpen_angle_marks_edges_above_the_angle)
     ss_mesh_free(&m);
 }
 
-static ss_result refine(ss_mesh *m, ss_boundary b, ss_error *err)
+/* Refine m to `levels` (faces_only: the last level without edges) and build
+ * its limit stencils. */
+static ss_result limit_at(ss_mesh *m, ss_boundary b, int levels, int faces_only, ss_error *err)
 {
     ss_refine_options o = { 0 };
-    o.levels = 1;
+    o.levels = levels;
     o.boundary = b;
+    o.faces_only_last_level = faces_only;
     ss_refiner r;
     ss_result res = ss_refiner_build(&r, m, &o, err);
-    if (res == SS_OK) ss_refiner_free(&r);
+    if (res != SS_OK) return res;
+    ss_limit_stencils ls;
+    res = faces_only ? ss_limit_stencils_build_refined(&ls, &r, 1, err)
+                     : ss_limit_stencils_build(&ls, &r.level[levels], SS_SCHEME_CATMARK, b, err);
+    if (res == SS_OK) ss_limit_stencils_free(&ls);
+    ss_refiner_free(&r);
     return res;
 }
 
-SS_TEST(refiner_refuses_sharpness_it_cannot_apply_yet)
+/* Limits at creases and corners that sharpness brings are refused, naming
+ * the vertex, until the sharpness has decayed (1 per level); darts and tags
+ * that change nothing are evaluated. */
+SS_TEST(limit_refuses_sharp_features_until_they_decay)
 {
     ss_mesh m = { 0 };
     ss_topology t = { 0 };
     ss_error err = { 0 };
-    read_obj(GRID "t crease 2/1/0 1 4 0.5\n", &m, &t);
-    ss_result r = refine(&m, SS_BOUNDARY_CORNER, &err);
-    CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "edge (1,4) (face 0, s.obj:10) has sharpness 0.5"),
-          "interior crease: %d %s", (int)r, err.message);
+    read_obj(GRID "t crease 4/1/0 3 4 4 5 2.5\n", &m, &t);
+    for (int fo = 0; fo < 2; fo++) {
+        for (int level = 0; level <= 2; level++) {
+            ss_result r = limit_at(&m, SS_BOUNDARY_CORNER, level, fo && level > 0, &err);
+            CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "vertex ") && strstr(err.message, "refine more levels"),
+                  "faces only %d, level %d: %d %s", fo, level, (int)r, err.message);
+        }
+        CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 3, fo, &err) == SS_OK, "level 3 (decayed): %s", err.message);
+    }
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+    /* darts (both ends of one semi-sharp edge) take the smooth limit masks */
+    read_obj(CUBE "t crease 2/1/0 0 1 2\n", &m, &t);
+    CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 0, 0, &err) == SS_OK, "dart: %s", err.message);
     ss_topology_free(&t);
     ss_mesh_free(&m);
     /* tags on boundary edges and on corners kept sharp by the boundary mode change nothing */
     read_obj(GRID "t crease 2/1/0 0 1 3\nt corner 1/1/0 0 2\n", &m, &t);
-    CHECK(refine(&m, SS_BOUNDARY_CORNER, &err) == SS_OK, "boundary tags refused: %s", err.message);
-    r = refine(&m, SS_BOUNDARY_EDGE, &err);
-    CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "vertex 0 has corner sharpness 2"),
+    CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 1, 0, &err) == SS_OK, "boundary tags refused: %s", err.message);
+    ss_result r = limit_at(&m, SS_BOUNDARY_EDGE, 1, 1, &err);
+    CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "vertex 0 of level 1 is at a crease or corner"),
           "corner under edge-only: %d %s", (int)r, err.message);
     ss_mesh_drop_sharpness(&m);
-    CHECK(refine(&m, SS_BOUNDARY_EDGE, &err) == SS_OK, "dropped: %s", err.message);
+    CHECK(limit_at(&m, SS_BOUNDARY_EDGE, 1, 1, &err) == SS_OK, "dropped: %s", err.message);
     ss_topology_free(&t);
     ss_mesh_free(&m);
 }
@@ -122,6 +145,6 @@ int main(void)
 {
     SS_RUN(vertex_rules_follow_sdc);
     SS_RUN(sharpen_angle_marks_edges_above_the_angle);
-    SS_RUN(refiner_refuses_sharpness_it_cannot_apply_yet);
+    SS_RUN(limit_refuses_sharp_features_until_they_decay);
     SS_TEST_EXIT();
 }

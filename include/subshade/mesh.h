@@ -140,11 +140,22 @@ typedef struct ss_topology {
                                  derives it from face_edges */
     int       all_quads;      /* every face has 4 corners */
     int       all_triangles;  /* every face has 3 corners */
+
+    /* Sharpness carried to this level (OpenSubdiv's Sdc: semi-sharp values decay by 1 per
+       level, by crease_method); NULL where the level has none left.  Level 0 takes the
+       mesh's tags (boundary edges count as infinitely sharp wherever they are read). */
+    float    *edge_sharpness;   /* per edge */
+    float    *vertex_sharpness; /* per vertex */
+    ss_crease_method crease_method;
+    int       sharp_pending;    /* a faces-only level (no edges to hold sharpness) with a vertex
+                                   whose limit needs crease or corner masks (not yet supported) */
+    uint32_t  sharp_pending_at; /* that vertex */
 } ss_topology;
 
-/* Build topology from a mesh that passed ss_mesh_validate.  Returns
- * SS_ERR_TOPOLOGY (naming the place) if the mesh is not manifold or not
- * consistently oriented.  t must be zero-initialised or freed. */
+/* Build topology from a mesh that passed ss_mesh_validate, with its edge and
+ * vertex sharpness and creasing method.  Returns SS_ERR_TOPOLOGY (naming the
+ * place) if the mesh is not manifold or not consistently oriented.  t must
+ * be zero-initialised or freed. */
 ss_result ss_topology_build(ss_topology *t, const ss_mesh *m, ss_error *err);
 void      ss_topology_free(ss_topology *t);
 

@@ -3,6 +3,7 @@
 #include "limit_masks.h"
 #include "mesh/topology_internal.h"
 #include "rules/rules.h"
+#include "mesh/sharpness.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -115,9 +116,11 @@ ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_sche
                             "Catmull-Clark limit masks need an all-quad level: refine at least once");
     if (!cc && !t->all_triangles)
         return ss_error_set(err, SS_ERR_SCHEME, "Loop limit masks need an all-triangle level");
+    ss_result r = ss_level_limit_unsupported(t, boundary, -1, err);
+    if (r != SS_OK) return r;
     uint32_t maxk = ss_topology_max_valence(t, 1);
     if (maxk < 1) maxk = 1;
-    ss_result r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
+    r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
     for (uint32_t v = 0; v < t->num_vertices && r == SS_OK; v++)
         r = ss_limit_masks_add(lm, ss_valence(t, v), t->vert_flags[v], err);
     return r;

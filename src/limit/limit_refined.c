@@ -18,6 +18,7 @@
 #include "core/parallel.h"
 #include "limit/limit_eval.h"
 #include "limit/limit_masks.h"
+#include "mesh/sharpness.h"
 #include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
 #include "refine/stencil_gen.h"
@@ -322,6 +323,8 @@ static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec,
     const ss_topology *last = &r->level[r->levels], *t = &r->level[r->levels - 1];
     const ss_stencil_gen *gen = r->stencils[r->levels - 1].gen;
     *ec = NULL;
+    ss_result sharp = ss_level_limit_unsupported(last, r->opts.boundary, r->levels, err);
+    if (sharp != SS_OK) return sharp;
     if (gen) { /* the generated last step already holds them */
         j->ec = ss_stencil_gen_edge_corners(gen);
     } else {

@@ -2,11 +2,13 @@
  * rules, sharpening by dihedral angle (see subshade/mesh.h). */
 #include "mesh/sharpness.h"
 #include "rules/crease.h"
+#include "mesh/topology_internal.h"
 
 #include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -102,36 +104,178 @@ void ss_mesh_drop_sharpness(ss_mesh *m)
     m->crease_method = SS_CREASE_UNIFORM;
 }
 
-/* " (face F, NAME:LINE)" for messages. */
-static void face_place(const ss_mesh *m, uint32_t f, char *buf, size_t n)
+ss_result ss_topology_take_sharpness(ss_topology *t, const ss_mesh *m, ss_error *err)
 {
-    if (m->face_line && m->face_line[f])
-        snprintf(buf, n, " (face %u, %s:%u)", f, m->source_name ? m->source_name : "mesh", m->face_line[f]);
-    else
-        snprintf(buf, n, " (face %u)", f);
+    t->crease_method = m->crease_method;
+    int edges = 0, verts = 0;
+    for (uint32_t e = 0; m->edge_sharpness && e < t->num_edges && !edges; e++)
+        edges = !is_boundary_edge(t, e) && ss_crease_is_sharp(ss_edge_sharpness(t, m, e));
+    for (uint32_t v = 0; m->vertex_sharpness && v < t->num_vertices && !verts; v++)
+        verts = ss_crease_is_sharp(m->vertex_sharpness[v]);
+    if (edges && !(t->edge_sharpness = malloc(((size_t)t->num_edges + 1) * sizeof *t->edge_sharpness)))
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory for the sharpness of %u edges", t->num_edges);
+    for (uint32_t e = 0; edges && e < t->num_edges; e++) t->edge_sharpness[e] = ss_edge_sharpness(t, m, e);
+    if (verts) {
+        if (!(t->vertex_sharpness = malloc(((size_t)t->num_vertices + 1) * sizeof *t->vertex_sharpness)))
+            return ss_error_set(err, SS_ERR_NOMEM, "out of memory for the sharpness of %u vertices", t->num_vertices);
+        memcpy(t->vertex_sharpness, m->vertex_sharpness, (size_t)t->num_vertices * sizeof *t->vertex_sharpness);
+    }
+    return SS_OK;
 }
 
-ss_result ss_sharpness_unsupported(const ss_topology *t, const ss_mesh *m, ss_boundary boundary, ss_error *err)
+float ss_level_edge(const ss_topology *t, uint32_t e)
 {
-    const char *why = "sharp and semi-sharp features are not yet applied by subshade's refinement rules; "
-                      "drop them (--ignore-sharpness, ss_mesh_drop_sharpness) to refine the smooth surface";
-    if (m->edge_sharpness)
-        for (uint32_t e = 0; e < t->num_edges; e++) {
-            float s = ss_edge_sharpness(t, m, e);
-            if (!ss_crease_is_sharp(s) || is_boundary_edge(t, e)) continue;
-            char where[160];
-            face_place(m, t->edge_faces[2 * e], where, sizeof where);
-            return ss_error_set(err, SS_ERR_UNSUPPORTED, "edge (%u,%u)%s has sharpness %g: %s", t->edge_verts[2 * e],
-                                t->edge_verts[2 * e + 1], where, (double)s, why);
+    if (is_boundary_edge(t, e)) return ss_crease_boundary_edge();
+    return t->edge_sharpness ? t->edge_sharpness[e] : 0.0f;
+}
+
+float ss_level_vertex(const ss_topology *t, uint32_t v, ss_boundary boundary)
+{
+    float s = t->vertex_sharpness ? t->vertex_sharpness[v] : 0.0f;
+    return (t->vert_flags[v] & SS_VFLAG_CORNER) ? ss_crease_corner_vertex(s, boundary) : s;
+}
+
+/* The sharpness of v's ring edges into out (valence entries). */
+static uint32_t ring_sharpness(const ss_topology *t, uint32_t v, float *out)
+{
+    uint32_t rs = t->vert_start[v], k = t->vert_start[v + 1] - rs;
+    for (uint32_t i = 0; i < k; i++) out[i] = ss_level_edge(t, t->vert_edges[rs + i]);
+    return k;
+}
+
+void ss_level_crease_hood(const ss_topology *t, uint32_t v, ss_boundary boundary, float *buf, ss_crease_hood *c)
+{
+    uint32_t k = ring_sharpness(t, v, buf);
+    for (uint32_t i = 0; i < k; i++) buf[k + i] = ss_crease_child_edge(t->crease_method, buf[i], (int)k, buf);
+    c->vertex = ss_level_vertex(t, v, boundary);
+    c->child_vertex = ss_crease_decrement(c->vertex);
+    c->edge = buf;
+    c->child_edge = buf + k;
+}
+
+/* The child half of edge e at its end x. */
+static float child_half(const ss_topology *t, uint32_t e, uint32_t x, float *scratch)
+{
+    uint32_t k = ring_sharpness(t, x, scratch);
+    return ss_crease_child_edge(t->crease_method, ss_level_edge(t, e), (int)k, scratch);
+}
+
+ss_vertex_rule ss_level_edge_child_rule(const ss_topology *t, uint32_t e, float *scratch)
+{
+    int n = ss_crease_is_sharp(child_half(t, e, t->edge_verts[2 * e], scratch)) +
+            ss_crease_is_sharp(child_half(t, e, t->edge_verts[2 * e + 1], scratch));
+    return ss_crease_vertex_rule(0.0f, n);
+}
+
+/* The child edge from child vertex a to child vertex b, or SS_NONE. */
+static uint32_t child_edge_between(const ss_topology *c, uint32_t a, uint32_t b)
+{
+    for (uint32_t i = c->vert_start[b]; i < c->vert_start[b + 1]; i++)
+        if (ss_edge_other(c, c->vert_edges[i], b) == a) return c->vert_edges[i];
+    return SS_NONE;
+}
+
+/* The rule of a vertex against the one its topology alone gives (boundary
+ * creases, corners kept sharp): sharpness needs crease or corner limit masks
+ * where they differ and the rule is not a dart (darts take smooth masks). */
+static int needs_sharp_limit(ss_vertex_rule rule, uint8_t flags, ss_boundary boundary)
+{
+    ss_vertex_rule plain = !(flags & SS_VFLAG_BOUNDARY) ? SS_RULE_SMOOTH
+                           : ((flags & SS_VFLAG_CORNER) && boundary == SS_BOUNDARY_CORNER) ? SS_RULE_CORNER
+                                                                                         : SS_RULE_CREASE;
+    return rule != plain && rule != SS_RULE_DART;
+}
+
+/* A faces-only child has no edges to hold its sharpness: note instead the
+ * first child vertex whose limit would need crease or corner masks (vertex
+ * children keep their parent's index and flags; an edge's child is a crease
+ * where both halves stay sharp, on the boundary what the boundary gives). */
+static void pending_of_faces_only(const ss_topology *t, ss_boundary boundary, uint32_t edge_row0, float *buf,
+                                  ss_topology *child)
+{
+    for (uint32_t v = 0; v < t->num_vertices; v++) {
+        if (t->vert_flags[v] & SS_VFLAG_UNUSED) continue;
+        ss_crease_hood c;
+        ss_level_crease_hood(t, v, boundary, buf, &c);
+        ss_vertex_rule r = ss_crease_rule_of(c.child_vertex, (int)ss_valence(t, v), c.child_edge);
+        if (needs_sharp_limit(r, child->vert_flags[v], boundary)) {
+            child->sharp_pending = 1, child->sharp_pending_at = v;
+            return;
         }
-    if (m->vertex_sharpness)
-        for (uint32_t v = 0; v < t->num_vertices; v++) {
-            uint8_t fl = t->vert_flags[v];
-            if (!ss_crease_is_sharp(m->vertex_sharpness[v]) || (fl & SS_VFLAG_UNUSED) ||
-                ((fl & SS_VFLAG_CORNER) && ss_crease_is_infinite(ss_crease_corner_vertex(0.0f, boundary))))
-                continue;
-            return ss_error_set(err, SS_ERR_UNSUPPORTED, "%s: vertex %u has corner sharpness %g: %s",
-                                m->source_name ? m->source_name : "mesh", v, (double)m->vertex_sharpness[v], why);
+    }
+    for (uint32_t e = 0; e < t->num_edges; e++)
+        if (!is_boundary_edge(t, e) && ss_level_edge_child_rule(t, e, buf) == SS_RULE_CREASE) {
+            child->sharp_pending = 1, child->sharp_pending_at = edge_row0 + e;
+            return;
         }
-    return SS_OK;
+}
+
+ss_result ss_level_child_sharpness(const ss_topology *t, ss_boundary boundary, uint32_t edge_row0, ss_topology *child,
+                                   ss_error *err)
+{
+    child->crease_method = t->crease_method;
+    if (!ss_level_is_sharp(t)) return SS_OK;
+    float *scratch = malloc((2 * (size_t)ss_topology_max_valence(t, 1) + 1) * sizeof *scratch);
+    if (!scratch) return ss_error_set(err, SS_ERR_NOMEM, "out of memory carrying sharpness down a level");
+    ss_result r = SS_OK;
+    if (!child->vert_start) {
+        pending_of_faces_only(t, boundary, edge_row0, scratch, child);
+        goto done;
+    }
+    for (uint32_t v = 0; t->vertex_sharpness && v < t->num_vertices; v++) {
+        float s = ss_crease_decrement(t->vertex_sharpness[v]);
+        if (!ss_crease_is_sharp(s)) continue;
+        if (!child->vertex_sharpness &&
+            !(child->vertex_sharpness = calloc((size_t)child->num_vertices + 1, sizeof *child->vertex_sharpness))) {
+            r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for the sharpness of %u vertices", child->num_vertices);
+            goto done;
+        }
+        child->vertex_sharpness[v] = s;
+    }
+    for (uint32_t e = 0; t->edge_sharpness && e < t->num_edges; e++) {
+        if (is_boundary_edge(t, e) || !ss_crease_is_sharp(t->edge_sharpness[e])) continue;
+        for (int end = 0; end < 2; end++) {
+            uint32_t x = t->edge_verts[2 * e + end];
+            float s = child_half(t, e, x, scratch);
+            if (!ss_crease_is_sharp(s)) continue;
+            if (!child->edge_sharpness &&
+                !(child->edge_sharpness = calloc((size_t)child->num_edges + 1, sizeof *child->edge_sharpness))) {
+                r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for the sharpness of %u edges", child->num_edges);
+                goto done;
+            }
+            uint32_t ce = child_edge_between(child, x, edge_row0 + e);
+            assert(ce != SS_NONE && "a child half of every parent edge");
+            child->edge_sharpness[ce] = s;
+        }
+    }
+done:
+    free(scratch);
+    return r;
+}
+
+ss_result ss_level_limit_unsupported(const ss_topology *t, ss_boundary boundary, int level, ss_error *err)
+{
+    const char *why = "limit positions and normals at creases and corners that sharpness brings are not yet "
+                      "supported; refine more levels (semi-sharp edges lose 1 per level) or drop the tags "
+                      "(--ignore-sharpness, ss_mesh_drop_sharpness)";
+    char lv[32] = "";
+    if (level >= 0) snprintf(lv, sizeof lv, " of level %d", level);
+    if (t->sharp_pending)
+        return ss_error_set(err, SS_ERR_UNSUPPORTED, "vertex %u%s is at a crease or corner: %s", t->sharp_pending_at,
+                            lv, why);
+    if (!ss_level_is_sharp(t)) return SS_OK;
+    float *buf = malloc(((size_t)ss_topology_max_valence(t, 1) + 1) * sizeof *buf);
+    if (!buf) return ss_error_set(err, SS_ERR_NOMEM, "out of memory checking the sharpness of level %d", level);
+    ss_result r = SS_OK;
+    for (uint32_t v = 0; v < t->num_vertices && r == SS_OK; v++) {
+        uint8_t fl = t->vert_flags[v];
+        if (fl & SS_VFLAG_UNUSED) continue;
+        uint32_t k = ring_sharpness(t, v, buf);
+        ss_vertex_rule rule = ss_crease_rule_of(ss_level_vertex(t, v, boundary), (int)k, buf);
+        if (needs_sharp_limit(rule, fl, boundary))
+            r = ss_error_set(err, SS_ERR_UNSUPPORTED, "vertex %u%s is a %s: %s", v, lv,
+                             rule == SS_RULE_CORNER ? "corner" : "crease", why);
+    }
+    free(buf);
+    return r;
 }

@@ -1,12 +1,38 @@
-/* src/mesh/sharpness.h - where a mesh's sharpness would change the surface. */
+/* src/mesh/sharpness.h - a level's sharpness as the rules read it: the
+ * storage side of src/rules/crease.h (see ss_topology's sharpness fields). */
 #ifndef SS_MESH_SHARPNESS_H
 #define SS_MESH_SHARPNESS_H
 #include "subshade/mesh.h"
+#include "rules/crease.h"
 
-/* SS_ERR_UNSUPPORTED naming the first edge or vertex of m (t its level-0
- * topology) whose tagged sharpness changes the surface under `boundary`
- * (tags on boundary edges, and on corners kept sharp by SS_BOUNDARY_CORNER,
- * change nothing): the refinement rules do not apply sharpness yet, and a
- * smooth surface in its place would be silently wrong.  SS_OK otherwise. */
-ss_result ss_sharpness_unsupported(const ss_topology *t, const ss_mesh *m, ss_boundary boundary, ss_error *err);
+/* Level 0's sharpness from the mesh (called by ss_topology_build): arrays
+ * only where some interior edge or some vertex is tagged. */
+ss_result ss_topology_take_sharpness(ss_topology *t, const ss_mesh *m, ss_error *err);
+
+/* t carries sharpness the rules must read (else the smooth rules apply). */
+static inline int ss_level_is_sharp(const ss_topology *t)
+{
+    return t->edge_sharpness || t->vertex_sharpness;
+}
+/* Sharpness of edge e as the rules see it: infinite on the boundary. */
+float ss_level_edge(const ss_topology *t, uint32_t e);
+/* Sharpness of vertex v: infinite at a corner kept sharp by the boundary mode. */
+float ss_level_vertex(const ss_topology *t, uint32_t v, ss_boundary boundary);
+/* Vertex v's neighbourhood for ss_crease_vertex_mask; buf: room for 2 * valence. */
+void ss_level_crease_hood(const ss_topology *t, uint32_t v, ss_boundary boundary, float *buf, ss_crease_hood *c);
+/* The rule of edge e's child vertex (from its two child halves); scratch:
+ * room for the larger valence of e's ends. */
+ss_vertex_rule ss_level_edge_child_rule(const ss_topology *t, uint32_t e, float *scratch);
+
+/* The child level's sharpness (child built from t: full, or faces only,
+ * which gets sharp_pending instead); edge_row0 is the child index of parent
+ * edge 0's edge point. */
+ss_result ss_level_child_sharpness(const ss_topology *t, ss_boundary boundary, uint32_t edge_row0, ss_topology *child,
+                                   ss_error *err);
+
+/* SS_ERR_UNSUPPORTED naming the first vertex of t (refinement level `level`)
+ * whose limit needs crease or corner masks that sharpness brings (darts and
+ * what the boundary gives need none): those limit masks are not supported
+ * yet.  SS_OK otherwise. */
+ss_result ss_level_limit_unsupported(const ss_topology *t, ss_boundary boundary, int level, ss_error *err);
 #endif

@@ -3,6 +3,7 @@
 #include "subshade/mesh.h"
 #include "topology_internal.h"
 #include "topology_build.h"
+#include "sharpness.h"
 #include "core/alloc.h"
 #include "core/parallel.h"
 
@@ -24,6 +25,8 @@ void ss_topology_free(ss_topology *t)
     free(t->vert_in_face);
     free(t->vert_flags);
     free(t->edge_corners);
+    free(t->edge_sharpness);
+    free(t->vertex_sharpness);
     memset(t, 0, sizeof *t);
 }
 
@@ -390,7 +393,9 @@ ss_result ss_topology_build_mt(ss_topology *t, const ss_mesh *m, int threads, ss
     ss_alloc_populate(fv, (size_t)nc * sizeof(uint32_t), 1);
     memcpy(fs, m->face_start, ((size_t)nf + 1) * sizeof(uint32_t));
     memcpy(fv, m->face_verts, (size_t)nc * sizeof(uint32_t));
-    return ss_topology_build_arrays(t, m->num_vertices, nf, fs, fv, threads, err);
+    ss_result r = ss_topology_build_arrays(t, m->num_vertices, nf, fs, fv, threads, err);
+    if (r == SS_OK && (r = ss_topology_take_sharpness(t, m, err)) != SS_OK) ss_topology_free(t);
+    return r;
 }
 
 typedef struct mark_job {

@@ -21,7 +21,9 @@
 typedef struct row_buf {
     uint32_t *idx;
     double   *w;
-    double   *ew, *fw; /* mask scratch: edge and face weights */
+    double   *ew, *fw; /* mask scratch: edge and face weights (twice the valence: a sharp
+                          vertex's child mask in the second half) */
+    float    *sharp;   /* sharpness scratch: twice the valence */
     size_t    cap, mask_cap;
 } row_buf;
 
@@ -39,12 +41,15 @@ static int row_reserve(row_buf *b, size_t n, size_t mask_n)
     }
     if (mask_n > b->mask_cap) {
         size_t cap = mask_n * 2;
-        double *e = realloc(b->ew, cap * sizeof *e);
+        double *e = realloc(b->ew, 2 * cap * sizeof *e);
         if (!e) return -1;
         b->ew = e;
-        double *f = realloc(b->fw, cap * sizeof *f);
+        double *f = realloc(b->fw, 2 * cap * sizeof *f);
         if (!f) return -1;
         b->fw = f;
+        float *sh = realloc(b->sharp, 2 * cap * sizeof *sh);
+        if (!sh) return -1;
+        b->sharp = sh;
         b->mask_cap = cap;
     }
     return 0;
@@ -56,6 +61,7 @@ static void row_free(row_buf *b)
     free(b->w);
     free(b->ew);
     free(b->fw);
+    free(b->sharp);
 }
 
 /* Drop zero weights so rows (and interned runs) stay short; kept (may be
@@ -161,7 +167,12 @@ static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_bou
     *n_out = n;
     if (!want_weights) return 0;
     ss_mask m = { 0, b->ew, b->fw, 0, 0 };
-    if (scheme == SS_SCHEME_CATMARK) ss_catmark_vertex_mask(&h, &m);
+    if (ss_level_is_sharp(t)) { /* OpenSubdiv's rules for creases and corners (src/rules/crease.c) */
+        ss_crease_hood c;
+        ss_level_crease_hood(t, v, boundary, b->sharp, &c);
+        ss_mask child = { 0, b->ew + b->mask_cap, b->fw + b->mask_cap, 0, 0 };
+        ss_crease_vertex_mask(scheme == SS_SCHEME_CATMARK, &h, &c, &m, &child);
+    } else if (scheme == SS_SCHEME_CATMARK) ss_catmark_vertex_mask(&h, &m);
     else ss_loop_vertex_mask(&h, &m);
     b->w[0] = m.vertex;
     for (uint32_t i = 0; i < k; i++) b->w[1 + i] = i < (uint32_t)m.num_edges ? m.edge[i] : 0.0;
@@ -215,9 +226,13 @@ static int edge_row(const ss_topology *t, const uint32_t *ec, uint32_t e, int cc
             uint32_t f = t->edge_faces[2 * e + s];
             need += t->face_start[f + 1] - t->face_start[f] - 2;
         }
-    if (row_reserve(b, need, 1)) return -1;
+    if (row_reserve(b, need, ss_level_is_sharp(t) ? 1 + ss_valence(t, t->edge_verts[2 * e]) +
+                                                        ss_valence(t, t->edge_verts[2 * e + 1]) : 1))
+        return -1;
     double vw[2], fw[2];
-    if (cc) ss_catmark_edge_mask(bnd, vw, fw);
+    if (ss_level_is_sharp(t)) /* the edge's sharpness and its child's rule (src/rules/crease.c) */
+        ss_crease_edge_mask(cc, ss_level_edge(t, e), ss_level_edge_child_rule(t, e, b->sharp), vw, fw);
+    else if (cc) ss_catmark_edge_mask(bnd, vw, fw);
     else ss_loop_edge_mask(bnd, vw, fw);
     uint32_t n = edge_row_index(t, ec, e, b->idx);
     b->w[0] = vw[0];
@@ -590,7 +605,8 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
     }
     ss_stencil_builder sb;
     size_t hint = (size_t)(cc ? 9ull * nv + nc + 6ull * ne : 7ull * nv + 4ull * ne);
-    int fixed = cc ? t->all_quads : t->all_triangles;
+    /* sharp levels take the generic path: their rows depend on more than the vertex kind */
+    int fixed = (cc ? t->all_quads : t->all_triangles) && !ss_level_is_sharp(t);
     /* The last step into a faces-only level keeps no index array: its rows
      * are generated from this level when applied (about 25 bytes per child
      * face less). */
@@ -630,6 +646,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         if (faces_only) r = ss_child_faces_only(t, ec, o->scheme, !faces_later, child, o->threads, err);
         else r = cc ? ss_child_topology_catmark(t, ec, child, o->threads, err)
                     : ss_child_topology_loop(t, ec, child, o->threads, err);
+        if (r == SS_OK) r = ss_level_child_sharpness(t, o->boundary, nv + (cc ? nf : 0), child, err);
         if (r != SS_OK) ss_stencils_free(st);
     }
     free(ec_made);
@@ -727,7 +744,6 @@ ss_result ss_refiner_build_faces_later(ss_refiner *r, const ss_mesh *m, const ss
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
     }
     ss_result res = ss_topology_build_mt(&r->level[0], m, o.threads, err);
-    if (res == SS_OK) res = ss_sharpness_unsupported(&r->level[0], m, o.boundary, err);
     if (res != SS_OK) {
         ss_refiner_free(r);
         return res;
