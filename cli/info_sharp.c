@@ -39,7 +39,7 @@ static void hist(FILE *f, const uint32_t *h, int json)
     int first = 1;
     for (int b = 0; b < SS_INFO_SHARP_BINS; b++) {
         if (!h[b]) continue;
-        char label[16];
+        char label[32];
         if (b == SS_INFO_SHARP_BINS - 1) snprintf(label, sizeof label, "inf");
         else if (b == SS_INFO_SHARP_BINS - 2) snprintf(label, sizeof label, "(9,10)");
         else snprintf(label, sizeof label, "(%d,%d]", b, b + 1);

@@ -204,10 +204,11 @@ SS_TEST(triangulate_lets_loop_refine_polygons)
           count_prefix(out, "f "));
 }
 
-/* Sharpness changes the refined surface; limits at creases it brings are
- * refused (naming the vertex) until it has decayed, never evaluated smooth in
- * silence; --ignore-sharpness gives the untagged surface bit for bit;
- * --sharpen-angle marks edges. */
+/* Sharpness changes the refined surface and its limit; shading, which reads
+ * the limit off a faces-only last level, refuses creases there (naming the
+ * vertex) until they have decayed, never shading them smooth in silence;
+ * --ignore-sharpness gives the untagged surface bit for bit; --sharpen-angle
+ * marks edges. */
 SS_TEST(sharpness_refines_and_unsupported_limits_are_refused)
 {
     const char *dir = cli_tmpdir();
@@ -219,27 +220,23 @@ SS_TEST(sharpness_refines_and_unsupported_limits_are_refused)
     snprintf(out, sizeof out, "%s/t.obj", dir);
     snprintf(ref, sizeof ref, "%s/p.obj", dir);
     cli_result r;
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s'", in, out);
-    CHECK(cli_run(&r, args) == 0, "refine: status %d: %s", r.status, r.err);
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s'", plain, ref);
-    CHECK(cli_run(&r, args) == 0, "plain: status %d: %s", r.status, r.err);
-    snprintf(args, sizeof args, "cmp -s '%s' '%s'", out, ref);
-    CHECK(system(args) != 0, "the crease did not change the refined cube");
+    for (int lim = 0; lim < 2; lim++) {
+        snprintf(args, sizeof args, "subdivide '%s' -o '%s'%s", in, out, lim ? " --limit" : "");
+        CHECK(cli_run(&r, args) == 0, "refine: status %d: %s", r.status, r.err);
+        snprintf(args, sizeof args, "subdivide '%s' -o '%s'%s", plain, ref, lim ? " --limit" : "");
+        CHECK(cli_run(&r, args) == 0, "plain: status %d: %s", r.status, r.err);
+        snprintf(args, sizeof args, "cmp -s '%s' '%s'", out, ref);
+        CHECK(system(args) != 0, "the crease did not change the cube (limit %d)", lim);
+    }
     remove(out);
     /* sharpness 3 at level 2 is 1: its ends are creases, refused; at level 3 it has decayed */
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit", in, out);
-    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "of level 2 is at a crease or corner") &&
-              strstr(r.err, "refine more levels"),
-          "limit: status %d: %s", r.status, r.err);
-    CHECK(access(out, F_OK) != 0, "output left behind");
     snprintf(args, sizeof args, "shade '%s' -o '%s.ply' --levels 2", in, out);
     CHECK(cli_run(&r, args) == 2 && strstr(r.err, "of level 2 is at a crease or corner"), "shade: status %d: %s",
           r.status, r.err);
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --levels 3", in, out);
+    snprintf(args, sizeof args, "shade '%s' -o '%s.ply' --levels 3", in, out);
     CHECK(cli_run(&r, args) == 0, "decayed: status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --sharpen-angle 45", plain, out);
-    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "is at a crease or corner"), "sharpen: status %d: %s", r.status,
-          r.err);
+    CHECK(cli_run(&r, args) == 0, "sharpen: status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --ignore-sharpness", in, out);
     CHECK(cli_run(&r, args) == 0, "ignored: status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit", plain, ref);

@@ -392,7 +392,10 @@ static int compare_shape_in(const ss_test_shape *sh, ss_scheme s, ss_boundary b,
                  * corner-like tangents (which subshade follows) give a normal that
                  * flips from level to level, so no side is defined. */
                 int v2 = ss_valence(t, i) == 2 && !(t->vert_flags[i] & SS_VFLAG_BOUNDARY);
-                if (has_limit && !v2 && n[0] * fn[0] + n[1] * fn[1] + n[2] * fn[2] <= 0)
+                /* At a crease the normal is one side's (the side the ring order gives, as in
+                 * OpenSubdiv) and may point away from the summed face normals: the sharp
+                 * shapes rely on the agreement with OpenSubdiv alone there. */
+                if (has_limit && !v2 && !sharp && n[0] * fn[0] + n[1] * fn[1] + n[2] * fn[2] <= 0)
                     wrong_side++;
                 uint32_t j = match[i];
                 if (j == UINT32_MAX) {

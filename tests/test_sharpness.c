@@ -1,9 +1,9 @@
 /* Sharpness at level 0: OpenSubdiv's vertex rules (smooth, dart, crease,
  * corner from the sharp edges and the vertex's sharpness, boundary edges
  * infinitely sharp, corners per boundary mode), sharpening by dihedral angle,
- * dropping, and the limit's refusal of creases and corners that sharpness
- * brings (naming the vertex; darts and tags that change nothing are
- * evaluated).  Refinement with sharpness is checked against OpenSubdiv in
+ * dropping, and the faces-only limit's refusal of creases and corners that
+ * sharpness brings (naming the vertex; darts and tags that change nothing
+ * are evaluated).  Refinement with sharpness is checked against OpenSubdiv in
  * test_osd.c. */
 #include "check.h"
 #include "subshade.h"
@@ -105,23 +105,25 @@ static ss_result limit_at(ss_mesh *m, ss_boundary b, int levels, int faces_only,
     return res;
 }
 
-/* Limits at creases and corners that sharpness brings are refused, naming
- * the vertex, until the sharpness has decayed (1 per level); darts and tags
- * that change nothing are evaluated. */
+/* Limits at creases and corners that sharpness brings are evaluated on a
+ * full last level (test_osd.c compares them with OpenSubdiv) and refused,
+ * naming the vertex, from a faces-only one until the sharpness has decayed
+ * (1 per level); darts and tags that change nothing are evaluated there. */
 SS_TEST(limit_refuses_sharp_features_until_they_decay)
 {
     ss_mesh m = { 0 };
     ss_topology t = { 0 };
     ss_error err = { 0 };
     read_obj(GRID "t crease 4/1/0 3 4 4 5 2.5\n", &m, &t);
-    for (int fo = 0; fo < 2; fo++) {
-        for (int level = 0; level <= 2; level++) {
-            ss_result r = limit_at(&m, SS_BOUNDARY_CORNER, level, fo && level > 0, &err);
-            CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "vertex ") && strstr(err.message, "refine more levels"),
-                  "faces only %d, level %d: %d %s", fo, level, (int)r, err.message);
-        }
-        CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 3, fo, &err) == SS_OK, "level 3 (decayed): %s", err.message);
+    for (int level = 0; level <= 3; level++)
+        CHECK(limit_at(&m, SS_BOUNDARY_CORNER, level, 0, &err) == SS_OK, "full level %d: %s", level, err.message);
+    for (int level = 1; level <= 2; level++) {
+        ss_result r = limit_at(&m, SS_BOUNDARY_CORNER, level, 1, &err);
+        CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "is at a crease or corner") &&
+                  strstr(err.message, "faces-only") && strstr(err.message, "refine more levels"),
+              "faces only, level %d: %d %s", level, (int)r, err.message);
     }
+    CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 3, 1, &err) == SS_OK, "faces only, level 3 (decayed): %s", err.message);
     ss_topology_free(&t);
     ss_mesh_free(&m);
     /* darts (both ends of one semi-sharp edge) take the smooth limit masks */

@@ -104,7 +104,7 @@ typedef struct topo_rows {
 static uint32_t topo_key(const void *ctx, uint32_t v)
 {
     const topo_rows *x = ctx;
-    return ss_limit_key(x->t, v, x->lm->boundary);
+    return ss_limit_kind_of(x->lm, x->t, v);
 }
 
 static void topo_gather(const void *ctx, uint32_t v, const ss_limit_kind *k, uint32_t *row, uint32_t *scratch)
@@ -180,7 +180,7 @@ static void eval_direct_range(void *ctx, uint32_t begin, uint32_t end)
         return;
     }
     for (uint32_t v = begin; v < end; v++) {
-        const ss_limit_kind *k = &j->lm->kind[ss_limit_key(j->t, v, j->lm->boundary)];
+        const ss_limit_kind *k = &j->lm->kind[ss_limit_kind_of(j->lm, j->t, v)];
         uint32_t n = ss_limit_gather(j->lm, j->t, v, k, idx);
         bad += (uint32_t)ss_limit_eval_vertex(j->points, n, idx, k->w[0], k->w[1], k->w[2], j->position, j->tangent_u,
                                      j->tangent_v, j->normal, 3 * (size_t)v);

@@ -17,12 +17,21 @@ void ss_limit_masks_free(ss_limit_masks *lm)
     }
     free(lm->kind);
     free(lm->scratch);
+    free(lm->own_kind);
     memset(lm, 0, sizeof *lm);
 }
 
-/* The masks of the kind (valence k, flags fl) over its full layout, then
- * the entries that any of the three masks uses. */
-static int make_kind(const ss_limit_masks *lm, uint32_t valence, uint8_t fl, ss_limit_kind *kd, double *scratch)
+/* A vertex's crease or corner that sharpness brings: rule, sharp ring edges a < b. */
+typedef struct sharp_rule {
+    ss_vertex_rule rule;
+    int a, b;
+} sharp_rule;
+
+/* The masks of the kind (valence k, flags fl; sr non-NULL: a sharp vertex's
+ * own) over its full layout, then the entries that any of the three masks
+ * uses. */
+static int make_kind(const ss_limit_masks *lm, uint32_t valence, uint8_t fl, const sharp_rule *sr, ss_limit_kind *kd,
+                     double *scratch)
 {
     uint32_t maxk = lm->max_valence, n = 1;
     double *lw[3] = { scratch, scratch + (2 * (size_t)maxk + 1), scratch + 2 * (2 * (size_t)maxk + 1) };
@@ -40,7 +49,13 @@ static int make_kind(const ss_limit_masks *lm, uint32_t valence, uint8_t fl, ss_
         h.boundary = (fl & SS_VFLAG_BOUNDARY) != 0;
         h.num_faces = h.boundary ? h.num_edges - 1 : h.num_edges;
         h.sharp_corner = lm->boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER);
-        if (lm->cc) ss_catmark_limit_masks(&h, &ms[0], &ms[1], &ms[2]);
+        if (sr) { /* OpenSubdiv's crease and corner limit masks (src/rules/crease.c) */
+            double *sw = mw + 6 * (size_t)maxk;
+            ss_mask span[3] = { { 0, sw, sw + maxk, 0, 0 },
+                                { 0, sw + 2 * (size_t)maxk, sw + 3 * (size_t)maxk, 0, 0 },
+                                { 0, sw + 4 * (size_t)maxk, sw + 5 * (size_t)maxk, 0, 0 } };
+            ss_crease_limit_masks(lm->cc, &h, sr->rule, sr->a, sr->b, &ms[0], &ms[1], &ms[2], span);
+        } else if (lm->cc) ss_catmark_limit_masks(&h, &ms[0], &ms[1], &ms[2]);
         else ss_loop_limit_masks(&h, &ms[0], &ms[1], &ms[2]);
         uint32_t k = (uint32_t)h.num_edges;
         n = 1 + k + (lm->cc ? (uint32_t)h.num_faces : 0);
@@ -83,7 +98,7 @@ ss_result ss_limit_masks_init(ss_limit_masks *lm, ss_scheme scheme, ss_boundary 
     lm->max_valence = max_valence < 1 ? 1 : max_valence;
     lm->num_kinds = 4 * (lm->max_valence + 1);
     lm->kind = calloc(lm->num_kinds, sizeof *lm->kind);
-    lm->scratch = malloc((3 * (2 * (size_t)lm->max_valence + 1) + 6 * (size_t)lm->max_valence) * sizeof *lm->scratch);
+    lm->scratch = malloc((3 * (2 * (size_t)lm->max_valence + 1) + 12 * (size_t)lm->max_valence) * sizeof *lm->scratch);
     if (!lm->kind || !lm->scratch) {
         ss_limit_masks_free(lm);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit masks");
@@ -95,11 +110,51 @@ ss_result ss_limit_masks_add(ss_limit_masks *lm, uint32_t valence, uint8_t flags
 {
     ss_limit_kind *kd = &lm->kind[ss_limit_key_of(valence, flags, lm->boundary)];
     if (kd->valid) return SS_OK;
-    if (make_kind(lm, valence, flags, kd, lm->scratch)) {
+    if (make_kind(lm, valence, flags, NULL, kd, lm->scratch)) {
         ss_limit_masks_free(lm);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit masks");
     }
     return SS_OK;
+}
+
+/* A kind of its own for every vertex whose rule sharpness makes a crease or
+ * a corner (few: they lie along the creases), after the shared kinds. */
+static ss_result add_sharp_kinds(ss_limit_masks *lm, const ss_topology *t, ss_error *err)
+{
+    float *buf = malloc(((size_t)lm->max_valence + 1) * sizeof *buf);
+    uint32_t count = 0;
+    if (!buf || !(lm->own_kind = malloc(((size_t)t->num_vertices + 1) * sizeof *lm->own_kind))) goto nomem;
+    sharp_rule sr;
+    for (uint32_t v = 0; v < t->num_vertices; v++) {
+        lm->own_kind[v] = SS_NONE;
+        if (ss_level_sharp_limit(t, v, lm->boundary, buf, &sr.rule, &sr.a, &sr.b)) lm->own_kind[v] = count++;
+    }
+    if (count) {
+        ss_limit_kind *k = realloc(lm->kind, ((size_t)lm->num_kinds + count) * sizeof *k);
+        if (!k) goto nomem;
+        lm->kind = k;
+        memset(k + lm->num_kinds, 0, (size_t)count * sizeof *k);
+        for (uint32_t v = 0; v < t->num_vertices; v++) {
+            if (lm->own_kind[v] == SS_NONE) continue;
+            ss_level_sharp_limit(t, v, lm->boundary, buf, &sr.rule, &sr.a, &sr.b);
+            lm->own_kind[v] += lm->num_kinds;
+            ss_limit_kind *kd = &lm->kind[lm->own_kind[v]];
+            if (make_kind(lm, ss_valence(t, v), t->vert_flags[v], &sr, kd, lm->scratch)) goto nomem;
+        }
+        lm->num_kinds += count;
+    }
+    free(buf);
+    return SS_OK;
+nomem:
+    free(buf);
+    /* kinds made so far are counted in num_kinds only once all are: free them here */
+    for (uint32_t v = 0; lm->own_kind && count && v < t->num_vertices; v++)
+        if (lm->own_kind[v] != SS_NONE && lm->own_kind[v] >= lm->num_kinds) {
+            free(lm->kind[lm->own_kind[v]].kept);
+            free(lm->kind[lm->own_kind[v]].w[0]);
+        }
+    ss_limit_masks_free(lm);
+    return ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit masks");
 }
 
 ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
@@ -116,12 +171,11 @@ ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_sche
                             "Catmull-Clark limit masks need an all-quad level: refine at least once");
     if (!cc && !t->all_triangles)
         return ss_error_set(err, SS_ERR_SCHEME, "Loop limit masks need an all-triangle level");
-    ss_result r = ss_level_limit_unsupported(t, boundary, -1, err);
-    if (r != SS_OK) return r;
     uint32_t maxk = ss_topology_max_valence(t, 1);
     if (maxk < 1) maxk = 1;
-    r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
+    ss_result r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
     for (uint32_t v = 0; v < t->num_vertices && r == SS_OK; v++)
         r = ss_limit_masks_add(lm, ss_valence(t, v), t->vert_flags[v], err);
+    if (r == SS_OK && ss_level_is_sharp(t)) r = add_sharp_kinds(lm, t, err);
     return r;
 }

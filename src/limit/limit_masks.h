@@ -23,8 +23,10 @@ typedef struct ss_limit_masks {
     ss_boundary    boundary;
     uint32_t       max_valence;
     uint32_t       num_kinds;
-    ss_limit_kind *kind;      /* indexed by ss_limit_key */
+    ss_limit_kind *kind;      /* indexed by ss_limit_key (then the own kinds) */
     double        *scratch;   /* working space of ss_limit_masks_add */
+    uint32_t      *own_kind;  /* NULL, or per vertex of a sharp level: the kind of its own for a
+                                 crease or corner that sharpness brings, SS_NONE elsewhere */
 } ss_limit_masks;
 
 /* Compute the masks of every kind present in t (which must suit the scheme). */
@@ -47,6 +49,12 @@ static inline uint32_t ss_limit_key_of(uint32_t valence, uint8_t fl, ss_boundary
 static inline uint32_t ss_limit_key(const ss_topology *t, uint32_t v, ss_boundary boundary)
 {
     return ss_limit_key_of(ss_valence(t, v), t->vert_flags[v], boundary);
+}
+/* The kind of v in masks built by ss_limit_masks_build for t. */
+static inline uint32_t ss_limit_kind_of(const ss_limit_masks *lm, const ss_topology *t, uint32_t v)
+{
+    if (lm->own_kind && lm->own_kind[v] != SS_NONE) return lm->own_kind[v];
+    return ss_limit_key(t, v, lm->boundary);
 }
 
 /* Where a limit table build takes its rows from: key(ctx, v) is vertex v's

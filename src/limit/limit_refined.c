@@ -75,11 +75,13 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     uint32_t e = cv - ev0, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
     if (c0 != SS_NONE && c1 != SS_NONE) { /* interior edge point */
         uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
-        lay[1] = V + f0, lay[2] = t->edge_verts[2 * e], lay[3] = V + f1, lay[4] = t->edge_verts[2 * e + 1];
-        lay[5] = ev0 + t->face_edges[ss_corner_prev(t, f0, c0)];
-        lay[6] = ev0 + t->face_edges[ss_corner_next(t, f1, c1)];
-        lay[7] = ev0 + t->face_edges[ss_corner_prev(t, f1, c1)];
-        lay[8] = ev0 + t->face_edges[ss_corner_next(t, f0, c0)];
+        /* the ring starts in the higher-numbered face (child_topology.c) */
+        uint32_t r = f0 < f1 ? 2 : 0;
+        lay[1 + r] = V + f0, lay[2 + r] = t->edge_verts[2 * e], lay[3 - r] = V + f1, lay[4 - r] = t->edge_verts[2 * e + 1];
+        lay[5 + r] = ev0 + t->face_edges[ss_corner_prev(t, f0, c0)];
+        lay[6 + r] = ev0 + t->face_edges[ss_corner_next(t, f1, c1)];
+        lay[7 - r] = ev0 + t->face_edges[ss_corner_prev(t, f1, c1)];
+        lay[8 - r] = ev0 + t->face_edges[ss_corner_next(t, f0, c0)];
         return 4;
     }
     uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = ss_edge_side_face(t, e, s, c);
@@ -104,9 +106,10 @@ static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     const uint32_t *fe = t->face_edges;
     if (c0 != SS_NONE && c1 != SS_NONE) {
         uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
-        lay[1] = V + fe[ss_corner_prev(t, f0, c0)], lay[2] = t->edge_verts[2 * e];
-        lay[3] = V + fe[ss_corner_next(t, f1, c1)], lay[4] = V + fe[ss_corner_prev(t, f1, c1)];
-        lay[5] = t->edge_verts[2 * e + 1], lay[6] = V + fe[ss_corner_next(t, f0, c0)];
+        uint32_t a = f0 < f1 ? 3 : 0, b = 3 - a; /* the ring starts in the higher-numbered face */
+        lay[1 + a] = V + fe[ss_corner_prev(t, f0, c0)], lay[2 + a] = t->edge_verts[2 * e];
+        lay[3 + a] = V + fe[ss_corner_next(t, f1, c1)], lay[1 + b] = V + fe[ss_corner_prev(t, f1, c1)];
+        lay[2 + b] = t->edge_verts[2 * e + 1], lay[3 + b] = V + fe[ss_corner_next(t, f0, c0)];
         return 6;
     }
     uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = ss_edge_side_face(t, e, s, c);
@@ -323,7 +326,7 @@ static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec,
     const ss_topology *last = &r->level[r->levels], *t = &r->level[r->levels - 1];
     const ss_stencil_gen *gen = r->stencils[r->levels - 1].gen;
     *ec = NULL;
-    ss_result sharp = ss_level_limit_unsupported(last, r->opts.boundary, r->levels, err);
+    ss_result sharp = ss_level_limit_unsupported(last, r->levels, err);
     if (sharp != SS_OK) return sharp;
     if (gen) { /* the generated last step already holds them */
         j->ec = ss_stencil_gen_edge_corners(gen);

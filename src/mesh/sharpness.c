@@ -253,29 +253,25 @@ done:
     return r;
 }
 
-ss_result ss_level_limit_unsupported(const ss_topology *t, ss_boundary boundary, int level, ss_error *err)
+int ss_level_sharp_limit(const ss_topology *t, uint32_t v, ss_boundary boundary, float *buf, ss_vertex_rule *rule,
+                         int *a, int *b)
 {
-    const char *why = "limit positions and normals at creases and corners that sharpness brings are not yet "
-                      "supported; refine more levels (semi-sharp edges lose 1 per level) or drop the tags "
-                      "(--ignore-sharpness, ss_mesh_drop_sharpness)";
-    char lv[32] = "";
-    if (level >= 0) snprintf(lv, sizeof lv, " of level %d", level);
-    if (t->sharp_pending)
-        return ss_error_set(err, SS_ERR_UNSUPPORTED, "vertex %u%s is at a crease or corner: %s", t->sharp_pending_at,
-                            lv, why);
-    if (!ss_level_is_sharp(t)) return SS_OK;
-    float *buf = malloc(((size_t)ss_topology_max_valence(t, 1) + 1) * sizeof *buf);
-    if (!buf) return ss_error_set(err, SS_ERR_NOMEM, "out of memory checking the sharpness of level %d", level);
-    ss_result r = SS_OK;
-    for (uint32_t v = 0; v < t->num_vertices && r == SS_OK; v++) {
-        uint8_t fl = t->vert_flags[v];
-        if (fl & SS_VFLAG_UNUSED) continue;
-        uint32_t k = ring_sharpness(t, v, buf);
-        ss_vertex_rule rule = ss_crease_rule_of(ss_level_vertex(t, v, boundary), (int)k, buf);
-        if (needs_sharp_limit(rule, fl, boundary))
-            r = ss_error_set(err, SS_ERR_UNSUPPORTED, "vertex %u%s is a %s: %s", v, lv,
-                             rule == SS_RULE_CORNER ? "corner" : "crease", why);
-    }
-    free(buf);
-    return r;
+    uint8_t fl = t->vert_flags[v];
+    if ((fl & SS_VFLAG_UNUSED) || !ss_level_is_sharp(t)) return 0;
+    uint32_t k = ring_sharpness(t, v, buf);
+    *rule = ss_crease_rule_of(ss_level_vertex(t, v, boundary), (int)k, buf);
+    if (!needs_sharp_limit(*rule, fl, boundary)) return 0;
+    ss_crease_ends((int)k, buf, a, b);
+    return 1;
+}
+
+ss_result ss_level_limit_unsupported(const ss_topology *t, int level, ss_error *err)
+{
+    if (!t->sharp_pending) return SS_OK;
+    return ss_error_set(err, SS_ERR_UNSUPPORTED,
+                        "vertex %u of level %d is at a crease or corner: its limit is not yet evaluated from a "
+                        "faces-only last level; build the last level in full (faces_only_last_level = 0: "
+                        "ss_limit_stencils_build or ss_limit_evaluate_direct), refine more levels (semi-sharp "
+                        "edges lose 1 per level) or drop the tags (--ignore-sharpness, ss_mesh_drop_sharpness)",
+                        t->sharp_pending_at, level);
 }

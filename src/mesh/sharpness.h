@@ -30,9 +30,15 @@ ss_vertex_rule ss_level_edge_child_rule(const ss_topology *t, uint32_t e, float 
 ss_result ss_level_child_sharpness(const ss_topology *t, ss_boundary boundary, uint32_t edge_row0, ss_topology *child,
                                    ss_error *err);
 
+/* Whether vertex v's limit needs the crease or corner masks that sharpness
+ * brings (darts and what the boundary gives need none); then *rule and, for
+ * a crease, its sharp ring edges *a < *b.  buf: room for the valence. */
+int ss_level_sharp_limit(const ss_topology *t, uint32_t v, ss_boundary boundary, float *buf, ss_vertex_rule *rule,
+                         int *a, int *b);
+
 /* SS_ERR_UNSUPPORTED naming the first vertex of t (refinement level `level`)
- * whose limit needs crease or corner masks that sharpness brings (darts and
- * what the boundary gives need none): those limit masks are not supported
- * yet.  SS_OK otherwise. */
-ss_result ss_level_limit_unsupported(const ss_topology *t, ss_boundary boundary, int level, ss_error *err);
+ * whose limit needs crease or corner masks that sharpness brings, where they
+ * cannot be evaluated: on a faces-only level (sharp_pending).  SS_OK
+ * otherwise. */
+ss_result ss_level_limit_unsupported(const ss_topology *t, int level, ss_error *err);
 #endif

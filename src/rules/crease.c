@@ -65,6 +65,13 @@ static void clear(ss_mask *m, int ne, int nf)
     for (int i = 0; i < nf; i++) m->face[i] = 0.0;
 }
 
+void ss_crease_ends(int k, const float *edges, int *a, int *b)
+{
+    *a = 0, *b = k - 1;
+    while (*a < k - 1 && !ss_crease_is_sharp(edges[*a])) ++*a;
+    while (*b > 0 && !ss_crease_is_sharp(edges[*b])) --*b;
+}
+
 /* The mask of one rule over the full layout (k edges, h's faces). */
 static void rule_mask(int cc, const ss_hood *h, ss_vertex_rule r, const float *edges, ss_mask *m)
 {
@@ -80,9 +87,8 @@ static void rule_mask(int cc, const ss_hood *h, ss_vertex_rule r, const float *e
         m->vertex = 1.0;
         return;
     }
-    int a = 0, b = k - 1; /* the first and last sharp edges in ring order (Sdc's GetSharpEdgePairOfCrease) */
-    while (!ss_crease_is_sharp(edges[a])) a++;
-    while (!ss_crease_is_sharp(edges[b])) b--;
+    int a, b;
+    ss_crease_ends(k, edges, &a, &b);
     m->vertex = 0.75;
     m->edge[a] = 0.125;
     m->edge[b] = 0.125;
@@ -124,5 +130,32 @@ void ss_crease_edge_mask(int cc, float s, ss_vertex_rule child_rule, double vert
     for (int i = 0; i < 2; i++) {
         vertex[i] = pw * 0.5 + cw * vertex[i];
         face[i] *= cw;
+    }
+}
+
+void ss_crease_limit_masks(int cc, const ss_hood *h, ss_vertex_rule rule, int a, int b, ss_mask *pos, ss_mask *tu,
+                           ss_mask *tv, ss_mask span[3])
+{
+    ss_hood sh = *h;
+    if (rule == SS_RULE_CORNER) {
+        sh.sharp_corner = 1;
+        if (cc) ss_catmark_limit_masks(&sh, pos, tu, tv);
+        else ss_loop_limit_masks(&sh, pos, tu, tv);
+        return;
+    }
+    /* the span a .. b seen as a boundary vertex's ring: its crease masks */
+    sh.num_edges = b - a + 1;
+    sh.num_faces = b - a;
+    sh.boundary = 1;
+    sh.sharp_corner = 0;
+    if (cc) ss_catmark_limit_masks(&sh, &span[0], &span[1], &span[2]);
+    else ss_loop_limit_masks(&sh, &span[0], &span[1], &span[2]);
+    ss_mask *full[3] = { pos, tu, tv };
+    int nf = cc ? h->num_faces : 0;
+    for (int m = 0; m < 3; m++) {
+        clear(full[m], h->num_edges, nf);
+        full[m]->vertex = span[m].vertex;
+        for (int i = 0; i < span[m].num_edges; i++) full[m]->edge[a + i] = span[m].edge[i];
+        for (int i = 0; cc && i < span[m].num_faces; i++) full[m]->face[a + i] = span[m].face[i];
     }
 }

@@ -61,4 +61,16 @@ void ss_crease_vertex_mask(int cc, const ss_hood *h, const ss_crease_hood *c, ss
  * in.  vertex[2] and face[2] as ss_catmark_edge_mask / ss_loop_edge_mask. */
 void ss_crease_edge_mask(int cc, float s, ss_vertex_rule child_rule, double vertex[2], double face[2]);
 
+/* The limit position and tangent masks of a vertex whose rule sharpness
+ * makes a crease or a corner (Sdc's ComputeVertexLimitMask; smooth and dart
+ * take the scheme's smooth masks): a corner stays, with tangents along ring
+ * edges 0 and 1; a crease between its sharp ring edges a < b takes the
+ * boundary crease masks of the span a .. b (edges a..b, faces a..b-1, the
+ * counter-clockwise side), 0 elsewhere.  span: three scratch masks with room
+ * for b - a + 1 edges and b - a faces each. */
+void ss_crease_limit_masks(int cc, const ss_hood *h, ss_vertex_rule rule, int a, int b, ss_mask *pos, ss_mask *tu,
+                           ss_mask *tv, ss_mask span[3]);
+/* The first and last sharp edges of k in ring order (Sdc's GetSharpEdgePairOfCrease). */
+void ss_crease_ends(int k, const float *edges, int *a, int *b);
+
 #endif
