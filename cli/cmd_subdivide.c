@@ -142,9 +142,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ropts.boundary = boundary;
     ropts.levels = (int)levels;
     ropts.threads = (int)threads;
-    /* the output needs its faces; the limit reads rings off the parent, except at creases and
-     * corners, whose limit masks need the last level in full */
-    ropts.faces_only_last_level = !(limit && (mesh.edge_sharpness || mesh.vertex_sharpness));
+    ropts.faces_only_last_level = 1; /* the output needs its faces; the limit reads rings off the parent */
     uint64_t need = ss_refine_estimate_bytes(&mesh, &ropts);
     if (need > max_memory) {
         status = ss_cli_fail(cmd,

@@ -204,12 +204,10 @@ SS_TEST(triangulate_lets_loop_refine_polygons)
           count_prefix(out, "f "));
 }
 
-/* Sharpness changes the refined surface and its limit; shading, which reads
- * the limit off a faces-only last level, refuses creases there (naming the
- * vertex) until they have decayed, never shading them smooth in silence;
+/* Sharpness changes the refined surface, its limit and its shading;
  * --ignore-sharpness gives the untagged surface bit for bit; --sharpen-angle
  * marks edges. */
-SS_TEST(sharpness_refines_and_unsupported_limits_are_refused)
+SS_TEST(sharpness_changes_refinement_limit_and_shading)
 {
     const char *dir = cli_tmpdir();
     char tagged[1024], in[512], plain[512], out[600], ref[600], args[2000];
@@ -217,26 +215,21 @@ SS_TEST(sharpness_refines_and_unsupported_limits_are_refused)
     snprintf(tagged, sizeof tagged, "%sfs 0 0 0 0\nfs 3 0 0 0\n", cube_obj);
     snprintf(in, sizeof in, "%s", cli_write_file(dir, "tagged.obj", tagged));
     snprintf(plain, sizeof plain, "%s", cli_write_file(dir, "cube.obj", cube_obj));
-    snprintf(out, sizeof out, "%s/t.obj", dir);
-    snprintf(ref, sizeof ref, "%s/p.obj", dir);
+    snprintf(out, sizeof out, "%s/t.ply", dir);
+    snprintf(ref, sizeof ref, "%s/p.ply", dir);
+    const char *runs[3] = { "subdivide '%s' -o '%s'", "subdivide '%s' -o '%s' --limit", "shade '%s' -o '%s' --levels 2" };
     cli_result r;
-    for (int lim = 0; lim < 2; lim++) {
-        snprintf(args, sizeof args, "subdivide '%s' -o '%s'%s", in, out, lim ? " --limit" : "");
-        CHECK(cli_run(&r, args) == 0, "refine: status %d: %s", r.status, r.err);
-        snprintf(args, sizeof args, "subdivide '%s' -o '%s'%s", plain, ref, lim ? " --limit" : "");
-        CHECK(cli_run(&r, args) == 0, "plain: status %d: %s", r.status, r.err);
+    for (int i = 0; i < 3; i++) {
+        snprintf(args, sizeof args, runs[i], in, out);
+        CHECK(cli_run(&r, args) == 0, "'%s': status %d: %s", args, r.status, r.err);
+        snprintf(args, sizeof args, runs[i], plain, ref);
+        CHECK(cli_run(&r, args) == 0, "'%s': status %d: %s", args, r.status, r.err);
         snprintf(args, sizeof args, "cmp -s '%s' '%s'", out, ref);
-        CHECK(system(args) != 0, "the crease did not change the cube (limit %d)", lim);
+        CHECK(system(args) != 0, "the crease did not change '%s'", runs[i]);
     }
-    remove(out);
-    /* sharpness 3 at level 2 is 1: its ends are creases, refused; at level 3 it has decayed */
-    snprintf(args, sizeof args, "shade '%s' -o '%s.ply' --levels 2", in, out);
-    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "of level 2 is at a crease or corner"), "shade: status %d: %s",
-          r.status, r.err);
-    snprintf(args, sizeof args, "shade '%s' -o '%s.ply' --levels 3", in, out);
-    CHECK(cli_run(&r, args) == 0, "decayed: status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --sharpen-angle 45", plain, out);
-    CHECK(cli_run(&r, args) == 0, "sharpen: status %d: %s", r.status, r.err);
+    CHECK(cli_run(&r, args) == 0 && strstr(r.err, "12 edges made infinitely sharp"), "sharpen: status %d: %s",
+          r.status, r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --ignore-sharpness", in, out);
     CHECK(cli_run(&r, args) == 0, "ignored: status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit", plain, ref);
@@ -254,6 +247,6 @@ int main(void)
     SS_RUN(huge_polygon_is_refused_by_the_memory_estimate);
     SS_RUN(level0_limit_needs_quads);
     SS_RUN(triangulate_lets_loop_refine_polygons);
-    SS_RUN(sharpness_refines_and_unsupported_limits_are_refused);
+    SS_RUN(sharpness_changes_refinement_limit_and_shading);
     SS_TEST_EXIT();
 }

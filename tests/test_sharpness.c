@@ -1,9 +1,8 @@
 /* Sharpness at level 0: OpenSubdiv's vertex rules (smooth, dart, crease,
  * corner from the sharp edges and the vertex's sharpness, boundary edges
  * infinitely sharp, corners per boundary mode), sharpening by dihedral angle,
- * dropping, and the faces-only limit's refusal of creases and corners that
- * sharpness brings (naming the vertex; darts and tags that change nothing
- * are evaluated).  Refinement with sharpness is checked against OpenSubdiv in
+ * dropping, and limits at creases and corners evaluated alike on a full
+ * and a faces-only last level.  Refinement with sharpness is checked against OpenSubdiv in
  * test_osd.c. */
 #include "check.h"
 #include "subshade.h"
@@ -106,24 +105,59 @@ static ss_result limit_at(ss_mesh *m, ss_boundary b, int levels, int faces_only,
 }
 
 /* Limits at creases and corners that sharpness brings are evaluated on a
- * full last level (test_osd.c compares them with OpenSubdiv) and refused,
- * naming the vertex, from a faces-only one until the sharpness has decayed
- * (1 per level); darts and tags that change nothing are evaluated there. */
-SS_TEST(limit_refuses_sharp_features_until_they_decay)
+ * full last level and read off the parent of a faces-only one, with the same
+ * bits (test_osd.c compares them with OpenSubdiv); boundary-mode-dependent
+ * tags change the limit only where the boundary mode lets them. */
+static int same_limit(ss_mesh *m, ss_scheme s, ss_boundary b, int levels)
+{
+    ss_refine_options o = { 0 };
+    o.scheme = s;
+    o.levels = levels;
+    o.boundary = b;
+    ss_refiner full, lite;
+    ss_error err = { 0 };
+    if (ss_refiner_build(&full, m, &o, &err) != SS_OK) return 0;
+    o.faces_only_last_level = 1;
+    if (ss_refiner_build(&lite, m, &o, &err) != SS_OK) {
+        ss_refiner_free(&full);
+        return 0;
+    }
+    double *pts = NULL;
+    int same = ss_refine_data(&full, 0, levels, m->positions, 3, &pts, &err) == SS_OK;
+    uint32_t n = full.level[levels].num_vertices;
+    double *a = malloc(6 * sizeof(double) * n), *c = malloc(6 * sizeof(double) * n);
+    same = same && a && c &&
+           ss_limit_evaluate_direct(&full.level[levels], s, b, pts, a, NULL, NULL, a + 3 * (size_t)n,
+                                    NULL, 1, &err) == SS_OK &&
+           ss_limit_evaluate_refined(&lite, pts, c, NULL, NULL, c + 3 * (size_t)n, NULL, 1, &err) == SS_OK &&
+           !memcmp(a, c, 6 * sizeof(double) * n);
+    free(a), free(c), free(pts);
+    ss_refiner_free(&full);
+    ss_refiner_free(&lite);
+    return same;
+}
+
+SS_TEST(sharp_limits_read_off_the_parent_equal_the_full_level)
 {
     ss_mesh m = { 0 };
     ss_topology t = { 0 };
     ss_error err = { 0 };
-    read_obj(GRID "t crease 4/1/0 3 4 4 5 2.5\n", &m, &t);
-    for (int level = 0; level <= 3; level++)
-        CHECK(limit_at(&m, SS_BOUNDARY_CORNER, level, 0, &err) == SS_OK, "full level %d: %s", level, err.message);
-    for (int level = 1; level <= 2; level++) {
-        ss_result r = limit_at(&m, SS_BOUNDARY_CORNER, level, 1, &err);
-        CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "is at a crease or corner") &&
-                  strstr(err.message, "faces-only") && strstr(err.message, "refine more levels"),
-              "faces only, level %d: %d %s", level, (int)r, err.message);
-    }
-    CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 3, 1, &err) == SS_OK, "faces only, level 3 (decayed): %s", err.message);
+    read_obj(GRID "t crease 4/1/0 3 4 4 5 2.5\nt crease 2/1/0 1 4 10\nt corner 1/1/0 8 1.5\n", &m, &t);
+    for (int level = 1; level <= 3; level++)
+        for (int b = 0; b < 2; b++) {
+            CHECK(limit_at(&m, (ss_boundary)b, level, 0, &err) == SS_OK, "full level %d: %s", level, err.message);
+            CHECK(limit_at(&m, (ss_boundary)b, level, 1, &err) == SS_OK, "faces only %d: %s", level, err.message);
+            CHECK(same_limit(&m, SS_SCHEME_CATMARK, (ss_boundary)b, level), "level %d boundary %d: the two limits differ",
+                  level, b);
+        }
+    ss_topology_free(&t);
+    ss_mesh_free(&m);
+    /* Loop: an octahedron with a crease loop (its equator) and a corner */
+    read_obj("v 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+             "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 2 1 6\nf 3 2 6\nf 4 3 6\nf 1 4 6\n"
+             "t crease 8/1/0 0 1 1 2 2 3 3 0 2.5\nt corner 1/1/0 4 1.5\n", &m, &t);
+    for (int level = 1; level <= 3; level++)
+        CHECK(same_limit(&m, SS_SCHEME_LOOP, SS_BOUNDARY_CORNER, level), "Loop level %d: the two limits differ", level);
     ss_topology_free(&t);
     ss_mesh_free(&m);
     /* darts (both ends of one semi-sharp edge) take the smooth limit masks */
@@ -131,14 +165,11 @@ SS_TEST(limit_refuses_sharp_features_until_they_decay)
     CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 0, 0, &err) == SS_OK, "dart: %s", err.message);
     ss_topology_free(&t);
     ss_mesh_free(&m);
-    /* tags on boundary edges and on corners kept sharp by the boundary mode change nothing */
+    /* a boundary corner's tag, which matters under the edge-only rule only */
     read_obj(GRID "t crease 2/1/0 0 1 3\nt corner 1/1/0 0 2\n", &m, &t);
-    CHECK(limit_at(&m, SS_BOUNDARY_CORNER, 1, 0, &err) == SS_OK, "boundary tags refused: %s", err.message);
-    ss_result r = limit_at(&m, SS_BOUNDARY_EDGE, 1, 1, &err);
-    CHECK(r == SS_ERR_UNSUPPORTED && strstr(err.message, "vertex 0 of level 1 is at a crease or corner"),
-          "corner under edge-only: %d %s", (int)r, err.message);
-    ss_mesh_drop_sharpness(&m);
-    CHECK(limit_at(&m, SS_BOUNDARY_EDGE, 1, 1, &err) == SS_OK, "dropped: %s", err.message);
+    for (int b = 0; b < 2; b++)
+        CHECK(same_limit(&m, SS_SCHEME_CATMARK, (ss_boundary)b, 1), "boundary tags, boundary %d: the two limits differ",
+              b);
     ss_topology_free(&t);
     ss_mesh_free(&m);
 }
@@ -147,6 +178,6 @@ int main(void)
 {
     SS_RUN(vertex_rules_follow_sdc);
     SS_RUN(sharpen_angle_marks_edges_above_the_angle);
-    SS_RUN(limit_refuses_sharp_features_until_they_decay);
+    SS_RUN(sharp_limits_read_off_the_parent_equal_the_full_level);
     SS_TEST_EXIT();
 }

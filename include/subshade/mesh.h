@@ -142,14 +142,12 @@ typedef struct ss_topology {
     int       all_triangles;  /* every face has 3 corners */
 
     /* Sharpness carried to this level (OpenSubdiv's Sdc: semi-sharp values decay by 1 per
-       level, by crease_method); NULL where the level has none left.  Level 0 takes the
-       mesh's tags (boundary edges count as infinitely sharp wherever they are read). */
+       level, by crease_method); NULL where the level has none left, and on a faces-only level
+       (its limit reads the parent's).  Level 0 takes the mesh's tags (boundary edges count as
+       infinitely sharp wherever they are read). */
     float    *edge_sharpness;   /* per edge */
     float    *vertex_sharpness; /* per vertex */
     ss_crease_method crease_method;
-    int       sharp_pending;    /* a faces-only level (no edges to hold sharpness) with a vertex
-                                   whose limit needs crease or corner masks (not yet supported) */
-    uint32_t  sharp_pending_at; /* that vertex */
 } ss_topology;
 
 /* Build topology from a mesh that passed ss_mesh_validate, with its edge and

@@ -117,44 +117,49 @@ ss_result ss_limit_masks_add(ss_limit_masks *lm, uint32_t valence, uint8_t flags
     return SS_OK;
 }
 
-/* A kind of its own for every vertex whose rule sharpness makes a crease or
- * a corner (few: they lie along the creases), after the shared kinds. */
-static ss_result add_sharp_kinds(ss_limit_masks *lm, const ss_topology *t, ss_error *err)
+ss_result ss_limit_masks_add_sharp(ss_limit_masks *lm, const ss_limit_sharp_src *src, ss_error *err)
 {
-    float *buf = malloc(((size_t)lm->max_valence + 1) * sizeof *buf);
-    uint32_t count = 0;
-    if (!buf || !(lm->own_kind = malloc(((size_t)t->num_vertices + 1) * sizeof *lm->own_kind))) goto nomem;
+    float *buf = malloc((2 * (size_t)lm->max_valence + 1) * sizeof *buf);
+    uint32_t count = 0, nv = src->num_vertices, base = lm->num_kinds;
+    if (!buf || !(lm->own_kind = malloc(((size_t)nv + 1) * sizeof *lm->own_kind))) goto nomem;
     sharp_rule sr;
-    for (uint32_t v = 0; v < t->num_vertices; v++) {
-        lm->own_kind[v] = SS_NONE;
-        if (ss_level_sharp_limit(t, v, lm->boundary, buf, &sr.rule, &sr.a, &sr.b)) lm->own_kind[v] = count++;
-    }
+    for (uint32_t v = 0; v < nv; v++)
+        lm->own_kind[v] = src->sharp(src->ctx, v, buf, &sr.rule, &sr.a, &sr.b) ? base + count++ : SS_NONE;
     if (count) {
-        ss_limit_kind *k = realloc(lm->kind, ((size_t)lm->num_kinds + count) * sizeof *k);
+        ss_limit_kind *k = realloc(lm->kind, ((size_t)base + count) * sizeof *k);
         if (!k) goto nomem;
         lm->kind = k;
-        memset(k + lm->num_kinds, 0, (size_t)count * sizeof *k);
-        for (uint32_t v = 0; v < t->num_vertices; v++) {
+        memset(k + base, 0, (size_t)count * sizeof *k);
+        lm->num_kinds = base + count; /* made kinds are freed with lm, unmade ones are zero */
+        for (uint32_t v = 0; v < nv; v++) {
             if (lm->own_kind[v] == SS_NONE) continue;
-            ss_level_sharp_limit(t, v, lm->boundary, buf, &sr.rule, &sr.a, &sr.b);
-            lm->own_kind[v] += lm->num_kinds;
-            ss_limit_kind *kd = &lm->kind[lm->own_kind[v]];
-            if (make_kind(lm, ss_valence(t, v), t->vert_flags[v], &sr, kd, lm->scratch)) goto nomem;
+            src->sharp(src->ctx, v, buf, &sr.rule, &sr.a, &sr.b);
+            if (make_kind(lm, src->valence(src->ctx, v), src->flags[v], &sr, &lm->kind[lm->own_kind[v]], lm->scratch))
+                goto nomem;
         }
-        lm->num_kinds += count;
     }
     free(buf);
     return SS_OK;
 nomem:
     free(buf);
-    /* kinds made so far are counted in num_kinds only once all are: free them here */
-    for (uint32_t v = 0; lm->own_kind && count && v < t->num_vertices; v++)
-        if (lm->own_kind[v] != SS_NONE && lm->own_kind[v] >= lm->num_kinds) {
-            free(lm->kind[lm->own_kind[v]].kept);
-            free(lm->kind[lm->own_kind[v]].w[0]);
-        }
     ss_limit_masks_free(lm);
     return ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit masks");
+}
+
+typedef struct topo_sharp_ctx {
+    const ss_topology *t;
+    ss_boundary boundary;
+} topo_sharp_ctx;
+
+static int topo_sharp(const void *ctx, uint32_t v, float *buf, ss_vertex_rule *rule, int *a, int *b)
+{
+    const topo_sharp_ctx *c = ctx;
+    return ss_level_sharp_limit(c->t, v, c->boundary, buf, rule, a, b);
+}
+
+static uint32_t topo_valence(const void *ctx, uint32_t v)
+{
+    return ss_valence(((const topo_sharp_ctx *)ctx)->t, v);
 }
 
 ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
@@ -176,6 +181,10 @@ ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_sche
     ss_result r = ss_limit_masks_init(lm, scheme, boundary, maxk, err);
     for (uint32_t v = 0; v < t->num_vertices && r == SS_OK; v++)
         r = ss_limit_masks_add(lm, ss_valence(t, v), t->vert_flags[v], err);
-    if (r == SS_OK && ss_level_is_sharp(t)) r = add_sharp_kinds(lm, t, err);
+    if (r == SS_OK && ss_level_is_sharp(t)) {
+        topo_sharp_ctx ctx = { t, boundary };
+        ss_limit_sharp_src src = { t->num_vertices, topo_sharp, topo_valence, t->vert_flags, &ctx };
+        r = ss_limit_masks_add_sharp(lm, &src, err);
+    }
     return r;
 }

@@ -38,6 +38,19 @@ ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_sche
 ss_result ss_limit_masks_init(ss_limit_masks *lm, ss_scheme scheme, ss_boundary boundary, uint32_t max_valence,
                               ss_error *err);
 ss_result ss_limit_masks_add(ss_limit_masks *lm, uint32_t valence, uint8_t flags, ss_error *err);
+/* Then, on a level with sharpness, a kind of its own for every vertex that
+ * sharpness makes a crease or corner (lm->own_kind): sharp(ctx, v, buf,
+ * rule, a, b) says which (ss_level_sharp_limit; buf has room for
+ * 2 * lm->max_valence), valence(ctx, v) and flags[v] give the vertex's kind.
+ * On failure lm is freed. */
+typedef struct ss_limit_sharp_src {
+    uint32_t num_vertices;
+    int (*sharp)(const void *ctx, uint32_t v, float *buf, ss_vertex_rule *rule, int *a, int *b);
+    uint32_t (*valence)(const void *ctx, uint32_t v);
+    const uint8_t *flags;
+    const void *ctx;
+} ss_limit_sharp_src;
+ss_result ss_limit_masks_add_sharp(ss_limit_masks *lm, const ss_limit_sharp_src *src, ss_error *err);
 void ss_limit_masks_free(ss_limit_masks *lm);
 
 static inline uint32_t ss_limit_key_of(uint32_t valence, uint8_t fl, ss_boundary boundary)

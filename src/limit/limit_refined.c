@@ -200,7 +200,20 @@ static uint32_t child_valence(const parent_job *j, uint32_t cv)
 static uint32_t parent_key(const void *ctx, uint32_t cv)
 {
     const parent_job *j = ctx;
+    if (j->lm->own_kind && j->lm->own_kind[cv] != SS_NONE) return j->lm->own_kind[cv];
     return ss_limit_key_of(child_valence(j, cv), j->flags[cv], j->lm->boundary);
+}
+
+/* ss_limit_sharp_src's callbacks for the child level read off the parent. */
+static int child_sharp(const void *ctx, uint32_t cv, float *buf, ss_vertex_rule *rule, int *a, int *b)
+{
+    const parent_job *j = ctx;
+    return ss_level_child_sharp_limit(j->t, j->lm->cc, j->lm->boundary, cv, j->flags, buf, rule, a, b);
+}
+
+static uint32_t child_valence_of(const void *ctx, uint32_t cv)
+{
+    return child_valence(ctx, cv);
 }
 
 static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd, uint32_t *row, uint32_t *lay)
@@ -326,8 +339,6 @@ static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec,
     const ss_topology *last = &r->level[r->levels], *t = &r->level[r->levels - 1];
     const ss_stencil_gen *gen = r->stencils[r->levels - 1].gen;
     *ec = NULL;
-    ss_result sharp = ss_level_limit_unsupported(last, r->levels, err);
-    if (sharp != SS_OK) return sharp;
     if (gen) { /* the generated last step already holds them */
         j->ec = ss_stencil_gen_edge_corners(gen);
     } else {
@@ -337,12 +348,16 @@ static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec,
         j->ec = *ec;
     }
     ss_result res = child_masks(lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, r->opts.threads, err);
+    j->t = t, j->flags = last->vert_flags, j->lm = lm;
+    if (res == SS_OK && ss_level_is_sharp(t)) { /* creases and corners: kinds of their own */
+        ss_limit_sharp_src src = { last->num_vertices, child_sharp, child_valence_of, last->vert_flags, j };
+        res = ss_limit_masks_add_sharp(lm, &src, err);
+    }
     if (res != SS_OK) {
         free(*ec);
         *ec = NULL;
         return res;
     }
-    j->t = t, j->flags = last->vert_flags, j->lm = lm;
     return SS_OK;
 }
 

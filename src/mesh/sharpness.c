@@ -186,31 +186,7 @@ static int needs_sharp_limit(ss_vertex_rule rule, uint8_t flags, ss_boundary bou
     return rule != plain && rule != SS_RULE_DART;
 }
 
-/* A faces-only child has no edges to hold its sharpness: note instead the
- * first child vertex whose limit would need crease or corner masks (vertex
- * children keep their parent's index and flags; an edge's child is a crease
- * where both halves stay sharp, on the boundary what the boundary gives). */
-static void pending_of_faces_only(const ss_topology *t, ss_boundary boundary, uint32_t edge_row0, float *buf,
-                                  ss_topology *child)
-{
-    for (uint32_t v = 0; v < t->num_vertices; v++) {
-        if (t->vert_flags[v] & SS_VFLAG_UNUSED) continue;
-        ss_crease_hood c;
-        ss_level_crease_hood(t, v, boundary, buf, &c);
-        ss_vertex_rule r = ss_crease_rule_of(c.child_vertex, (int)ss_valence(t, v), c.child_edge);
-        if (needs_sharp_limit(r, child->vert_flags[v], boundary)) {
-            child->sharp_pending = 1, child->sharp_pending_at = v;
-            return;
-        }
-    }
-    for (uint32_t e = 0; e < t->num_edges; e++)
-        if (!is_boundary_edge(t, e) && ss_level_edge_child_rule(t, e, buf) == SS_RULE_CREASE) {
-            child->sharp_pending = 1, child->sharp_pending_at = edge_row0 + e;
-            return;
-        }
-}
-
-ss_result ss_level_child_sharpness(const ss_topology *t, ss_boundary boundary, uint32_t edge_row0, ss_topology *child,
+ss_result ss_level_child_sharpness(const ss_topology *t, uint32_t edge_row0, ss_topology *child,
                                    ss_error *err)
 {
     child->crease_method = t->crease_method;
@@ -218,10 +194,7 @@ ss_result ss_level_child_sharpness(const ss_topology *t, ss_boundary boundary, u
     float *scratch = malloc((2 * (size_t)ss_topology_max_valence(t, 1) + 1) * sizeof *scratch);
     if (!scratch) return ss_error_set(err, SS_ERR_NOMEM, "out of memory carrying sharpness down a level");
     ss_result r = SS_OK;
-    if (!child->vert_start) {
-        pending_of_faces_only(t, boundary, edge_row0, scratch, child);
-        goto done;
-    }
+    if (!child->vert_start) goto done; /* faces only: its limit reads the sharpness off t */
     for (uint32_t v = 0; t->vertex_sharpness && v < t->num_vertices; v++) {
         float s = ss_crease_decrement(t->vertex_sharpness[v]);
         if (!ss_crease_is_sharp(s)) continue;
@@ -265,13 +238,25 @@ int ss_level_sharp_limit(const ss_topology *t, uint32_t v, ss_boundary boundary,
     return 1;
 }
 
-ss_result ss_level_limit_unsupported(const ss_topology *t, int level, ss_error *err)
+int ss_level_child_sharp_limit(const ss_topology *t, int cc, ss_boundary boundary, uint32_t cv, const uint8_t *flags,
+                               float *buf, ss_vertex_rule *rule, int *a, int *b)
 {
-    if (!t->sharp_pending) return SS_OK;
-    return ss_error_set(err, SS_ERR_UNSUPPORTED,
-                        "vertex %u of level %d is at a crease or corner: its limit is not yet evaluated from a "
-                        "faces-only last level; build the last level in full (faces_only_last_level = 0: "
-                        "ss_limit_stencils_build or ss_limit_evaluate_direct), refine more levels (semi-sharp "
-                        "edges lose 1 per level) or drop the tags (--ignore-sharpness, ss_mesh_drop_sharpness)",
-                        t->sharp_pending_at, level);
+    uint32_t nv = t->num_vertices, ev0 = nv + (cc ? t->num_faces : 0);
+    if (!ss_level_is_sharp(t) || (flags[cv] & SS_VFLAG_UNUSED) || (cv >= nv && cv < ev0)) return 0;
+    if (cv < nv) { /* a vertex point: its ring is its parent's, edge for edge */
+        ss_crease_hood c;
+        ss_level_crease_hood(t, cv, boundary, buf, &c);
+        int k = (int)ss_valence(t, cv);
+        *rule = ss_crease_rule_of(c.child_vertex, k, c.child_edge);
+        if (!needs_sharp_limit(*rule, flags[cv], boundary)) return 0;
+        ss_crease_ends(k, c.child_edge, a, b);
+        return 1;
+    }
+    /* an edge point: a crease where both halves stay sharp; they are its ring edges 1 and
+     * k/2 + 1 (child_topology.c), a boundary edge point's what the boundary gives */
+    uint32_t e = cv - ev0;
+    if (is_boundary_edge(t, e) || ss_level_edge_child_rule(t, e, buf) != SS_RULE_CREASE) return 0;
+    *rule = SS_RULE_CREASE;
+    *a = 1, *b = cc ? 3 : 4;
+    return 1;
 }

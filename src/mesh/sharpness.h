@@ -24,10 +24,10 @@ void ss_level_crease_hood(const ss_topology *t, uint32_t v, ss_boundary boundary
  * room for the larger valence of e's ends. */
 ss_vertex_rule ss_level_edge_child_rule(const ss_topology *t, uint32_t e, float *scratch);
 
-/* The child level's sharpness (child built from t: full, or faces only,
- * which gets sharp_pending instead); edge_row0 is the child index of parent
+/* The child level's sharpness (child built from t; nothing for a faces-only
+ * child, whose limit reads it off t); edge_row0 is the child index of parent
  * edge 0's edge point. */
-ss_result ss_level_child_sharpness(const ss_topology *t, ss_boundary boundary, uint32_t edge_row0, ss_topology *child,
+ss_result ss_level_child_sharpness(const ss_topology *t, uint32_t edge_row0, ss_topology *child,
                                    ss_error *err);
 
 /* Whether vertex v's limit needs the crease or corner masks that sharpness
@@ -36,9 +36,9 @@ ss_result ss_level_child_sharpness(const ss_topology *t, ss_boundary boundary, u
 int ss_level_sharp_limit(const ss_topology *t, uint32_t v, ss_boundary boundary, float *buf, ss_vertex_rule *rule,
                          int *a, int *b);
 
-/* SS_ERR_UNSUPPORTED naming the first vertex of t (refinement level `level`)
- * whose limit needs crease or corner masks that sharpness brings, where they
- * cannot be evaluated: on a faces-only level (sharp_pending).  SS_OK
- * otherwise. */
-ss_result ss_level_limit_unsupported(const ss_topology *t, int level, ss_error *err);
+/* The same for vertex cv of the child level of t (cc: Catmull-Clark) read
+ * off t, for a child level without edges (faces_only_last_level); flags:
+ * the child's vertex flags; buf: room for twice t's largest valence. */
+int ss_level_child_sharp_limit(const ss_topology *t, int cc, ss_boundary boundary, uint32_t cv, const uint8_t *flags,
+                               float *buf, ss_vertex_rule *rule, int *a, int *b);
 #endif

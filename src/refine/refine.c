@@ -646,7 +646,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         if (faces_only) r = ss_child_faces_only(t, ec, o->scheme, !faces_later, child, o->threads, err);
         else r = cc ? ss_child_topology_catmark(t, ec, child, o->threads, err)
                     : ss_child_topology_loop(t, ec, child, o->threads, err);
-        if (r == SS_OK) r = ss_level_child_sharpness(t, o->boundary, nv + (cc ? nf : 0), child, err);
+        if (r == SS_OK) r = ss_level_child_sharpness(t, nv + (cc ? nf : 0), child, err);
         if (r != SS_OK) ss_stencils_free(st);
     }
     free(ec_made);
