@@ -45,6 +45,11 @@ typedef struct ss_cli_mesh_options {
 } ss_cli_mesh_options;
 int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh);
 
+/* The boundary mode: b where --boundary was given, else the file's "t
+ * interpolateboundary" (OpenSubdiv's meaning), else corner; a request for
+ * none, which subshade does not support, is warned about and taken as corner. */
+ss_boundary ss_cli_boundary(const ss_mesh *m, int given, ss_boundary b);
+
 /* The sharpness options of commands that refine: consumes argv[*i] (and its
  * value) when it is --sharpen-angle DEG or --ignore-sharpness and returns
  * 1, 0 when it is neither, -1 after printing an error. */

@@ -14,7 +14,8 @@ static const char *const usage_text =
     "usage: subshade subdivide MESH -o OUT.obj|OUT.ply [options]\n"
     "  --scheme auto|catmark|loop  subdivision scheme (default auto: Loop for all-triangle meshes)\n"
     "  --levels N                  refinement levels, 0..12 (default 2)\n"
-    "  --boundary edge|corner      boundary interpolation (default corner)\n"
+    "  --boundary edge|corner      boundary interpolation (default corner, or the file's\n"
+    "                              't interpolateboundary')\n"
     "  --limit                     move vertices to the limit surface and write limit normals\n"
     "  --ascii                     PLY as text (default binary little endian)\n"
     "  --double                    PLY values as float64 (default float32)\n"
@@ -63,7 +64,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     const char *cmd = "subdivide", *in = NULL, *out = NULL;
     const char *scheme_s = "auto";
     long levels = 2, threads = 1;
-    int limit = 0, timings = 0, sharp;
+    int limit = 0, timings = 0, sharp, boundary_given = 0;
     ss_cli_mesh_options mopts = { 0 };
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
@@ -85,6 +86,7 @@ int ss_cmd_subdivide(int argc, char **argv)
                 return ss_cli_fail(cmd, "--levels must be a whole number from 0 to %d (got '%s')", SS_MAX_LEVEL, v);
         } else if (!strcmp(a, "--boundary")) {
             if (!(v = ss_cli_value(cmd, argc, argv, &i))) return SS_EXIT_USAGE;
+            boundary_given = 1;
             if (!strcmp(v, "edge")) boundary = SS_BOUNDARY_EDGE;
             else if (!strcmp(v, "corner")) boundary = SS_BOUNDARY_CORNER;
             else return ss_cli_fail(cmd, "--boundary must be edge or corner (got '%s')", v);
@@ -139,7 +141,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     int all_tri = 1;
     for (uint32_t f = 0; f < mesh.num_faces && all_tri; f++) all_tri = mesh.face_start[f + 1] - mesh.face_start[f] == 3;
     if (!strcmp(scheme_s, "loop") || (!strcmp(scheme_s, "auto") && all_tri)) ropts.scheme = SS_SCHEME_LOOP;
-    ropts.boundary = boundary;
+    ropts.boundary = ss_cli_boundary(&mesh, boundary_given, boundary);
     ropts.levels = (int)levels;
     ropts.threads = (int)threads;
     ropts.faces_only_last_level = 1; /* the output needs its faces; the limit reads rings off the parent */

@@ -81,6 +81,17 @@ int ss_cli_sharpness_option(const char *cmd, int argc, char **argv, int *i, ss_c
     return 1;
 }
 
+ss_boundary ss_cli_boundary(const ss_mesh *m, int given, ss_boundary b)
+{
+    if (given) return b;
+    if (m->boundary_request == SS_BOUNDARY_REQUEST_EDGE_ONLY) return SS_BOUNDARY_EDGE;
+    if (m->boundary_request == SS_BOUNDARY_REQUEST_NONE)
+        fprintf(stderr, "subshade: warning: %s:%u: 'interpolateboundary' none is not supported: boundaries are "
+                        "interpolated edge and corner (choose with --boundary)\n",
+                m->source_name ? m->source_name : "mesh", m->boundary_request_line);
+    return SS_BOUNDARY_CORNER;
+}
+
 /* --sharpen-angle on a validated mesh (its level-0 topology built for it). */
 static ss_result sharpen(ss_mesh *mesh, double degrees, ss_warnings *w, ss_error *err)
 {

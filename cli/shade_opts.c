@@ -12,7 +12,8 @@
 const char ss_shade_cli_help[] =
     "  --scheme auto|catmark|loop   subdivision scheme (default auto: Loop for all-triangle meshes)\n"
     "  --levels L                   subdivision levels 0..12 (default 3)\n"
-    "  --boundary edge|corner       boundary interpolation (default corner)\n"
+    "  --boundary edge|corner       boundary interpolation (default corner, or the file's\n"
+    "                               't interpolateboundary')\n"
     "  --normals nL|nS|A1|A2|A3|A4  normal field: limit, subdivided, or blended with approach\n"
     "                               A1..A4 (default A4, the paper's recommendation)\n"
     "  --p P                        blend exponent p > 0 (default 1)\n"
@@ -76,6 +77,7 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
             return ss_cli_fail(cmd, "--levels must be a whole number from 0 to %d (got '%s')", SS_MAX_LEVEL, v), -1;
     } else if (!strcmp(a, "--boundary")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+        c->boundary_set = 1;
         if (!strcmp(v, "edge")) c->opts.boundary = SS_BOUNDARY_EDGE;
         else if (!strcmp(v, "corner")) c->opts.boundary = SS_BOUNDARY_CORNER;
         else return ss_cli_fail(cmd, "--boundary must be edge or corner (got '%s')", v), -1;
@@ -216,6 +218,7 @@ int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m)
             all_tri = m->face_start[f + 1] - m->face_start[f] == 3;
         c->opts.scheme = all_tri ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
     }
+    c->opts.boundary = ss_cli_boundary(m, c->boundary_set, c->opts.boundary);
     if (c->opts.normals_level > c->levels)
         return ss_cli_fail(cmd, "--normals-level %d is above --levels %ld", c->opts.normals_level, c->levels);
     if (c->opts.weights_level > c->levels)

@@ -19,7 +19,7 @@
  * Options (defaults are the paper's recommendation):
  *   --scheme auto|catmark|loop   default auto: Loop for all-triangle meshes, else Catmull-Clark
  *   --levels L                   0..12, default 3
- *   --boundary edge|corner       default corner
+ *   --boundary edge|corner       default corner, or the file's 't interpolateboundary'
  *   --normals nL|nS|A1|A2|A3|A4  the normal field to use, default A4
  *   --p P                        blend exponent, P > 0 and finite, default 1
  *   --p-file F                   per-control-vertex p: lines "vertex_index p" (0-based index,
@@ -45,6 +45,7 @@ typedef struct ss_shade_cli {
     int normals;            /* --normals: SS_SHADE_CLI_NL, SS_SHADE_CLI_NS or an ss_approach;
                                default SS_APPROACH_A4 */
     int weights_level_set;  /* 1 when --weights-level was given */
+    int boundary_set;       /* 1 when --boundary was given (else the file's request) */
     const char *p_file;     /* --p-file, or NULL */
     double *p_vertex;       /* loaded by ss_shade_cli_finish; owned, freed by ss_shade_cli_free */
     ss_cli_mesh_options mesh; /* --fix-orientation, --triangulate: pass to ss_cli_load_mesh */

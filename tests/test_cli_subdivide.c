@@ -204,38 +204,78 @@ SS_TEST(triangulate_lets_loop_refine_polygons)
           count_prefix(out, "f "));
 }
 
+/* Run two commands and compare their output files: 1 equal, 0 different,
+ * -1 when a command failed (said why). */
+static int same_outputs(const char *args_a, const char *out_a, const char *args_b, const char *out_b)
+{
+    cli_result r;
+    if (cli_run(&r, args_a) != 0 || cli_run(&r, args_b) != 0) {
+        printf("  command failed (status %d): %s\n", r.status, r.err);
+        return -1;
+    }
+    char cmp[1400];
+    snprintf(cmp, sizeof cmp, "cmp -s '%s' '%s'", out_a, out_b);
+    return system(cmp) == 0;
+}
+
+/* A mesh written plain and with extra lines (tags), and two output names. */
+typedef struct mesh_pair {
+    char in[512], plain[512], out[600], ref[600];
+} mesh_pair;
+
+static void mesh_pair_write(mesh_pair *p, const char *text, const char *tags, const char *ext)
+{
+    const char *dir = cli_tmpdir();
+    char tagged[2048];
+    snprintf(tagged, sizeof tagged, "%s%s", text, tags);
+    snprintf(p->in, sizeof p->in, "%s", cli_write_file(dir, "tagged.obj", tagged));
+    snprintf(p->plain, sizeof p->plain, "%s", cli_write_file(dir, "plain.obj", text));
+    snprintf(p->out, sizeof p->out, "%s/a.%s", dir, ext);
+    snprintf(p->ref, sizeof p->ref, "%s/b.%s", dir, ext);
+}
+
 /* Sharpness changes the refined surface, its limit and its shading;
  * --ignore-sharpness gives the untagged surface bit for bit; --sharpen-angle
  * marks edges. */
 SS_TEST(sharpness_changes_refinement_limit_and_shading)
 {
-    const char *dir = cli_tmpdir();
-    char tagged[1024], in[512], plain[512], out[600], ref[600], args[2000];
+    mesh_pair m;
+    char a[2000], b[2000];
     /* value 0 of face 1 (4 5 6 7) belongs to its edge (v2, v3) = (6,7) */
-    snprintf(tagged, sizeof tagged, "%sfs 0 0 0 0\nfs 3 0 0 0\n", cube_obj);
-    snprintf(in, sizeof in, "%s", cli_write_file(dir, "tagged.obj", tagged));
-    snprintf(plain, sizeof plain, "%s", cli_write_file(dir, "cube.obj", cube_obj));
-    snprintf(out, sizeof out, "%s/t.ply", dir);
-    snprintf(ref, sizeof ref, "%s/p.ply", dir);
+    mesh_pair_write(&m, cube_obj, "fs 0 0 0 0\nfs 3 0 0 0\n", "ply");
+    const char *in = m.in, *plain = m.plain, *out = m.out, *ref = m.ref;
     const char *runs[3] = { "subdivide '%s' -o '%s'", "subdivide '%s' -o '%s' --limit", "shade '%s' -o '%s' --levels 2" };
-    cli_result r;
     for (int i = 0; i < 3; i++) {
-        snprintf(args, sizeof args, runs[i], in, out);
-        CHECK(cli_run(&r, args) == 0, "'%s': status %d: %s", args, r.status, r.err);
-        snprintf(args, sizeof args, runs[i], plain, ref);
-        CHECK(cli_run(&r, args) == 0, "'%s': status %d: %s", args, r.status, r.err);
-        snprintf(args, sizeof args, "cmp -s '%s' '%s'", out, ref);
-        CHECK(system(args) != 0, "the crease did not change '%s'", runs[i]);
+        snprintf(a, sizeof a, runs[i], in, out);
+        snprintf(b, sizeof b, runs[i], plain, ref);
+        CHECK(same_outputs(a, out, b, ref) == 0, "the crease did not change '%s'", runs[i]);
     }
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --sharpen-angle 45", plain, out);
-    CHECK(cli_run(&r, args) == 0 && strstr(r.err, "12 edges made infinitely sharp"), "sharpen: status %d: %s",
+    cli_result r;
+    snprintf(a, sizeof a, "subdivide '%s' -o '%s' --limit --sharpen-angle 45", plain, out);
+    CHECK(cli_run(&r, a) == 0 && strstr(r.err, "12 edges made infinitely sharp"), "sharpen: status %d: %s",
           r.status, r.err);
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit --ignore-sharpness", in, out);
-    CHECK(cli_run(&r, args) == 0, "ignored: status %d: %s", r.status, r.err);
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --limit", plain, ref);
-    CHECK(cli_run(&r, args) == 0, "plain: status %d: %s", r.status, r.err);
-    snprintf(args, sizeof args, "cmp -s '%s' '%s'", out, ref);
-    CHECK(system(args) == 0, "--ignore-sharpness output differs from the untagged cube's");
+    snprintf(a, sizeof a, "subdivide '%s' -o '%s' --limit --ignore-sharpness", in, out);
+    snprintf(b, sizeof b, "subdivide '%s' -o '%s' --limit", plain, ref);
+    CHECK(same_outputs(a, out, b, ref) == 1, "--ignore-sharpness output differs from the untagged cube's");
+}
+
+/* "t interpolateboundary 1/0/0 2" (OpenSubdiv's edge only) is the default
+ * boundary mode; --boundary overrides it. */
+SS_TEST(interpolateboundary_tag_sets_the_default_boundary)
+{
+    const char *grid = "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0.5\nv 2 1 0\nv 0 2 0\nv 1 2 0\nv 2 2 0\n"
+                       "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n";
+    mesh_pair m;
+    char a[2000], b[2000];
+    mesh_pair_write(&m, grid, "t interpolateboundary 1/0/0 2\n", "obj");
+    const char *in = m.in, *plain = m.plain, *out = m.out, *ref = m.ref;
+    snprintf(a, sizeof a, "subdivide '%s' -o '%s' --limit", in, out);
+    snprintf(b, sizeof b, "subdivide '%s' -o '%s' --limit --boundary edge", plain, ref);
+    CHECK(same_outputs(a, out, b, ref) == 1, "the tagged grid does not follow the edge-only rule");
+    snprintf(b, sizeof b, "subdivide '%s' -o '%s' --limit --boundary corner", plain, ref);
+    CHECK(same_outputs(a, out, b, ref) == 0, "the tagged grid follows the corner rule");
+    snprintf(a, sizeof a, "subdivide '%s' -o '%s' --limit --boundary corner", in, out);
+    CHECK(same_outputs(a, out, b, ref) == 1, "--boundary corner did not override the tag");
 }
 
 int main(void)
@@ -248,5 +288,6 @@ int main(void)
     SS_RUN(level0_limit_needs_quads);
     SS_RUN(triangulate_lets_loop_refine_polygons);
     SS_RUN(sharpness_changes_refinement_limit_and_shading);
+    SS_RUN(interpolateboundary_tag_sets_the_default_boundary);
     SS_TEST_EXIT();
 }
