@@ -9,6 +9,16 @@
  *
  * Requirements: Catmull-Clark needs an all-quad level (any level >= 1, or
  * level 0 of an all-quad mesh); Loop needs triangles.
+ *
+ * Sharpness (the level's edge_sharpness / vertex_sharpness, refine.h): a
+ * vertex whose rule is a crease or corner takes OpenSubdiv's crease or
+ * corner masks, as Far's PrimvarRefiner::Limit does (a dart the smooth
+ * ones), also where semi-sharp edges have not decayed yet: a corner stays,
+ * its tangents run along ring edges 0 and 1; a crease interpolates the
+ * B-spline curve of its two sharp edges and its cross tangent lies on the
+ * side counter-clockwise from the first sharp ring edge to the last, as in
+ * OpenSubdiv (ring order: mesh.h; an edge point's ring starts in the
+ * higher-numbered parent face).
  */
 #ifndef SUBSHADE_LIMIT_H
 #define SUBSHADE_LIMIT_H

@@ -18,6 +18,15 @@
  * (corner i -> quad (vertex i, edge i, face point, edge i-1)), written
  * consecutively in parent face order; Loop splits a triangle into its three
  * corner triangles followed by the middle one.
+ *
+ * Sharpness: the mesh's edge and vertex sharpness and creasing method
+ * (mesh.h) apply as OpenSubdiv 3.5's Sdc rules them (src/rules/crease.c):
+ * crease and corner vertex points, blended with the child's rule where a
+ * semi-sharp value decays to 0, edge points of sharp edges, decay by 1 per
+ * level (uniform or Chaikin).  Each level's ss_topology carries what is
+ * left (edge_sharpness / vertex_sharpness, NULL once it has decayed); the
+ * stencils carry any data across creases like positions.  Non-manifold
+ * meshes are refused (ss_mesh_validate).
  */
 #ifndef SUBSHADE_REFINE_H
 #define SUBSHADE_REFINE_H
