@@ -6,6 +6,7 @@
  * test_osd.c. */
 #include "check.h"
 #include "subshade.h"
+#include "shapes.h"
 
 static void read_obj(const char *text, ss_mesh *m, ss_topology *t)
 {
@@ -174,10 +175,57 @@ SS_TEST(sharp_limits_read_off_the_parent_equal_the_full_level)
     ss_mesh_free(&m);
 }
 
+/* Refined and limit positions of a sharp mesh: the same bits for 1 and 3 threads. */
+static double *sharp_run(ss_mesh *m, int threads, uint32_t *n)
+{
+    ss_refine_options o = { 0 };
+    o.levels = 3;
+    o.threads = threads;
+    o.faces_only_last_level = 1;
+    ss_refiner r;
+    ss_error err = { 0 };
+    double *pts = NULL, *out = NULL;
+    if (ss_refiner_build(&r, m, &o, &err) != SS_OK) return NULL;
+    *n = r.level[3].num_vertices;
+    if (ss_refine_data(&r, 0, 3, m->positions, 3, &pts, &err) == SS_OK && (out = malloc(9 * sizeof(double) * *n))) {
+        memcpy(out, pts, 3 * sizeof(double) * *n);
+        if (ss_limit_evaluate_refined(&r, pts, out + 3 * (size_t)*n, NULL, NULL, out + 6 * (size_t)*n, NULL, threads,
+                                      &err) != SS_OK) {
+            free(out);
+            out = NULL;
+        }
+    }
+    free(pts);
+    ss_refiner_free(&r);
+    return out;
+}
+
+SS_TEST(sharp_results_do_not_depend_on_threads)
+{
+    /* big enough that the passes split over threads (their chunks are thousands of rows) */
+    ss_mesh m = { 0 };
+    sst_grid(&m, 64, 64, 0);
+    for (uint32_t v = 0; v < m.num_vertices; v++) m.positions[3 * v + 2] = sst_noise(3, v);
+    for (uint32_t i = 0; i < 64; i++) {
+        sst_sharp_edge(&m, 32 * 65 + i, 32 * 65 + i + 1, 0.5f + 0.1f * (float)(i % 30));
+        sst_sharp_edge(&m, i * 65 + 20, (i + 1) * 65 + 20, 10.0f);
+    }
+    sst_sharp_vertex(&m, 10 * 65 + 10, 1.5f);
+    m.crease_method = SS_CREASE_CHAIKIN;
+    uint32_t n1 = 0, n3 = 0;
+    double *a = sharp_run(&m, 1, &n1), *b = sharp_run(&m, 3, &n3);
+    CHECK(a && b && n1 == n3 && n1 > 200000 && !memcmp(a, b, 9 * sizeof(double) * n1),
+          "1 and 3 threads differ (%u vertices)", n1);
+    free(a);
+    free(b);
+    ss_mesh_free(&m);
+}
+
 int main(void)
 {
     SS_RUN(vertex_rules_follow_sdc);
     SS_RUN(sharpen_angle_marks_edges_above_the_angle);
     SS_RUN(sharp_limits_read_off_the_parent_equal_the_full_level);
+    SS_RUN(sharp_results_do_not_depend_on_threads);
     SS_TEST_EXIT();
 }
