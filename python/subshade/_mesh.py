@@ -24,7 +24,8 @@ class Mesh:
       normals           (n, 3) float64 per-vertex normals, or None (set by
                         subdivide(limit=True): the limit normals n_L).
       edge_sharpness    (C,) float32 per face corner (the edge leaving that corner), or None:
-                        OBJ "t crease" / "fs" / "as" data, kept but not yet applied by the rules.
+                        OBJ "t crease" / "fs" / "as" data, applied as OpenSubdiv's rules apply
+                        it (0 smooth, 10 and above infinitely sharp).
       vertex_sharpness  (n,) float32 ("t corner"), or None.
       face_lines        (F,) uint32 1-based source line of each face (0 unknown), or None.
       source            the file it was read from, or None.

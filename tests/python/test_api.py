@@ -57,7 +57,8 @@ def test_read_keeps_sharpness_and_warns_on_unused_vertices(tmp_path):
                  "fs 1 2 0 0.5\nf 1 2 3 4\nt corner 1/1/0 2 3.0\n")
     with pytest.warns(subshade.SubshadeWarning, match="unused"):
         m = subshade.read(p)
-    assert m.edge_sharpness.dtype == np.float32 and m.edge_sharpness.tolist() == [1, 2, 0, 0.5]
+    # the ssss rule: value j of the line belongs to the edge (v[j-2], v[j-1]), at corner j - 2
+    assert m.edge_sharpness.dtype == np.float32 and m.edge_sharpness.tolist() == [0, 0.5, 1, 2]
     assert m.vertex_sharpness.tolist() == [0, 0, 3, 0, 0]
     assert m.face_lines.tolist() == [7] and m.source == str(p)
     assert any("unused" in w for w in m.warnings)
