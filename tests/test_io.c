@@ -240,17 +240,24 @@ SS_TEST(obj_ssss_short_and_long_lines_warn)
     ss_mesh_free(&m);
 }
 
-SS_TEST(obj_sharpness_beyond_float_is_infinitely_sharp)
+/* Read text as `name` into m, which must succeed with exactly one warning
+ * holding both `place` and `what`. */
+static void read_one_warning(const char *text, const char *name, const char *place, const char *what, ss_mesh *m)
 {
-    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nfs 1e39 0 0\n";
-    ss_mesh m = { 0 };
     ss_warnings w = { 0 };
     ss_error err = { 0 };
-    CHECK(ss_read_obj_memory(text, strlen(text), "b.obj", &m, &w, &err) == SS_OK, "%s", err.message);
-    CHECK(m.edge_sharpness && m.edge_sharpness[1] == SS_INFINITELY_SHARP, "1e39 not taken as infinitely sharp");
-    CHECK(w.count == 1 && contains(w.lines[0], "b.obj:9") && contains(w.lines[0], "beyond float range"),
-          "warning: %s", w.count ? w.lines[0] : "(none)");
+    CHECK(ss_read_obj_memory(text, strlen(text), name, m, &w, &err) == SS_OK, "%s: %s", name, err.message);
+    CHECK(w.count == 1 && contains(w.lines[0], place) && contains(w.lines[0], what), "%s: %zu warnings, first: %s",
+          name, w.count, w.count ? w.lines[0] : "(none)");
     ss_warnings_free(&w);
+}
+
+SS_TEST(obj_sharpness_beyond_float_is_infinitely_sharp)
+{
+    ss_mesh m = { 0 };
+    read_one_warning(TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nfs 1e39 0 0\n", "b.obj", "b.obj:9",
+                     "beyond float range", &m);
+    CHECK(m.edge_sharpness && m.edge_sharpness[1] == SS_INFINITELY_SHARP, "1e39 not taken as infinitely sharp");
     ss_mesh_free(&m);
 }
 
@@ -272,29 +279,19 @@ SS_TEST(obj_off0_header_means_zero_based)
         ss_mesh_free(&m);
     }
     /* anywhere but the first statement it is an unknown statement */
-    const char *late = TET_V "OFF 0\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
     ss_mesh m = { 0 };
-    ss_warnings w = { 0 };
-    ss_error err = { 0 };
-    CHECK(ss_read_obj_memory(late, strlen(late), "z.obj", &m, &w, &err) == SS_OK && is_tet(&m), "%s", err.message);
-    CHECK(w.count == 1 && contains(w.lines[0], "z.obj:5") && contains(w.lines[0], "OFF"), "late OFF: %s",
-          w.count ? w.lines[0] : "(none)");
-    ss_warnings_free(&w);
+    read_one_warning(TET_V "OFF 0\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n", "z.obj", "z.obj:5", "'OFF'", &m);
+    CHECK(is_tet(&m), "a late OFF changed the faces");
     ss_mesh_free(&m);
 }
 
 SS_TEST(obj_unknown_tag_is_warned_by_name)
 {
-    const char *text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nt hole 1/0/0 2\nt interpolateboundary 0/0/0\n";
     ss_mesh m = { 0 };
-    ss_warnings w = { 0 };
-    ss_error err = { 0 };
-    CHECK(ss_read_obj_memory(text, strlen(text), "h.obj", &m, &w, &err) == SS_OK, "%s", err.message);
-    CHECK(w.count == 1 && contains(w.lines[0], "h.obj:9") && contains(w.lines[0], "'hole'"),
-          "warning: %s", w.count ? w.lines[0] : "(none)");
+    read_one_warning(TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nt hole 1/0/0 2\nt interpolateboundary 0/0/0\n",
+                     "h.obj", "h.obj:9", "'hole'", &m);
     CHECK(m.boundary_request == SS_BOUNDARY_REQUEST_EDGE_AND_CORNER, "interpolateboundary without argument: %d",
           (int)m.boundary_request);
-    ss_warnings_free(&w);
     ss_mesh_free(&m);
 }
 

@@ -10,7 +10,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static void clear(ss_mask *m, int ne, int nf)
+void ss_mask_clear(ss_mask *m, int ne, int nf)
 {
     m->vertex = 0.0;
     m->num_edges = ne;
@@ -23,15 +23,15 @@ void ss_catmark_vertex_mask(const ss_hood *h, ss_mask *m)
 {
     int k = h->num_edges;
     if (h->sharp_corner) {              /* corner: the vertex stays */
-        clear(m, 0, 0);
+        ss_mask_clear(m, 0, 0);
         m->vertex = 1.0;
     } else if (h->boundary) {           /* crease rule: cubic B-spline curve */
-        clear(m, k, 0);
+        ss_mask_clear(m, k, 0);
         m->vertex = 0.75;
         m->edge[0] = 0.125;
         m->edge[k - 1] = 0.125;
     } else {                            /* smooth: (k-2)/k v + 1/k^2 (sum e_i + sum F_i) */
-        clear(m, k, k);
+        ss_mask_clear(m, k, k);
         double kk = (double)k;
         m->vertex = (kk - 2.0) / kk;
         double w = 1.0 / (kk * kk);
@@ -54,10 +54,10 @@ void ss_catmark_edge_mask(int boundary, double vertex[2], double face[2])
 static void corner_limit(const ss_hood *h, ss_mask *pos, ss_mask *tu, ss_mask *tv)
 {
     int k = h->num_edges;
-    clear(pos, 0, 0);
+    ss_mask_clear(pos, 0, 0);
     pos->vertex = 1.0;
-    clear(tu, k, 0);
-    clear(tv, k, 0);
+    ss_mask_clear(tu, k, 0);
+    ss_mask_clear(tv, k, 0);
     tu->vertex = -1.0;
     tu->edge[0] = 1.0;
     tv->vertex = -1.0;
@@ -71,15 +71,15 @@ static void corner_limit(const ss_hood *h, ss_mask *pos, ss_mask *tu, ss_mask *t
 static void crease_limit(const ss_hood *h, ss_mask *pos, ss_mask *tu, ss_mask *tv)
 {
     int k = h->num_edges, nf = h->num_faces;
-    clear(pos, k, 0);
+    ss_mask_clear(pos, k, 0);
     pos->vertex = 2.0 / 3.0;
     pos->edge[0] = pos->edge[k - 1] = 1.0 / 6.0;
 
-    clear(tu, k, nf);
+    ss_mask_clear(tu, k, nf);
     tu->edge[0] = 0.5;
     tu->edge[k - 1] = -0.5;
 
-    clear(tv, k, nf);
+    ss_mask_clear(tv, k, nf);
     int interior = k - 2; /* interior edges between the two boundary edges */
     if (interior == 1) {
         tv->vertex = -4.0 / 6.0;
@@ -115,9 +115,9 @@ static void crease_limit(const ss_hood *h, ss_mask *pos, ss_mask *tu, ss_mask *t
 static void smooth_limit(const ss_hood *h, ss_mask *pos, ss_mask *tu, ss_mask *tv)
 {
     int k = h->num_edges;
-    clear(pos, k, k);
-    clear(tu, k, k);
-    clear(tv, k, k);
+    ss_mask_clear(pos, k, k);
+    ss_mask_clear(tu, k, k);
+    ss_mask_clear(tv, k, k);
     if (k == 4) {
         pos->vertex = 4.0 / 9.0;
         for (int i = 0; i < 4; i++) {

@@ -56,15 +56,6 @@ static float fraction(const ss_crease_hood *c, int k)
     return w > 1.0f ? 1.0f : w;
 }
 
-static void clear(ss_mask *m, int ne, int nf)
-{
-    m->vertex = 0.0;
-    m->num_edges = ne;
-    m->num_faces = nf;
-    for (int i = 0; i < ne; i++) m->edge[i] = 0.0;
-    for (int i = 0; i < nf; i++) m->face[i] = 0.0;
-}
-
 void ss_crease_ends(int k, const float *edges, int *a, int *b)
 {
     *a = 0, *b = k - 1;
@@ -82,7 +73,7 @@ static void rule_mask(int cc, const ss_hood *h, ss_vertex_rule r, const float *e
         else ss_loop_vertex_mask(&smooth, m);
         return;
     }
-    clear(m, k, cc ? h->num_faces : 0);
+    ss_mask_clear(m, k, cc ? h->num_faces : 0);
     if (r == SS_RULE_CORNER) {
         m->vertex = 1.0;
         return;
@@ -153,7 +144,7 @@ void ss_crease_limit_masks(int cc, const ss_hood *h, ss_vertex_rule rule, int a,
     ss_mask *full[3] = { pos, tu, tv };
     int nf = cc ? h->num_faces : 0;
     for (int m = 0; m < 3; m++) {
-        clear(full[m], h->num_edges, nf);
+        ss_mask_clear(full[m], h->num_edges, nf);
         full[m]->vertex = span[m].vertex;
         for (int i = 0; i < span[m].num_edges; i++) full[m]->edge[a + i] = span[m].edge[i];
         for (int i = 0; cc && i < span[m].num_faces; i++) full[m]->face[a + i] = span[m].face[i];

@@ -35,6 +35,9 @@ typedef struct ss_mask {
     int     num_edges, num_faces; /* entries that are set (others unused) */
 } ss_mask;
 
+/* Zero the mask's vertex weight and its first ne edge and nf face weights, and set its counts. */
+void ss_mask_clear(ss_mask *m, int ne, int nf);
+
 /* ---- Catmull-Clark [CC78], as specified by OpenSubdiv's Sdc (catmarkScheme.h) ---- */
 
 /* Vertex point.  Smooth: v' = (k-2)/k v + 1/k^2 sum e_i + 1/k^2 sum F_i (F_i face
