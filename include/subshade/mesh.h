@@ -13,6 +13,22 @@
 extern "C" {
 #endif
 
+/* Sharpness at or above this is infinite (OpenSubdiv's Sdc::Crease::SHARPNESS_INFINITE). */
+#define SS_INFINITELY_SHARP 10.0f
+
+/* How semi-sharp edge sharpness decays from level to level (Sdc::Options::CreasingMethod):
+ * uniform, each child edge s - 1; Chaikin, each child edge from 3/4 s + 1/4 of its
+ * neighbour along the crease, minus 1. */
+typedef enum ss_crease_method { SS_CREASE_UNIFORM = 0, SS_CREASE_CHAIKIN = 1 } ss_crease_method;
+
+/* "t interpolateboundary 1/0/0 N" as OpenSubdiv's regression shapes read it. */
+typedef enum ss_boundary_request {
+    SS_BOUNDARY_REQUEST_NONE_GIVEN = 0,
+    SS_BOUNDARY_REQUEST_NONE,            /* N = 0: VTX_BOUNDARY_NONE (not supported by subshade) */
+    SS_BOUNDARY_REQUEST_EDGE_AND_CORNER, /* N = 1 (or no argument): SS_BOUNDARY_CORNER */
+    SS_BOUNDARY_REQUEST_EDGE_ONLY        /* N = 2: SS_BOUNDARY_EDGE */
+} ss_boundary_request;
+
 /* A polygon mesh: positions plus faces as index lists.
  * Face f has corners face_verts[face_start[f] .. face_start[f+1]), listed
  * counter-clockwise seen from outside; edge i of face f runs from corner i to
@@ -24,12 +40,20 @@ typedef struct ss_mesh {
     uint32_t *face_start;       /* num_faces + 1 offsets; face_start[0] == 0 */
     uint32_t *face_verts;       /* face_start[num_faces] vertex indices (0-based) */
 
-    /* Optional data, NULL when absent. */
+    /* Optional data, NULL when absent.  Sharpness follows OpenSubdiv's Sdc: 0 is smooth,
+       values in (0, 10) are semi-sharp (they decay by 1 per level), SS_INFINITELY_SHARP (10)
+       and above are infinitely sharp. */
     float    *edge_sharpness;   /* per face corner: sharpness of the face edge starting at that
-                                   corner (OBJ "fs"/"as" lines, "t crease"); kept, not yet applied */
-    float    *vertex_sharpness; /* per vertex ("t corner"); kept, not yet applied */
+                                   corner (OBJ "fs"/"as" lines, "t crease", --sharpen-angle);
+                                   both corners of an interior edge hold the same value */
+    float    *vertex_sharpness; /* per vertex ("t corner") */
     uint32_t *face_line;        /* per face: 1-based source line, for messages (0 = unknown) */
     char     *source_name;      /* file name for messages, or NULL */
+
+    /* What the file asks for (OBJ "t creasemethod" / "t interpolateboundary"); zero: nothing. */
+    ss_crease_method    crease_method;
+    ss_boundary_request boundary_request;
+    uint32_t            boundary_request_line; /* its source line (0 = none) */
 } ss_mesh;
 
 /* Allocate arrays for nv vertices, nf faces, nc corners (face_start[nf] = nc
@@ -116,11 +140,20 @@ typedef struct ss_topology {
                                  derives it from face_edges */
     int       all_quads;      /* every face has 4 corners */
     int       all_triangles;  /* every face has 3 corners */
+
+    /* Sharpness carried to this level (OpenSubdiv's Sdc: semi-sharp values decay by 1 per
+       level, by crease_method); NULL where the level has none left, and on a faces-only level
+       (its limit reads the parent's).  Level 0 takes the mesh's tags (boundary edges count as
+       infinitely sharp wherever they are read). */
+    float    *edge_sharpness;   /* per edge */
+    float    *vertex_sharpness; /* per vertex */
+    ss_crease_method crease_method;
 } ss_topology;
 
-/* Build topology from a mesh that passed ss_mesh_validate.  Returns
- * SS_ERR_TOPOLOGY (naming the place) if the mesh is not manifold or not
- * consistently oriented.  t must be zero-initialised or freed. */
+/* Build topology from a mesh that passed ss_mesh_validate, with its edge and
+ * vertex sharpness and creasing method.  Returns SS_ERR_TOPOLOGY (naming the
+ * place) if the mesh is not manifold or not consistently oriented.  t must
+ * be zero-initialised or freed. */
 ss_result ss_topology_build(ss_topology *t, const ss_mesh *m, ss_error *err);
 void      ss_topology_free(ss_topology *t);
 
@@ -141,6 +174,35 @@ static inline uint32_t ss_edge_other(const ss_topology *t, uint32_t e, uint32_t 
 {
     return t->edge_verts[2 * e] == v ? t->edge_verts[2 * e + 1] : t->edge_verts[2 * e];
 }
+
+/* ---- sharpness ----------------------------------------------------------
+ * The functions below take a topology t built by ss_topology_build from the
+ * mesh m itself (level 0: its edge_corners map edges to m's corners). */
+
+/* OpenSubdiv's vertex rules (Sdc::Crease::Rule). */
+typedef enum ss_vertex_rule { SS_RULE_SMOOTH = 0, SS_RULE_DART, SS_RULE_CREASE, SS_RULE_CORNER } ss_vertex_rule;
+
+/* The tagged sharpness of edge e (the larger of its two corners' values; 0
+ * without m->edge_sharpness).  Boundary edges are not sharpened here. */
+float ss_edge_sharpness(const ss_topology *t, const ss_mesh *m, uint32_t e);
+
+/* The rule OpenSubdiv applies at vertex v of level 0: boundary edges count
+ * as infinitely sharp, a boundary vertex with one face is an infinitely sharp
+ * corner under SS_BOUNDARY_CORNER; then a sharp vertex or more than two sharp
+ * edges is a corner, two a crease, one a dart, none smooth.  Unused: smooth. */
+ss_vertex_rule ss_vertex_rule_at(const ss_topology *t, const ss_mesh *m, ss_boundary boundary, uint32_t v);
+
+/* Mark every interior edge whose dihedral angle (between the two faces'
+ * Newell normals) exceeds `degrees` as infinitely sharp, keeping larger tags
+ * (for CAD meshes without tags).  Allocates m->edge_sharpness when absent.
+ * *marked (may be NULL) receives the number of edges marked.  Fails with
+ * SS_ERR_ARG for degrees outside [0, 180], SS_ERR_NOMEM. */
+ss_result ss_mesh_sharpen_angle(ss_mesh *m, const ss_topology *t, double degrees, uint32_t *marked,
+                                ss_error *err);
+
+/* Drop all sharpness: frees edge_sharpness and vertex_sharpness and resets
+ * crease_method (the boundary request stays). */
+void ss_mesh_drop_sharpness(ss_mesh *m);
 
 #ifdef __cplusplus
 }

@@ -23,8 +23,10 @@ typedef struct ss_limit_masks {
     ss_boundary    boundary;
     uint32_t       max_valence;
     uint32_t       num_kinds;
-    ss_limit_kind *kind;      /* indexed by ss_limit_key */
+    ss_limit_kind *kind;      /* indexed by ss_limit_key (then the own kinds) */
     double        *scratch;   /* working space of ss_limit_masks_add */
+    uint32_t      *own_kind;  /* NULL, or per vertex of a sharp level: the kind of its own for a
+                                 crease or corner that sharpness brings, SS_NONE elsewhere */
 } ss_limit_masks;
 
 /* Compute the masks of every kind present in t (which must suit the scheme). */
@@ -36,6 +38,19 @@ ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_sche
 ss_result ss_limit_masks_init(ss_limit_masks *lm, ss_scheme scheme, ss_boundary boundary, uint32_t max_valence,
                               ss_error *err);
 ss_result ss_limit_masks_add(ss_limit_masks *lm, uint32_t valence, uint8_t flags, ss_error *err);
+/* Then, on a level with sharpness, a kind of its own for every vertex that
+ * sharpness makes a crease or corner (lm->own_kind): sharp(ctx, v, buf,
+ * rule, a, b) says which (ss_level_sharp_limit; buf has room for
+ * 2 * lm->max_valence), valence(ctx, v) and flags[v] give the vertex's kind.
+ * On failure lm is freed. */
+typedef struct ss_limit_sharp_src {
+    uint32_t num_vertices;
+    int (*sharp)(const void *ctx, uint32_t v, float *buf, ss_vertex_rule *rule, int *a, int *b);
+    uint32_t (*valence)(const void *ctx, uint32_t v);
+    const uint8_t *flags;
+    const void *ctx;
+} ss_limit_sharp_src;
+ss_result ss_limit_masks_add_sharp(ss_limit_masks *lm, const ss_limit_sharp_src *src, ss_error *err);
 void ss_limit_masks_free(ss_limit_masks *lm);
 
 static inline uint32_t ss_limit_key_of(uint32_t valence, uint8_t fl, ss_boundary boundary)
@@ -47,6 +62,12 @@ static inline uint32_t ss_limit_key_of(uint32_t valence, uint8_t fl, ss_boundary
 static inline uint32_t ss_limit_key(const ss_topology *t, uint32_t v, ss_boundary boundary)
 {
     return ss_limit_key_of(ss_valence(t, v), t->vert_flags[v], boundary);
+}
+/* The kind of v in masks built by ss_limit_masks_build for t. */
+static inline uint32_t ss_limit_kind_of(const ss_limit_masks *lm, const ss_topology *t, uint32_t v)
+{
+    if (lm->own_kind && lm->own_kind[v] != SS_NONE) return lm->own_kind[v];
+    return ss_limit_key(t, v, lm->boundary);
 }
 
 /* Where a limit table build takes its rows from: key(ctx, v) is vertex v's

@@ -18,6 +18,7 @@
 #include "core/parallel.h"
 #include "limit/limit_eval.h"
 #include "limit/limit_masks.h"
+#include "mesh/sharpness.h"
 #include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
 #include "refine/stencil_gen.h"
@@ -74,11 +75,13 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     uint32_t e = cv - ev0, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
     if (c0 != SS_NONE && c1 != SS_NONE) { /* interior edge point */
         uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
-        lay[1] = V + f0, lay[2] = t->edge_verts[2 * e], lay[3] = V + f1, lay[4] = t->edge_verts[2 * e + 1];
-        lay[5] = ev0 + t->face_edges[ss_corner_prev(t, f0, c0)];
-        lay[6] = ev0 + t->face_edges[ss_corner_next(t, f1, c1)];
-        lay[7] = ev0 + t->face_edges[ss_corner_prev(t, f1, c1)];
-        lay[8] = ev0 + t->face_edges[ss_corner_next(t, f0, c0)];
+        /* the ring starts in the higher-numbered face (child_topology.c) */
+        uint32_t r = f0 < f1 ? 2 : 0;
+        lay[1 + r] = V + f0, lay[2 + r] = t->edge_verts[2 * e], lay[3 - r] = V + f1, lay[4 - r] = t->edge_verts[2 * e + 1];
+        lay[5 + r] = ev0 + t->face_edges[ss_corner_prev(t, f0, c0)];
+        lay[6 + r] = ev0 + t->face_edges[ss_corner_next(t, f1, c1)];
+        lay[7 - r] = ev0 + t->face_edges[ss_corner_prev(t, f1, c1)];
+        lay[8 - r] = ev0 + t->face_edges[ss_corner_next(t, f0, c0)];
         return 4;
     }
     uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = ss_edge_side_face(t, e, s, c);
@@ -103,9 +106,10 @@ static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     const uint32_t *fe = t->face_edges;
     if (c0 != SS_NONE && c1 != SS_NONE) {
         uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
-        lay[1] = V + fe[ss_corner_prev(t, f0, c0)], lay[2] = t->edge_verts[2 * e];
-        lay[3] = V + fe[ss_corner_next(t, f1, c1)], lay[4] = V + fe[ss_corner_prev(t, f1, c1)];
-        lay[5] = t->edge_verts[2 * e + 1], lay[6] = V + fe[ss_corner_next(t, f0, c0)];
+        uint32_t a = f0 < f1 ? 3 : 0, b = 3 - a; /* the ring starts in the higher-numbered face */
+        lay[1 + a] = V + fe[ss_corner_prev(t, f0, c0)], lay[2 + a] = t->edge_verts[2 * e];
+        lay[3 + a] = V + fe[ss_corner_next(t, f1, c1)], lay[1 + b] = V + fe[ss_corner_prev(t, f1, c1)];
+        lay[2 + b] = t->edge_verts[2 * e + 1], lay[3 + b] = V + fe[ss_corner_next(t, f0, c0)];
         return 6;
     }
     uint32_t s = c0 != SS_NONE ? 0 : 1, c = s ? c1 : c0, f = ss_edge_side_face(t, e, s, c);
@@ -196,7 +200,20 @@ static uint32_t child_valence(const parent_job *j, uint32_t cv)
 static uint32_t parent_key(const void *ctx, uint32_t cv)
 {
     const parent_job *j = ctx;
+    if (j->lm->own_kind && j->lm->own_kind[cv] != SS_NONE) return j->lm->own_kind[cv];
     return ss_limit_key_of(child_valence(j, cv), j->flags[cv], j->lm->boundary);
+}
+
+/* ss_limit_sharp_src's callbacks for the child level read off the parent. */
+static int child_sharp(const void *ctx, uint32_t cv, float *buf, ss_vertex_rule *rule, int *a, int *b)
+{
+    const parent_job *j = ctx;
+    return ss_level_child_sharp_limit(j->t, j->lm->cc, j->lm->boundary, cv, j->flags, buf, rule, a, b);
+}
+
+static uint32_t child_valence_of(const void *ctx, uint32_t cv)
+{
+    return child_valence(ctx, cv);
 }
 
 static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd, uint32_t *row, uint32_t *lay)
@@ -331,12 +348,16 @@ static ss_result parent_setup(const ss_refiner *r, parent_job *j, uint32_t **ec,
         j->ec = *ec;
     }
     ss_result res = child_masks(lm, t, last->vert_flags, r->opts.scheme, r->opts.boundary, r->opts.threads, err);
+    j->t = t, j->flags = last->vert_flags, j->lm = lm;
+    if (res == SS_OK && ss_level_is_sharp(t)) { /* creases and corners: kinds of their own */
+        ss_limit_sharp_src src = { last->num_vertices, child_sharp, child_valence_of, last->vert_flags, j };
+        res = ss_limit_masks_add_sharp(lm, &src, err);
+    }
     if (res != SS_OK) {
         free(*ec);
         *ec = NULL;
         return res;
     }
-    j->t = t, j->flags = last->vert_flags, j->lm = lm;
     return SS_OK;
 }
 
