@@ -100,8 +100,9 @@ typedef struct row_cache {
 
 static int cache_init(row_cache *c, uint32_t count)
 {
-    c->count = count;
+    /* count only once the rows exist: cache_free walks count rows */
     c->rows = calloc(count ? count : 1, sizeof *c->rows);
+    c->count = c->rows ? count : 0;
     return c->rows ? 0 : -1;
 }
 
