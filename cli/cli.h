@@ -8,17 +8,18 @@
 SS_COMMAND_LIST(SS_CMD_DECLARE)
 #undef SS_CMD_DECLARE
 
-/* Exit statuses. */
-enum { SS_EXIT_OK = 0, SS_EXIT_FAIL = 1, SS_EXIT_USAGE = 2 };
+/* Exit statuses: 0 done, 2 refused (bad input, usage, a limit, out of
+ * memory, an output that cannot be written); a message was printed. */
+enum { SS_EXIT_OK = 0, SS_EXIT_USAGE = 2 };
 
-/* Print "subshade CMD: message" to stderr; returns SS_EXIT_USAGE. */
+/* Print "subshade CMD: error: message" to stderr; returns SS_EXIT_USAGE. */
 int ss_cli_fail(const char *cmd, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
 /* Print an ss_error (or the result's default string when err->message is
- * empty); returns SS_EXIT_USAGE for input errors, SS_EXIT_FAIL for NOMEM. */
+ * empty); returns SS_EXIT_USAGE (every refusal, out of memory included). */
 int ss_cli_report(const char *cmd, ss_result r, const ss_error *err);
 
 /* Strict number parsing: the whole string must be a number in [lo, hi].

@@ -2,7 +2,8 @@
  * line per sub-command.  Each is implemented as
  *     int ss_cmd_NAME(int argc, char **argv);   (argv[0] is the command name)
  * in cli/cmd_NAME.c and returns the process exit status: 0 success,
- * 2 bad input or usage (a message was printed to stderr), 1 internal failure. */
+ * 2 for every refusal: bad input or usage, a limit, out of memory (a message
+ * was printed to stderr). */
 #define SS_COMMAND_LIST(X)                                                                   \
     X(info,      "MESH [--json]: counts, histograms, extraordinary vertices, warnings")     \
     X(subdivide, "MESH -o OUT.obj|OUT.ply [--levels N] [--limit] ...: refine a mesh")  \

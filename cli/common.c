@@ -12,7 +12,7 @@
 int ss_cli_fail(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
-    fprintf(stderr, "subshade %s: ", cmd);
+    fprintf(stderr, "subshade %s: error: ", cmd);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
@@ -24,7 +24,7 @@ int ss_cli_report(const char *cmd, ss_result r, const ss_error *err)
 {
     const char *msg = (err && err->message[0]) ? err->message : ss_result_string(r);
     fprintf(stderr, "subshade %s: error: %s\n", cmd, msg);
-    return r == SS_ERR_NOMEM ? SS_EXIT_FAIL : SS_EXIT_USAGE;
+    return SS_EXIT_USAGE; /* every refusal, out of memory too */
 }
 
 int ss_cli_parse_int(const char *s, long lo, long hi, long *out)

@@ -225,7 +225,7 @@ int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m)
     if (c->p_file) {
         free(c->p_vertex);
         c->p_vertex = malloc(((size_t)m->num_vertices + 1) * sizeof *c->p_vertex);
-        if (!c->p_vertex) return ss_cli_fail(cmd, "out of memory for the p-file"), SS_EXIT_FAIL;
+        if (!c->p_vertex) return ss_cli_fail(cmd, "out of memory for the p-file");
         if (ss_shade_cli_read_p_file(cmd, c->p_file, m->num_vertices, c->opts.p, c->p_vertex))
             return SS_EXIT_USAGE;
         c->opts.p_vertex = c->p_vertex;

@@ -63,7 +63,7 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
 /* After the mesh is read and validated: resolve --scheme auto, check
  * --normals-level / --weights-level against --levels, load the p-file, and
  * set opts.fields to the --normals field (add more with
- * c->opts.fields |= ...).  Returns SS_EXIT_OK or SS_EXIT_USAGE / SS_EXIT_FAIL
+ * c->opts.fields |= ...).  Returns SS_EXIT_OK or SS_EXIT_USAGE
  * (message printed). */
 int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m);
 
