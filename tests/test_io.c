@@ -276,7 +276,7 @@ SS_TEST(ply_round_trips_ascii_binary_float_double)
     ss_write_mesh wm = ss_write_mesh_of(&src);
     for (int ascii = 0; ascii < 2; ascii++)
         for (int dbl = 0; dbl < 2; dbl++) {
-            ss_write_options o = { ascii, dbl };
+            ss_write_options o = { ascii, dbl, 0 };
             const char *p = tmp_path("rt.ply");
             ss_error err = { 0 };
             CHECK(ss_write_ply(p, &wm, &o, &err) == SS_OK, "write: %s", err.message);
@@ -330,7 +330,7 @@ SS_TEST(ply_writes_normals_and_extra_properties)
     wm.normals = normals;
     wm.num_properties = 2;
     wm.properties = props;
-    ss_write_options o = { 1, 0 };
+    ss_write_options o = { 1, 0, 0 };
     const char *p = tmp_path("props.ply");
     ss_error err = { 0 };
     CHECK(ss_write_ply(p, &wm, &o, &err) == SS_OK, "%s", err.message);
@@ -606,13 +606,14 @@ SS_TEST(writer_is_atomic_and_fails_cleanly)
     /* A directory that does not exist: clear SS_ERR_IO naming the path. */
     CHECK(ss_write_ply("/nonexistent/dir/x.ply", &wm, NULL, &err) == SS_ERR_IO && contains(err.message, "/nonexistent/dir/x.ply"),
           "%s", err.message);
-    /* The final rename fails (the target is a directory): no temp left. */
+    /* The target is a directory: refused before a temporary is made. */
     char dir[64] = "/tmp/ss_atomic_XXXXXX";
     CHECK(mkdtemp(dir) != NULL, "mkdtemp");
     char target[128];
     snprintf(target, sizeof target, "%s/out.obj", dir);
     mkdir(target, 0700);
-    CHECK(ss_write_obj(target, &wm, NULL, &err) == SS_ERR_IO && contains(err.message, "rename"), "%s", err.message);
+    CHECK(ss_write_obj(target, &wm, NULL, &err) == SS_ERR_IO && contains(err.message, "is a directory"), "%s",
+          err.message);
     CHECK(count_entries(dir) == 1, "%d entries left in %s (temporary file not removed)", count_entries(dir), dir);
     rmdir(target);
     /* A bad description: SS_ERR_ARG before any file is created. */

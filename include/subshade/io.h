@@ -111,15 +111,32 @@ typedef struct ss_write_options {
     int ascii;            /* default 0: PLY binary_little_endian; 1: PLY ascii (OBJ is always text) */
     int double_precision; /* default 0: PLY float32 values; 1: float64.  OBJ always prints %.17g,
                              which round-trips every double exactly */
+    int no_fsync;         /* default 0: the file's data reach the disk before it is renamed into
+                             place (a crash leaves the old file or the new, never an empty one);
+                             1: skip that fsync (faster; for scratch files) */
 } ss_write_options;
 
 /* Describe mesh m for writing (positions and faces only; normals and
  * properties NULL).  Nothing is allocated. */
 ss_write_mesh ss_write_mesh_of(const ss_mesh *m);
 
+/* Whether path can be written, checked before any work: SS_ERR_IO naming
+ * path when it is a directory, a symbolic link to nothing, or in a missing
+ * or unwritable directory, or when its file name is over 255 bytes. */
+ss_result ss_output_check(const char *path, ss_error *err);
+
 /* Write OBJ / PLY to path.  The file is written to a temporary name in the
- * same directory and renamed over path only when complete; on any failure
- * the temporary file is removed and path is untouched.  opts may be NULL.
+ * same directory ("NAME.tmp-PID-XXXXXX", NAME shortened when needed),
+ * fsync'ed (unless opts->no_fsync) and renamed over path only when
+ * complete; on any failure the temporary file is removed and path is
+ * untouched.  While it is written, SIGTERM, SIGINT, SIGHUP, SIGQUIT and
+ * SIGXFSZ (those left at their default action) remove the temporary before
+ * ending the process; a temporary left by a killed earlier run (its process
+ * gone) is removed by the next write of the same path.  A new file gets
+ * mode 0666 less the umask; a replaced file keeps its mode.  A symbolic link
+ * at path is followed (its target is replaced); a device, FIFO or socket is
+ * written straight into; a directory is refused.  ss_png_write and the plot
+ * writers follow the same rules.  opts may be NULL.
  * Errors: SS_ERR_ARG (bad description, e.g. index out of range or a bad
  * property name), SS_ERR_IO (naming the path and the reason). */
 ss_result ss_write_obj(const char *path, const ss_write_mesh *m, const ss_write_options *opts,

@@ -1,6 +1,7 @@
 /* plot_svg.c - a plot as hand-written SVG text: axes, grid, ticks, labels,
  * the reference line, curves, markers and a legend. */
 #include "analysis/plot_internal.h"
+#include "io/atomic.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -121,40 +122,14 @@ ss_result ss_plot_write_svg(const ss_plot *plot, const char *path, ss_error *err
     uint32_t W, H;
     ss_result r = ss_plot_layout(plot, frames, &W, &H, err);
     if (r != SS_OK) return r;
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 8);
-    if (!tmp) return ss_error_set(err, SS_ERR_NOMEM, "plot: out of memory");
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, ".XXXXXX", 8);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        int e = errno;
-        free(tmp);
-        return ss_error_set(err, SS_ERR_IO, "plot: cannot create a temporary file next to '%s': %s",
-                            path, strerror(e));
-    }
-    (void)fchmod(fd, 0644); /* mkstemp makes it 0600; a plot is for sharing */
-    FILE *f = fdopen(fd, "w");
-    if (!f) {
-        close(fd);
-        unlink(tmp);
-        free(tmp);
-        return ss_error_set(err, SS_ERR_IO, "plot: cannot write '%s'", path);
-    }
+    ss_atomic_file a;
+    if ((r = ss_atomic_open(&a, path, 0, err))) return r;
+    FILE *f = a.f;
     fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%u\" height=\"%u\" "
                "viewBox=\"0 0 %u %u\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n"
                "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n", W, H, W, H);
     for (uint32_t p = 0; p < plot->num_panels; p++) panel_svg(f, &plot->panel[p], &frames[p], p, H);
     fputs("</svg>\n", f);
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        int e = errno;
-        unlink(tmp);
-        free(tmp);
-        return ss_error_set(err, SS_ERR_IO, "plot: cannot write '%s': %s", path, strerror(e));
-    }
-    free(tmp);
-    return SS_OK;
+    return ss_atomic_close(&a, 1, err);
 }

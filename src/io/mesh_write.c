@@ -1,4 +1,5 @@
 /* Writer front end: description checks and dispatch (see subshade/io.h). */
+#include "io/atomic.h"
 #include "io/write.h"
 
 #include <string.h>
@@ -72,6 +73,11 @@ static int has_ext(const char *path, const char *ext)
 {
     size_t n = strlen(path), e = strlen(ext);
     return n > e && !strcasecmp(path + n - e, ext);
+}
+
+ss_result ss_output_check(const char *path, ss_error *err)
+{
+    return ss_atomic_check(path, err);
 }
 
 ss_result ss_write_mesh_file(const char *path, const ss_write_mesh *m,

@@ -9,7 +9,7 @@ ss_result ss_write_obj(const char *path, const ss_write_mesh *m, const ss_write_
     ss_result r = ss_write_check(m, path, err);
     if (r) return r;
     ss_atomic_file a;
-    if ((r = ss_atomic_open(&a, path, err))) return r;
+    if ((r = ss_atomic_open(&a, path, opts && opts->no_fsync, err))) return r;
     FILE *f = a.f;
     fprintf(f, "# written by subshade: %u vertices, %u faces\n", m->num_vertices, m->num_faces);
     for (uint32_t v = 0; v < m->num_vertices; v++) {

@@ -53,7 +53,7 @@ static void put_int(FILE *f, uint32_t v, unsigned bytes, const ss_write_options 
 ss_result ss_write_ply(const char *path, const ss_write_mesh *m, const ss_write_options *opts,
                        ss_error *err)
 {
-    ss_write_options o = { 0, 0 };
+    ss_write_options o = { 0 };
     if (opts) o = *opts;
     ss_result r = ss_write_check(m, path, err);
     if (r) return r;
@@ -67,7 +67,7 @@ ss_result ss_write_ply(const char *path, const ss_write_mesh *m, const ss_write_
     const char *real = o.double_precision ? "double" : "float";
 
     ss_atomic_file a;
-    if ((r = ss_atomic_open(&a, path, err))) return r;
+    if ((r = ss_atomic_open(&a, path, opts && opts->no_fsync, err))) return r;
     FILE *f = a.f;
     fprintf(f, "ply\nformat %s 1.0\ncomment written by subshade\n", o.ascii ? "ascii" : "binary_little_endian");
     fprintf(f, "element vertex %lu\n", (unsigned long)m->num_vertices);

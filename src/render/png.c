@@ -1,5 +1,6 @@
 /* PNG writing (temporary file + rename) and reading, with libpng. */
 #include "render_internal.h"
+#include "io/atomic.h"
 
 #include <png.h>
 
@@ -46,46 +47,18 @@ ss_result ss_png_write(const ss_image *img, const char *path, ss_error *err)
     if (!img || !img->rgb || !img->width || !img->height)
         return ss_error_set(err, SS_ERR_ARG, "ss_png_write: empty image");
     if (!path || !*path) return ss_error_set(err, SS_ERR_ARG, "ss_png_write: no output path");
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 16);
-    if (!tmp) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, ".tmp-XXXXXX", 12);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        int e = errno;
-        free(tmp);
-        return ss_error_set(err, SS_ERR_IO, "cannot write '%s': %s", path, strerror(e));
-    }
-    /* mkstemp creates the file private (0600); give it the permissions a
-     * plain fopen would have. */
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
-    FILE *f = fdopen(fd, "wb");
-    if (!f) {
-        int e = errno;
-        close(fd);
-        unlink(tmp);
-        free(tmp);
-        return ss_error_set(err, SS_ERR_IO, "cannot write '%s': %s", path, strerror(e));
-    }
+    ss_atomic_file a;
+    ss_result r = ss_atomic_open(&a, path, 0, err);
+    if (r) return r;
     png_err pe = { "" };
-    int bad = encode(f, img, &pe);
-    int e = errno;
-    if (fflush(f) != 0 || ferror(f)) { bad = 1; e = errno; snprintf(pe.msg, sizeof pe.msg, "%s", strerror(e)); }
-    if (fclose(f) != 0 && !bad) { bad = 1; e = errno; snprintf(pe.msg, sizeof pe.msg, "%s", strerror(e)); }
-    if (!bad && rename(tmp, path) != 0) {
-        bad = 1;
-        snprintf(pe.msg, sizeof pe.msg, "cannot rename the temporary file: %s", strerror(errno));
-    }
+    int bad = encode(a.f, img, &pe);
     if (bad) {
-        unlink(tmp);
-        free(tmp);
-        return ss_error_set(err, SS_ERR_IO, "cannot write '%s': %s", path, pe.msg);
+        ss_atomic_close(&a, 0, NULL);
+        /* libpng says "Out of memory" or "Insufficient memory" */
+        if (strstr(pe.msg, "emory")) return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory encoding the PNG", path);
+        return ss_error_set(err, SS_ERR_IO, "%s: cannot write: %s", path, pe.msg);
     }
-    free(tmp);
-    return SS_OK;
+    return ss_atomic_close(&a, 1, err);
 }
 
 ss_result ss_png_read(ss_image *img, const char *path, ss_error *err)
