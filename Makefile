@@ -105,7 +105,13 @@ test: deps
 	$(MAKE) all-tests
 	BUILD=$(BUILD) HAVE_OSD=$(HAVE_OSD) sh tests/run_tests.sh
 
-all-tests: all $(TEST_BIN) $(OSD_BIN)
+all-tests: all $(TEST_BIN) $(OSD_BIN) $(BUILD)/tools/failalloc.so
+
+# The allocation-failure shim for tests/test_cli_oom.c: never sanitized (the
+# sanitizers bring their own malloc).
+$(BUILD)/tools/failalloc.so: tools/failalloc.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 $(WARN) -O2 -shared -fPIC -o $@ $<
 
 # The same tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 test-san:

@@ -45,6 +45,7 @@ ss_result ss_read_mesh(const char *path, ss_mesh *out, ss_warnings *w, ss_error 
 {
     memset(out, 0, sizeof *out);
     FILE *f = fopen(path, "rb");
+    if (!f && errno == ENOMEM) return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory opening the file", path);
     if (!f) return ss_error_set(err, SS_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     /* Start with the size fstat reports (one allocation for a regular
      * file), but keep reading in growing chunks so that pipes and files that

@@ -5,6 +5,8 @@
 
 #include <ft2build.h>
 #include FT_FREETYPE_H
+#include FT_MODULE_H
+#include FT_SYSTEM_H
 
 #include <errno.h>
 #include <math.h>
@@ -17,6 +19,30 @@ static FT_Library ft_lib;
 static FT_Face ft_face;
 static char ft_path[1024];
 
+/* FreeType's allocations go through these so that a failed one is known as
+ * such: FreeType itself often reports it as a format error. */
+static int ft_out_of_memory;
+static void *ft_alloc(FT_Memory m, long n)
+{
+    (void)m;
+    void *p = malloc(n > 0 ? (size_t)n : 1);
+    if (!p) ft_out_of_memory = 1;
+    return p;
+}
+static void ft_free(FT_Memory m, void *p)
+{
+    (void)m;
+    free(p);
+}
+static void *ft_realloc(FT_Memory m, long cur, long n, void *p)
+{
+    (void)m, (void)cur;
+    void *q = realloc(p, n > 0 ? (size_t)n : 1);
+    if (!q) ft_out_of_memory = 1;
+    return q;
+}
+static struct FT_MemoryRec_ ft_memory = { NULL, ft_alloc, ft_free, ft_realloc };
+
 /* Called with font_lock held. */
 static ss_result open_font(const char *path, ss_error *err)
 {
@@ -25,6 +51,7 @@ static ss_result open_font(const char *path, ss_error *err)
     if (strlen(path) >= sizeof ft_path)
         return ss_error_set(err, SS_ERR_ARG, "font path is longer than %zu bytes", sizeof ft_path - 1);
     FILE *f = fopen(path, "rb");
+    if (!f && errno == ENOMEM) return ss_error_set(err, SS_ERR_NOMEM, "out of memory opening font file '%s'", path);
     if (!f) {
         int e = errno;
         return ss_error_set(err, SS_ERR_IO, "cannot open font file '%s': %s (install the Debian "
@@ -32,12 +59,32 @@ static ss_result open_font(const char *path, ss_error *err)
                             strerror(e));
     }
     fclose(f);
-    if (!ft_lib && FT_Init_FreeType(&ft_lib))
-        return ss_error_set(err, SS_ERR_IO, "cannot initialise FreeType");
+    FT_Error fe;
+    ft_out_of_memory = 0;
+    if (!ft_lib) {
+        if ((fe = FT_New_Library(&ft_memory, &ft_lib))) {
+            ft_lib = NULL;
+            if (ft_out_of_memory) return ss_error_set(err, SS_ERR_NOMEM, "out of memory starting FreeType");
+            return ss_error_set(err, SS_ERR_IO, "cannot initialise FreeType (error %d)", fe);
+        }
+        FT_Add_Default_Modules(ft_lib);
+        if (ft_out_of_memory) { /* a module could not be added: start again next time */
+            FT_Done_Library(ft_lib);
+            ft_lib = NULL;
+            return ss_error_set(err, SS_ERR_NOMEM, "out of memory starting FreeType");
+        }
+    }
     if (ft_face) { FT_Done_Face(ft_face); ft_face = NULL; }
-    if (FT_New_Face(ft_lib, path, 0, &ft_face)) {
+    if ((fe = FT_New_Face(ft_lib, path, 0, &ft_face))) {
         ft_face = NULL;
+        if (ft_out_of_memory || fe == FT_Err_Out_Of_Memory)
+            return ss_error_set(err, SS_ERR_NOMEM, "out of memory loading font file '%s'", path);
         return ss_error_set(err, SS_ERR_IO, "font file '%s' is not a font FreeType can read", path);
+    }
+    if (ft_out_of_memory) { /* opened, but perhaps not whole */
+        FT_Done_Face(ft_face);
+        ft_face = NULL;
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory loading font file '%s'", path);
     }
     memcpy(ft_path, path, strlen(path) + 1);
     return SS_OK;
@@ -70,11 +117,21 @@ typedef struct pen {
 /* Lay out (and draw when p->img) one glyph at scale sc, raised by rise px. */
 static ss_result glyph(pen *p, uint32_t cp, double size, double sc, double rise, ss_error *err)
 {
-    if (FT_Set_Char_Size(ft_face, 0, (FT_F26Dot6)lround(size * sc * 64), 72, 72))
-        return ss_error_set(err, SS_ERR_ARG, "font size %g px is not usable", size * sc);
-    if (FT_Load_Char(ft_face, cp, FT_LOAD_RENDER) &&
-        FT_Load_Char(ft_face, '?', FT_LOAD_RENDER))
-        return ss_error_set(err, SS_ERR_IO, "cannot render character U+%04X", (unsigned)cp);
+    ft_out_of_memory = 0;
+    FT_Error fe = FT_Set_Char_Size(ft_face, 0, (FT_F26Dot6)lround(size * sc * 64), 72, 72);
+    /* No hinting: FreeType 2.12 crashes when the bytecode interpreter's context cannot be allocated. */
+    const FT_Int32 load = FT_LOAD_RENDER | FT_LOAD_NO_HINTING;
+    if (!fe && !ft_out_of_memory && FT_Load_Char(ft_face, cp, load) && !ft_out_of_memory)
+        fe = FT_Load_Char(ft_face, '?', load);
+    if (ft_out_of_memory) {
+        /* FreeType may report success after a failed allocation and crash
+         * on the next call: the face is dropped and opened afresh next time */
+        FT_Done_Face(ft_face);
+        ft_face = NULL;
+        ft_path[0] = 0;
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory rendering text");
+    }
+    if (fe) return ss_error_set(err, SS_ERR_IO, "cannot render character U+%04X at %g px", (unsigned)cp, size * sc);
     FT_GlyphSlot g = ft_face->glyph;
     int gx = (int)lround(p->x) + g->bitmap_left, top = g->bitmap_top + (int)lround(rise);
     int rows = (int)g->bitmap.rows, cols = (int)g->bitmap.width;

@@ -1,0 +1,228 @@
+/* Every allocation can fail: with tools/failalloc.so preloaded, the N-th
+ * allocation of a run fails, for every N the run makes, over the commands
+ * that do heavy work on a small mesh.  Each run must end either in a clean
+ * refusal (exit 2, "out of memory" on stderr, no output file and no
+ * temporary left behind) or in the complete result, byte for byte the one
+ * of a run without failures - never a signal, never another status. */
+#include "check.h"
+#include "cli_run.h"
+
+#include <dirent.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#ifndef __has_feature
+#define __has_feature(x) 0
+#endif
+#if defined(__SANITIZE_ADDRESS__) || __has_feature(address_sanitizer)
+#define SANITIZED 1
+#else
+#define SANITIZED 0
+#endif
+
+static const char *dir;
+static char shim[512], exe[512];
+
+static const char cube[] = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+                           "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+typedef struct run {
+    int status;     /* exit status, or 128 + signal */
+    long allocs;    /* allocations counted by the shim */
+    char *out, *err;
+    size_t out_len, file_len;
+    char *file;     /* the output file's bytes, NULL when absent */
+} run;
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 4096, n = 0;
+    char *b = malloc(cap + 1);
+    for (size_t k; b && (k = fread(b + n, 1, cap - n, f)) > 0;) {
+        n += k;
+        if (n == cap) b = realloc(b, (cap *= 2) + 1);
+    }
+    fclose(f);
+    if (b) b[n] = 0;
+    if (len) *len = n;
+    return b;
+}
+
+static void run_free(run *r)
+{
+    free(r->out);
+    free(r->err);
+    free(r->file);
+    memset(r, 0, sizeof *r);
+}
+
+/* Run subshade argv (NULL-terminated) in dir with allocation fail_at failing
+ * (0: none); output (relative to dir) is the file it writes, or NULL. */
+static void run_one(run *r, char *const *args, long fail_at, const char *output)
+{
+    memset(r, 0, sizeof *r);
+    char outp[600], errp[600], cnt[600], file[600];
+    snprintf(outp, sizeof outp, "%s/stdout", dir);
+    snprintf(errp, sizeof errp, "%s/stderr", dir);
+    snprintf(cnt, sizeof cnt, "%s/count", dir);
+    if (output) snprintf(file, sizeof file, "%s/%s", dir, output), remove(file);
+    char e_pre[600], e_fail[64], e_cnt[620];
+    snprintf(e_pre, sizeof e_pre, "LD_PRELOAD=%s", shim);
+    snprintf(e_fail, sizeof e_fail, "SS_FAIL_ALLOC=%ld", fail_at);
+    snprintf(e_cnt, sizeof e_cnt, "SS_COUNT_ALLOC=%s", cnt);
+    char *envp[] = { e_pre, e_fail, e_cnt, "LC_ALL=C", NULL };
+    char *argv[32];
+    int n = 0;
+    argv[n++] = exe;
+    for (; args[n - 1] && n < 31; n++) argv[n] = args[n - 1];
+    argv[n] = NULL;
+    pid_t pid = fork();
+    if (pid == 0) {
+        if (chdir(dir) || !freopen(outp, "w", stdout) || !freopen(errp, "w", stderr)) _exit(99);
+        alarm(60);
+        execve(exe, argv, envp);
+        _exit(98);
+    }
+    int ws = 0;
+    waitpid(pid, &ws, 0);
+    r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+    r->out = slurp(outp, &r->out_len);
+    r->err = slurp(errp, NULL);
+    char *c = slurp(cnt, NULL);
+    r->allocs = c ? atol(c) : -1;
+    free(c);
+    remove(cnt);
+    if (output) r->file = slurp(file, &r->file_len);
+}
+
+/* Files in dir besides the input, stdout, stderr and keep. */
+static int stray_files(const char *keep, char *name, size_t cap)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    while (d && (e = readdir(d))) {
+        const char *s = e->d_name;
+        if (!strcmp(s, ".") || !strcmp(s, "..") || !strcmp(s, "cube.obj") || !strcmp(s, "stdout") ||
+            !strcmp(s, "stderr") || (keep && !strcmp(s, keep)))
+            continue;
+        snprintf(name, cap, "%s", s);
+        n++;
+    }
+    if (d) closedir(d);
+    return n;
+}
+
+/* Fail every allocation of the command in turn; returns the number of runs. */
+static long sweep(char *const *args, const char *output)
+{
+    run ref, r;
+    run_one(&ref, args, 0, output);
+    CHECK(ref.status == 0 && ref.allocs > 10, "%s without failures: status %d, %ld allocations: %s", args[0],
+          ref.status, ref.allocs, ref.err ? ref.err : "");
+    CHECK(!output || ref.file, "%s wrote no %s", args[0], output);
+    long total = ref.allocs, bad = 0;
+    for (long n = 1; n <= total + 2 && bad < 5; n++) {
+        run_one(&r, args, n, output);
+        char stray[256] = "";
+        int ok;
+        if (r.status == 0) {
+            ok = output ? r.file && r.file_len == ref.file_len && !memcmp(r.file, ref.file, ref.file_len)
+                        : r.out_len == ref.out_len && !memcmp(r.out, ref.out, ref.out_len);
+            ok = ok && !stray_files(output, stray, sizeof stray);
+        } else {
+            ok = r.status == 2 && r.err && strstr(r.err, "out of memory") && !r.file &&
+                 !stray_files(NULL, stray, sizeof stray);
+        }
+        if (!ok) {
+            bad++;
+            CHECK(ok, "%s, allocation %ld of %ld failing: status %d%s%s, stray '%s', stderr: %.300s", args[0], n,
+                  total, r.status, r.status == 0 ? " but a different result" : "",
+                  r.status != 0 && r.file ? " and an output file" : "", stray, r.err ? r.err : "");
+        }
+        if (r.file) {
+            char f[600];
+            snprintf(f, sizeof f, "%s/%s", dir, output);
+            remove(f);
+        }
+        run_free(&r);
+    }
+    run_free(&ref);
+    return total;
+}
+
+static int setup(void)
+{
+    if (SANITIZED) return -1;
+    const char *build = getenv("SS_BUILD");
+    if (!build || !*build) build = "build";
+    char cwd[400];
+    if (!getcwd(cwd, sizeof cwd)) return -1;
+    snprintf(shim, sizeof shim, "%s/%s/tools/failalloc.so", build[0] == '/' ? "" : cwd, build);
+    snprintf(exe, sizeof exe, "%s/%s/subshade", build[0] == '/' ? "" : cwd, build);
+    if (access(shim, R_OK) || access(exe, X_OK)) return -1;
+    dir = cli_tmpdir();
+    cli_write_file(dir, "cube.obj", cube);
+    return 0;
+}
+
+#define SKIP_UNLESS_READY()                                                                                  \
+    do {                                                                                                     \
+        if (SANITIZED) SS_SKIP("AddressSanitizer replaces malloc, so the failing-allocation shim cannot be " \
+                               "preloaded (the plain build runs this sweep)");                               \
+        if (!dir) SS_SKIP("tools/failalloc.so is not built (make all-tests builds it)");                     \
+    } while (0)
+
+SS_TEST(subdivide_limit_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "subdivide", "cube.obj", "-o", "out.obj", "--limit", "--levels", "2", NULL };
+    CHECK(sweep(a, "out.obj") > 0, "no allocations counted");
+    char *b[] = { "subdivide", "cube.obj", "-o", "out.ply", "--limit", "--levels", "2", "--threads", "2", NULL };
+    CHECK(sweep(b, "out.ply") > 0, "no allocations counted");
+}
+
+SS_TEST(shade_all_fields_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "shade", "cube.obj", "-o", "out.ply", "--all-fields", "--levels", "2", NULL };
+    CHECK(sweep(a, "out.ply") > 0, "no allocations counted");
+}
+
+SS_TEST(render_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "render", "cube.obj", "-o", "out.png", "--levels", "2", "--size", "48x48", "--wire", "control",
+                  NULL };
+    CHECK(sweep(a, "out.png") > 0, "no allocations counted");
+}
+
+SS_TEST(compare_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "compare", "cube.obj", "-o", "out.png", "--levels", "2", "--size", "48x48", "--sweep", "p=1,2",
+                  NULL };
+    CHECK(sweep(a, "out.png") > 0, "no allocations counted");
+}
+
+SS_TEST(info_json_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "info", "cube.obj", "--json", NULL };
+    CHECK(sweep(a, NULL) > 0, "no allocations counted");
+}
+
+int main(void)
+{
+    setup();
+    SS_RUN(subdivide_limit_survives_every_failed_allocation);
+    SS_RUN(shade_all_fields_survives_every_failed_allocation);
+    SS_RUN(render_survives_every_failed_allocation);
+    SS_RUN(compare_survives_every_failed_allocation);
+    SS_RUN(info_json_survives_every_failed_allocation);
+    SS_TEST_EXIT();
+}
