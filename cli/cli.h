@@ -43,6 +43,13 @@ typedef struct ss_cli_mesh_options {
 } ss_cli_mesh_options;
 int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh);
 
+/* Refuse, before any work, an output path that cannot be written: its name
+ * must end in one of exts (NULL-terminated, e.g. ".obj", ".ply"; any case)
+ * with something before the extension, and ss_output_check must accept it
+ * (not a directory, its directory writable).  SS_EXIT_OK, or SS_EXIT_USAGE
+ * after printing why. */
+int ss_cli_check_output(const char *cmd, const char *path, const char *const *exts);
+
 /* Physical memory in bytes (0 if unknown). */
 unsigned long long ss_cli_physical_memory(void);
 #endif

@@ -162,10 +162,10 @@ static int cmd_eigen(int argc, char **argv)
                                       "or fourier)", SS_EIGEN_FULL_MAX_VALENCE, val[k]);
                 goto out;
             }
-    if (plot_path) { /* refuse a bad extension before the work */
-        size_t n = strlen(plot_path);
-        if (n < 5 || (strcasecmp(plot_path + n - 4, ".svg") && strcasecmp(plot_path + n - 4, ".png"))) {
-            rc = ss_cli_fail(cmd, "--plot '%s': the name must end in .svg or .png", plot_path);
+    static const char *const plot_exts[] = { ".svg", ".png", NULL };
+    if (plot_path) { /* refuse a bad extension or place before the work */
+        if (ss_cli_check_output(cmd, plot_path, plot_exts)) {
+            rc = SS_EXIT_USAGE;
             goto out;
         }
     }
@@ -307,6 +307,8 @@ static int cmd_profile(int argc, char **argv)
             return ss_cli_fail(cmd, "unknown option '%s' (see --help)", a);
     }
     if (!plot_path) return ss_cli_fail(cmd, "--plot FILE.svg|FILE.png is required");
+    static const char *const exts[] = { ".svg", ".png", NULL };
+    if (ss_cli_check_output(cmd, plot_path, exts)) return SS_EXIT_USAGE;
 
     enum { NS = 321 };
     static double x[NS], y[2][MAX_PS][NS], cx[9], cy[2][9];

@@ -63,11 +63,8 @@ int ss_cmd_render(int argc, char **argv)
     }
     if (!in) { status = ss_cli_fail(cmd, "no input mesh given (see 'subshade render --help')"); goto done; }
     if (!out) { status = ss_cli_fail(cmd, "no output file given: use -o OUT.png"); goto done; }
-    const char *dot = strrchr(out, '.');
-    if (!dot || strcasecmp(dot, ".png")) {
-        status = ss_cli_fail(cmd, "output '%s' must end in .png", out);
-        goto done;
-    }
+    static const char *const exts[] = { ".png", NULL };
+    if ((status = ss_cli_check_output(cmd, out, exts))) goto done;
 
     ss_mesh mesh = { 0 };
     ss_warnings warn = { 0 };

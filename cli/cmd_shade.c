@@ -18,7 +18,9 @@ static const char usage_head[] =
     "  --all-fields                 PLY only: also every field, as properties nl_x nl_y nl_z (n_L),\n"
     "                               ns_x ns_y ns_z (n_S), and for k = 1..4 ak_x ak_y ak_z (n_B of Ak)\n"
     "                               and ak_weight (its b^p); without --weights-level, A3 uses auto\n"
-    "  --ascii                      PLY as text (default binary little endian)\n";
+    "  --ascii                      PLY as text (default binary little endian)\n"
+    "  --no-fsync                   do not wait for the data to reach the disk before renaming the\n"
+    "                               finished file into place (faster; a crash may lose it)\n";
 
 /* PLY property list for --all-fields: weight, then 3 + 3 + 4 * 4 entries. */
 enum { MAX_PROPS = 1 + 3 + 3 + 4 * 4 };
@@ -68,6 +70,8 @@ int ss_cmd_shade(int argc, char **argv)
             all_fields = 1;
         } else if (!strcmp(a, "--ascii")) {
             wopts.ascii = 1;
+        } else if (!strcmp(a, "--no-fsync")) {
+            wopts.no_fsync = 1;
         } else if (a[0] == '-' && a[1]) {
             return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade shade --help')", a);
         } else if (!in) {
@@ -78,10 +82,9 @@ int ss_cmd_shade(int argc, char **argv)
     }
     if (!in) return ss_cli_fail(cmd, "no input mesh given (see 'subshade shade --help')");
     if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj or -o OUT.ply");
-    const char *dot = strrchr(out, '.');
-    int ply = dot && !strcasecmp(dot, ".ply");
-    if (!dot || (!ply && strcasecmp(dot, ".obj")))
-        return ss_cli_fail(cmd, "output '%s' must end in .obj or .ply", out);
+    static const char *const exts[] = { ".obj", ".ply", NULL };
+    if (ss_cli_check_output(cmd, out, exts)) return SS_EXIT_USAGE;
+    int ply = !strcasecmp(strrchr(out, '.'), ".ply");
     if (all_fields && !ply)
         return ss_cli_fail(cmd, "--all-fields needs a .ply output (OBJ holds one normal field)");
 

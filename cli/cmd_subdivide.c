@@ -18,6 +18,8 @@ static const char *const usage_text =
     "  --limit                     move vertices to the limit surface and write limit normals\n"
     "  --ascii                     PLY as text (default binary little endian)\n"
     "  --double                    PLY values as float64 (default float32)\n"
+    "  --no-fsync                  do not wait for the data to reach the disk before renaming\n"
+    "                              the finished file into place (faster; a crash may lose it)\n"
     "  --max-memory SIZE           refuse jobs estimated above SIZE bytes (K, M, G suffixes;\n"
     "                              default half the physical memory)\n"
     "  --fix-orientation           flip faces so orientation agrees instead of failing\n"
@@ -100,6 +102,8 @@ int ss_cmd_subdivide(int argc, char **argv)
             wopts.ascii = 1;
         } else if (!strcmp(a, "--double")) {
             wopts.double_precision = 1;
+        } else if (!strcmp(a, "--no-fsync")) {
+            wopts.no_fsync = 1;
         } else if (!strcmp(a, "--timings")) {
             timings = 1;
         } else if (!strcmp(a, "--fix-orientation")) {
@@ -116,9 +120,8 @@ int ss_cmd_subdivide(int argc, char **argv)
     }
     if (!in) return ss_cli_fail(cmd, "no input mesh given (see 'subshade subdivide --help')");
     if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj or -o OUT.ply");
-    const char *dot = strrchr(out, '.');
-    if (!dot || (strcasecmp(dot, ".obj") && strcasecmp(dot, ".ply")))
-        return ss_cli_fail(cmd, "output '%s' must end in .obj or .ply", out);
+    static const char *const exts[] = { ".obj", ".ply", NULL };
+    if (ss_cli_check_output(cmd, out, exts)) return SS_EXIT_USAGE;
 
     double t0 = now_seconds(), t_read, t_refine, t_interp, t_limit = 0, t_write;
     ss_mesh mesh = { 0 };

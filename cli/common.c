@@ -7,6 +7,8 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 int ss_cli_fail(const char *cmd, const char *fmt, ...)
@@ -86,6 +88,26 @@ int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_option
         ss_mesh_free(mesh);
         return ss_cli_report(cmd, r, &err);
     }
+    return SS_EXIT_OK;
+}
+
+int ss_cli_check_output(const char *cmd, const char *path, const char *const *exts)
+{
+    const char *base = strrchr(path, '/'), *dot = strrchr(path, '.');
+    base = base ? base + 1 : path;
+    int ok = 0;
+    for (size_t i = 0; exts[i] && !ok; i++) ok = dot && dot >= base && !strcasecmp(dot, exts[i]);
+    if (!ok) {
+        char list[64] = "";
+        for (size_t i = 0; exts[i]; i++)
+            snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? (exts[i + 1] ? ", " : " or ") : "",
+                     exts[i]);
+        return ss_cli_fail(cmd, "output '%s' must end in %s", path, list);
+    }
+    if (dot == base)
+        return ss_cli_fail(cmd, "output '%s' has no name before the extension %s", path, dot);
+    ss_error err = { 0 };
+    if (ss_output_check(path, &err) != SS_OK) return ss_cli_report(cmd, SS_ERR_IO, &err);
     return SS_EXIT_OK;
 }
 

@@ -162,8 +162,8 @@ static int setup(void)
     if (!build || !*build) build = "build";
     char cwd[400];
     if (!getcwd(cwd, sizeof cwd)) return -1;
-    snprintf(shim, sizeof shim, "%s/%s/tools/failalloc.so", build[0] == '/' ? "" : cwd, build);
-    snprintf(exe, sizeof exe, "%s/%s/subshade", build[0] == '/' ? "" : cwd, build);
+    snprintf(shim, sizeof shim, "%s%s%s/tools/failalloc.so", build[0] == '/' ? "" : cwd, build[0] == '/' ? "" : "/", build);
+    snprintf(exe, sizeof exe, "%s%s%s/subshade", build[0] == '/' ? "" : cwd, build[0] == '/' ? "" : "/", build);
     if (access(shim, R_OK) || access(exe, X_OK)) return -1;
     dir = cli_tmpdir();
     cli_write_file(dir, "cube.obj", cube);

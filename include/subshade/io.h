@@ -121,8 +121,9 @@ typedef struct ss_write_options {
 ss_write_mesh ss_write_mesh_of(const ss_mesh *m);
 
 /* Whether path can be written, checked before any work: SS_ERR_IO naming
- * path when it is a directory, a symbolic link to nothing, or in a missing
- * or unwritable directory, or when its file name is over 255 bytes. */
+ * path when it is a directory, or in a missing or unwritable directory
+ * (where a symbolic link at path points), or when its file name is over 255
+ * bytes. */
 ss_result ss_output_check(const char *path, ss_error *err);
 
 /* Write OBJ / PLY to path.  The file is written to a temporary name in the
@@ -134,7 +135,7 @@ ss_result ss_output_check(const char *path, ss_error *err);
  * ending the process; a temporary left by a killed earlier run (its process
  * gone) is removed by the next write of the same path.  A new file gets
  * mode 0666 less the umask; a replaced file keeps its mode.  A symbolic link
- * at path is followed (its target is replaced); a device, FIFO or socket is
+ * at path is followed (its target is replaced or made); a device, FIFO or socket is
  * written straight into; a directory is refused.  ss_png_write and the plot
  * writers follow the same rules.  opts may be NULL.
  * Errors: SS_ERR_ARG (bad description, e.g. index out of range or a bad

@@ -90,14 +90,39 @@ static char *dir_of(const char *path)
     return d;
 }
 
-/* The final name with links followed, heap; NULL with errno set. */
+/* The final name with links followed (a link to a file yet to be made
+ * gives that file's name), heap; NULL with errno set. */
 static char *resolve(const char *path)
 {
-    struct stat st;
-    if (lstat(path, &st) != 0 || !S_ISLNK(st.st_mode)) return strdup(path);
-    char *real = realpath(path, NULL);
-    if (!real && errno == ENOENT) errno = ENOLINK; /* a dangling link: refuse rather than guess */
-    return real;
+    char *cur = strdup(path);
+    for (int hops = 0; cur; hops++) {
+        struct stat st;
+        if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode)) return cur;
+        if (hops == 40) {
+            free(cur);
+            errno = ELOOP;
+            return NULL;
+        }
+        char target[4096];
+        ssize_t n = readlink(cur, target, sizeof target - 1);
+        if (n < 0) {
+            free(cur);
+            return NULL;
+        }
+        target[n] = 0;
+        char *next;
+        if (target[0] == '/' || !strchr(cur, '/')) {
+            next = strdup(target);
+        } else { /* relative to the link's directory */
+            size_t d = (size_t)(strrchr(cur, '/') - cur) + 1;
+            next = malloc(d + (size_t)n + 1);
+            if (next) memcpy(next, cur, d), memcpy(next + d, target, (size_t)n + 1);
+        }
+        free(cur);
+        cur = next;
+    }
+    errno = ENOMEM;
+    return NULL;
 }
 
 ss_result ss_atomic_check(const char *path, ss_error *err)
@@ -109,11 +134,7 @@ ss_result ss_atomic_check(const char *path, ss_error *err)
     if (strlen(base) > NAME_MAX)
         return ss_error_set(err, SS_ERR_IO, "%s: the file name is longer than %d bytes", path, NAME_MAX);
     char *real = resolve(path);
-    if (!real) {
-        int e = errno;
-        if (e == ENOLINK) return ss_error_set(err, SS_ERR_IO, "%s: is a symbolic link to nothing", path);
-        return sys_error(err, e, path, "resolve the link");
-    }
+    if (!real) return sys_error(err, errno, path, "follow the symbolic link");
     struct stat st;
     ss_result r = SS_OK;
     if (stat(real, &st) == 0 && S_ISDIR(st.st_mode)) {
@@ -122,7 +143,8 @@ ss_result ss_atomic_check(const char *path, ss_error *err)
         char *dir = dir_of(real);
         if (!dir) r = ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", path);
         else if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
-            r = ss_error_set(err, SS_ERR_IO, "%s: the directory %s does not exist", path, dir);
+            r = ss_error_set(err, SS_ERR_IO, "%s: the directory %s does not exist%s", path, dir,
+                             strcmp(real, path) ? " (where the symbolic link points)" : "");
         else if (access(dir, W_OK | X_OK) != 0)
             r = ss_error_set(err, SS_ERR_IO, "%s: cannot write in the directory %s: %s", path, dir,
                              strerror(errno));
@@ -165,7 +187,7 @@ ss_result ss_atomic_open(ss_atomic_file *a, const char *path, int no_sync, ss_er
     a->no_sync = no_sync;
     ss_result r = ss_atomic_check(path, err);
     if (r) return r;
-    if (!(a->path = resolve(path))) return sys_error(err, errno, path, "resolve the link");
+    if (!(a->path = resolve(path))) return sys_error(err, errno, path, "follow the symbolic link");
     struct stat st;
     int exists = stat(a->path, &st) == 0;
     if (exists && !S_ISREG(st.st_mode)) { /* a device, FIFO or socket: write straight in */

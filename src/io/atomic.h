@@ -13,7 +13,7 @@
  *     before (a handler installed on the first open);
  *   - the data is fsync'ed before the rename (and the directory after it)
  *     unless no_sync;
- *   - a symbolic link at NAME is followed: its target is replaced; a
+ *   - a symbolic link at NAME is followed: its target is replaced (or made); a
  *     device, FIFO or socket is written straight into (no temporary, no
  *     rename); a directory is refused. */
 #ifndef SS_IO_ATOMIC_H
@@ -33,7 +33,7 @@ typedef struct ss_atomic_file {
 } ss_atomic_file;
 
 /* Refuse an output path that cannot be written, before any work: a
- * directory, a dangling link, a missing or unwritable directory.  SS_OK or
+ * directory, a missing or unwritable directory (also where a link points).  SS_OK or
  * SS_ERR_IO naming path. */
 ss_result ss_atomic_check(const char *path, ss_error *err);
 /* Create the temporary file.  no_sync: skip fsync at close.  SS_ERR_IO (or
