@@ -73,13 +73,20 @@ ss_result ss_read_off_memory(const char *buf, size_t len, const char *name, ss_m
 /* Pick a reader: content starting with "ply" + newline is PLY whatever the
  * name; otherwise the extension of name (.obj .ply .off, any case); with
  * another or no extension, content starting with an OFF keyword is OFF and
- * anything else OBJ. */
+ * anything else OBJ.  Content recognisable as another format (UTF-16 text,
+ * STL, glTF/GLB, FBX, COLLADA, gzip or zip) is refused first with
+ * SS_ERR_UNSUPPORTED naming the format. */
 ss_result ss_read_mesh_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
                               ss_warnings *w, ss_error *err);
 
 /* Read a whole file and dispatch as ss_read_mesh_memory (name = path).
  * SS_ERR_IO names the path and the system's reason. */
 ss_result ss_read_mesh(const char *path, ss_mesh *out, ss_warnings *w, ss_error *err);
+/* As ss_read_mesh, holding at most max_bytes of file (0: no limit): a
+ * larger regular file is refused before it is read, a pipe or device once
+ * that much has arrived (SS_ERR_LIMIT naming the path). */
+ss_result ss_read_mesh_limited(const char *path, uint64_t max_bytes, ss_mesh *out, ss_warnings *w,
+                               ss_error *err);
 
 /* ---- writing ----------------------------------------------------------- */
 
