@@ -278,14 +278,12 @@ static ss_result fix_orientation(ss_mesh *m, const half *h, size_t nc, ss_warnin
                 }
             }
         }
-        /* A closed component that needed repair faces outward (positive
-         * enclosed volume); an open one keeps the orientation of the
-         * majority so that the fewest faces change. */
+        /* A closed component faces outward (positive enclosed volume),
+         * also when it was consistent but inward; an open one keeps the
+         * orientation of the majority so that the fewest faces change. */
         int invert = 2 * nflip > tail;
-        if (nflip) {
-            double vol = component_volume(m, queue, tail, label, start);
-            if (vol != 0) invert = vol < 0;
-        }
+        double vol = component_volume(m, queue, tail, label, start);
+        if (vol != 0) invert = vol < 0;
         size_t changed = invert ? tail - nflip : nflip;
         for (size_t i = 0; i < tail; i++)
             if (label[queue[i]] ^ invert) flip_face(m, queue[i]);
@@ -390,7 +388,7 @@ ss_result ss_mesh_validate(ss_mesh *m, const ss_validate_options *opts, ss_warni
     if (!h) return nomem(err);
     size_t same = 0;
     r = check_edges(m, h, nc, fix, &same, err);
-    if (!r && same) {
+    if (!r && fix) { /* also when consistent: a closed component may face inward */
         r = fix_orientation(m, h, nc, w, err);
         free(h);
         h = r ? NULL : build_halves(m, nc);
