@@ -2,6 +2,7 @@
  * discrete normal derivative of every field around every extraordinary
  * point, level by level, its growth factor, and the eigenvalue prediction
  * mu/lambda^2 for n_L. */
+#include "budget.h"
 #include "cli.h"
 #include "analyze.h"
 #include "shade_opts.h"
@@ -34,21 +35,10 @@ static void json_num(double v)
     else printf("null");
 }
 
-static void json_string(const char *s)
-{
-    putchar('"');
-    for (const char *c = s; *c; c++) {
-        if (*c == '"' || *c == '\\') printf("\\%c", *c);
-        else if ((unsigned char)*c < 0x20) printf("\\u%04x", *c);
-        else putchar(*c);
-    }
-    putchar('"');
-}
-
 static void print_json(const char *path, const ss_smooth_result *r)
 {
     printf("{\"mesh\": ");
-    json_string(path);
+    ss_cli_json_string(stdout, path);
     printf(", \"scheme\": \"%s\", \"from\": %d, \"to\": %d, \"tol\": ", ss_scheme_name(r->scheme),
            r->from, r->to);
     json_num(r->tol);
@@ -232,8 +222,8 @@ static int run(ss_shade_cli *sc, ss_smooth_options *op, int argc, char **argv)
     o.shade = sc->opts;
     o.shade.progress = ss_shade_cli_progress; /* long runs show progress on a terminal */
     o.shade.progress_user = (void *)cmd;
-    unsigned long long mem = ss_cli_physical_memory();
-    o.max_bytes = mem ? mem / 2 : 0;
+    uint64_t budget = ss_cli_budget(sc->mesh.max_memory);
+    o.max_bytes = budget == UINT64_MAX ? 0 : budget;
     /* The default --to 7 should not take minutes on a big mesh: without an
      * explicit --to, stop at the deepest level with at most 4M faces. */
     if (!o.to) o.max_faces = SMOOTH_DEFAULT_MAX_FACES;
@@ -248,7 +238,7 @@ static int run(ss_shade_cli *sc, ss_smooth_options *op, int argc, char **argv)
         const char *s = o.shade.scheme == SS_SCHEME_LOOP ? "Loop" : "Catmull-Clark";
         if (json) {
             printf("{\"mesh\": ");
-            json_string(path);
+            ss_cli_json_string(stdout, path);
             printf(", \"scheme\": \"%s\", \"points\": [], \"note\": \"no extraordinary vertices\"}\n",
                    ss_scheme_name(o.shade.scheme));
         } else

@@ -4,6 +4,8 @@
 #include "subshade.h"
 #include "commands.h"
 
+#include <stdio.h>
+
 #define SS_CMD_DECLARE(name, summary) int ss_cmd_##name(int argc, char **argv);
 SS_COMMAND_LIST(SS_CMD_DECLARE)
 #undef SS_CMD_DECLARE
@@ -40,8 +42,17 @@ void ss_cli_print_warnings(const ss_warnings *w);
 typedef struct ss_cli_mesh_options {
     int fix_orientation; /* --fix-orientation: flip faces so orientation agrees */
     int triangulate;     /* --triangulate: fan-split polygons into triangles */
+    uint64_t max_memory; /* --max-memory in bytes, 0: the default budget (cli/budget.h); the file
+                            read is held to it */
 } ss_cli_mesh_options;
 int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh);
+
+/* s (from a file or the command line) as a JSON string: quotes, backslashes
+ * and control characters escaped, bytes that are not UTF-8 as U+FFFD. */
+void ss_cli_json_string(FILE *f, const char *s);
+/* s as terminal text: control characters (ESC included), C1 controls and
+ * bytes that are not UTF-8 printed as \xNN, the rest as is. */
+void ss_cli_text_string(FILE *f, const char *s);
 
 /* Refuse, before any work, an output path that cannot be written: its name
  * must end in one of exts (NULL-terminated, e.g. ".obj", ".ply"; any case)

@@ -143,6 +143,21 @@ int ss_cmd_compare(int argc, char **argv)
             }
     }
 
+    /* the sheet's size is known now: refuse one too large before any cell is drawn */
+    if (!rc.ro.width) { rc.ro.width = 512; rc.ro.height = 512; }
+    {
+        uint32_t nv = 0;
+        for (int f = 0; f < nfields; f++) nv += fields[f] < 0 || !nsweep ? 1u : (uint32_t)nsweep;
+        ss_sheet_options so = { 0 };
+        so.columns = columns ? (uint32_t)columns : nv;
+        so.title = "title";
+        ss_error e = { 0 };
+        if (ss_sheet_size(rc.ro.width, rc.ro.height, nv * (uint32_t)nmodes, &so, NULL, NULL, &e) != SS_OK) {
+            status = ss_cli_report(cmd, SS_ERR_LIMIT, &e);
+            goto done;
+        }
+    }
+
     ss_mesh mesh = { 0 };
     ss_warnings warn = { 0 };
     ss_error err = { 0 };
@@ -161,7 +176,7 @@ int ss_cmd_compare(int argc, char **argv)
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
     ss_render_cli_apply(&rc, &sc);
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
-    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 28)) != SS_EXIT_OK) goto free_all;
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 28, nruns)) != SS_EXIT_OK) goto free_all;
     unsigned need = SS_FIELD_NL | ss_cli_field_bit(against);
     for (int f = 0; f < nfields; f++) need |= ss_cli_field_bit(fields[f]);
     sc.opts.fields = need;
@@ -181,7 +196,6 @@ int ss_cmd_compare(int argc, char **argv)
         if (fields[f] < 0 || !nsweep) vars[nvars++] = (variant){ fields[f], nsweep ? -1 : 0 };
         else for (int s = 0; s < nsweep; s++) vars[nvars++] = (variant){ fields[f], s };
     }
-    if (!rc.ro.width) { rc.ro.width = 512; rc.ro.height = 512; }
     ss_camera cam;
     r = ss_scene_build_make(&sb, &mesh, &res[0], fields[0], against, rc.wire, 0, &err);
     int any_ev = 0;

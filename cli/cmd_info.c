@@ -1,6 +1,7 @@
 /* subshade info: read and validate a mesh, then report its counts,
  * histograms, extraordinary vertices, boundary loops, components, Euler
  * characteristic and genus, and every warning - as text or JSON. */
+#include "budget.h"
 #include "cli.h"
 #include "subshade/io.h"
 
@@ -9,9 +10,11 @@
 #include <string.h>
 
 static const char *const usage_text =
-    "usage: subshade info MESH [--json] [--fix-orientation]\n"
+    "usage: subshade info MESH [--json] [--fix-orientation] [--max-memory SIZE]\n"
     "  --json             print one JSON object instead of text\n"
-    "  --fix-orientation  flip faces so orientation agrees instead of failing\n";
+    "  --fix-orientation  flip faces so orientation agrees instead of failing, and turn closed\n"
+    "                     components outward\n"
+    "  --max-memory SIZE  read at most SIZE bytes (K, M, G suffixes; default the memory budget)\n";
 
 /* Lists (extraordinary vertices, components) are cut after this many. */
 #define MAX_LISTED 20
@@ -193,23 +196,13 @@ static void print_hist(FILE *f, const uint64_t *h, uint32_t max, int json)
     if (first && !json) fprintf(f, "-");
 }
 
-static void json_string(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c < 0x20) fprintf(f, "\\u%04x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
-}
-
 static void print_text(FILE *f, const info *in, const char *path, const ss_warnings *w)
 {
     const ss_topology *t = in->t;
     long long chi = total_chi(in);
-    fprintf(f, "mesh: %s\n", path);
+    fputs("mesh: ", f);
+    ss_cli_text_string(f, path);
+    fputc('\n', f);
     fprintf(f, "vertices %u, faces %u, edges %u, corners %u", t->num_vertices, t->num_faces, t->num_edges,
             t->face_start[t->num_faces]);
     if (in->unused) fprintf(f, " (%u vertices unused)", in->unused);
@@ -244,7 +237,11 @@ static void print_text(FILE *f, const info *in, const char *path, const ss_warni
     if (in->ncomps > MAX_LISTED) fprintf(f, "  ... %zu more components\n", in->ncomps - MAX_LISTED);
     fprintf(f, "euler characteristic: %lld\n", chi);
     fprintf(f, "warnings: %zu\n", w->count + w->dropped);
-    for (size_t i = 0; i < w->count; i++) fprintf(f, "  %s\n", w->lines[i]);
+    for (size_t i = 0; i < w->count; i++) {
+        fputs("  ", f);
+        ss_cli_text_string(f, w->lines[i]);
+        fputc('\n', f);
+    }
     if (w->dropped) fprintf(f, "  (%zu more)\n", w->dropped);
 }
 
@@ -253,7 +250,7 @@ static void print_json(FILE *f, const info *in, const char *path, const ss_warni
     const ss_topology *t = in->t;
     long long chi = total_chi(in);
     fprintf(f, "{\"mesh\": ");
-    json_string(f, path);
+    ss_cli_json_string(f, path);
     fprintf(f, ", \"vertices\": %u, \"faces\": %u, \"edges\": %u, \"corners\": %u, \"unused_vertices\": %u",
             t->num_vertices, t->num_faces, t->num_edges, t->face_start[t->num_faces], in->unused);
     fprintf(f, ",\n \"face_sizes\": {");
@@ -282,7 +279,7 @@ static void print_json(FILE *f, const info *in, const char *path, const ss_warni
     fprintf(f, "],\n \"euler\": %lld,\n \"warnings\": [", chi);
     for (size_t i = 0; i < w->count; i++) {
         fprintf(f, "%s", i ? ", " : "");
-        json_string(f, w->lines[i]);
+        ss_cli_json_string(f, w->lines[i]);
     }
     fprintf(f, "], \"warnings_dropped\": %zu}\n", w->dropped);
 }
@@ -305,9 +302,16 @@ int ss_cmd_info(int argc, char **argv)
     const char *cmd = "info", *path = NULL;
     int json = 0;
     ss_validate_options vopts = { 0 };
+    uint64_t max_memory = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--json")) json = 1;
         else if (!strcmp(argv[i], "--fix-orientation")) vopts.fix_orientation = 1;
+        else if (!strcmp(argv[i], "--max-memory")) {
+            const char *v = ss_cli_value(cmd, argc, argv, &i);
+            if (!v) return SS_EXIT_USAGE;
+            if (ss_cli_parse_size(v, &max_memory))
+                return ss_cli_fail(cmd, "--max-memory must be a size such as 512M or 4G (got '%s')", v);
+        }
         else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { fputs(usage_text, stdout); return SS_EXIT_OK; }
         else if (argv[i][0] == '-' && argv[i][1]) return ss_cli_fail(cmd, "unknown option '%s'\n%s", argv[i], usage_text);
         else if (path) return ss_cli_fail(cmd, "more than one mesh given\n%s", usage_text);
@@ -322,7 +326,7 @@ int ss_cmd_info(int argc, char **argv)
     info in;
     memset(&in, 0, sizeof in);
     int status = SS_EXIT_OK;
-    ss_result r = ss_read_mesh(path, &mesh, &warn, &err);
+    ss_result r = ss_read_mesh_limited(path, ss_cli_budget(max_memory), &mesh, &warn, &err);
     if (!r) r = ss_mesh_validate(&mesh, &vopts, &warn, &err);
     if (!r) r = ss_topology_build(&topo, &mesh, &err);
     if (r) {
@@ -336,6 +340,10 @@ int ss_cmd_info(int argc, char **argv)
         status = ss_cli_report(cmd, SS_ERR_NOMEM, NULL);
         goto done;
     }
+    for (size_t c = 0; c < in.ncomps; c++)
+        if (!in.comps[c].loops && in.comps[c].volume6 < 0)
+            ss_warn(&warn, "component %zu is closed and its faces are wound inward (negative enclosed volume), so "
+                           "its normals point inside: --fix-orientation turns it outward", c);
     if (json) print_json(stdout, &in, path, &warn);
     else print_text(stdout, &in, path, &warn);
     if (fflush(stdout) != 0) status = ss_cli_fail(cmd, "cannot write the output");

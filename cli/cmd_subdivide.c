@@ -1,5 +1,6 @@
 /* subshade subdivide: refine a mesh uniformly and write the level-N mesh,
  * optionally moved to the limit surface with limit normals. */
+#include "budget.h"
 #include "cli.h"
 #include "subshade/io.h"
 
@@ -20,8 +21,8 @@ static const char *const usage_text =
     "  --double                    PLY values as float64 (default float32)\n"
     "  --no-fsync                  do not wait for the data to reach the disk before renaming\n"
     "                              the finished file into place (faster; a crash may lose it)\n"
-    "  --max-memory SIZE           refuse jobs estimated above SIZE bytes (K, M, G suffixes;\n"
-    "                              default half the physical memory)\n"
+    "  --max-memory SIZE           refuse jobs estimated above SIZE bytes (K, M, G suffixes; default\n"
+    "                              half the physical memory, or less under ulimit -v/-d or a cgroup limit)\n"
     "  --fix-orientation           flip faces so orientation agrees instead of failing\n"
     "  --triangulate               split polygons into triangle fans first (for Loop)\n"
     "  --threads N                 threads for refinement and limit evaluation (default 1)\n"
@@ -32,24 +33,6 @@ static double now_seconds(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* "123", "64M", "2G" -> bytes; -1 when malformed. */
-static int parse_size(const char *s, unsigned long long *out)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s || !(v > 0)) return -1;
-    double mult = 1;
-    if (*end == 'K' || *end == 'k') mult = 1024.0, end++;
-    else if (*end == 'M' || *end == 'm') mult = 1024.0 * 1024.0, end++;
-    else if (*end == 'G' || *end == 'g') mult = 1024.0 * 1024.0 * 1024.0, end++;
-    if (*end == 'B' || *end == 'b') end++;
-    if (*end) return -1;
-    double b = v * mult;
-    if (b > 1.8e19) return -1;
-    *out = (unsigned long long)b;
-    return 0;
 }
 
 static long peak_memory_kib(void)
@@ -64,10 +47,9 @@ int ss_cmd_subdivide(int argc, char **argv)
     const char *scheme_s = "auto";
     long levels = 2, threads = 1;
     int limit = 0, timings = 0;
-    ss_cli_mesh_options mopts = { 0, 0 };
+    ss_cli_mesh_options mopts = { 0, 0, 0 };
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
-    unsigned long long max_memory = ss_cli_physical_memory() / 2;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -94,7 +76,7 @@ int ss_cmd_subdivide(int argc, char **argv)
                 return ss_cli_fail(cmd, "--threads must be a whole number from 1 to 64 (got '%s')", v);
         } else if (!strcmp(a, "--max-memory")) {
             if (!(v = ss_cli_value(cmd, argc, argv, &i))) return SS_EXIT_USAGE;
-            if (parse_size(v, &max_memory))
+            if (ss_cli_parse_size(v, &mopts.max_memory))
                 return ss_cli_fail(cmd, "--max-memory must be a size such as 512M or 4G (got '%s')", v);
         } else if (!strcmp(a, "--limit")) {
             limit = 1;
@@ -142,14 +124,14 @@ int ss_cmd_subdivide(int argc, char **argv)
     ropts.levels = (int)levels;
     ropts.threads = (int)threads;
     ropts.faces_only_last_level = 1; /* the output needs its faces; the limit reads rings off the parent */
-    uint64_t need = ss_refine_estimate_bytes(&mesh, &ropts);
-    if (need > max_memory) {
-        status = ss_cli_fail(cmd,
-                             "refining %u faces %ld times would need about %.1f MiB, above the memory budget "
-                             "of %.1f MiB (raise it with --max-memory, or use fewer --levels)",
-                             mesh.num_faces, levels, (double)need / 1048576.0, (double)max_memory / 1048576.0);
+    /* the refiner and its positions, and with --limit the limit positions and normals */
+    double need = (double)ss_refine_estimate_bytes(&mesh, &ropts);
+    if (limit) need += 48.0 * ss_cli_level_vertices(&mesh, ropts.scheme, ropts.levels);
+    char job[96];
+    snprintf(job, sizeof job, "refining %u faces %ld times%s", mesh.num_faces, levels, limit ? " with --limit" : "");
+    if ((status = ss_cli_check_budget(cmd, job, need > 1.8e19 ? UINT64_MAX : (uint64_t)need, mopts.max_memory,
+                                      "raise it with --max-memory, or use fewer --levels")))
         goto done;
-    }
     r = ss_refiner_build(&ref, &mesh, &ropts, &err);
     t_refine = now_seconds();
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto done; }

@@ -1,5 +1,6 @@
 /* Helpers shared by the sub-commands (see cli.h). */
 #include "cli.h"
+#include "budget.h"
 #include "subshade/io.h"
 
 #include <errno.h>
@@ -14,10 +15,12 @@
 int ss_cli_fail(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
-    fprintf(stderr, "subshade %s: error: ", cmd);
+    char msg[2048];
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    fprintf(stderr, "subshade %s: error: ", cmd);
+    ss_cli_text_string(stderr, msg);
     fputc('\n', stderr);
     return SS_EXIT_USAGE;
 }
@@ -25,7 +28,9 @@ int ss_cli_fail(const char *cmd, const char *fmt, ...)
 int ss_cli_report(const char *cmd, ss_result r, const ss_error *err)
 {
     const char *msg = (err && err->message[0]) ? err->message : ss_result_string(r);
-    fprintf(stderr, "subshade %s: error: %s\n", cmd, msg);
+    fprintf(stderr, "subshade %s: error: ", cmd);
+    ss_cli_text_string(stderr, msg);
+    fputc('\n', stderr);
     return SS_EXIT_USAGE; /* every refusal, out of memory too */
 }
 
@@ -63,7 +68,11 @@ const char *ss_cli_value(const char *cmd, int argc, char **argv, int *i)
 void ss_cli_print_warnings(const ss_warnings *w)
 {
     if (!w) return;
-    for (size_t i = 0; i < w->count; i++) fprintf(stderr, "subshade: warning: %s\n", w->lines[i]);
+    for (size_t i = 0; i < w->count; i++) {
+        fputs("subshade: warning: ", stderr);
+        ss_cli_text_string(stderr, w->lines[i]);
+        fputc('\n', stderr);
+    }
     if (w->dropped) fprintf(stderr, "subshade: warning: (%zu more warnings)\n", w->dropped);
 }
 
@@ -72,7 +81,7 @@ int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_option
     ss_warnings warn = { 0 };
     ss_error err = { 0 };
     ss_validate_options vopts = { o ? o->fix_orientation : 0 };
-    ss_result r = ss_read_mesh(path, mesh, &warn, &err);
+    ss_result r = ss_read_mesh_limited(path, ss_cli_budget(o ? o->max_memory : 0), mesh, &warn, &err);
     if (r == SS_OK) r = ss_mesh_validate(mesh, &vopts, &warn, &err);
     if (r == SS_OK && o && o->triangulate) {
         ss_mesh tri = { 0 };

@@ -1,5 +1,6 @@
 /* Parsing the shared shading options (see shade_opts.h). */
 #include "shade_opts.h"
+#include "budget.h"
 
 #include <errno.h>
 #include <math.h>
@@ -24,7 +25,8 @@ const char ss_shade_cli_help[] =
     "  --average linear|spherical   how normals are averaged (default linear)\n"
     "  --threads N                  threads, 1..64 (default 1)\n"
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
-    "  --triangulate                split polygons into triangle fans first (for Loop)\n";
+    "  --triangulate                split polygons into triangle fans first (for Loop)\n"
+    SS_CLI_MAX_MEMORY_HELP;
 
 void ss_shade_cli_init(ss_shade_cli *c)
 {
@@ -68,6 +70,10 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         c->mesh.fix_orientation = 1;
     } else if (!strcmp(a, "--triangulate")) {
         c->mesh.triangulate = 1;
+    } else if (!strcmp(a, "--max-memory")) {
+        if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+        if (ss_cli_parse_size(v, &c->mesh.max_memory))
+            return ss_cli_fail(cmd, "--max-memory must be a size such as 512M or 4G (got '%s')", v), -1;
     } else if (!strcmp(a, "--levels")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (ss_cli_parse_int(v, 0, SS_MAX_LEVEL, &c->levels))
@@ -271,22 +277,17 @@ void ss_shade_cli_progress_end(void)
     progress_start = -1.0;
 }
 
-int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex)
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex,
+                              int runs)
 {
-    /* The refiner's own estimate plus the fields, doubles_per_vertex per
-     * level-L vertex.  Level-L vertices: Catmull-Clark about one per face,
-     * corners(level 0) * 4^(L-1) faces; Loop about F * 4^L / 2. */
+    /* The refiner's own estimate plus what each shading result holds,
+     * doubles_per_vertex per level-L vertex, runs times. */
     ss_refine_options ro = { c->opts.scheme, c->opts.boundary, (int)c->levels, 1, 1, 1 };
-    double corners = (double)m->face_start[m->num_faces];
-    double final_v = c->opts.scheme == SS_SCHEME_LOOP ? (double)m->num_faces * ldexp(1.0, 2 * (int)c->levels) / 2
-                     : c->levels == 0 ? (double)m->num_vertices
-                                      : corners * ldexp(1.0, 2 * ((int)c->levels - 1));
-    double need = (double)ss_refine_estimate_bytes(m, &ro) + final_v * 8.0 * doubles_per_vertex;
-    unsigned long long budget = ss_cli_physical_memory() / 2;
-    if (budget && need > (double)budget)
-        return ss_cli_fail(cmd,
-                           "shading %u faces at %ld levels would need about %.1f MiB, above half the "
-                           "physical memory (%.1f MiB): use fewer --levels",
-                           m->num_faces, c->levels, need / 1048576.0, (double)budget / 1048576.0);
-    return SS_EXIT_OK;
+    double final_v = ss_cli_level_vertices(m, c->opts.scheme, (int)c->levels);
+    double need = (double)ss_refine_estimate_bytes(m, &ro) + final_v * 8.0 * doubles_per_vertex * (runs > 1 ? runs : 1);
+    char job[96];
+    snprintf(job, sizeof job, "shading %u faces at %ld levels%s", m->num_faces, c->levels,
+             runs > 1 ? " for every value of the sweep" : "");
+    return ss_cli_check_budget(cmd, job, need > 1.8e19 ? UINT64_MAX : (uint64_t)need, c->mesh.max_memory,
+                               "raise it with --max-memory, or use fewer --levels");
 }

@@ -30,6 +30,7 @@
  *   --average linear|spherical   default linear
  *   --threads N                  1..64, default 1
  *   --fix-orientation, --triangulate   how the mesh is loaded (ss_cli_mesh_options)
+ *   --max-memory SIZE            the job's memory budget (cli/budget.h), also for reading
  */
 #ifndef SS_CLI_SHADE_OPTS_H
 #define SS_CLI_SHADE_OPTS_H
@@ -70,9 +71,11 @@ int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m);
 void ss_shade_cli_free(ss_shade_cli *c);
 
 /* Refuse (message, SS_EXIT_USAGE) a job whose estimate - the refiner's
- * plus doubles_per_vertex doubles per level-L vertex - exceeds half the
- * physical memory; else SS_EXIT_OK.  After ss_shade_cli_finish. */
-int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex);
+ * plus doubles_per_vertex doubles per level-L vertex for each of runs
+ * shading results held at once - exceeds the budget (--max-memory or
+ * cli/budget.h's default); else SS_EXIT_OK.  After ss_shade_cli_finish. */
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex,
+                              int runs);
 
 /* "nL", "nS", "A1".."A4" for a --normals value. */
 const char *ss_shade_cli_normals_name(int normals);

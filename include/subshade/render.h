@@ -303,6 +303,11 @@ typedef struct ss_sheet_options {
  * opts may be NULL.  count 1 .. 4096. */
 ss_result ss_sheet_compose(const ss_image *cells, const char *const *labels, uint32_t count,
                            const ss_sheet_options *opts, ss_image *out, ss_error *err);
+/* The size ss_sheet_compose would give count cells of at most cell_width x
+ * cell_height (width, height may be NULL), so a too-large sheet is refused
+ * (SS_ERR_LIMIT) before its cells are drawn. */
+ss_result ss_sheet_size(uint32_t cell_width, uint32_t cell_height, uint32_t count, const ss_sheet_options *opts,
+                        uint32_t *width, uint32_t *height, ss_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,157 @@
+/* The memory budget of a command (see budget.h). */
+#include "budget.h"
+#include "cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+int ss_cli_parse_size(const char *s, uint64_t *out)
+{
+    if (!s || *s < '0' || *s > '9') return -1;
+    double v = 0, scale = 1;
+    int frac = 0;
+    for (; (*s >= '0' && *s <= '9') || (*s == '.' && !frac); s++) {
+        if (*s == '.') { frac = 1; continue; }
+        if (frac) v += (scale /= 10) * (*s - '0');
+        else v = v * 10 + (*s - '0');
+    }
+    static const char units[] = "KMGT";
+    const char *u = *s ? strchr(units, *s >= 'a' ? *s - 32 : *s) : NULL;
+    if (u) {
+        for (int i = 0; i <= u - units; i++) v *= 1024.0;
+        s++;
+        if (*s == 'i') s++;
+    }
+    if (*s == 'B' || *s == 'b') s++;
+    if (*s || !(v >= 1) || v >= 1.8e19) return -1;
+    *out = (uint64_t)v;
+    return 0;
+}
+
+/* One number from a file (0 when absent or "max"). */
+static uint64_t read_number(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    unsigned long long v = 0;
+    if (fscanf(f, "%llu", &v) != 1) v = 0;
+    fclose(f);
+    return v;
+}
+
+/* What this process's memory cgroup still allows, UINT64_MAX when unlimited
+ * or unknown: cgroup v2 memory.max - memory.current, or v1's
+ * limit_in_bytes - usage_in_bytes, of the process's own group. */
+static uint64_t cgroup_room(void)
+{
+    FILE *f = fopen("/proc/self/cgroup", "r");
+    if (!f) return UINT64_MAX;
+    char line[1024], v2[900] = "", v1[900] = "";
+    int have_v2 = 0, have_v1 = 0;
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\n")] = 0;
+        if (!strncmp(line, "0::", 3)) have_v2 = snprintf(v2, sizeof v2, "%s", line + 3) >= 0;
+        const char *m = strstr(line, ":memory:");
+        if (m) have_v1 = snprintf(v1, sizeof v1, "%s", m + 8) >= 0;
+    }
+    fclose(f);
+    char path[1100];
+    uint64_t room = UINT64_MAX;
+    if (have_v1) {
+        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.limit_in_bytes", v1);
+        uint64_t lim = read_number(path);
+        if (!lim) lim = read_number("/sys/fs/cgroup/memory/memory.limit_in_bytes"), v1[0] = 0;
+        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.usage_in_bytes", v1);
+        uint64_t used = read_number(path);
+        if (lim && lim < (1ull << 60)) room = lim > used ? lim - used : 0;
+    }
+    if (have_v2) {
+        snprintf(path, sizeof path, "/sys/fs/cgroup%s/memory.max", v2);
+        uint64_t lim = read_number(path);
+        snprintf(path, sizeof path, "/sys/fs/cgroup%s/memory.current", v2);
+        uint64_t used = read_number(path);
+        if (lim) {
+            uint64_t r = lim > used ? lim - used : 0;
+            if (r < room) room = r;
+        }
+    }
+    return room;
+}
+
+/* Pages this process holds: field k of /proc/self/statm, in bytes. */
+static uint64_t statm_bytes(int k)
+{
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (!f) return 0;
+    unsigned long long v[7] = { 0 };
+    int n = fscanf(f, "%llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]);
+    fclose(f);
+    long page = sysconf(_SC_PAGE_SIZE);
+    return n > k ? v[k] * (uint64_t)(page > 0 ? page : 4096) : 0;
+}
+
+/* What a resource limit still leaves, given what the process holds. */
+static uint64_t rlimit_room(int resource, uint64_t held)
+{
+    struct rlimit rl;
+    if (getrlimit(resource, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return UINT64_MAX;
+    uint64_t lim = (uint64_t)rl.rlim_cur;
+    return lim > held ? lim - held : 0;
+}
+
+uint64_t ss_cli_default_budget(void)
+{
+    unsigned long long phys = ss_cli_physical_memory();
+    uint64_t b = phys ? phys / 2 : UINT64_MAX;
+    uint64_t as = rlimit_room(RLIMIT_AS, statm_bytes(0)), data = rlimit_room(RLIMIT_DATA, statm_bytes(5));
+    uint64_t cg = cgroup_room();
+    /* thread stacks and libraries come out of the address space too: keep a tenth */
+    if (as != UINT64_MAX) as -= as / 10;
+    if (as < b) b = as;
+    if (data < b) b = data;
+    if (cg < b) b = cg;
+    return b;
+}
+
+double ss_cli_level_vertices(const ss_mesh *m, ss_scheme scheme, int levels)
+{
+    double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
+    double e = c / 2.0;
+    for (int l = 0; l < levels; l++) {
+        double nv, nf, ne, nc;
+        if (scheme == SS_SCHEME_LOOP) nv = v + e, nf = 4 * f, ne = 2 * e + 3 * f, nc = 12 * f;
+        else nv = v + f + e, nf = c, ne = 2 * e + c, nc = 4 * c;
+        v = nv, f = nf, e = ne, c = nc;
+    }
+    return v;
+}
+
+uint64_t ss_cli_budget(uint64_t explicit_budget)
+{
+    return explicit_budget ? explicit_budget : ss_cli_default_budget();
+}
+
+const char *ss_cli_format_bytes(uint64_t n, char *buf)
+{
+    if (n < 1024) snprintf(buf, 32, "%llu bytes", (unsigned long long)n);
+    else if (n < (1ull << 20)) snprintf(buf, 32, "%.1f KiB", (double)n / 1024.0);
+    else if (n < (1ull << 30)) snprintf(buf, 32, "%.1f MiB", (double)n / 1048576.0);
+    else snprintf(buf, 32, "%.2f GiB", (double)n / 1073741824.0);
+    return buf;
+}
+
+int ss_cli_check_budget(const char *cmd, const char *job, uint64_t need, uint64_t explicit_budget,
+                        const char *hint)
+{
+    uint64_t budget = ss_cli_budget(explicit_budget);
+    if (need <= budget) return SS_EXIT_OK;
+    char a[32], b[32];
+    return ss_cli_fail(cmd, "%s would need about %s, above the memory budget of %s (%s)%s%s", job,
+                       ss_cli_format_bytes(need, a), ss_cli_format_bytes(budget, b),
+                       explicit_budget ? "set with --max-memory" : "what this process may use: half the physical memory, "
+                                                          "ulimit -v/-d and the cgroup's limit",
+                       hint && *hint ? ": " : "", hint ? hint : "");
+}
