@@ -3,6 +3,7 @@
 #include "budget.h"
 
 #include <errno.h>
+#include <sys/stat.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -90,10 +91,8 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         c->normals = k;
     } else if (!strcmp(a, "--p")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
-        /* The smallest positive normal double up to a large bound: rejects
-         * 0, negatives, nan and inf. */
-        if (ss_cli_parse_double(v, 2.2250738585072014e-308, 1e300, &c->opts.p))
-            return ss_cli_fail(cmd, "--p must be a positive finite number (got '%s')", v), -1;
+        if (ss_cli_parse_double(v, SS_CLI_P_MIN, SS_CLI_P_MAX, &c->opts.p))
+            return ss_cli_fail(cmd, "--p must be a number from %g to %g (got '%s')", SS_CLI_P_MIN, SS_CLI_P_MAX, v), -1;
     } else if (!strcmp(a, "--p-file")) {
         if (!(c->p_file = ss_cli_value(cmd, argc, argv, i))) return -1;
     } else if (!strcmp(a, "--normals-level")) {
@@ -140,7 +139,12 @@ static double seconds_now(void)
 int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, double global_p, double *p)
 {
     FILE *f = fopen(path, "r");
-    if (!f) return ss_cli_fail(cmd, "%s: cannot open: %s", path, strerror(errno)), -1;
+    if (!f) return ss_cli_fail(cmd, "%s: cannot open the p-file: %s", path, strerror(errno)), -1;
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(f);
+        return ss_cli_fail(cmd, "%s: is a directory, not a p-file", path), -1;
+    }
     /* first_line[v]: the line that set vertex v (0: none), for duplicates. */
     unsigned long *first_line = calloc((size_t)nv + 1, sizeof *first_line);
     if (!first_line) {
@@ -152,8 +156,15 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
     size_t cap = 0;
     unsigned long lineno = 0;
     int status = 0;
-    while (getline(&line, &cap, f) != -1) {
+    ssize_t got;
+    while ((got = getline(&line, &cap, f)) != -1) {
         lineno++;
+        if (strlen(line) != (size_t)got) {
+            status = ss_cli_fail(cmd, "%s:%lu: a NUL byte: this is not a text p-file", path, lineno);
+            break;
+        }
+        /* a UTF-8 byte-order mark before the first line is not content */
+        if (lineno == 1 && !strncmp(line, "\xEF\xBB\xBF", 3)) memmove(line, line + 3, (size_t)got - 2);
         char *hash = strchr(line, '#');
         if (hash) *hash = 0;
         /* Trailing blanks and the line end (LF or CRLF) are not content. */
@@ -192,9 +203,9 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
             status = ss_cli_fail(cmd, "%s:%lu: unexpected '%.40s' after 'vertex_index p'", path, lineno, end);
             break;
         }
-        if (errno == ERANGE || !isfinite(val) || !(val > 0.0)) {
-            status = ss_cli_fail(cmd, "%s:%lu: p = %g for vertex %llu must be positive and finite", path, lineno,
-                                 val, idx);
+        if (errno == ERANGE || !isfinite(val) || !(val >= SS_CLI_P_MIN && val <= SS_CLI_P_MAX)) {
+            status = ss_cli_fail(cmd, "%s:%lu: p = %g for vertex %llu must be from %g to %g (as --p)", path, lineno,
+                                 val, idx, SS_CLI_P_MIN, SS_CLI_P_MAX);
             break;
         }
         if (first_line[idx]) {
@@ -205,7 +216,7 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
         first_line[idx] = lineno;
         p[idx] = val;
     }
-    if (!status && ferror(f)) status = ss_cli_fail(cmd, "%s: read error", path);
+    if (!status && ferror(f)) status = ss_cli_fail(cmd, "%s: read error: %s", path, strerror(errno));
     free(line);
     free(first_line);
     fclose(f);

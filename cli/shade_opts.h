@@ -36,6 +36,11 @@
 #define SS_CLI_SHADE_OPTS_H
 #include "cli.h"
 
+/* The range of p for --p and the p-file: the smallest positive normal
+ * double up to a large bound (0, negatives, nan and inf are refused). */
+#define SS_CLI_P_MIN 2.2250738585072014e-308
+#define SS_CLI_P_MAX 1e300
+
 /* --normals choices besides the approaches SS_APPROACH_A1..A4. */
 enum { SS_SHADE_CLI_NL = -2, SS_SHADE_CLI_NS = -1 };
 

@@ -125,8 +125,9 @@ static int fast_double(const char *w, size_t n, double *out)
     return 0;
 }
 
-/* Longest number word accepted; longer words are errors, not truncated. */
-#define MAX_NUMBER_CHARS 128
+/* Longest number word accepted (exported digits of a double run to about
+ * 770); longer words are errors, not truncated. */
+#define MAX_NUMBER_CHARS 4096
 
 int ss_word_double(const char *w, size_t n, double *out)
 {
