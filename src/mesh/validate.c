@@ -39,6 +39,7 @@ static const char *face_place(const ss_mesh *m, uint32_t f, char *buf, size_t n)
     uint32_t line = m->face_line ? m->face_line[f] : 0;
     if (line && m->source_name) snprintf(buf, n, "face %u (%s:%u)", f, m->source_name, line);
     else if (line) snprintf(buf, n, "face %u (line %u)", f, line);
+    else if (m->source_name) snprintf(buf, n, "face %u (%s, face %u)", f, m->source_name, f); /* binary PLY: no lines */
     else snprintf(buf, n, "face %u", f);
     return buf;
 }
@@ -398,5 +399,11 @@ ss_result ss_mesh_validate(ss_mesh *m, const ss_validate_options *opts, ss_warni
     if (!r) r = check_fans(m, h, nc, err);
     if (!r) r = warn_unused(m, nc, w, err);
     free(h);
+    /* every error names the file: messages about vertices and edges have no place of their own */
+    if (r && err && m->source_name && !strstr(err->message, m->source_name)) {
+        char msg[sizeof err->message];
+        memcpy(msg, err->message, sizeof msg);
+        ss_error_set(err, r, "%s: %s", m->source_name, msg);
+    }
     return r;
 }
