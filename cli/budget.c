@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int ss_cli_parse_size(const char *s, uint64_t *out)
@@ -116,17 +117,77 @@ uint64_t ss_cli_default_budget(void)
     return b;
 }
 
-double ss_cli_level_vertices(const ss_mesh *m, ss_scheme scheme, int levels)
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* The control mesh's edges, counted exactly (boundaries matter: a fan of
+ * triangles has half again as many edges as corners / 2), and its largest
+ * number of faces at a vertex; upper bounds when they cannot be counted. */
+static double edge_count(const ss_mesh *m, double *max_valence)
+{
+    uint32_t *deg = calloc((size_t)m->num_vertices + 1, sizeof *deg);
+    *max_valence = 0;
+    for (size_t c = 0; deg && m->face_start && c < m->face_start[m->num_faces]; c++)
+        if (++deg[m->face_verts[c]] > *max_valence) *max_valence = deg[m->face_verts[c]];
+    if (!deg) *max_valence = m->face_start ? m->face_start[m->num_faces] : 0;
+    free(deg);
+    size_t nc = m->face_start ? m->face_start[m->num_faces] : 0;
+    uint64_t *key = malloc((nc ? nc : 1) * sizeof *key);
+    if (!key) return (double)nc;
+    for (uint32_t f = 0; f < m->num_faces; f++)
+        for (uint32_t c = m->face_start[f], e = m->face_start[f + 1]; c < e; c++) {
+            uint64_t a = m->face_verts[c], b = m->face_verts[c + 1 < e ? c + 1 : m->face_start[f]];
+            key[c] = a < b ? a << 32 | b : b << 32 | a;
+        }
+    qsort(key, nc, sizeof *key, cmp_u64);
+    size_t n = 0;
+    for (size_t i = 0; i < nc; i++) n += i == 0 || key[i] != key[i - 1];
+    free(key);
+    return (double)n;
+}
+
+uint64_t ss_cli_file_bytes(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode) ? (uint64_t)st.st_size : 0;
+}
+
+uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
 {
     double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
-    double e = c / 2.0;
-    for (int l = 0; l < levels; l++) {
-        double nv, nf, ne, nc;
-        if (scheme == SS_SCHEME_LOOP) nv = v + e, nf = 4 * f, ne = 2 * e + 3 * f, nc = 12 * f;
-        else nv = v + f + e, nf = c, ne = 2 * e + c, nc = 4 * c;
-        v = nv, f = nf, e = ne, c = nc;
+    double kmax, ed = edge_count(m, &kmax), big = 0, inner = 0;
+    /* corners of faces above quads */
+    for (uint32_t i = 0; m->face_start && i < m->num_faces; i++) {
+        uint32_t k = m->face_start[i + 1] - m->face_start[i];
+        if (k > 4) big += k;
     }
-    return v;
+    for (int l = 0; l < e->levels; l++) { /* counts of every level (Euler's, exact from the edges) */
+        inner += v + f + c + ed;
+        double nv, nf, nc, ne;
+        if (e->scheme == SS_SCHEME_LOOP) nv = v + ed, nf = 4 * f, nc = 12 * f, ne = 2 * ed + 3 * f;
+        else nv = v + f + ed, nf = c, nc = 4 * c, ne = 2 * ed + c;
+        v = nv, f = nf, c = nc, ed = ne;
+    }
+    /* bytes per element of the levels below the last (topology, stencils)
+     * and of the last one (positions, faces, the fields), fitted to the
+     * peak memory of bench meshes, grids, a torus and extreme faces and
+     * valences, then raised until none is above its estimate */
+    double b;
+    switch (e->job) {
+    case SS_JOB_SUBDIVIDE: b = 4.9e6 + 0.42 * (double)e->file_bytes + 35.8 * v + 33.5 * inner; break;
+    case SS_JOB_LIMIT: b = 4.9e6 + 0.42 * (double)e->file_bytes + 84.0 * v + 33.5 * inner; break;
+    case SS_JOB_SHADE: b = 6.4e6 + 129.0 * v + 9.8 * inner + 32.1 * ed; break;
+    default: b = 4.9e6 + 334.0 * v + 19.8 * inner; break;
+    }
+    /* shading's per-face work on huge faces, and the limit's rings of a huge valence */
+    b += (e->job >= SS_JOB_SHADE ? 150.0 * big : 0) + 100.0 * kmax;
+    b += (double)e->extra_results * v * (8.0 * e->result_doubles + 24.0); /* their positions, fields and faces */
+    b += (double)e->image_pixels * (32.0 + 8.0 * (e->samples > 0 ? e->samples : 4)); /* sample buffers */
+    b += 3.0 * (double)e->kept_pixels;
+    return b >= 1.8e19 ? UINT64_MAX : (uint64_t)b;
 }
 
 uint64_t ss_cli_budget(uint64_t explicit_budget)

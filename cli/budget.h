@@ -27,9 +27,29 @@ const char *ss_cli_format_bytes(uint64_t n, char *buf);
 int ss_cli_check_budget(const char *cmd, const char *job, uint64_t need, uint64_t explicit_budget,
                         const char *hint);
 
-/* Vertices of level `levels` refined from m (Euler's count, edges taken as
- * corners / 2: exact for closed meshes, a little low with boundaries). */
-double ss_cli_level_vertices(const ss_mesh *m, ss_scheme scheme, int levels);
+/* What a job holds at its peak, from the counts of every level (BENCHMARKS.md
+ * compares it with the measured peak).  Kinds: */
+typedef enum ss_cli_job {
+    SS_JOB_SUBDIVIDE,     /* the refined mesh */
+    SS_JOB_LIMIT,         /* the refined mesh moved to the limit, with normals */
+    SS_JOB_SHADE,         /* one normal field (shade, render, compare) */
+    SS_JOB_SHADE_ALL      /* every field (shade --all-fields) */
+} ss_cli_job;
+typedef struct ss_cli_estimate {
+    ss_cli_job job;
+    ss_scheme scheme;
+    int levels;
+    uint64_t file_bytes;      /* size of the mesh file (0 if unknown) */
+    int extra_results;        /* shading results held besides the first (compare --sweep) */
+    int result_doubles;       /* doubles per vertex each of them holds */
+    uint64_t image_pixels;    /* pixels rendered (0: no picture) */
+    int samples;              /* samples per pixel */
+    uint64_t kept_pixels;     /* pixels of images kept while more are drawn (sheet cells, the sheet) */
+} ss_cli_estimate;
+/* The size of the file at path, 0 when unknown. */
+uint64_t ss_cli_file_bytes(const char *path);
+/* Bytes; UINT64_MAX when beyond 16 EiB. */
+uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e);
 
 /* The --max-memory help line. */
 #define SS_CLI_MAX_MEMORY_HELP                                                                            \

@@ -145,6 +145,7 @@ int ss_cmd_compare(int argc, char **argv)
 
     /* the sheet's size is known now: refuse one too large before any cell is drawn */
     if (!rc.ro.width) { rc.ro.width = 512; rc.ro.height = 512; }
+    uint32_t sheet_w = 0, sheet_h = 0, sheet_cells = 0;
     {
         uint32_t nv = 0;
         for (int f = 0; f < nfields; f++) nv += fields[f] < 0 || !nsweep ? 1u : (uint32_t)nsweep;
@@ -152,7 +153,8 @@ int ss_cmd_compare(int argc, char **argv)
         so.columns = columns ? (uint32_t)columns : nv;
         so.title = "title";
         ss_error e = { 0 };
-        if (ss_sheet_size(rc.ro.width, rc.ro.height, nv * (uint32_t)nmodes, &so, NULL, NULL, &e) != SS_OK) {
+        sheet_cells = nv;
+        if (ss_sheet_size(rc.ro.width, rc.ro.height, nv * (uint32_t)nmodes, &so, &sheet_w, &sheet_h, &e) != SS_OK) {
             status = ss_cli_report(cmd, SS_ERR_LIMIT, &e);
             goto done;
         }
@@ -176,7 +178,14 @@ int ss_cmd_compare(int argc, char **argv)
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
     ss_render_cli_apply(&rc, &sc);
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
-    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 28, nruns)) != SS_EXIT_OK) goto free_all;
+    /* every sweep result is kept (positions, the fields drawn); every cell and the sheet too */
+    int result_doubles = 3 + 3;
+    for (int f = 0; f < nfields; f++) result_doubles += fields[f] >= 0 ? 4 : 3;
+    uint64_t cell = (uint64_t)rc.ro.width * rc.ro.height;
+    ss_cli_estimate est = { .job = SS_JOB_SHADE, .extra_results = nruns - 1, .result_doubles = result_doubles,
+                            .image_pixels = cell, .samples = (int)rc.ro.samples,
+                            .kept_pixels = (uint64_t)sheet_w * sheet_h + cell * (uint64_t)nmodes * sheet_cells };
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto free_all;
     unsigned need = SS_FIELD_NL | ss_cli_field_bit(against);
     for (int f = 0; f < nfields; f++) need |= ss_cli_field_bit(fields[f]);
     sc.opts.fields = need;

@@ -77,7 +77,10 @@ int ss_cmd_render(int argc, char **argv)
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
     ss_render_cli_apply(&rc, &sc);
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
-    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 28, 1)) != SS_EXIT_OK) goto free_all;
+    ss_cli_estimate est = { .job = SS_JOB_SHADE, .samples = (int)rc.ro.samples,
+                            .image_pixels = (rc.ro.width ? rc.ro.width : 1024u) *
+                                            (uint64_t)(rc.ro.height ? rc.ro.height : 1024u) };
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto free_all;
     int field = sc.normals;
     int field2 = rc.ro.mode == SS_RENDER_ANGLE ? against : -100;
     if (field2 >= -2) sc.opts.fields |= ss_cli_field_bit(field2);

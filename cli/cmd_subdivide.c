@@ -124,12 +124,12 @@ int ss_cmd_subdivide(int argc, char **argv)
     ropts.levels = (int)levels;
     ropts.threads = (int)threads;
     ropts.faces_only_last_level = 1; /* the output needs its faces; the limit reads rings off the parent */
-    /* the refiner and its positions, and with --limit the limit positions and normals */
-    double need = (double)ss_refine_estimate_bytes(&mesh, &ropts);
-    if (limit) need += 48.0 * ss_cli_level_vertices(&mesh, ropts.scheme, ropts.levels);
+    ss_cli_estimate est = { .job = limit ? SS_JOB_LIMIT : SS_JOB_SUBDIVIDE, .scheme = ropts.scheme,
+                            .levels = ropts.levels, .file_bytes = ss_cli_file_bytes(in) };
+    uint64_t need = ss_cli_estimate_bytes(&mesh, &est);
     char job[96];
     snprintf(job, sizeof job, "refining %u faces %ld times%s", mesh.num_faces, levels, limit ? " with --limit" : "");
-    if ((status = ss_cli_check_budget(cmd, job, need > 1.8e19 ? UINT64_MAX : (uint64_t)need, mopts.max_memory,
+    if ((status = ss_cli_check_budget(cmd, job, need, mopts.max_memory,
                                       "raise it with --max-memory, or use fewer --levels")))
         goto done;
     r = ss_refiner_build(&ref, &mesh, &ropts, &err);

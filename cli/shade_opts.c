@@ -92,7 +92,7 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
     } else if (!strcmp(a, "--p")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (ss_cli_parse_double(v, SS_CLI_P_MIN, SS_CLI_P_MAX, &c->opts.p))
-            return ss_cli_fail(cmd, "--p must be a number from %g to %g (got '%s')", SS_CLI_P_MIN, SS_CLI_P_MAX, v), -1;
+            return ss_cli_fail(cmd, "--p must be a positive number, at most %g (got '%s')", SS_CLI_P_MAX, v), -1;
     } else if (!strcmp(a, "--p-file")) {
         if (!(c->p_file = ss_cli_value(cmd, argc, argv, i))) return -1;
     } else if (!strcmp(a, "--normals-level")) {
@@ -204,8 +204,8 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
             break;
         }
         if (errno == ERANGE || !isfinite(val) || !(val >= SS_CLI_P_MIN && val <= SS_CLI_P_MAX)) {
-            status = ss_cli_fail(cmd, "%s:%lu: p = %g for vertex %llu must be from %g to %g (as --p)", path, lineno,
-                                 val, idx, SS_CLI_P_MIN, SS_CLI_P_MAX);
+            status = ss_cli_fail(cmd, "%s:%lu: p = %g for vertex %llu must be positive, at most %g (as --p)", path,
+                                 lineno, val, idx, SS_CLI_P_MAX);
             break;
         }
         if (first_line[idx]) {
@@ -288,17 +288,13 @@ void ss_shade_cli_progress_end(void)
     progress_start = -1.0;
 }
 
-int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex,
-                              int runs)
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, ss_cli_estimate *e)
 {
-    /* The refiner's own estimate plus what each shading result holds,
-     * doubles_per_vertex per level-L vertex, runs times. */
-    ss_refine_options ro = { c->opts.scheme, c->opts.boundary, (int)c->levels, 1, 1, 1 };
-    double final_v = ss_cli_level_vertices(m, c->opts.scheme, (int)c->levels);
-    double need = (double)ss_refine_estimate_bytes(m, &ro) + final_v * 8.0 * doubles_per_vertex * (runs > 1 ? runs : 1);
+    e->scheme = c->opts.scheme;
+    e->levels = (int)c->levels;
     char job[96];
     snprintf(job, sizeof job, "shading %u faces at %ld levels%s", m->num_faces, c->levels,
-             runs > 1 ? " for every value of the sweep" : "");
-    return ss_cli_check_budget(cmd, job, need > 1.8e19 ? UINT64_MAX : (uint64_t)need, c->mesh.max_memory,
+             e->extra_results ? " for every value of the sweep" : "");
+    return ss_cli_check_budget(cmd, job, ss_cli_estimate_bytes(m, e), c->mesh.max_memory,
                                "raise it with --max-memory, or use fewer --levels");
 }

@@ -34,6 +34,7 @@
  */
 #ifndef SS_CLI_SHADE_OPTS_H
 #define SS_CLI_SHADE_OPTS_H
+#include "budget.h"
 #include "cli.h"
 
 /* The range of p for --p and the p-file: the smallest positive normal
@@ -75,12 +76,11 @@ int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m);
 
 void ss_shade_cli_free(ss_shade_cli *c);
 
-/* Refuse (message, SS_EXIT_USAGE) a job whose estimate - the refiner's
- * plus doubles_per_vertex doubles per level-L vertex for each of runs
- * shading results held at once - exceeds the budget (--max-memory or
- * cli/budget.h's default); else SS_EXIT_OK.  After ss_shade_cli_finish. */
-int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex,
-                              int runs);
+/* Refuse (message, SS_EXIT_USAGE) a job whose estimate (cli/budget.h; the
+ * caller fills e's job, results and pictures, the scheme and levels come
+ * from c) exceeds the budget (--max-memory or the default); else
+ * SS_EXIT_OK.  After ss_shade_cli_finish. */
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, ss_cli_estimate *e);
 
 /* "nL", "nS", "A1".."A4" for a --normals value. */
 const char *ss_shade_cli_normals_name(int normals);

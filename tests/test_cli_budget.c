@@ -89,8 +89,14 @@ SS_TEST(limit_arrays_are_in_the_estimate)
     CHECK(plain && with_limit >= plain + 4, "smallest budget: %d MiB plain, %d MiB with --limit", plain, with_limit);
 }
 
+#ifndef __has_feature
+#define __has_feature(x) 0
+#endif
 SS_TEST(default_budget_honours_ulimit_v)
 {
+#if defined(__SANITIZE_ADDRESS__) || __has_feature(address_sanitizer)
+    SS_SKIP("AddressSanitizer reserves terabytes of address space, so it cannot start under ulimit -v");
+#endif
     /* under a 1 GiB address space a level-11 cube (about 3 GiB) is refused at once, naming the limit */
     char cmd[2000];
     snprintf(cmd, sizeof cmd, "ulimit -v 1048576 && %s/subshade subdivide '%s' -o '%s/x.obj' --levels 11 2>&1",

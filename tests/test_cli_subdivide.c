@@ -141,10 +141,9 @@ SS_TEST(bad_input_fails_with_status_2_and_no_output)
     expect_failure("subdivide '%s.missing' -o '%s'", "missing", "a.obj");
 }
 
-/* A 60000-gon: Catmull-Clark's level-0 stencils hold about 2 k^2 entries
- * (7e9 here), so the estimate must refuse it before any work, under any
- * budget this machine could grant. */
-SS_TEST(huge_polygon_is_refused_by_the_memory_estimate)
+/* A 60000-gon at level 1 needs about 15 MiB: the estimate stays within a
+ * quarter above that (it once said tens of gigabytes and refused it). */
+SS_TEST(huge_polygon_estimate_is_tight)
 {
     const uint32_t k = 60000;
     ss_mesh m = { 0 };
@@ -155,18 +154,20 @@ SS_TEST(huge_polygon_is_refused_by_the_memory_estimate)
         m.positions[3 * i + 2] = 0, m.face_verts[i] = i;
     }
     m.face_start[0] = 0, m.face_start[1] = k;
-    ss_refine_options o = { 0 };
-    o.levels = 1;
-    CHECK(ss_refine_estimate_bytes(&m, &o) > 8e10, "estimate %g", (double)ss_refine_estimate_bytes(&m, &o));
     const char *dir = cli_tmpdir();
     char in[512], out[600], args[1400];
     snprintf(in, sizeof in, "%s/ngon.obj", dir);
     CHECK(sst_write_obj(&m, in) == 0, "cannot write %s", in);
     snprintf(out, sizeof out, "%s/ngon1.obj", dir);
-    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 1 --max-memory 16G", in, out);
+    /* its level 1 peaks at 14.8 MiB (measured, BENCHMARKS.md): refused under 8 MiB with an
+       estimate from that to a quarter above */
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s' --levels 1 --max-memory 8M", in, out);
     cli_result r;
     cli_run(&r, args);
-    CHECK(r.status == 2 && strstr(r.err, "memory budget"), "status %d: %s", r.status, r.err);
+    const char *about = strstr(r.err, "need about ");
+    double mib = about ? atof(about + 11) : 0;
+    CHECK(r.status == 2 && strstr(r.err, "memory budget") && about && strstr(about, "MiB") && mib >= 14.8 && mib <= 18.5,
+          "status %d: %s", r.status, r.err);
     CHECK(access(out, F_OK) != 0, "output left behind");
     ss_mesh_free(&m);
 }
@@ -209,7 +210,7 @@ int main(void)
     SS_RUN(obj_numbers_round_trip_the_computed_doubles);
     SS_RUN(ply_output_is_binary_float_with_normals);
     SS_RUN(bad_input_fails_with_status_2_and_no_output);
-    SS_RUN(huge_polygon_is_refused_by_the_memory_estimate);
+    SS_RUN(huge_polygon_estimate_is_tight);
     SS_RUN(level0_limit_needs_quads);
     SS_RUN(triangulate_lets_loop_refine_polygons);
     SS_TEST_EXIT();
