@@ -184,9 +184,17 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
     }
     /* shading's per-face work on huge faces, and the limit's rings of a huge valence */
     b += (e->job >= SS_JOB_SHADE ? 150.0 * big : 0) + 100.0 * kmax;
-    b += (double)e->extra_results * v * (8.0 * e->result_doubles + 24.0); /* their positions, fields and faces */
-    b += (double)e->image_pixels * (32.0 + 8.0 * (e->samples > 0 ? e->samples : 4)); /* sample buffers */
-    b += 3.0 * (double)e->kept_pixels;
+    /* results kept besides the first: their fields and faces */
+    b += (double)e->extra_results * (6.0 * e->result_doubles * v + 16.0 * (f + c));
+    /* a picture is drawn after the shading's temporaries are gone: its sample buffers
+     * (and the cells and sheet kept) add to what the results hold, not to the shading peak */
+    if (e->image_pixels) {
+        double held = 6.4e6 + (double)(1 + e->extra_results) * (6.0 * (e->result_doubles ? e->result_doubles : 7) * v +
+                                                               16.0 * (f + c));
+        double picture = (double)e->image_pixels * (32.0 + 8.0 * (e->samples > 0 ? e->samples : 4)) +
+                         3.0 * (double)e->kept_pixels;
+        if (held + picture > b) b = held + picture;
+    }
     return b >= 1.8e19 ? UINT64_MAX : (uint64_t)b;
 }
 

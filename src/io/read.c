@@ -111,6 +111,7 @@ ss_result ss_read_mesh_limited(const char *path, uint64_t max_bytes, ss_mesh *ou
                                ss_error *err)
 {
     memset(out, 0, sizeof *out);
+    if (max_bytes >= SIZE_MAX / 2) max_bytes = 0; /* no memory could hold more: no limit */
     FILE *f = fopen(path, "rb");
     if (!f && errno == ENOMEM) return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory opening the file", path);
     if (!f) return ss_error_set(err, SS_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
