@@ -1,6 +1,6 @@
 /* Every allocation can fail: with tools/failalloc.so preloaded, the N-th
  * allocation of a run fails, for every N the run makes, over the commands
- * that do heavy work on a small mesh.  Each run must end either in a clean
+ * that do heavy work on a small mesh (and analyze).  Each run must end either in a clean
  * refusal (exit 2, "out of memory" on stderr, no output file and no
  * temporary left behind) or in the complete result, byte for byte the one
  * of a run without failures - never a signal, never another status. */
@@ -216,6 +216,15 @@ SS_TEST(info_json_survives_every_failed_allocation)
     CHECK(sweep(a, NULL) > 0, "no allocations counted");
 }
 
+SS_TEST(analyze_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "analyze", "smoothness", "cube.obj", "--from", "2", "--to", "4", "--json", NULL };
+    CHECK(sweep(a, NULL) > 0, "no allocations counted");
+    char *b[] = { "analyze", "eigen", "--valence", "3,5", "--scheme", "both", "--csv", NULL };
+    CHECK(sweep(b, NULL) > 0, "no allocations counted");
+}
+
 int main(void)
 {
     setup();
@@ -224,5 +233,6 @@ int main(void)
     SS_RUN(render_survives_every_failed_allocation);
     SS_RUN(compare_survives_every_failed_allocation);
     SS_RUN(info_json_survives_every_failed_allocation);
+    SS_RUN(analyze_survives_every_failed_allocation);
     SS_TEST_EXIT();
 }

@@ -182,7 +182,7 @@ static ss_result full_eig(ss_eigen_result *res, ss_error *err)
            *cs = malloc(n * sizeof *cs), *sn = malloc(n * sizeof *sn);
     ss_result r = SS_OK;
     if (!a || !vl || !vr || !wr || !wi || !energy || !cs || !sn) {
-        r = ss_error_set(err, SS_ERR_NOMEM, "eigen: no memory for a %u x %u matrix", N, N);
+        r = ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for a %u x %u matrix", N, N);
         goto done;
     }
     for (uint32_t k = 0; k < n; k++) {
@@ -193,8 +193,9 @@ static ss_result full_eig(ss_eigen_result *res, ss_error *err)
         for (uint32_t j = 0; j < N; j++) a[(size_t)j * N + i] = res->matrix[(size_t)i * N + j];
     int info = ss_lapack_eig((int)N, a, wr, wi, vl, vr);
     if (info != 0) {
-        r = ss_error_set(err, info == -1000 ? SS_ERR_NOMEM : SS_ERR_UNSUPPORTED,
-                         "eigen: LAPACK dgeev failed (info %d) for valence %u", info, n);
+        r = info == -1000 ? ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for LAPACK's workspace, valence %u", n)
+                          : ss_error_set(err, SS_ERR_UNSUPPORTED, "eigen: LAPACK dgeev failed (info %d) for valence %u",
+                                         info, n);
         goto done;
     }
     /* Left eigenvector of the eigenvalue closest to 1. */
@@ -279,6 +280,9 @@ static ss_result fourier_eig(ss_eigen_result *res, const double *rows, ss_error 
                     }
                 }
             int info = ss_lapack_eig((int)dim, a, wr, wi, NULL, NULL);
+            if (info == -1000)
+                return ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for LAPACK's workspace, valence %u mode %u",
+                                    n, m);
             if (info != 0)
                 return ss_error_set(err, SS_ERR_UNSUPPORTED,
                                     "eigen: LAPACK dgeev failed (info %d), valence %u mode %u",

@@ -39,23 +39,31 @@ typedef struct eigen_cache {
     ss_eigen_result *r;
 } eigen_cache;
 
-static const ss_eigen_result *cache_get(eigen_cache *c, ss_scheme scheme, uint32_t valence)
+/* The valence's eigenstructure in *out (NULL when there is none to give);
+ * out of memory is an error, not a missing value. */
+static ss_result cache_get(eigen_cache *c, ss_scheme scheme, uint32_t valence, const ss_eigen_result **out,
+                           ss_error *err)
 {
+    *out = NULL;
     for (uint32_t i = 0; i < c->count; i++)
-        if (c->r[i].valence == valence) return &c->r[i];
-    if (valence < 3 || valence > SS_EIGEN_MAX_VALENCE) return NULL;
+        if (c->r[i].valence == valence) return *out = &c->r[i], SS_OK;
+    if (valence < 3 || valence > SS_EIGEN_MAX_VALENCE) return SS_OK;
     if (c->count == c->cap) {
         uint32_t cap = c->cap ? 2 * c->cap : 8;
         ss_eigen_result *n = realloc(c->r, cap * sizeof *n);
-        if (!n) return NULL;
+        if (!n) return ss_error_set(err, SS_ERR_NOMEM, "smoothness: out of memory for the eigenstructures");
         c->r = n;
         c->cap = cap;
     }
     ss_eigen_result *e = &c->r[c->count];
     memset(e, 0, sizeof *e);
-    if (ss_eigen_analyze(e, scheme, valence, NULL, NULL) != SS_OK) return NULL;
+    ss_error e2 = { 0 };
+    ss_result r = ss_eigen_analyze(e, scheme, valence, NULL, &e2);
+    if (r == SS_ERR_NOMEM) return ss_error_set(err, r, "smoothness: valence %u: %s", valence, e2.message);
+    if (r != SS_OK) return SS_OK;
     c->count++;
-    return e;
+    *out = e;
+    return SS_OK;
 }
 
 static void cache_free(eigen_cache *c)
@@ -123,12 +131,16 @@ static void measure_level(const ss_shade_result *sr, const uint32_t *ev_slot, ui
 }
 
 /* Growth factors, flags and the eigenvalue each growth implies. */
-static void conclude(ss_smooth_result *res, eigen_cache *cache)
+static ss_result conclude(ss_smooth_result *res, eigen_cache *cache, ss_error *err)
 {
     int nl = res->to - res->from + 1;
     for (uint32_t p = 0; p < res->num_points; p++) {
         ss_smooth_point *pt = &res->points[p];
-        const ss_eigen_result *e = pt->boundary ? NULL : cache_get(cache, res->scheme, pt->valence);
+        const ss_eigen_result *e = NULL;
+        if (!pt->boundary) {
+            ss_result r = cache_get(cache, res->scheme, pt->valence, &e, err);
+            if (r != SS_OK) return r;
+        }
         pt->lambda = e ? e->lambda : NAN;
         pt->mu = e ? e->mu : NAN;
         pt->expected = e ? e->mu / (e->lambda * e->lambda) : NAN;
@@ -160,6 +172,7 @@ static void conclude(ss_smooth_result *res, eigen_cache *cache)
                 pt->other_eigenvalue[f] = 1;
         }
     }
+    return SS_OK;
 }
 
 ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
@@ -262,7 +275,7 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
         measure_level(&sr, ev_slot, nv0, res->have, res, l - o.from);
         ss_shade_result_free(&sr);
     }
-    conclude(res, &cache);
+    r = conclude(res, &cache, err);
 done:
     free(ev_slot);
     cache_free(&cache);
