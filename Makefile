@@ -18,7 +18,7 @@ HAVE_OSD := $(if $(wildcard $(OSD_INC)),1,0)
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_SRC  := $(sort $(wildcard cli/*.c))
-CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o) $(BUILD)/viewer/page.o
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
@@ -93,6 +93,15 @@ $(BUILD)/bench/osd_peer: bench/osd_peer.cpp $(BUILD)/bench/peers/osd_refine.o $(
 	$(CXX) -std=c++14 -O3 -Wall -Wextra -Ibench -o $@ $< $(BUILD)/bench/peers/osd_refine.o \
 		$(BUILD)/bench/peers/bench_run.o -losdCPU
 
+# The viewer page of `subshade view`: three.js and lil-gui from npm (pinned in
+# viewer/package-lock.json) and viewer/viewer.js, bundled into a C source.
+$(BUILD)/viewer/page.c: viewer/build.sh viewer/bundle.mjs viewer/page.html viewer/viewer.js \
+		viewer/package.json viewer/package-lock.json
+	sh viewer/build.sh $(BUILD)/viewer
+
+$(BUILD)/viewer/page.o: $(BUILD)/viewer/page.c cli/view_page.h
+	$(CC) $(ALL_CFLAGS) -Icli -c $< -o $@
+
 deps:
 	@sh tools/ensure-deps.sh
 
@@ -103,6 +112,7 @@ demo: deps
 
 test: deps
 	$(MAKE) all-tests
+	$(if $(SAN),,$(MAKE) python)
 	BUILD=$(BUILD) HAVE_OSD=$(HAVE_OSD) sh tests/run_tests.sh
 
 all-tests: all $(TEST_BIN) $(OSD_BIN) $(BUILD)/tools/failalloc.so
@@ -130,6 +140,10 @@ install: all
 	install -m 644 include/subshade/*.h $(DESTDIR)$(PREFIX)/include/subshade/
 	install -m 755 $(BUILD)/subshade $(DESTDIR)$(PREFIX)/bin/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' subshade.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/subshade.pc
+	if $(PYTHON) -c 'import numpy' 2>/dev/null; then $(MAKE) python-install; \
+	else echo "subshade: $(PYTHON) has no numpy (python3-numpy): Python package not installed"; fi
 
 clean:
 	rm -rf build build-san out
+
+include python/python.mk

@@ -19,6 +19,7 @@ static const char usage_head[] =
     "                               ns_x ns_y ns_z (n_S), and for k = 1..4 ak_x ak_y ak_z (n_B of Ak)\n"
     "                               and ak_weight (its b^p); without --weights-level, A3 uses auto\n"
     "  --ascii                      PLY as text (default binary little endian)\n"
+    "  --double                     PLY values as float64 (default float32)\n"
     "  --no-fsync                   do not wait for the data to reach the disk before renaming the\n"
     "                               finished file into place (faster; a crash may lose it)\n";
 
@@ -70,6 +71,8 @@ int ss_cmd_shade(int argc, char **argv)
             all_fields = 1;
         } else if (!strcmp(a, "--ascii")) {
             wopts.ascii = 1;
+        } else if (!strcmp(a, "--double")) {
+            wopts.double_precision = 1;
         } else if (!strcmp(a, "--no-fsync")) {
             wopts.no_fsync = 1;
         } else if (a[0] == '-' && a[1]) {
