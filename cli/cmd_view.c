@@ -5,15 +5,11 @@
 #include "render_cli.h"
 #include "view_page.h"
 
-#include <errno.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 /* Browsers refuse strings much beyond 2^29 characters: the page's base64. */
 #define VIEW_MAX_BLOB ((size_t)384 << 20)
@@ -219,60 +215,24 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
             s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none");
 }
 
-/* The temporary file being written, removed if a signal ends the run. */
-static char *volatile tmp_in_progress;
-
-static void remove_tmp_and_die(int sig)
-{
-    char *t = tmp_in_progress;
-    if (t) unlink(t);
-    signal(sig, SIG_DFL);
-    raise(sig);
-}
-
-static void guard_signals(void (*handler)(int))
-{
-    static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGPIPE };
-    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) signal(sigs[i], handler);
-}
-
-/* Write the page to a temporary name beside out and rename it into place. */
+/* Write the page to a temporary name beside out and rename it into place
+ * (ss_output_open: signals, fsync, mode and leftovers as for every output). */
 static int write_page(const char *cmd, const char *out, const view_data *d, const ss_shade_result *r,
                       const char *source, const view_state *s)
 {
-    size_t n = strlen(out);
-    char *tmp = malloc(n + sizeof ".tmpXXXXXX");
-    if (!tmp) return ss_cli_fail(cmd, "out of memory");
-    memcpy(tmp, out, n);
-    memcpy(tmp + n, ".tmpXXXXXX", sizeof ".tmpXXXXXX");
-    int fd = mkstemp(tmp);
-    if (fd >= 0) (void)fchmod(fd, 0644); /* mkstemp's 0600 would hide the page from a web server */
-    if (fd >= 0) {
-        tmp_in_progress = tmp;
-        guard_signals(remove_tmp_and_die);
-    }
-    FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
-    if (!f) {
-        int e = errno;
-        if (fd >= 0) { close(fd); unlink(tmp); }
-        free(tmp);
-        return ss_cli_fail(cmd, "%s: cannot create the output file: %s", out, strerror(e));
-    }
+    ss_output *o;
+    FILE *f;
+    ss_error err = { 0 };
+    ss_result res = ss_output_open(&o, &f, out, 0, &err);
+    if (res != SS_OK) return ss_cli_report(cmd, res, &err);
     fwrite(ss_view_page, 1, ss_view_page_data_at, f);
     write_meta(f, d, r, source, s);
     fprintf(f, "<script type=\"application/octet-stream\" id=\"ss-data\">");
     base64(f, d->b.p, d->b.len);
     fprintf(f, "</script>\n");
     fwrite(ss_view_page + ss_view_page_data_at, 1, ss_view_page_len - ss_view_page_data_at, f);
-    int bad = ferror(f) != 0;
-    if (fclose(f) != 0) bad = 1;
-    if (!bad && rename(tmp, out) != 0) bad = 1;
-    int e = errno;
-    if (bad) unlink(tmp);
-    guard_signals(SIG_DFL);
-    tmp_in_progress = NULL;
-    free(tmp);
-    if (bad) return ss_cli_fail(cmd, "%s: cannot write the output file: %s", out, strerror(e));
+    res = ss_output_close(o, 1, &err);
+    if (res != SS_OK) return ss_cli_report(cmd, res, &err);
     return SS_EXIT_OK;
 }
 

@@ -6,6 +6,7 @@
  * the file-name limit works. */
 #include "check.h"
 #include "cli_run.h"
+#include "subshade/io.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -232,6 +233,32 @@ SS_TEST(a_name_at_the_file_name_limit_works)
     remove(path_in(name));
 }
 
+SS_TEST(the_output_api_follows_the_same_rules)
+{
+    /* a caller's own format: written whole or not at all, with the umask's mode */
+    ss_output *o;
+    FILE *f;
+    ss_error err = { 0 };
+    mode_t old = umask(077);
+    CHECK(ss_output_open(&o, &f, path_in("page.html"), 1, &err) == SS_OK, "%s", err.message);
+    CHECK(temporaries(NULL, 0) == 1, "no temporary while writing");
+    fputs("<html></html>\n", f);
+    struct stat st;
+    CHECK(stat(path_in("page.html"), &st) != 0, "the name exists before the close");
+    CHECK(ss_output_close(o, 1, &err) == SS_OK, "%s", err.message);
+    CHECK(stat(path_in("page.html"), &st) == 0 && st.st_size == 14 && (st.st_mode & 0777) == 0600,
+          "size %lld mode %o", (long long)st.st_size, (unsigned)(st.st_mode & 0777));
+    umask(old);
+    CHECK(ss_output_open(&o, &f, path_in("page.html"), 0, &err) == SS_OK, "%s", err.message);
+    fputs("half", f);
+    ss_output_close(o, 0, NULL);
+    CHECK(stat(path_in("page.html"), &st) == 0 && st.st_size == 14, "an abandoned write changed the file");
+    CHECK(temporaries(NULL, 0) == 0, "an abandoned write left its temporary");
+    remove(path_in("page.html"));
+    CHECK(ss_output_open(&o, &f, dir, 0, &err) == SS_ERR_IO && contains(err.message, "is a directory") && !o,
+          "a directory: %s", err.message);
+}
+
 int main(void)
 {
     const char *build = getenv("SS_BUILD");
@@ -248,6 +275,7 @@ int main(void)
     SS_RUN(links_are_followed_and_devices_written_into);
     SS_RUN(a_directory_at_the_output_is_refused_before_the_work);
     SS_RUN(a_name_at_the_file_name_limit_works);
+    SS_RUN(the_output_api_follows_the_same_rules);
     remove(path_in("cube.obj"));
     rmdir(dir);
     SS_TEST_EXIT();

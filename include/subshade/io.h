@@ -55,6 +55,8 @@
 
 #include "mesh.h"
 
+#include <stdio.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -132,6 +134,15 @@ ss_write_mesh ss_write_mesh_of(const ss_mesh *m);
  * (where a symbolic link at path points), or when its file name is over 255
  * bytes. */
 ss_result ss_output_check(const char *path, ss_error *err);
+
+/* A file of the caller's own format written under the rules of ss_write_obj
+ * below (temporary name, signals, fsync, mode, links).  ss_output_open
+ * allocates *o and gives the stream to write in *f; ss_output_close(o, 1,
+ * err) syncs (unless no_fsync) and renames it into place, reporting any
+ * write error, ss_output_close(o, 0, NULL) removes it; either frees o. */
+typedef struct ss_output ss_output;
+ss_result ss_output_open(ss_output **o, FILE **f, const char *path, int no_fsync, ss_error *err);
+ss_result ss_output_close(ss_output *o, int ok, ss_error *err);
 
 /* Write OBJ / PLY to path.  The file is written to a temporary name in the
  * same directory ("NAME.tmp-PID-XXXXXX", NAME shortened when needed),

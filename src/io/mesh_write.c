@@ -2,6 +2,7 @@
 #include "io/atomic.h"
 #include "io/write.h"
 
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
@@ -78,6 +79,32 @@ static int has_ext(const char *path, const char *ext)
 ss_result ss_output_check(const char *path, ss_error *err)
 {
     return ss_atomic_check(path, err);
+}
+
+struct ss_output { ss_atomic_file a; };
+
+ss_result ss_output_open(ss_output **o, FILE **f, const char *path, int no_fsync, ss_error *err)
+{
+    *o = NULL;
+    *f = NULL;
+    ss_output *out = malloc(sizeof *out);
+    if (!out) return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", path ? path : "output");
+    ss_result r = ss_atomic_open(&out->a, path, no_fsync, err);
+    if (r) {
+        free(out);
+        return r;
+    }
+    *o = out;
+    *f = out->a.f;
+    return SS_OK;
+}
+
+ss_result ss_output_close(ss_output *o, int ok, ss_error *err)
+{
+    if (!o) return ss_error_set(err, SS_ERR_ARG, "ss_output_close: no output");
+    ss_result r = ss_atomic_close(&o->a, ok, err);
+    free(o);
+    return r;
 }
 
 ss_result ss_write_mesh_file(const char *path, const ss_write_mesh *m,
