@@ -4,21 +4,24 @@
 #include "subshade.h"
 #include "commands.h"
 
+#include <stdio.h>
+
 #define SS_CMD_DECLARE(name, summary) int ss_cmd_##name(int argc, char **argv);
 SS_COMMAND_LIST(SS_CMD_DECLARE)
 #undef SS_CMD_DECLARE
 
-/* Exit statuses. */
-enum { SS_EXIT_OK = 0, SS_EXIT_FAIL = 1, SS_EXIT_USAGE = 2 };
+/* Exit statuses: 0 done, 2 refused (bad input, usage, a limit, out of
+ * memory, an output that cannot be written); a message was printed. */
+enum { SS_EXIT_OK = 0, SS_EXIT_USAGE = 2 };
 
-/* Print "subshade CMD: message" to stderr; returns SS_EXIT_USAGE. */
+/* Print "subshade CMD: error: message" to stderr; returns SS_EXIT_USAGE. */
 int ss_cli_fail(const char *cmd, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
 /* Print an ss_error (or the result's default string when err->message is
- * empty); returns SS_EXIT_USAGE for input errors, SS_EXIT_FAIL for NOMEM. */
+ * empty); returns SS_EXIT_USAGE (every refusal, out of memory included). */
 int ss_cli_report(const char *cmd, ss_result r, const ss_error *err);
 
 /* Strict number parsing: the whole string must be a number in [lo, hi].
@@ -42,8 +45,24 @@ typedef struct ss_cli_mesh_options {
     int ignore_sharpness; /* --ignore-sharpness: drop every sharpness tag */
     int sharpen;          /* --sharpen-angle given: */
     double sharpen_degrees; /* edges with a larger dihedral angle become infinitely sharp */
+    uint64_t max_memory; /* --max-memory in bytes, 0: the default budget (cli/budget.h); the file
+                            read is held to it */
 } ss_cli_mesh_options;
 int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_options *o, ss_mesh *mesh);
+
+/* s (from a file or the command line) as a JSON string: quotes, backslashes
+ * and control characters escaped, bytes that are not UTF-8 as U+FFFD. */
+void ss_cli_json_string(FILE *f, const char *s);
+/* s as terminal text: control characters (ESC included), C1 controls and
+ * bytes that are not UTF-8 printed as \xNN, the rest as is. */
+void ss_cli_text_string(FILE *f, const char *s);
+
+/* Refuse, before any work, an output path that cannot be written: its name
+ * must end in one of exts (NULL-terminated, e.g. ".obj", ".ply"; any case)
+ * with something before the extension, and ss_output_check must accept it
+ * (not a directory, its directory writable).  SS_EXIT_OK, or SS_EXIT_USAGE
+ * after printing why. */
+int ss_cli_check_output(const char *cmd, const char *path, const char *const *exts);
 
 /* The boundary mode: b where --boundary was given, else the file's "t
  * interpolateboundary" (OpenSubdiv's meaning), else corner; a request for

@@ -107,8 +107,8 @@ int ss_cmd_compare(int argc, char **argv)
     }
     if (!in) { status = ss_cli_fail(cmd, "no input mesh given (see 'subshade compare --help')"); goto done; }
     if (!out) { status = ss_cli_fail(cmd, "no output file given: use -o SHEET.png"); goto done; }
-    const char *dot = strrchr(out, '.');
-    if (!dot || strcasecmp(dot, ".png")) { status = ss_cli_fail(cmd, "output '%s' must end in .png", out); goto done; }
+    static const char *const exts[] = { ".png", NULL };
+    if ((status = ss_cli_check_output(cmd, out, exts))) goto done;
 
     /* Lists. */
     char *words[MAX_SWEEP + 1];
@@ -143,6 +143,23 @@ int ss_cmd_compare(int argc, char **argv)
             }
     }
 
+    /* the sheet's size is known now: refuse one too large before any cell is drawn */
+    if (!rc.ro.width) { rc.ro.width = 512; rc.ro.height = 512; }
+    uint32_t sheet_w = 0, sheet_h = 0, sheet_cells = 0;
+    {
+        uint32_t nv = 0;
+        for (int f = 0; f < nfields; f++) nv += fields[f] < 0 || !nsweep ? 1u : (uint32_t)nsweep;
+        ss_sheet_options so = { 0 };
+        so.columns = columns ? (uint32_t)columns : nv;
+        so.title = "title";
+        ss_error e = { 0 };
+        sheet_cells = nv;
+        if (ss_sheet_size(rc.ro.width, rc.ro.height, nv * (uint32_t)nmodes, &so, &sheet_w, &sheet_h, &e) != SS_OK) {
+            status = ss_cli_report(cmd, SS_ERR_LIMIT, &e);
+            goto done;
+        }
+    }
+
     ss_mesh mesh = { 0 };
     ss_warnings warn = { 0 };
     ss_error err = { 0 };
@@ -161,7 +178,14 @@ int ss_cmd_compare(int argc, char **argv)
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
     ss_render_cli_apply(&rc, &sc);
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
-    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 28)) != SS_EXIT_OK) goto free_all;
+    /* every sweep result is kept (positions, the fields drawn); every cell and the sheet too */
+    int result_doubles = 3 + 3;
+    for (int f = 0; f < nfields; f++) result_doubles += fields[f] >= 0 ? 4 : 3;
+    uint64_t cell = (uint64_t)rc.ro.width * rc.ro.height;
+    ss_cli_estimate est = { .job = SS_JOB_SHADE, .extra_results = nruns - 1, .result_doubles = result_doubles,
+                            .image_pixels = cell, .samples = (int)rc.ro.samples,
+                            .kept_pixels = (uint64_t)sheet_w * sheet_h + cell * (uint64_t)nmodes * sheet_cells };
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto free_all;
     unsigned need = SS_FIELD_NL | ss_cli_field_bit(against);
     for (int f = 0; f < nfields; f++) need |= ss_cli_field_bit(fields[f]);
     sc.opts.fields = need;
@@ -181,7 +205,6 @@ int ss_cmd_compare(int argc, char **argv)
         if (fields[f] < 0 || !nsweep) vars[nvars++] = (variant){ fields[f], nsweep ? -1 : 0 };
         else for (int s = 0; s < nsweep; s++) vars[nvars++] = (variant){ fields[f], s };
     }
-    if (!rc.ro.width) { rc.ro.width = 512; rc.ro.height = 512; }
     ss_camera cam;
     r = ss_scene_build_make(&sb, &mesh, &res[0], fields[0], against, rc.wire, 0, &err);
     int any_ev = 0;

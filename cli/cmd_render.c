@@ -63,11 +63,8 @@ int ss_cmd_render(int argc, char **argv)
     }
     if (!in) { status = ss_cli_fail(cmd, "no input mesh given (see 'subshade render --help')"); goto done; }
     if (!out) { status = ss_cli_fail(cmd, "no output file given: use -o OUT.png"); goto done; }
-    const char *dot = strrchr(out, '.');
-    if (!dot || strcasecmp(dot, ".png")) {
-        status = ss_cli_fail(cmd, "output '%s' must end in .png", out);
-        goto done;
-    }
+    static const char *const exts[] = { ".png", NULL };
+    if ((status = ss_cli_check_output(cmd, out, exts))) goto done;
 
     ss_mesh mesh = { 0 };
     ss_warnings warn = { 0 };
@@ -80,7 +77,10 @@ int ss_cmd_render(int argc, char **argv)
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto free_all;
     ss_render_cli_apply(&rc, &sc);
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto free_all;
-    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, 28)) != SS_EXIT_OK) goto free_all;
+    ss_cli_estimate est = { .job = SS_JOB_SHADE, .samples = (int)rc.ro.samples,
+                            .image_pixels = (rc.ro.width ? rc.ro.width : 1024u) *
+                                            (uint64_t)(rc.ro.height ? rc.ro.height : 1024u) };
+    if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto free_all;
     int field = sc.normals;
     int field2 = rc.ro.mode == SS_RENDER_ANGLE ? against : -100;
     if (field2 >= -2) sc.opts.fields |= ss_cli_field_bit(field2);

@@ -1,5 +1,6 @@
 /* subshade subdivide: refine a mesh uniformly and write the level-N mesh,
  * optionally moved to the limit surface with limit normals. */
+#include "budget.h"
 #include "cli.h"
 #include "subshade/io.h"
 
@@ -19,8 +20,10 @@ static const char *const usage_text =
     "  --limit                     move vertices to the limit surface and write limit normals\n"
     "  --ascii                     PLY as text (default binary little endian)\n"
     "  --double                    PLY values as float64 (default float32)\n"
-    "  --max-memory SIZE           refuse jobs estimated above SIZE bytes (K, M, G suffixes;\n"
-    "                              default half the physical memory)\n"
+    "  --no-fsync                  do not wait for the data to reach the disk before renaming\n"
+    "                              the finished file into place (faster; a crash may lose it)\n"
+    "  --max-memory SIZE           refuse jobs estimated above SIZE bytes (K, M, G suffixes; default\n"
+    "                              half the physical memory, or less under ulimit -v/-d or a cgroup limit)\n"
     "  --fix-orientation           flip faces so orientation agrees instead of failing\n"
     "  --triangulate               split polygons into triangle fans first (for Loop)\n"
     "  --threads N                 threads for refinement and limit evaluation (default 1)\n"
@@ -33,24 +36,6 @@ static double now_seconds(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* "123", "64M", "2G" -> bytes; -1 when malformed. */
-static int parse_size(const char *s, unsigned long long *out)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s || !(v > 0)) return -1;
-    double mult = 1;
-    if (*end == 'K' || *end == 'k') mult = 1024.0, end++;
-    else if (*end == 'M' || *end == 'm') mult = 1024.0 * 1024.0, end++;
-    else if (*end == 'G' || *end == 'g') mult = 1024.0 * 1024.0 * 1024.0, end++;
-    if (*end == 'B' || *end == 'b') end++;
-    if (*end) return -1;
-    double b = v * mult;
-    if (b > 1.8e19) return -1;
-    *out = (unsigned long long)b;
-    return 0;
 }
 
 static long peak_memory_kib(void)
@@ -68,7 +53,6 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_cli_mesh_options mopts = { 0 };
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
-    unsigned long long max_memory = ss_cli_physical_memory() / 2;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -96,7 +80,7 @@ int ss_cmd_subdivide(int argc, char **argv)
                 return ss_cli_fail(cmd, "--threads must be a whole number from 1 to 64 (got '%s')", v);
         } else if (!strcmp(a, "--max-memory")) {
             if (!(v = ss_cli_value(cmd, argc, argv, &i))) return SS_EXIT_USAGE;
-            if (parse_size(v, &max_memory))
+            if (ss_cli_parse_size(v, &mopts.max_memory))
                 return ss_cli_fail(cmd, "--max-memory must be a size such as 512M or 4G (got '%s')", v);
         } else if (!strcmp(a, "--limit")) {
             limit = 1;
@@ -104,6 +88,8 @@ int ss_cmd_subdivide(int argc, char **argv)
             wopts.ascii = 1;
         } else if (!strcmp(a, "--double")) {
             wopts.double_precision = 1;
+        } else if (!strcmp(a, "--no-fsync")) {
+            wopts.no_fsync = 1;
         } else if (!strcmp(a, "--timings")) {
             timings = 1;
         } else if (!strcmp(a, "--fix-orientation")) {
@@ -122,9 +108,8 @@ int ss_cmd_subdivide(int argc, char **argv)
     }
     if (!in) return ss_cli_fail(cmd, "no input mesh given (see 'subshade subdivide --help')");
     if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj or -o OUT.ply");
-    const char *dot = strrchr(out, '.');
-    if (!dot || (strcasecmp(dot, ".obj") && strcasecmp(dot, ".ply")))
-        return ss_cli_fail(cmd, "output '%s' must end in .obj or .ply", out);
+    static const char *const exts[] = { ".obj", ".ply", NULL };
+    if (ss_cli_check_output(cmd, out, exts)) return SS_EXIT_USAGE;
 
     double t0 = now_seconds(), t_read, t_refine, t_interp, t_limit = 0, t_write;
     ss_mesh mesh = { 0 };
@@ -145,14 +130,14 @@ int ss_cmd_subdivide(int argc, char **argv)
     ropts.levels = (int)levels;
     ropts.threads = (int)threads;
     ropts.faces_only_last_level = 1; /* the output needs its faces; the limit reads rings off the parent */
-    uint64_t need = ss_refine_estimate_bytes(&mesh, &ropts);
-    if (need > max_memory) {
-        status = ss_cli_fail(cmd,
-                             "refining %u faces %ld times would need about %.1f MiB, above the memory budget "
-                             "of %.1f MiB (raise it with --max-memory, or use fewer --levels)",
-                             mesh.num_faces, levels, (double)need / 1048576.0, (double)max_memory / 1048576.0);
+    ss_cli_estimate est = { .job = limit ? SS_JOB_LIMIT : SS_JOB_SUBDIVIDE, .scheme = ropts.scheme,
+                            .levels = ropts.levels, .file_bytes = ss_cli_file_bytes(in) };
+    uint64_t need = ss_cli_estimate_bytes(&mesh, &est);
+    char job[96];
+    snprintf(job, sizeof job, "refining %u faces %ld times%s", mesh.num_faces, levels, limit ? " with --limit" : "");
+    if ((status = ss_cli_check_budget(cmd, job, need, mopts.max_memory,
+                                      "raise it with --max-memory, or use fewer --levels")))
         goto done;
-    }
     r = ss_refiner_build(&ref, &mesh, &ropts, &err);
     t_refine = now_seconds();
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto done; }

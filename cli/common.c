@@ -1,5 +1,6 @@
 /* Helpers shared by the sub-commands (see cli.h). */
 #include "cli.h"
+#include "budget.h"
 #include "subshade/io.h"
 
 #include <errno.h>
@@ -8,15 +9,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 int ss_cli_fail(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
-    fprintf(stderr, "subshade %s: ", cmd);
+    char msg[2048];
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    fprintf(stderr, "subshade %s: error: ", cmd);
+    ss_cli_text_string(stderr, msg);
     fputc('\n', stderr);
     return SS_EXIT_USAGE;
 }
@@ -24,8 +28,10 @@ int ss_cli_fail(const char *cmd, const char *fmt, ...)
 int ss_cli_report(const char *cmd, ss_result r, const ss_error *err)
 {
     const char *msg = (err && err->message[0]) ? err->message : ss_result_string(r);
-    fprintf(stderr, "subshade %s: error: %s\n", cmd, msg);
-    return r == SS_ERR_NOMEM ? SS_EXIT_FAIL : SS_EXIT_USAGE;
+    fprintf(stderr, "subshade %s: error: ", cmd);
+    ss_cli_text_string(stderr, msg);
+    fputc('\n', stderr);
+    return SS_EXIT_USAGE; /* every refusal, out of memory too */
 }
 
 int ss_cli_parse_int(const char *s, long lo, long hi, long *out)
@@ -62,7 +68,11 @@ const char *ss_cli_value(const char *cmd, int argc, char **argv, int *i)
 void ss_cli_print_warnings(const ss_warnings *w)
 {
     if (!w) return;
-    for (size_t i = 0; i < w->count; i++) fprintf(stderr, "subshade: warning: %s\n", w->lines[i]);
+    for (size_t i = 0; i < w->count; i++) {
+        fputs("subshade: warning: ", stderr);
+        ss_cli_text_string(stderr, w->lines[i]);
+        fputc('\n', stderr);
+    }
     if (w->dropped) fprintf(stderr, "subshade: warning: (%zu more warnings)\n", w->dropped);
 }
 
@@ -109,7 +119,7 @@ int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_option
     ss_warnings warn = { 0 };
     ss_error err = { 0 };
     ss_validate_options vopts = { o ? o->fix_orientation : 0 };
-    ss_result r = ss_read_mesh(path, mesh, &warn, &err);
+    ss_result r = ss_read_mesh_limited(path, ss_cli_budget(o ? o->max_memory : 0), mesh, &warn, &err);
     if (r == SS_OK) r = ss_mesh_validate(mesh, &vopts, &warn, &err);
     if (r == SS_OK && o && o->ignore_sharpness) ss_mesh_drop_sharpness(mesh);
     if (r == SS_OK && o && o->sharpen) r = sharpen(mesh, o->sharpen_degrees, &warn, &err);
@@ -127,6 +137,26 @@ int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_option
         ss_mesh_free(mesh);
         return ss_cli_report(cmd, r, &err);
     }
+    return SS_EXIT_OK;
+}
+
+int ss_cli_check_output(const char *cmd, const char *path, const char *const *exts)
+{
+    const char *base = strrchr(path, '/'), *dot = strrchr(path, '.');
+    base = base ? base + 1 : path;
+    int ok = 0;
+    for (size_t i = 0; exts[i] && !ok; i++) ok = dot && dot >= base && !strcasecmp(dot, exts[i]);
+    if (!ok) {
+        char list[64] = "";
+        for (size_t i = 0; exts[i]; i++)
+            snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? (exts[i + 1] ? ", " : " or ") : "",
+                     exts[i]);
+        return ss_cli_fail(cmd, "output '%s' must end in %s", path, list);
+    }
+    if (dot == base)
+        return ss_cli_fail(cmd, "output '%s' has no name before the extension %s", path, dot);
+    ss_error err = { 0 };
+    if (ss_output_check(path, &err) != SS_OK) return ss_cli_report(cmd, SS_ERR_IO, &err);
     return SS_EXIT_OK;
 }
 

@@ -1,7 +1,9 @@
 /* Parsing the shared shading options (see shade_opts.h). */
 #include "shade_opts.h"
+#include "budget.h"
 
 #include <errno.h>
+#include <sys/stat.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,7 +29,8 @@ const char ss_shade_cli_help[] =
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
     "  --triangulate                split polygons into triangle fans first (for Loop)\n"
     "  --sharpen-angle DEG          edges whose dihedral angle exceeds DEG become infinitely sharp\n"
-    "  --ignore-sharpness           drop the file's sharpness tags (fs/as lines, t crease/corner)\n";
+    "  --ignore-sharpness           drop the file's sharpness tags (fs/as lines, t crease/corner)\n"
+    SS_CLI_MAX_MEMORY_HELP;
 
 void ss_shade_cli_init(ss_shade_cli *c)
 {
@@ -71,6 +74,10 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         c->mesh.fix_orientation = 1;
     } else if (!strcmp(a, "--triangulate")) {
         c->mesh.triangulate = 1;
+    } else if (!strcmp(a, "--max-memory")) {
+        if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+        if (ss_cli_parse_size(v, &c->mesh.max_memory))
+            return ss_cli_fail(cmd, "--max-memory must be a size such as 512M or 4G (got '%s')", v), -1;
     } else if (!strcmp(a, "--levels")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (ss_cli_parse_int(v, 0, SS_MAX_LEVEL, &c->levels))
@@ -88,10 +95,8 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         c->normals = k;
     } else if (!strcmp(a, "--p")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
-        /* The smallest positive normal double up to a large bound: rejects
-         * 0, negatives, nan and inf. */
-        if (ss_cli_parse_double(v, 2.2250738585072014e-308, 1e300, &c->opts.p))
-            return ss_cli_fail(cmd, "--p must be a positive finite number (got '%s')", v), -1;
+        if (ss_cli_parse_double(v, SS_CLI_P_MIN, SS_CLI_P_MAX, &c->opts.p))
+            return ss_cli_fail(cmd, "--p must be a positive number, at most %g (got '%s')", SS_CLI_P_MAX, v), -1;
     } else if (!strcmp(a, "--p-file")) {
         if (!(c->p_file = ss_cli_value(cmd, argc, argv, i))) return -1;
     } else if (!strcmp(a, "--normals-level")) {
@@ -138,7 +143,12 @@ static double seconds_now(void)
 int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, double global_p, double *p)
 {
     FILE *f = fopen(path, "r");
-    if (!f) return ss_cli_fail(cmd, "%s: cannot open: %s", path, strerror(errno)), -1;
+    if (!f) return ss_cli_fail(cmd, "%s: cannot open the p-file: %s", path, strerror(errno)), -1;
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(f);
+        return ss_cli_fail(cmd, "%s: is a directory, not a p-file", path), -1;
+    }
     /* first_line[v]: the line that set vertex v (0: none), for duplicates. */
     unsigned long *first_line = calloc((size_t)nv + 1, sizeof *first_line);
     if (!first_line) {
@@ -150,8 +160,15 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
     size_t cap = 0;
     unsigned long lineno = 0;
     int status = 0;
-    while (getline(&line, &cap, f) != -1) {
+    ssize_t got;
+    while ((got = getline(&line, &cap, f)) != -1) {
         lineno++;
+        if (strlen(line) != (size_t)got) {
+            status = ss_cli_fail(cmd, "%s:%lu: a NUL byte: this is not a text p-file", path, lineno);
+            break;
+        }
+        /* a UTF-8 byte-order mark before the first line is not content */
+        if (lineno == 1 && !strncmp(line, "\xEF\xBB\xBF", 3)) memmove(line, line + 3, (size_t)got - 2);
         char *hash = strchr(line, '#');
         if (hash) *hash = 0;
         /* Trailing blanks and the line end (LF or CRLF) are not content. */
@@ -190,9 +207,9 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
             status = ss_cli_fail(cmd, "%s:%lu: unexpected '%.40s' after 'vertex_index p'", path, lineno, end);
             break;
         }
-        if (errno == ERANGE || !isfinite(val) || !(val > 0.0)) {
-            status = ss_cli_fail(cmd, "%s:%lu: p = %g for vertex %llu must be positive and finite", path, lineno,
-                                 val, idx);
+        if (errno == ERANGE || !isfinite(val) || !(val >= SS_CLI_P_MIN && val <= SS_CLI_P_MAX)) {
+            status = ss_cli_fail(cmd, "%s:%lu: p = %g for vertex %llu must be positive, at most %g (as --p)", path,
+                                 lineno, val, idx, SS_CLI_P_MAX);
             break;
         }
         if (first_line[idx]) {
@@ -203,7 +220,7 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
         first_line[idx] = lineno;
         p[idx] = val;
     }
-    if (!status && ferror(f)) status = ss_cli_fail(cmd, "%s: read error", path);
+    if (!status && ferror(f)) status = ss_cli_fail(cmd, "%s: read error: %s", path, strerror(errno));
     free(line);
     free(first_line);
     fclose(f);
@@ -230,7 +247,7 @@ int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m)
     if (c->p_file) {
         free(c->p_vertex);
         c->p_vertex = malloc(((size_t)m->num_vertices + 1) * sizeof *c->p_vertex);
-        if (!c->p_vertex) return ss_cli_fail(cmd, "out of memory for the p-file"), SS_EXIT_FAIL;
+        if (!c->p_vertex) return ss_cli_fail(cmd, "out of memory for the p-file");
         if (ss_shade_cli_read_p_file(cmd, c->p_file, m->num_vertices, c->opts.p, c->p_vertex))
             return SS_EXIT_USAGE;
         c->opts.p_vertex = c->p_vertex;
@@ -276,22 +293,13 @@ void ss_shade_cli_progress_end(void)
     progress_start = -1.0;
 }
 
-int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex)
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, ss_cli_estimate *e)
 {
-    /* The refiner's own estimate plus the fields, doubles_per_vertex per
-     * level-L vertex.  Level-L vertices: Catmull-Clark about one per face,
-     * corners(level 0) * 4^(L-1) faces; Loop about F * 4^L / 2. */
-    ss_refine_options ro = { c->opts.scheme, c->opts.boundary, (int)c->levels, 1, 1, 1 };
-    double corners = (double)m->face_start[m->num_faces];
-    double final_v = c->opts.scheme == SS_SCHEME_LOOP ? (double)m->num_faces * ldexp(1.0, 2 * (int)c->levels) / 2
-                     : c->levels == 0 ? (double)m->num_vertices
-                                      : corners * ldexp(1.0, 2 * ((int)c->levels - 1));
-    double need = (double)ss_refine_estimate_bytes(m, &ro) + final_v * 8.0 * doubles_per_vertex;
-    unsigned long long budget = ss_cli_physical_memory() / 2;
-    if (budget && need > (double)budget)
-        return ss_cli_fail(cmd,
-                           "shading %u faces at %ld levels would need about %.1f MiB, above half the "
-                           "physical memory (%.1f MiB): use fewer --levels",
-                           m->num_faces, c->levels, need / 1048576.0, (double)budget / 1048576.0);
-    return SS_EXIT_OK;
+    e->scheme = c->opts.scheme;
+    e->levels = (int)c->levels;
+    char job[96];
+    snprintf(job, sizeof job, "shading %u faces at %ld levels%s", m->num_faces, c->levels,
+             e->extra_results ? " for every value of the sweep" : "");
+    return ss_cli_check_budget(cmd, job, ss_cli_estimate_bytes(m, e), c->mesh.max_memory,
+                               "raise it with --max-memory, or use fewer --levels");
 }

@@ -30,10 +30,17 @@
  *   --average linear|spherical   default linear
  *   --threads N                  1..64, default 1
  *   --fix-orientation, --triangulate   how the mesh is loaded (ss_cli_mesh_options)
+ *   --max-memory SIZE            the job's memory budget (cli/budget.h), also for reading
  */
 #ifndef SS_CLI_SHADE_OPTS_H
 #define SS_CLI_SHADE_OPTS_H
+#include "budget.h"
 #include "cli.h"
+
+/* The range of p for --p and the p-file: the smallest positive normal
+ * double up to a large bound (0, negatives, nan and inf are refused). */
+#define SS_CLI_P_MIN 2.2250738585072014e-308
+#define SS_CLI_P_MAX 1e300
 
 /* --normals choices besides the approaches SS_APPROACH_A1..A4. */
 enum { SS_SHADE_CLI_NL = -2, SS_SHADE_CLI_NS = -1 };
@@ -64,16 +71,17 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
 /* After the mesh is read and validated: resolve --scheme auto, check
  * --normals-level / --weights-level against --levels, load the p-file, and
  * set opts.fields to the --normals field (add more with
- * c->opts.fields |= ...).  Returns SS_EXIT_OK or SS_EXIT_USAGE / SS_EXIT_FAIL
+ * c->opts.fields |= ...).  Returns SS_EXIT_OK or SS_EXIT_USAGE
  * (message printed). */
 int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m);
 
 void ss_shade_cli_free(ss_shade_cli *c);
 
-/* Refuse (message, SS_EXIT_USAGE) a job whose estimate - the refiner's
- * plus doubles_per_vertex doubles per level-L vertex - exceeds half the
- * physical memory; else SS_EXIT_OK.  After ss_shade_cli_finish. */
-int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, int doubles_per_vertex);
+/* Refuse (message, SS_EXIT_USAGE) a job whose estimate (cli/budget.h; the
+ * caller fills e's job, results and pictures, the scheme and levels come
+ * from c) exceeds the budget (--max-memory or the default); else
+ * SS_EXIT_OK.  After ss_shade_cli_finish. */
+int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_mesh *m, ss_cli_estimate *e);
 
 /* "nL", "nS", "A1".."A4" for a --normals value. */
 const char *ss_shade_cli_normals_name(int normals);

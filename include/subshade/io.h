@@ -68,6 +68,8 @@
 
 #include "mesh.h"
 
+#include <stdio.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -86,13 +88,20 @@ ss_result ss_read_off_memory(const char *buf, size_t len, const char *name, ss_m
 /* Pick a reader: content starting with "ply" + newline is PLY whatever the
  * name; otherwise the extension of name (.obj .ply .off, any case); with
  * another or no extension, content starting with an OFF keyword is OFF and
- * anything else OBJ. */
+ * anything else OBJ.  Content recognisable as another format (UTF-16 text,
+ * STL, glTF/GLB, FBX, COLLADA, gzip or zip) is refused first with
+ * SS_ERR_UNSUPPORTED naming the format. */
 ss_result ss_read_mesh_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
                               ss_warnings *w, ss_error *err);
 
 /* Read a whole file and dispatch as ss_read_mesh_memory (name = path).
  * SS_ERR_IO names the path and the system's reason. */
 ss_result ss_read_mesh(const char *path, ss_mesh *out, ss_warnings *w, ss_error *err);
+/* As ss_read_mesh, holding at most max_bytes of file (0: no limit): a
+ * larger regular file is refused before it is read, a pipe or device once
+ * that much has arrived (SS_ERR_LIMIT naming the path). */
+ss_result ss_read_mesh_limited(const char *path, uint64_t max_bytes, ss_mesh *out, ss_warnings *w,
+                               ss_error *err);
 
 /* ---- writing ----------------------------------------------------------- */
 
@@ -124,15 +133,42 @@ typedef struct ss_write_options {
     int ascii;            /* default 0: PLY binary_little_endian; 1: PLY ascii (OBJ is always text) */
     int double_precision; /* default 0: PLY float32 values; 1: float64.  OBJ always prints %.17g,
                              which round-trips every double exactly */
+    int no_fsync;         /* default 0: the file's data reach the disk before it is renamed into
+                             place (a crash leaves the old file or the new, never an empty one);
+                             1: skip that fsync (faster; for scratch files) */
 } ss_write_options;
 
 /* Describe mesh m for writing (positions and faces only; normals and
  * properties NULL).  Nothing is allocated. */
 ss_write_mesh ss_write_mesh_of(const ss_mesh *m);
 
+/* Whether path can be written, checked before any work: SS_ERR_IO naming
+ * path when it is a directory, or in a missing or unwritable directory
+ * (where a symbolic link at path points), or when its file name is over 255
+ * bytes. */
+ss_result ss_output_check(const char *path, ss_error *err);
+
+/* A file of the caller's own format written under the rules of ss_write_obj
+ * below (temporary name, signals, fsync, mode, links).  ss_output_open
+ * allocates *o and gives the stream to write in *f; ss_output_close(o, 1,
+ * err) syncs (unless no_fsync) and renames it into place, reporting any
+ * write error, ss_output_close(o, 0, NULL) removes it; either frees o. */
+typedef struct ss_output ss_output;
+ss_result ss_output_open(ss_output **o, FILE **f, const char *path, int no_fsync, ss_error *err);
+ss_result ss_output_close(ss_output *o, int ok, ss_error *err);
+
 /* Write OBJ / PLY to path.  The file is written to a temporary name in the
- * same directory and renamed over path only when complete; on any failure
- * the temporary file is removed and path is untouched.  opts may be NULL.
+ * same directory ("NAME.tmp-PID-XXXXXX", NAME shortened when needed),
+ * fsync'ed (unless opts->no_fsync) and renamed over path only when
+ * complete; on any failure the temporary file is removed and path is
+ * untouched.  While it is written, SIGTERM, SIGINT, SIGHUP, SIGQUIT and
+ * SIGXFSZ (those left at their default action) remove the temporary before
+ * ending the process; a temporary left by a killed earlier run (its process
+ * gone) is removed by the next write of the same path.  A new file gets
+ * mode 0666 less the umask; a replaced file keeps its mode.  A symbolic link
+ * at path is followed (its target is replaced or made); a device, FIFO or socket is
+ * written straight into; a directory is refused.  ss_png_write and the plot
+ * writers follow the same rules.  opts may be NULL.
  * Errors: SS_ERR_ARG (bad description, e.g. index out of range or a bad
  * property name), SS_ERR_IO (naming the path and the reason). */
 ss_result ss_write_obj(const char *path, const ss_write_mesh *m, const ss_write_options *opts,

@@ -46,7 +46,7 @@ ss_result ss_write_obj(const char *path, const ss_write_mesh *m, const ss_write_
     ss_result r = ss_write_check(m, path, err);
     if (r) return r;
     ss_atomic_file a;
-    if ((r = ss_atomic_open(&a, path, err))) return r;
+    if ((r = ss_atomic_open(&a, path, opts && opts->no_fsync, err))) return r;
     ss_out out;
     if ((r = ss_out_open(&out, a.f, path, err))) {
         ss_atomic_close(&a, 0, NULL);

@@ -39,6 +39,7 @@ static const char *face_place(const ss_mesh *m, uint32_t f, char *buf, size_t n)
     uint32_t line = m->face_line ? m->face_line[f] : 0;
     if (line && m->source_name) snprintf(buf, n, "face %u (%s:%u)", f, m->source_name, line);
     else if (line) snprintf(buf, n, "face %u (line %u)", f, line);
+    else if (m->source_name) snprintf(buf, n, "face %u (%s, face %u)", f, m->source_name, f); /* binary PLY: no lines */
     else snprintf(buf, n, "face %u", f);
     return buf;
 }
@@ -278,14 +279,12 @@ static ss_result fix_orientation(ss_mesh *m, const half *h, size_t nc, ss_warnin
                 }
             }
         }
-        /* A closed component that needed repair faces outward (positive
-         * enclosed volume); an open one keeps the orientation of the
-         * majority so that the fewest faces change. */
+        /* A closed component faces outward (positive enclosed volume),
+         * also when it was consistent but inward; an open one keeps the
+         * orientation of the majority so that the fewest faces change. */
         int invert = 2 * nflip > tail;
-        if (nflip) {
-            double vol = component_volume(m, queue, tail, label, start);
-            if (vol != 0) invert = vol < 0;
-        }
+        double vol = component_volume(m, queue, tail, label, start);
+        if (vol != 0) invert = vol < 0;
         size_t changed = invert ? tail - nflip : nflip;
         for (size_t i = 0; i < tail; i++)
             if (label[queue[i]] ^ invert) flip_face(m, queue[i]);
@@ -390,7 +389,7 @@ ss_result ss_mesh_validate(ss_mesh *m, const ss_validate_options *opts, ss_warni
     if (!h) return nomem(err);
     size_t same = 0;
     r = check_edges(m, h, nc, fix, &same, err);
-    if (!r && same) {
+    if (!r && fix) { /* also when consistent: a closed component may face inward */
         r = fix_orientation(m, h, nc, w, err);
         free(h);
         h = r ? NULL : build_halves(m, nc);
@@ -400,5 +399,11 @@ ss_result ss_mesh_validate(ss_mesh *m, const ss_validate_options *opts, ss_warni
     if (!r) r = check_fans(m, h, nc, err);
     if (!r) r = warn_unused(m, nc, w, err);
     free(h);
+    /* every error names the file: messages about vertices and edges have no place of their own */
+    if (r && err && m->source_name && !strstr(err->message, m->source_name)) {
+        char msg[sizeof err->message];
+        memcpy(msg, err->message, sizeof msg);
+        ss_error_set(err, r, "%s: %s", m->source_name, msg);
+    }
     return r;
 }
