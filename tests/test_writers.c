@@ -151,7 +151,7 @@ SS_TEST(ply_ascii_double_and_binary_values_exact)
     ss_write_mesh m = { NV, p, NULL, 1, fs, fv, 0, NULL };
     ss_error err = { 0 };
     const char *path = out_path("values.ply");
-    ss_write_options ascii = { 1, 1 };
+    ss_write_options ascii = { .ascii = 1, .double_precision = 1 };
     CHECK(ss_write_ply(path, &m, &ascii, &err) == SS_OK, "%s", err.message);
     text t = { 0 };
     put(&t, "ply\nformat ascii 1.0\ncomment written by subshade\nelement vertex %u\n", NV);
@@ -161,7 +161,7 @@ SS_TEST(ply_ascii_double_and_binary_values_exact)
     put(&t, "4 3 2 1 0\n");
     check_file(path, t.s, t.len);
 
-    ss_write_options binary = { 0, 1 };
+    ss_write_options binary = { .double_precision = 1 };
     CHECK(ss_write_ply(path, &m, &binary, &err) == SS_OK, "%s", err.message);
     t.len = 0;
     put(&t, "ply\nformat binary_little_endian 1.0\ncomment written by subshade\nelement vertex %u\n", NV);
