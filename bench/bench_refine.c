@@ -13,11 +13,11 @@
  *   limit   position and both tangents at LEVEL, no normals (what
  *           OpenSubdiv's Limit computes).  By default (--limit faces, what
  *           `subshade subdivide --limit` does) the last level is built with
- *           faces only (faces_only_last_level) and ss_limit_evaluate_refined
+ *           faces only (faces_only_last_level) and ss_limit_eval
  *           reads its rings off the parent level; --limit direct builds the
  *           full last level (as OpenSubdiv is asked to) and evaluates with
- *           ss_limit_evaluate_direct; --limit tables builds the full level,
- *           then ss_limit_stencils_build + ss_limit_evaluate, shown split as
+ *           ss_limit_eval; --limit tables builds the full level,
+ *           then ss_limit_stencils_build + ss_limit_eval, shown split as
  *           lbuild + leval (lbuild is 0 on the other paths)
  * Outside the total, measured once after the first run: ss_mesh_validate
  * ("validate") and ss_topology_build of level 0 alone ("topo0", the part of

@@ -29,7 +29,7 @@
  *        was not.
  * base:  what the same output costs without shading, by the fastest
  *        public path: ss_refiner_build with a faces-only last level,
- *        ss_refine_data of the positions to LEVEL, ss_limit_evaluate_refined
+ *        ss_refine_data of the positions to LEVEL, ss_limit_eval
  *        of limit positions and n_L (what `subshade subdivide --limit` does).
  * As bench_refine: the first run is "first" (cold: page faults included),
  * "min" is the minimum over the repeats the budget allows; peak memory is
@@ -131,8 +131,8 @@ static double run_once(const ss_mesh *m, int loop, int level, int shade, int thr
     size_t n = top->num_vertices;
     double *lp = ss_alloc_array(3 * n, sizeof(double)), *nl = ss_alloc_array(3 * n, sizeof(double));
     if (!lp || !nl) die("malloc", NULL);
-    if (ss_limit_evaluate_refined(&rf, pts, lp, NULL, NULL, nl, NULL, threads, &err) != SS_OK)
-        die("ss_limit_evaluate_refined", &err);
+    ss_limit_desc ld = { .points = pts, .position = lp, .normal = nl, .threads = threads };
+    if (ss_limit_eval(&rf, &ld, &err) != SS_OK) die("ss_limit_eval", &err);
     double t1 = now_ms();
     for (size_t i = 0; i < 3 * n; ++i) sum += nl[i];
     free(lp);

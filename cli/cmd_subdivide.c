@@ -166,7 +166,9 @@ int ss_cmd_subdivide(int argc, char **argv)
         lnrm = ss_alloc_array(n3 + 1, sizeof *lnrm);
         if (!lpos || !lnrm) { status = ss_cli_fail(cmd, "out of memory for the limit surface"); goto done; }
         uint32_t degenerate = 0;
-        r = ss_limit_evaluate_refined(&ref, pos, lpos, NULL, NULL, lnrm, &degenerate, (int)threads, &err);
+        ss_limit_desc ld = { .points = pos, .position = lpos, .normal = lnrm, .num_degenerate = &degenerate,
+                             .threads = (int)threads };
+        r = ss_limit_eval(&ref, &ld, &err);
         if (r != SS_OK) {
             if (ref.levels == 0 && r == SS_ERR_SCHEME)
                 status = ss_cli_fail(cmd, "--limit at level 0 needs an all-quad mesh for Catmull-Clark: use "

@@ -67,11 +67,12 @@ SS_TEST(obj_numbers_round_trip_the_computed_doubles)
     double *pos = NULL;
     ss_refine_data(&ref, 0, 2, m.positions, 3, &pos, &e);
     ss_limit_stencils ls;
-    CHECK(ss_limit_stencils_build(&ls, &ref.level[2], SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, &e) == SS_OK, "%s",
+    CHECK(ss_limit_stencils_build(&ls, &ref.level[2], SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 1, &e) == SS_OK, "%s",
           e.message);
     uint32_t nv = ref.level[2].num_vertices;
     double *lp = malloc(nv * 3 * sizeof *lp), *ln = malloc(nv * 3 * sizeof *ln);
-    ss_limit_evaluate(&ls, pos, lp, NULL, NULL, ln, NULL, 1);
+    ss_limit_desc ld = { .points = pos, .position = lp, .normal = ln, .stencils = &ls };
+    CHECK(ss_limit_eval(NULL, &ld, &e) == SS_OK, "%s", e.message);
     FILE *f = fopen(out, "r");
     CHECK(f != NULL, "output missing");
     char line[512];

@@ -153,7 +153,7 @@ SS_TEST(left_eigenvector_is_limit_mask)
             ro.scheme = (ss_scheme)s;
             int ok = slot && ss_eigen_star_mesh(&m, (ss_scheme)s, n, 0, slot, &e) == SS_OK &&
                      ss_refiner_build(&ref, &m, &ro, &e) == SS_OK &&
-                     ss_limit_stencils_build(&ls, &ref.level[0], (ss_scheme)s, SS_BOUNDARY_CORNER, &e) == SS_OK;
+                     ss_limit_stencils_build(&ls, &ref.level[0], (ss_scheme)s, SS_BOUNDARY_CORNER, 1, &e) == SS_OK;
             CHECK(ok, "scheme %d n = %u: %s", s, n, e.message);
             if (ok) {
                 double *mask = calloc(N, sizeof *mask);

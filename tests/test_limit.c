@@ -3,56 +3,55 @@
  * level) the same bits as from the full last level; the vertex's own weight w_n is n/(n+5) for
  * interior Catmull-Clark vertices and 2/3 on a boundary; unused vertices stay. */
 #include "check.h"
-#include "limit/limit_masks.h"
 #include "shapes.h"
 #include "subshade.h"
 
-/* The sink of ss_limit_refined_data_sink below: each vertex's limit data
- * into an array. */
-typedef struct store_sink {
-    double *out;
-    uint32_t calls;
-} store_sink;
-
-static void store_lim(void *ctx, uint32_t v, const double *lim)
+/* ss_limit_eval of positions, tangents and normals (o[0..3]) through the
+ * tables ls, or (ls NULL) from r's last level. */
+static ss_result eval4(const ss_refiner *r, const ss_limit_stencils *ls, const double *p, double *const *o,
+                       uint32_t *degenerate, int threads, ss_error *e)
 {
-    store_sink *s = ctx;
-    if (lim) memcpy(s->out + 4 * (size_t)v, lim, 4 * sizeof(double));
-    __atomic_fetch_add(&s->calls, 1, __ATOMIC_RELAXED);
+    ss_limit_desc d = { .points = p, .position = o[0], .tangent_u = o[1], .tangent_v = o[2], .normal = o[3],
+                        .num_degenerate = degenerate, .stencils = ls, .threads = threads };
+    return ss_limit_eval(r, &d, e);
 }
 
-/* SS_LIMIT_INTERLEAVED4 (each vertex's point, then its 4-wide data, in one
- * 7-double row: the shading bundle on a dense last level) gives the bits
- * of the separate arrays: the data's limit (t4, by the table), limit
- * positions and normals (pos, nrm), stored or handed to a sink. */
-static int interleaved_gives_the_bits(const char *name, ss_scheme scheme, ss_boundary boundary, int levels,
-                                      const ss_refiner *lite, const double *p, const double *d4, const double *t4,
-                                      const double *pos, const double *nrm)
+/* 4-wide data d4 through the position mask (ss_limit_eval's data) into o4,
+ * positions into pos (may be NULL); where/mask as in ss_limit_desc. */
+static ss_result eval_data(const ss_refiner *r, const ss_limit_stencils *ls, const double *p, double *pos,
+                           const double *d4, size_t width, double *o4, const uint8_t *where, uint8_t mask, int threads,
+                           ss_error *e)
+{
+    ss_limit_desc d = { .points = p, .position = pos, .data = d4, .width = width, .data_out = o4, .where = where,
+                        .where_mask = mask, .stencils = ls, .threads = threads };
+    return ss_limit_eval(r, &d, e);
+}
+
+/* With a `where`, the data's limit is the table's at the vertices chosen and
+ * data_out is untouched elsewhere, from the parent, the full level and the
+ * tables alike. */
+static int where_gives_the_bits(const char *name, ss_scheme scheme, ss_boundary boundary, int levels,
+                                const ss_refiner *lite, const ss_refiner *full, const ss_limit_stencils *lf,
+                                const double *p, const double *d4, const double *t4)
 {
     ss_error e;
     size_t nv = lite->level[levels].num_vertices;
-    double *rows = malloc(7 * nv * sizeof(double)), *o = malloc(4 * nv * sizeof(double) + 8),
-           *s = malloc(4 * nv * sizeof(double) + 8), *yp = malloc(3 * nv * sizeof(double) + 8),
-           *yn = malloc(3 * nv * sizeof(double) + 8), *zp = malloc(3 * nv * sizeof(double) + 8),
-           *zn = malloc(3 * nv * sizeof(double) + 8);
-    for (size_t v = 0; v < nv; v++) {
-        memcpy(rows + 7 * v, p + 3 * v, 3 * sizeof(double));
-        memcpy(rows + 7 * v + 3, d4 + 4 * v, 4 * sizeof(double));
+    uint8_t *where = malloc(nv + 1);
+    double *o = malloc(4 * nv * sizeof(double) + 8);
+    for (size_t v = 0; v < nv; v++) where[v] = (uint8_t)(v % 3 == 0 ? 2 : v % 3 == 1 ? 1 : 3);
+    int same = 1;
+    for (int way = 0; way < 3; way++) {
+        for (size_t i = 0; i < 4 * nv; i++) o[i] = -7.0;
+        CHECK(eval_data(way == 0 ? lite : full, way == 2 ? lf : NULL, p, NULL, d4, 4, o, where, 2, way + 1, &e) ==
+                  SS_OK,
+              "%s", e.message);
+        for (size_t v = 0; v < nv; v++)
+            for (int k = 0; k < 4; k++)
+                same &= (where[v] & 2) ? o[4 * v + k] == t4[4 * v + k] : o[4 * v + k] == -7.0;
     }
-    uint32_t dy = 0, dz = 0;
-    CHECK(ss_limit_refined_data_where(lite, rows, yp, NULL, NULL, yn, &dy, rows + 3, 4, o, NULL, 0,
-                                      SS_LIMIT_INTERLEAVED4, 2, &e) == SS_OK,
-          "%s", e.message);
-    store_sink sk = { s, 0 };
-    CHECK(ss_limit_refined_data_sink(lite, rows, zp, zn, &dz, rows + 3, 4, NULL, 0, SS_LIMIT_INTERLEAVED4, store_lim,
-                                     &sk, 1, &e) == SS_OK,
-          "%s", e.message);
-    size_t b3 = 3 * nv * sizeof(double), b4 = 4 * nv * sizeof(double);
-    int same = memcmp(o, t4, b4) == 0 && memcmp(s, t4, b4) == 0 && sk.calls == nv && memcmp(yp, pos, b3) == 0 &&
-               memcmp(zp, pos, b3) == 0 && memcmp(yn, nrm, b3) == 0 && memcmp(zn, nrm, b3) == 0 && dy == dz;
-    CHECK(same, "%s %s %s level %d: interleaved points and data differ from separate arrays", name,
+    CHECK(same, "%s %s %s level %d: the data's limit with a where differs from the table's", name,
           ss_scheme_name(scheme), ss_boundary_name(boundary), levels);
-    free(rows), free(o), free(s), free(yp), free(yn), free(zp), free(zn);
+    free(where), free(o);
     return same;
 }
 
@@ -99,11 +98,10 @@ static void compare(const ss_mesh *m, ss_scheme scheme, ss_boundary boundary, in
     double *a[4], *b[4];
     for (int i = 0; i < 4; i++) a[i] = calloc(n3, sizeof(double)), b[i] = calloc(n3, sizeof(double));
     ss_limit_stencils ls;
-    CHECK(ss_limit_stencils_build(&ls, t, scheme, boundary, &e) == SS_OK, "%s", e.message);
+    CHECK(ss_limit_stencils_build(&ls, t, scheme, boundary, 1, &e) == SS_OK, "%s", e.message);
     uint32_t da = 0, db = 0;
-    ss_limit_evaluate(&ls, p, a[0], a[1], a[2], a[3], &da, 1);
-    CHECK(ss_limit_evaluate_direct(t, scheme, boundary, p, b[0], b[1], b[2], b[3], &db, 2, &e) == SS_OK, "%s",
-          e.message);
+    CHECK(eval4(NULL, &ls, p, a, &da, 1, &e) == SS_OK, "%s", e.message);
+    CHECK(eval4(&r, NULL, p, b, &db, 2, &e) == SS_OK, "%s", e.message);
     for (int i = 0; i < 4; i++)
         CHECK(memcmp(a[i], b[i], n3 * sizeof(double)) == 0, "%s %s level %d: output %d differs", ss_scheme_name(scheme),
               ss_boundary_name(boundary), levels, i);
@@ -159,8 +157,8 @@ SS_TEST(limit_needs_quads_or_triangles)
     ss_refine_options o = { 0 };
     CHECK(ss_refiner_build(&r, &dm, &o, &e) == SS_OK, "%s", e.message);
     double out[3 * 64];
-    ss_result res = ss_limit_evaluate_direct(&r.level[0], SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, dm.positions, out,
-                                             NULL, NULL, NULL, NULL, 1, &e);
+    ss_limit_desc d = { .points = dm.positions, .position = out };
+    ss_result res = ss_limit_eval(&r, &d, &e);
     CHECK(res == SS_ERR_SCHEME && strstr(e.message, "all-quad"), "got %d: %s", (int)res, e.message);
     ss_refiner_free(&r);
     ss_mesh_free(&dm);
@@ -217,9 +215,8 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     double *x[4], *y[4];
     for (int i = 0; i < 4; i++) x[i] = calloc(n3 + 1, sizeof(double)), y[i] = calloc(n3 + 1, sizeof(double));
     uint32_t dx = 0, dy = 0;
-    CHECK(ss_limit_evaluate_direct(a, scheme, boundary, p, x[0], x[1], x[2], x[3], &dx, 1, &e) == SS_OK, "%s",
-          e.message);
-    CHECK(ss_limit_evaluate_refined(&lite, p, y[0], y[1], y[2], y[3], &dy, 2, &e) == SS_OK, "%s", e.message);
+    CHECK(eval4(&full, NULL, p, x, &dx, 1, &e) == SS_OK, "%s", e.message);
+    CHECK(eval4(&lite, NULL, p, y, &dy, 2, &e) == SS_OK, "%s", e.message);
     for (int i = 0; i < 4; i++) {
         int differs = memcmp(x[i], y[i], n3 * sizeof(double)) != 0;
         CHECK(!differs, "%s %s %s level %d: output %d differs", name, ss_scheme_name(scheme),
@@ -229,14 +226,14 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     CHECK(dx == dy, "%s: degenerate %u vs %u", name, dx, dy);
     /* tables read off the parent: the same rows, so the same bits */
     ss_limit_stencils lf, lp;
-    CHECK(ss_limit_stencils_build(&lf, a, scheme, boundary, &e) == SS_OK, "%s", e.message);
+    CHECK(ss_limit_stencils_build(&lf, a, scheme, boundary, 1, &e) == SS_OK, "%s", e.message);
     CHECK(ss_limit_stencils_build_refined(&lp, &lite, 2, &e) == SS_OK, "%s", e.message);
     int same = lf.position.num_rows == lp.position.num_rows &&
                memcmp(lf.position.row_start, lp.position.row_start, (a->num_vertices + 1) * sizeof(uint32_t)) == 0 &&
                memcmp(lf.position.index, lp.position.index,
                       lf.position.row_start[a->num_vertices] * sizeof(uint32_t)) == 0 &&
                memcmp(lf.self_weight, lp.self_weight, a->num_vertices * sizeof(double)) == 0;
-    ss_limit_evaluate(&lp, p, y[0], y[1], y[2], y[3], &dy, 1);
+    CHECK(eval4(NULL, &lp, p, y, &dy, 1, &e) == SS_OK, "%s", e.message);
     for (int i = 0; i < 4; i++) same &= memcmp(x[i], y[i], n3 * sizeof(double)) == 0;
     CHECK(same, "%s %s %s level %d: tables from the parent differ", name, ss_scheme_name(scheme),
           ss_boundary_name(boundary), levels);
@@ -250,24 +247,22 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
         d4[4 * v + 3] = p[3 * v] * p[3 * v + 1] - 0.25;
     }
     ss_stencils_apply(&lf.position, d4, 4, t4, 4, 4, 1);
-    CHECK(ss_limit_evaluate_refined_data(&lite, p, y[0], NULL, NULL, NULL, NULL, d4, 4, o4, 2, &e) == SS_OK, "%s",
-          e.message);
-    CHECK(ss_limit_evaluate_refined_data(&full, p, NULL, NULL, NULL, NULL, NULL, d4, 4, f4, 1, &e) == SS_OK, "%s",
-          e.message);
+    CHECK(eval_data(&lite, NULL, p, y[0], d4, 4, o4, NULL, 0, 2, &e) == SS_OK, "%s", e.message);
+    CHECK(eval_data(&full, NULL, p, NULL, d4, 4, f4, NULL, 0, 1, &e) == SS_OK, "%s", e.message);
     same = memcmp(t4, o4, 4 * nv * sizeof(double)) == 0 && memcmp(t4, f4, 4 * nv * sizeof(double)) == 0 &&
            memcmp(x[0], y[0], n3 * sizeof(double)) == 0;
     CHECK(same, "%s %s %s level %d: data through the limit mask differs from the table's", name,
           ss_scheme_name(scheme), ss_boundary_name(boundary), levels);
     bad |= !same;
-    CHECK(ss_limit_evaluate_refined_data(&lite, p, NULL, NULL, NULL, NULL, NULL, d4, 17, o4, 1, &e) == SS_ERR_ARG,
-          "width 17 accepted");
-    bad |= !interleaved_gives_the_bits(name, scheme, boundary, levels, &lite, p, d4, t4, x[0], x[3]);
+    CHECK(eval_data(&lite, NULL, p, NULL, d4, 17, o4, NULL, 0, 1, &e) == SS_ERR_ARG, "width 17 accepted");
+    CHECK(eval_data(&lite, NULL, p, NULL, d4, 4, NULL, NULL, 0, 1, &e) == SS_ERR_ARG, "no data_out accepted");
+    bad |= !where_gives_the_bits(name, scheme, boundary, levels, &lite, &full, &lf, p, d4, t4);
     free(d4), free(t4), free(o4), free(f4);
     ss_limit_stencils_free(&lf);
     ss_limit_stencils_free(&lp);
     /* a faces-only level has no rings: ring walkers refuse it by name */
     ss_limit_stencils ls;
-    ss_result r = ss_limit_stencils_build(&ls, b, scheme, boundary, &e);
+    ss_result r = ss_limit_stencils_build(&ls, b, scheme, boundary, 1, &e);
     CHECK(r == SS_ERR_ARG && strstr(e.message, "faces only"), "%s: stencils on a faces-only level: %d %s", name,
           (int)r, e.message);
     for (int i = 0; i < 4; i++) free(x[i]), free(y[i]);
@@ -306,7 +301,8 @@ SS_TEST(faces_only_last_level_gives_the_same_limit_bit_for_bit)
     ss_error e = { 0 };
     CHECK(ss_refiner_build(&r, &q, &o, &e) == SS_OK && r.level[0].vert_start != NULL, "level 0 stays full");
     double *out = calloc(3 * (size_t)q.num_vertices, sizeof(double));
-    CHECK(ss_limit_evaluate_refined(&r, q.positions, out, NULL, NULL, NULL, NULL, 1, &e) == SS_OK, "%s", e.message);
+    ss_limit_desc d = { .points = q.positions, .position = out };
+    CHECK(ss_limit_eval(&r, &d, &e) == SS_OK, "%s", e.message);
     free(out);
     ss_refiner_free(&r);
     ss_mesh_free(&q);
@@ -355,7 +351,8 @@ SS_TEST(valence_beyond_65535_layout_entries_matches_the_closed_form)
     CHECK(ss_refine_data(&r, 0, 1, m.positions, 3, &p, &e) == SS_OK, "%s", e.message);
     size_t nv = r.level[1].num_vertices;
     double *lp = calloc(3 * nv, sizeof(double)), *ln = calloc(3 * nv, sizeof(double));
-    CHECK(ss_limit_evaluate_refined(&r, p, lp, NULL, NULL, ln, NULL, 2, &e) == SS_OK, "%s", e.message);
+    ss_limit_desc d = { .points = p, .position = lp, .normal = ln, .threads = 2 };
+    CHECK(ss_limit_eval(&r, &d, &e) == SS_OK, "%s", e.message);
     /* Interior valence-n limit position (Halstead et al. 1993):
      * (n^2 v + 4 sum e_i + sum f_i) / (n (n + 5)), with the edge points of
      * the apex's edges and the face points of its faces at level 1. */

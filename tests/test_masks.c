@@ -99,7 +99,7 @@ SS_TEST(every_mask_row_sums_to_one_tangents_to_zero)
                 }
                 for (int l = 1; l <= r.levels; l++) {
                     ss_limit_stencils ls = {0};
-                    if (ss_limit_stencils_build(&ls, &r.level[l], (ss_scheme)s, (ss_boundary)b,
+                    if (ss_limit_stencils_build(&ls, &r.level[l], (ss_scheme)s, (ss_boundary)b, 1,
                                                 &err) != SS_OK) {
                         CHECK(0, "%s level %d limit: %s", sh->name, l, err.message);
                         continue;
@@ -310,7 +310,7 @@ static void regular_grid_test(ss_scheme scheme)
         ss_limit_stencils ls = {0};
         if (ss_refine_data(&r, 0, l, m.positions, 3, &pts, &err) != SS_OK ||
             ss_refine_data(&r, 0, l, param, 2, &uv, &err) != SS_OK ||
-            ss_limit_stencils_build(&ls, t, scheme, SS_BOUNDARY_CORNER, &err) != SS_OK) {
+            ss_limit_stencils_build(&ls, t, scheme, SS_BOUNDARY_CORNER, 1, &err) != SS_OK) {
             CHECK(0, "level %d: %s", l, err.message);
             free(pts), free(uv);
             continue;
@@ -320,7 +320,9 @@ static void regular_grid_test(ss_scheme scheme)
         double *tv = malloc(sizeof(double) * 3 * n), *nr = malloc(sizeof(double) * 3 * n);
         if (!lim || !tu || !tv || !nr)
             abort();
-        ss_limit_evaluate(&ls, pts, lim, tu, tv, nr, NULL, 1);
+        ss_limit_desc ld = { .points = pts, .position = lim, .tangent_u = tu, .tangent_v = tv, .normal = nr,
+                             .stencils = &ls };
+        CHECK(ss_limit_eval(NULL, &ld, &err) == SS_OK, "%s", err.message);
         int checked = 0;
         for (uint32_t v = 0; v < n; v++) {
             double u0 = uv[2 * v], v0 = uv[2 * v + 1];

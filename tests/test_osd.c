@@ -6,7 +6,7 @@
  * (OpenSubdiv's Far::TopologyRefiner + PrimvarRefinerReal<double>) refines
  * the shape written as OBJ, and subshade refines the same mesh
  * (ss_refiner_build, ss_refine_data, ss_limit_stencils_build,
- * ss_limit_evaluate).  The two vertex orders differ, so vertices are matched
+ * ss_limit_eval).  The two vertex orders differ, so vertices are matched
  * by refined position (nearest within 1e-8 of the bounding-box diagonal,
  * ties broken by limit position), then refined positions, limit positions
  * (relative to the diagonal) and unit limit normals must agree to 1e-12.
@@ -316,7 +316,7 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss
         ss_limit_stencils ls = {0};
         uint32_t ndeg = 0;
         if (ss_refine_data(&r, 0, level, m.positions, 3, &pts, &err) != SS_OK ||
-            ss_limit_stencils_build(&ls, t, s, b, &err) != SS_OK) {
+            ss_limit_stencils_build(&ls, t, s, b, 1, &err) != SS_OK) {
             printf("  %s %s %s level %d: %s\n", sh->name, ss_scheme_name(s),
                    ss_boundary_name(b), level, err.message);
             free(pts);
@@ -330,7 +330,9 @@ static int compare_shape(const ss_test_shape *sh, ss_scheme s, ss_boundary b, ss
         ours.nr = malloc(3 * sizeof(double) * ours.n);
         if (!ours.l || !ours.nr)
             abort();
-        ss_limit_evaluate(&ls, pts, ours.l, NULL, NULL, ours.nr, &ndeg, 1);
+        ss_limit_desc ld = { .points = pts, .position = ours.l, .normal = ours.nr, .num_degenerate = &ndeg,
+                             .stencils = &ls };
+        if (ss_limit_eval(NULL, &ld, &err) != SS_OK) abort();
 
         double er = 0, el = 0, en = 0;
         uint32_t unmatched = 0, wrong_side = 0, ties = 0;

@@ -71,8 +71,9 @@ static void compare_threads(const ss_mesh *m, ss_scheme scheme)
     CHECK(ss_refine_data(&r[0], 0, 2, m->positions, 3, &p, &e) == SS_OK, "%s", e.message);
     for (int i = 0; i < 2; i++) {
         ss_limit_stencils ls;
-        CHECK(ss_limit_stencils_build_threaded(&ls, top, scheme, SS_BOUNDARY_CORNER, i + 1, &e) == SS_OK, "%s", e.message);
-        ss_limit_evaluate(&ls, p, out[i], NULL, NULL, nrm[i], NULL, i + 1);
+        CHECK(ss_limit_stencils_build(&ls, top, scheme, SS_BOUNDARY_CORNER, i + 1, &e) == SS_OK, "%s", e.message);
+        ss_limit_desc ld = { .points = p, .position = out[i], .normal = nrm[i], .stencils = &ls, .threads = i + 1 };
+        CHECK(ss_limit_eval(NULL, &ld, &e) == SS_OK, "%s", e.message);
         ss_limit_stencils_free(&ls);
     }
     CHECK(SAME(out[0], out[1], 3 * (size_t)nv), "limit positions differ between 1 and 2 threads");

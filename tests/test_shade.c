@@ -15,7 +15,6 @@
 #include "subshade/io.h"
 #include "support/cli_run.h"
 #include "support/shade_shapes.h"
-#include "shade/shade_internal.h"
 
 #include <stdint.h>
 #include <sys/stat.h>
@@ -400,7 +399,7 @@ SS_TEST(a2_b_at_an_isolated_ep_is_wn_not_one)
                 ss_limit_stencils ls = { 0 };
                 ss_error e = { 0 };
                 if (refiner_for(&ref, &m, scheme, 0) &&
-                    ss_limit_stencils_build(&ls, &ref.level[0], scheme, SS_BOUNDARY_CORNER, &e) == SS_OK)
+                    ss_limit_stencils_build(&ls, &ref.level[0], scheme, SS_BOUNDARY_CORNER, 1, &e) == SS_OK)
                     CHECK(fabs(ls.self_weight[0] - b) <= 1e-13, "%s n=%d: self_weight %.17g, A2 b %.17g",
                           ss_scheme_name(scheme), n, ls.self_weight[0], b);
                 else
@@ -907,8 +906,17 @@ SS_TEST(a_dense_last_level_in_one_row_per_vertex_gives_the_bits_of_separate_arra
     CHECK(compared == 6 * 3 * 6, "%d of %d comparisons made", compared, 6 * 3 * 6);
 }
 
+/* Linear averaging's last step as shade.h states it: scale to unit length
+ * (one division, then three products), 0,0,0 without a direction. */
+static void normalize_linear(double *a)
+{
+    double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
+    a[0] *= inv, a[1] *= inv, a[2] *= inv;
+}
+
 /* The pipeline against its public layers composed by hand, bit for bit:
- * positions and n_L from ss_refine_data and ss_limit_evaluate_refined,
+ * positions and n_L from ss_refine_data and ss_limit_eval,
  * n_S from ss_area_normals at level 0, ss_normals_apply at every step and
  * the limit position table (ss_limit_stencils_build_refined,
  * ss_stencils_apply), normalised as linear averaging finishes it.  The
@@ -947,7 +955,7 @@ SS_TEST(pipeline_equals_its_layers_composed_by_hand)
                    *ns = malloc(3 * n * sizeof *ns), *cur = malloc(3 * n * sizeof *cur),
                    *next = malloc(3 * n * sizeof *next);
             int ok = ss_refine_data(&r, 0, levels, m.positions, 3, &pts, &e) == SS_OK &&
-                     ss_limit_evaluate_refined(&r, pts, pos, NULL, NULL, nl, NULL, 1, &e) == SS_OK;
+                     ss_limit_eval(&r, &(ss_limit_desc){ .points = pts, .position = pos, .normal = nl }, &e) == SS_OK;
             ss_area_normals(&r.level[0], m.positions, cur);
             for (int l = 0; l < levels; l++) {
                 ss_normals_apply(&r.stencils[l], cur, next, SS_AVERAGE_LINEAR, 1);
@@ -959,7 +967,7 @@ SS_TEST(pipeline_equals_its_layers_composed_by_hand)
             CHECK(ok, "%s, L = %d: the layers failed: %s", cases[i].name, levels, e.message);
             if (ok) {
                 ss_stencils_apply(&ls.position, cur, 3, ns, 3, 3, 1);
-                for (size_t v = 0; v < n; v++) ss_shade_normalize_linear(ns + 3 * v);
+                for (size_t v = 0; v < n; v++) normalize_linear(ns + 3 * v);
                 ss_limit_stencils_free(&ls);
                 for (int threads = 1; threads <= 2; threads++) {
                     ss_shade_options o = case_options(&cases[i], levels, SS_FIELD_NL | SS_FIELD_NS | SS_FIELD_A4);

@@ -91,7 +91,7 @@ void bench_ours_run(const ss_mesh *m, int loop, int level, int threads, bench_li
     if (ss_refine_data(&r, 0, level, m->positions, 3, &pts, &err) != SS_OK) die("ss_refine_data", &err);
     double t2 = bench_now_ms();
     const ss_topology *top = &r.level[level];
-    if (path == BENCH_LIMIT_TABLES && ss_limit_stencils_build(&ls, top, ro.scheme, ro.boundary, &err) != SS_OK)
+    if (path == BENCH_LIMIT_TABLES && ss_limit_stencils_build(&ls, top, ro.scheme, ro.boundary, threads, &err) != SS_OK)
         die("ss_limit_stencils_build", &err);
     double t3 = bench_now_ms();
     size_t n = top->num_vertices;
@@ -99,14 +99,10 @@ void bench_ours_run(const ss_mesh *m, int loop, int level, int threads, bench_li
     double *lp = ss_alloc_array(3 * n, sizeof(double)), *tu = ss_alloc_array(3 * n, sizeof(double)),
            *tv = ss_alloc_array(3 * n, sizeof(double));
     if (!lp || !tu || !tv) die("malloc", NULL);
-    if (path == BENCH_LIMIT_TABLES)
-        ss_limit_evaluate(&ls, pts, lp, tu, tv, NULL, NULL, threads);
-    else if (path == BENCH_LIMIT_FACES) {
-        if (ss_limit_evaluate_refined(&r, pts, lp, tu, tv, NULL, NULL, threads, &err) != SS_OK)
-            die("ss_limit_evaluate_refined", &err);
-    } else if (ss_limit_evaluate_direct(top, ro.scheme, ro.boundary, pts, lp, tu, tv, NULL, NULL, threads,
-                                        &err) != SS_OK)
-        die("ss_limit_evaluate_direct", &err);
+    /* tables, or straight from the last level (faces-only or full) */
+    ss_limit_desc ld = { .points = pts, .position = lp, .tangent_u = tu, .tangent_v = tv,
+                         .stencils = path == BENCH_LIMIT_TABLES ? &ls : NULL, .threads = threads };
+    if (ss_limit_eval(&r, &ld, &err) != SS_OK) die("ss_limit_eval", &err);
     double t4 = bench_now_ms();
 
     out->ph[0] = t1 - t0, out->ph[1] = t2 - t1, out->ph[2] = t3 - t2, out->ph[3] = t4 - t3;

@@ -8,12 +8,12 @@
 
 /* Where the limit is evaluated from:
  *   FACES   the last level built with faces only, rings read off the
- *           parent (ss_limit_evaluate_refined; what `subshade subdivide
+ *           parent (ss_limit_eval; what `subshade subdivide
  *           --limit` does);
  *   DIRECT  the full last level, as OpenSubdiv is asked to build it
- *           (ss_limit_evaluate_direct);
+ *           (ss_limit_eval);
  *   TABLES  the full last level, then ss_limit_stencils_build +
- *           ss_limit_evaluate (ph[2] is the build). */
+ *           ss_limit_eval through them (ph[2] is the build). */
 typedef enum bench_limit_path { BENCH_LIMIT_FACES, BENCH_LIMIT_DIRECT, BENCH_LIMIT_TABLES } bench_limit_path;
 
 /* Reads the benchmark's own OBJ files ("v x y z", "f i j k ..." with a/b/c

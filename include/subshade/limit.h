@@ -26,70 +26,62 @@ typedef struct ss_limit_stencils {
     double     *self_weight; /* per vertex: the vertex's own weight w_n in its position mask */
 } ss_limit_stencils;
 
-/* Build limit stencils for topology t.  Returns SS_ERR_SCHEME when the
- * level does not suit the scheme (non-quads for Catmull-Clark, non-triangles
- * for Loop).  ls must be zero-initialised or freed. */
-ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t,
-                                  ss_scheme scheme, ss_boundary boundary, ss_error *err);
-/* The same, filling the tables with up to `threads` threads (bit-identical
- * result for any count). */
-ss_result ss_limit_stencils_build_threaded(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
-                                           ss_boundary boundary, int threads, ss_error *err);
+/* Build the limit stencils of topology t (a full level: rings present)
+ * with up to `threads` threads (0 or 1: the calling thread; the same tables
+ * for any count).  SS_ERR_SCHEME when the level does not suit the scheme
+ * (non-quads for Catmull-Clark, non-triangles for Loop).  ls is
+ * overwritten; free it with ss_limit_stencils_free. */
+ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
+                                  ss_boundary boundary, int threads, ss_error *err);
+/* The same tables for r's last level, full or faces-only
+ * (ss_refine_options.faces_only_last_level: the rows are read off the
+ * parent level). */
+ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refiner *r, int threads, ss_error *err);
 void      ss_limit_stencils_free(ss_limit_stencils *ls);
 
-/* Limit positions, tangents and unit normals of 3-d points.
- * points: t's vertex count * 3 doubles.  Each output may be NULL; non-NULL
- * outputs hold num_vertices * 3 doubles, caller-allocated.  The normal is
- * normalize(tangent_u x tangent_v): on the side the face winding gives.
- * A degenerate normal (zero tangent cross product, as at an unused vertex,
- * which keeps its position) is returned as 0,0,0 and counted in
- * *num_degenerate (may be NULL). */
-void ss_limit_evaluate(const ss_limit_stencils *ls, const double *points,
-                       double *position, double *tangent_u, double *tangent_v,
-                       double *normal, uint32_t *num_degenerate, int threads);
+/* Most doubles per vertex that ss_limit_desc.data may carry. */
+#define SS_LIMIT_MAX_WIDTH 16
 
-/* The same evaluation straight from the topology, without building the
- * tables: for a one-off evaluation of positions this saves the tables'
- * memory and time.  Results are bit-identical to ss_limit_stencils_build +
- * ss_limit_evaluate.  Outputs as for ss_limit_evaluate (each may be NULL).
- * Outputs of 128 KiB or more whose memory is fresh (not yet resident) are
- * faulted in at once before the pass (madvise MADV_POPULATE_WRITE, where
- * the kernel has it: cheaper than a fault per page); their contents are
- * all overwritten anyway.  The same for ss_limit_evaluate_refined.
- * Errors: SS_ERR_SCHEME when t does not suit the scheme, SS_ERR_NOMEM. */
-ss_result ss_limit_evaluate_direct(const ss_topology *t, ss_scheme scheme, ss_boundary boundary,
-                                   const double *points, double *position, double *tangent_u,
-                                   double *tangent_v, double *normal, uint32_t *num_degenerate,
-                                   int threads, ss_error *err);
+/* What ss_limit_eval reads and writes; valid when zero-initialised (then
+ * nothing but the checks is done).  nv below is the vertex count of the
+ * level evaluated: r->level[r->levels].num_vertices, or
+ * stencils->position.num_rows.  Every output is caller-allocated and may
+ * be NULL. */
+typedef struct ss_limit_desc {
+    const double *points;     /* in: nv * 3 doubles, the level's vertices (required) */
+    double   *position;       /* out: nv * 3, limit positions */
+    double   *tangent_u;      /* out: nv * 3, limit tangents (not normalised) */
+    double   *tangent_v;      /* out: nv * 3 */
+    double   *normal;         /* out: nv * 3, normalize(tangent_u x tangent_v), on the side the
+                                 face winding gives; 0,0,0 where it has no direction (as at an
+                                 unused vertex, which keeps its position) */
+    uint32_t *num_degenerate; /* out: how many normals are 0,0,0 (counted only when normal
+                                 is given) */
+    const double *data;       /* in: other per-vertex data (normals, blend weights), nv * width
+                                 doubles, carried by the limit position mask (what
+                                 ss_stencils_apply of the position table gives, bit for bit);
+                                 NULL: none (width, data_out, where ignored) */
+    size_t    width;          /* doubles per vertex of data, 1..SS_LIMIT_MAX_WIDTH */
+    double   *data_out;       /* out: nv * width doubles, required with data; must not
+                                 overlap data */
+    const uint8_t *where;     /* optional: nv bytes; data is evaluated only at vertices v
+                                 with where[v] & where_mask, data_out is left untouched at the
+                                 others (positions and normals are still written everywhere) */
+    uint8_t   where_mask;     /* 0: any non-zero where[v] */
+    const ss_limit_stencils *stencils; /* optional: evaluate through these tables (r may then
+                                          be NULL) instead of from r's last level */
+    int       threads;        /* 0 or 1: the calling thread; results are bit-identical for any
+                                 count */
+} ss_limit_desc;
 
-/* Limit stencils of r's last level, for a full or a faces-only last level
- * (ss_refine_options.faces_only_last_level: the rows are read off the parent
- * level).  The same tables as ss_limit_stencils_build_threaded on the full
- * level.  ls must be zero-initialised or freed. */
-ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refiner *r, int threads, ss_error *err);
-
-/* Limit evaluation at r's last level (r->levels), with points holding that
- * level's vertices (r->level[r->levels].num_vertices * 3 doubles).  Works
- * for a faces-only last level (ss_refine_options.faces_only_last_level):
- * each vertex's ring is then read off the parent level, so the last level
- * never needs its rings in memory.  Outputs as for ss_limit_evaluate (each
- * may be NULL, caller-allocated); results are bit-identical to
- * ss_limit_evaluate_direct on a full last level.  Errors as for
- * ss_limit_evaluate_direct (a level 0 that does not suit the scheme). */
-ss_result ss_limit_evaluate_refined(const ss_refiner *r, const double *points, double *position,
-                                    double *tangent_u, double *tangent_v, double *normal,
-                                    uint32_t *num_degenerate, int threads, ss_error *err);
-/* The same, and in the same pass the limit position mask applied to other
- * per-vertex data of the last level (normals, blend weights: what a limit
- * position table and ss_stencils_apply would give, bit for bit, without the
- * table).  data: num_vertices * width doubles (1 <= width <= 16), may be
- * NULL (then width and data_out are ignored); data_out: num_vertices *
- * width doubles, caller-allocated, not overlapping data.  SS_ERR_ARG for a
- * bad width or a missing data_out. */
-ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *points, double *position,
-                                         double *tangent_u, double *tangent_v, double *normal,
-                                         uint32_t *num_degenerate, const double *data, size_t width,
-                                         double *data_out, int threads, ss_error *err);
+/* Limit positions, tangents, normals and data at r's last level
+ * (r->level[r->levels]), full or faces-only: then each vertex's ring is
+ * read off the parent level, so the last level never needs its rings in
+ * memory.  Tables are not built; every way (tables, full level,
+ * faces-only level) gives the same bits.  Errors: SS_ERR_ARG (no points,
+ * no r nor stencils, a bad width or a missing data_out), SS_ERR_SCHEME
+ * (the level does not suit the scheme), SS_ERR_NOMEM. */
+ss_result ss_limit_eval(const ss_refiner *r, const ss_limit_desc *d, ss_error *err);
 
 #ifdef __cplusplus
 }

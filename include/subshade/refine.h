@@ -72,6 +72,11 @@ const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scra
  * the result is bit-identical for any thread count. */
 void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride,
                        double *dst, size_t dst_stride, size_t width, int threads);
+/* The same at the rows r with where[r] & mask only (mask 0: any non-zero
+ * where[r]); the other rows of dst are left untouched.  For data needed at
+ * a few scattered rows. */
+void ss_stencils_apply_where(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
+                             size_t dst_stride, size_t width, const uint8_t *where, uint8_t mask, int threads);
 
 /* Options; valid when zero-initialised. */
 typedef struct ss_refine_options {
@@ -86,11 +91,10 @@ typedef struct ss_refine_options {
                                           (face_start, face_verts) and vertex flags, about a
                                           quarter of the memory; its edge and ring arrays
                                           are NULL and num_edges is 0.  Enough to write the
-                                          mesh and, with ss_limit_evaluate_refined, its
-                                          limit (and ss_limit_stencils_build_refined); not
-                                          for functions that walk that level's rings
-                                          (ss_limit_stencils_build, ss_limit_evaluate_direct
-                                          refuse it by name). */
+                                          mesh and, with ss_limit_eval, its limit (and
+                                          ss_limit_stencils_build_refined); not for
+                                          functions that walk that level's rings
+                                          (ss_limit_stencils_build refuses it by name). */
     int         keep_last_stencils;    /* default 0: with faces_only_last_level the step into the
                                           last level stores no indices (rows are rebuilt from
                                           the parent when applied: less memory, a little more

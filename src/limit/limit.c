@@ -115,13 +115,7 @@ static void topo_gather(const void *ctx, uint32_t v, const ss_limit_kind *k, uin
 }
 
 ss_result ss_limit_stencils_build(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
-                                  ss_boundary boundary, ss_error *err)
-{
-    return ss_limit_stencils_build_threaded(ls, t, scheme, boundary, 1, err);
-}
-
-ss_result ss_limit_stencils_build_threaded(ss_limit_stencils *ls, const ss_topology *t, ss_scheme scheme,
-                                           ss_boundary boundary, int threads, ss_error *err)
+                                  ss_boundary boundary, int threads, ss_error *err)
 {
     memset(ls, 0, sizeof *ls);
     ss_limit_masks lm;
@@ -135,45 +129,37 @@ ss_result ss_limit_stencils_build_threaded(ss_limit_stencils *ls, const ss_topol
 }
 
 typedef struct eval_job {
+    const ss_limit_desc *d;
     const ss_limit_stencils *ls; /* table evaluation, or */
-    const ss_topology *t;        /* direct evaluation from the topology */
+    const ss_topology *t;        /* evaluation from a full level's rings */
     const ss_limit_masks *lm;
-    const double *points;
-    double *position, *tangent_u, *tangent_v, *normal;
-    const double *data;  /* optional: width doubles per vertex through the position mask */
-    size_t width;
-    double *data_out;
-    uint32_t degenerate; /* summed atomically: the total is the same for any split */
+    uint32_t degenerate;         /* summed atomically: the total is the same for any split */
     int failed;
 } eval_job;
 
 static void eval_table_range(void *ctx, uint32_t begin, uint32_t end)
 {
     eval_job *j = ctx;
+    const ss_limit_desc *d = j->d;
     const ss_stencils *sp = &j->ls->position;
     uint32_t bad = 0;
     for (uint32_t r = begin; r < end; r++) {
-        uint32_t s = sp->row_start[r];
-        bad += (uint32_t)ss_limit_eval_vertex(j->points, sp->row_start[r + 1] - s, sp->index + s, sp->weights + sp->row_weights[r],
-                                     j->ls->tangent_u.weights + j->ls->tangent_u.row_weights[r],
-                                     j->ls->tangent_v.weights + j->ls->tangent_v.row_weights[r], j->position,
-                                     j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)r);
+        uint32_t s = sp->row_start[r], n = sp->row_start[r + 1] - s;
+        const double *wp = sp->weights + sp->row_weights[r];
+        bad += (uint32_t)ss_limit_eval_vertex(d->points, n, sp->index + s, wp,
+                                              j->ls->tangent_u.weights + j->ls->tangent_u.row_weights[r],
+                                              j->ls->tangent_v.weights + j->ls->tangent_v.row_weights[r], d->position,
+                                              d->tangent_u, d->tangent_v, d->normal, 3 * (size_t)r);
+        if (ss_limit_has_data(d, r))
+            ss_limit_eval_data(d->data, d->width, n, sp->index + s, wp, d->data_out + d->width * (size_t)r);
     }
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
-}
-
-void ss_limit_evaluate(const ss_limit_stencils *ls, const double *points, double *position,
-                       double *tangent_u, double *tangent_v, double *normal, uint32_t *num_degenerate,
-                       int threads)
-{
-    eval_job j = { ls, NULL, NULL, points, position, tangent_u, tangent_v, normal, NULL, 0, NULL, 0, 0 };
-    ss_parallel_for(ls->position.num_rows, threads, 4096, eval_table_range, &j);
-    if (num_degenerate) *num_degenerate = j.degenerate;
 }
 
 static void eval_direct_range(void *ctx, uint32_t begin, uint32_t end)
 {
     eval_job *j = ctx;
+    const ss_limit_desc *d = j->d;
     uint32_t *idx = malloc((2 * (size_t)j->lm->max_valence + 2) * sizeof *idx), bad = 0;
     if (!idx) {
         j->failed = 1;
@@ -182,36 +168,40 @@ static void eval_direct_range(void *ctx, uint32_t begin, uint32_t end)
     for (uint32_t v = begin; v < end; v++) {
         const ss_limit_kind *k = &j->lm->kind[ss_limit_key(j->t, v, j->lm->boundary)];
         uint32_t n = ss_limit_gather(j->lm, j->t, v, k, idx);
-        bad += (uint32_t)ss_limit_eval_vertex(j->points, n, idx, k->w[0], k->w[1], k->w[2], j->position, j->tangent_u,
-                                     j->tangent_v, j->normal, 3 * (size_t)v);
-        if (j->data) ss_limit_eval_data(j->data, j->width, n, idx, k->w[0], j->data_out + j->width * (size_t)v);
+        bad += (uint32_t)ss_limit_eval_vertex(d->points, n, idx, k->w[0], k->w[1], k->w[2], d->position, d->tangent_u,
+                                              d->tangent_v, d->normal, 3 * (size_t)v);
+        if (ss_limit_has_data(d, v)) ss_limit_eval_data(d->data, d->width, n, idx, k->w[0], d->data_out + d->width * (size_t)v);
     }
     free(idx);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
 }
 
-ss_result ss_limit_evaluate_direct(const ss_topology *t, ss_scheme scheme, ss_boundary boundary, const double *points,
-                                   double *position, double *tangent_u, double *tangent_v, double *normal,
-                                   uint32_t *num_degenerate, int threads, ss_error *err)
+ss_result ss_limit_eval(const ss_refiner *r, const ss_limit_desc *d, ss_error *err)
 {
-    return ss_limit_direct_data(t, scheme, boundary, points, position, tangent_u, tangent_v, normal, num_degenerate,
-                                NULL, 0, NULL, threads, err);
-}
-
-ss_result ss_limit_direct_data(const ss_topology *t, ss_scheme scheme, ss_boundary boundary, const double *points,
-                               double *position, double *tangent_u, double *tangent_v, double *normal,
-                               uint32_t *num_degenerate, const double *data, size_t width, double *data_out,
-                               int threads, ss_error *err)
-{
-    ss_limit_masks lm;
-    ss_result r = ss_limit_masks_build(&lm, t, scheme, boundary, err);
-    if (r != SS_OK) return r;
-    eval_job j = { NULL, t, &lm, points, position, tangent_u, tangent_v, normal, data, width, data_out, 0, 0 };
-    ss_limit_populate_outputs(t->num_vertices, position, tangent_u, tangent_v, normal, data ? data_out : NULL, width,
-                              threads);
-    ss_parallel_for(t->num_vertices, threads, 4096, eval_direct_range, &j);
-    ss_limit_masks_free(&lm);
+    if (!d || !d->points || (!r && !d->stencils))
+        return ss_error_set(err, SS_ERR_ARG, "limit: no points, or neither a refiner nor tables to evaluate");
+    if (d->data && (d->width < 1 || d->width > SS_LIMIT_MAX_WIDTH || !d->data_out))
+        return ss_error_set(err, SS_ERR_ARG, "limit data must be 1 to %d doubles wide, with an output",
+                            SS_LIMIT_MAX_WIDTH);
+    const ss_topology *last = r ? &r->level[r->levels] : NULL;
+    uint32_t nv = d->stencils ? d->stencils->position.num_rows : last->num_vertices;
+    /* data_out is written only where asked when there is a `where` */
+    ss_limit_populate_outputs(nv, d->position, d->tangent_u, d->tangent_v, d->normal,
+                              d->data && !d->where ? d->data_out : NULL, d->width, d->threads);
+    eval_job j = { d, d->stencils, last, NULL, 0, 0 };
+    if (d->stencils) {
+        ss_parallel_for(nv, d->threads, 4096, eval_table_range, &j);
+    } else if (!last->vert_start) { /* a faces-only last level: rings off the parent */
+        return ss_limit_eval_from_parent(r, d, err);
+    } else {
+        ss_limit_masks lm;
+        ss_result res = ss_limit_masks_build(&lm, last, r->opts.scheme, r->opts.boundary, err);
+        if (res != SS_OK) return res;
+        j.lm = &lm;
+        ss_parallel_for(nv, d->threads, 4096, eval_direct_range, &j);
+        ss_limit_masks_free(&lm);
+    }
     if (j.failed) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");
-    if (num_degenerate) *num_degenerate = j.degenerate;
+    if (d->num_degenerate) *d->num_degenerate = j.degenerate;
     return SS_OK;
 }

@@ -9,6 +9,13 @@
 #include <string.h>
 
 #include "core/alloc.h"
+#include "subshade/limit.h"
+
+/* Whether vertex v carries d's data through the position mask. */
+static inline int ss_limit_has_data(const ss_limit_desc *d, uint32_t v)
+{
+    return d->data && (!d->where || (d->where[v] & (d->where_mask ? d->where_mask : 0xffu)));
+}
 
 /* Before a pass that writes every vertex's outputs (each may be NULL), and
  * data_out (width doubles a vertex) when every vertex has data: fault the
@@ -71,21 +78,18 @@ static inline int ss_limit_eval_vertex(const double *points, uint32_t n, const u
     return ss_limit_store_vertex(p, u, v, position, tangent_u, tangent_v, normal, o);
 }
 
-/* ss_limit_eval_vertex and ss_limit_eval_data of 4-wide data in one loop
- * over the row, so that each entry's position and data loads are in flight
- * together (the data gather otherwise waits behind the positions' misses).
- * The same operations in the same order per component: the same bits.
- * Point i at points + ps * i, its data at data + ds * i: (3, 4) for
- * separate arrays, (7, 7) with each vertex's data right after its point
- * (data == points + 3); the callers pass constants. */
-static inline int ss_limit_eval_vertex_data4(const double *points, size_t ps, uint32_t n, const uint32_t *idx,
-                                             const double *wp, const double *wu, const double *wv, double *position,
-                                             double *normal, size_t o, const double *data, size_t ds, double *data_out)
+/* ss_limit_eval_vertex and ss_limit_eval_data of 4-wide data (a normal and
+ * a weight) in one loop over the row, so that each entry's position and
+ * data loads are in flight together; the same operations in the same order
+ * per component: the same bits. */
+static inline int ss_limit_eval_vertex_data4(const double *points, uint32_t n, const uint32_t *idx, const double *wp,
+                                             const double *wu, const double *wv, double *position, double *normal,
+                                             size_t o, const double *data, double *data_out)
 {
     double p0 = 0, p1 = 0, p2 = 0, u0 = 0, u1 = 0, u2 = 0, v0 = 0, v1 = 0, v2 = 0;
     double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
     for (uint32_t i = 0; i < n; i++) {
-        const double *q = points + ps * (size_t)idx[i], *e = data + ds * (size_t)idx[i];
+        const double *q = points + 3 * (size_t)idx[i], *e = data + 4 * (size_t)idx[i];
         double x = q[0], y = q[1], z = q[2], a = wp[i], b = wu[i], c = wv[i];
         p0 += a * x, p1 += a * y, p2 += a * z;
         u0 += b * x, u1 += b * y, u2 += b * z;
@@ -97,8 +101,6 @@ static inline int ss_limit_eval_vertex_data4(const double *points, size_t ps, ui
     return ss_limit_store_vertex(p, u, v, position, NULL, NULL, normal, o);
 }
 
-/* Most doubles per vertex that ss_limit_eval_data carries. */
-#define SS_LIMIT_MAX_WIDTH 16
 
 /* The position mask wp over n gathered rows of `width`-wide data, into out.
  * Row order and operations as ss_stencils_apply over a limit position

@@ -109,7 +109,7 @@ ss_result ss_limit_masks_build(ss_limit_masks *lm, const ss_topology *t, ss_sche
     if (!t->vert_start)
         return ss_error_set(err, SS_ERR_ARG,
                             "this level holds faces only (faces_only_last_level): evaluate its limit with "
-                            "ss_limit_evaluate_refined");
+                            "ss_limit_eval of its refiner");
     if (cc && !t->all_quads)
         return ss_error_set(err, SS_ERR_SCHEME,
                             "Catmull-Clark limit masks need an all-quad level: refine at least once");

@@ -65,42 +65,11 @@ struct ss_limit_stencils;
 ss_result ss_limit_tables_build(struct ss_limit_stencils *ls, const ss_limit_rows *src, uint32_t nv, int threads,
                                 ss_error *err);
 
-/* ss_limit_evaluate_direct, carrying also `width`-wide data (may be NULL)
- * through the position mask into data_out (see ss_limit_evaluate_refined_data). */
-ss_result ss_limit_direct_data(const ss_topology *t, ss_scheme scheme, ss_boundary boundary, const double *points,
-                               double *position, double *tangent_u, double *tangent_v, double *normal,
-                               uint32_t *num_degenerate, const double *data, size_t width, double *data_out,
-                               int threads, ss_error *err);
-
-/* ss_limit_evaluate_refined_data on a faces-only last level (r's
- * level[levels] without rings, levels >= 1), with the data taken only at
- * the vertices v where (where[v] & bit) != 0: data_out is left untouched
- * elsewhere and data is read only at those vertices' mask entries.  where
- * NULL: every vertex, as ss_limit_evaluate_refined_data.
- * stride: SS_LIMIT_SEPARATE (points 3 doubles apart, data `width` apart),
- * or SS_LIMIT_INTERLEAVED4: each vertex's point and then its data in one
- * 7-double row (data == points + 3), width 4, where NULL, no tangents (the
- * shading bundle on a dense last level: one gather per mask entry). */
-enum { SS_LIMIT_SEPARATE = 3, SS_LIMIT_INTERLEAVED4 = 7 };
+/* ss_limit_eval at a faces-only last level (r->levels >= 1): each
+ * vertex's ring read off the parent (limit_refined.c). */
 struct ss_refiner;
-ss_result ss_limit_refined_data_where(const struct ss_refiner *r, const double *points, double *position,
-                                      double *tangent_u, double *tangent_v, double *normal,
-                                      uint32_t *num_degenerate, const double *data, size_t width,
-                                      double *data_out, const uint8_t *where, uint8_t bit, size_t stride,
-                                      int threads, ss_error *err);
-
-/* ss_limit_refined_data_where with the data's limit handed to a consumer
- * instead of stored: sink(ctx, v, lim) is called once for every vertex v
- * of the last level, by the thread that evaluated v, after v's position
- * and normal are stored (possibly a few vertices later, in index order);
- * lim holds v's `width` limit values, or is NULL where v is outside
- * `where` (where NULL: never), and is valid only during the call.  For a consumer that would read the stored array back once:
- * it saves writing and re-reading width doubles per vertex. */
-typedef void (*ss_limit_data_sink)(void *ctx, uint32_t v, const double *lim);
-ss_result ss_limit_refined_data_sink(const struct ss_refiner *r, const double *points, double *position,
-                                     double *normal, uint32_t *num_degenerate, const double *data, size_t width,
-                                     const uint8_t *where, uint8_t bit, size_t stride, ss_limit_data_sink sink,
-                                     void *sink_ctx, int threads, ss_error *err);
+struct ss_limit_desc;
+ss_result ss_limit_eval_from_parent(const struct ss_refiner *r, const struct ss_limit_desc *d, ss_error *err);
 
 /* Write the kept entries of v's layout to idx (room for the kind's n);
  * returns n. */

@@ -6,7 +6,7 @@
  * (child_topology.c), so the ring a full child level would store is known
  * without storing it.  The rows built here list exactly the entries
  * ss_limit_gather reads from a full child level, in the same order, so the
- * results are bit-identical to ss_limit_evaluate_direct on that level.
+ * results are bit-identical to the evaluation on that full level.
  *
  * Layout of a row (limit_masks.h): the vertex, the far ends of its ring
  * edges, then (Catmull-Clark) the vertex opposite it in each ring quad.
@@ -30,16 +30,7 @@ typedef struct parent_job {
     const uint32_t *ec;    /* its edge corners (ss_edge_corners) */
     const uint8_t *flags;  /* child vertex flags */
     const ss_limit_masks *lm;
-    const double *points;  /* child level points */
-    double *position, *tangent_u, *tangent_v, *normal;
-    const double *data;    /* optional: width doubles per vertex through the position mask */
-    size_t width;
-    size_t stride;         /* SS_LIMIT_SEPARATE or SS_LIMIT_INTERLEAVED4 (limit_masks.h) */
-    double *data_out;
-    const uint8_t *where;  /* optional: data only where (where[v] & bit) */
-    uint8_t bit;
-    ss_limit_data_sink sink; /* optional: the data's limit goes to it, not to data_out */
-    void *sink_ctx;
+    const ss_limit_desc *d; /* points in, outputs (ss_limit_eval) */
     uint32_t degenerate;
     int failed;
 } parent_job;
@@ -209,58 +200,30 @@ static void parent_gather(const void *ctx, uint32_t cv, const ss_limit_kind *kd,
         for (uint32_t i = 0; i < kd->n; i++) row[i] = lay[kd->kept[i]];
 }
 
-/* Whether vertex cv carries the job's data through the mask. */
-static int has_data(const parent_job *j, uint32_t cv)
+/* One vertex: position, normal (and tangents), and the data where asked. */
+static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, const ss_limit_kind *kd, const uint32_t *idx)
 {
-    return j->data && (!j->where || (j->where[cv] & j->bit));
-}
-
-/* One vertex with data beside: position, normal (and tangents), and the
- * data where asked: to data_out, to the sink, or (held not NULL) to held
- * for the caller to hand to the sink later. */
-static SS_ALWAYS_INLINE uint32_t eval_one(const parent_job *j, uint32_t cv, const ss_limit_kind *kd, const uint32_t *idx,
-                                          double *held)
-{
-    int with_data = has_data(j, cv);
-    double local[SS_LIMIT_MAX_WIDTH];
-    double *dout = held ? held : j->sink ? local : with_data ? j->data_out + j->width * (size_t)cv : NULL;
-    uint32_t bad;
-    if (j->stride == SS_LIMIT_INTERLEAVED4) { /* the shading bundle in the points' rows */
-        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, 7, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                                   j->normal, 3 * (size_t)cv, j->data, 7, dout);
-    } else if (with_data && j->width == 4 && !j->tangent_u && !j->tangent_v) { /* the shading bundle */
-        bad = (uint32_t)ss_limit_eval_vertex_data4(j->points, 3, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                                   j->normal, 3 * (size_t)cv, j->data, 4, dout);
-    } else {
-        bad = (uint32_t)ss_limit_eval_vertex(j->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], j->position,
-                                             j->tangent_u, j->tangent_v, j->normal, 3 * (size_t)cv);
-        if (with_data) ss_limit_eval_data(j->data, j->width, kd->n, idx, kd->w[0], dout);
-    }
-    if (j->sink && !held) j->sink(j->sink_ctx, cv, with_data ? local : NULL);
+    const ss_limit_desc *d = j->d;
+    if (!ss_limit_has_data(d, cv))
+        return (uint32_t)ss_limit_eval_vertex(d->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], d->position,
+                                              d->tangent_u, d->tangent_v, d->normal, 3 * (size_t)cv);
+    double *dout = d->data_out + d->width * (size_t)cv;
+    if (d->width == 4 && !d->tangent_u && !d->tangent_v) /* a normal and a weight */
+        return (uint32_t)ss_limit_eval_vertex_data4(d->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], d->position,
+                                                    d->normal, 3 * (size_t)cv, d->data, dout);
+    uint32_t bad = (uint32_t)ss_limit_eval_vertex(d->points, kd->n, idx, kd->w[0], kd->w[1], kd->w[2], d->position,
+                                                  d->tangent_u, d->tangent_v, d->normal, 3 * (size_t)cv);
+    ss_limit_eval_data(d->data, d->width, kd->n, idx, kd->w[0], dout);
     return bad;
 }
 
-/* Each vertex gathers its ring entries from arrays larger than the caches
- * (with data beside the positions, two rows per entry), and the next
- * vertex's indices are only known after its own gather: the misses of one
- * vertex are all the processor has in flight.  So the rows are gathered
- * this many vertices ahead and their entries prefetched.  Measured, one
- * thread: catmark_10k/3 with the shading bundle, the limit pass 59 -> 40 ms;
- * positions alone (with the all-quad and all-triangle layouts),
- * catmark_10k/3 30.5 -> 24.5 ms and loop_10k/3 10.8 -> 9.2 ms. */
+/* Each vertex gathers its ring entries from arrays larger than the caches,
+ * and the next vertex's indices are only known after its own gather: so
+ * the rows are gathered this many vertices ahead and their entries
+ * prefetched, to keep several vertices' misses in flight. */
 #define LOOKAHEAD 4
 #define SLOTS 8 /* rows in flight: a power of two (cv % SLOTS is a mask) */
 _Static_assert(SLOTS > LOOKAHEAD, "the slot of vertex cv + LOOKAHEAD must not be cv's");
-
-/* A sink's work for consecutive vertices is independent, but called
- * between two vertices' gathers it waits on each one's divisions and
- * square roots in turn.  Where every vertex has data for it (no `where`)
- * the limits of this many vertices are held and handed over after them,
- * and the processor overlaps the calls: the default shade run on
- * catmark_10k/3 (n_B from every limit) 1.8-4.5% faster in one process,
- * alternating, 1 and 2 threads.  With a `where` most calls get NULL, and
- * holding measured 1-4% slower on the 100k inputs. */
-#define SINK_BATCH 32
 
 /* Gather vertex cv's row into idx (scratch lay), start loading its entries'
  * points and (where it has data) data, and return its kind. */
@@ -268,18 +231,11 @@ static const ss_limit_kind *gather_ahead(const parent_job *j, uint32_t cv, uint3
 {
     const ss_limit_kind *kd = &j->lm->kind[parent_key(j, cv)];
     parent_gather(j, cv, kd, idx, lay);
-    int with_data = has_data(j, cv);
-    if (j->stride == SS_LIMIT_INTERLEAVED4) { /* a 56-byte row: one cache line or two */
-        for (uint32_t i = 0; i < kd->n; i++) {
-            const double *row = j->points + 7 * (size_t)idx[i];
-            SS_PREFETCH(row);
-            SS_PREFETCH(row + 6);
-        }
-        return kd;
-    }
+    const ss_limit_desc *d = j->d;
+    int with_data = ss_limit_has_data(d, cv);
     for (uint32_t i = 0; i < kd->n; i++) {
-        SS_PREFETCH(j->points + 3 * (size_t)idx[i]);
-        if (with_data) SS_PREFETCH(j->data + j->width * (size_t)idx[i]);
+        SS_PREFETCH(d->points + 3 * (size_t)idx[i]);
+        if (with_data) SS_PREFETCH(d->data + d->width * (size_t)idx[i]);
     }
     return kd;
 }
@@ -297,18 +253,10 @@ static void eval_parent_range(void *ctx, uint32_t begin, uint32_t end)
     const ss_limit_kind *kinds[SLOTS];
     for (uint32_t cv = begin; cv < end && cv - begin < LOOKAHEAD; cv++)
         kinds[cv % SLOTS] = gather_ahead(j, cv, rows + room * (cv % SLOTS), lay);
-    /* every vertex has data for the sink: hand it over SINK_BATCH at a time */
-    int batch = j->sink && !j->where;
-    double held[SINK_BATCH][SS_LIMIT_MAX_WIDTH];
-    uint32_t first = begin;
     for (uint32_t cv = begin; cv < end; cv++) {
         uint32_t nx = cv + LOOKAHEAD;
         if (nx < end) kinds[nx % SLOTS] = gather_ahead(j, nx, rows + room * (nx % SLOTS), lay);
-        bad += eval_one(j, cv, kinds[cv % SLOTS], rows + room * (cv % SLOTS), batch ? held[cv - first] : NULL);
-        if (batch && (cv + 1 - first == SINK_BATCH || cv + 1 == end)) {
-            for (uint32_t v = first; v <= cv; v++) j->sink(j->sink_ctx, v, held[v - first]);
-            first = cv + 1;
-        }
+        bad += eval_one(j, cv, kinds[cv % SLOTS], rows + room * (cv % SLOTS));
     }
     free(lay);
     __atomic_fetch_add(&j->degenerate, bad, __ATOMIC_RELAXED);
@@ -345,7 +293,7 @@ ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refine
     const ss_topology *last = &r->level[r->levels];
     memset(ls, 0, sizeof *ls);
     if (last->vert_start || r->levels == 0)
-        return ss_limit_stencils_build_threaded(ls, last, r->opts.scheme, r->opts.boundary, threads, err);
+        return ss_limit_stencils_build(ls, last, r->opts.scheme, r->opts.boundary, threads, err);
     parent_job j = { 0 };
     uint32_t *ec;
     ss_limit_masks lm;
@@ -358,78 +306,20 @@ ss_result ss_limit_stencils_build_refined(ss_limit_stencils *ls, const ss_refine
     return res;
 }
 
-ss_result ss_limit_evaluate_refined(const ss_refiner *r, const double *points, double *position,
-                                    double *tangent_u, double *tangent_v, double *normal,
-                                    uint32_t *num_degenerate, int threads, ss_error *err)
-{
-    return ss_limit_evaluate_refined_data(r, points, position, tangent_u, tangent_v, normal, num_degenerate, NULL, 0,
-                                          NULL, threads, err);
-}
-
-ss_result ss_limit_evaluate_refined_data(const ss_refiner *r, const double *points, double *position,
-                                         double *tangent_u, double *tangent_v, double *normal,
-                                         uint32_t *num_degenerate, const double *data, size_t width,
-                                         double *data_out, int threads, ss_error *err)
-{
-    const ss_topology *last = &r->level[r->levels];
-    if (data && (width < 1 || width > SS_LIMIT_MAX_WIDTH || !data_out))
-        return ss_error_set(err, SS_ERR_ARG, "limit data must be 1 to %d doubles wide, with an output",
-                            SS_LIMIT_MAX_WIDTH);
-    if (last->vert_start || r->levels == 0)
-        return ss_limit_direct_data(last, r->opts.scheme, r->opts.boundary, points, position, tangent_u, tangent_v,
-                                    normal, num_degenerate, data, width, data_out, threads, err);
-    return ss_limit_refined_data_where(r, points, position, tangent_u, tangent_v, normal, num_degenerate, data,
-                                       width, data_out, NULL, 0, SS_LIMIT_SEPARATE, threads, err);
-}
-
-/* The pass behind both entry points below: j holds the outputs. */
-static ss_result refined_pass(const ss_refiner *r, parent_job *jo, uint32_t *num_degenerate, int threads,
-                              ss_error *err)
+ss_result ss_limit_eval_from_parent(const ss_refiner *r, const ss_limit_desc *d, ss_error *err)
 {
     const ss_topology *last = &r->level[r->levels];
     assert(!last->vert_start && r->levels >= 1);
-    parent_job j = *jo;
+    parent_job j = { 0 };
     uint32_t *ec;
     ss_limit_masks lm;
     ss_result res = parent_setup(r, &j, &ec, &lm, err);
     if (res != SS_OK) return res;
-    /* data_out is written only where asked when there is a `where` */
-    ss_limit_populate_outputs(last->num_vertices, j.position, j.tangent_u, j.tangent_v, j.normal,
-                              j.where ? NULL : j.data_out, j.width, threads);
-    ss_parallel_for(last->num_vertices, threads, 4096, eval_parent_range, &j);
+    j.d = d;
+    ss_parallel_for(last->num_vertices, d->threads, 4096, eval_parent_range, &j);
     ss_limit_masks_free(&lm);
     free(ec);
     if (j.failed) return ss_error_set(err, SS_ERR_NOMEM, "out of memory evaluating the limit");
-    if (num_degenerate) *num_degenerate = j.degenerate;
+    if (d->num_degenerate) *d->num_degenerate = j.degenerate;
     return SS_OK;
-}
-
-ss_result ss_limit_refined_data_where(const ss_refiner *r, const double *points, double *position,
-                                      double *tangent_u, double *tangent_v, double *normal,
-                                      uint32_t *num_degenerate, const double *data, size_t width,
-                                      double *data_out, const uint8_t *where, uint8_t bit, size_t stride,
-                                      int threads, ss_error *err)
-{
-    assert(!data || (width >= 1 && width <= SS_LIMIT_MAX_WIDTH && data_out));
-    assert(stride == SS_LIMIT_SEPARATE || (stride == SS_LIMIT_INTERLEAVED4 && data == points + 3 && width == 4 &&
-                                           !where && !tangent_u && !tangent_v));
-    parent_job j = { 0 };
-    j.points = points, j.position = position, j.tangent_u = tangent_u, j.tangent_v = tangent_v, j.normal = normal;
-    j.data = data, j.width = width, j.data_out = data_out, j.where = where, j.bit = bit, j.stride = stride;
-    return refined_pass(r, &j, num_degenerate, threads, err);
-}
-
-ss_result ss_limit_refined_data_sink(const ss_refiner *r, const double *points, double *position, double *normal,
-                                     uint32_t *num_degenerate, const double *data, size_t width,
-                                     const uint8_t *where, uint8_t bit, size_t stride, ss_limit_data_sink sink,
-                                     void *sink_ctx, int threads, ss_error *err)
-{
-    assert(data && width >= 1 && width <= SS_LIMIT_MAX_WIDTH && sink);
-    assert(stride == SS_LIMIT_SEPARATE ||
-           (stride == SS_LIMIT_INTERLEAVED4 && data == points + 3 && width == 4 && !where));
-    parent_job j = { 0 };
-    j.points = points, j.position = position, j.normal = normal;
-    j.data = data, j.width = width, j.where = where, j.bit = bit, j.stride = stride, j.sink = sink,
-    j.sink_ctx = sink_ctx;
-    return refined_pass(r, &j, num_degenerate, threads, err);
 }

@@ -406,7 +406,7 @@ typedef struct faces_ctx {
     ss_scheme scheme;
 } faces_ctx;
 
-void ss_child_faces_write(const ss_topology *t, ss_scheme scheme, ss_topology *ch, uint32_t begin, uint32_t end)
+static void child_faces_write(const ss_topology *t, ss_scheme scheme, ss_topology *ch, uint32_t begin, uint32_t end)
 {
     uint32_t V = t->num_vertices, F = t->num_faces;
     for (uint32_t f = begin; f < end; f++) {
@@ -432,7 +432,7 @@ void ss_child_faces_write(const ss_topology *t, ss_scheme scheme, ss_topology *c
 static void faces_only_faces(void *ctx, uint32_t begin, uint32_t end)
 {
     const faces_ctx *x = ctx;
-    ss_child_faces_write(x->t, x->scheme, x->ch, begin, end);
+    child_faces_write(x->t, x->scheme, x->ch, begin, end);
 }
 
 /* The flags as the full child level and ss_topology_mark_extraordinary give
@@ -463,8 +463,8 @@ static void edge_point_flags(void *ctx, uint32_t begin, uint32_t end)
         fl[e] = ss_edge_is_boundary(ec, e) ? SS_VFLAG_BOUNDARY : 0;
 }
 
-ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, int write_faces,
-                              ss_topology *ch, int threads, ss_error *err)
+ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,
+                              int threads, ss_error *err)
 {
     int cc = scheme == SS_SCHEME_CATMARK;
     uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges, C = t->face_start[F];
@@ -486,11 +486,9 @@ ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_schem
     ch->all_quads = cc;
     ch->all_triangles = !cc;
     faces_ctx x = { t, ec, ch, scheme };
-    if (write_faces) {
-        ss_alloc_populate(ch->face_start, (size_t)(nf + 1) * sizeof(uint32_t), threads);
-        ss_alloc_populate(ch->face_verts, (size_t)nc * sizeof(uint32_t), threads);
-        ss_parallel_for(F, threads, 4096, faces_only_faces, &x);
-    }
+    ss_alloc_populate(ch->face_start, (size_t)(nf + 1) * sizeof(uint32_t), threads);
+    ss_alloc_populate(ch->face_verts, (size_t)nc * sizeof(uint32_t), threads);
+    ss_parallel_for(F, threads, 4096, faces_only_faces, &x);
     ch->face_start[nf] = (uint32_t)nc;
     ss_parallel_for(V, threads, 65536, vertex_point_flags, &x);
     if (cc) ss_parallel_for(F, threads, 65536, face_point_flags, &x);

@@ -64,17 +64,10 @@ ss_result ss_child_topology_loop(const ss_topology *t, const uint32_t *edge_corn
                                  int threads, ss_error *err);
 /* Only the faces (face_start, face_verts) and vertex flags (boundary,
  * corner, unused, extraordinary) of the child level: what a last level needs
- * when its limit comes from the parent (ss_limit_evaluate_refined).  Counts
- * and flags equal the full child's; num_edges is 0, the other arrays NULL.
- * write_faces 0: face_start and face_verts are allocated but not written
- * (only face_start[num_faces]); the caller writes them with
- * ss_child_faces_write before they are read. */
-ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, int write_faces,
-                              ss_topology *ch, int threads, ss_error *err);
-/* The child faces of t's faces [begin, end) into ch's face_start and
- * face_verts (ss_child_faces_only's order): disjoint ranges may be written
- * by different threads at once. */
-void ss_child_faces_write(const ss_topology *t, ss_scheme scheme, ss_topology *ch, uint32_t begin, uint32_t end);
+ * when its limit comes from the parent (ss_limit_eval).  Counts
+ * and flags equal the full child's; num_edges is 0, the other arrays NULL. */
+ss_result ss_child_faces_only(const ss_topology *t, const uint32_t *ec, ss_scheme scheme, ss_topology *ch,
+                              int threads, ss_error *err);
 
 /* The number of vertices one refinement of t gives (refine.h's child
  * order), or SS_ERR_LIMIT, with ss_refiner_build's message, when that

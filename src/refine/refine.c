@@ -4,7 +4,6 @@
 #include "subshade/refine.h"
 #include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
-#include "refine/refiner_internal.h"
 #include "refine/stencil_builder.h"
 #include "refine/stencil_gen.h"
 #include "rules/rules.h"
@@ -568,8 +567,8 @@ ss_result ss_refine_child_vertices(const ss_topology *t, ss_scheme scheme, uint3
     return SS_OK;
 }
 
-static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, int faces_only, int faces_later,
-                              ss_topology *child, ss_stencils *st, ss_error *err)
+static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, int faces_only, ss_topology *child,
+                              ss_stencils *st, ss_error *err)
 {
     uint32_t nv = t->num_vertices, nf = t->num_faces, ne = t->num_edges;
     uint32_t nc = t->face_start[nf];
@@ -617,8 +616,8 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         ss_stencil_gen_free(gen);
     } else if (r == SS_OK && faces_only) {
         /* stored rows into a faces-only level: a generator that only keeps
-         * ec, for the limit off this level (ss_limit_evaluate_refined
-         * would rebuild it: a pass over every edge) */
+         * ec, for the limit off this level (ss_limit_eval would
+         * rebuild it: a pass over every edge) */
         if ((st->gen = calloc(1, sizeof *st->gen))) {
             st->gen->t = t, st->gen->ec = ec, st->gen->scheme = o->scheme, st->gen->boundary = o->boundary;
             st->gen->owns_ec = ec_made != NULL;
@@ -626,7 +625,7 @@ static ss_result refine_level(const ss_topology *t, const ss_refine_options *o, 
         }
     }
     if (r == SS_OK) {
-        if (faces_only) r = ss_child_faces_only(t, ec, o->scheme, !faces_later, child, o->threads, err);
+        if (faces_only) r = ss_child_faces_only(t, ec, o->scheme, child, o->threads, err);
         else r = cc ? ss_child_topology_catmark(t, ec, child, o->threads, err)
                     : ss_child_topology_loop(t, ec, child, o->threads, err);
         if (r != SS_OK) ss_stencils_free(st);
@@ -690,12 +689,6 @@ uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opt
 
 ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_options *opts, ss_error *err)
 {
-    return ss_refiner_build_faces_later(r, m, opts, 0, err);
-}
-
-ss_result ss_refiner_build_faces_later(ss_refiner *r, const ss_mesh *m, const ss_refine_options *opts,
-                                       int faces_later, ss_error *err)
-{
     memset(r, 0, sizeof *r);
     ss_refine_options o = opts ? *opts : (ss_refine_options){ 0 };
     if (o.levels < 0 || o.levels > SS_MAX_LEVEL)
@@ -733,8 +726,7 @@ ss_result ss_refiner_build_faces_later(ss_refiner *r, const ss_mesh *m, const ss
     ss_topology_mark_extraordinary_mt(&r->level[0], o.scheme, o.threads);
     for (int l = 0; l < o.levels; l++) {
         int faces_only = o.faces_only_last_level && l + 1 == o.levels;
-        res = refine_level(&r->level[l], &o, faces_only, faces_only && faces_later, &r->level[l + 1], &r->stencils[l],
-                           err);
+        res = refine_level(&r->level[l], &o, faces_only, &r->level[l + 1], &r->stencils[l], err);
         if (res != SS_OK) {
             ss_refiner_free(r);
             return res;
@@ -743,12 +735,6 @@ ss_result ss_refiner_build_faces_later(ss_refiner *r, const ss_mesh *m, const ss
         if (!faces_only) ss_topology_mark_extraordinary_mt(&r->level[l + 1], o.scheme, o.threads); /* else set already */
     }
     return SS_OK;
-}
-
-void ss_refiner_write_last_faces(ss_refiner *r, uint32_t begin, uint32_t end)
-{
-    assert(r->levels >= 1 && r->opts.faces_only_last_level);
-    ss_child_faces_write(&r->level[r->levels - 1], r->opts.scheme, &r->level[r->levels], begin, end);
 }
 
 ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *src, size_t width,

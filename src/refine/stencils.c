@@ -37,15 +37,34 @@ typedef struct apply_job {
     const double *src;
     double *dst;
     size_t src_stride, dst_stride, width;
+    const uint8_t *where;
+    uint8_t mask;
     uint32_t row_begin, row_end;
 } apply_job;
 
+/* Row r's combination of `width` components, in index order. */
+static SS_ALWAYS_INLINE void sum_row(const apply_job *j, uint32_t r, const uint32_t *ix, const double *w, uint32_t n,
+                                     size_t width)
+{
+    double acc[4] = { 0, 0, 0, 0 };
+    double *d = j->dst + (size_t)r * j->dst_stride;
+    if (width <= 4) { /* accumulators in registers when width is a constant */
+        for (uint32_t i = 0; i < n; i++) {
+            const double *p = j->src + (size_t)ix[i] * j->src_stride;
+            for (size_t c = 0; c < width; c++) acc[c] += w[i] * p[c];
+        }
+        for (size_t c = 0; c < width; c++) d[c] = acc[c];
+        return;
+    }
+    for (size_t c = 0; c < width; c++) d[c] = 0.0;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *p = j->src + (size_t)ix[i] * j->src_stride;
+        for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
+    }
+}
+
 /* Rows are fetched SS_ROWS_AHEAD ahead and their sources prefetched
- * (rows_ahead.h), as the limit pass does (limit_refined.c).  Measured in
- * one process, alternating with the loop without it, one thread,
- * ss_refine_data of xyz from level 0: catmark_10k/3 19.3 -> 14.2 ms,
- * loop_10k/3 8.6 -> 6.2, catmark_10k/2 4.7 -> 3.2, loop_100k/2 21.2 ->
- * 14.5, catmark_100k/1 10.4 -> 7.2 (bit-identical). */
+ * (rows_ahead.h): the next row's indices are known before its sums. */
 static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, ss_rows_ahead *ra)
 {
     uint32_t k = ss_rows_ahead_fetch(ra, j->s, r, slot);
@@ -53,55 +72,26 @@ static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, ss_rows_ah
     for (uint32_t i = 0; i < n; i++) SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
 }
 
-static void apply_rows(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH])
+static SS_ALWAYS_INLINE void apply_rows_w(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH], size_t width)
 {
-    size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
     ss_rows_ahead ra;
     const uint32_t begin = j->row_begin, end = j->row_end;
+    if (j->where) { /* a few scattered rows: each looked up when met */
+        for (uint32_t r = begin; r < end; r++) {
+            if (!(j->where[r] & j->mask)) continue;
+            uint32_t n, off;
+            const uint32_t *ix = ss_stencils_row_of(j->s, r, slots[0], &n, &off);
+            sum_row(j, r, ix, j->s->weights + off, n, width);
+        }
+        return;
+    }
     for (uint32_t r = begin; r < end && r - begin < SS_ROWS_AHEAD; r++) row_ahead(j, r, slots[r % SS_ROWS_SLOTS], &ra);
-/* fetch row r + SS_ROWS_AHEAD; then row r's indices, weights and length */
-#define NEXT_ROW(r)                                                                                     \
-    uint32_t nx_ = (r) + SS_ROWS_AHEAD;                                                                 \
-    if (nx_ < end) row_ahead(j, nx_, slots[nx_ % SS_ROWS_SLOTS], &ra);                                  \
-    const uint32_t *ix = ra.ix[(r) % SS_ROWS_SLOTS];                                                    \
-    const double *w = ra.w[(r) % SS_ROWS_SLOTS];                                                        \
-    const uint32_t n = ra.n[(r) % SS_ROWS_SLOTS]
-    if (width == 3) { /* positions and normals: the common case, kept in registers */
-        for (uint32_t r = begin; r < end; r++) {
-            NEXT_ROW(r);
-            double x = 0, y = 0, z = 0;
-            for (uint32_t i = 0; i < n; i++) {
-                const double *p = j->src + (size_t)ix[i] * ss;
-                x += w[i] * p[0];
-                y += w[i] * p[1];
-                z += w[i] * p[2];
-            }
-            double *d = j->dst + (size_t)r * ds;
-            d[0] = x;
-            d[1] = y;
-            d[2] = z;
-        }
-        return;
-    }
-    if (width == 1) { /* blend weights and exponents */
-        for (uint32_t r = begin; r < end; r++) {
-            NEXT_ROW(r);
-            double x = 0;
-            for (uint32_t i = 0; i < n; i++) x += w[i] * j->src[(size_t)ix[i] * ss];
-            j->dst[(size_t)r * ds] = x;
-        }
-        return;
-    }
     for (uint32_t r = begin; r < end; r++) {
-        NEXT_ROW(r);
-        double *d = j->dst + (size_t)r * ds;
-        for (size_t c = 0; c < width; c++) d[c] = 0.0;
-        for (uint32_t i = 0; i < n; i++) {
-            const double *p = j->src + (size_t)ix[i] * ss;
-            for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
-        }
+        uint32_t nx = r + SS_ROWS_AHEAD;
+        if (nx < end) row_ahead(j, nx, slots[nx % SS_ROWS_SLOTS], &ra);
+        uint32_t k = r % SS_ROWS_SLOTS;
+        sum_row(j, r, ra.ix[k], ra.w[k], ra.n[k], width);
     }
-#undef NEXT_ROW
 }
 
 static void apply_range(void *ctx, uint32_t begin, uint32_t end)
@@ -110,12 +100,23 @@ static void apply_range(void *ctx, uint32_t begin, uint32_t end)
     j.row_begin = begin;
     j.row_end = end;
     uint32_t slots[SS_ROWS_SLOTS][SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
-    apply_rows(&j, slots);
+    switch (j.width) { /* the common widths as constants */
+    case 1: apply_rows_w(&j, slots, 1); break;
+    case 3: apply_rows_w(&j, slots, 3); break;
+    case 4: apply_rows_w(&j, slots, 4); break;
+    default: apply_rows_w(&j, slots, j.width); break;
+    }
+}
+
+void ss_stencils_apply_where(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
+                             size_t dst_stride, size_t width, const uint8_t *where, uint8_t mask, int threads)
+{
+    apply_job base = { s, src, dst, src_stride, dst_stride, width, where, mask ? mask : 0xffu, 0, s->num_rows };
+    ss_parallel_for(s->num_rows, threads, 4096, apply_range, &base);
 }
 
 void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
                        size_t dst_stride, size_t width, int threads)
 {
-    apply_job base = { s, src, dst, src_stride, dst_stride, width, 0, s->num_rows };
-    ss_parallel_for(s->num_rows, threads, 4096, apply_range, &base);
+    ss_stencils_apply_where(s, src, src_stride, dst, dst_stride, width, NULL, 0, threads);
 }

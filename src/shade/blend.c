@@ -50,34 +50,3 @@ uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, d
     if (c.cancelled) *first_cancel = c.first;
     return c.cancelled;
 }
-
-/* One more at vertex v: the smallest index wins, whatever the threads. */
-static void count_first(uint32_t *count, uint32_t *first, uint32_t v)
-{
-    __atomic_fetch_add(count, 1, __ATOMIC_RELAXED);
-    uint32_t cur = __atomic_load_n(first, __ATOMIC_RELAXED);
-    while (v < cur && !__atomic_compare_exchange_n(first, &cur, v, 1, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
-    }
-}
-
-void ss_shade_direct_sink(void *ctx, uint32_t v, const double *a)
-{
-    ss_shade_direct *c = ctx;
-    if (!a) { /* outside the support: b = 0 exactly, n_B is n_L, already in place */
-        c->bp[v] = 0.0;
-        return;
-    }
-    double b = ss_shade_clamp01(a[c->slot_w]);
-    if (b == 0.0) { /* as ss_shade_blend_one gives it (b^p = b), without normalising an unused n_S */
-        c->bp[v] = b;
-        return;
-    }
-    double s[3] = { a[0], a[1], a[2] }, p = c->p;
-    ss_shade_normalize_linear(s);
-    if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0) count_first(&c->zero, &c->first_zero, v);
-    if (c->slot_p >= 0) p = a[c->slot_p] < c->p_lo ? c->p_lo : a[c->slot_p] > c->p_hi ? c->p_hi : a[c->slot_p];
-    double *o = c->nB + 3 * (size_t)v;
-    int cancel;
-    c->bp[v] = ss_shade_blend_one(a[c->slot_w], p, o, s, o, &cancel);
-    if (cancel) count_first(&c->cancelled, &c->first_cancel, v);
-}

@@ -88,37 +88,24 @@ uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, do
 
 /* ---- normals_refine.c ---------------------------------------------------- */
 
-/* Carry a bundle of `width` (3..8) doubles per vertex through s: the first
- * three are a unit normal (averaged as ss_normals_apply does), the rest
- * scalars carried by the plain affine combination.  One pass over the
- * table for normals and blend weights together. */
+/* Carry a bundle of `width` (3..SS_SHADE_MAX_BUNDLE) doubles per vertex
+ * through s with ss_stencils_apply: the first three are a unit normal,
+ * then normalised or replaced by the spherical mean of the row's normals
+ * (as ss_normals_apply), the rest scalars carried by the affine
+ * combination.  src: s->num_src rows, dst: s->num_rows rows of width
+ * doubles.  need (or NULL: every row): only rows with SS_SHADE_NEED_ROW,
+ * the others left untouched. */
 #define SS_SHADE_MAX_BUNDLE 8
-void ss_shade_apply_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
-                           ss_shade_average average, int threads);
-/* ss_shade_apply_bundle, and in the same pass over the rows positions
- * (3 per vertex) from psrc into pdst, bit for bit as ss_stencils_apply.
- * interleaved: one output row of 3 + width doubles per vertex, its position
- * then its bundle (dst == pdst + 3), else pdst and dst are separate
- * arrays (3 and width doubles per row).  need (or NULL: every row): the
- * bundle only at rows with SS_SHADE_NEED_ROW, the others' dst left
- * untouched. */
-void ss_shade_apply_bundle_and_positions(const ss_stencils *s, const double *src, double *dst, size_t width,
-                                         ss_shade_average average, const double *psrc, double *pdst,
-                                         int interleaved, const uint8_t *need, int threads);
-/* The same, writing the normals (3 per row) and each scalar component k
- * (scalars[k - 3], one per row) to separate arrays. */
-void ss_shade_apply_bundle_split(const ss_stencils *s, const double *src, size_t width,
-                                 double *normals, double *const *scalars,
-                                 ss_shade_average average, int threads);
+void ss_shade_carry_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
+                           ss_shade_average average, const uint8_t *need, int threads);
 
-/* The limits of a bundle computed elsewhere (src: width doubles per row,
- * e.g. by ss_limit_evaluate_refined_data), finished as
- * ss_shade_apply_bundle_split finishes linear averaging: normals normalised
- * (3 per row), scalars split out.  rows rows.  need (or NULL: every row):
- * rows without SS_SHADE_NEED_LIMIT get scalars 0 and their normals left
- * untouched (src is not read there). */
+/* A bundle's limits (src: width doubles per row) split into normals (3 per
+ * row; normalised when `normalise`, as linear averaging finishes) and each
+ * scalar component k into scalars[k - 3] (one per row).  need (or NULL:
+ * every row): rows without SS_SHADE_NEED_LIMIT get scalars 0 and their
+ * normals left untouched (src is not read there). */
 void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
-                           double *const *scalars, const uint8_t *need, int threads);
+                           double *const *scalars, const uint8_t *need, int normalise, int threads);
 
 /* Vertices whose normal (3 per row) is exactly zero, and the smallest of
  * them in *first (SS_NONE when none); the same for any thread count.  need
@@ -145,39 +132,6 @@ uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const
 ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
                                 const int *slots, int nslots, uint32_t child_count, uint8_t **need,
                                 uint32_t *rows, int threads);
-
-/* The same, with the quarter rule (AUTO) or always finding the support
- * (FIND: for tests). */
-typedef enum ss_shade_support_method { SS_SUPPORT_AUTO, SS_SUPPORT_FIND } ss_shade_support_method;
-ss_result ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                                   const int *slots, int nslots, uint32_t child_count, uint8_t **need,
-                                   uint32_t *rows, int threads, ss_shade_support_method method);
-
-/* The same in two steps, so that the first can run on one thread beside
- * other work (pipeline.c) and the marking on every thread: find computes
- * each parent vertex's face distance d from the weights (or finds the level
- * dense: then c->need stays NULL), mark turns d into the need array and
- * frees the rest.  After find returns SS_OK, call mark exactly once (it
- * hands *need to the caller); on an error find has freed everything. */
-typedef struct ss_shade_support {
-    const ss_topology *t; /* the parent level */
-    const double *bundle;
-    size_t width;
-    const int *slots;
-    int nslots;
-    uint8_t *vd;         /* d per parent vertex */
-    const uint8_t *prev; /* during a round: d before it (vd is written) */
-    uint8_t round;
-    int cc;              /* Catmull-Clark: face children too */
-    uint8_t *need;       /* child_count bytes, or NULL (dense) */
-    uint32_t seeds;      /* parent vertices with a weight (summed under an atomic) */
-    uint32_t rows;       /* rows with SS_SHADE_NEED_ROW (summed under an atomic; every
-                            row while need is NULL) */
-} ss_shade_support;
-ss_result ss_shade_support_find(ss_shade_support *c, const ss_topology *parent, ss_scheme scheme,
-                                const double *bundle, size_t width, const int *slots, int nslots,
-                                uint32_t child_count, int threads, ss_shade_support_method method);
-void ss_shade_support_mark(ss_shade_support *c, uint8_t **need, uint32_t *rows, int threads);
 
 /* ---- weights.c ---------------------------------------------------------- */
 
@@ -208,8 +162,6 @@ typedef struct ss_shade_run {
     uint32_t nv;              /* vertices of level L */
     double *scratch[2];       /* nv doubles each */
     unsigned marked;          /* bit k: level k's EV flags are set */
-    int faces_pending;        /* level L's faces are not written yet (pipeline.c,
-                                 faces_beside_support) */
     ss_warnings *warnings;
 } ss_shade_run;
 
@@ -245,24 +197,5 @@ ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, int k, const double
 uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, double p,
                         const double *nL, const double *nS, double *bp, double *nB,
                         uint32_t *first_cancel, int threads);
-
-/* The pipeline's finish when one approach is asked for alone (no n_L, no
- * n_S result), as the consumer of the limit pass (ss_limit_data_sink):
- * from vertex v's bundle limit lim (width doubles; n_S in components 0..2,
- * the approach's raw weight at slot_w, p at slot_p or -1 for the global
- * p), n_B over n_L in place and b^p; where b = 0 (lim NULL: v outside
- * the support) b^p = 0 and n_B stays n_L, and n_S is not looked at.  p
- * from the bundle is clamped to [p_lo, p_hi] as the general path clamps
- * it.  Counts zero n_S (first in first_zero) and cancel fallbacks (first
- * in first_cancel): the counts must start at 0 and the firsts at SS_NONE;
- * the smallest index wins, whatever the threads. */
-typedef struct ss_shade_direct {
-    size_t width;
-    int slot_w, slot_p;
-    double p, p_lo, p_hi;
-    double *nB, *bp; /* n_L on entry, n_B on return; b^p out */
-    uint32_t zero, first_zero, cancelled, first_cancel;
-} ss_shade_direct;
-void ss_shade_direct_sink(void *ctx, uint32_t v, const double *lim);
 
 #endif

@@ -34,27 +34,17 @@
  *     at most 1: the limits at the children with m <= 1 read only rows with
  *     D <= 2.
  * So rows are computed where D <= 2 and limits where m <= 1, and d is only
- * needed up to 2.  (The first version asked for D <= 3 and D <= 2, a ring
- * more: on loop_10k/3 and loop_100k/3 69533 rows and 59435 limits against
- * 59435 and 54683 now, on catmark_100k/3 404498 and 345746 against 345746
- * and 318098.)
+ * needed up to 2.
  *
  * d is found by two rounds that expand the previous round's frontier
- * (the vertices with d = r - 1, found by a scan of d eight bytes at a time,
- * in index order so that neighbouring rows are near in memory), then the
- * children of the vertices reached are marked, each edge and face by one
- * owner, its first vertex: the work follows the support, not the level.
+ * (the vertices with d = r - 1, found by a scan of d eight bytes at a time),
+ * then the children of the vertices reached are marked, each edge and face
+ * by one owner, its first vertex: the work follows the support, not the
+ * level.
  *
  * When a quarter or more of level L-1's vertices are seeds the support
  * covers most of level L and is not worth finding: the caller computes
- * everywhere (same results, b = 0 exactly outside).  Measured, one thread,
- * the default shade run at L = 3 in one process, both ways alternating
- * (support -> everywhere): catmark_10k (38% of level 2 are seeds, 60% of
- * level 3 in the support) 81.3 -> 78.1 ms; loop_10k (14%) 30.9 -> 32.3;
- * catmark_100k (3.8%) 676 -> 832.  Finding the support itself, level 2 of
- * the same meshes with A4's weights (before: three sweeps over every face
- * and vertex): catmark_100k 46 -> 22 ms, loop_100k 40 -> 6, loop_10k 3.1
- * -> 1.4. */
+ * everywhere (same results, b = 0 exactly outside). */
 #include "shade_internal.h"
 #include "core/alloc.h"
 
@@ -67,9 +57,25 @@ enum { FAR = 3 }; /* d is capped here: only d <= 2 matters */
  * level L-1 is a seed */
 #define SUPPORT_SEEDS 4
 
+/* The search's state, shared by the passes over the parent's vertices. */
+typedef struct support {
+    const ss_topology *t; /* the parent level */
+    const double *bundle;
+    size_t width;
+    const int *slots;
+    int nslots;
+    uint8_t *vd;         /* d per parent vertex */
+    const uint8_t *prev; /* during a round: d before it (vd is written) */
+    uint8_t round;
+    int cc;              /* Catmull-Clark: face children too */
+    uint8_t *need;       /* child_count bytes, or NULL (dense) */
+    uint32_t seeds;      /* parent vertices with a weight (summed under an atomic) */
+    uint32_t rows;       /* rows with SS_SHADE_NEED_ROW (summed under an atomic) */
+} support;
+
 static void seed_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    ss_shade_support *c = vctx;
+    support *c = vctx;
     uint32_t seeds = 0;
     for (uint32_t v = begin; v < end; v++) {
         const double *b = c->bundle + c->width * (size_t)v;
@@ -110,16 +116,11 @@ static int word_has(const uint8_t *p, uint8_t value)
 /* Round r: every vertex of a face around a frontier vertex (prev = r - 1)
  * that is not reached yet (prev = FAR) gets d = r in vd.  Threads may
  * write the same byte; they write the same value.  On a triangle level the
- * vertices sharing a face with v are the ends of v's edges, one edge row
- * each instead of a face's offsets and corners twice over; an all-quad
- * level's corners are at 4 f.  Finding the support, one process, both ways
- * alternating, 1 -> 2 threads: loop_10k/3 1.65 -> 1.10 ms and 1.12 -> 0.81
- * (expansion 0.87 -> 0.67 ms; the marking after it then finds the edges in
- * cache, 0.59 -> 0.26); catmark_100k/3 expansion 12.3 -> 9.2 ms and 8.3 ->
- * 6.1. */
+ * vertices sharing a face with v are the ends of v's edges (one edge row
+ * each instead of a face's corners twice over). */
 static void expand_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    ss_shade_support *c = vctx;
+    support *c = vctx;
     const ss_topology *t = c->t;
     const uint8_t r = c->round, front = (uint8_t)(r - 1);
     for (uint32_t v = begin; v < end; v++) {
@@ -151,7 +152,7 @@ static void expand_range(void *vctx, uint32_t begin, uint32_t end)
  * faces it is the first vertex of. */
 static void mark_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    ss_shade_support *c = vctx;
+    support *c = vctx;
     const ss_topology *t = c->t;
     const uint8_t *vd = c->vd;
     const uint32_t V = t->num_vertices, edge0 = V + (c->cc ? t->num_faces : 0);
@@ -186,76 +187,47 @@ static void mark_range(void *vctx, uint32_t begin, uint32_t end)
 
 static void clear_range(void *vctx, uint32_t begin, uint32_t end)
 {
-    ss_shade_support *c = vctx;
+    support *c = vctx;
     memset(c->need + begin, 0, end - begin);
 }
 
-ss_result ss_shade_support_find(ss_shade_support *c, const ss_topology *parent, ss_scheme scheme,
-                                const double *bundle, size_t width, const int *slots, int nslots,
-                                uint32_t child_count, int threads, ss_shade_support_method method)
+ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
+                                const int *slots, int nslots, uint32_t child_count, uint8_t **need, uint32_t *rows,
+                                int threads)
 {
     uint32_t V = parent->num_vertices;
     uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? parent->num_faces : 0);
     assert(child_count == expect && parent->vert_start);
     (void)expect;
-    *c = (ss_shade_support){ parent, bundle, width, slots, nslots, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL,
-                             0, child_count };
+    support c = { parent, bundle, width, slots, nslots, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL, 0, 0 };
+    *need = NULL;
+    *rows = child_count;
     uint8_t *aux = NULL;
-    if (!(c->vd = malloc(V ? V : 1))) goto fail;
-    ss_parallel_for(V, threads, 16384, seed_range, c);
-    if (method == SS_SUPPORT_AUTO && (uint64_t)c->seeds * SUPPORT_SEEDS >= V) { /* most of the level: not worth it */
-        free(c->vd);
-        c->vd = NULL;
+    if (!(c.vd = malloc(V ? V : 1))) goto fail;
+    ss_parallel_for(V, threads, 16384, seed_range, &c);
+    if ((uint64_t)c.seeds * SUPPORT_SEEDS >= V) { /* most of the level: not worth it */
+        free(c.vd);
         return SS_OK;
     }
-    c->need = ss_alloc_array(child_count ? child_count : 1, 1);
-    if (!c->need || !(aux = malloc(V ? V : 1))) goto fail;
-    c->prev = aux;
+    c.need = ss_alloc_array(child_count ? child_count : 1, 1);
+    if (!c.need || !(aux = malloc(V ? V : 1))) goto fail;
+    c.prev = aux;
     for (uint8_t r = 1; r < FAR; r++) {
-        memcpy(aux, c->vd, V);
-        c->round = r;
-        ss_parallel_for(V, threads, 16384, expand_range, c);
+        memcpy(aux, c.vd, V);
+        c.round = r;
+        ss_parallel_for(V, threads, 16384, expand_range, &c);
     }
-    c->prev = NULL;
+    c.prev = NULL;
     free(aux);
-    ss_parallel_for(child_count, threads, 65536, clear_range, c);
-    c->rows = 0;
+    ss_parallel_for(child_count, threads, 65536, clear_range, &c);
+    ss_parallel_for(V, threads, 16384, mark_range, &c);
+    free(c.vd);
+    *need = c.need;
+    *rows = c.rows;
     return SS_OK;
 fail:
-    free(c->need);
-    free(c->vd);
+    free(c.need);
+    free(c.vd);
     free(aux);
-    c->need = c->vd = NULL;
     return SS_ERR_NOMEM;
-}
-
-void ss_shade_support_mark(ss_shade_support *c, uint8_t **need, uint32_t *rows, int threads)
-{
-    if (c->need) ss_parallel_for(c->t->num_vertices, threads, 16384, mark_range, c);
-    free(c->vd);
-    c->vd = NULL;
-    *need = c->need; /* NULL: every row */
-    *rows = c->rows;
-    c->need = NULL;
-}
-
-ss_result ss_shade_support_need_by(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                                   const int *slots, int nslots, uint32_t child_count, uint8_t **need_out,
-                                   uint32_t *rows, int threads, ss_shade_support_method method)
-{
-    ss_shade_support c;
-    *need_out = NULL;
-    *rows = child_count;
-    ss_result res = ss_shade_support_find(&c, parent, scheme, bundle, width, slots, nslots, child_count, threads,
-                                          method);
-    if (res == SS_OK) ss_shade_support_mark(&c, need_out, rows, threads);
-    return res;
-}
-
-ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                                const int *slots, int nslots, uint32_t child_count, uint8_t **need,
-                                uint32_t *rows, int threads)
-{
-    return ss_shade_support_need_by(parent, scheme, bundle, width, slots, nslots, child_count, need, rows, threads,
-                                    SS_SUPPORT_AUTO);
 }
