@@ -157,12 +157,14 @@ SS_TEST(left_eigenvector_is_limit_mask)
             CHECK(ok, "scheme %d n = %u: %s", s, n, e.message);
             if (ok) {
                 double *mask = calloc(N, sizeof *mask);
-                const ss_stencils *p = &ls.position;
+                uint32_t scratch[SS_STENCILS_ROW_SCRATCH], nr;
+                const double *wr;
+                const uint32_t *ix = ss_stencils_row(ls.position, 0, scratch, &nr, &wr);
                 int outside = 0;
-                for (uint32_t j = p->row_start[0]; j < p->row_start[1]; j++) {
-                    double w = p->weights[p->row_weights[0] + j - p->row_start[0]];
+                for (uint32_t j = 0; j < nr; j++) {
+                    double w = wr[j];
                     uint32_t k = 0;
-                    while (k < N && slot[k] != p->index[j]) k++;
+                    while (k < N && slot[k] != ix[j]) k++;
                     if (k == N) outside |= w != 0.0;
                     else mask[k] += w;
                 }

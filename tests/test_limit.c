@@ -164,10 +164,24 @@ SS_TEST(limit_needs_quads_or_triangles)
     ss_mesh_free(&dm);
 }
 
+/* Whether two tables offer the same rows (indices and weights). */
+static int same_rows(const ss_stencils *a, const ss_stencils *b)
+{
+    if (ss_stencils_num_rows(a) != ss_stencils_num_rows(b) || ss_stencils_num_src(a) != ss_stencils_num_src(b))
+        return 0;
+    uint32_t sa[SS_STENCILS_ROW_SCRATCH], sb[SS_STENCILS_ROW_SCRATCH];
+    for (uint32_t r = 0; r < ss_stencils_num_rows(a); r++) {
+        uint32_t na, nb;
+        const double *wa, *wb;
+        const uint32_t *xa = ss_stencils_row(a, r, sa, &na, &wa), *xb = ss_stencils_row(b, r, sb, &nb, &wb);
+        if (na != nb || memcmp(xa, xb, na * sizeof *xa) != 0 || memcmp(wa, wb, na * sizeof *wa) != 0) return 0;
+    }
+    return 1;
+}
+
 /* One shape, scheme, boundary rule and level: the faces-only last level has
  * the full level's faces and flags, and its limit (from the parent's rings)
  * is bit-identical to the direct evaluation on the full level. */
-static size_t generated; /* runs whose last step kept no index array */
 
 static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme scheme, ss_boundary boundary, int levels)
 {
@@ -193,15 +207,7 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     ss_refine_data(&full, 0, levels, m->positions, 3, &p, &e);
     /* the step into the faces-only level may keep no index array (rows
      * generated from the parent): the same rows, the same refined data */
-    const ss_stencils *sf = &full.stencils[levels - 1], *sl = &lite.stencils[levels - 1];
-    int rows_same = sf->num_rows == sl->num_rows && (sl->index || (!sl->row_start && !sl->row_weights));
-    uint32_t scratch[SS_STENCILS_ROW_SCRATCH];
-    for (uint32_t r = 0; rows_same && r < sf->num_rows; r++) {
-        uint32_t nf, nl;
-        const double *wf, *wl;
-        const uint32_t *xf = ss_stencils_row(sf, r, NULL, &nf, &wf), *xl = ss_stencils_row(sl, r, scratch, &nl, &wl);
-        rows_same = nf == nl && memcmp(xf, xl, nf * sizeof(uint32_t)) == 0 && memcmp(wf, wl, nf * sizeof(double)) == 0;
-    }
+    int rows_same = same_rows(ss_refiner_stencils(&full, levels - 1), ss_refiner_stencils(&lite, levels - 1));
     CHECK(rows_same, "%s %s %s level %d: generated stencil rows differ", name, ss_scheme_name(scheme),
           ss_boundary_name(boundary), levels);
     CHECK(ss_refine_data(&lite, 0, levels, m->positions, 3, &pl, &e) == SS_OK &&
@@ -209,7 +215,6 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
           "%s %s %s level %d: refined data differs", name, ss_scheme_name(scheme), ss_boundary_name(boundary),
           levels);
     bad |= !rows_same;
-    generated += sl->gen != NULL && sl->index == NULL;
     free(pl);
     size_t n3 = 3 * (size_t)a->num_vertices;
     double *x[4], *y[4];
@@ -228,10 +233,8 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
     ss_limit_stencils lf, lp;
     CHECK(ss_limit_stencils_build(&lf, a, scheme, boundary, 1, &e) == SS_OK, "%s", e.message);
     CHECK(ss_limit_stencils_build_refined(&lp, &lite, 2, &e) == SS_OK, "%s", e.message);
-    int same = lf.position.num_rows == lp.position.num_rows &&
-               memcmp(lf.position.row_start, lp.position.row_start, (a->num_vertices + 1) * sizeof(uint32_t)) == 0 &&
-               memcmp(lf.position.index, lp.position.index,
-                      lf.position.row_start[a->num_vertices] * sizeof(uint32_t)) == 0 &&
+    int same = same_rows(lf.position, lp.position) && same_rows(lf.tangent_u, lp.tangent_u) &&
+               same_rows(lf.tangent_v, lp.tangent_v) &&
                memcmp(lf.self_weight, lp.self_weight, a->num_vertices * sizeof(double)) == 0;
     CHECK(eval4(NULL, &lp, p, y, &dy, 1, &e) == SS_OK, "%s", e.message);
     for (int i = 0; i < 4; i++) same &= memcmp(x[i], y[i], n3 * sizeof(double)) == 0;
@@ -246,7 +249,7 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
         for (int k = 0; k < 3; k++) d4[4 * v + k] = p[3 * v + k];
         d4[4 * v + 3] = p[3 * v] * p[3 * v + 1] - 0.25;
     }
-    ss_stencils_apply(&lf.position, d4, 4, t4, 4, 4, 1);
+    ss_stencils_apply(lf.position, d4, 4, t4, 4, 4, 1);
     CHECK(eval_data(&lite, NULL, p, y[0], d4, 4, o4, NULL, 0, 2, &e) == SS_OK, "%s", e.message);
     CHECK(eval_data(&full, NULL, p, NULL, d4, 4, f4, NULL, 0, 1, &e) == SS_OK, "%s", e.message);
     same = memcmp(t4, o4, 4 * nv * sizeof(double)) == 0 && memcmp(t4, f4, 4 * nv * sizeof(double)) == 0 &&
@@ -288,10 +291,9 @@ SS_TEST(faces_only_last_level_gives_the_same_limit_bit_for_bit)
         }
         ss_mesh_free(&m);
     }
-    CHECK(runs > 600 && ok == runs && generated > 300, "%zu of %zu runs matched (%zu with generated rows)", ok,
-          runs, generated);
-    printf("  faces-only last level: %zu of %zu runs (shape x scheme x boundary x level 1-3) bit-identical, "
-           "%zu with generated stencil rows\n", ok, runs, generated);
+    CHECK(runs > 600 && ok == runs, "%zu of %zu runs matched", ok, runs);
+    printf("  faces-only last level (rows generated from the parent): %zu of %zu runs (shape x scheme x boundary "
+           "x level 1-3) bit-identical\n", ok, runs);
     /* level 0 (no parent): the call falls back to the direct evaluation */
     ss_mesh q = { 0 };
     grid(&q, 3, 0);

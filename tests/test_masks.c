@@ -43,8 +43,11 @@
 static double row_sum(const ss_stencils *s, uint32_t r, double *l1)
 {
     double sum = 0, a = 0;
-    for (uint32_t j = s->row_start[r]; j < s->row_start[r + 1]; j++) {
-        double w = s->weights[s->row_weights[r] + (j - s->row_start[r])];
+    uint32_t scratch[SS_STENCILS_ROW_SCRATCH], n;
+    const double *wr;
+    ss_stencils_row(s, r, scratch, &n, &wr);
+    for (uint32_t j = 0; j < n; j++) {
+        double w = wr[j];
         sum += w;
         a += fabs(w);
     }
@@ -55,8 +58,10 @@ static double row_sum(const ss_stencils *s, uint32_t r, double *l1)
 
 static int row_indices_ok(const ss_stencils *s, uint32_t r)
 {
-    for (uint32_t j = s->row_start[r]; j < s->row_start[r + 1]; j++)
-        if (s->index[j] >= s->num_src)
+    uint32_t scratch[SS_STENCILS_ROW_SCRATCH], n;
+    const uint32_t *ix = ss_stencils_row(s, r, scratch, &n, NULL);
+    for (uint32_t j = 0; j < n; j++)
+        if (ix[j] >= ss_stencils_num_src(s))
             return 0;
     return 1;
 }
@@ -84,12 +89,12 @@ SS_TEST(every_mask_row_sums_to_one_tangents_to_zero)
                     continue;
                 }
                 for (int l = 0; l < r.levels; l++) {
-                    const ss_stencils *st = &r.stencils[l];
-                    CHECK(st->num_rows == r.level[l + 1].num_vertices &&
-                              st->num_src == r.level[l].num_vertices,
-                          "%s level %d: stencil table %u x %u", sh->name, l, st->num_rows,
-                          st->num_src);
-                    for (uint32_t row = 0; row < st->num_rows; row++, rows++) {
+                    const ss_stencils *st = ss_refiner_stencils(&r, l);
+                    CHECK(ss_stencils_num_rows(st) == r.level[l + 1].num_vertices &&
+                              ss_stencils_num_src(st) == r.level[l].num_vertices,
+                          "%s level %d: stencil table %u x %u", sh->name, l, ss_stencils_num_rows(st),
+                          ss_stencils_num_src(st));
+                    for (uint32_t row = 0; row < ss_stencils_num_rows(st); row++, rows++) {
                         double e = fabs(row_sum(st, row, NULL) - 1);
                         worst_ref = e > worst_ref ? e : worst_ref;
                         CHECK(e <= TOL && row_indices_ok(st, row),
@@ -104,16 +109,16 @@ SS_TEST(every_mask_row_sums_to_one_tangents_to_zero)
                         CHECK(0, "%s level %d limit: %s", sh->name, l, err.message);
                         continue;
                     }
-                    for (uint32_t v = 0; v < ls.position.num_rows; v++) {
+                    for (uint32_t v = 0; v < ss_stencils_num_rows(ls.position); v++) {
                         double l1u, l1v;
-                        double ep = fabs(row_sum(&ls.position, v, NULL) - 1);
-                        double eu = fabs(row_sum(&ls.tangent_u, v, &l1u)) / (l1u > 1 ? l1u : 1);
-                        double ev = fabs(row_sum(&ls.tangent_v, v, &l1v)) / (l1v > 1 ? l1v : 1);
+                        double ep = fabs(row_sum(ls.position, v, NULL) - 1);
+                        double eu = fabs(row_sum(ls.tangent_u, v, &l1u)) / (l1u > 1 ? l1u : 1);
+                        double ev = fabs(row_sum(ls.tangent_v, v, &l1v)) / (l1v > 1 ? l1v : 1);
                         worst_pos = ep > worst_pos ? ep : worst_pos;
                         worst_tan = eu > worst_tan ? eu : worst_tan;
                         worst_tan = ev > worst_tan ? ev : worst_tan;
                         CHECK(ep <= TOL && eu <= TOL && ev <= TOL && l1u > 0 && l1v > 0 &&
-                                  row_indices_ok(&ls.position, v),
+                                  row_indices_ok(ls.position, v),
                               "%s %s %s level %d vertex %u: position sum - 1 = %.3g, tangent "
                               "sums %.3g %.3g (L1 %.3g %.3g)",
                               sh->name, ss_scheme_name((ss_scheme)s),

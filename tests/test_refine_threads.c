@@ -57,10 +57,16 @@ static void compare_threads(const ss_mesh *m, ss_scheme scheme)
         CHECK(SAME(a->vert_faces, b->vert_faces, a->vert_start[a->num_vertices]), "level %d ring faces", l);
         CHECK(SAME(a->vert_flags, b->vert_flags, a->num_vertices), "level %d flags", l);
         if (l < 2) {
-            const ss_stencils *s = &r[0].stencils[l], *t = &r[1].stencils[l];
-            CHECK(SAME(s->row_start, t->row_start, s->num_rows + 1), "stencils %d rows", l);
-            CHECK(SAME(s->index, t->index, s->row_start[s->num_rows]), "stencils %d indices", l);
-            CHECK(s->num_weights == t->num_weights && SAME(s->weights, t->weights, s->num_weights), "stencils %d weights", l);
+            const ss_stencils *s = ss_refiner_stencils(&r[0], l), *t = ss_refiner_stencils(&r[1], l);
+            int same = ss_stencils_num_rows(s) == ss_stencils_num_rows(t);
+            uint32_t sa[SS_STENCILS_ROW_SCRATCH], sb[SS_STENCILS_ROW_SCRATCH];
+            for (uint32_t row = 0; same && row < ss_stencils_num_rows(s); row++) {
+                uint32_t n, m;
+                const double *w, *x;
+                const uint32_t *i = ss_stencils_row(s, row, sa, &n, &w), *j = ss_stencils_row(t, row, sb, &m, &x);
+                same = n == m && SAME(i, j, n) && SAME(w, x, n);
+            }
+            CHECK(same, "stencils %d rows, indices or weights differ", l);
         }
     }
     const ss_topology *top = &r[0].level[2];

@@ -414,30 +414,29 @@ SS_TEST(a2_b_at_an_isolated_ep_is_wn_not_one)
 
 /* ---- averaging ------------------------------------------------------------- */
 
-/* One-row stencil table over src normals with the given weights. */
-static void one_row(ss_stencils *s, uint32_t n, uint32_t *rs, uint32_t *idx, uint32_t *rw, double *w)
+/* One-row stencil table over n src normals with the given weights. */
+static ss_stencils *one_row(uint32_t n, const double *w)
 {
-    memset(s, 0, sizeof *s);
-    rs[0] = 0, rs[1] = n;
+    uint32_t rs[2] = { 0, n }, idx[8];
     for (uint32_t i = 0; i < n; i++) idx[i] = i;
-    rw[0] = 0;
-    s->num_rows = 1, s->num_src = n, s->row_start = rs, s->index = idx, s->row_weights = rw;
-    s->weights = w, s->num_weights = n;
+    ss_stencils *s = NULL;
+    ss_error e;
+    if (ss_stencils_create(&s, 1, n, rs, idx, w, &e) != SS_OK) abort();
+    return s;
 }
 
 SS_TEST(spherical_mean_matches_slerp_and_its_defining_equation)
 {
-    uint32_t rs[2], idx[3], rw[1];
-    ss_stencils s;
     /* Two points 90 degrees apart, weights 1/4, 3/4: the spherical mean is
      * the slerp at 3/4, 67.5 degrees from the first; the normalised linear
      * mean is atan(3) from it. */
     double w2[2] = { 0.25, 0.75 }, src2[6] = { 1, 0, 0, 0, 1, 0 }, q[3];
-    one_row(&s, 2, rs, idx, rw, w2);
-    ss_normals_apply(&s, src2, q, SS_AVERAGE_SPHERICAL, 1);
+    ss_stencils *s = one_row(2, w2);
+    ss_normals_apply(s, src2, q, SS_AVERAGE_SPHERICAL, 1);
     CHECK(fabs(angle3(q, src2) - 0.75 * PI / 2) < 1e-13, "spherical: %.17g", angle3(q, src2));
     CHECK(fabs(q[2]) < 1e-15 && fabs(dot3(q, q) - 1) < 1e-15, "not on the great circle");
-    ss_normals_apply(&s, src2, q, SS_AVERAGE_LINEAR, 1);
+    ss_normals_apply(s, src2, q, SS_AVERAGE_LINEAR, 1);
+    ss_stencils_destroy(s);
     CHECK(fabs(angle3(q, src2) - atan(3.0)) < 1e-13, "linear: %.17g", angle3(q, src2));
     /* Three generic points: sum_i w_i log_q(n_i) = 0 (Buss & Fillmore). */
     double w3[3] = { 0.2, 0.3, 0.5 }, src3[9] = { 1, 0.2, 0.1, -0.1, 1, 0.3, 0.2, 0.4, 1 };
@@ -445,8 +444,9 @@ SS_TEST(spherical_mean_matches_slerp_and_its_defining_equation)
         double l = sqrt(dot3(src3 + 3 * i, src3 + 3 * i));
         for (int d = 0; d < 3; d++) src3[3 * i + d] /= l;
     }
-    one_row(&s, 3, rs, idx, rw, w3);
-    ss_normals_apply(&s, src3, q, SS_AVERAGE_SPHERICAL, 1);
+    s = one_row(3, w3);
+    ss_normals_apply(s, src3, q, SS_AVERAGE_SPHERICAL, 1);
+    ss_stencils_destroy(s);
     double u[3] = { 0, 0, 0 };
     for (int i = 0; i < 3; i++) {
         const double *x = src3 + 3 * i;
@@ -958,7 +958,7 @@ SS_TEST(pipeline_equals_its_layers_composed_by_hand)
                      ss_limit_eval(&r, &(ss_limit_desc){ .points = pts, .position = pos, .normal = nl }, &e) == SS_OK;
             ss_area_normals(&r.level[0], m.positions, cur);
             for (int l = 0; l < levels; l++) {
-                ss_normals_apply(&r.stencils[l], cur, next, SS_AVERAGE_LINEAR, 1);
+                ss_normals_apply(ss_refiner_stencils(&r, l), cur, next, SS_AVERAGE_LINEAR, 1);
                 double *t = cur;
                 cur = next, next = t;
             }
@@ -966,7 +966,7 @@ SS_TEST(pipeline_equals_its_layers_composed_by_hand)
             ok = ok && ss_limit_stencils_build_refined(&ls, &r, 1, &e) == SS_OK;
             CHECK(ok, "%s, L = %d: the layers failed: %s", cases[i].name, levels, e.message);
             if (ok) {
-                ss_stencils_apply(&ls.position, cur, 3, ns, 3, 3, 1);
+                ss_stencils_apply(ls.position, cur, 3, ns, 3, 3, 1);
                 for (size_t v = 0; v < n; v++) normalize_linear(ns + 3 * v);
                 ss_limit_stencils_free(&ls);
                 for (int threads = 1; threads <= 2; threads++) {

@@ -20,10 +20,10 @@ extern "C" {
 #endif
 
 typedef struct ss_limit_stencils {
-    ss_stencils position;  /* rows sum to 1 */
-    ss_stencils tangent_u; /* rows sum to 0; shares position's rows and indices */
-    ss_stencils tangent_v; /* rows sum to 0; shares position's rows and indices */
-    double     *self_weight; /* per vertex: the vertex's own weight w_n in its position mask */
+    ss_stencils *position;  /* rows sum to 1 */
+    ss_stencils *tangent_u; /* rows sum to 0; the same rows and indices as position */
+    ss_stencils *tangent_v; /* rows sum to 0; the same rows and indices as position */
+    double      *self_weight; /* per vertex: the vertex's own weight w_n in its position mask */
 } ss_limit_stencils;
 
 /* Build the limit stencils of topology t (a full level: rings present)
@@ -45,7 +45,7 @@ void      ss_limit_stencils_free(ss_limit_stencils *ls);
 /* What ss_limit_eval reads and writes; valid when zero-initialised (then
  * nothing but the checks is done).  nv below is the vertex count of the
  * level evaluated: r->level[r->levels].num_vertices, or
- * stencils->position.num_rows.  Every output is caller-allocated and may
+ * ss_stencils_num_rows(stencils->position).  Every output is caller-allocated and may
  * be NULL. */
 typedef struct ss_limit_desc {
     const double *points;     /* in: nv * 3 doubles, the level's vertices (required) */

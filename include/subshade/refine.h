@@ -28,46 +28,38 @@
 extern "C" {
 #endif
 
-/* A stencil table: row r (a destination vertex) is the affine combination
- *   dst[r] = sum_{j in [row_start[r], row_start[r+1])} weights[row_weights[r] + j - row_start[r]] * src[index[j]]
- * Rows with bit-identical weight runs share one run in weights[] (weights are
- * interned), so a regular mesh stores a handful of distinct runs. */
-typedef struct ss_stencil_gen ss_stencil_gen; /* opaque: rows generated on demand */
-typedef struct ss_stencils {
-    uint32_t  num_rows;
-    uint32_t  num_src;      /* number of source vertices rows refer to */
-    uint32_t *row_start;    /* num_rows + 1; NULL when rows are generated */
-    uint32_t *index;        /* row_start[num_rows] source indices; NULL when rows are generated */
-    uint32_t *row_weights;  /* num_rows: offset of the row's run in weights; NULL when rows
-                               are generated */
-    double   *weights;      /* num_weights interned weights */
-    uint32_t  num_weights;
-    int       shares_rows;  /* 1: row_start and index belong to another table (not freed) */
-    ss_stencil_gen *gen;    /* non-NULL for the step into a faces-only last level
-                               (faces_only_last_level): what the limit needs of the
-                               parent level, and unless keep_last_stencils (index
-                               NULL) each row's indices are generated from it when
-                               needed, with their lengths and weights (row_start and
-                               row_weights NULL too: each row kind's are known); read
-                               rows through ss_stencils_row */
-} ss_stencils;
+/* A stencil table (opaque): row r (a destination vertex) is the affine
+ * combination dst[r] = sum_j w_j * src[index_j] over its entries.  Rows are
+ * read through ss_stencils_row whether the table stores them or generates
+ * them from the parent level when read (the step into a faces-only last
+ * level): as OpenSubdiv's Far::StencilTable, every table offers the same
+ * rows whatever built it.  Tables are owned by the refiner or the limit
+ * stencils that made them, or made by ss_stencils_create. */
+typedef struct ss_stencils ss_stencils;
 
-void ss_stencils_free(ss_stencils *s);
+uint32_t ss_stencils_num_rows(const ss_stencils *s); /* destination vertices */
+uint32_t ss_stencils_num_src(const ss_stencils *s);  /* source vertices rows refer to */
 
-/* Row r of any table: returns its source indices, a pointer into s->index,
- * or for a generated table (index NULL) the row written to scratch (or a
- * pointer into the parent's faces); *n gets their number and *w points at
- * the row's weights in s->weights (n and w may be NULL).  scratch must hold
- * SS_STENCILS_ROW_SCRATCH entries; it may be NULL for a stored table.
- * Generated tables have rows of at most that many entries (they are only
- * made where every vertex has valence 32 or less). */
+/* Row r (< num_rows): returns its source indices, *n their number and *w
+ * (may be NULL) the row's weights; the pointers stay valid until the next
+ * call with the same scratch.  scratch must hold SS_STENCILS_ROW_SCRATCH
+ * entries (a generated row is written there; stored rows ignore it). */
 #define SS_STENCILS_ROW_SCRATCH 72
 const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,
                                 const double **w);
 
+/* A table from caller arrays (copied): num_rows rows, row r's entries
+ * index[row_start[r] .. row_start[r + 1]) with weights at the same
+ * positions of weights, every index below num_src.  *out gets the table
+ * (free it with ss_stencils_destroy).  SS_ERR_ARG for a bad index or
+ * offsets, SS_ERR_NOMEM. */
+ss_result ss_stencils_create(ss_stencils **out, uint32_t num_rows, uint32_t num_src, const uint32_t *row_start,
+                             const uint32_t *index, const double *weights, ss_error *err);
+void      ss_stencils_destroy(ss_stencils *s);
+
 /* Apply s to width doubles per vertex.  src points at the first component
  * of source vertex 0, with src_stride doubles between vertices (>= width);
- * dst likewise for s->num_rows destination vertices.  src and dst must not
+ * dst likewise for ss_stencils_num_rows(s) destination vertices.  src and dst must not
  * overlap.  Uses up to `threads` threads (0 or 1 = calling thread only);
  * the result is bit-identical for any thread count. */
 void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride,
@@ -102,14 +94,18 @@ typedef struct ss_refine_options {
                                           applied many times. */
 } ss_refine_options;
 
-/* All levels: level[0] is the control mesh's topology; stencils[l] maps level
- * l vertices to level l+1 vertices (l < levels). */
+/* All levels: level[0] is the control mesh's topology; the stencils of
+ * level l (ss_refiner_stencils) map level l vertices to level l+1 vertices
+ * (l < levels). */
 typedef struct ss_refiner {
     ss_refine_options opts;
     int          levels;
     ss_topology *level;    /* levels + 1 */
-    ss_stencils *stencils; /* levels */
+    ss_stencils *stencils; /* levels tables (read them with ss_refiner_stencils) */
 } ss_refiner;
+
+/* The table from level l to level l + 1 (0 <= l < r->levels), owned by r. */
+const ss_stencils *ss_refiner_stencils(const ss_refiner *r, int l);
 
 /* Estimate of the bytes ss_refiner_build plus double positions would need
  * for the given mesh and options (used to refuse huge jobs up front). */

@@ -64,11 +64,8 @@
  * every approach asked for carries its weights with the normals (A2, A3 and
  * A4 with K_w = K_n; not A1), the averaging is linear and K_n < L.  Every
  * other result is bit-for-bit what asking for NS as well gives; only
- * num_degenerate then counts zero n_S where n_S was computed (with one of A2
- * or A4 alone: where b > 0, the only places n_S is used).  Likewise
- * n_L is a result only when NL is asked for (the blends compute it anyway);
- * with one of A2 or A4 asked for alone (what `subshade shade` asks for by
- * default) n_B is blended in place on n_L, so neither field takes memory.
+ * num_degenerate then counts zero n_S where n_S was computed.  Likewise n_L
+ * is a result only when NL is asked for (the blends compute it anyway).
  *
  * Choices the paper leaves open (made here, deliberately):
  *   - p per vertex: a per-control-vertex p array (p_vertex) is carried to

@@ -381,16 +381,20 @@ ss_result ss_eigen_analyze(ss_eigen_result *res, ss_scheme scheme, uint32_t vale
     for (uint32_t v = 0; v < t0->num_vertices; v++) slot_of[v] = SS_NONE;
     for (uint32_t i = 0; i < N; i++) slot_of[sv[i]] = i;
 
-    const ss_stencils *st = &ref.stencils[0];
+    const ss_stencils *st = ss_refiner_stencils(&ref, 0);
+    uint32_t scratch[SS_STENCILS_ROW_SCRATCH];
     for (uint32_t i = 0; i < N; i++) {
         uint32_t cr = child[i];
-        if (cr >= st->num_rows) {
+        if (cr >= ss_stencils_num_rows(st)) {
             r = ss_error_set(err, SS_ERR_TOPOLOGY, "eigen: child vertex %u out of range", cr);
             goto done;
         }
-        for (uint32_t j = st->row_start[cr]; j < st->row_start[cr + 1]; j++) {
-            double w = st->weights[st->row_weights[cr] + (j - st->row_start[cr])];
-            uint32_t src = st->index[j], col = src < t0->num_vertices ? slot_of[src] : SS_NONE;
+        uint32_t n;
+        const double *wr;
+        const uint32_t *ix = ss_stencils_row(st, cr, scratch, &n, &wr);
+        for (uint32_t j = 0; j < n; j++) {
+            double w = wr[j];
+            uint32_t src = ix[j], col = src < t0->num_vertices ? slot_of[src] : SS_NONE;
             if (col == SS_NONE) {
                 if (fabs(w) > res->max_outside) res->max_outside = fabs(w);
                 if (fabs(w) > SS_EIGEN_ZERO) {

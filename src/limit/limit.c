@@ -6,6 +6,7 @@
 #include "limit/limit_masks.h"
 #include "limit/limit_eval.h"
 #include "refine/stencil_builder.h"
+#include "refine/stencils_internal.h"
 #include "core/alloc.h"
 #include "core/parallel.h"
 
@@ -16,9 +17,10 @@
 void ss_limit_stencils_free(ss_limit_stencils *ls)
 {
     if (!ls) return;
-    ss_stencils_free(&ls->tangent_u);
-    ss_stencils_free(&ls->tangent_v);
-    ss_stencils_free(&ls->position);
+    if (ls->position) { /* the three tables are one block */
+        for (int m = 0; m < 3; m++) ss_stencils_free(&ls->position[m]);
+        free(ls->position);
+    }
     free(ls->self_weight);
     memset(ls, 0, sizeof *ls);
 }
@@ -50,16 +52,18 @@ ss_result ss_limit_tables_build(ss_limit_stencils *ls, const ss_limit_rows *src,
     const ss_limit_masks *lm = src->lm;
     uint32_t *off = calloc(3 * (size_t)lm->num_kinds, sizeof *off); /* interned offsets per kind */
     ss_stencil_builder b[3];
-    ss_stencils *tab[3] = { &ls->position, &ls->tangent_u, &ls->tangent_v };
+    ss_stencils *tab = calloc(3, sizeof *tab);
     int live = 0;
     ss_result r = SS_OK;
+    ls->position = tab;
+    if (tab) ls->tangent_u = tab + 1, ls->tangent_v = tab + 2;
     ls->self_weight = ss_alloc_array((size_t)nv + 1, sizeof(double));
-    if (!off || !ls->self_weight) {
+    if (!off || !tab || !ls->self_weight) {
         r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for limit stencils");
         goto done;
     }
     for (; live < 3; live++) {
-        r = live == 0 ? ss_sb_init(&b[0], tab[0], nv, nv, 1, err) : ss_sb_init_weights_only(&b[live], tab[live], nv, nv, err);
+        r = live == 0 ? ss_sb_init(&b[0], &tab[0], nv, nv, 1, err) : ss_sb_init_weights_only(&b[live], &tab[live], nv, nv, err);
         if (r != SS_OK) goto done;
     }
     for (uint32_t i = 0; i < lm->num_kinds; i++)
@@ -72,7 +76,7 @@ ss_result ss_limit_tables_build(ss_limit_stencils *ls, const ss_limit_rows *src,
     }
     for (int m = 0; m < 3; m++)
         if ((r = ss_sb_layout(&b[m], err)) != SS_OK) goto done;
-    fill_ctx fc = { src, &ls->position, 0 };
+    fill_ctx fc = { src, ls->position, 0 };
     ss_parallel_for(nv, threads, 8192, fill_rows, &fc);
     for (int m = 0; m < 3; m++) ss_sb_finish(&b[m]);
     live = 0;
@@ -81,13 +85,13 @@ ss_result ss_limit_tables_build(ss_limit_stencils *ls, const ss_limit_rows *src,
         goto done;
     }
     /* the tangent tables share the position table's rows and indices */
-    free(ls->tangent_u.row_start);
-    free(ls->tangent_v.row_start);
-    free(ls->tangent_u.index);
-    free(ls->tangent_v.index);
-    ls->tangent_u.row_start = ls->tangent_v.row_start = ls->position.row_start;
-    ls->tangent_u.index = ls->tangent_v.index = ls->position.index;
-    ls->tangent_u.shares_rows = ls->tangent_v.shares_rows = 1;
+    for (int m = 1; m < 3; m++) {
+        free(tab[m].row_start);
+        free(tab[m].index);
+        tab[m].row_start = tab[0].row_start;
+        tab[m].index = tab[0].index;
+        tab[m].shares_rows = 1;
+    }
 done:
     for (int m = 0; m < live; m++) ss_sb_abort(&b[m]);
     free(off);
@@ -141,14 +145,14 @@ static void eval_table_range(void *ctx, uint32_t begin, uint32_t end)
 {
     eval_job *j = ctx;
     const ss_limit_desc *d = j->d;
-    const ss_stencils *sp = &j->ls->position;
+    const ss_stencils *sp = j->ls->position;
     uint32_t bad = 0;
     for (uint32_t r = begin; r < end; r++) {
         uint32_t s = sp->row_start[r], n = sp->row_start[r + 1] - s;
         const double *wp = sp->weights + sp->row_weights[r];
         bad += (uint32_t)ss_limit_eval_vertex(d->points, n, sp->index + s, wp,
-                                              j->ls->tangent_u.weights + j->ls->tangent_u.row_weights[r],
-                                              j->ls->tangent_v.weights + j->ls->tangent_v.row_weights[r], d->position,
+                                              j->ls->tangent_u->weights + j->ls->tangent_u->row_weights[r],
+                                              j->ls->tangent_v->weights + j->ls->tangent_v->row_weights[r], d->position,
                                               d->tangent_u, d->tangent_v, d->normal, 3 * (size_t)r);
         if (ss_limit_has_data(d, r))
             ss_limit_eval_data(d->data, d->width, n, sp->index + s, wp, d->data_out + d->width * (size_t)r);
@@ -184,7 +188,7 @@ ss_result ss_limit_eval(const ss_refiner *r, const ss_limit_desc *d, ss_error *e
         return ss_error_set(err, SS_ERR_ARG, "limit data must be 1 to %d doubles wide, with an output",
                             SS_LIMIT_MAX_WIDTH);
     const ss_topology *last = r ? &r->level[r->levels] : NULL;
-    uint32_t nv = d->stencils ? d->stencils->position.num_rows : last->num_vertices;
+    uint32_t nv = d->stencils ? d->stencils->position->num_rows : last->num_vertices;
     /* data_out is written only where asked when there is a `where` */
     ss_limit_populate_outputs(nv, d->position, d->tangent_u, d->tangent_v, d->normal,
                               d->data && !d->where ? d->data_out : NULL, d->width, d->threads);

@@ -37,10 +37,8 @@ static inline void ss_limit_populate_outputs(uint32_t nv, double *position, doub
 static inline int ss_limit_store_vertex(const double *p, const double *u, const double *v, double *position,
                                         double *tangent_u, double *tangent_v, double *normal, size_t o)
 {
-    /* component by component: a memcpy of the 24 bytes was compiled into
-     * stores of the sums to the stack and 16-byte loads back, which the
-     * processor cannot forward from two 8-byte stores (a stall per output,
-     * the hottest spot of the positions-only limit pass) */
+    /* component by component: a memcpy of the 24 bytes becomes 16-byte
+     * loads of two 8-byte stores, which the processor cannot forward */
     if (position) position[o] = p[0], position[o + 1] = p[1], position[o + 2] = p[2];
     if (tangent_u) tangent_u[o] = u[0], tangent_u[o + 1] = u[1], tangent_u[o + 2] = u[2];
     if (tangent_v) tangent_v[o] = v[0], tangent_v[o + 1] = v[1], tangent_v[o + 2] = v[2];

@@ -21,6 +21,7 @@
 #include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
 #include "refine/stencil_gen.h"
+#include "refine/stencils_internal.h"
 
 #include <assert.h>
 #include <stdlib.h>

@@ -737,6 +737,12 @@ ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
     return SS_OK;
 }
 
+const ss_stencils *ss_refiner_stencils(const ss_refiner *r, int l)
+{
+    assert(l >= 0 && l < r->levels);
+    return &r->stencils[l];
+}
+
 ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *src, size_t width,
                          double **out, ss_error *err)
 {

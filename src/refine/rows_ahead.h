@@ -1,6 +1,5 @@
 /* src/refine/rows_ahead.h - stencil rows looked up a few rows before they
- * are applied, for the loops that gather each row's sources (the one apply
- * function, stencils.c, and the shading bundle's, normals_refine.c).
+ * are applied, for the one apply loop (stencils.c).
  *
  * Each row gathers its sources from an array larger than the caches, and
  * the next row's indices are only known after its own (generated rows read
@@ -10,6 +9,7 @@
 #ifndef SS_ROWS_AHEAD_H
 #define SS_ROWS_AHEAD_H
 #include "refine/stencil_gen.h"
+#include "refine/stencils_internal.h"
 
 #define SS_ROWS_AHEAD 4
 #define SS_ROWS_SLOTS 8 /* rows in flight: a power of two */
@@ -28,9 +28,9 @@ static inline const uint32_t *ss_stencils_row_of(const ss_stencils *s, uint32_t 
 }
 
 /* The rows in flight: indices, weights and length of each, in separate
- * arrays written and read one scalar at a time.  (As one struct, copied
- * whole, the compiler moved it with 16-byte loads of what were two 8-byte
- * stores, which cannot be forwarded: interpolation 10-15% slower.) */
+ * arrays written and read one scalar at a time (a struct copied whole is
+ * moved with 16-byte loads of two 8-byte stores, which cannot be
+ * forwarded). */
 typedef struct ss_rows_ahead {
     const uint32_t *ix[SS_ROWS_SLOTS];
     const double *w[SS_ROWS_SLOTS];

@@ -2,7 +2,7 @@
  * interning each row's weight run so identical runs are stored once. */
 #ifndef SS_STENCIL_BUILDER_H
 #define SS_STENCIL_BUILDER_H
-#include "subshade/refine.h"
+#include "refine/stencils_internal.h"
 
 typedef struct ss_stencil_builder {
     ss_stencils *s;

@@ -1,9 +1,9 @@
 /* src/refine/stencil_gen.h - stencil rows generated on demand from the
  * parent level instead of stored (the step into a faces-only last level;
- * see ss_stencils.gen in subshade/refine.h). */
+ * see ss_stencils.gen in stencils_internal.h). */
 #ifndef SS_STENCIL_GEN_H
 #define SS_STENCIL_GEN_H
-#include "subshade/refine.h"
+#include "refine/stencils_internal.h"
 
 /* Largest valence for which rows are generated: rows stay within
  * SS_STENCILS_ROW_SCRATCH entries (1 + 2 k for a vertex point). */

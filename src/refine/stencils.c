@@ -1,6 +1,6 @@
 /* Stencil tables: freeing and the one apply function for data of any width
  * and stride (see subshade/refine.h). */
-#include "subshade/refine.h"
+#include "refine/stencils_internal.h"
 
 #include "core/compiler.h"
 #include "core/parallel.h"
@@ -20,6 +20,57 @@ void ss_stencils_free(ss_stencils *s)
     free(s->weights);
     ss_stencil_gen_free(s->gen);
     memset(s, 0, sizeof *s);
+}
+
+uint32_t ss_stencils_num_rows(const ss_stencils *s)
+{
+    return s->num_rows;
+}
+
+uint32_t ss_stencils_num_src(const ss_stencils *s)
+{
+    return s->num_src;
+}
+
+ss_result ss_stencils_create(ss_stencils **out, uint32_t num_rows, uint32_t num_src, const uint32_t *row_start,
+                             const uint32_t *index, const double *weights, ss_error *err)
+{
+    *out = NULL;
+    if (!row_start || row_start[0] != 0)
+        return ss_error_set(err, SS_ERR_ARG, "stencils: row offsets must start at 0");
+    for (uint32_t r = 0; r < num_rows; r++)
+        if (row_start[r + 1] < row_start[r])
+            return ss_error_set(err, SS_ERR_ARG, "stencils: row %u ends before it starts", r);
+    size_t n = row_start[num_rows];
+    for (size_t j = 0; j < n; j++)
+        if (index[j] >= num_src)
+            return ss_error_set(err, SS_ERR_ARG, "stencils: entry %zu refers to source %u of %u", j, index[j],
+                                num_src);
+    ss_stencils *s = calloc(1, sizeof *s);
+    if (s) {
+        s->row_start = malloc(((size_t)num_rows + 1) * sizeof *s->row_start);
+        s->row_weights = malloc(((size_t)num_rows + 1) * sizeof *s->row_weights);
+        s->index = malloc((n + 1) * sizeof *s->index);
+        s->weights = malloc((n + 1) * sizeof *s->weights);
+    }
+    if (!s || !s->row_start || !s->row_weights || !s->index || !s->weights) {
+        ss_stencils_destroy(s);
+        return ss_error_set(err, SS_ERR_NOMEM, "stencils: out of memory for %u rows", num_rows);
+    }
+    s->num_rows = num_rows, s->num_src = num_src, s->num_weights = (uint32_t)n;
+    memcpy(s->row_start, row_start, ((size_t)num_rows + 1) * sizeof *s->row_start);
+    memcpy(s->row_weights, row_start, (size_t)num_rows * sizeof *s->row_weights); /* weights not interned */
+    memcpy(s->index, index, n * sizeof *s->index);
+    memcpy(s->weights, weights, n * sizeof *s->weights);
+    *out = s;
+    return SS_OK;
+}
+
+void ss_stencils_destroy(ss_stencils *s)
+{
+    if (!s) return;
+    ss_stencils_free(s);
+    free(s);
 }
 
 const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scratch, uint32_t *n,

@@ -98,7 +98,7 @@ void ss_shade_carry_bundle(const ss_stencils *s, const double *src, double *dst,
 {
     ss_stencils_apply_where(s, src, width, dst, width, width, need, SS_SHADE_NEED_ROW, threads);
     finish_ctx c = { s, src, dst, width, average, need };
-    ss_parallel_for(s->num_rows, threads, 4096, finish_range, &c);
+    ss_parallel_for(ss_stencils_num_rows(s), threads, 4096, finish_range, &c);
 }
 
 typedef struct split_ctx {

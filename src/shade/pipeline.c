@@ -132,7 +132,7 @@ static ss_result subdivide(ss_shade_run *run, const plan *pl, double *spare, dou
     for (int l = 0;; l++) {
         if (pl->ns && l == K && (res = init_bundle(run, pl, pcur, ncur, err)) != SS_OK) break;
         if (l == L) break;
-        const ss_stencils *s = &run->r.stencils[l];
+        const ss_stencils *s = ss_refiner_stencils(&run->r, l);
         ss_stencils_apply(s, pcur, 3, pnext, 3, 3, threads);
         if (pl->ns && l >= K) {
             if (pl->sparse && l == L - 1) {
@@ -184,7 +184,7 @@ static ss_result limit(ss_shade_run *run, ss_shade_result *out, plan *pl, const 
     ss_result res = ss_limit_eval(&run->r, &d, err);
     if (res == SS_OK && pl->ns && !linear) { /* the spherical mean needs the rows: the tables */
         if (ss_shade_need_scratch(run) != SS_OK) res = no_memory(err, "the limit stencils");
-        else ss_shade_carry_bundle(&run->ls.position, bundle, lim, W, run->o.average, NULL, run->o.threads);
+        else ss_shade_carry_bundle(run->ls.position, bundle, lim, W, run->o.average, NULL, run->o.threads);
     }
     if (res == SS_OK && pl->ns) {
         double *scalars[SS_SHADE_MAX_BUNDLE - 3];

@@ -92,7 +92,7 @@ uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, do
  * through s with ss_stencils_apply: the first three are a unit normal,
  * then normalised or replaced by the spherical mean of the row's normals
  * (as ss_normals_apply), the rest scalars carried by the affine
- * combination.  src: s->num_src rows, dst: s->num_rows rows of width
+ * combination.  src: ss_stencils_num_src(s) rows, dst: ss_stencils_num_rows(s) rows of width
  * doubles.  need (or NULL: every row): only rows with SS_SHADE_NEED_ROW,
  * the others left untouched. */
 #define SS_SHADE_MAX_BUNDLE 8

@@ -16,7 +16,7 @@ void ss_shade_mark_level(ss_shade_run *run, int k)
 
 ss_result ss_shade_need_scratch(ss_shade_run *run)
 {
-    if (!run->ls.position.row_start) {
+    if (!run->ls.position) {
         ss_error e;
         ss_result r = ss_limit_stencils_build_refined(&run->ls, &run->r, run->o.threads, &e);
         if (r != SS_OK) return r;
@@ -32,11 +32,11 @@ void ss_shade_scalar_to_limit(ss_shade_run *run, int k, const double *init, doub
     double *a = run->scratch[0], *b = run->scratch[1];
     memcpy(a, init, (size_t)run->r.level[k].num_vertices * sizeof *a);
     for (int l = k; l < run->L; l++) {
-        ss_stencils_apply(&run->r.stencils[l], a, 1, b, 1, 1, run->o.threads);
+        ss_stencils_apply(ss_refiner_stencils(&run->r, l), a, 1, b, 1, 1, run->o.threads);
         double *t = a;
         a = b, b = t;
     }
-    ss_stencils_apply(&run->ls.position, a, 1, out, 1, 1, run->o.threads);
+    ss_stencils_apply(run->ls.position, a, 1, out, 1, 1, run->o.threads);
 }
 
 /* A1: linear interpolation from level k to L, no limit mask. */
