@@ -42,11 +42,12 @@ void      ss_limit_stencils_free(ss_limit_stencils *ls);
 /* Most doubles per vertex that ss_limit_desc.data may carry. */
 #define SS_LIMIT_MAX_WIDTH 16
 
-/* What ss_limit_eval reads and writes; valid when zero-initialised (then
- * nothing but the checks is done).  nv below is the vertex count of the
- * level evaluated: r->level[r->levels].num_vertices, or
- * ss_stencils_num_rows(stencils->position).  Every output is caller-allocated and may
- * be NULL. */
+/* What ss_limit_eval reads and writes.  Zero-initialise it and set points
+ * and the outputs wanted: every other field's zero is its default.  nv
+ * below is the vertex count of the level evaluated:
+ * r->level[r->levels].num_vertices, or ss_stencils_num_rows(stencils->position).
+ * Every output is caller-allocated (ss_alloc_array suits large ones) and
+ * may be NULL. */
 typedef struct ss_limit_desc {
     const double *points;     /* in: nv * 3 doubles, the level's vertices (required) */
     double   *position;       /* out: nv * 3, limit positions */

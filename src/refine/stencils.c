@@ -93,27 +93,6 @@ typedef struct apply_job {
     uint32_t row_begin, row_end;
 } apply_job;
 
-/* Row r's combination of `width` components, in index order. */
-static SS_ALWAYS_INLINE void sum_row(const apply_job *j, uint32_t r, const uint32_t *ix, const double *w, uint32_t n,
-                                     size_t width)
-{
-    double acc[4] = { 0, 0, 0, 0 };
-    double *d = j->dst + (size_t)r * j->dst_stride;
-    if (width <= 4) { /* accumulators in registers when width is a constant */
-        for (uint32_t i = 0; i < n; i++) {
-            const double *p = j->src + (size_t)ix[i] * j->src_stride;
-            for (size_t c = 0; c < width; c++) acc[c] += w[i] * p[c];
-        }
-        for (size_t c = 0; c < width; c++) d[c] = acc[c];
-        return;
-    }
-    for (size_t c = 0; c < width; c++) d[c] = 0.0;
-    for (uint32_t i = 0; i < n; i++) {
-        const double *p = j->src + (size_t)ix[i] * j->src_stride;
-        for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
-    }
-}
-
 /* Rows are fetched SS_ROWS_AHEAD ahead and their sources prefetched
  * (rows_ahead.h): the next row's indices are known before its sums. */
 static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, ss_rows_ahead *ra)
@@ -123,8 +102,21 @@ static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, ss_rows_ah
     for (uint32_t i = 0; i < n; i++) SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
 }
 
-static SS_ALWAYS_INLINE void apply_rows_w(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH], size_t width)
+/* Row r's combination of `width` components in index order, summed in
+ * dst: the same operations as the register loops below. */
+static void sum_row(const apply_job *j, uint32_t r, const uint32_t *ix, const double *w, uint32_t n)
 {
+    double *d = j->dst + (size_t)r * j->dst_stride;
+    for (size_t c = 0; c < j->width; c++) d[c] = 0.0;
+    for (uint32_t i = 0; i < n; i++) {
+        const double *p = j->src + (size_t)ix[i] * j->src_stride;
+        for (size_t c = 0; c < j->width; c++) d[c] += w[i] * p[c];
+    }
+}
+
+static void apply_rows(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH])
+{
+    size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
     ss_rows_ahead ra;
     const uint32_t begin = j->row_begin, end = j->row_end;
     if (j->where) { /* a few scattered rows: each looked up when met */
@@ -132,17 +124,59 @@ static SS_ALWAYS_INLINE void apply_rows_w(const apply_job *j, uint32_t (*slots)[
             if (!(j->where[r] & j->mask)) continue;
             uint32_t n, off;
             const uint32_t *ix = ss_stencils_row_of(j->s, r, slots[0], &n, &off);
-            sum_row(j, r, ix, j->s->weights + off, n, width);
+            sum_row(j, r, ix, j->s->weights + off, n);
         }
         return;
     }
     for (uint32_t r = begin; r < end && r - begin < SS_ROWS_AHEAD; r++) row_ahead(j, r, slots[r % SS_ROWS_SLOTS], &ra);
-    for (uint32_t r = begin; r < end; r++) {
-        uint32_t nx = r + SS_ROWS_AHEAD;
-        if (nx < end) row_ahead(j, nx, slots[nx % SS_ROWS_SLOTS], &ra);
-        uint32_t k = r % SS_ROWS_SLOTS;
-        sum_row(j, r, ra.ix[k], ra.w[k], ra.n[k], width);
+/* fetch row r + SS_ROWS_AHEAD; then row r's indices, weights and length */
+#define NEXT_ROW(r)                                                                                     \
+    uint32_t nx_ = (r) + SS_ROWS_AHEAD;                                                                 \
+    if (nx_ < end) row_ahead(j, nx_, slots[nx_ % SS_ROWS_SLOTS], &ra);                                  \
+    const uint32_t *ix = ra.ix[(r) % SS_ROWS_SLOTS];                                                    \
+    const double *w = ra.w[(r) % SS_ROWS_SLOTS];                                                        \
+    const uint32_t n = ra.n[(r) % SS_ROWS_SLOTS]
+    if (width == 3) { /* positions and normals: the common case, kept in registers */
+        for (uint32_t r = begin; r < end; r++) {
+            NEXT_ROW(r);
+            double x = 0, y = 0, z = 0;
+            for (uint32_t i = 0; i < n; i++) {
+                const double *p = j->src + (size_t)ix[i] * ss;
+                x += w[i] * p[0];
+                y += w[i] * p[1];
+                z += w[i] * p[2];
+            }
+            double *d = j->dst + (size_t)r * ds;
+            d[0] = x, d[1] = y, d[2] = z;
+        }
+    } else if (width == 4) { /* a normal and a weight */
+        for (uint32_t r = begin; r < end; r++) {
+            NEXT_ROW(r);
+            double x = 0, y = 0, z = 0, a = 0;
+            for (uint32_t i = 0; i < n; i++) {
+                const double *p = j->src + (size_t)ix[i] * ss;
+                x += w[i] * p[0];
+                y += w[i] * p[1];
+                z += w[i] * p[2];
+                a += w[i] * p[3];
+            }
+            double *d = j->dst + (size_t)r * ds;
+            d[0] = x, d[1] = y, d[2] = z, d[3] = a;
+        }
+    } else if (width == 1) { /* blend weights and exponents */
+        for (uint32_t r = begin; r < end; r++) {
+            NEXT_ROW(r);
+            double x = 0;
+            for (uint32_t i = 0; i < n; i++) x += w[i] * j->src[(size_t)ix[i] * ss];
+            j->dst[(size_t)r * ds] = x;
+        }
+    } else {
+        for (uint32_t r = begin; r < end; r++) {
+            NEXT_ROW(r);
+            sum_row(j, r, ix, w, n);
+        }
     }
+#undef NEXT_ROW
 }
 
 static void apply_range(void *ctx, uint32_t begin, uint32_t end)
@@ -151,12 +185,7 @@ static void apply_range(void *ctx, uint32_t begin, uint32_t end)
     j.row_begin = begin;
     j.row_end = end;
     uint32_t slots[SS_ROWS_SLOTS][SS_STENCILS_ROW_SCRATCH]; /* rows of a generated table */
-    switch (j.width) { /* the common widths as constants */
-    case 1: apply_rows_w(&j, slots, 1); break;
-    case 3: apply_rows_w(&j, slots, 3); break;
-    case 4: apply_rows_w(&j, slots, 4); break;
-    default: apply_rows_w(&j, slots, j.width); break;
-    }
+    apply_rows(&j, slots);
 }
 
 void ss_stencils_apply_where(const ss_stencils *s, const double *src, size_t src_stride, double *dst,

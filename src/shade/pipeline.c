@@ -139,8 +139,7 @@ static ss_result subdivide(ss_shade_run *run, const plan *pl, double *spare, dou
                 int slots[CH_COUNT], n = 0;
                 for (int c = 0; c < CH_COUNT; c++)
                     if (pl->on[c] && c != CH_P) slots[n++] = pl->slot[c];
-                uint32_t rows;
-                if (ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, n, run->nv, need, &rows,
+                if (ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, n, run->nv, need,
                                           threads) != SS_OK) {
                     res = no_memory(err, "the weights' support");
                     break;
@@ -159,20 +158,19 @@ static ss_result subdivide(ss_shade_run *run, const plan *pl, double *spare, dou
 }
 
 /* Limit positions and normals: out->positions, n_L, n_S and the channels'
- * limits (pl->limit) from level L's points and bundle.  With the support
- * the bundle's limit is taken only where b can be non-zero. */
-static ss_result limit(ss_shade_run *run, ss_shade_result *out, plan *pl, const double *points, const double *bundle,
+ * limits (pl->limit) from level L's points and bundle, which are freed as
+ * soon as they are read.  With the support the bundle's limit is taken
+ * only where b can be non-zero. */
+static ss_result limit(ss_shade_run *run, ss_shade_result *out, plan *pl, double *points, double *bundle,
                        const uint8_t *need, ss_error *err)
 {
     const size_t W = pl->width, n3 = 3 * (size_t)run->nv;
     const int linear = run->o.average == SS_AVERAGE_LINEAR;
     double *lim = pl->ns ? alloc_doubles(W * run->nv) : NULL;
     if (pl->nl) out->limit_normals = alloc_doubles(n3);
-    if (pl->ns) out->subdiv_normals = alloc_doubles(n3);
-    int ok = (!pl->ns || (lim && out->subdiv_normals)) && (!pl->nl || out->limit_normals);
-    for (int c = 0; c < CH_COUNT; c++)
-        if (pl->on[c] && !(pl->limit[c] = alloc_doubles(run->nv))) ok = 0;
-    if (!ok) {
+    if ((pl->ns && !lim) || (pl->nl && !out->limit_normals)) {
+        free(points);
+        free(bundle);
         free(lim);
         return no_memory(err, "the limit");
     }
@@ -186,16 +184,24 @@ static ss_result limit(ss_shade_run *run, ss_shade_result *out, plan *pl, const 
         if (ss_shade_need_scratch(run) != SS_OK) res = no_memory(err, "the limit stencils");
         else ss_shade_carry_bundle(run->ls.position, bundle, lim, W, run->o.average, NULL, run->o.threads);
     }
+    free(points);
+    free(bundle);
     if (res == SS_OK && pl->ns) {
         double *scalars[SS_SHADE_MAX_BUNDLE - 3];
+        int ok = (out->subdiv_normals = alloc_doubles(n3)) != NULL;
         for (int c = 0; c < CH_COUNT; c++)
-            if (pl->on[c]) scalars[pl->slot[c] - 3] = pl->limit[c];
-        ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, need, linear, run->o.threads);
-        uint32_t first, zero = ss_shade_count_zero_normals(out->subdiv_normals, run->nv, need, &first, run->o.threads);
-        if (zero)
-            ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)", zero, first,
-                    run->L);
-        degenerate += zero;
+            if (pl->on[c] && !(scalars[pl->slot[c] - 3] = pl->limit[c] = alloc_doubles(run->nv))) ok = 0;
+        if (ok) {
+            ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, need, linear, run->o.threads);
+            uint32_t first, zero = ss_shade_count_zero_normals(out->subdiv_normals, run->nv, need, &first,
+                                                               run->o.threads);
+            if (zero)
+                ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)", zero,
+                        first, run->L);
+            degenerate += zero;
+        } else {
+            res = no_memory(err, "the limit");
+        }
     }
     free(lim);
     if (res != SS_OK) return res;
@@ -314,9 +320,12 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, plan *pl,
     res = subdivide(run, pl, out->positions, &points, &bundle, &need, &step, steps, err);
 
     /* Limit positions and normals. */
-    if (res == SS_OK) res = limit(run, out, pl, points, bundle, need, err);
-    free(points);
-    free(bundle);
+    if (res == SS_OK) {
+        res = limit(run, out, pl, points, bundle, need, err); /* frees points and bundle */
+    } else {
+        free(points);
+        free(bundle);
+    }
     free(need);
     if (res != SS_OK) return res;
     progress(run, "limit", ++step, steps);

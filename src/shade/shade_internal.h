@@ -123,15 +123,12 @@ uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const
  * of the refinement of parent, level L-1 with full topology): which of the
  * bundle's row and limit the blend can need, given the bundle at level L-1
  * (width doubles per vertex; the weight channels at slots[0..nslots-1]).
- * On SS_OK *need is an ss_alloc_array'd array (caller frees) and *rows the
- * number of rows with SS_SHADE_NEED_ROW; or *need is NULL (and *rows =
- * child_count) when a quarter or more of the parent's vertices carry a
- * weight: the support is then most of level L, and the caller computes
- * everywhere.  SS_ERR_NOMEM when out of memory (*need NULL).  The margin
+ * On SS_OK *need is an ss_alloc_array'd array (caller frees), or NULL when
+ * a quarter or more of the parent's vertices carry a weight: the support is
+ * then most of level L, and the caller computes everywhere.  SS_ERR_NOMEM when out of memory (*need NULL).  The margin
  * and its proof are in support.c. */
 ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                                const int *slots, int nslots, uint32_t child_count, uint8_t **need,
-                                uint32_t *rows, int threads);
+                                const int *slots, int nslots, uint32_t child_count, uint8_t **need, int threads);
 
 /* ---- weights.c ---------------------------------------------------------- */
 

@@ -70,7 +70,6 @@ typedef struct support {
     int cc;              /* Catmull-Clark: face children too */
     uint8_t *need;       /* child_count bytes, or NULL (dense) */
     uint32_t seeds;      /* parent vertices with a weight (summed under an atomic) */
-    uint32_t rows;       /* rows with SS_SHADE_NEED_ROW (summed under an atomic) */
 } support;
 
 static void seed_range(void *vctx, uint32_t begin, uint32_t end)
@@ -156,7 +155,6 @@ static void mark_range(void *vctx, uint32_t begin, uint32_t end)
     const ss_topology *t = c->t;
     const uint8_t *vd = c->vd;
     const uint32_t V = t->num_vertices, edge0 = V + (c->cc ? t->num_faces : 0);
-    uint32_t rows = 0;
     for (uint32_t v = begin; v < end; v++) {
         if ((v & 7) == 0 && end - v >= 8 && !word_has_less(vd + v, FAR)) {
             v += 7;
@@ -164,13 +162,12 @@ static void mark_range(void *vctx, uint32_t begin, uint32_t end)
         }
         if (vd[v] >= FAR) continue;
         c->need[v] = need_of(vd[v]);
-        rows++;
         for (uint32_t j = t->vert_start[v]; j < t->vert_start[v + 1]; j++) {
             uint32_t e = t->vert_edges[j];
             const uint32_t *ev = t->edge_verts + 2 * (size_t)e;
             if (ev[0] == v) {
                 uint8_t a = vd[ev[0]], b = vd[ev[1]], hi = a > b ? a : b, lo = a < b ? a : b;
-                if (hi < FAR) c->need[edge0 + e] = need_of(lo), rows++;
+                if (hi < FAR) c->need[edge0 + e] = need_of(lo);
             }
             uint32_t f = c->cc ? t->vert_faces[j] : SS_NONE;
             if (f == SS_NONE || t->face_verts[t->face_start[f]] != v) continue;
@@ -179,10 +176,9 @@ static void mark_range(void *vctx, uint32_t begin, uint32_t end)
                 uint8_t d = vd[t->face_verts[k]];
                 hi = d > hi ? d : hi, lo = d < lo ? d : lo;
             }
-            if (hi < FAR) c->need[V + f] = need_of(lo), rows++;
+            if (hi < FAR) c->need[V + f] = need_of(lo);
         }
     }
-    __atomic_fetch_add(&c->rows, rows, __ATOMIC_RELAXED);
 }
 
 static void clear_range(void *vctx, uint32_t begin, uint32_t end)
@@ -192,16 +188,14 @@ static void clear_range(void *vctx, uint32_t begin, uint32_t end)
 }
 
 ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, const double *bundle, size_t width,
-                                const int *slots, int nslots, uint32_t child_count, uint8_t **need, uint32_t *rows,
-                                int threads)
+                                const int *slots, int nslots, uint32_t child_count, uint8_t **need, int threads)
 {
     uint32_t V = parent->num_vertices;
     uint32_t expect = V + parent->num_edges + (scheme == SS_SCHEME_CATMARK ? parent->num_faces : 0);
     assert(child_count == expect && parent->vert_start);
     (void)expect;
-    support c = { parent, bundle, width, slots, nslots, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL, 0, 0 };
+    support c = { parent, bundle, width, slots, nslots, NULL, NULL, 0, scheme == SS_SCHEME_CATMARK, NULL, 0 };
     *need = NULL;
-    *rows = child_count;
     uint8_t *aux = NULL;
     if (!(c.vd = malloc(V ? V : 1))) goto fail;
     ss_parallel_for(V, threads, 16384, seed_range, &c);
@@ -223,7 +217,6 @@ ss_result ss_shade_support_need(const ss_topology *parent, ss_scheme scheme, con
     ss_parallel_for(V, threads, 16384, mark_range, &c);
     free(c.vd);
     *need = c.need;
-    *rows = c.rows;
     return SS_OK;
 fail:
     free(c.need);
