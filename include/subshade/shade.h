@@ -207,8 +207,8 @@ uint32_t ss_area_normals(const ss_topology *t, const double *points, double *nor
 
 /* Carry unit normals through a stencil table: dst row r = the average of its
  * source normals with the row's weights (linear then normalised, or the
- * spherical mean).  src: s->num_src * 3 doubles, dst: s->num_rows * 3,
- * caller-allocated, not overlapping.  A row averaging to the zero vector
+ * spherical mean).  src: ss_stencils_num_src(s) * 3 doubles, dst:
+ * ss_stencils_num_rows(s) * 3, caller-allocated, not overlapping.  A row averaging to the zero vector
  * gives 0,0,0. */
 void ss_normals_apply(const ss_stencils *s, const double *src, double *dst,
                       ss_shade_average average, int threads);

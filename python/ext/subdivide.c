@@ -40,8 +40,11 @@ static ss_result refine_to_limit(const ss_mesh *m, const ss_refine_options *ro, 
         out->positions = ss_alloc_array(n3 + 1, sizeof(double));
         out->normals = ss_alloc_array(n3 + 1, sizeof(double));
         if (!out->positions || !out->normals) r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for the limit surface");
-        else r = ss_limit_evaluate_refined(&ref, pos, out->positions, NULL, NULL, out->normals, &out->num_degenerate,
-                                           ro->threads, err);
+        else {
+            ss_limit_desc ld = { .points = pos, .position = out->positions, .normal = out->normals,
+                                 .num_degenerate = &out->num_degenerate, .threads = ro->threads };
+            r = ss_limit_eval(&ref, &ld, err);
+        }
         free(pos);
     } else {
         out->positions = pos;
