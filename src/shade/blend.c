@@ -9,6 +9,7 @@
 
 typedef struct blend_ctx {
     const double *raw, *p_vertex, *nL, *nS;
+    size_t ns_stride;
     double p, *bp, *nB;
     uint32_t cancelled, first;
     pthread_mutex_t lock;
@@ -20,7 +21,7 @@ static uint32_t blend_range_count(blend_ctx *c, uint32_t begin, uint32_t end, ui
     for (uint32_t v = begin; v < end; v++) {
         int cancel;
         c->bp[v] = ss_shade_blend_one(c->raw[v], c->p_vertex ? c->p_vertex[v] : c->p, c->nL + 3 * (size_t)v,
-                                      c->nS + 3 * (size_t)v, c->nB + 3 * (size_t)v, &cancel);
+                                      c->nS + c->ns_stride * v, c->nB + 3 * (size_t)v, &cancel);
         if (cancel && !cancelled++) *first = v;
     }
     return cancelled;
@@ -41,10 +42,10 @@ static void blend_range(void *vctx, uint32_t begin, uint32_t end)
 }
 
 uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, double p,
-                        const double *nL, const double *nS, double *bp, double *nB,
+                        const double *nL, const double *nS, size_t ns_stride, double *bp, double *nB,
                         uint32_t *first_cancel, int threads)
 {
-    blend_ctx c = { raw, p_vertex, nL, nS, p, bp, nB, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
+    blend_ctx c = { raw, p_vertex, nL, nS, ns_stride, p, bp, nB, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
     ss_parallel_for(n, threads, 4096, blend_range, &c);
     pthread_mutex_destroy(&c.lock);
     if (c.cancelled) *first_cancel = c.first;

@@ -102,7 +102,7 @@ void ss_shade_carry_bundle(const ss_stencils *s, const double *src, double *dst,
 }
 
 typedef struct split_ctx {
-    const double *src;
+    double *src;
     size_t width;
     double *normals;
     double *const *scalars;
@@ -118,15 +118,17 @@ static void split_range(void *vctx, uint32_t begin, uint32_t end)
             for (size_t k = 3; k < c->width; k++) c->scalars[k - 3][r] = 0.0;
             continue;
         }
-        const double *a = c->src + c->width * (size_t)r;
-        double *d = c->normals + 3 * (size_t)r;
-        d[0] = a[0], d[1] = a[1], d[2] = a[2];
+        double *a = c->src + c->width * (size_t)r, *d = a;
+        if (c->normals) {
+            d = c->normals + 3 * (size_t)r;
+            d[0] = a[0], d[1] = a[1], d[2] = a[2];
+        }
         if (c->normalise) ss_shade_normalize_linear(d);
         for (size_t k = 3; k < c->width; k++) c->scalars[k - 3][r] = a[k];
     }
 }
 
-void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
+void ss_shade_split_bundle(double *src, size_t width, uint32_t rows, double *normals,
                            double *const *scalars, const uint8_t *need, int normalise, int threads)
 {
     split_ctx c = { src, width, normals, scalars, need, normalise };
@@ -135,6 +137,7 @@ void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, doubl
 
 typedef struct zero_ctx {
     const double *normals;
+    size_t stride;
     const uint8_t *need;
     uint32_t count, first;
     pthread_mutex_t lock;
@@ -146,7 +149,7 @@ static void zero_range(void *vctx, uint32_t begin, uint32_t end)
     uint32_t count = 0, first = SS_NONE;
     for (uint32_t v = begin; v < end; v++) {
         if (c->need && !(c->need[v] & SS_SHADE_NEED_LIMIT)) continue;
-        const double *n = c->normals + 3 * (size_t)v;
+        const double *n = c->normals + c->stride * v;
         if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0 && !count++) first = v;
     }
     if (!count) return;
@@ -157,10 +160,10 @@ static void zero_range(void *vctx, uint32_t begin, uint32_t end)
     pthread_mutex_unlock(&c->lock);
 }
 
-uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const uint8_t *need, uint32_t *first,
-                                     int threads)
+uint32_t ss_shade_count_zero_normals(const double *normals, size_t stride, uint32_t rows, const uint8_t *need,
+                                     uint32_t *first, int threads)
 {
-    zero_ctx c = { normals, need, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
+    zero_ctx c = { normals, stride, need, 0, SS_NONE, PTHREAD_MUTEX_INITIALIZER };
     ss_parallel_for(rows, threads, 16384, zero_range, &c);
     pthread_mutex_destroy(&c.lock);
     *first = c.first;

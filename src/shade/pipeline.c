@@ -44,6 +44,10 @@ typedef struct plan {
     int sparse;              /* the last step and the limit of the bundle only on the
                                 weights' support (n_S is then not a result) */
     double *limit[CH_COUNT]; /* nv doubles: each channel's limit at L */
+    const double *ns_rows;   /* n_S for the blends: out->subdiv_normals, or (n_S not a
+                                result) read in place in the bundle's limits (lim) */
+    size_t ns_stride;
+    double *lim;             /* the bundle's limits, kept for ns */
 } plan;
 
 /* The range of the control p values (p_vertex): refined p is clamped to it. */
@@ -187,13 +191,17 @@ static ss_result limit(ss_shade_run *run, ss_shade_result *out, plan *pl, double
     free(points);
     free(bundle);
     if (res == SS_OK && pl->ns) {
+        /* n_S as a result gets its own array; else the blends read it in lim */
         double *scalars[SS_SHADE_MAX_BUNDLE - 3];
-        int ok = (out->subdiv_normals = alloc_doubles(n3)) != NULL;
+        int ok = !(run->o.fields & SS_FIELD_NS) || (out->subdiv_normals = alloc_doubles(n3)) != NULL;
         for (int c = 0; c < CH_COUNT; c++)
             if (pl->on[c] && !(scalars[pl->slot[c] - 3] = pl->limit[c] = alloc_doubles(run->nv))) ok = 0;
         if (ok) {
             ss_shade_split_bundle(lim, W, run->nv, out->subdiv_normals, scalars, need, linear, run->o.threads);
-            uint32_t first, zero = ss_shade_count_zero_normals(out->subdiv_normals, run->nv, need, &first,
+            pl->ns_rows = out->subdiv_normals ? out->subdiv_normals : lim;
+            pl->ns_stride = out->subdiv_normals ? 3 : W;
+            if (!out->subdiv_normals) pl->lim = lim, lim = NULL;
+            uint32_t first, zero = ss_shade_count_zero_normals(pl->ns_rows, pl->ns_stride, run->nv, need, &first,
                                                                run->o.threads);
             if (zero)
                 ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)", zero,
@@ -270,7 +278,7 @@ static ss_result blends(ss_shade_run *run, ss_shade_result *out, plan *pl, int *
             break;
         }
         uint32_t first = SS_NONE;
-        uint32_t c = ss_shade_blend(run->nv, out->weight[a], pv, o->p, out->limit_normals, out->subdiv_normals,
+        uint32_t c = ss_shade_blend(run->nv, out->weight[a], pv, o->p, out->limit_normals, pl->ns_rows, pl->ns_stride,
                                     out->weight[a], out->blended[a], &first, o->threads);
         if (c)
             ss_warn(run->warnings,
@@ -377,6 +385,7 @@ ss_result ss_shade(const ss_mesh *mesh, const ss_shade_options *opts, ss_shade_r
     memset(&pl, 0, sizeof pl);
     res = run_pipeline(&run, out, &pl, err);
     for (int c = 0; c < CH_COUNT; c++) free(pl.limit[c]);
+    free(pl.lim);
     free(run.scratch[0]);
     free(run.scratch[1]);
     ss_limit_stencils_free(&run.ls);

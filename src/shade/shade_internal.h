@@ -100,18 +100,20 @@ void ss_shade_carry_bundle(const ss_stencils *s, const double *src, double *dst,
                            ss_shade_average average, const uint8_t *need, int threads);
 
 /* A bundle's limits (src: width doubles per row) split into normals (3 per
- * row; normalised when `normalise`, as linear averaging finishes) and each
- * scalar component k into scalars[k - 3] (one per row).  need (or NULL:
- * every row): rows without SS_SHADE_NEED_LIMIT get scalars 0 and their
- * normals left untouched (src is not read there). */
-void ss_shade_split_bundle(const double *src, size_t width, uint32_t rows, double *normals,
+ * row; normalised when `normalise`, as linear averaging finishes; normals
+ * NULL: left in src, normalised there) and each scalar component k into
+ * scalars[k - 3] (one per row).  need (or NULL: every row): rows without
+ * SS_SHADE_NEED_LIMIT get scalars 0 and their normals left untouched (src
+ * is not read there). */
+void ss_shade_split_bundle(double *src, size_t width, uint32_t rows, double *normals,
                            double *const *scalars, const uint8_t *need, int normalise, int threads);
 
-/* Vertices whose normal (3 per row) is exactly zero, and the smallest of
- * them in *first (SS_NONE when none); the same for any thread count.  need
- * (or NULL): only rows with SS_SHADE_NEED_LIMIT are counted. */
-uint32_t ss_shade_count_zero_normals(const double *normals, uint32_t rows, const uint8_t *need, uint32_t *first,
-                                     int threads);
+/* Vertices whose normal (at normals + stride * row) is exactly zero, and
+ * the smallest of them in *first (SS_NONE when none); the same for any
+ * thread count.  need (or NULL): only rows with SS_SHADE_NEED_LIMIT are
+ * counted. */
+uint32_t ss_shade_count_zero_normals(const double *normals, size_t stride, uint32_t rows, const uint8_t *need,
+                                     uint32_t *first, int threads);
 
 /* ---- support.c ----------------------------------------------------------- */
 
@@ -188,11 +190,11 @@ ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, int k, const double
 /* ---- blend.c -------------------------------------------------------------- */
 
 /* b^p and n_B for n vertices.  raw: the approach's weights at level L (bp may be raw itself);
- * p_vertex: per-vertex p or NULL (then p).  bp: n doubles out; nB: 3n
- * doubles out.  Returns the number of cancel fallbacks, first one in
+ * p_vertex: per-vertex p or NULL (then p); nS: vertex v's at nS + ns_stride * v.
+ * bp: n doubles out; nB: 3n doubles out.  Returns the number of cancel fallbacks, first one in
  * *first_cancel (untouched when none). */
 uint32_t ss_shade_blend(uint32_t n, const double *raw, const double *p_vertex, double p,
-                        const double *nL, const double *nS, double *bp, double *nB,
+                        const double *nL, const double *nS, size_t ns_stride, double *bp, double *nB,
                         uint32_t *first_cancel, int threads);
 
 #endif
