@@ -6,7 +6,7 @@
  * (OpenSubdiv's Far::TopologyRefiner + PrimvarRefinerReal<double>) refines
  * the shape written as OBJ, and subshade refines the same mesh
  * (ss_refiner_build, ss_refine_data, ss_limit_stencils_build,
- * ss_limit_evaluate).  The two vertex orders differ, so vertices are matched
+ * ss_limit_eval).  The two vertex orders differ, so vertices are matched
  * by refined position (nearest within 1e-8 of the bounding-box diagonal,
  * ties broken by limit position), then refined positions, limit positions
  * (relative to the diagonal) and unit limit normals must agree to 1e-12.
@@ -347,7 +347,7 @@ static int compare_shape_in(const ss_test_shape *sh, ss_scheme s, ss_boundary b,
         uint32_t ndeg = 0;
         ss_result lr = SS_ERR_ARG;
         if (ss_refine_data(&r, 0, level, m.positions, 3, &pts, &err) != SS_OK ||
-            ((lr = ss_limit_stencils_build(&ls, t, s, b, &err)) != SS_OK &&
+            ((lr = ss_limit_stencils_build(&ls, t, s, b, 1, &err)) != SS_OK &&
              !(sharp && lr == SS_ERR_UNSUPPORTED))) {
             printf("  %s %s %s level %d: %s\n", sh->name, ss_scheme_name(s),
                    ss_boundary_name(b), level, err.message);
@@ -363,9 +363,11 @@ static int compare_shape_in(const ss_test_shape *sh, ss_scheme s, ss_boundary b,
         if (!ours.l || !ours.nr)
             abort();
         const int has_limit = lr == SS_OK;
-        if (has_limit)
-            ss_limit_evaluate(&ls, pts, ours.l, NULL, NULL, ours.nr, &ndeg, 1);
-        else { /* refined positions only: the matcher's tie-break then uses them */
+        if (has_limit) {
+            ss_limit_desc ld = { .points = pts, .position = ours.l, .normal = ours.nr, .num_degenerate = &ndeg,
+                                 .stencils = &ls };
+            if (ss_limit_eval(NULL, &ld, &err) != SS_OK) abort();
+        } else { /* refined positions only: the matcher's tie-break then uses them */
             memcpy(ours.l, pts, 3 * sizeof(double) * ours.n);
             memcpy(osd.l, osd.p, 3 * sizeof(double) * osd.n);
             memset(ours.nr, 0, 3 * sizeof(double) * ours.n);

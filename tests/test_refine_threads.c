@@ -57,10 +57,16 @@ static void compare_threads(const ss_mesh *m, ss_scheme scheme)
         CHECK(SAME(a->vert_faces, b->vert_faces, a->vert_start[a->num_vertices]), "level %d ring faces", l);
         CHECK(SAME(a->vert_flags, b->vert_flags, a->num_vertices), "level %d flags", l);
         if (l < 2) {
-            const ss_stencils *s = &r[0].stencils[l], *t = &r[1].stencils[l];
-            CHECK(SAME(s->row_start, t->row_start, s->num_rows + 1), "stencils %d rows", l);
-            CHECK(SAME(s->index, t->index, s->row_start[s->num_rows]), "stencils %d indices", l);
-            CHECK(s->num_weights == t->num_weights && SAME(s->weights, t->weights, s->num_weights), "stencils %d weights", l);
+            const ss_stencils *s = ss_refiner_stencils(&r[0], l), *t = ss_refiner_stencils(&r[1], l);
+            int same = ss_stencils_num_rows(s) == ss_stencils_num_rows(t);
+            uint32_t sa[SS_STENCILS_ROW_SCRATCH], sb[SS_STENCILS_ROW_SCRATCH];
+            for (uint32_t row = 0; same && row < ss_stencils_num_rows(s); row++) {
+                uint32_t n, m;
+                const double *w, *x;
+                const uint32_t *i = ss_stencils_row(s, row, sa, &n, &w), *j = ss_stencils_row(t, row, sb, &m, &x);
+                same = n == m && SAME(i, j, n) && SAME(w, x, n);
+            }
+            CHECK(same, "stencils %d rows, indices or weights differ", l);
         }
     }
     const ss_topology *top = &r[0].level[2];
@@ -71,8 +77,9 @@ static void compare_threads(const ss_mesh *m, ss_scheme scheme)
     CHECK(ss_refine_data(&r[0], 0, 2, m->positions, 3, &p, &e) == SS_OK, "%s", e.message);
     for (int i = 0; i < 2; i++) {
         ss_limit_stencils ls;
-        CHECK(ss_limit_stencils_build_threaded(&ls, top, scheme, SS_BOUNDARY_CORNER, i + 1, &e) == SS_OK, "%s", e.message);
-        ss_limit_evaluate(&ls, p, out[i], NULL, NULL, nrm[i], NULL, i + 1);
+        CHECK(ss_limit_stencils_build(&ls, top, scheme, SS_BOUNDARY_CORNER, i + 1, &e) == SS_OK, "%s", e.message);
+        ss_limit_desc ld = { .points = p, .position = out[i], .normal = nrm[i], .stencils = &ls, .threads = i + 1 };
+        CHECK(ss_limit_eval(NULL, &ld, &e) == SS_OK, "%s", e.message);
         ss_limit_stencils_free(&ls);
     }
     CHECK(SAME(out[0], out[1], 3 * (size_t)nv), "limit positions differ between 1 and 2 threads");

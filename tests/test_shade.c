@@ -15,7 +15,6 @@
 #include "subshade/io.h"
 #include "support/cli_run.h"
 #include "support/shade_shapes.h"
-#include "shade/shade_internal.h"
 
 #include <stdint.h>
 #include <sys/stat.h>
@@ -400,7 +399,7 @@ SS_TEST(a2_b_at_an_isolated_ep_is_wn_not_one)
                 ss_limit_stencils ls = { 0 };
                 ss_error e = { 0 };
                 if (refiner_for(&ref, &m, scheme, 0) &&
-                    ss_limit_stencils_build(&ls, &ref.level[0], scheme, SS_BOUNDARY_CORNER, &e) == SS_OK)
+                    ss_limit_stencils_build(&ls, &ref.level[0], scheme, SS_BOUNDARY_CORNER, 1, &e) == SS_OK)
                     CHECK(fabs(ls.self_weight[0] - b) <= 1e-13, "%s n=%d: self_weight %.17g, A2 b %.17g",
                           ss_scheme_name(scheme), n, ls.self_weight[0], b);
                 else
@@ -415,30 +414,29 @@ SS_TEST(a2_b_at_an_isolated_ep_is_wn_not_one)
 
 /* ---- averaging ------------------------------------------------------------- */
 
-/* One-row stencil table over src normals with the given weights. */
-static void one_row(ss_stencils *s, uint32_t n, uint32_t *rs, uint32_t *idx, uint32_t *rw, double *w)
+/* One-row stencil table over n src normals with the given weights. */
+static ss_stencils *one_row(uint32_t n, const double *w)
 {
-    memset(s, 0, sizeof *s);
-    rs[0] = 0, rs[1] = n;
+    uint32_t rs[2] = { 0, n }, idx[8];
     for (uint32_t i = 0; i < n; i++) idx[i] = i;
-    rw[0] = 0;
-    s->num_rows = 1, s->num_src = n, s->row_start = rs, s->index = idx, s->row_weights = rw;
-    s->weights = w, s->num_weights = n;
+    ss_stencils *s = NULL;
+    ss_error e;
+    if (ss_stencils_create(&s, 1, n, rs, idx, w, &e) != SS_OK) abort();
+    return s;
 }
 
 SS_TEST(spherical_mean_matches_slerp_and_its_defining_equation)
 {
-    uint32_t rs[2], idx[3], rw[1];
-    ss_stencils s;
     /* Two points 90 degrees apart, weights 1/4, 3/4: the spherical mean is
      * the slerp at 3/4, 67.5 degrees from the first; the normalised linear
      * mean is atan(3) from it. */
     double w2[2] = { 0.25, 0.75 }, src2[6] = { 1, 0, 0, 0, 1, 0 }, q[3];
-    one_row(&s, 2, rs, idx, rw, w2);
-    ss_normals_apply(&s, src2, q, SS_AVERAGE_SPHERICAL, 1);
+    ss_stencils *s = one_row(2, w2);
+    ss_normals_apply(s, src2, q, SS_AVERAGE_SPHERICAL, 1);
     CHECK(fabs(angle3(q, src2) - 0.75 * PI / 2) < 1e-13, "spherical: %.17g", angle3(q, src2));
     CHECK(fabs(q[2]) < 1e-15 && fabs(dot3(q, q) - 1) < 1e-15, "not on the great circle");
-    ss_normals_apply(&s, src2, q, SS_AVERAGE_LINEAR, 1);
+    ss_normals_apply(s, src2, q, SS_AVERAGE_LINEAR, 1);
+    ss_stencils_destroy(s);
     CHECK(fabs(angle3(q, src2) - atan(3.0)) < 1e-13, "linear: %.17g", angle3(q, src2));
     /* Three generic points: sum_i w_i log_q(n_i) = 0 (Buss & Fillmore). */
     double w3[3] = { 0.2, 0.3, 0.5 }, src3[9] = { 1, 0.2, 0.1, -0.1, 1, 0.3, 0.2, 0.4, 1 };
@@ -446,8 +444,9 @@ SS_TEST(spherical_mean_matches_slerp_and_its_defining_equation)
         double l = sqrt(dot3(src3 + 3 * i, src3 + 3 * i));
         for (int d = 0; d < 3; d++) src3[3 * i + d] /= l;
     }
-    one_row(&s, 3, rs, idx, rw, w3);
-    ss_normals_apply(&s, src3, q, SS_AVERAGE_SPHERICAL, 1);
+    s = one_row(3, w3);
+    ss_normals_apply(s, src3, q, SS_AVERAGE_SPHERICAL, 1);
+    ss_stencils_destroy(s);
     double u[3] = { 0, 0, 0 };
     for (int i = 0; i < 3; i++) {
         const double *x = src3 + 3 * i;
@@ -907,8 +906,17 @@ SS_TEST(a_dense_last_level_in_one_row_per_vertex_gives_the_bits_of_separate_arra
     CHECK(compared == 6 * 3 * 6, "%d of %d comparisons made", compared, 6 * 3 * 6);
 }
 
+/* Linear averaging's last step as shade.h states it: scale to unit length
+ * (one division, then three products), 0,0,0 without a direction. */
+static void normalize_linear(double *a)
+{
+    double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    double inv = len > 0.0 && isfinite(len) ? 1.0 / len : 0.0;
+    a[0] *= inv, a[1] *= inv, a[2] *= inv;
+}
+
 /* The pipeline against its public layers composed by hand, bit for bit:
- * positions and n_L from ss_refine_data and ss_limit_evaluate_refined,
+ * positions and n_L from ss_refine_data and ss_limit_eval,
  * n_S from ss_area_normals at level 0, ss_normals_apply at every step and
  * the limit position table (ss_limit_stencils_build_refined,
  * ss_stencils_apply), normalised as linear averaging finishes it.  The
@@ -947,10 +955,10 @@ SS_TEST(pipeline_equals_its_layers_composed_by_hand)
                    *ns = malloc(3 * n * sizeof *ns), *cur = malloc(3 * n * sizeof *cur),
                    *next = malloc(3 * n * sizeof *next);
             int ok = ss_refine_data(&r, 0, levels, m.positions, 3, &pts, &e) == SS_OK &&
-                     ss_limit_evaluate_refined(&r, pts, pos, NULL, NULL, nl, NULL, 1, &e) == SS_OK;
+                     ss_limit_eval(&r, &(ss_limit_desc){ .points = pts, .position = pos, .normal = nl }, &e) == SS_OK;
             ss_area_normals(&r.level[0], m.positions, cur);
             for (int l = 0; l < levels; l++) {
-                ss_normals_apply(&r.stencils[l], cur, next, SS_AVERAGE_LINEAR, 1);
+                ss_normals_apply(ss_refiner_stencils(&r, l), cur, next, SS_AVERAGE_LINEAR, 1);
                 double *t = cur;
                 cur = next, next = t;
             }
@@ -958,8 +966,8 @@ SS_TEST(pipeline_equals_its_layers_composed_by_hand)
             ok = ok && ss_limit_stencils_build_refined(&ls, &r, 1, &e) == SS_OK;
             CHECK(ok, "%s, L = %d: the layers failed: %s", cases[i].name, levels, e.message);
             if (ok) {
-                ss_stencils_apply(&ls.position, cur, 3, ns, 3, 3, 1);
-                for (size_t v = 0; v < n; v++) ss_shade_normalize_linear(ns + 3 * v);
+                ss_stencils_apply(ls.position, cur, 3, ns, 3, 3, 1);
+                for (size_t v = 0; v < n; v++) normalize_linear(ns + 3 * v);
                 ss_limit_stencils_free(&ls);
                 for (int threads = 1; threads <= 2; threads++) {
                     ss_shade_options o = case_options(&cases[i], levels, SS_FIELD_NL | SS_FIELD_NS | SS_FIELD_A4);

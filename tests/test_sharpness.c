@@ -99,7 +99,7 @@ static ss_result limit_at(ss_mesh *m, ss_boundary b, int levels, int faces_only,
     if (res != SS_OK) return res;
     ss_limit_stencils ls;
     res = faces_only ? ss_limit_stencils_build_refined(&ls, &r, 1, err)
-                     : ss_limit_stencils_build(&ls, &r.level[levels], SS_SCHEME_CATMARK, b, err);
+                     : ss_limit_stencils_build(&ls, &r.level[levels], SS_SCHEME_CATMARK, b, 1, err);
     if (res == SS_OK) ss_limit_stencils_free(&ls);
     ss_refiner_free(&r);
     return res;
@@ -128,9 +128,10 @@ static int same_limit(ss_mesh *m, ss_scheme s, ss_boundary b, int levels)
     uint32_t n = full.level[levels].num_vertices;
     double *a = malloc(6 * sizeof(double) * n), *c = malloc(6 * sizeof(double) * n);
     same = same && a && c &&
-           ss_limit_evaluate_direct(&full.level[levels], s, b, pts, a, NULL, NULL, a + 3 * (size_t)n,
-                                    NULL, 1, &err) == SS_OK &&
-           ss_limit_evaluate_refined(&lite, pts, c, NULL, NULL, c + 3 * (size_t)n, NULL, 1, &err) == SS_OK &&
+           ss_limit_eval(&full, &(ss_limit_desc){ .points = pts, .position = a, .normal = a + 3 * (size_t)n }, &err) ==
+               SS_OK &&
+           ss_limit_eval(&lite, &(ss_limit_desc){ .points = pts, .position = c, .normal = c + 3 * (size_t)n }, &err) ==
+               SS_OK &&
            !memcmp(a, c, 6 * sizeof(double) * n);
     free(a), free(c), free(pts);
     ss_refiner_free(&full);
@@ -189,8 +190,9 @@ static double *sharp_run(ss_mesh *m, int threads, uint32_t *n)
     *n = r.level[3].num_vertices;
     if (ss_refine_data(&r, 0, 3, m->positions, 3, &pts, &err) == SS_OK && (out = malloc(9 * sizeof(double) * *n))) {
         memcpy(out, pts, 3 * sizeof(double) * *n);
-        if (ss_limit_evaluate_refined(&r, pts, out + 3 * (size_t)*n, NULL, NULL, out + 6 * (size_t)*n, NULL, threads,
-                                      &err) != SS_OK) {
+        ss_limit_desc d = { .points = pts, .position = out + 3 * (size_t)*n, .normal = out + 6 * (size_t)*n,
+                            .threads = threads };
+        if (ss_limit_eval(&r, &d, &err) != SS_OK) {
             free(out);
             out = NULL;
         }

@@ -64,11 +64,8 @@
  * every approach asked for carries its weights with the normals (A2, A3 and
  * A4 with K_w = K_n; not A1), the averaging is linear and K_n < L.  Every
  * other result is bit-for-bit what asking for NS as well gives; only
- * num_degenerate then counts zero n_S where n_S was computed (with one of A2
- * or A4 alone: where b > 0, the only places n_S is used).  Likewise
- * n_L is a result only when NL is asked for (the blends compute it anyway);
- * with one of A2 or A4 asked for alone (what `subshade shade` asks for by
- * default) n_B is blended in place on n_L, so neither field takes memory.
+ * num_degenerate then counts zero n_S where n_S was computed.  Likewise n_L
+ * is a result only when NL is asked for (the blends compute it anyway).
  *
  * Choices the paper leaves open (made here, deliberately):
  *   - p per vertex: a per-control-vertex p array (p_vertex) is carried to
@@ -210,8 +207,8 @@ uint32_t ss_area_normals(const ss_topology *t, const double *points, double *nor
 
 /* Carry unit normals through a stencil table: dst row r = the average of its
  * source normals with the row's weights (linear then normalised, or the
- * spherical mean).  src: s->num_src * 3 doubles, dst: s->num_rows * 3,
- * caller-allocated, not overlapping.  A row averaging to the zero vector
+ * spherical mean).  src: ss_stencils_num_src(s) * 3 doubles, dst:
+ * ss_stencils_num_rows(s) * 3, caller-allocated, not overlapping.  A row averaging to the zero vector
  * gives 0,0,0. */
 void ss_normals_apply(const ss_stencils *s, const double *src, double *dst,
                       ss_shade_average average, int threads);
