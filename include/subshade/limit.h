@@ -17,8 +17,8 @@
  * its tangents run along ring edges 0 and 1; a crease interpolates the
  * B-spline curve of its two sharp edges and its cross tangent lies on the
  * side counter-clockwise from the first sharp ring edge to the last, as in
- * OpenSubdiv (ring order: mesh.h; an edge point's ring starts in the
- * higher-numbered parent face).
+ * OpenSubdiv (ring order: mesh.h; the edge point of a sharp edge starts
+ * its ring in the higher-numbered parent face, as OpenSubdiv's does).
  */
 #ifndef SUBSHADE_LIMIT_H
 #define SUBSHADE_LIMIT_H

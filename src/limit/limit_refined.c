@@ -67,8 +67,7 @@ static uint32_t catmark_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     uint32_t e = cv - ev0, c0 = j->ec[2 * e], c1 = j->ec[2 * e + 1];
     if (c0 != SS_NONE && c1 != SS_NONE) { /* interior edge point */
         uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
-        /* the ring starts in the higher-numbered face (child_topology.c) */
-        uint32_t r = f0 < f1 ? 2 : 0;
+        uint32_t r = ss_edge_point_ring_flipped(t, e, f0, f1) ? 2 : 0;
         lay[1 + r] = V + f0, lay[2 + r] = t->edge_verts[2 * e], lay[3 - r] = V + f1, lay[4 - r] = t->edge_verts[2 * e + 1];
         lay[5 + r] = ev0 + t->face_edges[ss_corner_prev(t, f0, c0)];
         lay[6 + r] = ev0 + t->face_edges[ss_corner_next(t, f1, c1)];
@@ -98,7 +97,7 @@ static uint32_t loop_layout(const parent_job *j, uint32_t cv, uint32_t *lay)
     const uint32_t *fe = t->face_edges;
     if (c0 != SS_NONE && c1 != SS_NONE) {
         uint32_t f0 = ss_edge_side_face(t, e, 0, c0), f1 = ss_edge_side_face(t, e, 1, c1);
-        uint32_t a = f0 < f1 ? 3 : 0, b = 3 - a; /* the ring starts in the higher-numbered face */
+        uint32_t a = ss_edge_point_ring_flipped(t, e, f0, f1) ? 3 : 0, b = 3 - a;
         lay[1 + a] = V + fe[ss_corner_prev(t, f0, c0)], lay[2 + a] = t->edge_verts[2 * e];
         lay[3 + a] = V + fe[ss_corner_next(t, f1, c1)], lay[1 + b] = V + fe[ss_corner_prev(t, f1, c1)];
         lay[2 + b] = t->edge_verts[2 * e + 1], lay[3 + b] = V + fe[ss_corner_next(t, f0, c0)];

@@ -14,6 +14,15 @@ static inline int ss_level_is_sharp(const ss_topology *t)
 {
     return t->edge_sharpness || t->vertex_sharpness;
 }
+/* Whether interior edge e's edge point starts its ring in the higher-numbered
+ * of its faces f0 (side 0) and f1, as OpenSubdiv's does: only where e is
+ * sharp, since the side a crease's limit tangent takes follows the ring
+ * order; elsewhere the ring starts in f0, the order smooth results'
+ * rounding has always followed. */
+static inline int ss_edge_point_ring_flipped(const ss_topology *t, uint32_t e, uint32_t f0, uint32_t f1)
+{
+    return t->edge_sharpness && t->edge_sharpness[e] > 0.0f && f0 < f1;
+}
 /* Sharpness of edge e as the rules see it: infinite on the boundary. */
 float ss_level_edge(const ss_topology *t, uint32_t e);
 /* Sharpness of vertex v: infinite at a corner kept sharp by the boundary mode. */

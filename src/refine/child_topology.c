@@ -14,6 +14,7 @@
 #include "child_topology.h"
 #include "core/alloc.h"
 #include "core/parallel.h"
+#include "mesh/sharpness.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -274,10 +275,7 @@ static void cc_edge_point_rings(void *ctx, uint32_t begin, uint32_t end)
         if (c0 != SS_NONE && c1 != SS_NONE) {
             uint32_t n0 = ss_corner_next(t, t->edge_faces[2 * e], c0);
             uint32_t n1 = ss_corner_next(t, t->edge_faces[2 * e + 1], c1);
-            /* ring face 0 is the child quad of the higher-numbered parent face at the corner
-             * leading along e, as in OpenSubdiv (a crease's limit tangent takes the side
-             * the ring order gives) */
-            uint32_t r = t->edge_faces[2 * e] < t->edge_faces[2 * e + 1] ? 2 : 0;
+            uint32_t r = ss_edge_point_ring_flipped(t, e, t->edge_faces[2 * e], t->edge_faces[2 * e + 1]) ? 2 : 0;
             rf[r] = c0, rf[r + 1] = n1, rf[2 - r] = c1, rf[3 - r] = n0;
             re[r] = x->ie0 + c0, re[r + 1] = 2 * e, re[2 - r] = x->ie0 + c1, re[3 - r] = 2 * e + 1;
             ri[0] = 1, ri[1] = 3, ri[2] = 1, ri[3] = 3;
@@ -364,8 +362,8 @@ static void loop_edge_point_rings(void *ctx, uint32_t begin, uint32_t end)
         }
 #define INNER(s, j) (x->ie0 + 3 * (mid[s] / 4) + (j) % 3)
         if (side[0] && side[1]) {
-            /* ring face 0 in the higher-numbered parent face, as in OpenSubdiv (see above) */
-            uint32_t a = t->edge_faces[2 * e] < t->edge_faces[2 * e + 1] ? 3 : 0, b = 3 - a;
+            uint32_t a = ss_edge_point_ring_flipped(t, e, t->edge_faces[2 * e], t->edge_faces[2 * e + 1]) ? 3 : 0;
+            uint32_t b = 3 - a;
             rf[a] = ct[0], rf[a + 1] = ctn[1], rf[a + 2] = mid[1], rf[b] = ct[1], rf[b + 1] = ctn[0], rf[b + 2] = mid[0];
             re[a] = INNER(0, jj[0]), re[a + 1] = 2 * e, re[a + 2] = INNER(1, jj[1] + 1);
             re[b] = INNER(1, jj[1]), re[b + 1] = 2 * e + 1, re[b + 2] = INNER(0, jj[0] + 1);
