@@ -117,36 +117,67 @@ uint64_t ss_cli_default_budget(void)
     return b;
 }
 
-static int cmp_u64(const void *a, const void *b)
+static int cmp_u32(const void *a, const void *b)
 {
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
     return (x > y) - (x < y);
+}
+
+/* Distinct values among n: sorted in place first (insertion sort for the
+ * usual handful, qsort for a high-valence vertex). */
+static size_t distinct_u32(uint32_t *a, size_t n)
+{
+    if (n > 16) {
+        qsort(a, n, sizeof *a, cmp_u32);
+    } else {
+        for (size_t i = 1; i < n; i++)
+            for (size_t j = i; j > 0 && a[j - 1] > a[j]; j--) {
+                uint32_t t = a[j];
+                a[j] = a[j - 1], a[j - 1] = t;
+            }
+    }
+    size_t d = 0;
+    for (size_t i = 0; i < n; i++) d += i == 0 || a[i] != a[i - 1];
+    return d;
 }
 
 /* The control mesh's edges, counted exactly (boundaries matter: a fan of
  * triangles has half again as many edges as corners / 2), and its largest
- * number of faces at a vertex; upper bounds when they cannot be counted. */
+ * number of faces at a vertex; upper bounds when they cannot be counted.
+ * Each face edge is listed under its lower end, so counting is linear. */
 static double edge_count(const ss_mesh *m, double *max_valence)
 {
-    uint32_t *deg = calloc((size_t)m->num_vertices + 1, sizeof *deg);
-    *max_valence = 0;
-    for (size_t c = 0; deg && m->face_start && c < m->face_start[m->num_faces]; c++)
-        if (++deg[m->face_verts[c]] > *max_valence) *max_valence = deg[m->face_verts[c]];
-    if (!deg) *max_valence = m->face_start ? m->face_start[m->num_faces] : 0;
-    free(deg);
     size_t nc = m->face_start ? m->face_start[m->num_faces] : 0;
-    uint64_t *key = malloc((nc ? nc : 1) * sizeof *key);
-    if (!key) return (double)nc;
-    for (uint32_t f = 0; f < m->num_faces; f++)
-        for (uint32_t c = m->face_start[f], e = m->face_start[f + 1]; c < e; c++) {
-            uint64_t a = m->face_verts[c], b = m->face_verts[c + 1 < e ? c + 1 : m->face_start[f]];
-            key[c] = a < b ? a << 32 | b : b << 32 | a;
-        }
-    qsort(key, nc, sizeof *key, cmp_u64);
-    size_t n = 0;
-    for (size_t i = 0; i < nc; i++) n += i == 0 || key[i] != key[i - 1];
-    free(key);
-    return (double)n;
+    uint32_t *deg = calloc((size_t)m->num_vertices + 1, sizeof *deg);
+    uint32_t *start = calloc((size_t)m->num_vertices + 1, sizeof *start);
+    uint32_t *other = malloc((nc ? nc : 1) * sizeof *other);
+    *max_valence = (double)nc;
+    double n = (double)nc;
+    if (deg && start && other) {
+        *max_valence = 0;
+        for (size_t c = 0; c < nc; c++)
+            if (++deg[m->face_verts[c]] > *max_valence) *max_valence = deg[m->face_verts[c]];
+        for (uint32_t f = 0; f < m->num_faces; f++)
+            for (uint32_t c = m->face_start[f], e = m->face_start[f + 1]; c < e; c++) {
+                uint32_t a = m->face_verts[c], b = m->face_verts[c + 1 < e ? c + 1 : m->face_start[f]];
+                start[(a < b ? a : b) + 1]++;
+            }
+        for (uint32_t v = 0; v < m->num_vertices; v++) start[v + 1] += start[v];
+        memset(deg, 0, ((size_t)m->num_vertices + 1) * sizeof *deg); /* now the fill count */
+        for (uint32_t f = 0; f < m->num_faces; f++)
+            for (uint32_t c = m->face_start[f], e = m->face_start[f + 1]; c < e; c++) {
+                uint32_t a = m->face_verts[c], b = m->face_verts[c + 1 < e ? c + 1 : m->face_start[f]];
+                uint32_t lo = a < b ? a : b;
+                other[start[lo] + deg[lo]++] = a < b ? b : a;
+            }
+        n = 0;
+        for (uint32_t v = 0; v < m->num_vertices; v++)
+            n += (double)distinct_u32(other + start[v], start[v + 1] - start[v]);
+    }
+    free(deg);
+    free(start);
+    free(other);
+    return n;
 }
 
 uint64_t ss_cli_file_bytes(const char *path)
