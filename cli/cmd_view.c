@@ -24,6 +24,8 @@ static void usage(FILE *f)
                "  --against nL|nS|A1|A2|A3|A4  angle mode: the field compared with --normals (nL)\n"
                "  --normals F, --p P           the field shown and the initial p (the weights are\n"
                "                               stored before the power; --p-file is not supported)\n"
+               "The control net's sharp edges (tagged, or from --sharpen-angle) are drawn in orange,\n"
+               "lighter for semi-sharp ones, when the mesh has any ('sharp edges' toggle, sharp=0/1).\n"
                "shading options:\n%s"
                "picture options (--size, --samples, --range and --no-colorbar do not apply):\n%s",
             ss_shade_cli_help, ss_render_cli_help);
@@ -94,8 +96,9 @@ typedef struct entry {
 
 typedef struct view_data {
     blob b;
-    entry e[12];
+    entry e[14];
     int ne;
+    uint32_t num_sharp; /* control edges with sharpness > 0 */
     double center[3], radius;
 } view_data;
 
@@ -142,6 +145,22 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
     if (begin(d, "evValence", "u32", nev, 4)) return -1;
     for (uint32_t v = 0; v < top->num_vertices; v++)
         if ((top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv) put32(&d->b, ss_valence(top, v));
+    /* Sharp edges: only the tagged ones (after --sharpen-angle and
+     * --ignore-sharpness), as vertex pairs of the control net and their sharpness. */
+    uint32_t ns = 0;
+    for (uint32_t e = 0; e < ne; e++) ns += ss_edge_sharpness(top, m, e) > 0;
+    d->num_sharp = ns;
+    if (begin(d, "sharpEdges", "u32", 2 * (size_t)ns, 4)) return -1;
+    for (uint32_t e = 0; e < ne; e++)
+        if (ss_edge_sharpness(top, m, e) > 0) {
+            put32(&d->b, top->edge_verts[2 * e]);
+            put32(&d->b, top->edge_verts[2 * e + 1]);
+        }
+    if (begin(d, "sharpness", "f32", ns, 4)) return -1;
+    for (uint32_t e = 0; e < ne; e++) {
+        float sv = ss_edge_sharpness(top, m, e);
+        if (sv > 0) putf(&d->b, sv);
+    }
     align4(&d->b);
     return 0;
 }
@@ -207,12 +226,13 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
     fprintf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
                "\"view\": [%.17g, %.17g], \"zoom\": %.17g, \"fov\": %.17g, \"ortho\": %d, "
                "\"stripes\": %u, \"light\": [%.17g, %.17g, %.17g], \"dir\": [%.17g, %.17g, %.17g], "
-               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\"}}</script>\n",
+               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": %d}}</script>\n",
             s->field, s->against, s->mode, s->p, az, el, o->zoom ? o->zoom : 1, o->fov_deg ? o->fov_deg : 30,
             o->ortho, o->stripes ? o->stripes : 16, ld0 ? 0.3 : ld[0], ld0 ? 0.45 : ld[1], ld0 ? 1 : ld[2],
             sd0 ? 0 : sd[0], sd0 ? 1 : sd[1], sd0 ? 0 : sd[2], c0 ? 0.78 : o->color[0],
             c0 ? 0.78 : o->color[1], c0 ? 0.76 : o->color[2],
-            s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none");
+            s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none",
+            d->num_sharp > 0);
 }
 
 /* Write the page to a temporary name beside out and rename it into place

@@ -497,6 +497,66 @@ SS_TEST(view_blends_per_fragment_not_per_vertex)
     page = "view";
 }
 
+/* Pixels in the sharp-edge colour (infinitely sharp: orange, sRGB 255, 107, 0,
+ * anti-aliased against the grey surface); the shaded grey and white never qualify. */
+static long orange_pixels(const ss_image *a)
+{
+    long n = 0;
+    for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) {
+        const uint8_t *p = a->rgb + 3 * i;
+        n += p[0] >= 200 && p[1] >= 50 && p[1] <= 200 && p[2] <= 120 && p[0] - p[2] >= 100;
+    }
+    return n;
+}
+
+#define CUBE_OBJ "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n" \
+                 "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"
+
+/* The control net's sharp edges are drawn in their own colour: a cube with
+ * all 12 edges tagged infinitely sharp shows them (on by default, and with
+ * sharp=1), sharp=0 hides them; an untagged cube and the tagged one read
+ * with --ignore-sharpness show none; --sharpen-angle marks the untagged one's. */
+SS_TEST(view_marks_sharp_edges)
+{
+    NEED_BROWSER();
+    char sharp[300], plain[300];
+    snprintf(sharp, sizeof sharp, "%s", cli_write_file(dir, "sharpcube.obj", CUBE_OBJ
+             "t crease 24/1/0 0 1 1 2 2 3 3 0 4 5 5 6 6 7 7 4 0 4 1 5 2 6 3 7 10\n"));
+    snprintf(plain, sizeof plain, "%s", cli_write_file(dir, "plaincube.obj", CUBE_OBJ));
+    static const struct { const char *mesh, *name, *opts, *frag; int expect; } cases[] = {
+        { "sharpcube", "sharpcube", "", "", 1 },
+        { "sharpcube", "sharpcube", "", "sharp=1&", 1 },
+        { "sharpcube", "sharpcube", "", "sharp=0&", 0 },
+        { "sharpcube", "sharpcube", "", "sharp=1&wire=control&", 1 },
+        { "sharpcube", "ignored", "--ignore-sharpness", "sharp=1&", 0 },
+        { "plaincube", "plaincube", "", "sharp=1&", 0 },
+        { "plaincube", "angled", "--sharpen-angle 60", "", 1 },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        if (i == 0 || strcmp(cases[i].name, cases[i - 1].name)) {
+            int ok = make_page(strcmp(cases[i].mesh, "sharpcube") ? plain : sharp, cases[i].name, cases[i].opts);
+            CHECK(ok == 1, "subshade view of %s %s", cases[i].mesh, cases[i].opts);
+            if (ok != 1) return;
+        }
+        page = cases[i].name;
+        char frag[300];
+        snprintf(frag, sizeof frag, "%smode=shaded&view=30,20&ui=0", cases[i].frag);
+        ss_image img = { 0 };
+        CHECK(shot(frag, &img) == 0, "screenshot %s#%s failed", cases[i].name, frag);
+        if (img.rgb) {
+            long n = orange_pixels(&img);
+            double cv = coverage(&img);
+            printf("  %-10s %-20s #%-36s %ld sharp-coloured px, coverage %.3f\n", cases[i].name, cases[i].opts,
+                   frag, n, cv);
+            CHECK(cv > 0.2, "%s#%s: the cube covers only %.3f", cases[i].name, frag, cv);
+            if (cases[i].expect) CHECK(n > 300, "%s#%s: only %ld pixels in the sharp colour", cases[i].name, frag, n);
+            else CHECK(n == 0, "%s#%s: %ld pixels in the sharp colour", cases[i].name, frag, n);
+        }
+        ss_image_free(&img);
+    }
+    page = "view";
+}
+
 int main(void)
 {
     SS_RUN(view_refuses_bad_use);
@@ -506,6 +566,7 @@ int main(void)
     SS_RUN(view_p_changes_pixels_only_where_b_is_positive);
     SS_RUN(view_a4_at_p_to_zero_is_ns_and_at_b_zero_is_nl);
     SS_RUN(view_blends_per_fragment_not_per_vertex);
+    SS_RUN(view_marks_sharp_edges);
     if (dir) {
         char cmd[700];
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -63,7 +63,7 @@ function ssParseState(defaults, hash) {
         else if (k === 'view' && nums(v, 2)) { s.view = nums(v, 2); s.view[1] = Math.max(-90, Math.min(90, s.view[1])); }
         else if ((k === 'light' || k === 'dir') && nums(v, 3)) s[k] = nums(v, 3);
         else if (['p', 'zoom', 'fov', 'stripes', 'shin', 'range'].includes(k) && isFinite(+v) && +v >= 0) s[k] = +v;
-        else if (['split', 'ui', 'ortho', 'bar'].includes(k)) s[k] = v === '1' ? 1 : 0;
+        else if (['split', 'ui', 'ortho', 'bar', 'sharp'].includes(k)) s[k] = v === '1' ? 1 : 0;
     }
     if (!(s.p > 0)) s.p = 1;
     if (!(s.zoom > 0)) s.zoom = 1;
@@ -77,7 +77,7 @@ function ssFormatState(s) {
     return '#field=' + s.field + '&p=' + r(s.p) + '&mode=' + s.mode + '&view=' + r(s.view[0]) + ',' + r(s.view[1]) +
         '&zoom=' + r(s.zoom) + '&stripes=' + s.stripes + '&light=' + s.light.map(r).join(',') +
         '&dir=' + s.dir.map(r).join(',') + '&shin=' + r(s.shin) + '&against=' + s.against + '&wire=' + s.wire +
-        '&split=' + s.split + '&left=' + s.left + '&blend=' + s.blend + (s.ortho ? '&ortho=1' : '') +
+        '&sharp=' + (s.sharp ? 1 : 0) + '&split=' + s.split + '&left=' + s.left + '&blend=' + s.blend + (s.ortho ? '&ortho=1' : '') +
         (s.fov !== 30 ? '&fov=' + r(s.fov) : '') + (s.range ? '&range=' + r(s.range) : '') + (s.bar ? '' : '&bar=0') + (s.ui ? '' : '&ui=0');
 }
 
@@ -258,6 +258,30 @@ function ssStart(THREE, GUI, meta, buffer) {
     const controlWire = new THREE.LineSegments(controlGeo, wireMat);
     for (const w of [levelWire, controlWire]) { w.frustumCulled = false; w.visible = false; scene.add(w); }
 
+    /* Sharp edges of the control net: orange when infinitely sharp, lighter
+     * as the sharpness falls towards 0 (semi-sharp). */
+    const sharpE = arr('sharpEdges'), sharpS = arr('sharpness');
+    const sharpGeo = new THREE.BufferGeometry();
+    const sharpPos = new Float32Array(6 * sharpS.length), sharpCol = new Float32Array(6 * sharpS.length);
+    const cp = arr('controlPosition');
+    const hot = new THREE.Color().setRGB(1.0, 0.42, 0.0, THREE.SRGBColorSpace);
+    const mild = new THREE.Color().setRGB(1.0, 0.80, 0.55, THREE.SRGBColorSpace);
+    for (let i = 0; i < sharpS.length; i++) {
+        const c = mild.clone().lerp(hot, Math.min(sharpS[i], 10) / 10);
+        for (let j = 0; j < 2; j++) {
+            const v = sharpE[2 * i + j];
+            sharpPos.set(cp.subarray(3 * v, 3 * v + 3), 6 * i + 3 * j);
+            sharpCol.set([c.r, c.g, c.b], 6 * i + 3 * j);
+        }
+    }
+    sharpGeo.setAttribute('position', new THREE.BufferAttribute(sharpPos, 3));
+    sharpGeo.setAttribute('color', new THREE.BufferAttribute(sharpCol, 3));
+    const sharpLines = new THREE.LineSegments(sharpGeo, new THREE.LineBasicMaterial({ vertexColors: true }));
+    sharpLines.frustumCulled = false;
+    sharpLines.visible = false;
+    sharpLines.renderOrder = 1; /* over the wireframe where both run */
+    scene.add(sharpLines);
+
     /* EV markers: a dot and the valence, drawn with the depth test. */
     const evGroup = new THREE.Group();
     const evV = arr('evVertex'), evVal = arr('evValence'), pos = arr('position'), nlq = arr('nL');
@@ -403,6 +427,7 @@ function ssStart(THREE, GUI, meta, buffer) {
         u.uMat.value.set(...state.color.map(c => c <= 0.04045 ? c / 12.92 : Math.pow((c + 0.055) / 1.055, 2.4)));
         levelWire.visible = state.wire === 'level';
         controlWire.visible = state.wire === 'control';
+        sharpLines.visible = !!state.sharp && sharpS.length > 0;
         evGroup.visible = state.mode === 'ev';
         const views = state.split ? [state.left, state.field] : [state.field];
         const cbar = (state.mode === 'weights' || state.mode === 'angle') && state.bar;
@@ -497,6 +522,7 @@ function ssStart(THREE, GUI, meta, buffer) {
         look.add(state, 'range', 0, 90, 0.1).name('angle range (0 auto)').onChange(changed);
         const views = gui.addFolder('views');
         views.add(state, 'wire', ['none', 'control', 'level']).name('wireframe').onChange(changed);
+        if (meta.arrays.sharpness[1] > 0) views.add(state, 'sharp', { off: 0, on: 1 }).name('sharp edges').onChange(changed);
         views.add(state, 'split', { off: 0, on: 1 }).name('side by side').onChange(changed);
         views.add(state, 'left', fields).name('left field').onChange(changed);
         views.add(state, 'bar', { off: 0, on: 1 }).name('colour bar').onChange(changed);
