@@ -179,6 +179,33 @@ static int same_rows(const ss_stencils *a, const ss_stencils *b)
     return 1;
 }
 
+/* Arrays of widths 3, 4, 1 and 5 (strided) through s in one
+ * ss_stencils_apply_each on two threads: each gets the bits of its own
+ * ss_stencils_apply on one. */
+static int each_gives_the_bits(const ss_stencils *s, const double *p)
+{
+    enum { N = 4 };
+    const size_t width[N] = { 3, 4, 1, 5 }, stride[N] = { 3, 4, 2, 6 };
+    const size_t ns = ss_stencils_num_src(s), nr = ss_stencils_num_rows(s);
+    double *src[N], *one[N], *each[N];
+    ss_stencils_data d[N];
+    int same = 1;
+    for (int a = 0; a < N; a++) {
+        src[a] = malloc(stride[a] * ns * sizeof(double));
+        one[a] = calloc(stride[a] * nr, sizeof(double)), each[a] = calloc(stride[a] * nr, sizeof(double));
+        for (size_t v = 0; v < ns; v++)
+            for (size_t c = 0; c < stride[a]; c++) src[a][stride[a] * v + c] = p[3 * v + c % 3] * (double)(a + c + 1);
+        ss_stencils_apply(s, src[a], stride[a], one[a], stride[a], width[a], 1);
+        d[a] = (ss_stencils_data){ src[a], stride[a], each[a], stride[a], width[a] };
+    }
+    ss_stencils_apply_each(s, d, N, 2);
+    for (int a = 0; a < N; a++) {
+        same &= memcmp(one[a], each[a], stride[a] * nr * sizeof(double)) == 0;
+        free(src[a]), free(one[a]), free(each[a]);
+    }
+    return same;
+}
+
 /* One shape, scheme, boundary rule and level: the faces-only last level has
  * the full level's faces and flags, and its limit (from the parent's rings)
  * is bit-identical to the direct evaluation on the full level. */
@@ -216,6 +243,15 @@ static int faces_only_matches(const ss_mesh *m, const char *name, ss_scheme sche
           levels);
     bad |= !rows_same;
     free(pl);
+    /* several arrays in one pass, through stored and generated rows */
+    double *pp = NULL;
+    CHECK(ss_refine_data(&full, 0, levels - 1, m->positions, 3, &pp, &e) == SS_OK, "%s", e.message);
+    int each_same = each_gives_the_bits(ss_refiner_stencils(&full, levels - 1), pp) &&
+                    each_gives_the_bits(ss_refiner_stencils(&lite, levels - 1), pp);
+    CHECK(each_same, "%s %s %s level %d: arrays applied together differ from each alone", name,
+          ss_scheme_name(scheme), ss_boundary_name(boundary), levels);
+    bad |= !each_same;
+    free(pp);
     size_t n3 = 3 * (size_t)a->num_vertices;
     double *x[4], *y[4];
     for (int i = 0; i < 4; i++) x[i] = calloc(n3 + 1, sizeof(double)), y[i] = calloc(n3 + 1, sizeof(double));

@@ -79,6 +79,24 @@ void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_strid
 void ss_stencils_apply_where(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
                              size_t dst_stride, size_t width, const uint8_t *where, uint8_t mask, int threads);
 
+/* One array of per-vertex data for ss_stencils_apply_each, laid out as
+ * ss_stencils_apply's arguments: src_stride doubles between source
+ * vertices (>= width), dst_stride between ss_stencils_num_rows(s)
+ * destination vertices; src and dst must not overlap. */
+typedef struct ss_stencils_data {
+    const double *src;
+    size_t src_stride;
+    double *dst;
+    size_t dst_stride;
+    size_t width;
+} ss_stencils_data;
+/* Apply s to data[0 .. count - 1] in one pass: each row is read (or
+ * generated) once for all of them, and every array gets the same bits as
+ * its own ss_stencils_apply, for any `threads` (as there).  For data of
+ * different widths or layouts that go through the same step, such as
+ * positions and normals. */
+void ss_stencils_apply_each(const ss_stencils *s, const ss_stencils_data *data, int count, int threads);
+
 /* Options; valid when zero-initialised. */
 typedef struct ss_refine_options {
     ss_scheme   scheme;    /* default SS_SCHEME_CATMARK */

@@ -85,9 +85,8 @@ const uint32_t *ss_stencils_row(const ss_stencils *s, uint32_t r, uint32_t *scra
 
 typedef struct apply_job {
     const ss_stencils *s;
-    const double *src;
-    double *dst;
-    size_t src_stride, dst_stride, width;
+    const ss_stencils_data *data;
+    int count;
     const uint8_t *where;
     uint8_t mask;
     uint32_t row_begin, row_end;
@@ -95,88 +94,91 @@ typedef struct apply_job {
 
 /* Rows are fetched SS_ROWS_AHEAD ahead and their sources prefetched
  * (rows_ahead.h): the next row's indices are known before its sums. */
-static void row_ahead(const apply_job *j, uint32_t r, uint32_t *slot, ss_rows_ahead *ra)
+static SS_ALWAYS_INLINE void row_ahead(const apply_job *j, int count, uint32_t r, uint32_t *slot, ss_rows_ahead *ra)
 {
     uint32_t k = ss_rows_ahead_fetch(ra, j->s, r, slot);
     const uint32_t *ix = ra->ix[k], n = ra->n[k];
-    for (uint32_t i = 0; i < n; i++) SS_PREFETCH(j->src + (size_t)ix[i] * j->src_stride);
+    for (int a = 0; a < count; a++)
+        for (uint32_t i = 0; i < n; i++) SS_PREFETCH(j->data[a].src + (size_t)ix[i] * j->data[a].src_stride);
 }
 
-/* Row r's combination of `width` components in index order, summed in
- * dst: the same operations as the register loops below. */
-static void sum_row(const apply_job *j, uint32_t r, const uint32_t *ix, const double *w, uint32_t n)
+/* Row r's combination of one array's `width` components in index order:
+ * the common widths summed in registers, the others in dst, with the same
+ * operations. */
+static SS_ALWAYS_INLINE void sum_row(const ss_stencils_data *a, size_t width, uint32_t r, const uint32_t *ix,
+                                     const double *w, uint32_t n)
 {
-    double *d = j->dst + (size_t)r * j->dst_stride;
-    for (size_t c = 0; c < j->width; c++) d[c] = 0.0;
-    for (uint32_t i = 0; i < n; i++) {
-        const double *p = j->src + (size_t)ix[i] * j->src_stride;
-        for (size_t c = 0; c < j->width; c++) d[c] += w[i] * p[c];
+    const double *src = a->src;
+    const size_t ss = a->src_stride;
+    double *d = a->dst + (size_t)r * a->dst_stride;
+    if (width == 3) { /* positions and normals */
+        double x = 0, y = 0, z = 0;
+        for (uint32_t i = 0; i < n; i++) {
+            const double *p = src + (size_t)ix[i] * ss;
+            x += w[i] * p[0];
+            y += w[i] * p[1];
+            z += w[i] * p[2];
+        }
+        d[0] = x, d[1] = y, d[2] = z;
+    } else if (width == 4) { /* a normal and a weight */
+        double x = 0, y = 0, z = 0, b = 0;
+        for (uint32_t i = 0; i < n; i++) {
+            const double *p = src + (size_t)ix[i] * ss;
+            x += w[i] * p[0];
+            y += w[i] * p[1];
+            z += w[i] * p[2];
+            b += w[i] * p[3];
+        }
+        d[0] = x, d[1] = y, d[2] = z, d[3] = b;
+    } else if (width == 1) { /* blend weights and exponents */
+        double x = 0;
+        for (uint32_t i = 0; i < n; i++) x += w[i] * src[(size_t)ix[i] * ss];
+        d[0] = x;
+    } else {
+        for (size_t c = 0; c < width; c++) d[c] = 0.0;
+        for (uint32_t i = 0; i < n; i++) {
+            const double *p = src + (size_t)ix[i] * ss;
+            for (size_t c = 0; c < width; c++) d[c] += w[i] * p[c];
+        }
+    }
+}
+
+/* Rows [row_begin, row_end) of `count` arrays; width: the one array's
+ * width as a constant that folds, or 0 (each array's own). */
+static SS_ALWAYS_INLINE void apply_loop(const apply_job *j, int count, size_t width,
+                                        uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH])
+{
+    ss_rows_ahead ra;
+    const uint32_t begin = j->row_begin, end = j->row_end;
+    for (uint32_t r = begin; r < end && r - begin < SS_ROWS_AHEAD; r++)
+        row_ahead(j, count, r, slots[r % SS_ROWS_SLOTS], &ra);
+    for (uint32_t r = begin; r < end; r++) {
+        /* fetch row r + SS_ROWS_AHEAD, then sum row r */
+        uint32_t next = r + SS_ROWS_AHEAD;
+        if (next < end) row_ahead(j, count, next, slots[next % SS_ROWS_SLOTS], &ra);
+        const uint32_t k = r % SS_ROWS_SLOTS;
+        for (int a = 0; a < count; a++)
+            sum_row(&j->data[a], width ? width : j->data[a].width, r, ra.ix[k], ra.w[k], ra.n[k]);
     }
 }
 
 static void apply_rows(const apply_job *j, uint32_t (*slots)[SS_STENCILS_ROW_SCRATCH])
 {
-    size_t width = j->width, ss = j->src_stride, ds = j->dst_stride;
-    ss_rows_ahead ra;
-    const uint32_t begin = j->row_begin, end = j->row_end;
     if (j->where) { /* a few scattered rows: each looked up when met */
-        for (uint32_t r = begin; r < end; r++) {
+        for (uint32_t r = j->row_begin; r < j->row_end; r++) {
             if (!(j->where[r] & j->mask)) continue;
             uint32_t n, off;
             const uint32_t *ix = ss_stencils_row_of(j->s, r, slots[0], &n, &off);
-            sum_row(j, r, ix, j->s->weights + off, n);
+            for (int a = 0; a < j->count; a++) sum_row(&j->data[a], j->data[a].width, r, ix, j->s->weights + off, n);
         }
         return;
     }
-    for (uint32_t r = begin; r < end && r - begin < SS_ROWS_AHEAD; r++) row_ahead(j, r, slots[r % SS_ROWS_SLOTS], &ra);
-/* fetch row r + SS_ROWS_AHEAD; then row r's indices, weights and length */
-#define NEXT_ROW(r)                                                                                     \
-    uint32_t nx_ = (r) + SS_ROWS_AHEAD;                                                                 \
-    if (nx_ < end) row_ahead(j, nx_, slots[nx_ % SS_ROWS_SLOTS], &ra);                                  \
-    const uint32_t *ix = ra.ix[(r) % SS_ROWS_SLOTS];                                                    \
-    const double *w = ra.w[(r) % SS_ROWS_SLOTS];                                                        \
-    const uint32_t n = ra.n[(r) % SS_ROWS_SLOTS]
-    if (width == 3) { /* positions and normals: the common case, kept in registers */
-        for (uint32_t r = begin; r < end; r++) {
-            NEXT_ROW(r);
-            double x = 0, y = 0, z = 0;
-            for (uint32_t i = 0; i < n; i++) {
-                const double *p = j->src + (size_t)ix[i] * ss;
-                x += w[i] * p[0];
-                y += w[i] * p[1];
-                z += w[i] * p[2];
-            }
-            double *d = j->dst + (size_t)r * ds;
-            d[0] = x, d[1] = y, d[2] = z;
-        }
-    } else if (width == 4) { /* a normal and a weight */
-        for (uint32_t r = begin; r < end; r++) {
-            NEXT_ROW(r);
-            double x = 0, y = 0, z = 0, a = 0;
-            for (uint32_t i = 0; i < n; i++) {
-                const double *p = j->src + (size_t)ix[i] * ss;
-                x += w[i] * p[0];
-                y += w[i] * p[1];
-                z += w[i] * p[2];
-                a += w[i] * p[3];
-            }
-            double *d = j->dst + (size_t)r * ds;
-            d[0] = x, d[1] = y, d[2] = z, d[3] = a;
-        }
-    } else if (width == 1) { /* blend weights and exponents */
-        for (uint32_t r = begin; r < end; r++) {
-            NEXT_ROW(r);
-            double x = 0;
-            for (uint32_t i = 0; i < n; i++) x += w[i] * j->src[(size_t)ix[i] * ss];
-            j->dst[(size_t)r * ds] = x;
-        }
-    } else {
-        for (uint32_t r = begin; r < end; r++) {
-            NEXT_ROW(r);
-            sum_row(j, r, ix, w, n);
-        }
-    }
-#undef NEXT_ROW
+    /* one array of a common width: its loop specialised */
+    const size_t width = j->count == 1 ? j->data[0].width : 0;
+    if (width == 3) apply_loop(j, 1, 3, slots);
+    else if (width == 4) apply_loop(j, 1, 4, slots);
+    else if (width == 1) apply_loop(j, 1, 1, slots);
+    else apply_loop(j, j->count, 0, slots);
 }
 
 static void apply_range(void *ctx, uint32_t begin, uint32_t end)
@@ -188,11 +190,23 @@ static void apply_range(void *ctx, uint32_t begin, uint32_t end)
     apply_rows(&j, slots);
 }
 
+static void apply_job_run(const ss_stencils *s, const ss_stencils_data *data, int count, const uint8_t *where,
+                          uint8_t mask, int threads)
+{
+    apply_job base = { s, data, count, where, mask ? mask : 0xffu, 0, s->num_rows };
+    ss_parallel_for(s->num_rows, threads, 4096, apply_range, &base);
+}
+
+void ss_stencils_apply_each(const ss_stencils *s, const ss_stencils_data *data, int count, int threads)
+{
+    apply_job_run(s, data, count, NULL, 0, threads);
+}
+
 void ss_stencils_apply_where(const ss_stencils *s, const double *src, size_t src_stride, double *dst,
                              size_t dst_stride, size_t width, const uint8_t *where, uint8_t mask, int threads)
 {
-    apply_job base = { s, src, dst, src_stride, dst_stride, width, where, mask ? mask : 0xffu, 0, s->num_rows };
-    ss_parallel_for(s->num_rows, threads, 4096, apply_range, &base);
+    const ss_stencils_data a = { src, src_stride, dst, dst_stride, width };
+    apply_job_run(s, &a, 1, where, mask, threads);
 }
 
 void ss_stencils_apply(const ss_stencils *s, const double *src, size_t src_stride, double *dst,

@@ -93,12 +93,18 @@ static void finish_range(void *vctx, uint32_t begin, uint32_t end)
     }
 }
 
+void ss_shade_finish_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
+                            ss_shade_average average, const uint8_t *need, int threads)
+{
+    finish_ctx c = { s, src, dst, width, average, need };
+    ss_parallel_for(ss_stencils_num_rows(s), threads, 4096, finish_range, &c);
+}
+
 void ss_shade_carry_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
                            ss_shade_average average, const uint8_t *need, int threads)
 {
     ss_stencils_apply_where(s, src, width, dst, width, width, need, SS_SHADE_NEED_ROW, threads);
-    finish_ctx c = { s, src, dst, width, average, need };
-    ss_parallel_for(ss_stencils_num_rows(s), threads, 4096, finish_range, &c);
+    ss_shade_finish_bundle(s, src, dst, width, average, need, threads);
 }
 
 typedef struct split_ctx {

@@ -110,9 +110,10 @@ static ss_result init_bundle(ss_shade_run *run, const plan *pl, const double *po
 }
 
 /* Subdivision: positions from level 0 to L into *points (level L's), the
- * bundle from K_n to L into *bundle (NULL without n_S).  Sparse, the last
- * step carries the bundle only at the rows the support needs (*need,
- * support.c; NULL when that is most of level L). */
+ * bundle from K_n to L into *bundle (NULL without n_S), both through one
+ * pass of each step's stencils.  Sparse, the last step carries the bundle
+ * apart, only at the rows the support needs (*need, support.c; NULL when
+ * that is most of level L). */
 static ss_result subdivide(ss_shade_run *run, const plan *pl, double *spare, double **points, double **bundle,
                            uint8_t **need, int *step, int steps, ss_error *err)
 {
@@ -137,19 +138,26 @@ static ss_result subdivide(ss_shade_run *run, const plan *pl, double *spare, dou
         if (pl->ns && l == K && (res = init_bundle(run, pl, pcur, ncur, err)) != SS_OK) break;
         if (l == L) break;
         const ss_stencils *s = ss_refiner_stencils(&run->r, l);
-        ss_stencils_apply(s, pcur, 3, pnext, 3, 3, threads);
-        if (pl->ns && l >= K) {
-            if (pl->sparse && l == L - 1) {
-                int slots[CH_COUNT], n = 0;
-                for (int c = 0; c < CH_COUNT; c++)
-                    if (pl->on[c] && c != CH_P) slots[n++] = pl->slot[c];
-                if (ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, n, run->nv, need,
-                                          threads) != SS_OK) {
-                    res = no_memory(err, "the weights' support");
-                    break;
-                }
+        const int with_bundle = pl->ns && l >= K;
+        if (with_bundle && pl->sparse && l == L - 1) {
+            int slots[CH_COUNT], n = 0;
+            for (int c = 0; c < CH_COUNT; c++)
+                if (pl->on[c] && c != CH_P) slots[n++] = pl->slot[c];
+            if (ss_shade_support_need(&run->r.level[l], run->o.scheme, ncur, W, slots, n, run->nv, need,
+                                      threads) != SS_OK) {
+                res = no_memory(err, "the weights' support");
+                break;
             }
-            ss_shade_carry_bundle(s, ncur, nnext, W, run->o.average, *need, threads);
+        }
+        if (with_bundle && !*need) { /* both in one pass: each row made once */
+            const ss_stencils_data both[2] = { { pcur, 3, pnext, 3, 3 }, { ncur, W, nnext, W, W } };
+            ss_stencils_apply_each(s, both, 2, threads);
+            ss_shade_finish_bundle(s, ncur, nnext, W, run->o.average, NULL, threads);
+        } else {
+            ss_stencils_apply(s, pcur, 3, pnext, 3, 3, threads);
+            if (with_bundle) ss_shade_carry_bundle(s, ncur, nnext, W, run->o.average, *need, threads);
+        }
+        if (with_bundle) {
             double *t = ncur;
             ncur = nnext, nnext = t;
         }

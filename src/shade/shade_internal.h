@@ -98,6 +98,10 @@ uint32_t ss_shade_area_normals_mt(const ss_topology *t, const double *points, do
 #define SS_SHADE_MAX_BUNDLE 8
 void ss_shade_carry_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
                            ss_shade_average average, const uint8_t *need, int threads);
+/* Its second half, for a bundle whose affine combinations are already in
+ * dst (ss_stencils_apply_each): the normals finished as above. */
+void ss_shade_finish_bundle(const ss_stencils *s, const double *src, double *dst, size_t width,
+                            ss_shade_average average, const uint8_t *need, int threads);
 
 /* A bundle's limits (src: width doubles per row) split into normals (3 per
  * row; normalised when `normalise`, as linear averaging finishes; normals
