@@ -670,15 +670,8 @@ uint64_t ss_refine_estimate_bytes(const ss_mesh *m, const ss_refine_options *opt
     ss_refine_options o = opts ? *opts : (ss_refine_options){ 0 };
     double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
     double e = c / 2.0 + 1.0, total = 0.0;
-    /* Catmull-Clark stencils of level 0 spread each face point over its
-     * face's corners, inside the rows of the face's vertices and edges: a
-     * k-gon adds about 2 k^2 entries (index and weight), which dominates for
-     * huge polygons.  Later levels are all quads. */
-    if (o.scheme == SS_SCHEME_CATMARK && o.levels > 0 && m->face_start)
-        for (uint32_t i = 0; i < m->num_faces; i++) {
-            double k = (double)(m->face_start[i + 1] - m->face_start[i]);
-            if (k > 4) total += 2.0 * k * k * 12.0;
-        }
+    /* a k-gon's face point row holds its k corners once, which the
+     * stencils' entries per vertex below already cover */
     for (int l = 0;; l++) {
         /* topology: faces, corners (verts + edges), edges (verts + faces), rings, flags;
          * stencils ~ 10 entries per vertex; data: positions in double */
