@@ -46,11 +46,7 @@ int ss_cmd_render(int argc, char **argv)
                 goto done;
             }
         } else if (!strcmp(a, "--against")) {
-            if (!(v = ss_cli_value(cmd, argc, argv, &i))) { status = SS_EXIT_USAGE; goto done; }
-            if ((against = ss_cli_field_parse(v)) < -2) {
-                status = ss_cli_fail(cmd, "--against must be nL, nS, A1, A2, A3 or A4 (got '%s')", v);
-                goto done;
-            }
+            if ((status = ss_cli_against_option(cmd, argc, argv, &i, &against))) goto done;
         } else if (a[0] == '-' && a[1]) {
             status = ss_cli_fail(cmd, "unknown option '%s' (see 'subshade render --help')", a);
             goto done;

@@ -168,6 +168,15 @@ unsigned ss_cli_field_bit(int field)
     return SS_FIELD_APPROACH(field);
 }
 
+int ss_cli_against_option(const char *cmd, int argc, char **argv, int *i, int *against)
+{
+    const char *v = ss_cli_value(cmd, argc, argv, i);
+    if (!v) return SS_EXIT_USAGE;
+    if ((*against = ss_cli_field_parse(v)) < -2)
+        return ss_cli_fail(cmd, "--against must be nL, nS, A1, A2, A3 or A4 (got '%s')", v);
+    return SS_EXIT_OK;
+}
+
 const double *ss_cli_field_normals(const ss_shade_result *r, int field)
 {
     if (field == SS_SHADE_CLI_NL) return r->limit_normals;

@@ -49,6 +49,9 @@ void ss_render_cli_apply(ss_render_cli *c, ss_shade_cli *sc);
 /* A field chosen by name: SS_SHADE_CLI_NL, SS_SHADE_CLI_NS or an ss_approach;
  * -100 when the name is not nL, nS, A1 .. A4. */
 int ss_cli_field_parse(const char *name);
+/* --against FIELD at argv[*i] (the angle mode's second field): consumes the
+ * value into *against; SS_EXIT_OK, or the exit status after printing why. */
+int ss_cli_against_option(const char *cmd, int argc, char **argv, int *i, int *against);
 /* The SS_FIELD_* bit of a field. */
 unsigned ss_cli_field_bit(int field);
 /* The field's normals in r (NULL if not computed). */
