@@ -126,6 +126,37 @@ typedef struct ss_write_mesh {
     const uint32_t *face_verts;     /* face_start[num_faces] 0-based vertex indices */
     size_t          num_properties; /* entries in properties (0 when NULL) */
     const ss_vertex_property *properties;
+
+    /* Per-corner normals (split normals where sharp edges separate sectors, or authored ones):
+       when corner_normals is given, normals holds 3 * num_normals values and corner c of
+       face_verts uses normals[3 * corner_normals[c]]; OBJ writes one "vn" per entry and
+       "f v//vn", PLY writes one vertex per distinct (vertex, normal, uv) of the corners with a
+       uint "vertex_index" property naming the unsplit vertex.  NULL: normals are per vertex. */
+    uint32_t        num_normals;
+    const uint32_t *corner_normals;
+    /* Properties indexed like normals (per sector: a blend weight on each side of a crease)
+       rather than per vertex; their data has num_normals entries.  Requires corner_normals. */
+    size_t          num_normal_properties;
+    const ss_vertex_property *normal_properties;
+
+    /* Texture coordinates, face-varying: corner c uses uvs[2 * corner_uvs[c]].  OBJ "vt" and
+       "f v/vt/vn", PLY "s t" on the split vertices.  NULL when absent. */
+    uint32_t        num_uvs;
+    const double   *uvs;            /* 2 * num_uvs */
+    const uint32_t *corner_uvs;
+
+    /* Materials and groups, as ss_mesh holds them (OBJ "mtllib", "usemtl", "g", "o"; PLY has no
+       place for them).  Per-face arrays may be NULL; entries SS_NONE for none. */
+    const char         *material_library;
+    uint32_t            num_materials;
+    const char * const *material_names;
+    const uint32_t     *face_material;
+    uint32_t            num_groups;
+    const char * const *group_names;
+    const uint32_t     *face_group;
+    uint32_t            num_objects;
+    const char * const *object_names;
+    const uint32_t     *face_object;
 } ss_write_mesh;
 
 /* Valid when zero-initialised. */

@@ -50,6 +50,30 @@ typedef struct ss_mesh {
     uint32_t *face_line;        /* per face: 1-based source line, for messages (0 = unknown) */
     char     *source_name;      /* file name for messages, or NULL */
 
+    /* Face-varying data, NULL when absent: per face corner an index into the value array
+       (OBJ "f v/vt/vn"; PLY per-vertex u v / nx ny nz give corner c the index face_verts[c]).
+       Every corner indexes a value when the array is present. */
+    uint32_t  num_uvs;
+    double   *uvs;              /* 2 * num_uvs texture coordinates (u, v) */
+    uint32_t *corner_uvs;       /* per corner: index into uvs */
+    uint32_t  num_normals;
+    double   *normals;          /* 3 * num_normals authored normals, as read (not normalised) */
+    uint32_t *corner_normals;   /* per corner: index into normals */
+
+    /* Materials, groups and objects (OBJ "usemtl", "g", "o", "mtllib"); NULL when absent.
+       Names are NUL-terminated strings owned by the mesh; a face's entry is SS_NONE when it
+       comes before the first statement of its kind. */
+    uint32_t  num_materials;
+    char    **material_names;   /* num_materials strings (the "usemtl" argument) */
+    uint32_t *face_material;    /* per face: index into material_names, or SS_NONE */
+    uint32_t  num_groups;
+    char    **group_names;      /* num_groups strings (the text after "g" as written) */
+    uint32_t *face_group;       /* per face: index into group_names, or SS_NONE */
+    uint32_t  num_objects;
+    char    **object_names;     /* num_objects strings (the text after "o") */
+    uint32_t *face_object;      /* per face: index into object_names, or SS_NONE */
+    char     *material_library; /* the "mtllib" argument as written, or NULL */
+
     /* What the file asks for (OBJ "t creasemethod" / "t interpolateboundary"); zero: nothing. */
     ss_crease_method    crease_method;
     ss_boundary_request boundary_request;

@@ -180,6 +180,23 @@ typedef struct ss_shade_result {
                                      "n_S on the support only" above) */
     double    *weight[SS_NUM_APPROACHES];  /* num_vertices: b^p per approach asked */
     double    *blended[SS_NUM_APPROACHES]; /* 3 * num_vertices: n_B per approach asked */
+    /* Sectors: where edges still sharp at level L (sharpness > 0 there, boundary edges
+       aside) separate a vertex's faces into several sectors, limit_normals, subdiv_normals,
+       weight[a] and blended[a] hold one entry per sector, num_sectors in all.  Entry v <
+       num_vertices is vertex v's first sector (the one holding its first ring face); the extra
+       sectors follow, sector_vertex[s] naming the vertex of sector s, and corner_sector[c]
+       gives the sector of corner c of face_verts.  Both are NULL when no vertex is split
+       (num_sectors == num_vertices, corner c then uses face_verts[c]). */
+    uint32_t   num_sectors;
+    uint32_t  *sector_vertex;     /* num_sectors entries, or NULL */
+    uint32_t  *corner_sector;     /* face_start[num_faces] entries, or NULL */
+    /* Texture coordinates of level L, face-varying (the control mesh's corner_uvs refined by
+       OpenSubdiv's face-varying rules); NULL when the control mesh has none. */
+    uint32_t   num_uvs;
+    double    *uvs;               /* 2 * num_uvs */
+    uint32_t  *corner_uvs;        /* face_start[num_faces] entries */
+    /* Per level-L face: the control face it came from (materials and groups follow it). */
+    uint32_t  *face_parent;       /* num_faces entries */
     uint32_t   num_extraordinary; /* EVs of the control mesh (level 0) */
     uint32_t   num_degenerate;    /* vertices whose n_L or n_S is the zero vector */
     uint32_t   num_cancelled;     /* n_B fallbacks to n_S, over all approaches */

@@ -67,5 +67,10 @@ void ss_shade_result_free(ss_shade_result *r)
         free(r->weight[a]);
         free(r->blended[a]);
     }
+    free(r->sector_vertex);
+    free(r->corner_sector);
+    free(r->uvs);
+    free(r->corner_uvs);
+    free(r->face_parent);
     memset(r, 0, sizeof *r);
 }

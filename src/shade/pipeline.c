@@ -318,7 +318,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, plan *pl,
                             o->scheme == SS_SCHEME_CATMARK
                                 ? "shade: Catmull-Clark limit masks need an all-quad level: use 1 or more levels"
                                 : "shade: Loop limit masks need an all-triangle level");
-    run->nv = out->num_vertices = top->num_vertices;
+    run->nv = out->num_vertices = out->num_sectors = top->num_vertices;
     int nblend = 0;
     for (int a = 0; a < SS_NUM_APPROACHES; a++) {
         if (!((o->fields >> (2 + a)) & 1)) continue;
