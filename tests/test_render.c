@@ -342,7 +342,7 @@ SS_TEST(reflection_lines_on_cylinder_are_straight_and_parallel)
     o.width = 500; o.height = 500; o.ortho = 1;
     o.view_given = 1; o.view_az_deg = 11; o.view_el_deg = 18;
     o.mode = SS_RENDER_REFLECTION;
-    o.stripes = 24;
+    o.stripes = 16;
     /* The lines run along the world's y axis (the cylinder's): in camera
      * coordinates at elevation el that is (0, cos el, sin el). */
     o.stripe_dir[1] = cos(18 * PI / 180);
@@ -813,6 +813,169 @@ SS_TEST(scalars_are_interpolated_perspective_correctly)
     ss_image_free(&im);
 }
 
+/* ---- per-corner fields ------------------------------------------------- */
+
+/* A box [-1,1] x [-0.8,0.8] x [-0.6,0.6]: vertex v has x = +-1 by bit 0, y by
+ * bit 1, z by bit 2; faces wound outwards.  Per vertex: the averaged corner
+ * directions (normals, a second field tilted from them, scalar v / 8); per
+ * corner: face f's normal, the same tilted, scalar 0.15 + 0.13 f. */
+typedef struct box {
+    double pos[24], vn[24], vn2[24], vs[8], fn[18], fn2[18], fsc[6];
+    uint32_t fs[7], fv[24], cn[24], ident[24];
+} box;
+
+static void make_box(box *b)
+{
+    static const double ext[3] = { 1, 0.8, 0.6 };
+    static const uint32_t quads[6][4] = { { 1, 3, 7, 5 }, { 0, 4, 6, 2 }, { 2, 6, 7, 3 },
+                                          { 0, 1, 5, 4 }, { 4, 5, 7, 6 }, { 0, 2, 3, 1 } };
+    for (uint32_t v = 0; v < 8; v++) {
+        double l = 0;
+        for (int k = 0; k < 3; k++) {
+            b->pos[3 * v + k] = (v >> k & 1 ? 1 : -1) * ext[k];
+            b->vn[3 * v + k] = v >> k & 1 ? 1 : -1;
+            l += 1;
+        }
+        for (int k = 0; k < 3; k++) b->vn[3 * v + k] /= sqrt(l);
+        b->vn2[3 * v] = b->vn[3 * v] * 0.8; b->vn2[3 * v + 1] = b->vn[3 * v + 1];
+        b->vn2[3 * v + 2] = b->vn[3 * v + 2] + 0.3;
+        b->vs[v] = v / 8.0;
+    }
+    for (uint32_t f = 0; f < 6; f++) {
+        b->fs[f] = 4 * f;
+        const uint32_t *q = quads[f];
+        const double *p0 = b->pos + 3 * q[0], *p1 = b->pos + 3 * q[1], *p2 = b->pos + 3 * q[2];
+        double e1[3], e2[3], n[3];
+        for (int k = 0; k < 3; k++) { e1[k] = p1[k] - p0[k]; e2[k] = p2[k] - p0[k]; }
+        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), c = 0;
+        for (int k = 0; k < 3; k++) { n[k] /= l; c += n[k] * p0[k]; }
+        CHECK(c > 0, "test set-up: face %u wound inwards", f);
+        for (int k = 0; k < 3; k++) b->fn[3 * f + k] = n[k];
+        b->fn2[3 * f] = n[0] + 0.25; b->fn2[3 * f + 1] = n[1] + 0.1 * f; b->fn2[3 * f + 2] = n[2];
+        b->fsc[f] = 0.15 + 0.13 * f;
+        for (int i = 0; i < 4; i++) {
+            b->fv[4 * f + i] = q[i];
+            b->cn[4 * f + i] = f;
+            b->ident[4 * f + i] = q[i];
+        }
+    }
+    b->fs[6] = 24;
+}
+
+static ss_scene box_scene(const box *b, int per_corner)
+{
+    ss_scene s;
+    memset(&s, 0, sizeof s);
+    s.num_vertices = 8; s.positions = b->pos;
+    s.num_faces = 6; s.face_start = b->fs; s.face_verts = b->fv;
+    if (per_corner) {
+        s.normals = b->fn; s.normals2 = b->fn2; s.scalars = b->fsc;
+        s.num_normals = 6; s.corner_normals = b->cn;
+    } else {
+        s.normals = b->vn; s.normals2 = b->vn2; s.scalars = b->vs;
+    }
+    return s;
+}
+
+/* Distinct colours of the non-background pixels (up to max), and how many pixels each has. */
+static int distinct_colours(const ss_image *im, uint32_t max, uint32_t *cols, long *count)
+{
+    uint32_t n = 0;
+    for (size_t i = 0; im->rgb && i < (size_t)im->width * im->height; i++) {
+        const uint8_t *q = im->rgb + 3 * i;
+        uint32_t c = (uint32_t)q[0] << 16 | (uint32_t)q[1] << 8 | q[2];
+        if (c == 0xffffffu) continue;
+        uint32_t k = 0;
+        while (k < n && cols[k] != c) k++;
+        if (k == n) {
+            if (n == max) return (int)max + 1;
+            cols[n] = c; count[n] = 0; n++;
+        }
+        count[k]++;
+    }
+    return (int)n;
+}
+
+/* With per-corner face normals (and per-face second normals and scalars) a
+ * box is flat on every face right up to its edges: in every mode, seen
+ * orthographically with one sample per pixel, the image holds one colour per
+ * visible face and nothing else - so the pixels either side of an edge carry
+ * the two faces' flat values.  The per-vertex scene (averaged normals) shades
+ * across the edges instead, and an identity corner mapping changes no byte. */
+SS_TEST(corner_normals_render_sharp_edges_flat)
+{
+    box b;
+    make_box(&b);
+    ss_render_options o = { 0 };
+    o.width = 160; o.height = 160; o.samples = 1; o.ortho = 1; o.no_colorbar = 1;
+    o.stripes = 16;
+    for (int mode = 0; mode < SS_RENDER_MODE_COUNT; mode++) {
+        o.mode = (ss_render_mode)mode;
+        ss_scene corner = box_scene(&b, 1), vert = box_scene(&b, 0), ident = box_scene(&b, 0);
+        ident.num_normals = 8; ident.corner_normals = b.ident;
+        ss_image ic = { 0 }, iv = { 0 }, ii = { 0 };
+        ss_error err;
+        CHECK(ss_render(&corner, &o, &ic, &err) == SS_OK, "%s: %s", ss_render_mode_name(o.mode), err.message);
+        CHECK(ss_render(&vert, &o, &iv, &err) == SS_OK, "%s: %s", ss_render_mode_name(o.mode), err.message);
+        CHECK(ss_render(&ident, &o, &ii, &err) == SS_OK, "%s: %s", ss_render_mode_name(o.mode), err.message);
+        uint32_t cols[64], vcols[64];
+        long cnt[64], vcnt[64];
+        int nc = distinct_colours(&ic, 63, cols, cnt), nv = distinct_colours(&iv, 63, vcols, vcnt);
+        int band = o.mode == SS_RENDER_ISOPHOTES || o.mode == SS_RENDER_REFLECTION;
+        /* Band modes may put two faces in one band, and filter a band over a
+         * pixel whose only foreground neighbour lies across an edge (a face a
+         * pixel wide where the silhouette meets an edge): a few pixels. */
+        int big = 0;
+        long stray = 0;
+        for (int k = 0; k < nc && k < 63; k++) {
+            if (cnt[k] > 1500) big++;
+            else stray += cnt[k];
+        }
+        CHECK(band ? big >= 2 && big <= 3 && stray <= 8 : nc == 3 && big == 3,
+              "%s: %d colours (%d large, %ld stray pixels) on a box with flat faces",
+              ss_render_mode_name(o.mode), nc, big, stray);
+        if (!band) CHECK(nv > 20, "%s: per-vertex normals gave only %d colours", ss_render_mode_name(o.mode), nv);
+        CHECK(ic.rgb && iv.rgb && memcmp(ic.rgb, iv.rgb, 3 * 160 * 160) != 0, "%s: per-corner and per-vertex "
+              "fields drew the same image", ss_render_mode_name(o.mode));
+        CHECK(ii.rgb && iv.rgb && memcmp(ii.rgb, iv.rgb, 3 * 160 * 160) == 0, "%s: an identity corner "
+              "mapping changed the image", ss_render_mode_name(o.mode));
+        /* every horizontal neighbour pair straddling an edge: both pixels hold flat face colours */
+        long edges = 0;
+        for (uint32_t y = 0; ic.rgb && y < 160; y++)
+            for (uint32_t x = 0; x + 1 < 160; x++) {
+                const uint8_t *l = px(&ic, x, y), *r = px(&ic, x + 1, y);
+                int bl = l[0] == 255 && l[1] == 255 && l[2] == 255, br = r[0] == 255 && r[1] == 255 && r[2] == 255;
+                if (!bl && !br && memcmp(l, r, 3)) edges++;
+            }
+        CHECK(band || edges > 40, "%s: only %ld pixel pairs across the box's edges", ss_render_mode_name(o.mode), edges);
+        ss_image_free(&ic); ss_image_free(&iv); ss_image_free(&ii);
+    }
+    /* shaded per-corner face normals agree with flat shading from the geometry */
+    ss_scene corner = box_scene(&b, 1), flat = box_scene(&b, 0);
+    flat.normals = NULL;
+    o.mode = SS_RENDER_SHADED;
+    ss_image ic = { 0 }, iflat = { 0 };
+    ss_error err;
+    CHECK(ss_render(&corner, &o, &ic, &err) == SS_OK, "%s", err.message);
+    CHECK(ss_render(&flat, &o, &iflat, &err) == SS_OK, "%s", err.message);
+    int worst = 0;
+    for (size_t i = 0; ic.rgb && iflat.rgb && i < 3 * 160 * 160; i++)
+        if (abs(ic.rgb[i] - iflat.rgb[i]) > worst) worst = abs(ic.rgb[i] - iflat.rgb[i]);
+    CHECK(worst <= 1, "per-corner face normals differ from flat shading by %d levels", worst);
+    /* bad corner indices are refused, naming the face */
+    uint32_t bad[24];
+    memcpy(bad, b.cn, sizeof bad);
+    bad[9] = 6;
+    corner.corner_normals = bad;
+    ss_image im = { 0 };
+    CHECK(ss_render(&corner, &o, &im, &err) == SS_ERR_ARG && strstr(err.message, "face 2 corner 1"),
+          "out-of-range corner normal: %s", err.message);
+    ss_image_free(&ic); ss_image_free(&iflat); ss_image_free(&im);
+}
+
 int main(void)
 {
     SS_RUN(convex_mesh_covers_its_silhouette);
@@ -826,6 +989,7 @@ int main(void)
     SS_RUN(sheet_has_labelled_cells);
     SS_RUN(overlays_are_depth_tested);
     SS_RUN(scalars_are_interpolated_perspective_correctly);
+    SS_RUN(corner_normals_render_sharp_edges_flat);
     SS_RUN(render_and_compare_commands);
     SS_TEST_EXIT();
 }

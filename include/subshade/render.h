@@ -113,6 +113,16 @@ typedef struct ss_scene {
     const double   *scalars;     /* num_vertices values; required by SS_RENDER_WEIGHTS
                                     (e.g. b^p), interpolated per pixel */
 
+    /* Per-corner fields (split normals: one value per sector where sharp edges
+     * separate a vertex's faces, so creases render crisp).  When corner_normals
+     * is given, normals, normals2 and scalars above hold num_normals entries
+     * instead of num_vertices (3 * num_normals doubles for the normal fields)
+     * and corner c of face_verts uses entry corner_normals[c] (face_start[num_faces]
+     * indices < num_normals); positions stay per vertex.  NULL: every field is
+     * per vertex, entry face_verts[c]. */
+    uint32_t        num_normals;
+    const uint32_t *corner_normals;
+
     /* Wire overlay, drawn in every mode when num_wire_edges > 0.  Either
      * wire_edges (2 * num_wire_edges vertex indices) into wire_vertices
      * (3 * num_wire_vertices xyz; NULL: into positions above), or, when
@@ -123,6 +133,9 @@ typedef struct ss_scene {
     uint32_t        num_wire_vertices;
     const double   *wire_vertices;
     const double   *wire_points;
+    /* Per wire edge: nonzero draws it in the options' wire_sharp_color instead of
+     * wire_color (sharp edges of a control net); NULL: every edge in wire_color. */
+    const uint8_t  *wire_sharp;
 
     /* Marked points (SS_RENDER_EV; also drawn in other modes when given):
      * a dot at each visible point with an optional text label beside it. */
@@ -252,6 +265,8 @@ typedef struct ss_render_options {
     double wire_width;          /* wire line width in pixels; default 0 = 1.0 (scaled by
                                    height / 1024 when the image is larger) */
     double wire_color[3];       /* sRGB; default 0 = (0.08, 0.08, 0.1) */
+    double wire_sharp_color[3]; /* scene wire edges flagged in wire_sharp; sRGB;
+                                   default 0 = (0.9, 0.35, 0.0) (orange) */
     double mark_radius;         /* dot radius in pixels; default 0 = height / 160, at least 2.5 */
     const char *font_path;      /* labels' font; default NULL = SS_FONT_DEFAULT */
     ss_render_buffers *buffers; /* default NULL: working memory per call; see above */

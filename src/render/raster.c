@@ -93,10 +93,23 @@ static void task_verts(void *ctx, uint32_t t)
         double q[3];
         rs_cam_to_view(&c->cam, c->sc->positions + 3 * (size_t)v, q);
         for (int k = 0; k < 3; k++) at->p[k] = (float)q[k];
-        if (c->sc->normals) {
+        if (c->sc->normals && !c->sc->corner_normals) {
             rs_dir_to_view(&c->cam, c->sc->normals + 3 * (size_t)v, q);
             for (int k = 0; k < 3; k++) at->n[k] = (float)q[k];
         }
+    }
+}
+
+/* Per-corner normals to camera space, once per entry. */
+static void task_corner_normals(void *ctx, uint32_t t)
+{
+    rs_ctx *c = ((job *)ctx)->c;
+    uint32_t a, b;
+    chunk_range(c->sc->num_normals, t, &a, &b);
+    for (uint32_t i = a; i < b; i++) {
+        double q[3];
+        rs_dir_to_view(&c->cam, c->sc->normals + 3 * (size_t)i, q);
+        for (int k = 0; k < 3; k++) c->cnrm[3 * (size_t)i + k] = (float)q[k];
     }
 }
 
@@ -111,10 +124,16 @@ static void task_tris(void *ctx, uint32_t t)
         /* Face f's first triangle: every earlier face g gave size(g) - 2. */
         size_t o = (size_t)s - 2 * (size_t)f;
         const uint32_t *fv = sc->face_verts + s;
+        const uint32_t *cn = sc->corner_normals ? sc->corner_normals + s : NULL;
         for (uint32_t j = 1; j + 1 < n; j++, o++) {
             c->tri[3 * o] = fv[0];
             c->tri[3 * o + 1] = fv[j];
             c->tri[3 * o + 2] = fv[j + 1];
+            if (cn) {
+                c->tri_attr[3 * o] = cn[0];
+                c->tri_attr[3 * o + 1] = cn[j];
+                c->tri_attr[3 * o + 2] = cn[j + 1];
+            }
         }
     }
 }
@@ -236,8 +255,17 @@ ss_result rs_raster(rs_ctx *c, ss_error *err)
     c->band_start = rs_buf(c->buf, RB_BANDSTART, sizeof *c->band_start * ((size_t)c->nbands + 1));
     if (!c->verts || !c->attrs || !c->tri || !j.tri_band || !j.counts || !c->band_start)
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u triangles", c->ntri);
+    c->cnrm = NULL;
+    c->tri_attr = NULL;
+    if (sc->corner_normals) {
+        c->tri_attr = rs_buf(c->buf, RB_TRIATTR, sizeof *c->tri_attr * 3 * (size_t)c->ntri);
+        if (sc->normals) c->cnrm = rs_buf(c->buf, RB_CNRM, sizeof *c->cnrm * 3 * (size_t)sc->num_normals);
+        if (!c->tri_attr || (sc->normals && !c->cnrm))
+            return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u per-corner normals", sc->num_normals);
+    }
     memset(j.counts, 0, sizeof *j.counts * (size_t)RS_CHUNKS * c->nbands);
     rs_parallel(c->pool, RS_CHUNKS, task_verts, &j);
+    if (c->cnrm) rs_parallel(c->pool, RS_CHUNKS, task_corner_normals, &j);
     rs_parallel(c->pool, RS_CHUNKS, task_tris, &j);
     rs_parallel(c->pool, RS_CHUNKS, task_count, &j);
 

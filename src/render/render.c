@@ -85,6 +85,7 @@ static ss_result resolve_options(rs_ctx *c, const ss_render_options *opts, ss_er
     ss_result r = check_colour(o->color, "colour", err);
     if (r == SS_OK) r = check_colour(o->background, "background", err);
     if (r == SS_OK) r = check_colour(o->wire_color, "wire colour", err);
+    if (r == SS_OK) r = check_colour(o->wire_sharp_color, "sharp wire colour", err);
     if (r != SS_OK) return r;
     if (!(o->scalar_min <= o->scalar_max) || !isfinite(o->scalar_min) || !isfinite(o->scalar_max))
         return ss_error_set(err, SS_ERR_ARG, "colour-map range %g .. %g is empty or not finite",
@@ -142,22 +143,38 @@ static ss_result check_scene(rs_ctx *c, ss_error *err)
         return ss_error_set(err, SS_ERR_LIMIT, "scene has %llu triangles, more than %u",
                             (unsigned long long)ntri, SS_RENDER_MAX_TRIANGLES);
     c->ntri = (uint32_t)ntri;
+    /* Normal fields and scalars are per vertex, or per corner entry when corner_normals is given. */
+    int per_corner = sc->corner_normals != NULL;
+    uint32_t nent = per_corner ? sc->num_normals : sc->num_vertices;
+    const char *ent = per_corner ? "normal entry" : "vertex";
+    if (per_corner) {
+        if (!sc->num_normals && sc->num_faces)
+            return ss_error_set(err, SS_ERR_ARG, "scene corner_normals given with num_normals 0");
+        for (uint32_t f = 0; f < sc->num_faces; f++)
+            for (uint32_t i = sc->face_start[f]; i < sc->face_start[f + 1]; i++)
+                if (sc->corner_normals[i] >= sc->num_normals)
+                    return ss_error_set(err, SS_ERR_ARG, "scene face %u corner %u: normal entry %u out of "
+                                        "range (%u entries)", f, i - sc->face_start[f], sc->corner_normals[i],
+                                        sc->num_normals);
+    }
     const double *fields[3] = { sc->positions, sc->normals, sc->normals2 };
     static const char *const fname[3] = { "position", "normal", "second normal" };
     for (int k = 0; k < 3; k++) {
         if (!fields[k]) continue;
-        for (size_t i = 0; i < 3 * (size_t)sc->num_vertices; i++)
+        uint32_t n = k ? nent : sc->num_vertices;
+        for (size_t i = 0; i < 3 * (size_t)n; i++)
             if (!isfinite(fields[k][i]))
-                return ss_error_set(err, SS_ERR_ARG, "scene vertex %zu has a non-finite %s", i / 3, fname[k]);
+                return ss_error_set(err, SS_ERR_ARG, "scene %s %zu has a non-finite %s", k ? ent : "vertex",
+                                    i / 3, fname[k]);
     }
     if (c->o.mode == SS_RENDER_ANGLE && !sc->normals2)
         return ss_error_set(err, SS_ERR_ARG, "angle mode needs a second normal field (normals2)");
     if (c->o.mode == SS_RENDER_WEIGHTS && !sc->scalars)
         return ss_error_set(err, SS_ERR_ARG, "weights mode needs per-vertex scalars");
     if (sc->scalars)
-        for (uint32_t v = 0; v < sc->num_vertices; v++)
+        for (uint32_t v = 0; v < nent; v++)
             if (!isfinite(sc->scalars[v]))
-                return ss_error_set(err, SS_ERR_ARG, "scene vertex %u has a non-finite scalar", v);
+                return ss_error_set(err, SS_ERR_ARG, "scene %s %u has a non-finite scalar", ent, v);
     if (sc->num_wire_edges) {
         if (sc->wire_edges) {
             uint32_t nv = sc->wire_vertices ? sc->num_wire_vertices : sc->num_vertices;

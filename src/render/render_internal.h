@@ -42,7 +42,7 @@ typedef struct rs_pool rs_pool; /* parallel.c */
 
 /* Working memory, kept between calls when the caller passes it. */
 enum { RB_VERTS, RB_ATTRS, RB_TRI, RB_TRIBAND, RB_COUNTS, RB_BANDSTART, RB_BANDTRIS, RB_ZBUF, RB_IDS,
-       RB_SVAL, RB_PIX, RB_SEGS, RB_COUNT };
+       RB_SVAL, RB_PIX, RB_SEGS, RB_CNRM, RB_TRIATTR, RB_COUNT };
 struct ss_render_buffers {
     void  *p[RB_COUNT];
     size_t cap[RB_COUNT];
@@ -75,6 +75,8 @@ typedef struct rs_ctx {
     rs_attr  *attrs;       /* num_vertices */
     uint32_t  ntri;
     uint32_t *tri;         /* 3 * ntri vertex indices */
+    float    *cnrm;        /* 3 * num_normals camera-space normals (scene corner_normals given) */
+    uint32_t *tri_attr;    /* 3 * ntri field entries (corner_normals given), or NULL: tri's */
     uint32_t  nbands;
     uint32_t *band_start;  /* nbands + 1 */
     uint32_t *band_tris;   /* triangle ids per band, increasing */

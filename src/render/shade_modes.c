@@ -84,7 +84,12 @@ static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double 
      * seen by the viewer has negative area. */
     int front = area < 0;
     const rs_attr *a[3] = { c->attrs + tv[0], c->attrs + tv[1], c->attrs + tv[2] };
-    if (sc->normals) {
+    if (sc->normals && c->cnrm) {
+        const uint32_t *ta = c->tri_attr + 3 * (size_t)t;
+        const float *m0 = c->cnrm + 3 * (size_t)ta[0], *m1 = c->cnrm + 3 * (size_t)ta[1],
+                    *m2 = c->cnrm + 3 * (size_t)ta[2];
+        for (int k = 0; k < 3; k++) n[k] = b[0] * m0[k] + b[1] * m1[k] + b[2] * m2[k];
+    } else if (sc->normals) {
         for (int k = 0; k < 3; k++) n[k] = b[0] * a[0]->n[k] + b[1] * a[1]->n[k] + b[2] * a[2]->n[k];
     } else {
         double a1[3], a2[3];
@@ -107,7 +112,8 @@ static void eval_geom(const rs_ctx *c, uint32_t t, double px, double py, double 
 static double mode_value(const rs_ctx *c, uint32_t t, const double b[3], const double n[3], const double vv[3])
 {
     const ss_scene *sc = c->sc;
-    const uint32_t *tv = c->tri + 3 * (size_t)t;
+    /* Field entries of the triangle's corners: per corner or per vertex. */
+    const uint32_t *tv = c->tri_attr ? c->tri_attr + 3 * (size_t)t : c->tri + 3 * (size_t)t;
     switch (c->o.mode) {
     case SS_RENDER_ISOPHOTES:
         /* s = N (n.l + 1) / 2: N bands over n.l in [-1, 1]. */

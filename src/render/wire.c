@@ -21,6 +21,7 @@ typedef struct wjob {
     uint32_t n;
     double width, bias;
     double col[3];
+    double sharp_col[3]; /* edges flagged in the scene's wire_sharp */
 } wjob;
 
 static void endpoints(const ss_scene *sc, uint32_t e, const double **a, const double **b)
@@ -108,7 +109,8 @@ static void task_lines(void *ctx, uint32_t t)
                 /* Depth keys are affine along the projected segment. */
                 double key = s->ka + u * (s->kb - s->ka);
                 double vis = visible(c, (uint32_t)x, (uint32_t)y, rs_key_dist(c, key), j->bias);
-                if (vis > 0) blend(c->pix + 3 * ((size_t)y * c->W + (size_t)x), j->col, a * vis);
+                const double *col = c->sc->wire_sharp && c->sc->wire_sharp[e] ? j->sharp_col : j->col;
+                if (vis > 0) blend(c->pix + 3 * ((size_t)y * c->W + (size_t)x), col, a * vis);
             }
     }
 }
@@ -153,7 +155,7 @@ ss_result rs_wire(rs_ctx *c, ss_error *err)
 {
     const ss_scene *sc = c->sc;
     if (sc->num_wire_edges > 0) {
-        wjob j = { c, NULL, sc->num_wire_edges, 0, 0, { 0, 0, 0 } };
+        wjob j = { c, NULL, sc->num_wire_edges, 0, 0, { 0, 0, 0 }, { 0, 0, 0 } };
         j.segs = rs_buf(c->buf, RB_SEGS, sizeof *j.segs * (size_t)j.n);
         if (!j.segs) return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u wire edges", j.n);
         j.width = c->o.wire_width > 0 ? c->o.wire_width : fmax(1.0, c->H / 1024.0);
@@ -162,6 +164,9 @@ ss_result rs_wire(rs_ctx *c, ss_error *err)
         double def[3] = { 0.08, 0.08, 0.10 };
         if (!(wc[0] || wc[1] || wc[2])) wc = def;
         for (int i = 0; i < 3; i++) j.col[i] = rs_srgb_to_linear(wc[i]);
+        const double *sw = c->o.wire_sharp_color, sdef[3] = { 0.9, 0.35, 0.0 };
+        if (!(sw[0] || sw[1] || sw[2])) sw = sdef;
+        for (int i = 0; i < 3; i++) j.sharp_col[i] = rs_srgb_to_linear(sw[i]);
         rs_parallel(c->pool, RS_CHUNKS, task_project, &j);
         rs_parallel(c->pool, (c->H + WIRE_ROWS - 1) / WIRE_ROWS, task_lines, &j);
     }
