@@ -221,7 +221,8 @@ int ss_cmd_compare(int argc, char **argv)
         for (int vi = 0; vi < nvars; vi++) {
             const ss_shade_result *rr = &res[vars[vi].sweep >= 0 ? vars[vi].sweep : 0];
             double h = ss_cli_angle_range(ss_cli_field_normals(rr, vars[vi].field),
-                                          ss_cli_field_normals(rr, against), rr->num_vertices);
+                                          ss_cli_field_normals(rr, against),
+                                          rr->corner_sector ? rr->num_sectors : rr->num_vertices);
             if (h > hi) hi = h;
         }
         rc.ro.scalar_max = hi;

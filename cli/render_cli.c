@@ -8,6 +8,8 @@
 
 const char ss_render_cli_help[] =
     "  --wire control|refined       draw the control net or the level-L edges\n"
+    "  --sharp-color R,G,B|none     sharp edges of the control net, sRGB 0..1 (default\n"
+    "                               0.9,0.35,0; none: as the other edges)\n"
     "  --view AZ,EL                 azimuth, elevation in degrees (default 30,20)\n"
     "  --zoom Z                     magnification (default 1)\n"
     "  --size WxH                   image size in pixels\n"
@@ -58,6 +60,17 @@ int ss_render_cli_parse(ss_render_cli *c, const char *cmd, int argc, char **argv
         if (!strcmp(v, "control")) c->wire = SS_WIRE_CONTROL;
         else if (!strcmp(v, "refined")) c->wire = SS_WIRE_REFINED;
         else { ss_cli_fail(cmd, "--wire must be control or refined (got '%s')", v); return -1; }
+    } else if (!strcmp(a, "--sharp-color")) {
+        VALUE();
+        if (!strcmp(v, "none")) {
+            static const double wire_default[3] = { 0.08, 0.08, 0.10 }; /* ss_render's wire colour */
+            memcpy(o->wire_sharp_color, wire_default, sizeof wire_default);
+        } else if (parse_list(v, 3, 0, 1, t)) {
+            ss_cli_fail(cmd, "--sharp-color must be R,G,B with each in 0..1, or none (got '%s')", v);
+            return -1;
+        } else {
+            for (int k = 0; k < 3; k++) o->wire_sharp_color[k] = t[k] > 0 ? t[k] : 1e-4; /* 0,0,0: default */
+        }
     } else if (!strcmp(a, "--view")) {
         VALUE();
         if (parse_list(v, 2, -1e6, 1e6, t) || t[1] < -90 || t[1] > 90) {
@@ -205,6 +218,16 @@ ss_result ss_scene_build_fields(ss_scene_build *b, const ss_shade_result *r, int
                                 ss_error *err)
 {
     ss_scene *s = &b->scene;
+    /* Where sharp edges split vertices, every field holds one entry per sector. */
+    uint32_t n = r->num_vertices;
+    if (r->corner_sector) {
+        n = r->num_sectors;
+        s->num_normals = r->num_sectors;
+        s->corner_normals = r->corner_sector;
+    } else {
+        s->num_normals = 0;
+        s->corner_normals = NULL;
+    }
     s->normals = ss_cli_field_normals(r, field);
     if (!s->normals)
         return ss_error_set(err, SS_ERR_ARG, "field %s was not computed", ss_cli_field_label(field));
@@ -217,15 +240,49 @@ ss_result ss_scene_build_fields(ss_scene_build *b, const ss_shade_result *r, int
     if (field >= 0) {
         s->scalars = r->weight[field];
     } else {
-        if (!b->scalars) {
-            b->scalars = malloc(sizeof *b->scalars * (r->num_vertices ? r->num_vertices : 1));
+        if (!b->scalars || b->num_scalars < n) {
+            free(b->scalars);
+            b->num_scalars = 0;
+            b->scalars = malloc(sizeof *b->scalars * (n ? n : 1));
             if (!b->scalars) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+            b->num_scalars = n;
         }
         /* n_L is n_B with b^p = 0 everywhere, n_S with b^p = 1. */
-        for (uint32_t v = 0; v < r->num_vertices; v++) b->scalars[v] = field == SS_SHADE_CLI_NS;
+        for (uint32_t v = 0; v < n; v++) b->scalars[v] = field == SS_SHADE_CLI_NS;
         s->scalars = b->scalars;
     }
     return SS_OK;
+}
+
+/* Is edge e of the control mesh tagged sharp (boundary edges aside)? */
+static int edge_tagged(const ss_topology *t, const ss_mesh *m, uint32_t e)
+{
+    return t->edge_faces[2 * (size_t)e] != SS_NONE && t->edge_faces[2 * (size_t)e + 1] != SS_NONE &&
+           ss_edge_sharpness(t, m, e) > 0;
+}
+
+/* Flag the wire overlay's sharp edges (b->wire_top is the control topology). */
+static ss_result mark_sharp_wire(ss_scene_build *b, const ss_mesh *control, ss_error *err)
+{
+    const ss_topology *t = &b->wire_top;
+    uint32_t any = 0;
+    for (uint32_t e = 0; e < t->num_edges && !any; e++) any = edge_tagged(t, control, e);
+    if (!any) return SS_OK; /* no flags: the picture is the plain net */
+    b->wire_sharp = malloc(t->num_edges ? t->num_edges : 1);
+    if (!b->wire_sharp) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+    for (uint32_t e = 0; e < t->num_edges; e++) b->wire_sharp[e] = (uint8_t)edge_tagged(t, control, e);
+    b->scene.wire_sharp = b->wire_sharp;
+    return SS_OK;
+}
+
+/* The level-0 rule of v when tags make it (a sharp vertex or a tagged sharp
+ * edge at v); SS_RULE_SMOOTH for the rest, boundary-only creases included. */
+static ss_vertex_rule tagged_rule(const ss_topology *t, const ss_mesh *m, const ss_shade_result *r, uint32_t v)
+{
+    int tagged = m->vertex_sharpness && m->vertex_sharpness[v] > 0;
+    for (uint32_t i = t->vert_start[v]; i < t->vert_start[v + 1] && !tagged; i++)
+        tagged = edge_tagged(t, m, t->vert_edges[i]);
+    return tagged ? ss_vertex_rule_at(t, m, r->boundary, v) : SS_RULE_SMOOTH;
 }
 
 ss_result ss_scene_build_make(ss_scene_build *b, const ss_mesh *control, const ss_shade_result *r,
@@ -246,6 +303,7 @@ ss_result ss_scene_build_make(ss_scene_build *b, const ss_mesh *control, const s
         s->wire_edges = b->wire_top.edge_verts;
         s->num_wire_vertices = control->num_vertices;
         s->wire_vertices = control->positions;
+        if ((res = mark_sharp_wire(b, control, err)) != SS_OK) return res;
     } else if (wire == SS_WIRE_REFINED) {
         /* A view of the level-L faces as a mesh, for its edge list. */
         ss_mesh view;
@@ -264,17 +322,22 @@ ss_result ss_scene_build_make(ss_scene_build *b, const ss_mesh *control, const s
         ss_topology_mark_extraordinary(&b->ev_top, r->scheme);
         uint32_t n = 0;
         for (uint32_t v = 0; v < b->ev_top.num_vertices; v++)
-            n += (b->ev_top.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
+            n += (b->ev_top.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) || tagged_rule(&b->ev_top, control, r, v);
         b->mark_points = malloc(sizeof *b->mark_points * 3 * (n ? n : 1));
         b->mark_labels = calloc(n ? n : 1, sizeof *b->mark_labels);
         if (!b->mark_points || !b->mark_labels) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
+        static const char *const rule_names[] = { "", "dart", "crease", "corner" };
         for (uint32_t v = 0; v < b->ev_top.num_vertices; v++) {
-            if (!(b->ev_top.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) || v >= r->num_vertices) continue;
+            int ev = (b->ev_top.vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
+            ss_vertex_rule rule = tagged_rule(&b->ev_top, control, r, v);
+            if ((!ev && !rule) || v >= r->num_vertices) continue;
             uint32_t k = b->num_marks;
             memcpy(b->mark_points + 3 * (size_t)k, r->positions + 3 * (size_t)v, 3 * sizeof(double));
-            b->mark_labels[k] = malloc(16);
+            b->mark_labels[k] = malloc(24);
             if (!b->mark_labels[k]) return ss_error_set(err, SS_ERR_NOMEM, "out of memory");
-            snprintf(b->mark_labels[k], 16, "%u", ss_valence(&b->ev_top, v));
+            if (ev && rule) snprintf(b->mark_labels[k], 24, "%u, %s", ss_valence(&b->ev_top, v), rule_names[rule]);
+            else if (ev) snprintf(b->mark_labels[k], 24, "%u", ss_valence(&b->ev_top, v));
+            else snprintf(b->mark_labels[k], 24, "%s", rule_names[rule]);
             b->num_marks++;
         }
         s->num_marks = b->num_marks;
@@ -287,6 +350,7 @@ ss_result ss_scene_build_make(ss_scene_build *b, const ss_mesh *control, const s
 void ss_scene_build_free(ss_scene_build *b)
 {
     free(b->scalars);
+    free(b->wire_sharp);
     ss_topology_free(&b->wire_top);
     ss_topology_free(&b->ev_top);
     for (uint32_t i = 0; i < b->num_marks; i++) free(b->mark_labels[i]);

@@ -4,6 +4,8 @@
  *
  * Options (after the shading options of cli/shade_opts.h):
  *   --wire control|refined  draw the control net or the level-L edges over the image
+ *   --sharp-color R,G,B|none  colour of the control net's sharp edges under --wire control
+ *                           (default 0.9,0.35,0; none: the wire colour)
  *   --view AZ,EL            azimuth and elevation in degrees (default 30,20)
  *   --zoom Z                magnification, default 1
  *   --size WxH              image (or cell) size in pixels
@@ -63,7 +65,9 @@ const char *ss_cli_field_label(int field);
 typedef struct ss_scene_build {
     ss_scene scene;
     double *scalars;        /* owned constant weights for nL / nS */
+    uint32_t num_scalars;   /* entries allocated in scalars */
     ss_topology wire_top;   /* edges of the wire overlay */
+    uint8_t *wire_sharp;    /* per wire edge: sharp in the control mesh (NULL: none is) */
     ss_topology ev_top;     /* control topology for EV marks */
     double *mark_points;
     char **mark_labels;
@@ -72,10 +76,15 @@ typedef struct ss_scene_build {
 
 /* Fill b->scene from the level-L result: normals of `field`, normals2 of
  * `field2` (or NULL when field2 < -2), scalars = b^p of `field` (0 for nL,
- * 1 for nS), the wire overlay of kind `wire`, and with marks the control
- * mesh's extraordinary vertices labelled with their valence (vertex i of the
- * control mesh is vertex i of every level).  b must be zero-initialised.
- * Returns SS_OK or an error (err filled). */
+ * 1 for nS), per sector (the scene's corner_normals = r->corner_sector) when
+ * the result splits vertices along sharp edges, the wire overlay of kind
+ * `wire` (control: edges with sharpness > 0, boundary aside, flagged
+ * sharp), and with marks the control mesh's extraordinary vertices
+ * labelled with their valence and its tagged darts, creases and corners
+ * (level-0 vertex rules; boundary-only creases aside) labelled "dart",
+ * "crease", "corner" (after the valence, "5, crease", when also
+ * extraordinary); vertex i of the control mesh is vertex i of every level.
+ * b must be zero-initialised.  Returns SS_OK or an error (err filled). */
 ss_result ss_scene_build_make(ss_scene_build *b, const ss_mesh *control, const ss_shade_result *r,
                               int field, int field2, int wire, int marks, ss_error *err);
 /* Swap the normal / scalar fields of an existing build (same geometry). */
@@ -84,8 +93,9 @@ ss_result ss_scene_build_fields(ss_scene_build *b, const ss_shade_result *r, int
 void ss_scene_build_free(ss_scene_build *b);
 
 /* Largest angle in degrees between two per-vertex normal fields (nv
- * vertices), rounded up to a 1-2-5 step; 1 when they agree everywhere.  Gives
- * the cells of a sheet one colour-map range. */
+ * vertices, or sectors of a result that splits them), rounded up to a 1-2-5
+ * step; 1 when they agree everywhere.  Gives the cells of a sheet one
+ * colour-map range. */
 double ss_cli_angle_range(const double *n1, const double *n2, uint32_t nv);
 
 /* Copy s into buf escaping the text markup characters _ ^ \ (file names in

@@ -976,6 +976,90 @@ SS_TEST(corner_normals_render_sharp_edges_flat)
     ss_image_free(&ic); ss_image_free(&iflat); ss_image_free(&im);
 }
 
+/* Orange-tinted pixels (red well above blue): the default sharp wire colour
+ * over a grey material, black wire and white background. */
+static long count_orange(const ss_image *im)
+{
+    long n = 0;
+    for (size_t i = 0; im->rgb && i < (size_t)im->width * im->height; i++) {
+        const uint8_t *q = im->rgb + 3 * i;
+        n += q[0] - q[2] > 60;
+    }
+    return n;
+}
+
+/* Strongly red pixels: the marks' dots and labels (the material is grey).
+ * Not orange: green stays low. */
+static long count_red(const ss_image *im)
+{
+    long n = 0;
+    for (size_t i = 0; im->rgb && i < (size_t)im->width * im->height; i++) {
+        const uint8_t *q = im->rgb + 3 * i;
+        n += q[0] > 120 && q[1] < 60 && q[2] < 60;
+    }
+    return n;
+}
+
+/* A 4 x 2 quad grid with a crease across its middle row: `--wire control`
+ * draws the tagged edges in the sharp colour (orange by default, none with
+ * --sharp-color none; the untagged grid has no such pixel), and `ev` mode
+ * marks the crease's vertices (the grid has no extraordinary vertex, so the
+ * untagged grid has no mark). */
+SS_TEST(wire_and_ev_marks_show_sharp_features)
+{
+    const char *dir = cli_tmpdir();
+    CHECK(dir != NULL, "no temporary directory");
+    if (!dir) return;
+    char d[128], plain[256], sharp[256], args[1024], outp[256];
+    snprintf(d, sizeof d, "%s", dir);
+    char grid[1024] = "";
+    size_t o = 0;
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 5; i++)
+            o += (size_t)snprintf(grid + o, sizeof grid - o, "v %d 0 %d\n", i - 2, j - 1);
+    for (int j = 0; j < 2; j++)
+        for (int i = 0; i < 4; i++) {
+            int a = j * 5 + i + 1;
+            o += (size_t)snprintf(grid + o, sizeof grid - o, "f %d %d %d %d\n", a, a + 5, a + 6, a + 1);
+        }
+    snprintf(plain, sizeof plain, "%s", cli_write_file(d, "grid.obj", grid));
+    snprintf(grid + o, sizeof grid - o, "t crease 8/1/0 5 6 6 7 7 8 8 9 10\n");
+    snprintf(sharp, sizeof sharp, "%s", cli_write_file(d, "sharp.obj", grid));
+    const char *const meshes[2] = { plain, sharp };
+    long orange[2], red[2], none_orange = -1;
+    ss_error err;
+    for (int k = 0; k < 2; k++) {
+        cli_result r;
+        ss_image im = { 0 };
+        snprintf(outp, sizeof outp, "%s/w%d.png", d, k);
+        snprintf(args, sizeof args, "render %s -o %s --wire control --size 200x200 --view 0,60 --levels 2 "
+                 "--samples 1", meshes[k], outp);
+        CHECK(cli_run(&r, args) == 0, "render --wire: status %d: %s", r.status, r.err);
+        CHECK(ss_png_read(&im, outp, &err) == SS_OK, "%s", err.message);
+        orange[k] = count_orange(&im);
+        ss_image_free(&im);
+        snprintf(args, sizeof args, "render %s -o %s --mode ev --size 200x200 --view 0,60 --levels 2", meshes[k], outp);
+        CHECK(cli_run(&r, args) == 0, "render --mode ev: status %d: %s", r.status, r.err);
+        CHECK(ss_png_read(&im, outp, &err) == SS_OK, "%s", err.message);
+        red[k] = count_red(&im);
+        ss_image_free(&im);
+        if (k == 1) {
+            snprintf(args, sizeof args, "render %s -o %s --wire control --size 200x200 --view 0,60 --levels 2 "
+                     "--samples 1 --sharp-color none", meshes[k], outp);
+            CHECK(cli_run(&r, args) == 0, "--sharp-color none: status %d: %s", r.status, r.err);
+            CHECK(ss_png_read(&im, outp, &err) == SS_OK, "%s", err.message);
+            none_orange = count_orange(&im);
+            ss_image_free(&im);
+        }
+    }
+    CHECK(orange[0] == 0 && orange[1] > 100, "sharp wire pixels: %ld untagged, %ld tagged", orange[0], orange[1]);
+    CHECK(none_orange == 0, "--sharp-color none left %ld sharp-coloured pixels", none_orange);
+    CHECK(red[0] == 0 && red[1] > 100, "mark pixels: %ld untagged, %ld with a crease", red[0], red[1]);
+    cli_result r;
+    snprintf(args, sizeof args, "render %s -o %s/x.png --sharp-color 2,0,0", sharp, d);
+    CHECK(cli_run(&r, args) == 2 && strstr(r.err, "--sharp-color"), "bad colour: %d '%s'", r.status, r.err);
+}
+
 int main(void)
 {
     SS_RUN(convex_mesh_covers_its_silhouette);
@@ -990,6 +1074,7 @@ int main(void)
     SS_RUN(overlays_are_depth_tested);
     SS_RUN(scalars_are_interpolated_perspective_correctly);
     SS_RUN(corner_normals_render_sharp_edges_flat);
+    SS_RUN(wire_and_ev_marks_show_sharp_features);
     SS_RUN(render_and_compare_commands);
     SS_TEST_EXIT();
 }
