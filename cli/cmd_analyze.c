@@ -13,6 +13,7 @@
 static const char *const usage_text =
     "usage: subshade analyze eigen [--scheme catmark|loop|both] [--valence LIST] [--p LIST]\n"
     "                              [--method auto|full|fourier] [--csv] [--plot FILE.svg|FILE.png]\n"
+    "                              [--rule smooth|dart|crease|corner]\n"
     "       subshade analyze profile [--p LIST] --plot FILE.svg|FILE.png\n"
     "       subshade analyze smoothness MESH [shade options] [--from K --to L] [--tol T] [--json]\n"
     "\n"
@@ -25,6 +26,15 @@ static const char *const usage_text =
     "  --p        default 0.5,1,2         --method   default auto (full matrix up to n = 64)\n"
     "  --csv      rows scheme,valence,lambda,mu,p,ratio,holds on standard output\n"
     "  --plot     the paper's Figure 2: ratio against valence, one curve per p, and ratio = 1\n"
+    "  --rule     the centre's vertex rule (default smooth).  dart: a valence-n vertex with one\n"
+    "             infinitely sharp edge, the whole two-ring; crease / corner: one sector of k\n"
+    "             faces between two infinitely sharp edges (--valence gives k, default 1..12;\n"
+    "             corner: the vertex sharp too), its two-ring of 6k+3 or 3k+3 points.  lambda,\n"
+    "             lambda2 and mu are the three largest eigenvalues below 1 (with multiplicity),\n"
+    "             the ratio is mu^(p+1)/lambda2^2, and the vertex is extraordinary for the\n"
+    "             blend (needs b = 1) when mu > lambda2^2 (n_L's derivative grows).\n"
+    "             --csv rows: scheme,rule,k,lambda,lambda2,mu,p,ratio,holds (a ratio of 1\n"
+    "             within 1e-9 does not hold)\n"
     "profile: the paper's Figure 3, the cubic B-spline equivalents of the A3 and A4 blending\n"
     "  functions raised to each p (default 0.5,1,2), with their control polygons.\n"
     "smoothness: see 'subshade analyze smoothness --help'.\n";
@@ -40,8 +50,9 @@ int ss_analyze_usage(FILE *f)
 #define MAX_VALENCES 4096
 #define MAX_PS 16
 
-/* "3..30", "8", "3..12,16,24"; each valence within 3..SS_EIGEN_MAX_VALENCE. */
-static int parse_valences(const char *s, uint32_t *out, int *count)
+/* "3..30", "8", "3..12,16,24"; each valence within min..SS_EIGEN_MAX_VALENCE (min 3, or 1
+ * for the faces of a crease or corner sector). */
+static int parse_valences(const char *s, uint32_t *out, int *count, long min)
 {
     const char *cmd = "analyze eigen";
     char buf[256];
@@ -62,9 +73,11 @@ static int parse_valences(const char *s, uint32_t *out, int *count)
             hi = lo;
         }
         if (lo > hi) return ss_cli_fail(cmd, "--valence: range %ld..%ld is empty", lo, hi);
-        if (lo < 3)
+        if (lo < min && min == 3)
             return ss_cli_fail(cmd, "--valence: %ld is below 3 (a vertex of a closed surface has "
                                     "at least 3 edges)", lo);
+        if (lo < min)
+            return ss_cli_fail(cmd, "--valence: %ld is below 1 (a sector has at least one face)", lo);
         if (hi > (long)SS_EIGEN_MAX_VALENCE)
             return ss_cli_fail(cmd, "--valence: %ld is absurdly high (the limit is %u)", hi,
                                SS_EIGEN_MAX_VALENCE);
@@ -112,6 +125,68 @@ static void describe(char *buf, size_t n, int mode, int ring, uint32_t mult)
     snprintf(buf, n, "mode %s ring %s x%u", m, ring == 1 ? "1" : ring == 2 ? "2" : "1+2", mult);
 }
 
+static const char *ss_analyze_rule_name(ss_vertex_rule r)
+{
+    return r == SS_RULE_DART ? "dart" : r == SS_RULE_CREASE ? "crease" : r == SS_RULE_CORNER ? "corner" : "smooth";
+}
+
+/* The table (or CSV rows) of a sharp rule for one scheme; lam2 and mu receive
+ * lambda2 and mu per entry of val.  Returns the exit status. */
+static int eigen_rule_rows(ss_scheme sc, const ss_eigen_options *eo, const uint32_t *val, int nval,
+                           const double *ps, int nps, int csv, double *lam2, double *mu)
+{
+    const char *cmd = "analyze eigen", *rn = ss_analyze_rule_name(eo->rule);
+    int sector = eo->rule != SS_RULE_DART, loop = sc == SS_SCHEME_LOOP;
+    if (!csv) {
+        printf("%s, %s rule: %s, assembled from the library's stencils\n", loop ? "Loop" : "Catmull-Clark", rn,
+               sector ? (loop ? "the sector's two-ring of 3k+3 points" : "the sector's two-ring of 6k+3 points")
+                      : (loop ? "the two-ring of 3n+1 points" : "the two-ring of 6n+1 points"));
+        printf("%5s  %-18s %-18s %-18s %-9s %-8s %-15s", sector ? "k" : "n", "lambda", "lambda2", "mu",
+               "mu/l2^2", "p_crit", "blend");
+        for (int q = 0; q < nps; q++) {
+            char h[32];
+            snprintf(h, sizeof h, "ratio p=%g", ps[q]);
+            printf(" %-12s", h);
+        }
+        printf("\n");
+    }
+    for (int k = 0; k < nval; k++) {
+        ss_eigen_result er = { 0 };
+        ss_error e = { 0 };
+        ss_result r = ss_eigen_analyze(&er, sc, val[k], eo, &e);
+        if (r != SS_OK) return ss_cli_report(cmd, r, &e);
+        lam2[k] = er.lambda2;
+        mu[k] = er.mu;
+        double growth = er.mu / (er.lambda2 * er.lambda2);
+        /* mu = lambda2^2 exactly (1/4 = (1/2)^2) is the regular case: allow rounding */
+        int extraordinary = growth > 1 + 1e-9;
+        /* p_crit = 2 ln(lambda2)/ln(mu) - 1, also where mu = lambda2 (then 1) */
+        double pc = er.mu > 0 && er.mu <= er.lambda2 * (1 + 1e-12) && er.lambda2 < 1
+                        ? fmax(0.0, 2 * log(er.lambda2) / log(er.mu) - 1) : NAN;
+        if (csv) {
+            for (int q = 0; q < nps; q++) {
+                double ratio = ss_eigen_ratio(er.lambda2, er.mu, ps[q]);
+                printf("%s,%s,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", ss_scheme_name(sc), rn, val[k], er.lambda,
+                       er.lambda2, er.mu, ps[q], ratio, ratio < 1.0 - 1e-9);
+            }
+        } else {
+            printf("%5u  %-18.15f %-18.15f %-18.15f %-9.5f %-8.4f %-15s", val[k], er.lambda, er.lambda2, er.mu,
+                   growth, pc, extraordinary ? "needs b = 1" : "n_L is C1");
+            for (int q = 0; q < nps; q++) {
+                double ratio = ss_eigen_ratio(er.lambda2, er.mu, ps[q]);
+                char cell[32];
+                /* a ratio of 1 up to rounding does not satisfy the strict condition */
+                snprintf(cell, sizeof cell, "%.6f%s", ratio, ratio < 1.0 - 1e-9 ? "" : " !");
+                printf(" %-12s", cell);
+            }
+            printf("\n");
+        }
+        ss_eigen_free(&er);
+    }
+    if (!csv) printf("\n");
+    return SS_EXIT_OK;
+}
+
 static int cmd_eigen(int argc, char **argv)
 {
     const char *cmd = "analyze eigen";
@@ -121,7 +196,7 @@ static int cmd_eigen(int argc, char **argv)
     double ps[MAX_PS] = { 0.5, 1.0, 2.0 };
     const char *plot_path = NULL;
     ss_eigen_options eo = { 0 };
-    for (uint32_t v = 3; v <= 30; v++) val[nval++] = v;
+    const char *val_s = NULL;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { free(val); return ss_analyze_usage(stdout); }
@@ -133,10 +208,14 @@ static int cmd_eigen(int argc, char **argv)
             else if (!strcmp(v, "both")) schemes = 3;
             else { rc = ss_cli_fail(cmd, "--scheme '%s': use catmark, loop or both", v); goto out; }
         } else if (!strcmp(a, "--valence")) {
-            if (!(v = ss_cli_value(cmd, argc, argv, &i)) || parse_valences(v, val, &nval)) {
-                rc = SS_EXIT_USAGE;
-                goto out;
-            }
+            if (!(val_s = ss_cli_value(cmd, argc, argv, &i))) { rc = SS_EXIT_USAGE; goto out; }
+        } else if (!strcmp(a, "--rule")) {
+            if (!(v = ss_cli_value(cmd, argc, argv, &i))) { rc = SS_EXIT_USAGE; goto out; }
+            if (!strcmp(v, "smooth")) eo.rule = SS_RULE_SMOOTH;
+            else if (!strcmp(v, "dart")) eo.rule = SS_RULE_DART;
+            else if (!strcmp(v, "crease")) eo.rule = SS_RULE_CREASE;
+            else if (!strcmp(v, "corner")) eo.rule = SS_RULE_CORNER;
+            else { rc = ss_cli_fail(cmd, "--rule '%s': use smooth, dart, crease or corner", v); goto out; }
         } else if (!strcmp(a, "--p")) {
             if (!(v = ss_cli_value(cmd, argc, argv, &i)) || ss_analyze_parse_ps(cmd, v, ps, &nps)) {
                 rc = SS_EXIT_USAGE;
@@ -155,11 +234,24 @@ static int cmd_eigen(int argc, char **argv)
             goto out;
         }
     }
-    if (eo.method == SS_EIGEN_FULL)
+    int sector = eo.rule == SS_RULE_CREASE || eo.rule == SS_RULE_CORNER, sharp = eo.rule != SS_RULE_SMOOTH;
+    if (val_s) {
+        if (parse_valences(val_s, val, &nval, sector ? 1 : 3)) { rc = SS_EXIT_USAGE; goto out; }
+    } else {
+        for (uint32_t v = sector ? 1 : 3; v <= (sharp ? 12u : 30u); v++) val[nval++] = v;
+    }
+    if (sharp && eo.method == SS_EIGEN_FOURIER) {
+        rc = ss_cli_fail(cmd, "--method fourier needs rotational symmetry, which a %s has not (use auto or "
+                         "full)", ss_analyze_rule_name(eo.rule));
+        goto out;
+    }
+    if (eo.method == SS_EIGEN_FULL || sharp)
         for (int k = 0; k < nval; k++)
             if (val[k] > SS_EIGEN_FULL_MAX_VALENCE) {
-                rc = ss_cli_fail(cmd, "--method full handles valences up to %u, not %u (use auto "
-                                      "or fourier)", SS_EIGEN_FULL_MAX_VALENCE, val[k]);
+                rc = sharp ? ss_cli_fail(cmd, "--rule %s handles up to %u, not %u", ss_analyze_rule_name(eo.rule),
+                                         SS_EIGEN_FULL_MAX_VALENCE, val[k])
+                           : ss_cli_fail(cmd, "--method full handles valences up to %u, not %u (use auto "
+                                         "or fourier)", SS_EIGEN_FULL_MAX_VALENCE, val[k]);
                 goto out;
             }
     static const char *const plot_exts[] = { ".svg", ".png", NULL };
@@ -174,10 +266,16 @@ static int cmd_eigen(int argc, char **argv)
     double *lam = calloc(2 * (size_t)nval, sizeof *lam), *mu = calloc(2 * (size_t)nval, sizeof *mu);
     double *xs = calloc((size_t)nval, sizeof *xs), *ys = calloc(2 * (size_t)MAX_PS * nval, sizeof *ys);
     if (!lam || !mu || !xs || !ys) { rc = ss_cli_fail(cmd, "out of memory"); goto out2; }
-    if (csv) printf("scheme,valence,lambda,mu,p,ratio,holds\n");
+    if (csv) printf(sharp ? "scheme,rule,k,lambda,lambda2,mu,p,ratio,holds\n" : "scheme,valence,lambda,mu,p,ratio,holds\n");
     for (int s = 0; s < 2; s++) {
         if (!(schemes & (1 << s))) continue;
         ss_scheme sc = s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+        if (sharp) {
+            /* lam holds lambda2: the ratio and the plot use the smaller tangent eigenvalue */
+            if ((rc = eigen_rule_rows(sc, &eo, val, nval, ps, nps, csv, lam + s * nval, mu + s * nval)))
+                goto out2;
+            continue;
+        }
         if (!csv) {
             printf("%s: two-ring matrix of %s points, assembled from the library's stencils\n",
                    s ? "Loop" : "Catmull-Clark", s ? "3n+1" : "6n+1");
@@ -247,9 +345,12 @@ static int cmd_eigen(int argc, char **argv)
         for (int s = 0; s < 2; s++) {
             if (!(schemes & (1 << s))) continue;
             ss_plot_panel *pn = &plot.panel[plot.num_panels++];
-            pn->title = s ? "Loop" : "Catmull-Clark";
-            pn->xlabel = "valence n";
-            pn->ylabel = "μᵖ⁺¹ / λ²";
+            static char titles[2][64];
+            snprintf(titles[s], sizeof titles[s], "%s%s%s", s ? "Loop" : "Catmull-Clark", sharp ? ", " : "",
+                     sharp ? ss_analyze_rule_name(eo.rule) : "");
+            pn->title = titles[s];
+            pn->xlabel = sector ? "faces k in the sector" : "valence n";
+            pn->ylabel = sharp ? "μᵖ⁺¹ / λ₂²" : "μᵖ⁺¹ / λ²";
             pn->has_hline = 1;
             pn->hline = 1.0;
             pn->hline_label = "ratio = 1";

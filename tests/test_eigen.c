@@ -411,6 +411,172 @@ SS_TEST(cli_plots_are_written)
     remove(dir);
 }
 
+/* ---- sharp rules (dart, crease, corner) -------------------------------- */
+
+/* Copies of the real eigenvalue x in the spectrum (complex distance below
+ * tol: a defective double eigenvalue comes out of dgeev split by about the
+ * square root of the rounding error). */
+static int count_value(const ss_eigen_result *r, double x, double tol)
+{
+    int c = 0;
+    for (uint32_t i = 0; i < r->size; i++) c += hypot(r->values[i].re - x, r->values[i].im) < tol;
+    return c;
+}
+
+/* A crease sector of k faces holds the crease curve, whose cubic B-spline
+ * rule 1/8 6/8 1/8 on the five curve points of the two-ring has eigenvalues
+ * 1, 1/2, 1/4, 1/8, 1/8; and the functions vanishing on both sharp rays,
+ * which the interior rules treat as the odd functions of a valence-2k star,
+ * so its rotational mode 1 value (Stam's for Catmull-Clark, 3/8 +
+ * cos(pi/k)/4 for Loop) is in the spectrum too.  A corner's curves end at the
+ * fixed centre (1, 1/2, 1/8 each: 1/2 twice) and keep the odd functions. */
+SS_TEST(crease_and_corner_spectra_match_closed_forms)
+{
+    for (int s = 0; s < 2; s++) {
+        ss_scheme sc = s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+        for (uint32_t k = 1; k <= 8; k++) {
+            double cross = s ? loop_mode(2 * k, 1) : stam_catmark(2 * k, 1);
+            for (int corner = 0; corner < 2; corner++) {
+                ss_eigen_options o = { 0 };
+                o.rule = corner ? SS_RULE_CORNER : SS_RULE_CREASE;
+                ss_eigen_result r = { 0 };
+                ss_error e = { 0 };
+                CHECK(ss_eigen_analyze(&r, sc, k, &o, &e) == SS_OK, "%s k=%u: %s", s ? "loop" : "cc", k, e.message);
+                if (!r.values) continue;
+                const char *what = corner ? "corner" : "crease";
+                CHECK(r.size == (s ? 3 * k + 3 : 6 * k + 3), "%s k=%u size %u", what, k, r.size);
+                CHECK(r.max_outside == 0, "%s k=%u: weight %g outside the sector", what, k, r.max_outside);
+                CHECK(fabs(r.values[0].re - 1) < 1e-12, "%s k=%u: dominant %.17g", what, k, r.values[0].re);
+                if (corner) {
+                    CHECK(count_value(&r, 0.5, 1e-7) >= 2, "corner k=%u: 1/2 of the two curves", k);
+                    CHECK(count_value(&r, 0.125, 1e-7) >= 2, "corner k=%u: 1/8 of the two curves", k);
+                } else {
+                    CHECK(count_value(&r, 0.5, 1e-7) >= 1 && count_value(&r, 0.25, 1e-7) >= 1 &&
+                          count_value(&r, 0.125, 1e-7) >= 2, "%s crease k=%u: no curve eigenvalues 1/2, 1/4, 1/8",
+                          s ? "loop" : "cc", k);
+                }
+                CHECK(count_value(&r, cross, 1e-7) >= 1, "%s %s k=%u: cross value %.15f missing",
+                      s ? "loop" : "cc", what, k, cross);
+                /* rows are affine combinations */
+                for (uint32_t i = 0; r.matrix && i < r.size; i++) {
+                    double sum = 0;
+                    for (uint32_t j = 0; j < r.size; j++) sum += r.matrix[(size_t)i * r.size + j];
+                    CHECK(fabs(sum - 1) < 1e-12, "%s k=%u row %u sums to %.17g", what, k, i, sum);
+                }
+                /* the crease rule 1/8 6/8 1/8 in the centre's row (corner: the centre stays) */
+                if (r.matrix) {
+                    uint32_t last = 1 + (s ? 3 : 6) * k; /* the closing ray's (1,0) */
+                    double c = r.matrix[0], a = r.matrix[1], b = r.matrix[last];
+                    CHECK(corner ? c == 1 && a == 0 && b == 0 : fabs(c - 0.75) < 1e-15 && fabs(a - 0.125) < 1e-15 &&
+                          fabs(b - 0.125) < 1e-15, "%s k=%u centre row %g %g %g", what, k, c, a, b);
+                }
+                ss_eigen_free(&r);
+            }
+        }
+    }
+}
+
+/* The regular sharp neighbourhoods behave as the regular grid: lambda =
+ * lambda2 = 1/2, mu = 1/4 = lambda2^2 (the crease of 2 Catmull-Clark or 3
+ * Loop faces, the Catmull-Clark corner of 1 face); a Loop corner of 1 face
+ * has mu = 1/8 (no twist term), other sectors have mu > lambda2^2. */
+SS_TEST(regular_sharp_sectors_have_regular_ratio)
+{
+    struct { ss_scheme sc; ss_vertex_rule rule; uint32_t k; double mu; } reg[] = {
+        { SS_SCHEME_CATMARK, SS_RULE_CREASE, 2, 0.25 }, { SS_SCHEME_LOOP, SS_RULE_CREASE, 3, 0.25 },
+        { SS_SCHEME_CATMARK, SS_RULE_CORNER, 1, 0.25 }, { SS_SCHEME_LOOP, SS_RULE_CORNER, 1, 0.125 },
+    };
+    for (size_t i = 0; i < sizeof reg / sizeof reg[0]; i++) {
+        ss_eigen_options o = { 0 };
+        o.rule = reg[i].rule;
+        ss_eigen_result r = { 0 };
+        ss_error e = { 0 };
+        CHECK(ss_eigen_analyze(&r, reg[i].sc, reg[i].k, &o, &e) == SS_OK, "%s", e.message);
+        CHECK(fabs(r.lambda - 0.5) < 1e-12 && fabs(r.lambda2 - 0.5) < 1e-12 && fabs(r.mu - reg[i].mu) < 1e-12,
+              "case %zu: lambda %.15f lambda2 %.15f mu %.15f", i, r.lambda, r.lambda2, r.mu);
+        ss_eigen_free(&r);
+    }
+    for (int s = 0; s < 2; s++)
+        for (uint32_t k = 1; k <= 8; k++)
+            for (int rule = SS_RULE_CREASE; rule <= SS_RULE_CORNER; rule++) {
+                uint32_t regular = rule == SS_RULE_CORNER ? 1 : s ? 3 : 2;
+                if (k == regular) continue;
+                ss_eigen_options o = { 0 };
+                o.rule = (ss_vertex_rule)rule;
+                ss_eigen_result r = { 0 };
+                ss_error e = { 0 };
+                CHECK(ss_eigen_analyze(&r, s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK, k, &o, &e) == SS_OK, "%s",
+                      e.message);
+                CHECK(r.mu > r.lambda2 * r.lambda2 * (1 + 1e-6), "%s rule %d k=%u: mu %.15f, lambda2^2 %.15f",
+                      s ? "loop" : "cc", rule, k, r.mu, r.lambda2 * r.lambda2);
+                ss_eigen_free(&r);
+            }
+}
+
+/* A dart keeps the smooth vertex rule at the centre (its row equals the
+ * smooth two-ring's) while the sharp edge's point is its midpoint. */
+SS_TEST(dart_centre_row_is_smooth)
+{
+    for (int s = 0; s < 2; s++)
+        for (uint32_t n = 3; n <= 7; n++) {
+            ss_scheme sc = s ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+            ss_eigen_options o = { 0 }, f = { 0 };
+            o.rule = SS_RULE_DART;
+            f.method = SS_EIGEN_FULL;
+            ss_eigen_result d = { 0 }, sm = { 0 };
+            ss_error e = { 0 };
+            CHECK(ss_eigen_analyze(&d, sc, n, &o, &e) == SS_OK, "dart: %s", e.message);
+            CHECK(ss_eigen_analyze(&sm, sc, n, &f, &e) == SS_OK, "smooth: %s", e.message);
+            if (!d.matrix || !sm.matrix) { ss_eigen_free(&d); ss_eigen_free(&sm); continue; }
+            CHECK(d.size == sm.size, "sizes %u %u", d.size, sm.size);
+            double worst = 0;
+            for (uint32_t j = 0; j < d.size; j++) worst = fmax(worst, fabs(d.matrix[j] - sm.matrix[j]));
+            CHECK(worst < 1e-15, "%s n=%u: dart centre row differs from the smooth one by %g", s ? "loop" : "cc", n,
+                  worst);
+            /* child slot 1 is the edge point of the sharp edge: the midpoint of centre and (1,0) */
+            const double *row = d.matrix + (size_t)1 * d.size;
+            CHECK(fabs(row[0] - 0.5) < 1e-15 && fabs(row[1] - 0.5) < 1e-15, "%s n=%u: sharp edge point %g %g",
+                  s ? "loop" : "cc", n, row[0], row[1]);
+            CHECK(fabs(d.values[0].re - 1) < 1e-12 && d.lambda < 1 && d.lambda2 <= d.lambda && d.mu <= d.lambda2,
+                  "dart n=%u: %g %g %g", n, d.lambda, d.lambda2, d.mu);
+            ss_eigen_free(&d);
+            ss_eigen_free(&sm);
+        }
+}
+
+SS_TEST(sharp_rules_bad_input_and_cli)
+{
+    ss_eigen_options o = { 0 };
+    ss_eigen_result r = { 0 };
+    ss_error e = { 0 };
+    o.rule = SS_RULE_CREASE;
+    CHECK(ss_eigen_analyze(&r, SS_SCHEME_CATMARK, 0, &o, &e) == SS_ERR_ARG, "k = 0 accepted");
+    CHECK(ss_eigen_analyze(&r, SS_SCHEME_CATMARK, SS_EIGEN_FULL_MAX_VALENCE + 1, &o, &e) == SS_ERR_LIMIT,
+          "huge k accepted");
+    o.method = SS_EIGEN_FOURIER;
+    CHECK(ss_eigen_analyze(&r, SS_SCHEME_CATMARK, 3, &o, &e) == SS_ERR_ARG && strstr(e.message, "symmetry"),
+          "fourier accepted: %s", e.message);
+    o.method = SS_EIGEN_AUTO;
+    o.rule = SS_RULE_DART;
+    CHECK(ss_eigen_analyze(&r, SS_SCHEME_LOOP, 2, &o, &e) == SS_ERR_ARG, "dart of valence 2 accepted");
+    o.rule = (ss_vertex_rule)7;
+    CHECK(ss_eigen_analyze(&r, SS_SCHEME_LOOP, 4, &o, &e) == SS_ERR_ARG, "rule 7 accepted");
+
+    cli_result c;
+    CHECK(cli_run(&c, "analyze eigen --rule crease --scheme catmark --valence 2,3 --p 1 --csv") == 0, "status %d: %s",
+          c.status, c.err);
+    CHECK(strstr(c.out, "scheme,rule,k,lambda,lambda2,mu,p,ratio,holds\n") != NULL, "header: %s", c.out);
+    CHECK(strstr(c.out, "catmark,crease,2,0.5,0.5") != NULL, "k = 2 row: %s", c.out);
+    CHECK(cli_run(&c, "analyze eigen --rule corner --scheme loop --valence 1..3") == 0, "status %d: %s", c.status,
+          c.err);
+    CHECK(strstr(c.out, "corner rule") && strstr(c.out, "n_L is C1") && strstr(c.out, "needs b = 1"), "table: %s",
+          c.out);
+    CHECK(cli_run(&c, "analyze eigen --rule bevel") == 2 && strstr(c.err, "bevel"), "bad rule: %d %s", c.status, c.err);
+    CHECK(cli_run(&c, "analyze eigen --rule dart --valence 2") == 2 && strstr(c.err, "below 3"), "dart 2: %s", c.err);
+    CHECK(cli_run(&c, "analyze eigen --rule crease --method fourier") == 2 && strstr(c.err, "fourier"), "fourier: %s",
+          c.err);
+}
+
 int main(void)
 {
     SS_RUN(lambda_matches_stam_catmark);
@@ -429,5 +595,9 @@ int main(void)
     SS_RUN(cli_csv_columns_and_values);
     SS_RUN(cli_table_states_valence_limits);
     SS_RUN(cli_plots_are_written);
+    SS_RUN(crease_and_corner_spectra_match_closed_forms);
+    SS_RUN(regular_sharp_sectors_have_regular_ratio);
+    SS_RUN(dart_centre_row_is_smooth);
+    SS_RUN(sharp_rules_bad_input_and_cli);
     SS_TEST_EXIT();
 }

@@ -66,6 +66,20 @@ typedef enum ss_eigen_method {
 
 typedef struct ss_eigen_options {
     ss_eigen_method method; /* default SS_EIGEN_AUTO; FULL is refused above SS_EIGEN_FULL_MAX_VALENCE */
+    /* Vertex rule of the centre (sharp features, OpenSubdiv's rules), default SS_RULE_SMOOTH:
+     *   SS_RULE_DART    a valence-n vertex with one infinitely sharp edge, the crease running
+     *                   on through the neighbour (ray 0 of the star tagged to its end): the
+     *                   whole (6n+1) or (3n+1) two-ring;
+     *   SS_RULE_CREASE  one sector of `valence` = k faces (1 ..
+     *                   SS_EIGEN_FULL_MAX_VALENCE) between two infinitely sharp rays, the
+     *                   crease vertex rule 1/8 6/8 1/8 at the centre: the sector's two-ring,
+     *                   6k+3 (Catmull-Clark) or 3k+3 (Loop) points (sector slots of the star,
+     *                   then slots (1,0) and (2,0) of the closing ray), the same as a boundary
+     *                   vertex with k faces;
+     *   SS_RULE_CORNER  the same sector with the centre infinitely sharp (it stays put).
+     * Sharp neighbourhoods have no rotational symmetry: always the full matrix (method FULL
+     * or AUTO; FOURIER is refused), modes are -1 and rings 0. */
+    ss_vertex_rule rule;
     uint32_t rings;         /* rings of the star mesh, default 0 = 4 (3..16) */
     ss_boundary boundary;   /* boundary rule of the star mesh, default SS_BOUNDARY_CORNER
                                (the two-ring never sees the boundary) */
@@ -92,11 +106,19 @@ typedef struct ss_eigen_result {
     ss_eigenvalue *values;    /* size entries, sorted by modulus, largest first */
     double   *left_dominant;  /* size entries: left eigenvector for eigenvalue 1 scaled to sum 1
                                  (the limit position mask); NULL for FOURIER */
+    ss_vertex_rule rule;      /* the options' rule */
     double    lambda;         /* subdominant eigenvalue */
+    double    lambda2;        /* the second eigenvalue of the tangent plane: lambda for the
+                                 smooth rule (multiplicity 2); for the sharp rules the second
+                                 largest below 1 counting multiplicity (a crease sector of k
+                                 faces: 1/2 from the crease curve and the cross-crease value) */
     uint32_t  lambda_multiplicity;
     int       lambda_index;   /* first of its entries in values */
     int       lambda_mode, lambda_ring; /* shared by its copies; mode -1 / ring 0 when mixed */
-    double    mu;             /* next distinct eigenvalue (by modulus) below lambda */
+    double    mu;             /* next distinct eigenvalue (by modulus) below lambda; for the
+                                 sharp rules the third largest below 1 counting multiplicity
+                                 (lambda2 and mu of a sharp rule are moduli: a dart's may be a
+                                 complex pair) */
     uint32_t  mu_multiplicity;
     int       mu_index;
     int       mu_mode, mu_ring;
@@ -114,7 +136,11 @@ ss_result ss_eigen_analyze(ss_eigen_result *res, ss_scheme scheme, uint32_t vale
                            const ss_eigen_options *opts, ss_error *err);
 void      ss_eigen_free(ss_eigen_result *res);
 
-/* Theorem 1's ratio mu^(p+1) / lambda^2 (the condition holds when < 1). */
+/* Theorem 1's ratio mu^(p+1) / lambda^2 (the condition holds when < 1).  For the
+ * sharp rules pass lambda2: the shape operator of the level-l rings grows as
+ * (mu / lambda2^2)^l in the tangent direction scaled by lambda2 <= lambda, so n_L
+ * is C1 there without blending when mu <= lambda2^2 (ratio at p = 0 at most 1),
+ * and the vertex is extraordinary for the blend (needs b = 1) when mu > lambda2^2. */
 double ss_eigen_ratio(double lambda, double mu, double p);
 /* p_crit = 2 ln(lambda) / ln(mu) - 1: the ratio is < 1 exactly for p > p_crit
  * (0 < mu < lambda < 1); clamped to 0 when every p > 0 works (mu <= lambda^2).

@@ -20,6 +20,7 @@
  * projecting each right eigenvector on the rotational Fourier modes;
  * SS_EIGEN_FOURIER decomposes the blocks, which scales to n = 1000. */
 #include "subshade/analysis.h"
+#include "analysis/eigen_internal.h"
 #include "analysis/lapack.h"
 
 #include <math.h>
@@ -27,12 +28,6 @@
 #include <string.h>
 
 #define TWO_PI 6.283185307179586476925286766559
-/* Eigenvalues closer than this are one eigenvalue (dgeev resolves a
- * semisimple double eigenvalue to about 1e-15; leave room for Jordan blocks
- * of zero or tiny eigenvalues, which never reach lambda or mu). */
-#define SS_EIGEN_SAME 1e-8
-/* A stencil weight below this is rounding, not support. */
-#define SS_EIGEN_ZERO 1e-14
 
 static uint32_t find_edge(const ss_topology *t, uint32_t a, uint32_t b)
 {
@@ -57,9 +52,7 @@ static uint32_t find_face(const ss_topology *t, uint32_t c, uint32_t a, uint32_t
     return SS_NONE;
 }
 
-/* Child vertex index (level 1) of every slot; returns 0 on success or the
- * failing slot + 1. */
-static uint32_t child_slots(const ss_topology *t, ss_scheme scheme, uint32_t n,
+uint32_t ss_eig_child_slots(const ss_topology *t, ss_scheme scheme, uint32_t n,
                             const uint32_t *sv, uint32_t *child)
 {
     uint32_t ns = ss_eigen_slots(scheme), V = t->num_vertices, F = t->num_faces;
@@ -124,7 +117,7 @@ void ss_eigen_free(ss_eigen_result *res)
     memset(res, 0, sizeof *res);
 }
 
-static int cmp_values(const void *pa, const void *pb)
+int ss_eig_cmp_values(const void *pa, const void *pb)
 {
     const ss_eigenvalue *a = pa, *b = pb;
     double ma = hypot(a->re, a->im), mb = hypot(b->re, b->im);
@@ -301,7 +294,7 @@ static ss_result fourier_eig(ss_eigen_result *res, const double *rows, ss_error 
     return SS_OK;
 }
 
-static uint32_t run_length(const ss_eigenvalue *v, uint32_t from, uint32_t N)
+uint32_t ss_eig_run_length(const ss_eigenvalue *v, uint32_t from, uint32_t N)
 {
     uint32_t c = 1;
     while (from + c < N &&
@@ -330,6 +323,7 @@ ss_result ss_eigen_analyze(ss_eigen_result *res, ss_scheme scheme, uint32_t vale
     memset(res, 0, sizeof *res);
     if (scheme != SS_SCHEME_CATMARK && scheme != SS_SCHEME_LOOP)
         return ss_error_set(err, SS_ERR_ARG, "eigen: unknown scheme %d", (int)scheme);
+    if (o.rule != SS_RULE_SMOOTH) return ss_eig_rule_analyze(res, scheme, valence, &o, err);
     if (valence < 3)
         return ss_error_set(err, SS_ERR_ARG, "eigen: valence %u is below 3", valence);
     if (valence > SS_EIGEN_MAX_VALENCE)
@@ -366,7 +360,7 @@ ss_result ss_eigen_analyze(ss_eigen_result *res, ss_scheme scheme, uint32_t vale
     r = ss_refiner_build(&ref, &mesh, &ro, err);
     if (r != SS_OK) goto done;
     const ss_topology *t0 = &ref.level[0];
-    uint32_t bad = child_slots(t0, scheme, valence, sv, child);
+    uint32_t bad = ss_eig_child_slots(t0, scheme, valence, sv, child);
     if (bad) {
         r = ss_error_set(err, SS_ERR_TOPOLOGY, "eigen: valence %u: cannot locate child slot %u",
                          valence, bad - 1);
@@ -422,8 +416,8 @@ ss_result ss_eigen_analyze(ss_eigen_result *res, ss_scheme scheme, uint32_t vale
     }
     if (r != SS_OK) goto done;
 
-    qsort(res->values, N, sizeof *res->values, cmp_values);
-    uint32_t i = run_length(res->values, 0, N); /* the eigenvalue 1 */
+    qsort(res->values, N, sizeof *res->values, ss_eig_cmp_values);
+    uint32_t i = ss_eig_run_length(res->values, 0, N); /* the eigenvalue 1 */
     if (fabs(res->values[0].re - 1.0) > 1e-9 || i != 1) {
         r = ss_error_set(err, SS_ERR_SCHEME, "eigen: valence %u: dominant eigenvalue %.17g "
                          "(multiplicity %u), expected a simple 1", valence, res->values[0].re, i);
@@ -432,15 +426,16 @@ ss_result ss_eigen_analyze(ss_eigen_result *res, ss_scheme scheme, uint32_t vale
     if (i >= N) { r = ss_error_set(err, SS_ERR_SCHEME, "eigen: no subdominant eigenvalue"); goto done; }
     res->lambda_index = (int)i;
     res->lambda = res->values[i].re;
-    res->lambda_multiplicity = run_length(res->values, i, N);
+    res->lambda_multiplicity = ss_eig_run_length(res->values, i, N);
     i += res->lambda_multiplicity;
     if (i >= N) { r = ss_error_set(err, SS_ERR_SCHEME, "eigen: no eigenvalue below lambda"); goto done; }
     res->mu_index = (int)i;
     res->mu = res->values[i].re;
-    res->mu_multiplicity = run_length(res->values, i, N);
+    res->mu_multiplicity = ss_eig_run_length(res->values, i, N);
     summarise(res->values, res->lambda_index, res->lambda_multiplicity, &res->lambda_mode,
               &res->lambda_ring);
     summarise(res->values, res->mu_index, res->mu_multiplicity, &res->mu_mode, &res->mu_ring);
+    res->lambda2 = res->lambda;
 
 done:
     free(sv);
