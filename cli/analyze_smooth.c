@@ -20,7 +20,9 @@ static const char *const smooth_usage =
     "  one-ring j, for l = K..L, and its growth factor D_l / D_(l-1).  A factor above 1 + T at\n"
     "  the last level flags the field as not C1 there; n_L is compared with mu/lambda^2 of the\n"
     "  valence (Theorem 1).  A symmetric mesh may not excite the mu mode: then the growth\n"
-    "  follows another eigenvalue, and the output says which.\n"
+    "  follows another eigenvalue, and the output says which.  Pairs are taken within faces,\n"
+    "  so a point whose ring is split by sharp edges is measured in each sector, never across\n"
+    "  a sharp edge (\"N sectors\" in the table, \"sectors\" in JSON).\n"
     "  --from K (default 3)  --to L (default 7, lowered to the deepest level with at most 4M\n"
     "  faces unless given)  --tol T (default 0.05)  --json\n"
     "  shading options (--levels and --normals are ignored: every field is measured at every\n"
@@ -46,8 +48,10 @@ static void print_json(const char *path, const ss_smooth_result *r)
     int nl = r->to - r->from + 1;
     for (uint32_t p = 0; p < r->num_points; p++) {
         const ss_smooth_point *pt = &r->points[p];
-        printf("%s\n  {\"vertex\": %u, \"valence\": %u, \"boundary\": %s, \"lambda\": ", p ? "," : "",
+        printf("%s\n  {\"vertex\": %u, \"valence\": %u, \"boundary\": %s, ", p ? "," : "",
                pt->vertex, pt->valence, pt->boundary ? "true" : "false");
+        if (pt->sectors > 1) printf("\"sectors\": %u, ", pt->sectors); /* split by sharp edges */
+        printf("\"lambda\": ");
         json_num(pt->lambda);
         printf(", \"mu\": ");
         json_num(pt->mu);
@@ -112,6 +116,7 @@ static void print_table(const char *path, const ss_smooth_result *r)
     for (uint32_t p = 0; p < r->num_points && p < MAX_TABLE_POINTS; p++) {
         const ss_smooth_point *pt = &r->points[p];
         printf("\nvertex %u: valence %u, %s", pt->vertex, pt->valence, pt->boundary ? "boundary" : "interior");
+        if (pt->sectors > 1) printf(", %u sectors between sharp edges (measured within each)", pt->sectors);
         if (isfinite(pt->expected))
             printf(", lambda %.6f, mu %.6f, predicted n_L growth mu/lambda^2 = %.4f\n", pt->lambda,
                    pt->mu, pt->expected);

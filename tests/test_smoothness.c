@@ -320,6 +320,83 @@ SS_TEST(cli_smoothness)
     remove(dir);
 }
 
+/* A star of valence n whose sectors are laid out with rays at the given angles
+ * (degrees, two of them 0 and 180) and folded by `fold` degrees about the x
+ * axis where y < 0; the edges on the x axis are tagged infinitely sharp.  Each side of
+ * the crease is planar, so each sector's n_L is exactly its plane's normal. */
+static int folded_star(ss_mesh *m, ss_scheme s, uint32_t n, const double *deg, double fold)
+{
+    ss_error e = { 0 };
+    if (ss_eigen_star_mesh(m, s, n, 3, NULL, &e) != SS_OK) {
+        fprintf(stderr, "  star mesh: %s\n", e.message);
+        return 0;
+    }
+    const double PI_ = 3.14159265358979323846;
+    for (uint32_t v = 0; v < m->num_vertices; v++) {
+        double *p = m->positions + 3 * (size_t)v;
+        /* grid coordinates (i, j) in the sector holding p: p = i e_k + j e_(k+1) */
+        for (uint32_t k = 0; k < n; k++) {
+            double a0 = 2 * PI_ * k / n, a1 = 2 * PI_ * (k + 1) / n;
+            double det = cos(a0) * sin(a1) - sin(a0) * cos(a1);
+            double i = (p[0] * sin(a1) - p[1] * cos(a1)) / det, j = (cos(a0) * p[1] - sin(a0) * p[0]) / det;
+            if (i < -1e-9 || j < -1e-9) continue;
+            double b0 = deg[k] * PI_ / 180, b1 = deg[(k + 1) % n] * PI_ / 180 + (k + 1 == n ? 2 * PI_ : 0);
+            double x = i * cos(b0) + j * cos(b1), y = i * sin(b0) + j * sin(b1);
+            if (fabs(y) < 1e-12) y = 0;
+            double f = y < 0 ? fold * PI_ / 180 : 0;
+            p[0] = x;
+            p[1] = y * cos(f);
+            p[2] = y * sin(f);
+            break;
+        }
+    }
+    uint32_t nc = m->face_start[m->num_faces];
+    m->edge_sharpness = calloc(nc, sizeof *m->edge_sharpness);
+    if (!m->edge_sharpness) return 0;
+    for (uint32_t f = 0; f < m->num_faces; f++)
+        for (uint32_t c = m->face_start[f]; c < m->face_start[f + 1]; c++) {
+            uint32_t d = c + 1 < m->face_start[f + 1] ? c + 1 : m->face_start[f];
+            const double *a = m->positions + 3 * (size_t)m->face_verts[c], *b = m->positions + 3 * (size_t)m->face_verts[d];
+            if (a[1] == 0 && a[2] == 0 && b[1] == 0 && b[2] == 0) m->edge_sharpness[c] = SS_INFINITELY_SHARP;
+        }
+    return 1;
+}
+
+/* Smoothness is measured per sector: an extraordinary point on an infinitely
+ * sharp crease between two planar sides (Catmull-Clark valence 5 = 2 + 3
+ * faces, Loop valence 7 = 3 + 4) has a constant n_L in each sector, so D of
+ * n_L is 0 at every level; measured across the crease it would be the fold
+ * angle over the ring's size, doubling per level. */
+SS_TEST(smoothness_is_measured_per_sector)
+{
+    static const double cc_deg[5] = { 0, 90, 180, 240, 300 }, loop_deg[7] = { 0, 60, 120, 180, 225, 270, 315 };
+    for (int si = 0; si < 2; si++) {
+        ss_scheme s = si ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+        ss_mesh m = { 0 };
+        ss_smooth_result r = { 0 };
+        int ok = folded_star(&m, s, si ? 7 : 5, si ? loop_deg : cc_deg, 50) && measure(&m, s, 2, 5, &r);
+        CHECK(ok, "%s: setup failed", si ? "loop" : "catmark");
+        const ss_smooth_point *p = ok ? centre(&r) : NULL;
+        CHECK(p != NULL, "%s: the crease point was not measured", si ? "loop" : "catmark");
+        if (p) {
+            CHECK(p->sectors == 2, "%s: %u sectors", si ? "loop" : "catmark", p->sectors);
+            for (int l = 0; l <= r.to - r.from; l++)
+                CHECK(p->deriv[SS_SMOOTH_NL][l] < 1e-9, "%s: D(n_L) at level %d is %g across the crease",
+                      si ? "loop" : "catmark", r.from + l, p->deriv[SS_SMOOTH_NL][l]);
+            CHECK(!p->not_c1[SS_SMOOTH_NL], "%s: n_L flagged", si ? "loop" : "catmark");
+        }
+        /* without the tags the fold is smooth and n_L turns around the point */
+        ss_mesh_drop_sharpness(&m);
+        ss_smooth_free(&r);
+        ok = measure(&m, s, 2, 5, &r);
+        p = ok ? centre(&r) : NULL;
+        CHECK(p && p->sectors == 1 && p->deriv[SS_SMOOTH_NL][0] > 1e-3, "%s: untagged fold: sectors %u, D %g",
+              si ? "loop" : "catmark", p ? p->sectors : 0, p ? p->deriv[SS_SMOOTH_NL][0] : -1);
+        ss_smooth_free(&r);
+        ss_mesh_free(&m);
+    }
+}
+
 int main(void)
 {
     SS_RUN(generic_catmark_valence8);
@@ -330,6 +407,7 @@ int main(void)
     SS_RUN(library_bad_options);
     SS_RUN(memory_budget_lowers_levels);
     SS_RUN(a3_skipped_when_evs_share_faces);
+    SS_RUN(smoothness_is_measured_per_sector);
     SS_RUN(cli_smoothness);
     SS_TEST_EXIT();
 }

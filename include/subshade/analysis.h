@@ -246,6 +246,13 @@ typedef struct ss_smooth_point {
     uint32_t vertex;        /* control-mesh vertex index (the same index at every level) */
     uint32_t valence;
     int      boundary;      /* 1: a boundary EV (no eigen comparison: lambda etc. are NAN) */
+    uint32_t sectors;       /* sectors its level-`to` ring splits into along edges still sharp
+                               there (boundary aside); 1 when none splits it.  D is measured
+                               within faces, so never across a sharp edge: with the shading's
+                               per-sector fields (ss_shade_result corner_sector) every sector
+                               uses its own values; without them the point's one value is
+                               measured in the sector it fits best.  The eigen prediction
+                               (lambda, mu) is the smooth rule's of the valence either way */
     double   lambda, mu;    /* of the valence's interior two-ring matrix (ss_eigen_analyze) */
     double   expected;      /* mu / lambda^2: the predicted growth factor of n_L */
     /* Per field f and level l (index l - from): the discrete normal derivative

@@ -98,34 +98,144 @@ static int fit_levels(const ss_mesh *mesh, ss_scheme scheme, int to, uint64_t ma
     return to;
 }
 
-/* Update every point's D for level index li from one shading result. */
+/* Sectors of the extraordinary points' level-l rings where sharp edges split
+ * them: ring face i of point p is face[start[p] + i] of level l, in sector
+ * sector[start[p] + i]; nsec[p] sectors (1: not split).  dsec holds the
+ * per-sector D of the fallback below. */
+typedef struct sector_rings {
+    uint32_t *start;   /* num_points + 1 */
+    uint32_t *face, *sector, *nsec;
+    uint32_t *sharp_nb; /* start[p] + i, i < nsharp[p]: far ends of p's sharp ring edges */
+    uint32_t *nsharp;
+    double   *dsec;    /* start[num_points] * SS_SMOOTH_NUM_FIELDS */
+    int       valid;   /* filled for the level being measured */
+} sector_rings;
+
+static void rings_free(sector_rings *g)
+{
+    free(g->start); free(g->face); free(g->sector); free(g->nsec); free(g->dsec);
+    free(g->sharp_nb); free(g->nsharp);
+    memset(g, 0, sizeof *g);
+}
+
+/* Does a sharp edge (sharpness > 0, boundary aside) of the control mesh end at an
+ * extraordinary point?  Only then can a level's ring be split. */
+static int sharp_at_points(const ss_topology *t, const ss_mesh *m, const ss_smooth_result *res)
+{
+    if (!m->edge_sharpness) return 0;
+    for (uint32_t p = 0; p < res->num_points; p++) {
+        uint32_t v = res->points[p].vertex;
+        for (uint32_t i = t->vert_start[v]; i < t->vert_start[v + 1]; i++) {
+            uint32_t e = t->vert_edges[i];
+            if (t->edge_faces[2 * (size_t)e] != SS_NONE && t->edge_faces[2 * (size_t)e + 1] != SS_NONE &&
+                ss_edge_sharpness(t, m, e) > 0)
+                return 1;
+        }
+    }
+    return 0;
+}
+
+/* The points' rings at level l and their sectors, from a refinement of the mesh to
+ * level l (built and freed here, before the level is shaded). */
+static ss_result rings_at_level(sector_rings *g, const ss_mesh *mesh, const ss_shade_options *so, int l,
+                                ss_smooth_result *res, ss_error *err)
+{
+    ss_refine_options ro = { 0 };
+    ro.scheme = so->scheme;
+    ro.boundary = so->boundary;
+    ro.levels = l;
+    ro.threads = so->threads;
+    ss_refiner ref = { 0 };
+    ss_result r = ss_refiner_build(&ref, mesh, &ro, err);
+    if (r != SS_OK) return r;
+    const ss_topology *t = &ref.level[l];
+    for (uint32_t p = 0; p < res->num_points; p++) {
+        uint32_t v = res->points[p].vertex, n = t->vert_start[v + 1] - t->vert_start[v];
+        uint32_t *face = g->face + g->start[p], *sec = g->sector + g->start[p], id = 0, nsharp = 0;
+        int boundary = n > 0 && t->vert_faces[t->vert_start[v] + n - 1] == SS_NONE;
+        for (uint32_t i = 0; i < n && g->start[p] + i < g->start[p + 1]; i++) {
+            uint32_t e = t->vert_edges[t->vert_start[v] + i];
+            int sharp = t->edge_sharpness && t->edge_sharpness[e] > 0 && t->edge_faces[2 * (size_t)e] != SS_NONE &&
+                        t->edge_faces[2 * (size_t)e + 1] != SS_NONE;
+            if (sharp) g->sharp_nb[g->start[p] + nsharp++] = ss_edge_other(t, e, v);
+            if (sharp && i > 0) id++;
+            face[i] = t->vert_faces[t->vert_start[v] + i];
+            sec[i] = id;
+        }
+        /* around an interior vertex the faces after the last sharp edge close sector 0 */
+        uint32_t count = id + 1;
+        if (!boundary && nsharp > 0 && id > 0 && !(t->edge_sharpness[t->vert_edges[t->vert_start[v]]] > 0)) {
+            for (uint32_t i = 0; i < n; i++)
+                if (sec[i] == id) sec[i] = 0;
+            count = id;
+        }
+        g->nsec[p] = (boundary ? nsharp + 1 : nsharp) >= 2 ? count : 1;
+        g->nsharp[p] = nsharp;
+    }
+    ss_refiner_free(&ref);
+    g->valid = 1;
+    return SS_OK;
+}
+
+/* Update every point's D for level index li from one shading result.  Pairs are
+ * taken within faces, so with per-sector fields (corner_sector) no difference is
+ * measured across a sharp edge: corner c of face f holds the value of its sector.
+ * Without them (g valid), a split point's one value is measured in the sector of
+ * its ring it fits best, the others having no value of their own, and not against
+ * the neighbours along its sharp edges (their one value may be the other side's). */
 static void measure_level(const ss_shade_result *sr, const uint32_t *ev_slot, uint32_t nv0,
-                          const int *have, ss_smooth_result *res, int li)
+                          const int *have, ss_smooth_result *res, int li, sector_rings *g)
 {
     const double *fields[SS_SMOOTH_NUM_FIELDS] = {
         sr->limit_normals, sr->subdiv_normals, sr->blended[0], sr->blended[1], sr->blended[2],
         sr->blended[3]
     };
+    const uint32_t *cs = sr->corner_sector;
+    int fallback = g->valid && !cs;
     for (uint32_t p = 0; p < res->num_points; p++)
         for (int f = 0; f < SS_SMOOTH_NUM_FIELDS; f++) res->points[p].deriv[f][li] = 0.0;
+    if (fallback)
+        for (size_t i = 0; i < (size_t)g->start[res->num_points] * SS_SMOOTH_NUM_FIELDS; i++) g->dsec[i] = 0.0;
     for (uint32_t f = 0; f < sr->num_faces; f++) {
         uint32_t s = sr->face_start[f], k = sr->face_start[f + 1] - s;
         for (uint32_t i = 0; i < k; i++) {
             uint32_t v = sr->face_verts[s + i];
             if (v >= nv0 || ev_slot[v] == SS_NONE) continue;
-            ss_smooth_point *pt = &res->points[ev_slot[v]];
-            uint32_t nb[2] = { sr->face_verts[s + (i + 1) % k], sr->face_verts[s + (i + k - 1) % k] };
+            uint32_t pi = ev_slot[v];
+            ss_smooth_point *pt = &res->points[pi];
+            double *dst = NULL; /* this face's sector's D (fallback), else the point's */
+            if (fallback && g->nsec[pi] > 1) {
+                for (uint32_t j = g->start[pi]; j < g->start[pi + 1]; j++)
+                    if (g->face[j] == f) dst = g->dsec + ((size_t)g->start[pi] + g->sector[j]) * SS_SMOOTH_NUM_FIELDS;
+                if (!dst) g->nsec[pi] = 0; /* not the refiner's ring: measure it unsplit */
+            }
+            uint32_t ci[2] = { s + (i + 1) % k, s + (i + k - 1) % k };
             for (int q = 0; q < 2; q++) {
-                const double *a = sr->positions + 3 * (size_t)v, *b = sr->positions + 3 * (size_t)nb[q];
+                uint32_t nb = sr->face_verts[ci[q]];
+                int skip = 0;
+                for (uint32_t j = 0; dst && j < g->nsharp[pi]; j++) skip |= g->sharp_nb[g->start[pi] + j] == nb;
+                const double *a = sr->positions + 3 * (size_t)v, *b = sr->positions + 3 * (size_t)nb;
                 double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                                 (a[2] - b[2]) * (a[2] - b[2]));
                 if (!(d > 0.0)) continue;
+                size_t ea = cs ? cs[s + i] : v, eb = cs ? cs[ci[q]] : nb;
                 for (int fi = 0; fi < SS_SMOOTH_NUM_FIELDS; fi++) {
                     if (!have[fi] || !fields[fi]) continue;
-                    double g = angle_between(fields[fi] + 3 * (size_t)v, fields[fi] + 3 * (size_t)nb[q]) / d;
-                    if (g > pt->deriv[fi][li]) pt->deriv[fi][li] = g;
+                    double gr = angle_between(fields[fi] + 3 * ea, fields[fi] + 3 * eb) / d;
+                    if (gr > pt->deriv[fi][li]) pt->deriv[fi][li] = gr;
+                    if (dst && !skip && gr > dst[fi]) dst[fi] = gr;
                 }
             }
+        }
+    }
+    if (!fallback) return;
+    for (uint32_t p = 0; p < res->num_points; p++) {
+        if (g->nsec[p] <= 1) continue;
+        for (int fi = 0; fi < SS_SMOOTH_NUM_FIELDS; fi++) {
+            double best = INFINITY;
+            for (uint32_t sct = 0; sct < g->nsec[p]; sct++)
+                best = fmin(best, g->dsec[((size_t)g->start[p] + sct) * SS_SMOOTH_NUM_FIELDS + fi]);
+            res->points[p].deriv[fi][li] = best;
         }
     }
 }
@@ -234,6 +344,7 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
         return SS_OK;
     }
     eigen_cache cache = { 0 };
+    sector_rings rings = { 0 };
     uint32_t *ev_slot = malloc(nv0 * sizeof *ev_slot);
     res->points = calloc(count, sizeof *res->points);
     if (!ev_slot || !res->points) {
@@ -252,12 +363,35 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
         count++;
     }
 
+    /* Rings split by sharp edges: their sectors, level by level. */
+    if (sharp_at_points(&t, mesh, res)) {
+        rings.start = malloc(((size_t)count + 1) * sizeof *rings.start);
+        rings.nsec = calloc(count, sizeof *rings.nsec);
+        if (!rings.start || !rings.nsec) {
+            r = ss_error_set(err, SS_ERR_NOMEM, "smoothness: out of memory");
+            goto done;
+        }
+        rings.start[0] = 0;
+        for (uint32_t p = 0; p < count; p++) rings.start[p + 1] = rings.start[p] + res->points[p].valence;
+        size_t total = rings.start[count] ? rings.start[count] : 1;
+        rings.face = malloc(total * sizeof *rings.face);
+        rings.sector = malloc(total * sizeof *rings.sector);
+        rings.dsec = malloc(total * SS_SMOOTH_NUM_FIELDS * sizeof *rings.dsec);
+        rings.sharp_nb = malloc(total * sizeof *rings.sharp_nb);
+        rings.nsharp = calloc(count, sizeof *rings.nsharp);
+        if (!rings.face || !rings.sector || !rings.dsec || !rings.sharp_nb || !rings.nsharp) {
+            r = ss_error_set(err, SS_ERR_NOMEM, "smoothness: out of memory");
+            goto done;
+        }
+    }
+
     for (int f = 0; f < SS_SMOOTH_NUM_FIELDS; f++) res->have[f] = 1;
     for (int l = o.from; l <= o.to; l++) {
         ss_shade_options so = o.shade;
         so.levels = l;
         so.fields = SS_FIELD_ALL;
         if (!res->have[SS_SMOOTH_A3]) so.fields &= ~(unsigned)SS_FIELD_A3;
+        if (rings.start && (r = rings_at_level(&rings, mesh, &so, l, res, err)) != SS_OK) goto done;
         ss_shade_result sr = { 0 };
         ss_error e2 = { 0 };
         r = ss_shade(mesh, &so, &sr, NULL, &e2);
@@ -272,11 +406,14 @@ ss_result ss_smooth_measure(const ss_mesh *mesh, const ss_smooth_options *opts,
             ss_error_set(err, r, "smoothness: shading level %d: %s", l, e2.message);
             goto done;
         }
-        measure_level(&sr, ev_slot, nv0, res->have, res, l - o.from);
+        measure_level(&sr, ev_slot, nv0, res->have, res, l - o.from, &rings);
         ss_shade_result_free(&sr);
     }
+    for (uint32_t p = 0; p < res->num_points; p++)
+        res->points[p].sectors = rings.nsec && rings.nsec[p] > 1 ? rings.nsec[p] : 1;
     r = conclude(res, &cache, err);
 done:
+    rings_free(&rings);
     free(ev_slot);
     cache_free(&cache);
     ss_topology_free(&t);
