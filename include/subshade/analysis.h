@@ -66,6 +66,9 @@ typedef enum ss_eigen_method {
 
 typedef struct ss_eigen_options {
     ss_eigen_method method; /* default SS_EIGEN_AUTO; FULL is refused above SS_EIGEN_FULL_MAX_VALENCE */
+    uint32_t rings;         /* rings of the star mesh, default 0 = 4 (3..16) */
+    ss_boundary boundary;   /* boundary rule of the star mesh, default SS_BOUNDARY_CORNER
+                               (the two-ring never sees the boundary) */
     /* Vertex rule of the centre (sharp features, OpenSubdiv's rules), default SS_RULE_SMOOTH:
      *   SS_RULE_DART    a valence-n vertex with one infinitely sharp edge, the crease running
      *                   on through the neighbour (ray 0 of the star tagged to its end): the
@@ -80,9 +83,6 @@ typedef struct ss_eigen_options {
      * Sharp neighbourhoods have no rotational symmetry: always the full matrix (method FULL
      * or AUTO; FOURIER is refused), modes are -1 and rings 0. */
     ss_vertex_rule rule;
-    uint32_t rings;         /* rings of the star mesh, default 0 = 4 (3..16) */
-    ss_boundary boundary;   /* boundary rule of the star mesh, default SS_BOUNDARY_CORNER
-                               (the two-ring never sees the boundary) */
 } ss_eigen_options;
 
 typedef struct ss_eigenvalue {
@@ -98,7 +98,7 @@ typedef struct ss_eigenvalue {
 
 typedef struct ss_eigen_result {
     ss_scheme scheme;
-    uint32_t  valence;
+    uint32_t  valence;        /* as asked: the valence, or k for a crease or corner sector */
     uint32_t  size;           /* 6n+1 or 3n+1 */
     ss_eigen_method method;   /* FULL or FOURIER: what was used */
     double   *matrix;         /* size*size, row-major, S[r*size + c] = weight of parent slot c
@@ -128,7 +128,9 @@ typedef struct ss_eigen_result {
 
 /* Assemble the local subdivision matrix of the two-ring of a valence-n
  * vertex from the library's own refinement stencils and decompose it.
- * valence: 3..SS_EIGEN_MAX_VALENCE (SS_ERR_ARG below 3, SS_ERR_LIMIT above).
+ * valence: 3..SS_EIGEN_MAX_VALENCE (SS_ERR_ARG below 3, SS_ERR_LIMIT above);
+ * with opts->rule crease or corner it is the sector's face count k, 1..
+ * SS_EIGEN_FULL_MAX_VALENCE, and a dart's valence is at most that too.
  * opts may be NULL.  res must be zero-initialised or freed; all its arrays
  * are malloc'd and released by ss_eigen_free.  Fails with SS_ERR_SCHEME if a
  * child row reaches outside the parent two-ring. */

@@ -167,8 +167,8 @@ typedef struct ss_camera {
 /* ---- reusable working memory ------------------------------------------- */
 
 /* Working memory of ss_render: 8 bytes per sample (12 in isophote,
- * reflection and angle modes), 40 per vertex, about 20 per triangle, 12 per
- * pixel.  By default each
+ * reflection and angle modes), 40 per vertex, about 20 per triangle (32 with
+ * corner_normals), 12 per pixel (and 12 per corner_normals entry).  By default each
  * ss_render call allocates and frees its own; an animation, a viewer or a
  * sheet of many cells can pass one ss_render_buffers in every call instead,
  * so that the memory (and its first-touch page faults) and the worker

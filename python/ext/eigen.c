@@ -18,7 +18,7 @@ PyObject *ss_py_eigen(PyObject *self, PyObject *args, PyObject *kw)
     if (scheme < 0 || scheme > 1 || method < 0 || method > 2) return ss_py_fail("scheme or method out of range");
     PyArrayObject *pa = ss_py_in(p_obj, NPY_DOUBLE, 0, -1, "p");
     if (!pa) return NULL;
-    ss_eigen_options eo = { (ss_eigen_method)method, rings, SS_BOUNDARY_CORNER };
+    ss_eigen_options eo = { .method = (ss_eigen_method)method, .rings = rings, .boundary = SS_BOUNDARY_CORNER };
     ss_eigen_result res = { 0 };
     ss_error err = { 0 };
     ss_result r;
