@@ -385,6 +385,37 @@ SS_TEST(smoothness_is_measured_per_sector)
                       si ? "loop" : "catmark", r.from + l, p->deriv[SS_SMOOTH_NL][l]);
             CHECK(!p->not_c1[SS_SMOOTH_NL], "%s: n_L flagged", si ? "loop" : "catmark");
         }
+        if (ok && !si) {
+            /* the command says so: the Catmull-Clark fold as OBJ with "t crease" tags */
+            const char *dir = cli_tmpdir();
+            char path[512], args[700];
+            snprintf(path, sizeof path, "%s/fold.obj", dir ? dir : "/tmp");
+            FILE *f = fopen(path, "w");
+            CHECK(f != NULL, "cannot write %s", path);
+            if (f) {
+                for (uint32_t v = 0; v < m.num_vertices; v++)
+                    fprintf(f, "v %.17g %.17g %.17g\n", m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+                for (uint32_t fc = 0; fc < m.num_faces; fc++) {
+                    fprintf(f, "f");
+                    for (uint32_t c = m.face_start[fc]; c < m.face_start[fc + 1]; c++) fprintf(f, " %u", m.face_verts[c] + 1);
+                    fprintf(f, "\n");
+                }
+                for (uint32_t fc = 0; fc < m.num_faces; fc++)
+                    for (uint32_t c = m.face_start[fc]; c < m.face_start[fc + 1]; c++) {
+                        uint32_t d = c + 1 < m.face_start[fc + 1] ? c + 1 : m.face_start[fc];
+                        if (m.edge_sharpness[c] > 0)
+                            fprintf(f, "t crease 2/1/0 %u %u 10\n", m.face_verts[c], m.face_verts[d]);
+                    }
+                fclose(f);
+                cli_result cr;
+                snprintf(args, sizeof args, "analyze smoothness %s --scheme catmark --from 2 --to 4", path);
+                CHECK(cli_run(&cr, args) == 0 && strstr(cr.out, "2 sectors between sharp edges"), "table: %d %s %s",
+                      cr.status, cr.out, cr.err);
+                snprintf(args, sizeof args, "analyze smoothness %s --scheme catmark --from 2 --to 4 --json", path);
+                CHECK(cli_run(&cr, args) == 0 && strstr(cr.out, "\"sectors\": 2,"), "json: %d %s %s", cr.status, cr.out,
+                      cr.err);
+            }
+        }
         /* without the tags the fold is smooth and n_L turns around the point */
         ss_mesh_drop_sharpness(&m);
         ss_smooth_free(&r);
