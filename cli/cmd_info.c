@@ -311,7 +311,7 @@ int ss_cmd_info(int argc, char **argv)
 {
     const char *cmd = "info", *path = NULL;
     int json = 0;
-    ss_validate_options vopts = { 0 };
+    ss_validate_options vopts = { 0, 1 };
     ss_cli_mesh_options mopts = { 0 };
     uint64_t max_memory = 0;
     for (int i = 1; i < argc; i++) {
@@ -341,9 +341,9 @@ int ss_cmd_info(int argc, char **argv)
     memset(&in, 0, sizeof in);
     int status = SS_EXIT_OK;
     ss_result r = ss_read_mesh_limited(path, ss_cli_budget(max_memory), &mesh, &warn, &err);
+    if (!r && mopts.ignore_sharpness) ss_mesh_drop_sharpness(&mesh); /* the split adds its own */
     if (!r) r = ss_mesh_validate(&mesh, &vopts, &warn, &err);
     if (!r) r = ss_topology_build(&topo, &mesh, &err);
-    if (!r && mopts.ignore_sharpness) ss_mesh_drop_sharpness(&mesh);
     if (!r && mopts.sharpen) r = ss_mesh_sharpen_angle(&mesh, &topo, mopts.sharpen_degrees, NULL, &err);
     if (r) {
         status = ss_cli_report(cmd, r, &err);

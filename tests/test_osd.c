@@ -18,6 +18,7 @@
  * binary every case is skipped, saying why. */
 #include "check.h"
 #include "support/shapes.h"
+#include "support/nm_shapes.h"
 #include "support/sharp_shapes.h"
 
 #include <subshade/limit.h>
@@ -502,6 +503,141 @@ OSD_SHARP_CASE(osd_sharp_catmark_corner, SS_SCHEME_CATMARK, SS_BOUNDARY_CORNER, 
 OSD_SHARP_CASE(osd_sharp_loop_edge, SS_SCHEME_LOOP, SS_BOUNDARY_EDGE, 12)
 OSD_SHARP_CASE(osd_sharp_loop_corner, SS_SCHEME_LOOP, SS_BOUNDARY_CORNER, 12)
 
+/* ---- non-manifold shapes -------------------------------------------------- */
+
+/* subshade splits a non-manifold vertex into one coincident vertex per fan
+ * (ss_validate_options.split_nonmanifold), so its levels have more vertices
+ * than OpenSubdiv's: every subshade vertex must equal some OpenSubdiv vertex
+ * (nearest in refined + limit position), refined and limit positions to TOL,
+ * and every OpenSubdiv vertex must be met.  drop: the self-test, subshade
+ * refines with the split's sharpening dropped.  Returns failed levels. */
+static int compare_nm(const ss_test_shape *sh, ss_scheme s, ss_boundary b, int drop, int quiet, double *worst_err)
+{
+    ss_mesh m = {0};
+    sh->build(&m);
+    ss_error err = {0};
+    char obj[512];
+    snprintf(obj, sizeof obj, "%s/%s.obj", tmpdir, sh->name);
+    if (sst_write_obj(&m, obj) != 0) {
+        printf("  cannot write %s\n", obj);
+        ss_mesh_free(&m);
+        return 1;
+    }
+    const double diag = bbox_diagonal(&m);
+    const uint32_t nv0 = m.num_vertices;
+    ss_validate_options vo = {0};
+    vo.split_nonmanifold = 1;
+    ss_refine_options o = {0};
+    o.scheme = s;
+    o.boundary = b;
+    o.levels = 4;
+    ss_refiner r = {0};
+    int fails = 0;
+    if (ss_mesh_validate(&m, &vo, NULL, &err) != SS_OK || (drop && (ss_mesh_drop_sharpness(&m), 0)) ||
+        ss_refiner_build(&r, &m, &o, &err) != SS_OK) {
+        printf("  %s %s %s: %s\n", sh->name, ss_scheme_name(s), ss_boundary_name(b), err.message);
+        ss_mesh_free(&m);
+        return 1;
+    }
+    if (!quiet && m.num_vertices == nv0) {
+        printf("  %s: the split made no copies\n", sh->name);
+        fails++;
+    }
+    for (int level = 1; level <= o.levels; level++) {
+        vdata osd = {0};
+        if (run_oracle(obj, s, b, level, &osd) != 0) {
+            fails++;
+            break;
+        }
+        const ss_topology *t = &r.level[level];
+        double *pts = NULL, *lim = malloc(3 * sizeof(double) * t->num_vertices);
+        double *nrm = malloc(3 * sizeof(double) * t->num_vertices);
+        uint8_t *met = calloc(osd.n, 1);
+        ss_limit_stencils ls = {0};
+        if (!lim || !nrm || !met) abort();
+        if (ss_refine_data(&r, 0, level, m.positions, 3, &pts, &err) != SS_OK ||
+            ss_limit_stencils_build(&ls, t, s, b, 1, &err) != SS_OK) {
+            printf("  %s level %d: %s\n", sh->name, level, err.message);
+            fails++;
+        } else {
+            ss_limit_desc ld = { .points = pts, .position = lim, .normal = nrm, .stencils = &ls };
+            if (ss_limit_eval(NULL, &ld, &err) != SS_OK) abort();
+            double er = 0, el = 0;
+            uint32_t unmet = 0;
+            for (uint32_t i = 0; i < t->num_vertices; i++) {
+                uint32_t best = UINT32_MAX;
+                double bestd = INFINITY;
+                for (uint32_t j = 0; j < osd.n; j++) {
+                    double d = dist3(pts + 3 * (size_t)i, osd.p + 3 * (size_t)j) +
+                               dist3(lim + 3 * (size_t)i, osd.l + 3 * (size_t)j);
+                    if (d < bestd) bestd = d, best = j;
+                }
+                met[best] = 1;
+                double a = dist3(pts + 3 * (size_t)i, osd.p + 3 * (size_t)best) / diag;
+                double c = dist3(lim + 3 * (size_t)i, osd.l + 3 * (size_t)best) / diag;
+                er = a > er ? a : er;
+                el = c > el ? c : el;
+            }
+            for (uint32_t j = 0; j < osd.n; j++) unmet += !met[j];
+            if (er > *worst_err) *worst_err = er;
+            if (el > *worst_err) *worst_err = el;
+            if (!(er <= TOL) || !(el <= TOL) || unmet) {
+                if (!quiet)
+                    printf("  MISMATCH %s %s %s level %d: refined %.3g limit %.3g, %u of %u OpenSubdiv vertices "
+                           "unmet (%u subshade vertices)\n",
+                           sh->name, ss_scheme_name(s), ss_boundary_name(b), level, er, el, unmet, osd.n,
+                           t->num_vertices);
+                fails++;
+            }
+        }
+        ss_limit_stencils_free(&ls);
+        free(pts), free(lim), free(nrm), free(met);
+        vdata_free(&osd);
+    }
+    ss_refiner_free(&r);
+    remove(obj);
+    ss_mesh_free(&m);
+    return fails;
+}
+
+#define OSD_NM_CASE(fn, scheme, min_shapes)                                                      \
+    SS_TEST(fn)                                                                                  \
+    {                                                                                            \
+        NEED_ORACLE();                                                                           \
+        int failed = 0, ran = 0;                                                                 \
+        double worst_err = 0;                                                                    \
+        for (int bi = 0; bi < 2; bi++)                                                           \
+            for (size_t i = 0; i < ss_nm_num_shapes; i++) {                                      \
+                if (!(ss_nm_shapes[i].schemes & (1u << scheme))) continue;                       \
+                ran++;                                                                           \
+                failed += compare_nm(&ss_nm_shapes[i], scheme, bi ? SS_BOUNDARY_CORNER : SS_BOUNDARY_EDGE, \
+                                     0, 0, &worst_err) != 0;                                     \
+            }                                                                                    \
+        printf("non-manifold %s: %d shape x boundary cases, levels 1-4, worst refined/limit %.3g\n", \
+               ss_scheme_name(scheme), ran, worst_err);                                          \
+        CHECK(failed == 0, "%d of %d non-manifold cases disagree with OpenSubdiv", failed, ran); \
+        CHECK(ran >= 2 * min_shapes, "only %d non-manifold cases", ran);                         \
+    }
+OSD_NM_CASE(osd_nonmanifold_catmark, SS_SCHEME_CATMARK, 7)
+OSD_NM_CASE(osd_nonmanifold_loop, SS_SCHEME_LOOP, 6)
+
+/* Without the split's sharpening the comparison must fail. */
+SS_TEST(osd_nonmanifold_comparison_catches_unsharpened_splits)
+{
+    NEED_ORACLE();
+    const char *names[] = {"nm_cubes_vertex", "nm_cubes_edge", "nm_fin", "nm_book3_grid_tri"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        const ss_test_shape *sh = NULL;
+        for (size_t j = 0; j < ss_nm_num_shapes; j++)
+            if (!strcmp(ss_nm_shapes[j].name, names[i])) sh = &ss_nm_shapes[j];
+        CHECK(sh != NULL, "no shape %s", names[i]);
+        if (!sh) continue;
+        double w = 0;
+        ss_scheme s = (sh->schemes & SST_LOOP) ? SS_SCHEME_LOOP : SS_SCHEME_CATMARK;
+        CHECK(compare_nm(sh, s, SS_BOUNDARY_CORNER, 1, 1, &w) > 0, "%s passed without the sharpening", names[i]);
+    }
+}
+
 /* The shapes themselves: valid, closed ones wound outward (positive signed
  * volume), Loop shapes all triangles, plate tori of the genus they claim. */
 SS_TEST(shapes_valid)
@@ -799,6 +935,9 @@ int main(void)
     SS_RUN(osd_sharp_loop_edge);
     SS_RUN(osd_sharp_loop_corner);
     SS_RUN(osd_sharp_comparison_catches_wrong_sharpness);
+    SS_RUN(osd_nonmanifold_catmark);
+    SS_RUN(osd_nonmanifold_loop);
+    SS_RUN(osd_nonmanifold_comparison_catches_unsharpened_splits);
     SS_RUN(oracle_takes_crease_tags);
     SS_RUN(oracle_takes_corner_tags);
     SS_RUN(oracle_takes_the_creasing_method);

@@ -109,16 +109,39 @@ typedef struct ss_validate_options {
                             closed component is turned outward (positive enclosed volume), an
                             open one keeps the orientation most of its faces have; a
                             non-orientable component still fails */
+    int split_nonmanifold; /* default 0: non-manifold edges and vertices are errors.  1: take them
+                            as OpenSubdiv 3.5 does and make the mesh manifold: an edge with more
+                            than two faces becomes infinitely sharp; every vertex whose faces
+                            form several fans (joined across edges with two faces), or that has
+                            a non-manifold edge, becomes one vertex per fan - the fan with the
+                            first corner (in corner order) keeps the index, the others are
+                            appended after the last vertex in the order of their fans' first
+                            corners, with the same position, vertex sharpness and data - and
+                            all its copies become infinitely sharp corners, as OpenSubdiv
+                            sharpens them; except on a fin's line (exactly two non-manifold
+                            edges, no boundary edge, more faces than edges) where OpenSubdiv
+                            keeps the crease rule: the copies then have those two edges as
+                            their open ends, which are infinitely sharp.  Refined and limit
+                            positions are then OpenSubdiv's, with one coincident vertex per
+                            fan where OpenSubdiv has one.  Refused (SS_ERR_UNSUPPORTED, naming
+                            the vertex): a fin's line with semi-sharp edges at it, or whose
+                            fans do not each run from one of its two edges to the other.
+                            m->edge_sharpness and m->vertex_sharpness are allocated when
+                            needed; corner-indexed data (UVs, normals) is unchanged. */
 } ss_validate_options;
 
 /* Check a mesh before topology is built.  Fatal (returns an error naming the
  * face, edge or vertex): empty mesh, face with fewer than 3 corners or more
  * than SS_MAX_FACE_SIZE, index out of range, a vertex repeated within a face,
  * non-finite or absurd (|x| > 1e15) coordinates, an edge used by more than two
- * faces, an edge used twice in the same direction (inconsistent orientation,
- * unless fix_orientation), a non-manifold vertex (its faces form two or more
- * fans).  Warnings (w may be NULL): unused vertices (kept).
- * opts may be NULL (defaults).  May modify m only when fix_orientation is set. */
+ * faces and a non-manifold vertex (its faces form two or more fans) unless
+ * split_nonmanifold, an edge used twice in the same direction (inconsistent
+ * orientation, unless fix_orientation; faces are flipped across edges with
+ * two faces only, before any split).  Warnings (w may be NULL): unused
+ * vertices (kept), the split.  opts may be NULL (defaults).  May modify m
+ * only when fix_orientation or split_nonmanifold is set.  A mesh that passes
+ * is manifold: every ss_topology has one fan per vertex, so the ring order
+ * below holds at every vertex. */
 ss_result ss_mesh_validate(ss_mesh *m, const ss_validate_options *opts,
                            ss_warnings *w, ss_error *err);
 
@@ -176,7 +199,8 @@ typedef struct ss_topology {
 
 /* Build topology from a mesh that passed ss_mesh_validate, with its edge and
  * vertex sharpness and creasing method.  Returns SS_ERR_TOPOLOGY (naming the
- * place) if the mesh is not manifold or not consistently oriented.  t must
+ * place) if the mesh is not manifold or not consistently oriented (split a
+ * non-manifold mesh first: ss_validate_options.split_nonmanifold).  t must
  * be zero-initialised or freed. */
 ss_result ss_topology_build(ss_topology *t, const ss_mesh *m, ss_error *err);
 void      ss_topology_free(ss_topology *t);

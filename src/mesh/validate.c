@@ -17,7 +17,7 @@
  * the component is not orientable (e.g. a Moebius strip).  Of the two
  * consistent orientations a closed component gets the outward one, an open
  * one the one that flips fewer faces. */
-#include "subshade/mesh.h"
+#include "validate_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -27,11 +27,7 @@
 #define MAX_COORD 1e15          /* |x| beyond this is "absurd" (mesh.h) */
 #define MAX_UNUSED_LISTED 10    /* unused vertices warned about one by one */
 
-typedef struct half {
-    uint64_t key;     /* (min vertex << 32) | max vertex */
-    uint32_t corner;  /* the corner the half-edge starts at */
-    uint32_t face;
-} half;
+typedef ss_vhalf half;
 
 /* "face 12 (cube.obj:40)", "face 12 (line 40)" or "face 12". */
 static const char *face_place(const ss_mesh *m, uint32_t f, char *buf, size_t n)
@@ -161,16 +157,18 @@ static int forward(const ss_mesh *m, const half *h)
     return m->face_verts[h->corner] < m->face_verts[next_corner(m, h->face, h->corner)];
 }
 
-/* Non-manifold edges are fatal; returns in *same the number of edges whose
- * two half-edges run the same way (fatal too unless fix is set). */
-static ss_result check_edges(const ss_mesh *m, const half *h, size_t nc, int fix, size_t *same, ss_error *err)
+/* Non-manifold edges are fatal unless split is set; returns in *same the
+ * number of edges whose two half-edges run the same way (fatal too unless
+ * fix is set). */
+static ss_result check_edges(const ss_mesh *m, const half *h, size_t nc, int fix, int split, size_t *same,
+                             ss_error *err)
 {
     char p1[300], p2[300], p3[300];
     *same = 0;
     for (size_t i = 0, j; i < nc; i = j) {
         for (j = i + 1; j < nc && h[j].key == h[i].key; j++) {}
         uint32_t a = (uint32_t)(h[i].key >> 32), b = (uint32_t)h[i].key;
-        if (j - i > 2)
+        if (j - i > 2 && !split)
             return ss_error_set(err, SS_ERR_TOPOLOGY, "edge (%u,%u) is used by %zu faces (non-manifold): %s, %s, %s%s",
                                 a, b, j - i, face_place(m, h[i].face, p1, sizeof p1),
                                 face_place(m, h[i + 1].face, p2, sizeof p2), face_place(m, h[i + 2].face, p3, sizeof p3),
@@ -204,6 +202,14 @@ static void flip_face(ss_mesh *m, uint32_t f)
         float *s = m->edge_sharpness + b;
         for (uint32_t i = 0, j = k - 1; i < j; i++, j--) { float t = s[i]; s[i] = s[j]; s[j] = t; }
     }
+}
+
+/* Does the edge whose run of sorted half-edges starts at i have exactly two
+ * faces (h[i - 1] belongs to another edge)? */
+static int two_faces(const half *h, size_t nc, size_t i)
+{
+    return i + 1 < nc && h[i].key == h[i + 1].key && (i + 2 >= nc || h[i + 2].key != h[i].key) &&
+           (i == 0 || h[i - 1].key != h[i].key);
 }
 
 typedef struct adj { uint32_t face, corner; uint8_t same; } adj; /* corner: in the face we come from */
@@ -241,12 +247,13 @@ static ss_result fix_orientation(ss_mesh *m, const half *h, size_t nc, ss_warnin
     adj *nb = malloc((nc ? nc : 1) * sizeof *nb);
     ss_result r = SS_OK;
     if (!start || !queue || !label || !nb) { r = nomem(err); goto done; }
-    /* Adjacency in CSR form: every interior edge links its two faces. */
+    /* Adjacency in CSR form: every interior edge links its two faces (a
+     * non-manifold edge links none: orientation does not cross it). */
     for (size_t i = 0; i + 1 < nc; i++)
-        if (h[i].key == h[i + 1].key) { start[h[i].face + 1]++; start[h[i + 1].face + 1]++; i++; }
+        if (two_faces(h, nc, i)) { start[h[i].face + 1]++; start[h[i + 1].face + 1]++; i++; }
     for (uint32_t f = 0; f < nf; f++) start[f + 1] += start[f];
     for (size_t i = 0; i + 1 < nc; i++)
-        if (h[i].key == h[i + 1].key) {
+        if (two_faces(h, nc, i)) {
             uint8_t same = forward(m, &h[i]) == forward(m, &h[i + 1]);
             nb[start[h[i].face]++] = (adj){ h[i + 1].face, h[i].corner, same };
             nb[start[h[i + 1].face]++] = (adj){ h[i].face, h[i + 1].corner, same };
@@ -303,18 +310,6 @@ done:
 
 /* ---- 4. vertex fans ------------------------------------------------------ */
 
-static uint32_t find(uint32_t *parent, uint32_t x)
-{
-    while (parent[x] != x) { parent[x] = parent[parent[x]]; x = parent[x]; }
-    return x;
-}
-
-static void unite(uint32_t *parent, uint32_t a, uint32_t b)
-{
-    a = find(parent, a);
-    b = find(parent, b);
-    if (a != b) parent[a < b ? b : a] = a < b ? a : b;
-}
 
 /* The face holding corner c: the last f with face_start[f] <= c. */
 static uint32_t face_of_corner(const ss_mesh *m, uint32_t c)
@@ -339,14 +334,14 @@ static ss_result check_fans(const ss_mesh *m, const half *h, size_t nc, ss_error
     for (size_t i = 0; i + 1 < nc; i++)
         if (h[i].key == h[i + 1].key) {
             uint32_t cf = h[i].corner, cg = h[i + 1].corner;
-            unite(parent, cf, next_corner(m, h[i + 1].face, cg));
-            unite(parent, next_corner(m, h[i].face, cf), cg);
+            ss_vunite(parent, cf, next_corner(m, h[i + 1].face, cg));
+            ss_vunite(parent, next_corner(m, h[i].face, cf), cg);
             i++;
         }
     /* Unions only join corners of one vertex: roots per vertex = fans.
      * fans[v] holds 1 + the root corner of v's first fan. */
     for (uint32_t c = 0; c < nc; c++)
-        if (find(parent, c) == c) {
+        if (ss_vfind(parent, c) == c) {
             uint32_t v = m->face_verts[c];
             if (!fans[v]) { fans[v] = c + 1; continue; }
             char p1[300], p2[300];
@@ -388,13 +383,21 @@ ss_result ss_mesh_validate(ss_mesh *m, const ss_validate_options *opts, ss_warni
     half *h = build_halves(m, nc);
     if (!h) return nomem(err);
     size_t same = 0;
-    r = check_edges(m, h, nc, fix, &same, err);
+    int split = opts && opts->split_nonmanifold, changed = 0;
+    r = check_edges(m, h, nc, fix, split, &same, err);
     if (!r && fix) { /* also when consistent: a closed component may face inward */
         r = fix_orientation(m, h, nc, w, err);
         free(h);
         h = r ? NULL : build_halves(m, nc);
         if (!r && !h) r = nomem(err);
-        if (!r) r = check_edges(m, h, nc, 0, &same, err);
+        if (!r) r = check_edges(m, h, nc, 0, split, &same, err);
+    }
+    if (!r && split) r = ss_mesh_split_fans(m, h, nc, &changed, w, err);
+    if (!r && changed) { /* the split mesh must pass as manifold */
+        free(h);
+        h = build_halves(m, nc);
+        if (!h) r = nomem(err);
+        if (!r) r = check_edges(m, h, nc, 0, 0, &same, err);
     }
     if (!r) r = check_fans(m, h, nc, err);
     if (!r) r = warn_unused(m, nc, w, err);
