@@ -311,7 +311,7 @@ int ss_cmd_info(int argc, char **argv)
 {
     const char *cmd = "info", *path = NULL;
     int json = 0;
-    ss_validate_options vopts = { 0, 1 };
+    ss_validate_options vopts = { .split_nonmanifold = 1 };
     ss_cli_mesh_options mopts = { 0 };
     uint64_t max_memory = 0;
     for (int i = 1; i < argc; i++) {

@@ -118,7 +118,7 @@ int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_option
 {
     ss_warnings warn = { 0 };
     ss_error err = { 0 };
-    ss_validate_options vopts = { o ? o->fix_orientation : 0, 1 };
+    ss_validate_options vopts = { .fix_orientation = o ? o->fix_orientation : 0, .split_nonmanifold = 1 };
     ss_result r = ss_read_mesh_limited(path, ss_cli_budget(o ? o->max_memory : 0), mesh, &warn, &err);
     /* before validating: the non-manifold split adds sharpness of its own */
     if (r == SS_OK && o && o->ignore_sharpness) ss_mesh_drop_sharpness(mesh);

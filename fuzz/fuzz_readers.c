@@ -48,7 +48,7 @@ static void check_mesh(ss_mesh *m)
     ss_error err;
     ss_warnings w = { 0 };
     if (ss_mesh_copy(&copy, m, &err) == SS_OK) {
-        ss_validate_options fix = { 1 };
+        ss_validate_options fix = { .fix_orientation = 1 };
         if (ss_mesh_validate(&copy, &fix, &w, &err) == SS_OK) {
             /* a mesh that passed validation must build (mesh.h) */
             ss_topology t = { 0 };

@@ -116,9 +116,6 @@ SS_TEST(bad_inputs_exit_2_naming_the_place)
         { "rep.obj", CUBE_V "f 1 2 2 3\n", "vertex 1 appears twice" },
         { "nan.obj", "v 0 0 nan\n", "nan.obj:1:" },
         { "huge.obj", "v 0 0 1e300\n", "huge.obj:1:" },
-        { "book.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
-          "edge (0,1) is used by 3 faces" },
-        { "bow.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n", "vertex 0 is non-manifold" },
         { "empty.obj", "# nothing\n", "empty mesh" },
         { "trunc.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                        "property float z\nend_header\n\1\2\3", "trunc.ply:3: element of 3 items cannot fit" },
@@ -144,6 +141,35 @@ SS_TEST(bad_inputs_exit_2_naming_the_place)
 /* The sharpness report: tagged edges and corners with their histogram, and
  * OpenSubdiv's rule at the vertices they touch; --sharpen-angle and
  * --ignore-sharpness change the report as they say. */
+/* Non-manifold input is taken as OpenSubdiv takes it: split into fans, sharpened, reported. */
+SS_TEST(non_manifold_input_is_split_and_reported)
+{
+    cli_result r;
+    const char *book = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
+    CHECK(info(&r, "book.obj", book, "") == 0, "status %d: %s", r.status, r.err);
+    CHECK(contains(r.out, "vertices 9,") && contains(r.out, "non-manifold: 1 edges with more than two faces") &&
+              contains(r.out, "corner 6 (0 1 5 6 7 8)"),
+          "%s", r.out);
+    const char *bow = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n";
+    CHECK(info(&r, "bow.obj", bow, "--ignore-sharpness") == 0, "status %d: %s", r.status, r.err);
+    CHECK(contains(r.out, "vertices 6,") && contains(r.out, "1 vertices split into one per fan (1 new)") &&
+              contains(r.out, "corner 2 (0 5)"),
+          "the split's sharpening survives --ignore-sharpness: %s", r.out);
+    /* every command runs on it: subdivide, shade with every field, render */
+    char path[512], args[1400];
+    snprintf(path, sizeof path, "%s", cli_write_file(dir, "fin.obj",
+             "v 0 0 0\nv 0 1 0\nv 0 2 0\nv 1 0 0\nv 1 1 0\nv 1 2 0\nv -0.5 0 0.8\nv -0.5 1 0.8\n"
+             "v -0.5 2 0.8\nv -0.5 0 -0.8\nv -0.5 1 -0.8\nv -0.5 2 -0.8\nf 1 4 5 2\nf 2 5 6 3\nf 1 7 8 2\n"
+             "f 2 8 9 3\nf 1 10 11 2\nf 2 11 12 3\n"));
+    const char *cmds[] = { "subdivide '%s' -o '%s/fin2.obj' --levels 3 --limit",
+                           "shade '%s' -o '%s/fin2.ply' --levels 3 --all-fields",
+                           "render '%s' -o '%s/fin2.png' --levels 2 --size 64x64" };
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        snprintf(args, sizeof args, cmds[i], path, dir);
+        CHECK(cli_run(&r, args) == 0 && contains(r.err, "non-manifold"), "%s: status %d: %s", args, r.status, r.err);
+    }
+}
+
 SS_TEST(sharp_features_are_reported)
 {
     /* cube edges (0,1) and (1,2) of sharpness 2 and 10, vertex 6 a corner of 3.5:
@@ -180,6 +206,7 @@ int main(void)
     SS_RUN(orientation_error_and_repair);
     SS_RUN(bad_inputs_exit_2_naming_the_place);
     SS_RUN(sharp_features_are_reported);
+    SS_RUN(non_manifold_input_is_split_and_reported);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);

@@ -128,9 +128,12 @@ SS_TEST(every_error_names_the_file_with_one_prefix)
     CHECK(info(&r, p, "") == 2 && contains(r.err, "subshade info: error: ") && contains(r.err, "bad.ply") &&
               contains(r.err, "face 1"),
           "binary PLY: %s", r.err);
-    /* a non-manifold vertex or edge message names the file too */
-    p = cli_write_file(dir, "nm.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 0 -1 0\nf 1 2 3\nf 1 2 4\nf 2 1 5\n");
-    CHECK(info(&r, p, "") == 2 && contains(r.err, "nm.obj"), "%s", r.err);
+    /* a non-manifold refusal names the file and the vertex too (a fin's line with a semi-sharp edge) */
+    p = cli_write_file(dir, "nm.obj",
+                       "v 0 0 0\nv 0 1 0\nv 0 2 0\nv 1 0 0\nv 1 1 0\nv 1 2 0\nv -0.5 0 0.8\nv -0.5 1 0.8\n"
+                       "v -0.5 2 0.8\nv -0.5 0 -0.8\nv -0.5 1 -0.8\nv -0.5 2 -0.8\nf 1 4 5 2\nf 2 5 6 3\nf 1 7 8 2\n"
+                       "f 2 8 9 3\nf 1 10 11 2\nf 2 11 12 3\nt crease 2/1/0 1 4 0.5\n");
+    CHECK(info(&r, p, "") == 2 && contains(r.err, "nm.obj: vertex 1:"), "%s", r.err);
     /* usage errors and p-file errors carry the same prefix */
     char args[1400];
     snprintf(args, sizeof args, "shade '%s' -o '%s/x.ply' --levels 1 --p-file '%s'", cube, dir, dir);

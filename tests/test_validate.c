@@ -45,7 +45,7 @@ static int consistently_oriented(const ss_mesh *m)
 
 static ss_result run(ss_mesh *m, int fix, ss_warnings *w, ss_error *err)
 {
-    ss_validate_options o = { fix };
+    ss_validate_options o = { .fix_orientation = fix };
     err->message[0] = 0;
     return ss_mesh_validate(m, &o, w, err);
 }
@@ -179,6 +179,119 @@ SS_TEST(two_fans_at_a_vertex_are_non_manifold)
     make(&m, 7, NULL, 6, s6, cones);
     CHECK(run(&m, 0, NULL, &err) == SS_ERR_TOPOLOGY && contains(err.message, "vertex 0 is non-manifold") &&
           contains(err.message, "face 0 and face 3 meet only at it"), "%s", err.message);
+    ss_mesh_free(&m);
+}
+
+static ss_result run_split(ss_mesh *m, ss_warnings *w, ss_error *err)
+{
+    ss_validate_options o = { .split_nonmanifold = 1 };
+    err->message[0] = 0;
+    return ss_mesh_validate(m, &o, w, err);
+}
+
+/* Copies of vertex v after a split: v itself and the appended ones at v's position. */
+static uint32_t copies_at(const ss_mesh *m, uint32_t nv0, uint32_t v)
+{
+    uint32_t n = 1;
+    for (uint32_t u = nv0; u < m->num_vertices; u++)
+        n += !memcmp(m->positions + 3 * (size_t)u, m->positions + 3 * (size_t)v, 3 * sizeof(double));
+    return n;
+}
+
+SS_TEST(split_makes_a_book_manifold_and_sharp)
+{
+    static const uint32_t sizes[3] = { 3, 3, 3 };
+    static const uint32_t idx[9] = { 0, 1, 2, 1, 0, 3, 0, 1, 4 };
+    static const double pos[15] = { 0, 0, 0, 0, 1, 0, 1, 0.5, 0, -1, 0.5, 0, 0, 0.5, 1 };
+    ss_mesh m = { 0 };
+    make(&m, 5, pos, 3, sizes, idx);
+    ss_warnings w = { 0 };
+    ss_error err;
+    CHECK(run_split(&m, &w, &err) == SS_OK, "%s", err.message);
+    /* each page its own copy of both spine ends: 5 + 2 + 2 vertices */
+    CHECK(m.num_vertices == 9 && copies_at(&m, 5, 0) == 3 && copies_at(&m, 5, 1) == 3, "%u vertices",
+          m.num_vertices);
+    CHECK(w.count == 1 && contains(w.lines[0], "1 edges with more than two faces") &&
+          contains(w.lines[0], "2 vertices split"), "%s", w.count ? w.lines[0] : "no warning");
+    for (uint32_t v = 0; v < m.num_vertices; v++) {
+        int spine = v < 2 || v >= 5;
+        CHECK((m.vertex_sharpness[v] >= SS_INFINITELY_SHARP) == spine, "vertex %u sharpness %g", v,
+              m.vertex_sharpness[v]);
+    }
+    for (uint32_t f = 0; f < 3; f++) { /* corner 0 of each page runs along the spine */
+        uint32_t c = 3 * f;
+        CHECK(m.edge_sharpness[c] >= SS_INFINITELY_SHARP, "page %u: spine sharpness %g", f, m.edge_sharpness[c]);
+    }
+    ss_topology t = { 0 };
+    CHECK(ss_topology_build(&t, &m, &err) == SS_OK, "topology: %s", err.message);
+    ss_topology_free(&t);
+    ss_warnings_free(&w);
+    ss_mesh_free(&m);
+    /* without the option the book is still refused */
+    make(&m, 5, pos, 3, sizes, idx);
+    CHECK(run(&m, 0, NULL, &err) == SS_ERR_TOPOLOGY && m.num_vertices == 5, "%s", err.message);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(split_gives_a_bow_tie_one_vertex_per_fan)
+{
+    static const uint32_t s2[2] = { 3, 3 };
+    static const uint32_t bow[6] = { 0, 1, 2, 0, 3, 4 };
+    ss_mesh m = { 0 };
+    make(&m, 5, NULL, 2, s2, bow);
+    ss_error err;
+    CHECK(run_split(&m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(m.num_vertices == 6 && m.face_verts[0] == 0 && m.face_verts[3] == 5, "%u vertices, face 1 starts at %u",
+          m.num_vertices, m.face_verts[3]);
+    CHECK(m.vertex_sharpness[0] >= SS_INFINITELY_SHARP && m.vertex_sharpness[5] >= SS_INFINITELY_SHARP &&
+              m.vertex_sharpness[1] == 0,
+          "sharpness %g %g %g", m.vertex_sharpness[0], m.vertex_sharpness[5], m.vertex_sharpness[1]);
+    ss_mesh_free(&m);
+}
+
+/* Three pages of two quads on a spine 0-1-2: vertex 1 is a fin's line
+ * (OpenSubdiv keeps the crease rule there), 0 and 2 become corners. */
+static void book_of_quads(ss_mesh *m)
+{
+    static const uint32_t sizes[6] = { 4, 4, 4, 4, 4, 4 };
+    uint32_t idx[24];
+    double pos[36];
+    for (uint32_t j = 0; j < 3; j++) pos[3 * j] = 0, pos[3 * j + 1] = j, pos[3 * j + 2] = 0;
+    for (uint32_t p = 0; p < 3; p++)
+        for (uint32_t j = 0; j < 3; j++) {
+            double *q = pos + 3 * (3 + 3 * p + j);
+            q[0] = p == 0 ? 1 : -0.5, q[1] = j, q[2] = p == 0 ? 0 : p == 1 ? 0.8 : -0.8;
+        }
+    for (uint32_t p = 0; p < 3; p++)
+        for (uint32_t j = 0; j < 2; j++) {
+            uint32_t *f = idx + 8 * p + 4 * j, a = 3 + 3 * p + j;
+            f[0] = j, f[1] = a, f[2] = a + 1, f[3] = j + 1;
+        }
+    make(m, 12, pos, 6, sizes, idx);
+}
+
+SS_TEST(split_keeps_the_crease_rule_on_a_fin_line)
+{
+    ss_mesh m = { 0 };
+    book_of_quads(&m);
+    ss_error err;
+    CHECK(run_split(&m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(m.num_vertices == 12 + 6 && copies_at(&m, 12, 1) == 3, "%u vertices", m.num_vertices);
+    for (uint32_t v = 0; v < m.num_vertices; v++) {
+        int corner = !memcmp(m.positions + 3 * (size_t)v, m.positions, 3 * sizeof(double)) ||
+                     !memcmp(m.positions + 3 * (size_t)v, m.positions + 6, 3 * sizeof(double));
+        CHECK((m.vertex_sharpness[v] >= SS_INFINITELY_SHARP) == corner, "vertex %u sharpness %g", v,
+              m.vertex_sharpness[v]);
+    }
+    ss_mesh_free(&m);
+    /* a semi-sharp edge at the fin's line is refused, naming the vertex */
+    book_of_quads(&m);
+    m.edge_sharpness = calloc(24, sizeof(float));
+    m.edge_sharpness[2] = m.edge_sharpness[4] = 0.5f; /* edge (4, 1) of page 0 */
+    m.source_name = strdup("fin.obj");
+    CHECK(run_split(&m, NULL, &err) == SS_ERR_UNSUPPORTED && contains(err.message, "fin.obj: vertex 1:") &&
+              m.num_vertices == 12,
+          "%s", err.message);
     ss_mesh_free(&m);
 }
 
@@ -332,6 +445,9 @@ int main(void)
     SS_RUN(face_size_limits);
     SS_RUN(edge_with_three_faces_is_non_manifold);
     SS_RUN(two_fans_at_a_vertex_are_non_manifold);
+    SS_RUN(split_makes_a_book_manifold_and_sharp);
+    SS_RUN(split_gives_a_bow_tie_one_vertex_per_fan);
+    SS_RUN(split_keeps_the_crease_rule_on_a_fin_line);
     SS_RUN(orientation_repair_flips_fewest_faces);
     SS_RUN(orientation_repair_keeps_the_majority_per_component);
     SS_RUN(orientation_repair_turns_closed_components_outward);

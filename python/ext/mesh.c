@@ -10,7 +10,7 @@
 static PyObject *finish_mesh(ss_mesh *m, int fix_orientation, int triangulate, ss_warnings *w)
 {
     ss_error err = { 0 };
-    ss_validate_options vo = { fix_orientation };
+    ss_validate_options vo = { .fix_orientation = fix_orientation };
     ss_result r;
     ss_mesh tri = { 0 };
     Py_BEGIN_ALLOW_THREADS
