@@ -26,7 +26,8 @@
  * level (uniform or Chaikin).  Each level's ss_topology carries what is
  * left (edge_sharpness / vertex_sharpness, NULL once it has decayed); the
  * stencils carry any data across creases like positions.  Non-manifold
- * meshes are refused (ss_mesh_validate).
+ * meshes are refused by ss_topology_build: ss_mesh_validate with
+ * split_nonmanifold makes them manifold as OpenSubdiv sharpens them.
  */
 #ifndef SUBSHADE_REFINE_H
 #define SUBSHADE_REFINE_H
