@@ -43,9 +43,72 @@ static uint64_t read_number(const char *path)
     return v;
 }
 
+/* A "key value" line of a file such as memory.stat (0 when absent). */
+static uint64_t read_key(const char *path, const char *key)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    char k[128];
+    unsigned long long v = 0, got = 0;
+    while (fscanf(f, "%127s %llu", k, &v) == 2)
+        if (!strcmp(k, key)) { got = v; break; }
+    fclose(f);
+    return got;
+}
+
+/* v1: the group's limit with its ancestors' (hierarchical_memory_limit)
+ * minus its usage; the root's files when the group's path is not mounted
+ * here (a container's own view). */
+static uint64_t cgroup_v1_room(char *group)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.stat", group);
+    uint64_t lim = read_key(path, "hierarchical_memory_limit");
+    if (!lim) {
+        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.limit_in_bytes", group);
+        lim = read_number(path);
+    }
+    if (!lim) group[0] = 0, lim = read_number("/sys/fs/cgroup/memory/memory.limit_in_bytes");
+    snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.usage_in_bytes", group);
+    uint64_t used = read_number(path);
+    if (!lim || lim >= (1ull << 60)) return UINT64_MAX;
+    return lim > used ? lim - used : 0;
+}
+
+/* v2: the least room of the group and each ancestor (memory.max minus
+ * memory.current), under the unified mount (/sys/fs/cgroup, or
+ * /sys/fs/cgroup/unified on a hybrid system). */
+static uint64_t cgroup_v2_room(char *group)
+{
+    static const char *const mounts[] = { "/sys/fs/cgroup", "/sys/fs/cgroup/unified" };
+    uint64_t room = UINT64_MAX;
+    for (int m = 0; m < 2; m++) {
+        char path[1200], g[900];
+        snprintf(g, sizeof g, "%s", group);
+        snprintf(path, sizeof path, "%s%s/cgroup.procs", mounts[m], g);
+        if (access(path, F_OK) != 0) continue;
+        for (;;) {
+            snprintf(path, sizeof path, "%s%s/memory.max", mounts[m], g);
+            uint64_t lim = read_number(path);
+            snprintf(path, sizeof path, "%s%s/memory.current", mounts[m], g);
+            uint64_t used = read_number(path);
+            if (lim) {
+                uint64_t r = lim > used ? lim - used : 0;
+                if (r < room) room = r;
+            }
+            char *slash = strrchr(g, '/');
+            if (!slash || !g[0] || !strcmp(g, "/")) break;
+            *slash = 0;
+        }
+        break;
+    }
+    return room;
+}
+
 /* What this process's memory cgroup still allows, UINT64_MAX when unlimited
  * or unknown: cgroup v2 memory.max - memory.current, or v1's
- * limit_in_bytes - usage_in_bytes, of the process's own group. */
+ * limit_in_bytes - usage_in_bytes, of the process's own group and the
+ * groups above it. */
 static uint64_t cgroup_room(void)
 {
     FILE *f = fopen("/proc/self/cgroup", "r");
@@ -59,27 +122,9 @@ static uint64_t cgroup_room(void)
         if (m) have_v1 = snprintf(v1, sizeof v1, "%s", m + 8) >= 0;
     }
     fclose(f);
-    char path[1100];
-    uint64_t room = UINT64_MAX;
-    if (have_v1) {
-        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.limit_in_bytes", v1);
-        uint64_t lim = read_number(path);
-        if (!lim) lim = read_number("/sys/fs/cgroup/memory/memory.limit_in_bytes"), v1[0] = 0;
-        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.usage_in_bytes", v1);
-        uint64_t used = read_number(path);
-        if (lim && lim < (1ull << 60)) room = lim > used ? lim - used : 0;
-    }
-    if (have_v2) {
-        snprintf(path, sizeof path, "/sys/fs/cgroup%s/memory.max", v2);
-        uint64_t lim = read_number(path);
-        snprintf(path, sizeof path, "/sys/fs/cgroup%s/memory.current", v2);
-        uint64_t used = read_number(path);
-        if (lim) {
-            uint64_t r = lim > used ? lim - used : 0;
-            if (r < room) room = r;
-        }
-    }
-    return room;
+    uint64_t room = have_v1 ? cgroup_v1_room(v1) : UINT64_MAX;
+    uint64_t r2 = have_v2 ? cgroup_v2_room(v2) : UINT64_MAX;
+    return r2 < room ? r2 : room;
 }
 
 /* Pages this process holds: field k of /proc/self/statm, in bytes. */

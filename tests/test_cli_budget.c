@@ -1,12 +1,14 @@
 /* The memory budget: --max-memory on every command that does heavy work,
  * parsed strictly and reported in readable units; estimates that count
  * what the job holds (every result of a sweep, the --limit arrays); a
- * default that honours ulimit -v; refusals before the work (a sheet too
+ * default that honours ulimit -v and a real cgroup's limit; refusals before the work (a sheet too
  * wide, an output that is a directory). */
 #include "check.h"
 #include "cli_run.h"
 
+#include <errno.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -111,6 +113,94 @@ SS_TEST(default_budget_honours_ulimit_v)
     CHECK(time(NULL) - t0 <= 2, "took %ld s to refuse", (long)(time(NULL) - t0));
 }
 
+/* The memory cgroup directory of this process (v1 memory controller or v2
+ * unified hierarchy) into out; 0 when there is none it can see. */
+static int own_memory_cgroup(char *out, size_t cap, int *v2)
+{
+    FILE *f = fopen("/proc/self/cgroup", "r");
+    if (!f) return 0;
+    char line[1024], g1[900] = "", g2[900] = "";
+    int h1 = 0, h2 = 0;
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\n")] = 0;
+        const char *m = strstr(line, ":memory:");
+        if (m) h1 = snprintf(g1, sizeof g1, "%s", m + 8) >= 0;
+        if (!strncmp(line, "0::", 3)) h2 = snprintf(g2, sizeof g2, "%s", line + 3) >= 0;
+    }
+    fclose(f);
+    char probe[1200];
+    if (h1) {
+        snprintf(out, cap, "/sys/fs/cgroup/memory%s", g1);
+        snprintf(probe, sizeof probe, "%s/memory.limit_in_bytes", out);
+        if (access(probe, W_OK) == 0) return *v2 = 0, 1;
+    }
+    const char *mounts[] = { "/sys/fs/cgroup", "/sys/fs/cgroup/unified" };
+    for (int i = 0; h2 && i < 2; i++) {
+        snprintf(out, cap, "%s%s", mounts[i], strcmp(g2, "/") ? g2 : "");
+        snprintf(probe, sizeof probe, "%s/cgroup.subtree_control", out);
+        FILE *c = fopen(probe, "r");
+        char ctl[256] = "";
+        if (c) { if (!fgets(ctl, sizeof ctl, c)) ctl[0] = 0; fclose(c); }
+        if (strstr(ctl, "memory")) return *v2 = 1, 1;
+    }
+    return 0;
+}
+
+static int write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    int ok = fputs(text, f) >= 0;
+    return fclose(f) == 0 && ok ? 0 : -1;
+}
+
+SS_TEST(default_budget_honours_a_cgroup_limit)
+{
+    /* a real child cgroup of this process's own, limited to 64 MiB: a level-9 cube (about a GiB)
+       run inside it without --max-memory is refused at once, against a budget of at most 64 MiB */
+    if (geteuid() != 0) SS_SKIP("creating a memory cgroup needs root");
+    char parent[1000], group[1100], file[1200];
+    int v2 = 0;
+    if (!own_memory_cgroup(parent, sizeof parent, &v2))
+        SS_SKIP("no writable memory cgroup (v1 memory controller or v2 with memory delegated) is visible");
+    snprintf(group, sizeof group, "%s/subshade_test_%ld", parent, (long)getpid());
+    if (mkdir(group, 0755) != 0) SS_SKIP("cannot create the cgroup %.150s: %s", group, strerror(errno));
+    snprintf(file, sizeof file, "%s/%s", group, v2 ? "memory.max" : "memory.limit_in_bytes");
+    if (write_text(file, "67108864\n") != 0) {
+        rmdir(group);
+        SS_SKIP("cannot set %.150s: %s", file, strerror(errno));
+    }
+    char out_path[700], cmd[2400];
+    snprintf(out_path, sizeof out_path, "%s/cg.txt", dir);
+    snprintf(cmd, sizeof cmd, "%s/subshade subdivide '%s' -o '%s/cg.obj' --levels 9 > '%s' 2>&1",
+             getenv("SS_BUILD") ? getenv("SS_BUILD") : "build", cube, dir, out_path);
+    snprintf(file, sizeof file, "%s/cgroup.procs", group);
+    time_t t0 = time(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+        char me[32];
+        snprintf(me, sizeof me, "%ld\n", (long)getpid());
+        if (write_text(file, me) != 0) _exit(99);
+        execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+        _exit(98);
+    }
+    int st = -1;
+    if (pid > 0) waitpid(pid, &st, 0);
+    rmdir(group);
+    char out[4096] = "";
+    FILE *f = fopen(out_path, "r");
+    size_t n = f ? fread(out, 1, sizeof out - 1, f) : 0;
+    out[n] = 0;
+    if (f) fclose(f);
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 99) SS_SKIP("cannot move a process into %.150s", group);
+    double budget = -1;
+    const char *b = strstr(out, "memory budget of ");
+    if (b) budget = atof(b + strlen("memory budget of "));
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2 && contains(out, "cgroup"), "status %d: %s", st, out);
+    CHECK(b && contains(b, "MiB") && budget > 0 && budget <= 64, "budget not within the cgroup's 64 MiB: %s", out);
+    CHECK(time(NULL) - t0 <= 2, "took %ld s to refuse", (long)(time(NULL) - t0));
+}
+
 SS_TEST(a_sheet_too_wide_is_refused_before_rendering)
 {
     cli_result r;
@@ -133,6 +223,7 @@ int main(void)
     SS_RUN(a_sweep_is_estimated_with_every_result_it_holds);
     SS_RUN(limit_arrays_are_in_the_estimate);
     SS_RUN(default_budget_honours_ulimit_v);
+    SS_RUN(default_budget_honours_a_cgroup_limit);
     SS_RUN(a_sheet_too_wide_is_refused_before_rendering);
     char p[600];
     snprintf(p, sizeof p, "%s/x.obj", dir), remove(p);
