@@ -156,8 +156,8 @@ static int write_text(const char *path, const char *text)
 
 SS_TEST(default_budget_honours_a_cgroup_limit)
 {
-    /* a real child cgroup of this process's own, limited to 64 MiB: a level-9 cube (about a GiB)
-       run inside it without --max-memory is refused at once, against a budget of at most 64 MiB */
+    /* a real child cgroup of this process's own, limited to 64 MiB: a level-9 cube
+       (about 190 MiB) run inside it without --max-memory is refused at once, against a budget of at most 64 MiB */
     if (geteuid() != 0) SS_SKIP("creating a memory cgroup needs root");
     char parent[1000], group[1100], file[1200];
     int v2 = 0;

@@ -147,33 +147,62 @@ static uint32_t vertex_row_index(const ss_topology *t, uint32_t v, ss_scheme sch
     return n;
 }
 
-/* Vertex point row in parent vertices.  Layout: v, the far ends of the ring
- * edges, then the remaining corners of each ring face (for quads: the
- * opposite corner); a face's weight (on its centroid) is spread over its
- * corners, merged into the entries above.  Weights only when want_weights. */
-static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_boundary boundary,
-                      int want_weights, row_buf *b, uint32_t *n_out)
+/* The vertex mask of v (OpenSubdiv's rules) into m, over b's mask scratch. */
+static void vertex_mask(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_boundary boundary, const ss_hood *h,
+                        row_buf *b, ss_mask *m)
 {
-    ss_hood h = vertex_hood(t, v, boundary);
-    uint32_t rs = t->vert_start[v], k = (uint32_t)h.num_edges, nfc = (uint32_t)h.num_faces;
-    size_t extra = 0;
-    if (scheme == SS_SCHEME_CATMARK)
-        for (uint32_t i = 0; i < nfc; i++) {
-            uint32_t f = t->vert_faces[rs + i];
-            extra += t->face_start[f + 1] - t->face_start[f] - 3;
-        }
-    if (row_reserve(b, 1 + k + extra, k)) return -1;
-    uint32_t n = vertex_row_index(t, v, scheme, &h, b->idx);
-    *n_out = n;
-    if (!want_weights) return 0;
-    ss_mask m = { 0, b->ew, b->fw, 0, 0 };
+    *m = (ss_mask){ 0, b->ew, b->fw, 0, 0 };
     if (ss_level_is_sharp(t)) { /* OpenSubdiv's rules for creases and corners (src/rules/crease.c) */
         ss_crease_hood c;
         ss_level_crease_hood(t, v, boundary, b->sharp, &c);
         ss_mask child = { 0, b->ew + b->mask_cap, b->fw + b->mask_cap, 0, 0 };
-        ss_crease_vertex_mask(scheme == SS_SCHEME_CATMARK, &h, &c, &m, &child);
-    } else if (scheme == SS_SCHEME_CATMARK) ss_catmark_vertex_mask(&h, &m);
-    else ss_loop_vertex_mask(&h, &m);
+        ss_crease_vertex_mask(scheme == SS_SCHEME_CATMARK, h, &c, m, &child);
+    } else if (scheme == SS_SCHEME_CATMARK) ss_catmark_vertex_mask(h, m);
+    else ss_loop_vertex_mask(h, m);
+}
+
+/* Vertex point row in parent vertices.  Layout: v, the far ends of the ring
+ * edges, then the remaining corners of each ring face (for quads: the
+ * opposite corner); a face's weight (on its centroid) is spread over its
+ * corners, merged into the entries above.  Weights only when want_weights.
+ * sparse: leave out the remaining corners of faces whose weight is 0 (a
+ * crease or corner rule), so a vertex of a huge polygon costs its ring, not
+ * the polygon; the entries left out would have weight 0. */
+static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_boundary boundary,
+                      int want_weights, int sparse, row_buf *b, uint32_t *n_out)
+{
+    ss_hood h = vertex_hood(t, v, boundary);
+    uint32_t rs = t->vert_start[v], k = (uint32_t)h.num_edges, nfc = (uint32_t)h.num_faces;
+    ss_mask m = { 0 };
+    if (sparse) {
+        if (row_reserve(b, 1 + k, k)) return -1;
+        vertex_mask(t, v, scheme, boundary, &h, b, &m);
+    }
+    size_t extra = 0;
+    if (scheme == SS_SCHEME_CATMARK)
+        for (uint32_t i = 0; i < nfc; i++) {
+            uint32_t f = t->vert_faces[rs + i];
+            if (!sparse || (i < (uint32_t)m.num_faces && m.face[i] != 0.0))
+                extra += t->face_start[f + 1] - t->face_start[f] - 3;
+        }
+    if (row_reserve(b, 1 + k + extra, k)) return -1;
+    uint32_t n;
+    if (!sparse) n = vertex_row_index(t, v, scheme, &h, b->idx);
+    else {
+        n = 1 + k;
+        b->idx[0] = v;
+        for (uint32_t i = 0; i < k; i++) b->idx[1 + i] = ss_edge_other(t, t->vert_edges[rs + i], v);
+        for (uint32_t i = 0; scheme == SS_SCHEME_CATMARK && i < nfc; i++) {
+            if (!(i < (uint32_t)m.num_faces && m.face[i] != 0.0)) continue;
+            uint32_t f = t->vert_faces[rs + i];
+            uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs, c = t->vert_in_face[rs + i];
+            for (uint32_t j = 2; j + 1 < kf; j++) b->idx[n++] = t->face_verts[fs + wrap(c + j, kf)];
+        }
+    }
+    *n_out = n;
+    if (!want_weights) return 0;
+    m.edge = b->ew, m.face = b->fw; /* the scratch may have moved */
+    if (!sparse) vertex_mask(t, v, scheme, boundary, &h, b, &m);
     b->w[0] = m.vertex;
     for (uint32_t i = 0; i < k; i++) b->w[1 + i] = i < (uint32_t)m.num_edges ? m.edge[i] : 0.0;
     for (uint32_t i = 1 + k; i < n; i++) b->w[i] = 0.0;
@@ -183,6 +212,7 @@ static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_bou
         b->w[0] += share;               /* v itself */
         b->w[1 + i] += share;           /* next corner = far end of ring edge i */
         b->w[1 + (i + 1) % k] += share; /* previous corner = far end of ring edge i+1 */
+        if (sparse && share == 0.0) continue;
         for (uint32_t j = 2; j + 1 < kf; j++) b->w[o++] = share;
     }
     return 0;
@@ -468,7 +498,7 @@ static ss_result pass1(const ss_topology *t, const uint32_t *ec, ss_scheme schem
         if (t->vert_flags[v] & SS_VFLAG_UNUSED) {
             b->idx[0] = v;
             b->w[0] = 1.0;
-        } else if (vertex_row(t, v, scheme, boundary, 1, b, &n)) {
+        } else if (vertex_row(t, v, scheme, boundary, 1, 0, b, &n)) {
             r = ss_error_set(err, SS_ERR_NOMEM, "out of memory");
             break;
         }
@@ -546,7 +576,7 @@ static ss_result stencils_generic(const ss_topology *t, const uint32_t *ec, ss_s
             if (row_reserve(&b, 1, 1)) goto nomem;
             b.idx[0] = v;
             b.w[0] = 1.0;
-        } else if (vertex_row(t, v, scheme, boundary, 1, &b, &n)) {
+        } else if (vertex_row(t, v, scheme, boundary, 1, 1, &b, &n)) {
             goto nomem;
         }
         r = ss_sb_add_row(sb, compact(&b, n, NULL), b.idx, b.w, err);
