@@ -1,6 +1,7 @@
 /* Output files are never left half-written or behind, and never replace
  * what they should not: signals during the write remove the temporary, a
- * SIGKILL leftover is removed by the next write of the same output, the
+ * SIGKILL leftover is removed by the next write of the same output (also
+ * when its PID was reused), the
  * umask and a replaced file's mode are honoured, links are followed,
  * devices written into, directories refused before any work, and a name at
  * the file-name limit works. */
@@ -10,9 +11,11 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -133,6 +136,38 @@ SS_TEST(sigkill_leftover_is_removed_by_the_next_write)
     CHECK(status == 0, "the next run failed: %d", status);
     CHECK(temporaries(left, sizeof left) == 0, "the next run left %s in place", left);
     remove(path_in("big.obj"));
+}
+
+/* A SIGKILL leftover whose PID now belongs to a live process (here: this
+ * test's own) is still removed once nobody holds its lock; a locked one,
+ * its writer alive, is kept. */
+SS_TEST(leftover_with_a_reused_pid_is_removed)
+{
+    char name[300], locked[300];
+    snprintf(name, sizeof name, "%s/reuse.obj.tmp-%ld-AbC123", dir, (long)getpid());
+    snprintf(locked, sizeof locked, "%s/reuse.obj.tmp-%ld-XyZ789", dir, (long)getpid());
+    FILE *f = fopen(name, "w");
+    int lfd = open(locked, O_RDWR | O_CREAT, 0644);
+    CHECK(f && lfd >= 0, "cannot make the leftovers");
+    if (!f || lfd < 0) return;
+    fputs("partial", f);
+    fclose(f);
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    CHECK(fcntl(lfd, F_SETLK, &fl) == 0, "cannot lock: %s", strerror(errno));
+    struct timeval old[2] = { { time(NULL) - 3600, 0 }, { time(NULL) - 3600, 0 } };
+    CHECK(utimes(name, old) == 0 && utimes(locked, old) == 0, "utimes: %s", strerror(errno));
+    int status = 0;
+    wait_signal(start_subdivide("reuse.obj", "1", 0), &status);
+    CHECK(status == 0, "the run failed: %d", status);
+    struct stat st;
+    CHECK(stat(name, &st) != 0, "the unlocked leftover of a live PID is still there");
+    CHECK(stat(locked, &st) == 0, "a temporary whose writer holds its lock was removed");
+    close(lfd);
+    remove(locked);
+    remove(path_in("reuse.obj"));
 }
 
 static unsigned mode_of(const char *p)
@@ -271,6 +306,7 @@ int main(void)
     SS_RUN(signals_during_the_write_remove_the_temporary);
     SS_RUN(file_size_limit_removes_the_temporary);
     SS_RUN(sigkill_leftover_is_removed_by_the_next_write);
+    SS_RUN(leftover_with_a_reused_pid_is_removed);
     SS_RUN(new_files_honour_the_umask_and_replaced_files_keep_their_mode);
     SS_RUN(links_are_followed_and_devices_written_into);
     SS_RUN(a_directory_at_the_output_is_refused_before_the_work);

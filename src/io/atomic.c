@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #ifndef NAME_MAX
@@ -154,8 +155,31 @@ ss_result ss_atomic_check(const char *path, ss_error *err)
     return r;
 }
 
-/* Remove "PREFIX-PID-XXXXXX" files in dir left by processes that no longer
- * run (a SIGKILL or power loss during an earlier write of the same output). */
+/* A leftover older than this, unlocked, is not being written even when a
+ * process with its PID runs (the PID was reused): a writer holds its lock
+ * until it closes, and renames right after. */
+#define LEFTOVER_AGE_S 10
+
+/* Does some process hold a lock on the file at full (its writer)?  -1 when
+ * it cannot be told (no fcntl locks there, e.g. on some network file
+ * systems), and the file is then kept. */
+static int writer_holds(const char *full)
+{
+    int fd = open(full, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return -1;
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    int held = fcntl(fd, F_GETLK, &fl) != 0 ? -1 : fl.l_type != F_UNLCK;
+    close(fd);
+    return held;
+}
+
+/* Remove "PREFIX-PID-XXXXXX" files in dir left by earlier writes of the same
+ * output (a SIGKILL or power loss): those of processes that no longer run,
+ * and those nobody holds the lock of any more that were last written
+ * LEFTOVER_AGE_S ago or earlier (their PID is another process's now). */
 static void remove_leftovers(const char *dir, const char *prefix)
 {
     DIR *d = opendir(dir);
@@ -167,13 +191,15 @@ static void remove_leftovers(const char *dir, const char *prefix)
         char *end;
         long pid = strtol(s + n + 1, &end, 10);
         if (pid <= 0 || *end != '-' || strlen(end + 1) != 6 || pid == (long)getpid()) continue;
-        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; /* its writer may still run */
+        int gone = kill((pid_t)pid, 0) != 0 && errno == ESRCH;
         size_t len = strlen(dir) + 1 + strlen(s) + 1;
         char *full = malloc(len);
         if (!full) break;
         snprintf(full, len, "%s/%s", dir, s);
         struct stat st;
-        if (lstat(full, &st) == 0 && S_ISREG(st.st_mode)) unlink(full);
+        if (lstat(full, &st) == 0 && S_ISREG(st.st_mode) &&
+            (gone || (time(NULL) - st.st_mtime >= LEFTOVER_AGE_S && writer_holds(full) == 0)))
+            unlink(full);
         free(full);
     }
     closedir(d);
@@ -250,6 +276,11 @@ ss_result ss_atomic_open(ss_atomic_file *a, const char *path, int no_sync, ss_er
         return r;
     }
     (void)fchmod(fd, mode); /* mkstemp makes it private */
+    struct flock fl; /* held until close or death: later runs tell a writer from a leftover by it */
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    (void)fcntl(fd, F_SETLK, &fl);
     if (!(a->f = fdopen(fd, "wb"))) {
         r = sys_error(err, errno, path, "create the temporary file");
         close(fd);

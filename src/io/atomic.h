@@ -7,7 +7,10 @@
  *     the whole would pass the file-name limit), mode 0666 & ~umask, or the
  *     mode of the file it replaces;
  *   - a temporary of this form whose process no longer runs (a SIGKILL
- *     leftover) is removed when the same output is written again;
+ *     leftover) is removed when the same output is written again; so is one
+ *     whose PID now belongs to another process: the writer holds an fcntl
+ *     write lock on its temporary until it closes it, and an unlocked one
+ *     last written 10 s ago or earlier is a leftover;
  *   - SIGTERM, SIGINT, SIGHUP, SIGQUIT and SIGXFSZ, when their action is the
  *     default, first remove the temporaries being written, then act as
  *     before (a handler installed on the first open);
