@@ -187,21 +187,26 @@ static size_t distinct_u32(uint32_t *a, size_t n)
 }
 
 /* The control mesh's edges, counted exactly (boundaries matter: a fan of
- * triangles has half again as many edges as corners / 2), and its largest
- * number of faces at a vertex; upper bounds when they cannot be counted.
- * Each face edge is listed under its lower end, so counting is linear. */
-static double edge_count(const ss_mesh *m, double *max_valence)
+ * triangles has half again as many edges as corners / 2), its largest
+ * number of faces at a vertex and the vertices with other than `regular`
+ * faces (extraordinary or on a boundary); upper bounds when they cannot be
+ * counted.  Each face edge is listed under its lower end, so counting is
+ * linear. */
+static double edge_count(const ss_mesh *m, uint32_t regular, double *max_valence, double *irregular)
 {
     size_t nc = m->face_start ? m->face_start[m->num_faces] : 0;
     uint32_t *deg = calloc((size_t)m->num_vertices + 1, sizeof *deg);
     uint32_t *start = calloc((size_t)m->num_vertices + 1, sizeof *start);
     uint32_t *other = malloc((nc ? nc : 1) * sizeof *other);
     *max_valence = (double)nc;
+    *irregular = m->num_vertices;
     double n = (double)nc;
     if (deg && start && other) {
         *max_valence = 0;
         for (size_t c = 0; c < nc; c++)
             if (++deg[m->face_verts[c]] > *max_valence) *max_valence = deg[m->face_verts[c]];
+        *irregular = 0;
+        for (uint32_t v = 0; v < m->num_vertices; v++) *irregular += deg[v] && deg[v] != regular;
         for (uint32_t f = 0; f < m->num_faces; f++)
             for (uint32_t c = m->face_start[f], e = m->face_start[f + 1]; c < e; c++) {
                 uint32_t a = m->face_verts[c], b = m->face_verts[c + 1 < e ? c + 1 : m->face_start[f]];
@@ -234,7 +239,8 @@ uint64_t ss_cli_file_bytes(const char *path)
 uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
 {
     double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
-    double kmax, ed = edge_count(m, &kmax), big = 0, inner = 0;
+    double kmax, irregular, ed = edge_count(m, e->scheme == SS_SCHEME_LOOP ? 6 : 4, &kmax, &irregular);
+    double big = 0, inner = 0;
     /* corners of faces above quads */
     for (uint32_t i = 0; m->face_start && i < m->num_faces; i++) {
         uint32_t k = m->face_start[i + 1] - m->face_start[i];
@@ -255,11 +261,21 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
     switch (e->job) {
     case SS_JOB_SUBDIVIDE: b = 4.9e6 + 0.42 * (double)e->file_bytes + 35.8 * v + 33.5 * inner; break;
     case SS_JOB_LIMIT: b = 4.9e6 + 0.42 * (double)e->file_bytes + 84.0 * v + 33.5 * inner; break;
-    case SS_JOB_SHADE: b = 6.4e6 + 129.0 * v + 9.8 * inner + 32.1 * ed; break;
+    case SS_JOB_SHADE: {
+        /* the blends' bundle and its limit are written only in the support of b (near the
+           irregular vertices: a band of about 512 level-L vertices per level each), and the
+           pages left out are never touched when the support is small */
+        double band = 512.0 * irregular * (double)(1u << (e->levels < 30 ? e->levels : 30));
+        double untouched = band < v / 4 ? v - band : 0;
+        b = 5.0e6 + (e->scheme == SS_SCHEME_LOOP ? 259.4 : 229.0) * v - 48.0 * untouched;
+        break;
+    }
     default: b = 4.9e6 + 334.0 * v + 19.8 * inner; break;
     }
-    /* shading's per-face work on huge faces, and the limit's rings of a huge valence */
-    b += (e->job >= SS_JOB_SHADE ? 150.0 * big : 0) + 100.0 * kmax;
+    /* shading's per-face work on huge faces, and the limit's rings of a huge valence (the
+       shading keeps such a vertex's rows and rings at every level) */
+    b += (e->job == SS_JOB_SHADE ? 295.0 * big + 150.0 * e->levels * kmax : e->job > SS_JOB_SHADE ? 150.0 * big : 0) +
+         100.0 * kmax;
     /* results kept besides the first: their fields and faces */
     b += (double)e->extra_results * (6.0 * e->result_doubles * v + 16.0 * (f + c));
     /* a picture is drawn after the shading's temporaries are gone: its sample buffers
