@@ -162,7 +162,12 @@ enum {
  * i's winding (v -> next corner of face i), and face i lies between ring edges
  * i and i+1.  Interior vertex: k faces.  Boundary vertex: k-1 faces, ring edge
  * 0 is the leading boundary edge, ring edge k-1 the trailing one, and face
- * slot k-1 holds SS_NONE.
+ * slot k-1 holds SS_NONE.  A non-manifold vertex (several fans, or an edge
+ * with more than two faces) has no ring: ss_topology_build refuses it, and
+ * ss_mesh_validate with split_nonmanifold gives each fan its own vertex,
+ * whose ring is that fan's in the order above (a fan cut open at a
+ * non-manifold edge is a boundary vertex whose leading and trailing edges
+ * are the cut, infinitely sharp).
  *
  * A refiner's last level built with faces_only_last_level (refine.h) holds
  * only the counts, face_start, face_verts, vert_flags and the all_* flags:
