@@ -48,9 +48,9 @@ static void check_mesh(ss_mesh *m)
     ss_error err;
     ss_warnings w = { 0 };
     if (ss_mesh_copy(&copy, m, &err) == SS_OK) {
-        ss_validate_options fix = { .fix_orientation = 1 };
+        ss_validate_options fix = { .fix_orientation = 1, .split_nonmanifold = 1 };
         if (ss_mesh_validate(&copy, &fix, &w, &err) == SS_OK) {
-            /* a mesh that passed validation must build (mesh.h) */
+            /* a mesh that passed validation (repaired, split) must build (mesh.h) */
             ss_topology t = { 0 };
             REQUIRE(ss_topology_build(&t, &copy, &err) == SS_OK);
             ss_topology_mark_extraordinary(&t, SS_SCHEME_CATMARK);
