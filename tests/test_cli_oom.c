@@ -1,6 +1,7 @@
 /* Every allocation can fail: with tools/failalloc.so preloaded, the N-th
  * allocation of a run fails, for every N the run makes, over the commands
- * that do heavy work on a small mesh (and analyze).  Each run must end either in a clean
+ * that do heavy work on a small mesh (and analyze; and on two cubes touching
+ * at a vertex, for the non-manifold split).  Each run must end either in a clean
  * refusal (exit 2, "out of memory" on stderr, no output file and no
  * temporary left behind) or in the complete result, byte for byte the one
  * of a run without failures - never a signal, never another status. */
@@ -107,8 +108,8 @@ static int stray_files(const char *keep, char *name, size_t cap)
     int n = 0;
     while (d && (e = readdir(d))) {
         const char *s = e->d_name;
-        if (!strcmp(s, ".") || !strcmp(s, "..") || !strcmp(s, "cube.obj") || !strcmp(s, "stdout") ||
-            !strcmp(s, "stderr") || (keep && !strcmp(s, keep)))
+        if (!strcmp(s, ".") || !strcmp(s, "..") || !strcmp(s, "cube.obj") || !strcmp(s, "cubes.obj") ||
+            !strcmp(s, "stdout") || !strcmp(s, "stderr") || (keep && !strcmp(s, keep)))
             continue;
         snprintf(name, cap, "%s", s);
         n++;
@@ -167,6 +168,11 @@ static int setup(void)
     if (access(shim, R_OK) || access(exe, X_OK)) return -1;
     dir = cli_tmpdir();
     cli_write_file(dir, "cube.obj", cube);
+    /* a second cube touching the first at vertex 7 (1 1 1): the non-manifold split's paths */
+    char two[1200];
+    snprintf(two, sizeof two, "%sv 3 1 1\nv 3 3 1\nv 1 3 1\nv 1 1 3\nv 3 1 3\nv 3 3 3\nv 1 3 3\n"
+             "f 7 11 10 9\nf 12 13 14 15\nf 7 9 13 12\nf 9 10 14 13\nf 10 11 15 14\nf 11 7 12 15\n", cube);
+    cli_write_file(dir, "cubes.obj", two);
     return 0;
 }
 
@@ -183,6 +189,15 @@ SS_TEST(subdivide_limit_survives_every_failed_allocation)
     char *a[] = { "subdivide", "cube.obj", "-o", "out.obj", "--limit", "--levels", "2", NULL };
     CHECK(sweep(a, "out.obj") > 0, "no allocations counted");
     char *b[] = { "subdivide", "cube.obj", "-o", "out.ply", "--limit", "--levels", "2", "--threads", "2", NULL };
+    CHECK(sweep(b, "out.ply") > 0, "no allocations counted");
+}
+
+SS_TEST(non_manifold_input_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "subdivide", "cubes.obj", "-o", "out.obj", "--limit", "--levels", "2", NULL };
+    CHECK(sweep(a, "out.obj") > 0, "no allocations counted");
+    char *b[] = { "shade", "cubes.obj", "-o", "out.ply", "--levels", "2", NULL };
     CHECK(sweep(b, "out.ply") > 0, "no allocations counted");
 }
 
@@ -229,6 +244,7 @@ int main(void)
 {
     setup();
     SS_RUN(subdivide_limit_survives_every_failed_allocation);
+    SS_RUN(non_manifold_input_survives_every_failed_allocation);
     SS_RUN(shade_all_fields_survives_every_failed_allocation);
     SS_RUN(render_survives_every_failed_allocation);
     SS_RUN(compare_survives_every_failed_allocation);
