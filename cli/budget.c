@@ -43,9 +43,72 @@ static uint64_t read_number(const char *path)
     return v;
 }
 
+/* A "key value" line of a file such as memory.stat (0 when absent). */
+static uint64_t read_key(const char *path, const char *key)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    char k[128];
+    unsigned long long v = 0, got = 0;
+    while (fscanf(f, "%127s %llu", k, &v) == 2)
+        if (!strcmp(k, key)) { got = v; break; }
+    fclose(f);
+    return got;
+}
+
+/* v1: the group's limit with its ancestors' (hierarchical_memory_limit)
+ * minus its usage; the root's files when the group's path is not mounted
+ * here (a container's own view). */
+static uint64_t cgroup_v1_room(char *group)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.stat", group);
+    uint64_t lim = read_key(path, "hierarchical_memory_limit");
+    if (!lim) {
+        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.limit_in_bytes", group);
+        lim = read_number(path);
+    }
+    if (!lim) group[0] = 0, lim = read_number("/sys/fs/cgroup/memory/memory.limit_in_bytes");
+    snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.usage_in_bytes", group);
+    uint64_t used = read_number(path);
+    if (!lim || lim >= (1ull << 60)) return UINT64_MAX;
+    return lim > used ? lim - used : 0;
+}
+
+/* v2: the least room of the group and each ancestor (memory.max minus
+ * memory.current), under the unified mount (/sys/fs/cgroup, or
+ * /sys/fs/cgroup/unified on a hybrid system). */
+static uint64_t cgroup_v2_room(char *group)
+{
+    static const char *const mounts[] = { "/sys/fs/cgroup", "/sys/fs/cgroup/unified" };
+    uint64_t room = UINT64_MAX;
+    for (int m = 0; m < 2; m++) {
+        char path[1200], g[900];
+        snprintf(g, sizeof g, "%s", group);
+        snprintf(path, sizeof path, "%s%s/cgroup.procs", mounts[m], g);
+        if (access(path, F_OK) != 0) continue;
+        for (;;) {
+            snprintf(path, sizeof path, "%s%s/memory.max", mounts[m], g);
+            uint64_t lim = read_number(path);
+            snprintf(path, sizeof path, "%s%s/memory.current", mounts[m], g);
+            uint64_t used = read_number(path);
+            if (lim) {
+                uint64_t r = lim > used ? lim - used : 0;
+                if (r < room) room = r;
+            }
+            char *slash = strrchr(g, '/');
+            if (!slash || !g[0] || !strcmp(g, "/")) break;
+            *slash = 0;
+        }
+        break;
+    }
+    return room;
+}
+
 /* What this process's memory cgroup still allows, UINT64_MAX when unlimited
  * or unknown: cgroup v2 memory.max - memory.current, or v1's
- * limit_in_bytes - usage_in_bytes, of the process's own group. */
+ * limit_in_bytes - usage_in_bytes, of the process's own group and the
+ * groups above it. */
 static uint64_t cgroup_room(void)
 {
     FILE *f = fopen("/proc/self/cgroup", "r");
@@ -59,27 +122,9 @@ static uint64_t cgroup_room(void)
         if (m) have_v1 = snprintf(v1, sizeof v1, "%s", m + 8) >= 0;
     }
     fclose(f);
-    char path[1100];
-    uint64_t room = UINT64_MAX;
-    if (have_v1) {
-        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.limit_in_bytes", v1);
-        uint64_t lim = read_number(path);
-        if (!lim) lim = read_number("/sys/fs/cgroup/memory/memory.limit_in_bytes"), v1[0] = 0;
-        snprintf(path, sizeof path, "/sys/fs/cgroup/memory%s/memory.usage_in_bytes", v1);
-        uint64_t used = read_number(path);
-        if (lim && lim < (1ull << 60)) room = lim > used ? lim - used : 0;
-    }
-    if (have_v2) {
-        snprintf(path, sizeof path, "/sys/fs/cgroup%s/memory.max", v2);
-        uint64_t lim = read_number(path);
-        snprintf(path, sizeof path, "/sys/fs/cgroup%s/memory.current", v2);
-        uint64_t used = read_number(path);
-        if (lim) {
-            uint64_t r = lim > used ? lim - used : 0;
-            if (r < room) room = r;
-        }
-    }
-    return room;
+    uint64_t room = have_v1 ? cgroup_v1_room(v1) : UINT64_MAX;
+    uint64_t r2 = have_v2 ? cgroup_v2_room(v2) : UINT64_MAX;
+    return r2 < room ? r2 : room;
 }
 
 /* Pages this process holds: field k of /proc/self/statm, in bytes. */
@@ -142,21 +187,26 @@ static size_t distinct_u32(uint32_t *a, size_t n)
 }
 
 /* The control mesh's edges, counted exactly (boundaries matter: a fan of
- * triangles has half again as many edges as corners / 2), and its largest
- * number of faces at a vertex; upper bounds when they cannot be counted.
- * Each face edge is listed under its lower end, so counting is linear. */
-static double edge_count(const ss_mesh *m, double *max_valence)
+ * triangles has half again as many edges as corners / 2), its largest
+ * number of faces at a vertex and the vertices with other than `regular`
+ * faces (extraordinary or on a boundary); upper bounds when they cannot be
+ * counted.  Each face edge is listed under its lower end, so counting is
+ * linear. */
+static double edge_count(const ss_mesh *m, uint32_t regular, double *max_valence, double *irregular)
 {
     size_t nc = m->face_start ? m->face_start[m->num_faces] : 0;
     uint32_t *deg = calloc((size_t)m->num_vertices + 1, sizeof *deg);
     uint32_t *start = calloc((size_t)m->num_vertices + 1, sizeof *start);
     uint32_t *other = malloc((nc ? nc : 1) * sizeof *other);
     *max_valence = (double)nc;
+    *irregular = m->num_vertices;
     double n = (double)nc;
     if (deg && start && other) {
         *max_valence = 0;
         for (size_t c = 0; c < nc; c++)
             if (++deg[m->face_verts[c]] > *max_valence) *max_valence = deg[m->face_verts[c]];
+        *irregular = 0;
+        for (uint32_t v = 0; v < m->num_vertices; v++) *irregular += deg[v] && deg[v] != regular;
         for (uint32_t f = 0; f < m->num_faces; f++)
             for (uint32_t c = m->face_start[f], e = m->face_start[f + 1]; c < e; c++) {
                 uint32_t a = m->face_verts[c], b = m->face_verts[c + 1 < e ? c + 1 : m->face_start[f]];
@@ -189,7 +239,8 @@ uint64_t ss_cli_file_bytes(const char *path)
 uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
 {
     double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
-    double kmax, ed = edge_count(m, &kmax), big = 0, inner = 0;
+    double kmax, irregular, ed = edge_count(m, e->scheme == SS_SCHEME_LOOP ? 6 : 4, &kmax, &irregular);
+    double big = 0, inner = 0;
     /* corners of faces above quads */
     for (uint32_t i = 0; m->face_start && i < m->num_faces; i++) {
         uint32_t k = m->face_start[i + 1] - m->face_start[i];
@@ -210,11 +261,21 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
     switch (e->job) {
     case SS_JOB_SUBDIVIDE: b = 4.9e6 + 0.42 * (double)e->file_bytes + 35.8 * v + 33.5 * inner; break;
     case SS_JOB_LIMIT: b = 4.9e6 + 0.42 * (double)e->file_bytes + 84.0 * v + 33.5 * inner; break;
-    case SS_JOB_SHADE: b = 6.4e6 + 129.0 * v + 9.8 * inner + 32.1 * ed; break;
+    case SS_JOB_SHADE: {
+        /* the blends' bundle and its limit are written only in the support of b (near the
+           irregular vertices: a band of about 512 level-L vertices per level each), and the
+           pages left out are never touched when the support is small */
+        double band = 512.0 * irregular * (double)(1u << (e->levels < 30 ? e->levels : 30));
+        double untouched = band < v / 4 ? v - band : 0;
+        b = 5.0e6 + (e->scheme == SS_SCHEME_LOOP ? 259.4 : 229.0) * v - 48.0 * untouched;
+        break;
+    }
     default: b = 4.9e6 + 334.0 * v + 19.8 * inner; break;
     }
-    /* shading's per-face work on huge faces, and the limit's rings of a huge valence */
-    b += (e->job >= SS_JOB_SHADE ? 150.0 * big : 0) + 100.0 * kmax;
+    /* shading's per-face work on huge faces, and the limit's rings of a huge valence (the
+       shading keeps such a vertex's rows and rings at every level) */
+    b += (e->job == SS_JOB_SHADE ? 295.0 * big + 150.0 * e->levels * kmax : e->job > SS_JOB_SHADE ? 150.0 * big : 0) +
+         100.0 * kmax;
     /* results kept besides the first: their fields and faces */
     b += (double)e->extra_results * (6.0 * e->result_doubles * v + 16.0 * (f + c));
     /* a picture is drawn after the shading's temporaries are gone: its sample buffers
