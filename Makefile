@@ -15,6 +15,8 @@ BASE_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -fPIC
 LIB_CFLAGS  := $(BASE_CFLAGS) -Iinclude -Isrc
 TEST_CFLAGS := $(LIB_CFLAGS) -Itests -Itests/support
 BENCH_CFLAGS := $(LIB_CFLAGS) -Ibench -O3
+# The version has one definition, in include/subshade/core.h.
+VERSION := $(shell sed -n 's/^\#define SS_VERSION_STRING "\(.*\)"/\1/p' include/subshade/core.h)
 OSD_INC := /usr/include/opensubdiv/far/topologyRefiner.h
 HAVE_OSD := $(if $(wildcard $(OSD_INC)),1,0)
 
@@ -187,7 +189,7 @@ install: all
 	install -m 644 include/subshade/*.h $(DESTDIR)$(PREFIX)/include/subshade/
 	install -m 755 $(BUILD)/subshade $(DESTDIR)$(PREFIX)/bin/
 	for pc in $(PC_IN); do \
-		sed -e 's|@PREFIX@|$(PREFIX)|g' $$pc > $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$(basename $$pc .in); \
+		sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' $$pc > $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$(basename $$pc .in); \
 	done
 	if $(PYTHON) -c 'import numpy' 2>/dev/null; then $(MAKE) python-install; \
 	else echo "subshade: $(PYTHON) has no numpy (python3-numpy): Python package not installed"; fi

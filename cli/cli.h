@@ -74,6 +74,13 @@ ss_boundary ss_cli_boundary(const ss_mesh *m, int given, ss_boundary b);
  * 1, 0 when it is neither, -1 after printing an error. */
 int ss_cli_sharpness_option(const char *cmd, int argc, char **argv, int *i, ss_cli_mesh_options *o);
 
+/* Provenance: main saves its argv; ss_cli_command_line gives it back as one shell-quoted
+ * line "subshade ARGS..." (heap, the caller frees; NULL when out of memory) for
+ * ss_write_options.command_line.  SS_CLI_GENERATOR is for ss_write_options.generator. */
+#define SS_CLI_GENERATOR "subshade " SS_VERSION_STRING
+void ss_cli_save_command_line(int argc, char **argv);
+char *ss_cli_command_line(void);
+
 /* Physical memory in bytes (0 if unknown). */
 unsigned long long ss_cli_physical_memory(void);
 #endif

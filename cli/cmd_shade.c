@@ -11,13 +11,16 @@
 #include <strings.h>
 
 static const char usage_head[] =
-    "usage: subshade shade MESH -o OUT.obj|OUT.ply [options]\n"
+    "usage: subshade shade MESH -o OUT.obj|OUT.ply|OUT.glb|OUT.gltf [options]\n"
     "Writes the limit positions of level L and one normal field (OBJ: v, vn, f i//i; PLY: x y z\n"
-    "nx ny nz and a float 'weight' = b^p of the chosen approach, 0 for nL, 1 for nS).\n"
-    "  -o OUT                       output file, .obj or .ply (written to a temporary name, then renamed)\n"
-    "  --all-fields                 PLY only: also every field, as properties nl_x nl_y nl_z (n_L),\n"
+    "nx ny nz and a float 'weight' = b^p of the chosen approach, 0 for nL, 1 for nS; glTF:\n"
+    "POSITION, NORMAL and the weight as _WEIGHT).\n"
+    "  -o OUT                       output file, .obj, .ply, .glb or .gltf (written to a temporary\n"
+    "                               name, then renamed)\n"
+    "  --all-fields                 PLY and glTF: also every field, as properties nl_x nl_y nl_z (n_L),\n"
     "                               ns_x ns_y ns_z (n_S), and for k = 1..4 ak_x ak_y ak_z (n_B of Ak)\n"
-    "                               and ak_weight (its b^p); without --weights-level, A3 uses auto\n"
+    "                               and ak_weight (its b^p); glTF: VEC3 _NL, _NS, _AK, SCALAR\n"
+    "                               _AK_WEIGHT; without --weights-level, A3 uses auto\n"
     "  --ascii                      PLY as text (default binary little endian)\n"
     "  --double                     PLY values as float64 (default float32)\n"
     "  --no-fsync                   do not wait for the data to reach the disk before renaming the\n"
@@ -84,18 +87,19 @@ int ss_cmd_shade(int argc, char **argv)
         }
     }
     if (!in) return ss_cli_fail(cmd, "no input mesh given (see 'subshade shade --help')");
-    if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj or -o OUT.ply");
-    static const char *const exts[] = { ".obj", ".ply", NULL };
+    if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj, OUT.ply, OUT.glb or OUT.gltf");
+    static const char *const exts[] = { ".obj", ".ply", ".glb", ".gltf", NULL };
     if (ss_cli_check_output(cmd, out, exts)) return SS_EXIT_USAGE;
-    int ply = !strcasecmp(strrchr(out, '.'), ".ply");
+    int ply = strcasecmp(strrchr(out, '.'), ".obj") != 0; /* PLY or glTF: room for properties */
     if (all_fields && !ply)
-        return ss_cli_fail(cmd, "--all-fields needs a .ply output (OBJ holds one normal field)");
+        return ss_cli_fail(cmd, "--all-fields needs a .ply, .glb or .gltf output (OBJ holds one normal field)");
 
     ss_mesh mesh = { 0 };
     ss_warnings warn = { 0 };
     ss_error err = { 0 };
     ss_shade_result res = { 0 };
     double *constant = NULL;
+    char *command_line = NULL;
     int status = SS_EXIT_OK;
     ss_result r;
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto done;
@@ -154,6 +158,12 @@ int ss_cmd_shade(int argc, char **argv)
         wm.num_properties = (size_t)np;
         wm.properties = props;
     }
+    if (!(command_line = ss_cli_command_line())) {
+        status = ss_cli_fail(cmd, "out of memory");
+        goto done;
+    }
+    wopts.generator = SS_CLI_GENERATOR;
+    wopts.command_line = command_line;
     r = ss_write_mesh_file(out, &wm, &wopts, &err);
     if (r != SS_OK) {
         status = ss_cli_report(cmd, r, &err);
@@ -167,6 +177,7 @@ int ss_cmd_shade(int argc, char **argv)
            ss_shade_cli_normals_name(sc.normals), pdesc, res.num_extraordinary);
 done:
     free(constant);
+    free(command_line);
     ss_shade_result_free(&res);
     ss_shade_cli_free(&sc);
     ss_warnings_free(&warn);

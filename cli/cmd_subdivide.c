@@ -12,7 +12,7 @@
 #include <time.h>
 
 static const char *const usage_text =
-    "usage: subshade subdivide MESH -o OUT.obj|OUT.ply [options]\n"
+    "usage: subshade subdivide MESH -o OUT.obj|OUT.ply|OUT.glb|OUT.gltf [options]\n"
     "  --scheme auto|catmark|loop  subdivision scheme (default auto: Loop for all-triangle meshes)\n"
     "  --levels N                  refinement levels, 0..12 (default 2)\n"
     "  --boundary edge|corner      boundary interpolation (default corner, or the file's\n"
@@ -107,8 +107,8 @@ int ss_cmd_subdivide(int argc, char **argv)
         }
     }
     if (!in) return ss_cli_fail(cmd, "no input mesh given (see 'subshade subdivide --help')");
-    if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj or -o OUT.ply");
-    static const char *const exts[] = { ".obj", ".ply", NULL };
+    if (!out) return ss_cli_fail(cmd, "no output file given: use -o OUT.obj, OUT.ply, OUT.glb or OUT.gltf");
+    static const char *const exts[] = { ".obj", ".ply", ".glb", ".gltf", NULL };
     if (ss_cli_check_output(cmd, out, exts)) return SS_EXIT_USAGE;
 
     double t0 = now_seconds(), t_read, t_refine, t_interp, t_limit = 0, t_write;
@@ -116,6 +116,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_error err = { 0 };
     ss_refiner ref = { 0 };
     double *pos = NULL, *lpos = NULL, *lnrm = NULL;
+    char *command_line = NULL;
     int status = SS_EXIT_OK;
     status = ss_cli_load_mesh(cmd, in, &mopts, &mesh);
     t_read = now_seconds();
@@ -174,6 +175,9 @@ int ss_cmd_subdivide(int argc, char **argv)
         wm.normals = lnrm;
         t_limit = now_seconds() - t_interp;
     }
+    if (!(command_line = ss_cli_command_line())) { status = ss_cli_fail(cmd, "out of memory"); goto done; }
+    wopts.generator = SS_CLI_GENERATOR;
+    wopts.command_line = command_line;
     double t_before_write = now_seconds();
     r = ss_write_mesh_file(out, &wm, &wopts, &err);
     t_write = now_seconds();
@@ -188,6 +192,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     printf("wrote %s: %u vertices, %u faces (%s, level %d%s)\n", out, top->num_vertices, top->num_faces,
            ss_scheme_name(ropts.scheme), ref.levels, limit ? ", limit positions and normals" : "");
 done:
+    free(command_line);
     free(pos);
     free(lpos);
     free(lnrm);

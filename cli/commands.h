@@ -6,8 +6,8 @@
  * was printed to stderr). */
 #define SS_COMMAND_LIST(X)                                                                   \
     X(info,      "MESH [--json]: counts, histograms, extraordinary vertices, warnings")     \
-    X(subdivide, "MESH -o OUT.obj|OUT.ply [--levels N] [--limit] ...: refine a mesh")  \
-    X(shade,     "MESH -o OUT.obj|OUT.ply [--normals nL|nS|A1..A4] [--p P] ...: shading normals") \
+    X(subdivide, "MESH -o OUT.obj|.ply|.glb|.gltf [--levels N] [--limit] ...: refine a mesh")  \
+    X(shade,     "MESH -o OUT.obj|.ply|.glb|.gltf [--normals nL|nS|A1..A4] [--p P] ...: shading normals") \
     X(analyze,   "eigen|profile|smoothness ...: Theorem 1's eigenvalues, Figures 2-3, C1 measured") \
     X(render,    "MESH -o OUT.png [--mode shaded|isophotes|reflection|weights|angle|ev] ...: a picture") \
     X(compare,   "MESH -o SHEET.png [--fields nL,nS,A1..A4] [--modes ..] [--sweep p=..]: a sheet") \

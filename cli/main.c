@@ -20,7 +20,8 @@ static void usage(FILE *f)
     fprintf(f, "usage: subshade COMMAND [options]\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
-    fprintf(f, "\n'subshade COMMAND --help' describes a command's options.\n");
+    fprintf(f, "\n'subshade COMMAND --help' describes a command's options; 'subshade --version'\n"
+               "prints the version.\n");
 }
 
 int main(int argc, char **argv)
@@ -30,6 +31,11 @@ int main(int argc, char **argv)
         usage(stdout);
         return SS_EXIT_OK;
     }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
+        printf("subshade %s\n", SS_VERSION_STRING);
+        return SS_EXIT_OK;
+    }
+    ss_cli_save_command_line(argc, argv);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (!strcmp(argv[1], commands[i].name)) return commands[i].run(argc - 1, argv + 1);
     fprintf(stderr, "subshade: error: unknown command '%s'\n", argv[1]);

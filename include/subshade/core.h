@@ -27,6 +27,12 @@
 extern "C" {
 #endif
 
+/* subshade's version: the one definition (the Makefile reads it for the pkg-config files;
+ * `subshade --version` and the writers' provenance print it). */
+#define SS_VERSION_STRING "0.1.0"
+/* The version of the library linked at run time (SS_VERSION_STRING when it was built). */
+const char *ss_version(void);
+
 /* The single list of result codes and their default messages (X-macro). */
 #define SS_RESULT_LIST(X)                                                     \
     X(SS_OK,             "ok")                                                \

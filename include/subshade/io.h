@@ -1,4 +1,4 @@
-/* subshade/io.h - reading OBJ, PLY and OFF meshes; writing OBJ and PLY.
+/* subshade/io.h - reading OBJ, PLY and OFF meshes; writing OBJ, PLY and glTF 2.0.
  *
  * Readers fill a caller-provided ss_mesh (zero-initialised or freed before
  * the call; on failure it is left empty and nothing needs freeing).  Every
@@ -167,6 +167,13 @@ typedef struct ss_write_options {
     int no_fsync;         /* default 0: the file's data reach the disk before it is renamed into
                              place (a crash leaves the old file or the new, never an empty one);
                              1: skip that fsync (faster; for scratch files) */
+    /* Provenance, both NULL by default (then OBJ and PLY come out as without them).  generator
+       names the program ("subshade 0.1.0"): OBJ "# generator: ...", PLY "comment generator:
+       ...", glTF asset.generator (which is "subshade SS_VERSION_STRING" when NULL).
+       command_line: how the file was made: OBJ "# command: ...", PLY "comment command: ...",
+       glTF asset.extras.command.  Control characters become spaces in OBJ and PLY. */
+    const char *generator;
+    const char *command_line;
 } ss_write_options;
 
 /* Describe mesh m for writing (positions and faces only; normals and
@@ -206,8 +213,38 @@ ss_result ss_write_obj(const char *path, const ss_write_mesh *m, const ss_write_
                        ss_error *err);
 ss_result ss_write_ply(const char *path, const ss_write_mesh *m, const ss_write_options *opts,
                        ss_error *err);
-/* ss_write_obj or ss_write_ply by the extension of path (.obj / .ply, any
- * case); another extension is SS_ERR_ARG. */
+/* glTF 2.0: ss_write_glb writes the binary container (a JSON chunk and one
+ * BIN chunk), ss_write_gltf one self-contained JSON file whose buffer is a
+ * base64 data URI; both under the rules of ss_write_obj.  One mesh in one
+ * node of one scene.  Vertex attributes, all float32 and per glTF vertex:
+ *   POSITION    positions (accessor min/max given)
+ *   NORMAL      normals, scaled to unit length (a zero normal stays zero,
+ *               which glTF does not allow: validators report it)
+ *   TEXCOORD_0  uvs as (u, 1 - v): glTF's v runs downward
+ *   _NAME       each of properties and normal_properties: NAME is the
+ *               property's name in capitals, '.' and '-' as '_' (weight ->
+ *               _WEIGHT); three consecutive properties P_x, P_y, P_z (any
+ *               case) make one VEC3 attribute _P, others are SCALAR.
+ * With corner_normals or corner_uvs, a glTF vertex is one distinct (vertex,
+ * normal, uv) of the corners (unused vertices are dropped); otherwise the
+ * vertices are written as given.  Faces become triangle fans (faces of
+ * fewer than 3 corners are dropped), one primitive per material used (a
+ * material {name, pbrMetallicRoughness with metallic 0, roughness 0.5}),
+ * faces without a material last, in a primitive without one; indices are
+ * uint16 when every index of the primitive fits below 65535, else uint32.
+ * A mesh without triangles becomes one POINTS primitive; one without
+ * vertices an asset with no mesh.  The binary data must fit glTF's 32-bit
+ * lengths: SS_ERR_LIMIT otherwise (checked before anything is written).
+ * The groups, objects and material library are not written.  ascii and
+ * double_precision are ignored.  Errors: as ss_write_obj; SS_ERR_ARG also
+ * for property names that collide once mapped. */
+ss_result ss_write_glb(const char *path, const ss_write_mesh *m, const ss_write_options *opts,
+                       ss_error *err);
+ss_result ss_write_gltf(const char *path, const ss_write_mesh *m, const ss_write_options *opts,
+                        ss_error *err);
+/* ss_write_obj, ss_write_ply, ss_write_glb or ss_write_gltf by the
+ * extension of path (.obj / .ply / .glb / .gltf, any case); another
+ * extension is SS_ERR_ARG. */
 ss_result ss_write_mesh_file(const char *path, const ss_write_mesh *m,
                              const ss_write_options *opts, ss_error *err);
 

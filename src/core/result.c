@@ -10,6 +10,8 @@
 static const char *const result_strings[] = { SS_RESULT_LIST(SS_RESULT_STRING_ITEM) };
 #undef SS_RESULT_STRING_ITEM
 
+const char *ss_version(void) { return SS_VERSION_STRING; }
+
 const char *ss_result_string(ss_result r)
 {
     if ((unsigned)r >= (unsigned)SS_RESULT_COUNT) return "unknown result";

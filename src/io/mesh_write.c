@@ -113,5 +113,7 @@ ss_result ss_write_mesh_file(const char *path, const ss_write_mesh *m,
     if (!path) return ss_error_set(err, SS_ERR_ARG, "write: no path");
     if (has_ext(path, ".obj")) return ss_write_obj(path, m, opts, err);
     if (has_ext(path, ".ply")) return ss_write_ply(path, m, opts, err);
-    return ss_error_set(err, SS_ERR_ARG, "%s: output must end in .obj or .ply", path);
+    if (has_ext(path, ".glb")) return ss_write_glb(path, m, opts, err);
+    if (has_ext(path, ".gltf")) return ss_write_gltf(path, m, opts, err);
+    return ss_error_set(err, SS_ERR_ARG, "%s: output must end in .obj, .ply, .glb or .gltf", path);
 }

@@ -1,6 +1,7 @@
 /* OBJ writer: %.17g numbers so every double reads back exactly. */
 #include "io/atomic.h"
 #include "io/out_buffer.h"
+#include "io/provenance.h"
 #include "io/write.h"
 
 #include <stdio.h>
@@ -53,6 +54,7 @@ ss_result ss_write_obj(const char *path, const ss_write_mesh *m, const ss_write_
         return r;
     }
     fprintf(a.f, "# written by subshade: %u vertices, %u faces\n", m->num_vertices, m->num_faces);
+    ss_write_provenance(a.f, "#", opts);
     for (uint32_t v = 0; v < m->num_vertices && !out.failed; v++) put_vector(&out, "v", m->positions + 3 * (size_t)v);
     if (m->normals)
         for (uint32_t v = 0; v < m->num_vertices && !out.failed; v++) put_vector(&out, "vn", m->normals + 3 * (size_t)v);

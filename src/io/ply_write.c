@@ -2,6 +2,7 @@
  * float64, positions, optional normals and extra per-vertex properties. */
 #include "io/atomic.h"
 #include "io/out_buffer.h"
+#include "io/provenance.h"
 #include "io/write.h"
 
 #include <float.h>
@@ -87,6 +88,7 @@ ss_result ss_write_ply(const char *path, const ss_write_mesh *m, const ss_write_
     if ((r = ss_atomic_open(&a, path, opts && opts->no_fsync, err))) return r;
     FILE *f = a.f;
     fprintf(f, "ply\nformat %s 1.0\ncomment written by subshade\n", o.ascii ? "ascii" : "binary_little_endian");
+    ss_write_provenance(f, "comment", opts);
     fprintf(f, "element vertex %lu\n", (unsigned long)m->num_vertices);
     fprintf(f, "property %s x\nproperty %s y\nproperty %s z\n", real, real, real);
     if (m->normals) fprintf(f, "property %s nx\nproperty %s ny\nproperty %s nz\n", real, real, real);
