@@ -161,7 +161,13 @@ test: deps
 	$(if $(SAN),,$(MAKE) python)
 	BUILD=$(BUILD) HAVE_OSD=$(HAVE_OSD) sh tests/run_tests.sh
 
-all-tests: all $(TEST_BIN) $(OSD_BIN) $(BUILD)/tools/failalloc.so
+all-tests: all $(TEST_BIN) $(OSD_BIN) $(BUILD)/tools/failalloc.so gltf-validator
+
+# The Khronos glTF-Validator for tests/test_gltf.c, pinned in tests/gltf/package-lock.json
+# (skipped with a message when node/npm are missing; the test then says why it skips).
+.PHONY: gltf-validator
+gltf-validator:
+	@sh tests/gltf/install.sh $(BUILD)/gltf
 
 # The allocation-failure shim for tests/test_cli_oom.c: never sanitized (the
 # sanitizers bring their own malloc).

@@ -198,6 +198,11 @@ static size_t add_props(attr *a, size_t na, const ss_vertex_property *p, size_t 
     return na;
 }
 
+static int semantic_cmp(const void *a, const void *b)
+{
+    return strcmp((*(const attr *const *)a)->semantic, (*(const attr *const *)b)->semantic);
+}
+
 static ss_result build_attrs(job *j, ss_error *err)
 {
     const ss_write_mesh *m = j->m;
@@ -219,12 +224,18 @@ static ss_result build_attrs(job *j, ss_error *err)
     n = add_props(j->attrs, n, m->properties, m->num_properties, SRC_PROP);
     n = add_props(j->attrs, n, m->normal_properties, m->num_normal_properties, SRC_NORMAL_PROP);
     j->num_attrs = n;
-    for (size_t a = 0; a < n; a++)
-        for (size_t b = 0; b < a; b++)
-            if (!strcmp(j->attrs[a].semantic, j->attrs[b].semantic))
-                return ss_error_set(err, SS_ERR_ARG, "%s: two properties both become the glTF attribute %s", j->path,
-                                    j->attrs[a].semantic);
-    return SS_OK;
+    /* Collisions, found in sorted order (there may be many properties). */
+    const attr **sorted = ss_alloc_array(n + 1, sizeof *sorted);
+    if (!sorted) return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", j->path);
+    for (size_t a = 0; a < n; a++) sorted[a] = &j->attrs[a];
+    qsort(sorted, n, sizeof *sorted, semantic_cmp);
+    ss_result r = SS_OK;
+    for (size_t a = 1; a < n && !r; a++)
+        if (!strcmp(sorted[a]->semantic, sorted[a - 1]->semantic))
+            r = ss_error_set(err, SS_ERR_ARG, "%s: two properties both become the glTF attribute %s", j->path,
+                             sorted[a]->semantic);
+    free(sorted);
+    return r;
 }
 
 /* Every value a finite float (glTF allows nothing else), and POSITION's bounds. */
@@ -531,8 +542,8 @@ static ss_result write_gltf(const char *path, const ss_write_mesh *m, const ss_w
     } else {
         j.nv = m->num_vertices;
     }
-    if ((r = build_attrs(&j, err)) || (r = check_values(&j, err)) || (r = build_prims(&j, err)) ||
-        (r = layout(&j, err)))
+    if ((r = build_attrs(&j, err)) || (r = build_prims(&j, err)) || (r = layout(&j, err)) ||
+        (r = check_values(&j, err)))
         goto done;
     build_json(&j, opts, &json);
     if (!j.nv) ss_jbuf_put(&json, "}");

@@ -4,12 +4,12 @@
 // validator cannot be loaded.  usage: node validate.mjs NODE_MODULES FILE...
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
-import { join } from 'node:path';
+import { join, resolve } from 'node:path';
 
 const [modules, ...files] = process.argv.slice(2);
 let validator;
 try {
-    validator = createRequire(join(modules, 'x.js'))('gltf-validator');
+    validator = createRequire(join(resolve(modules), 'x.js'))('gltf-validator');
 } catch (e) {
     console.error(`cannot load gltf-validator from ${modules}: ${e.message}`);
     process.exit(2);
