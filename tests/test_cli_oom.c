@@ -193,6 +193,15 @@ SS_TEST(shade_all_fields_survives_every_failed_allocation)
     CHECK(sweep(a, "out.ply") > 0, "no allocations counted");
 }
 
+SS_TEST(gltf_outputs_survive_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "shade", "cube.obj", "-o", "out.glb", "--all-fields", "--levels", "2", NULL };
+    CHECK(sweep(a, "out.glb") > 0, "no allocations counted");
+    char *b[] = { "subdivide", "cube.obj", "-o", "out.gltf", "--limit", "--levels", "1", NULL };
+    CHECK(sweep(b, "out.gltf") > 0, "no allocations counted");
+}
+
 SS_TEST(render_survives_every_failed_allocation)
 {
     SKIP_UNLESS_READY();
@@ -230,6 +239,7 @@ int main(void)
     setup();
     SS_RUN(subdivide_limit_survives_every_failed_allocation);
     SS_RUN(shade_all_fields_survives_every_failed_allocation);
+    SS_RUN(gltf_outputs_survive_every_failed_allocation);
     SS_RUN(render_survives_every_failed_allocation);
     SS_RUN(compare_survives_every_failed_allocation);
     SS_RUN(info_json_survives_every_failed_allocation);

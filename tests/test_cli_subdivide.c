@@ -139,7 +139,7 @@ SS_TEST(bad_input_fails_with_status_2_and_no_output)
     expect_failure("subdivide '%s' -o '%s' --levels 3 --max-memory 1K", "memory budget", "a.obj");
     expect_failure("subdivide '%s' -o '%s' --boundary soft", "--boundary must be", "a.obj");
     expect_failure("subdivide '%s' -o '%s' --frobnicate", "unknown option", "a.obj");
-    expect_failure("subdivide '%s' -o '%s'", "must end in .obj or .ply", "a.stl");
+    expect_failure("subdivide '%s' -o '%s'", "must end in .obj, .ply, .glb or .gltf", "a.stl");
     expect_failure("subdivide '%s.missing' -o '%s'", "missing", "a.obj");
 }
 
@@ -207,7 +207,8 @@ SS_TEST(triangulate_lets_loop_refine_polygons)
 }
 
 /* Run two commands and compare their output files: 1 equal, 0 different,
- * -1 when a command failed (said why). */
+ * -1 when a command failed (said why).  The provenance line naming the
+ * command (which differs between the two) is left out of the comparison. */
 static int same_outputs(const char *args_a, const char *out_a, const char *args_b, const char *out_b)
 {
     cli_result r;
@@ -215,9 +216,16 @@ static int same_outputs(const char *args_a, const char *out_a, const char *args_
         printf("  command failed (status %d): %s\n", r.status, r.err);
         return -1;
     }
-    char cmp[1400];
-    snprintf(cmp, sizeof cmp, "cmp -s '%s' '%s'", out_a, out_b);
-    return system(cmp) == 0;
+    char cmp[4000];
+    const char *strip = "LC_ALL=C sed -e '/^# command: /d' -e '/^comment command: /d'";
+    snprintf(cmp, sizeof cmp, "%s '%s' >'%s.cmp' && %s '%s' >'%s.cmp' && cmp -s '%s.cmp' '%s.cmp'", strip, out_a,
+             out_a, strip, out_b, out_b, out_a, out_b);
+    int same = system(cmp) == 0;
+    snprintf(cmp, sizeof cmp, "%s.cmp", out_a);
+    remove(cmp);
+    snprintf(cmp, sizeof cmp, "%s.cmp", out_b);
+    remove(cmp);
+    return same;
 }
 
 /* A mesh written plain and with extra lines (tags), and two output names. */

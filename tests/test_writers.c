@@ -133,7 +133,7 @@ SS_TEST(obj_numbers_are_printf_17g_byte_for_byte)
 {
     double *p = test_values(3 * NV), *n = test_values(3 * NV);
     uint32_t fs[2] = { 0, 3 }, fv[3] = { 0, 1, NV - 1 };
-    ss_write_mesh m = { NV, p, n, 1, fs, fv, 0, NULL };
+    ss_write_mesh m = { .num_vertices = NV, .positions = p, .normals = n, .num_faces = 1, .face_start = fs, .face_verts = fv };
     text t = { 0 };
     const char *path = write_obj(&m, "values.obj", &t);
     for (size_t v = 0; v < NV; v++) put(&t, "v %.17g %.17g %.17g\n", p[3 * v], p[3 * v + 1], p[3 * v + 2]);
@@ -148,7 +148,7 @@ SS_TEST(ply_ascii_double_and_binary_values_exact)
 {
     double *p = test_values(3 * NV);
     uint32_t fs[2] = { 0, 4 }, fv[4] = { 3, 2, 1, 0 };
-    ss_write_mesh m = { NV, p, NULL, 1, fs, fv, 0, NULL };
+    ss_write_mesh m = { .num_vertices = NV, .positions = p, .num_faces = 1, .face_start = fs, .face_verts = fv };
     ss_error err = { 0 };
     const char *path = out_path("values.ply");
     ss_write_options ascii = { .ascii = 1, .double_precision = 1 };
@@ -190,7 +190,7 @@ SS_TEST(largest_face_is_written_whole)
     double *p = calloc(3 * (size_t)k, sizeof *p);
     uint32_t *fv = malloc(k * sizeof *fv), fs[2] = { 0, k };
     for (uint32_t i = 0; i < k; i++) fv[i] = k - 1 - i;
-    ss_write_mesh m = { k, p, p, 1, fs, fv, 0, NULL };
+    ss_write_mesh m = { .num_vertices = k, .positions = p, .normals = p, .num_faces = 1, .face_start = fs, .face_verts = fv };
     text t = { 0 };
     const char *path = write_obj(&m, "big_face.obj", &t);
     for (uint32_t v = 0; v < k; v++) put(&t, "v 0 0 0\n");
