@@ -163,10 +163,11 @@ class Mesh:
     def save(self, path: Union[str, os.PathLike], *, normals: Optional[np.ndarray] = None,
              properties: Optional[Dict[str, np.ndarray]] = None, ascii: bool = False,
              double: bool = False) -> None:
-        """Write OBJ or PLY (by the extension) through the library: written to a temporary
-        name and renamed, never left half-written.  normals defaults to self.normals;
-        properties (PLY only) maps names to one float64 value per vertex; ascii and double
-        choose PLY text and float64 (OBJ numbers always round-trip exactly)."""
+        """Write OBJ, PLY or glTF 2.0 (.glb, .gltf; by the extension) through the library:
+        written to a temporary name and renamed, never left half-written.  normals defaults
+        to self.normals; properties (PLY and glTF, where a name becomes the attribute _NAME)
+        maps names to one float64 value per vertex; ascii and double choose PLY text and
+        float64 (OBJ numbers always round-trip exactly)."""
         nrm = self.normals if normals is None else normals
         _c.write_mesh(path, self.vertices, self.face_offsets, self.face_indices, normals=nrm,
                       properties=properties, ascii=ascii, double=double)

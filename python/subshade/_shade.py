@@ -119,9 +119,10 @@ class Shade:
 
     def save(self, path: Union[str, os.PathLike], field: str = "A4", *, all_fields: bool = False,
              ascii: bool = False, double: bool = False) -> None:
-        """Write what `subshade shade` writes: limit positions with field's normals; PLY adds
-        the property `weight` (b^p of field) and with all_fields nl_x.. ns_x.. ak_x.. ak_weight
-        for every field computed; double writes float64 PLY values."""
+        """Write what `subshade shade` writes: limit positions with field's normals; PLY and
+        glTF (.glb, .gltf) add the property `weight` (b^p of field; glTF _WEIGHT) and with
+        all_fields nl_x.. ns_x.. ak_x.. ak_weight for every field computed (glTF _NL, _NS,
+        _AK, _AK_WEIGHT); double writes float64 PLY values."""
         props = {"weight": self.weights(field)}
         if all_fields:
             for name, arr in (("nl", self.n_L), ("ns", self.n_S)):
@@ -133,7 +134,7 @@ class Shade:
                     props.update({f"{k}_{ax}": np.ascontiguousarray(self.blended[a][:, i])
                                   for i, ax in enumerate("xyz")})
                     props[f"{k}_weight"] = self.weight[a]
-        ply = os.fspath(path).lower().endswith(".ply")
+        ply = not os.fspath(path).lower().endswith(".obj")  # PLY and glTF take properties
         _c.write_mesh(path, self.positions, self.face_offsets, self.face_indices, normals=self.normals(field),
                       properties=props if ply else None, ascii=ascii, double=double)
 

@@ -141,6 +141,28 @@ def test_levels_zero_shades_the_control_mesh():
     assert s.levels == 0 and s.positions.shape == (48, 3)
 
 
+def test_shade_saves_glb_with_the_weight_attribute(tmp_path, default_mesh):
+    import json
+    import struct
+    s = subshade.shade(default_mesh, levels=2)
+    path = tmp_path / "out.glb"
+    s.save(path, "A4")
+    data = path.read_bytes()
+    magic, version, length, jlen, jtype = struct.unpack_from("<4sIIII", data)
+    assert (magic, version, length, jtype) == (b"glTF", 2, len(data), 0x4E4F534A)
+    doc = json.loads(data[20:20 + jlen])
+    attrs = doc["meshes"][0]["primitives"][0]["attributes"]
+    assert set(attrs) == {"POSITION", "NORMAL", "_WEIGHT"}
+    bin_at = 20 + jlen + 8
+    def accessor(name):
+        a = doc["accessors"][attrs[name]]
+        v = doc["bufferViews"][a["bufferView"]]
+        n = {"SCALAR": 1, "VEC3": 3}[a["type"]]
+        return np.frombuffer(data, "<f4", a["count"] * n, bin_at + v["byteOffset"]).reshape(a["count"], n)
+    assert np.array_equal(accessor("POSITION"), s.positions.astype(np.float32))
+    assert np.array_equal(accessor("_WEIGHT")[:, 0], s.weights("A4").astype(np.float32))
+
+
 def test_render_gives_an_rgb_image_that_saves_as_png(tmp_path, default_mesh):
     s = subshade.shade(default_mesh, fields=("nL", "A4"), levels=2)
     for mode in ("shaded", "isophotes", "reflection", "weights", "angle", "ev"):
