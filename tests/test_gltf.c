@@ -307,6 +307,7 @@ static unsigned char *slurp(const char *path, size_t *len)
     fseek(f, 0, SEEK_SET);
     unsigned char *b = malloc((size_t)n + 1);
     *len = b ? fread(b, 1, (size_t)n, f) : 0;
+    if (b) b[*len] = 0; /* text searches stop here */
     fclose(f);
     return b;
 }
