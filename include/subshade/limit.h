@@ -94,6 +94,48 @@ typedef struct ss_limit_desc {
  * (the level does not suit the scheme), SS_ERR_NOMEM. */
 ss_result ss_limit_eval(const ss_refiner *r, const ss_limit_desc *d, ss_error *err);
 
+/* Sectors.  Where edges still sharp at a level separate a vertex's faces,
+ * the limit surface has one tangent plane per sector (the faces between
+ * two consecutive sharp ring edges; an open boundary's edges do not
+ * separate): a crease's two sides, a corner's wedges.  These calls give
+ * the one-sided limit of one sector, from its own faces only (rules in
+ * src/rules/sector.h): a crease sector is treated as the neighbourhood of
+ * a boundary vertex made of its own faces (OpenSubdiv's crease masks seen
+ * from that side: the same position and crease tangent on every side, a
+ * cross tangent of its own); a corner sector keeps the vertex, with its
+ * tangents along the two sharp edges that bound it.  So at a cube's
+ * infinitely sharp edges and corners each face gets its own plane. */
+typedef struct ss_limit_sector {
+    uint32_t vertex;    /* a vertex of a full level (rings present) */
+    uint32_t first;     /* ring slot of the sector's first face (ring order: mesh.h) */
+    uint32_t num_faces; /* its faces, counter-clockwise from first (>= 1); ring edges first ..
+                           first + num_faces (mod the valence) bound it */
+    int      corner;    /* 1: the vertex's rule is a corner, 0: a crease */
+} ss_limit_sector;
+
+/* Entries of a sector's masks: 2 n + 2 for Catmull-Clark (the vertex, the far
+ * ends of its n + 1 ring edges, the vertex opposite it in each of its n
+ * quads), n + 2 for Loop. */
+#define SS_LIMIT_SECTOR_ROOM(n) (2 * (size_t)(n) + 2)
+
+/* The sector's limit position and tangent masks over vertices of level t
+ * (all-quad for Catmull-Clark, all-triangle for Loop): idx receives the
+ * vertex indices, w_pos / w_tu / w_tv (any may be NULL) the weights, each
+ * with room for SS_LIMIT_SECTOR_ROOM(s->num_faces) entries; scratch holds
+ * 6 * (s->num_faces + 1) doubles.  Returns the number of entries. */
+uint32_t ss_limit_sector_masks(const ss_topology *t, ss_scheme scheme, const ss_limit_sector *s, uint32_t *idx,
+                               double *w_pos, double *w_tu, double *w_tv, double *scratch);
+
+/* The sector's limit position, tangents and unit normal from points (3
+ * doubles per vertex of t); any output may be NULL.  The normal is
+ * normalise(tangent_u x tangent_v), flipped where it points away from the
+ * sector's own faces (a corner's wedge wider than a half turn); 0,0,0 and
+ * a return of 1 where it has no direction, else 0.  idx, w and scratch:
+ * room as for ss_limit_sector_masks (w: 3 runs of that room). */
+int ss_limit_sector_eval(const ss_topology *t, ss_scheme scheme, const ss_limit_sector *s, const double *points,
+                         double position[3], double tangent_u[3], double tangent_v[3], double normal[3],
+                         uint32_t *idx, double *w, double *scratch);
+
 #ifdef __cplusplus
 }
 #endif

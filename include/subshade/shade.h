@@ -136,6 +136,19 @@ enum {
 #define SS_SHADE_LEVEL_AUTO     (-1) /* ss_shade_options.weights_level: see "Choices" */
 #define SS_SHADE_CANCEL_EPS     1e-9 /* see "Choices": n_B fallback threshold */
 
+/* Which vertices of a sharp feature count as extraordinary for the blend
+ * weights (ss_shade_options.sharp_weights; see "Sectors" above).  The last
+ * three are ssss's choices, for comparison. */
+typedef enum ss_sharp_weights {
+    SS_SHARP_WEIGHTS_THEORY   = 0, /* Theorem 1 per sector (the default) */
+    SS_SHARP_WEIGHTS_REGULAR  = 1, /* "sharp is regular": crease, corner and dart vertices never */
+    SS_SHARP_WEIGHTS_BOUNDARY = 2, /* "sharp is boundary": each sector as a boundary vertex of its
+                                      faces (Catmull-Clark: not 2 faces, Loop: not 3; one face
+                                      never); darts by their valence */
+    SS_SHARP_WEIGHTS_ZERO     = 3  /* "sharp is 0": never, and their initial weights are 0 in
+                                      every approach (A4's rings of EVs included) */
+} ss_sharp_weights;
+
 /* Progress report: stage is a static string ("refine", "normals", "weights",
  * "limit", "blend"), fraction in [0, 1] of the whole run. */
 typedef void (*ss_shade_progress_fn)(void *user, const char *stage, double fraction);
@@ -159,6 +172,8 @@ typedef struct ss_shade_options {
                                        bit-identical for any count */
     ss_shade_progress_fn progress;  /* default NULL: no reports */
     void            *progress_user; /* default NULL: passed to progress */
+    ss_sharp_weights sharp_weights; /* default SS_SHARP_WEIGHTS_THEORY; read only on meshes with
+                                       sharpness */
 } ss_shade_options;
 
 /* The result.  All arrays are malloc'd by ss_shade and owned by the struct;

@@ -24,6 +24,8 @@ ss_result ss_shade_resolve_options(const ss_mesh *mesh, const ss_shade_options *
         return ss_error_set(err, SS_ERR_ARG, "shade: unknown boundary rule %d", (int)o->boundary);
     if ((unsigned)o->average > SS_AVERAGE_SPHERICAL)
         return ss_error_set(err, SS_ERR_ARG, "shade: unknown averaging mode %d", (int)o->average);
+    if ((unsigned)o->sharp_weights > SS_SHARP_WEIGHTS_ZERO)
+        return ss_error_set(err, SS_ERR_ARG, "shade: unknown sharp weights rule %d", (int)o->sharp_weights);
     if (o->levels == 0) o->levels = SS_SHADE_DEFAULT_LEVELS;
     else if (o->levels == SS_SHADE_NO_REFINEMENT) o->levels = 0;
     else if (o->levels < 1 || o->levels > SS_MAX_LEVEL)

@@ -12,6 +12,7 @@
  *     n_B (blend.c). */
 #include "shade_internal.h"
 #include "core/alloc.h"
+#include "mesh/sharpness.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -48,6 +49,7 @@ typedef struct plan {
                                 result) read in place in the bundle's limits (lim) */
     size_t ns_stride;
     double *lim;             /* the bundle's limits, kept for ns */
+    double *pv;              /* per-vertex p at L, kept for the sectors */
 } plan;
 
 /* The range of the control p values (p_vertex): refined p is clamped to it. */
@@ -79,7 +81,7 @@ static void make_plan(const ss_shade_run *run, const ss_shade_result *out, plan 
         if (pl->on[c]) pl->slot[c] = (int)pl->width++;
     /* The support needs every approach's weights in the bundle (A1 is
      * refined linearly, apart), linear averaging and a refined level L. */
-    pl->sparse = mask && !(o->fields & SS_FIELD_NS) && o->average == SS_AVERAGE_LINEAR && K < run->L;
+    pl->sparse = mask && !(o->fields & SS_FIELD_NS) && o->average == SS_AVERAGE_LINEAR && K < run->L && !run->sharp;
     for (int a = 0; a < SS_NUM_APPROACHES; a++)
         if (((mask >> a) & 1) &&
             (a == SS_APPROACH_A1 || (a == SS_APPROACH_A4 ? !pl->on[CH_A4] : out->weights_level[a] != K)))
@@ -296,7 +298,7 @@ static ss_result blends(ss_shade_run *run, ss_shade_result *out, plan *pl, int *
         out->num_cancelled += c;
         progress(run, "blend", ++*step, steps);
     }
-    free(pv);
+    pl->pv = pv; /* the sectors' blends read it too */
     return res;
 }
 
@@ -308,9 +310,11 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, plan *pl,
      * there (K_n = L): the limit reads level L - 1, the weights faces and
      * flags; so level L keeps its faces only, and the step into it
      * generates its rows instead of storing them (refine.h). */
-    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, K < run->L, 0 };
+    const int tagged = run->mesh->edge_sharpness || run->mesh->vertex_sharpness; /* sectors need L's rings */
+    ss_refine_options ro = { o->scheme, o->boundary, run->L, o->threads, K < run->L && !tagged, 0 };
     ss_result res = ss_refiner_build(&run->r, run->mesh, &ro, err);
     if (res != SS_OK) return res;
+    run->sharp = ss_level_is_sharp(&run->r.level[0]);
     const ss_topology *top = &run->r.level[run->L];
     /* a level L that cannot carry limit masks fails here, before any work */
     if (o->scheme == SS_SCHEME_CATMARK ? !top->all_quads : !top->all_triangles)
@@ -348,6 +352,10 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, plan *pl,
 
     /* Blending. */
     if (pl->approaches && (res = blends(run, out, pl, &step, steps, err)) != SS_OK) return res;
+
+    /* Sectors: per-sector fields where sharp edges separate faces. */
+    if (run->sharp && (res = ss_shade_sectors(run, out, pl->ns_rows, pl->ns_stride, pl->pv, err)) != SS_OK)
+        return res;
 
     /* n_L and n_S were needed by the blends only: not results */
     if (!(o->fields & SS_FIELD_NL)) {
@@ -394,6 +402,7 @@ ss_result ss_shade(const ss_mesh *mesh, const ss_shade_options *opts, ss_shade_r
     res = run_pipeline(&run, out, &pl, err);
     for (int c = 0; c < CH_COUNT; c++) free(pl.limit[c]);
     free(pl.lim);
+    free(pl.pv);
     free(run.scratch[0]);
     free(run.scratch[1]);
     ss_limit_stencils_free(&run.ls);

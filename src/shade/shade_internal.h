@@ -165,6 +165,7 @@ typedef struct ss_shade_run {
     uint32_t nv;              /* vertices of level L */
     double *scratch[2];       /* nv doubles each */
     unsigned marked;          /* bit k: level k's EV flags are set */
+    int sharp;                /* level 0 carries sharpness: the sector pass runs */
     ss_warnings *warnings;
 } ss_shade_run;
 
@@ -190,6 +191,17 @@ ss_result ss_shade_weights_level(ss_shade_run *run, ss_approach a, int *level, s
  * of the EV indicator, from which w_n is read. */
 ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, int k, const double *carried,
                            double *out, ss_error *err);
+
+/* ---- sectors.c ------------------------------------------------------------ */
+
+/* Per-sector fields (shade.h, "Sectors") for a mesh with sharpness, after
+ * the per-vertex pipeline: out holds its per-vertex n_L, weights and n_B
+ * (and the K_w used), ns_rows its n_S (vertex v at ns_rows + ns_stride * v),
+ * pv the per-vertex p at L (or NULL).  Replaces those fields by per-sector
+ * ones and fills num_sectors, sector_vertex and corner_sector.  Needs level
+ * L with its rings.  SS_ERR_NOMEM. */
+ss_result ss_shade_sectors(ss_shade_run *run, ss_shade_result *out, const double *ns_rows, size_t ns_stride,
+                           const double *pv, ss_error *err);
 
 /* ---- blend.c -------------------------------------------------------------- */
 

@@ -1,0 +1,38 @@
+/* Rules of one sector (see sector.h). */
+#include "sector.h"
+
+void ss_sector_limit_masks(int cc, int corner, int n, ss_mask *pos, ss_mask *tu, ss_mask *tv)
+{
+    if (corner) { /* the two crease curves leave the vertex along its bounding edges */
+        ss_mask_clear(pos, n + 1, cc ? n : 0);
+        ss_mask_clear(tu, n + 1, cc ? n : 0);
+        ss_mask_clear(tv, n + 1, cc ? n : 0);
+        pos->vertex = 1.0;
+        tu->vertex = tv->vertex = -1.0;
+        tu->edge[0] = 1.0;
+        tv->edge[n] = 1.0;
+        return;
+    }
+    /* a crease sector is a boundary vertex's neighbourhood of its own faces */
+    ss_hood h = { n + 1, n, 1, 0 };
+    if (cc) ss_catmark_limit_masks(&h, pos, tu, tv);
+    else ss_loop_limit_masks(&h, pos, tu, tv);
+}
+
+int ss_sector_is_extraordinary(int cc, ss_sector_ev_rule how, ss_vertex_rule rule, int faces, int smooth_ev)
+{
+    if (rule == SS_RULE_SMOOTH) return smooth_ev;
+    if (how == SS_SECTOR_EV_REGULAR || how == SS_SECTOR_EV_ZERO) return 0;
+    const int regular_crease = cc ? 2 : 3; /* faces of a regular boundary vertex */
+    if (how == SS_SECTOR_EV_BOUNDARY) {
+        if (rule == SS_RULE_DART) return smooth_ev;
+        return faces != 1 && faces != regular_crease;
+    }
+    /* Theorem 1 per sector: the spectra of the sector matrices (shade.h) */
+    switch (rule) {
+    case SS_RULE_DART: return 1;                        /* mu > lambda^2 at every valence */
+    case SS_RULE_CREASE: return faces != regular_crease; /* the cross eigenvalue is not 1/2 */
+    case SS_RULE_CORNER: return faces != 1;              /* a third eigenvalue >= 1/2 */
+    default: return smooth_ev;
+    }
+}
