@@ -25,6 +25,10 @@ const char ss_shade_cli_help[] =
     "  --weights-level K|auto       level K_w at which blend weights are initialised, 0..L, or\n"
     "                               auto: the lowest that works (A3 needs separated EVs) (default 0)\n"
     "  --average linear|spherical   how normals are averaged (default linear)\n"
+    "  --sharp-weights theory|regular|boundary|zero\n"
+    "                               which crease, corner and dart vertices count as extraordinary\n"
+    "                               for the blend (default theory: Theorem 1 per sector; the others\n"
+    "                               are ssss's 'sharp is regular / boundary / 0', for comparison)\n"
     "  --threads N                  threads, 1..64 (default 1)\n"
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
     "  --triangulate                split polygons into triangle fans first (for Loop)\n"
@@ -113,6 +117,13 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
             return ss_cli_fail(cmd, "--weights-level must be auto or a whole number from 0 to %d (got '%s')",
                                SS_MAX_LEVEL, v), -1;
         else c->opts.weights_level = (int)n;
+    } else if (!strcmp(a, "--sharp-weights")) {
+        if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+        static const char *const names[] = { "theory", "regular", "boundary", "zero" };
+        int k = 0;
+        while (k < 4 && strcmp(v, names[k])) k++;
+        if (k == 4) return ss_cli_fail(cmd, "--sharp-weights must be theory, regular, boundary or zero (got '%s')", v), -1;
+        c->opts.sharp_weights = (ss_sharp_weights)k;
     } else if (!strcmp(a, "--average")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (!strcmp(v, "linear")) c->opts.average = SS_AVERAGE_LINEAR;

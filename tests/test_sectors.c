@@ -96,9 +96,268 @@ static void check_sharp_cube(ss_scheme s, const char *faces)
 SS_TEST(sharp_cube_shades_every_face_flat_catmark) { check_sharp_cube(SS_SCHEME_CATMARK, CUBE_F); }
 SS_TEST(sharp_cube_shades_every_face_flat_loop) { check_sharp_cube(SS_SCHEME_LOOP, TCUBE_F); }
 
+/* An n x n grid of quads, vertex j*(n+1)+i at (i, j, z(i, j)); tri: each quad cut along its
+ * diagonal; diag: the quad at (diag, diag) alone cut (extraordinary vertices for Catmull-Clark);
+ * bend: z = 0 for j <= bend and rising beyond, else a gentle bump; extra: appended lines. */
+static char *grid_obj(int n, int tri, int diag, int bend, const char *extra)
+{
+    size_t cap = 64 * (size_t)(n + 1) * (n + 1) + 64 * (size_t)n * n * 2 + strlen(extra) + 1, len = 0;
+    char *t = malloc(cap);
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i <= n; i++) {
+            double z = bend >= 0 ? (j > bend ? 0.5 * (j - bend) + 0.1 * sin(i) : 0.0)
+                                 : 0.3 * sin(0.7 * i + 0.2) * cos(0.5 * j) + 0.05 * i * j / n;
+            len += (size_t)snprintf(t + len, cap - len, "v %d %d %.17g\n", i, j, z);
+        }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
+            if (tri || (i == diag && j == diag))
+                len += (size_t)snprintf(t + len, cap - len, "f %d %d %d\nf %d %d %d\n", a, b, c, a, c, d);
+            else len += (size_t)snprintf(t + len, cap - len, "f %d %d %d %d\n", a, b, c, d);
+        }
+    snprintf(t + len, cap - len, "%s", extra);
+    return t;
+}
+
+static void read_grid(ss_mesh *m, int n, int tri, int diag, int bend, const char *extra)
+{
+    char *t = grid_obj(n, tri, diag, bend, extra);
+    read_obj(t, m);
+    free(t);
+}
+
+static int same_bits(const double *a, const double *b, size_t n)
+{
+    return memcmp(a, b, n * sizeof *a) == 0;
+}
+
+/* The grid with a crease in one corner against the same grid without: every vertex of level L
+ * five control edges or more from the crease gets the same bits in every field. */
+static void check_far_unchanged(ss_scheme s)
+{
+    const int n = 14, tri = s == SS_SCHEME_LOOP;
+    ss_mesh plain = { 0 }, creased = { 0 };
+    read_grid(&plain, n, tri, 10, -1, "");
+    /* edges (0,1)-(1,1)-(2,1)-(3,1) infinitely sharp, (1,1)-(1,2) semi-sharp: darts, creases, a corner */
+    read_grid(&creased, n, tri, 10, -1, "t crease 8/4/0 15 16 16 17 17 18 16 31 10 10 10 2.5\n");
+    for (int L = 2; L <= 3; L++) {
+        ss_shade_result a = { 0 }, b = { 0 };
+        if (shade(&plain, s, L, SS_FIELD_ALL, &a) != SS_OK || shade(&creased, s, L, SS_FIELD_ALL, &b) != SS_OK) {
+            CHECK(0, "shade failed");
+            ss_shade_result_free(&a);
+            ss_shade_result_free(&b);
+            break;
+        }
+        CHECK(b.corner_sector != NULL, "level %d: the crease splits no vertex", L);
+        uint32_t checked = 0, bad = 0, first = SS_NONE;
+        for (uint32_t v = 0; v < a.num_vertices; v++) {
+            const double *p = a.positions + 3 * (size_t)v;
+            if (p[0] < 8.0) continue;
+            checked++;
+            int ok = same_bits(a.positions + 3 * (size_t)v, b.positions + 3 * (size_t)v, 3) &&
+                     same_bits(a.limit_normals + 3 * (size_t)v, b.limit_normals + 3 * (size_t)v, 3) &&
+                     same_bits(a.subdiv_normals + 3 * (size_t)v, b.subdiv_normals + 3 * (size_t)v, 3);
+            for (int k = 0; k < SS_NUM_APPROACHES; k++)
+                ok = ok && same_bits(a.weight[k] + v, b.weight[k] + v, 1) &&
+                     same_bits(a.blended[k] + 3 * (size_t)v, b.blended[k] + 3 * (size_t)v, 3);
+            if (!ok && bad++ == 0) first = v;
+        }
+        CHECK(checked > 100 && bad == 0, "level %d: %u of %u far vertices changed (first %u)", L, bad, checked, first);
+        /* the approaches' weights do reach the far side: the test compares blends, not copies of n_L */
+        double wsum = 0;
+        for (uint32_t v = 0; v < a.num_vertices; v++) wsum += a.weight[SS_APPROACH_A4][v];
+        CHECK(wsum > 1.0, "level %d: no blend weight near the extraordinary vertices (%g)", L, wsum);
+        ss_shade_result_free(&a);
+        ss_shade_result_free(&b);
+    }
+    ss_mesh_free(&plain);
+    ss_mesh_free(&creased);
+}
+
+SS_TEST(far_from_creases_nothing_changes_catmark) { check_far_unchanged(SS_SCHEME_CATMARK); }
+SS_TEST(far_from_creases_nothing_changes_loop) { check_far_unchanged(SS_SCHEME_LOOP); }
+
+/* A plane z = 0 (rows j <= 4) meets a bent part along an infinitely sharp crease (row 4):
+ * on the flat side every sector's n_S, n_L and n_B is exactly up, so nothing was averaged in
+ * from the other side; on the other side n_S is not up. */
+static void check_no_mixing(ss_scheme s)
+{
+    const int n = 8, tri = s == SS_SCHEME_LOOP;
+    char crease[512];
+    size_t len = (size_t)snprintf(crease, sizeof crease, "t crease %d/%d/0", 2 * n, 1);
+    for (int i = 0; i < n; i++) len += (size_t)snprintf(crease + len, sizeof crease - len, " %d %d", 4 * (n + 1) + i, 4 * (n + 1) + i + 1);
+    snprintf(crease + len, sizeof crease - len, " 10\n");
+    ss_mesh m = { 0 };
+    read_grid(&m, n, tri, -1, 4, crease);
+    for (int K = 0; K <= 1; K++) {
+        ss_shade_options o = { 0 };
+        o.scheme = s;
+        o.levels = 3;
+        o.normals_level = K;
+        o.fields = SS_FIELD_ALL;
+        o.weights_level = SS_SHADE_LEVEL_AUTO;
+        ss_shade_result r = { 0 };
+        ss_error err = { 0 };
+        if (ss_shade(&m, &o, &r, NULL, &err) != SS_OK || !r.corner_sector) {
+            CHECK(0, "shade: %s (or no sectors)", err.message);
+            ss_shade_result_free(&r);
+            break;
+        }
+        double worst = 0, other = 1;
+        const double up[3] = { 0, 0, 1 };
+        for (uint32_t f = 0; f < r.num_faces; f++) {
+            double cy = 0;
+            uint32_t b = r.face_start[f], e = r.face_start[f + 1];
+            for (uint32_t c = b; c < e; c++) cy += r.positions[3 * (size_t)r.face_verts[c] + 1] / (double)(e - b);
+            for (uint32_t c = b; c < e; c++) {
+                uint32_t sc = r.corner_sector[c];
+                if (cy < 4.0) {
+                    worst = fmax(worst, dist3(r.subdiv_normals + 3 * (size_t)sc, up));
+                    worst = fmax(worst, dist3(r.limit_normals + 3 * (size_t)sc, up));
+                    for (int a = 0; a < SS_NUM_APPROACHES; a++) worst = fmax(worst, dist3(r.blended[a] + 3 * (size_t)sc, up));
+                } else {
+                    other = fmin(other, r.subdiv_normals[3 * (size_t)sc + 2]);
+                }
+            }
+        }
+        CHECK(worst <= 1e-12, "K_n %d: a flat-side normal is %g off up", K, worst);
+        CHECK(other < 0.95, "K_n %d: the bent side looks flat (n_S z >= %g)", K, other);
+        ss_shade_result_free(&r);
+    }
+    ss_mesh_free(&m);
+}
+
+SS_TEST(subdivided_normals_never_cross_a_sharp_edge_catmark) { check_no_mixing(SS_SCHEME_CATMARK); }
+SS_TEST(subdivided_normals_never_cross_a_sharp_edge_loop) { check_no_mixing(SS_SCHEME_LOOP); }
+
+/* An edge of sharpness s splits its vertices at level L exactly while s - L > 0: the sectors
+ * merge after ceil(s) levels. */
+static void check_merge(ss_scheme s)
+{
+    const float sharp[] = { 0.5f, 1.0f, 1.5f, 2.0f, 2.7f };
+    for (size_t q = 0; q < sizeof sharp / sizeof *sharp; q++) {
+        char crease[128];
+        /* along row 2 of a 6 x 6 grid, from column 1 to 5 */
+        snprintf(crease, sizeof crease, "t crease 8/4/0 15 16 16 17 17 18 18 19 %g %g %g %g\n", sharp[q], sharp[q],
+                 sharp[q], sharp[q]);
+        ss_mesh m = { 0 };
+        read_grid(&m, 6, s == SS_SCHEME_LOOP, -1, -1, crease);
+        for (int L = 1; L <= 4; L++) {
+            ss_shade_result r = { 0 };
+            if (shade(&m, s, L, SS_FIELD_NL | SS_FIELD_NS | SS_FIELD_A4, &r) != SS_OK) {
+                CHECK(0, "shade failed");
+                break;
+            }
+            int split = r.num_sectors > r.num_vertices, want = (double)L < ceil((double)sharp[q]);
+            CHECK(split == want, "s = %g, level %d: split %d, want %d", sharp[q], L, split, want);
+            CHECK(split == (r.corner_sector != NULL) && split == (r.sector_vertex != NULL),
+                  "s = %g, level %d: sector arrays do not match num_sectors", sharp[q], L);
+            ss_shade_result_free(&r);
+        }
+        ss_mesh_free(&m);
+    }
+}
+
+SS_TEST(semi_sharp_sectors_merge_after_ceil_s_levels_catmark) { check_merge(SS_SCHEME_CATMARK); }
+SS_TEST(semi_sharp_sectors_merge_after_ceil_s_levels_loop) { check_merge(SS_SCHEME_LOOP); }
+
+/* Tags of sharpness 0 everywhere: the result of the untagged mesh, bit for bit. */
+static void check_zero_tags(ss_scheme s)
+{
+    ss_mesh plain = { 0 }, tagged = { 0 };
+    read_grid(&plain, 6, s == SS_SCHEME_LOOP, 3, -1, "");
+    read_grid(&tagged, 6, s == SS_SCHEME_LOOP, 3, -1, "t crease 4/2/0 15 16 16 17 0 0\nt corner 1/1/0 20 0\n");
+    ss_shade_result a = { 0 }, b = { 0 };
+    if (shade(&plain, s, 3, SS_FIELD_ALL, &a) == SS_OK && shade(&tagged, s, 3, SS_FIELD_ALL, &b) == SS_OK) {
+        size_t n = a.num_vertices;
+        int ok = a.num_vertices == b.num_vertices && b.num_sectors == b.num_vertices && !b.corner_sector &&
+                 same_bits(a.positions, b.positions, 3 * n) && same_bits(a.limit_normals, b.limit_normals, 3 * n) &&
+                 same_bits(a.subdiv_normals, b.subdiv_normals, 3 * n);
+        for (int k = 0; k < SS_NUM_APPROACHES && ok; k++)
+            ok = same_bits(a.weight[k], b.weight[k], n) && same_bits(a.blended[k], b.blended[k], 3 * n);
+        CHECK(ok, "sharpness 0 tags change the result");
+    } else {
+        CHECK(0, "shade failed");
+    }
+    ss_shade_result_free(&a);
+    ss_shade_result_free(&b);
+    ss_mesh_free(&plain);
+    ss_mesh_free(&tagged);
+}
+
+SS_TEST(without_sharpness_the_result_is_unchanged_catmark) { check_zero_tags(SS_SCHEME_CATMARK); }
+SS_TEST(without_sharpness_the_result_is_unchanged_loop) { check_zero_tags(SS_SCHEME_LOOP); }
+
+/* The weight rule (shade.h, "Sectors"): A4's b^p at the sectors of control vertex v, level 3. */
+static int sector_weights_of(const ss_mesh *m, ss_sharp_weights how, uint32_t v, double *w, int max)
+{
+    ss_shade_options o = { 0 };
+    o.levels = 3;
+    o.fields = SS_FIELD_A4;
+    o.sharp_weights = how;
+    ss_shade_result r = { 0 };
+    ss_error err = { 0 };
+    if (ss_shade(m, &o, &r, NULL, &err) != SS_OK) {
+        fprintf(stderr, "shade: %s\n", err.message);
+        return -1;
+    }
+    int n = 0;
+    for (uint32_t sc = 0; sc < r.num_sectors && n < max; sc++)
+        if ((r.sector_vertex ? r.sector_vertex[sc] : sc) == v) w[n++] = r.weight[SS_APPROACH_A4][sc];
+    ss_shade_result_free(&r);
+    return n;
+}
+
+SS_TEST(sharp_weight_rules_per_sector)
+{
+    /* 6 x 6 grid, vertex 17 = (3, 2), 24 = (3, 3) */
+    ss_mesh m = { 0 };
+    double w[4];
+    /* a crease straight across: two faces on each side, regular for Catmull-Clark */
+    read_grid(&m, 6, 0, -1, -1, "t crease 12/6/0 21 22 22 23 23 24 24 25 25 26 26 27 10 10 10 10 10 10\n");
+    for (int how = 0; how < 4; how++) {
+        int n = sector_weights_of(&m, (ss_sharp_weights)how, 24, w, 4);
+        CHECK(n == 2 && w[0] == 0.0 && w[1] == 0.0, "rule %d: a regular crease got weights %d: %g %g", how, n, w[0], w[1]);
+    }
+    ss_mesh_free(&m);
+    /* a crease from the boundary ending at vertex 24: a dart, extraordinary by Theorem 1 only */
+    read_grid(&m, 6, 0, -1, -1, "t crease 6/3/0 21 22 22 23 23 24 10 10 10\n");
+    const double want_dart[4] = { 1, 0, 0, 0 };
+    for (int how = 0; how < 4; how++) {
+        int n = sector_weights_of(&m, (ss_sharp_weights)how, 24, w, 4);
+        CHECK(n == 1 && fabs(w[0] - want_dart[how]) <= 1e-12, "rule %d: the dart's weight %g, want %g", how, n == 1 ? w[0] : -1,
+              want_dart[how]);
+    }
+    ss_mesh_free(&m);
+    /* a crease turning at vertex 24 ((2,3) -> (3,3) -> (3,4)): sectors of 1 and 3 faces */
+    read_grid(&m, 6, 0, -1, -1, "t crease 12/6/0 21 22 22 23 23 24 24 31 31 38 38 45 10 10 10 10 10 10\n");
+    for (int how = 0; how < 4; how++) {
+        int n = sector_weights_of(&m, (ss_sharp_weights)how, 24, w, 4);
+        if (n != 2) {
+            CHECK(0, "rule %d: %d sectors at the turn", how, n);
+            continue;
+        }
+        double lo = fmin(w[0], w[1]), hi = fmax(w[0], w[1]);
+        /* theory: both extraordinary; boundary: the 3-face side only; regular, zero: neither */
+        double want_lo = how == 0 ? 1.0 : 0.0, want_hi = how == 0 || how == 2 ? 1.0 : 0.0;
+        CHECK(fabs(lo - want_lo) <= 1e-12 && fabs(hi - want_hi) <= 1e-12, "rule %d: weights %g %g, want %g %g", how, lo, hi, want_lo, want_hi);
+    }
+    ss_mesh_free(&m);
+}
+
 int main(void)
 {
     SS_RUN(sharp_cube_shades_every_face_flat_catmark);
     SS_RUN(sharp_cube_shades_every_face_flat_loop);
+    SS_RUN(far_from_creases_nothing_changes_catmark);
+    SS_RUN(far_from_creases_nothing_changes_loop);
+    SS_RUN(subdivided_normals_never_cross_a_sharp_edge_catmark);
+    SS_RUN(subdivided_normals_never_cross_a_sharp_edge_loop);
+    SS_RUN(semi_sharp_sectors_merge_after_ceil_s_levels_catmark);
+    SS_RUN(semi_sharp_sectors_merge_after_ceil_s_levels_loop);
+    SS_RUN(without_sharpness_the_result_is_unchanged_catmark);
+    SS_RUN(without_sharpness_the_result_is_unchanged_loop);
+    SS_RUN(sharp_weight_rules_per_sector);
     SS_TEST_EXIT();
 }
