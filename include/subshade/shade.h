@@ -87,6 +87,92 @@
  *     result.weights_level[a] reports it.
  *   - a vertex whose area normal is zero (an unused vertex) keeps the zero
  *     vector through refinement; ss_shade counts such vertices.
+ *
+ * Sectors (meshes with sharpness; without any, nothing below runs and every
+ * result is what it always was, bit for bit).  Edges still sharp at a level
+ * (sharpness > 0 there; open-boundary edges do not count) cut a vertex's
+ * faces into sectors: a crease's two sides, a corner's wedges.  The limit
+ * surface has one tangent plane per sector, so at level L every field is
+ * per sector (num_sectors, sector_vertex, corner_sector in the result):
+ *   n_L  the one-sided limit normal of each sector of a split vertex, from
+ *        ss_limit_sector_eval (limit.h): a crease sector as the boundary
+ *        neighbourhood of its own faces (OpenSubdiv's crease masks seen
+ *        from that side), a corner sector along its two bounding sharp
+ *        edges.  A vertex that is not split keeps its n_L.
+ *   n_S  sector data from level K_n on: each sector's area normal (its own
+ *        faces only), refined in sector space level by level, then the
+ *        position limit mask per sector.  A sector's row is its vertex's row
+ *        of the scheme's stencils (the same weights as the positions), each
+ *        source read in the sector its corners in the faces under the
+ *        destination sector lie in: face points from the corners' sectors,
+ *        a smooth edge point from the sectors holding the edge, a crease
+ *        edge point from its side's ends, a crease vertex point from its
+ *        own sector and that side's crease neighbours, a corner keeps its
+ *        value; the limit mask likewise (a split vertex's sectors take the
+ *        one-sided masks).  A source seen in several such sectors (a dart,
+ *        or a merge) is their mean.  So nothing is averaged across an edge
+ *        still sharp; per-sector data are face-varying data whose seams are
+ *        the sharp edges.
+ *   weights and n_B  the approaches' weights as sector data too (A1 with
+ *        its linear rules, A2-A4 with the scheme's and the limit), from
+ *        initial values per sector: a sector counts as extraordinary or
+ *        not by sharp_weights (below); A4 sets 1 on every corner's sector
+ *        of every face of an extraordinary sector; A3 is 1/w_n with w_n the
+ *        sector's own value of the limit of the indicator.  n_B per sector
+ *        by equation (1).  p stays per vertex.
+ * Semi-sharp edges: sectors exist at every level where the edge's
+ * sharpness is still > 0, and merge at the first level where it has
+ * decayed to 0, so after ceil(s) levels (uniform creasing).  During the
+ * fractional step (0 < s < 1) the rows are OpenSubdiv's blended rows, the
+ * same convex combination the positions take: where the child is merged,
+ * split sources enter as the mean of their sectors, so the normals blend
+ * from the per-side rule to the smooth one exactly as the geometry does
+ * and the merge is continuous in s; where a child stays split (Chaikin: an
+ * edge below 1 whose halves stay sharp) the blend's smooth part may read
+ * the far side only, and those sources are left out, the row rescaled to
+ * its sum, so no value crosses an edge that still separates.  Vertices
+ * whose whole dependency reads unsplit vertices through unchanged rows
+ * keep the per-vertex result bit for bit (so far from creases nothing
+ * changes).  num_degenerate and num_cancelled count per vertex as before.
+ *
+ * Which sharp vertices are extraordinary for the blend (sharp_weights =
+ * SS_SHARP_WEIGHTS_THEORY).  Theorem 1 asks b = 1 with grad b = 0 where
+ * n_L is not C^1.  Per sector the spline rings behave as the sector's own
+ * subdivision matrix: sharp edges decouple the sides (crease and corner
+ * points read only crease points), so a sector of n faces is a boundary
+ * vertex's neighbourhood with the crease rule (v' = 3/4 v + 1/8 (e_0 + e_n),
+ * sharp edge points midpoints) or the corner rule (v' = v).  Its tangent
+ * eigenvalues lambda_1 (along the crease, 1/2 from the cubic B-spline) and
+ * lambda_2 (across), and mu the next, give a shape operator growing as
+ * (mu / (lambda_1 lambda_2))^l; the sector is regular only with the
+ * regular spectrum 1, 1/2, 1/2, 1/4 (lambda_1 = lambda_2 = 1/2, mu = 1/4),
+ * every other spectrum is an extraordinary point, as the paper counts
+ * smooth EVs of either kind (mu above or below lambda^2).  The leading
+ * moduli of the sector matrices (its 1-ring; Loop's corner of one face on
+ * its 2-ring):
+ *   Catmull-Clark crease, n faces: n = 1: 1, 1/2, 1/4 (lambda_2 = 1/4);
+ *     n = 2: 1, 1/2, 1/2, 1/4 (regular); n = 3: 1, 0.580, 1/2, 0.410;
+ *     n = 4: 1, 0.611, 1/2, 1/2 (lambda_2 > 1/2 from 3 on).
+ *   Catmull-Clark corner: n = 1: 1, 1/2, 1/2, 1/4 (regular); n = 2: 1, 1/2,
+ *     1/2, 1/2 (a third 1/2); n = 3: 1, 0.580, 1/2, 1/2.
+ *   Catmull-Clark dart, valence k: k = 3: 1, 0.462, 0.410, 0.225; k = 4: 1,
+ *     1/2, 1/2, 0.320 (mu > lambda^2 even at valence 4); k = 5: 1, 0.550,
+ *     0.526, 0.392.
+ *   Loop crease: n = 1: 1, 1/2, 1/4; n = 2: 1, 1/2, 3/8; n = 3: 1, 1/2,
+ *     1/2, 1/4 (regular); n = 4: 1, 0.552, 1/2, 3/8.
+ *   Loop corner: n = 1: 1, 1/2, 1/2, 1/8 (mu = 1/8: no quadratic part, a
+ *     flat spot); n = 2: 1, 1/2, 1/2, 3/8; n = 3: 1, 1/2, 1/2, 1/2.
+ *   Loop dart: k = 6: 1, 1/2, 1/2, 0.338; k = 5: 1, 0.481, 0.452, 0.255.
+ * Hence: a crease sector is extraordinary unless it has 2 faces
+ * (Catmull-Clark) or 3 (Loop); a corner sector unless it is one
+ * Catmull-Clark quad (every Loop corner is); every dart is; a vertex
+ * sharp only through a vertex sharpness is a corner of all its faces.
+ * Smooth vertices and those whose rule the open boundary alone makes keep
+ * the valence rule above.  The rule reads the vertex's rule and sectors at
+ * level L (a semi-sharp feature that has decayed by then is smooth there:
+ * the limit point is the smooth rule's).  The other choices are ssss's, for
+ * comparison (ss_sharp_weights).  A3's separation check and its auto level
+ * still use the valence rule.
  */
 #ifndef SUBSHADE_SHADE_H
 #define SUBSHADE_SHADE_H

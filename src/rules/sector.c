@@ -28,11 +28,13 @@ int ss_sector_is_extraordinary(int cc, ss_sector_ev_rule how, ss_vertex_rule rul
         if (rule == SS_RULE_DART) return smooth_ev;
         return faces != 1 && faces != regular_crease;
     }
-    /* Theorem 1 per sector: the spectra of the sector matrices (shade.h) */
+    /* Theorem 1 per sector: regular only where the sector matrix has the
+     * regular spectrum 1, 1/2, 1/2, 1/4 (the table in shade.h, "Sectors") */
     switch (rule) {
     case SS_RULE_DART: return 1;                        /* mu > lambda^2 at every valence */
     case SS_RULE_CREASE: return faces != regular_crease; /* the cross eigenvalue is not 1/2 */
-    case SS_RULE_CORNER: return faces != 1;              /* a third eigenvalue >= 1/2 */
+    case SS_RULE_CORNER: return !cc || faces != 1;       /* a third eigenvalue 1/2 or more; Loop's
+                                                            one-face corner has mu = 1/8 */
     default: return smooth_ev;
     }
 }

@@ -223,7 +223,6 @@ static int table_start(sector_table *t, uint32_t rows)
 static int table_finish(sector_table *t, uint32_t num_src)
 {
     ss_error e;
-    if (!t->index && table_push(t, 0, 0.0)) return -1; /* never empty arrays */
     return ss_stencils_create(&t->s, t->rows, num_src, t->row_start, t->index, t->weight, &e) == SS_OK ? 0 : -1;
 }
 
