@@ -9,7 +9,9 @@
  *   Limit positions and normals: positions and n_L from the level-L limit
  *     masks, n_S and the bundled scalars through the position mask.
  *   Blending: per approach its b (weights_levels.c unless bundled), b^p and
- *     n_B (blend.c). */
+ *     n_B (blend.c).
+ *   Sectors (meshes with sharpness only): the same fields again per sector
+ *     where sharp edges separate a vertex's faces (sectors.c). */
 #include "shade_internal.h"
 #include "core/alloc.h"
 #include "mesh/sharpness.h"

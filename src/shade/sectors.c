@@ -592,7 +592,7 @@ ss_result ss_shade_sectors(ss_shade_run *run, ss_shade_result *out, const double
             goto done;
     }
     const sector_level *sL = lev_at(&sp, L);
-    const uint32_t ns = sL->ns, nv = run->nv;
+    const uint32_t ns = sL->ns;
     if (build_limit(run, sL, &sp.limit, sp.buf)) goto done;
     sp.ev = malloc((size_t)ns + 1);
     sp.zero = malloc((size_t)ns + 1);
@@ -683,7 +683,6 @@ ss_result ss_shade_sectors(ss_shade_run *run, ss_shade_result *out, const double
         memcpy(out->sector_vertex, sL->vertex, (size_t)ns * sizeof *sL->vertex);
         memcpy(out->corner_sector, sL->corner_sector, nc * sizeof *sL->corner_sector);
     }
-    (void)nv;
     res = SS_OK;
 done:
     if (res != SS_OK) res = ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for the sectors");
