@@ -128,8 +128,11 @@ uint32_t ss_limit_sector_masks(const ss_topology *t, ss_scheme scheme, const ss_
 
 /* The sector's limit position, tangents and unit normal from points (3
  * doubles per vertex of t); any output may be NULL.  The normal is
- * normalise(tangent_u x tangent_v), flipped where it points away from the
- * sector's own faces (a corner's wedge wider than a half turn); 0,0,0 and
+ * normalise(tangent_u x tangent_v) (a corner wedge of n > 1 faces, which has
+ * no tangent plane of its own and whose two edges may be collinear: the
+ * fan sum over its ring edges t_0 x t_1 + ... + t_{n-1} x t_n, t_i = far
+ * end i - vertex), flipped where it points away from the sector's own
+ * faces (a corner's wedge wider than a half turn); 0,0,0 and
  * a return of 1 where it has no direction, else 0.  idx, w and scratch:
  * room as for ss_limit_sector_masks (w: 3 runs of that room). */
 int ss_limit_sector_eval(const ss_topology *t, ss_scheme scheme, const ss_limit_sector *s, const double *points,

@@ -53,6 +53,20 @@ int ss_limit_sector_eval(const ss_topology *t, ss_scheme scheme, const ss_limit_
     }
     if (!normal) return 0;
     double nn[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+    if (s->corner && s->num_faces > 1) {
+        /* A wedge of several faces has no tangent plane of its own (a third
+         * eigenvalue 1/2: shade.h) and its two edges may be collinear: the
+         * fan of its ring edges, t_0 x t_1 + ... + t_{n-1} x t_n. */
+        const double *c = points + 3 * (size_t)s->vertex;
+        nn[0] = nn[1] = nn[2] = 0.0;
+        for (uint32_t i = 1; i <= s->num_faces; i++) {
+            const double *a = points + 3 * (size_t)idx[i], *b = points + 3 * (size_t)idx[i + 1];
+            double ta[3] = { a[0] - c[0], a[1] - c[1], a[2] - c[2] }, tb[3] = { b[0] - c[0], b[1] - c[1], b[2] - c[2] };
+            nn[0] += ta[1] * tb[2] - ta[2] * tb[1];
+            nn[1] += ta[2] * tb[0] - ta[0] * tb[2];
+            nn[2] += ta[0] * tb[1] - ta[1] * tb[0];
+        }
+    }
     /* the side of the sector's own faces: the sum of their Newell area vectors */
     const uint32_t rs = t->vert_start[s->vertex], k = ss_valence(t, s->vertex);
     double area[3] = { 0, 0, 0 };
