@@ -193,6 +193,19 @@ SS_TEST(shade_all_fields_survives_every_failed_allocation)
     CHECK(sweep(a, "out.ply") > 0, "no allocations counted");
 }
 
+SS_TEST(shade_sectors_survive_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    /* the cube with a crease loop round the middle and a semi-sharp dart, for a while: the
+     * per-sector shading */
+    char sharp[sizeof cube + 128];
+    snprintf(sharp, sizeof sharp, "%st crease 8/4/0 0 1 1 5 5 4 4 0 10 10 10 10\nt crease 2/1/0 2 3 1.5\n", cube);
+    cli_write_file(dir, "cube.obj", sharp);
+    char *a[] = { "shade", "cube.obj", "-o", "out.ply", "--all-fields", "--levels", "2", NULL };
+    CHECK(sweep(a, "out.ply") > 0, "no allocations counted");
+    cli_write_file(dir, "cube.obj", cube);
+}
+
 SS_TEST(render_survives_every_failed_allocation)
 {
     SKIP_UNLESS_READY();
@@ -230,6 +243,7 @@ int main(void)
     setup();
     SS_RUN(subdivide_limit_survives_every_failed_allocation);
     SS_RUN(shade_all_fields_survives_every_failed_allocation);
+    SS_RUN(shade_sectors_survive_every_failed_allocation);
     SS_RUN(render_survives_every_failed_allocation);
     SS_RUN(compare_survives_every_failed_allocation);
     SS_RUN(info_json_survives_every_failed_allocation);

@@ -346,6 +346,37 @@ SS_TEST(sharp_weight_rules_per_sector)
     ss_mesh_free(&m);
 }
 
+/* The sectors' fields are the same bits for any thread count. */
+SS_TEST(sector_fields_do_not_depend_on_threads)
+{
+    ss_mesh m = { 0 };
+    read_grid(&m, 10, 0, 4, -1, "t crease 8/4/0 23 24 24 25 25 26 24 35 10 10 10 1.5\n");
+    ss_shade_result r[2] = { { 0 }, { 0 } };
+    int ok = 1;
+    for (int k = 0; k < 2; k++) {
+        ss_shade_options o = { 0 };
+        o.levels = 3;
+        o.fields = SS_FIELD_ALL;
+        o.weights_level = SS_SHADE_LEVEL_AUTO;
+        o.average = SS_AVERAGE_SPHERICAL;
+        o.threads = k ? 3 : 1;
+        ss_error err = { 0 };
+        ok = ok && ss_shade(&m, &o, &r[k], NULL, &err) == SS_OK;
+    }
+    CHECK(ok && r[0].num_sectors == r[1].num_sectors && r[0].num_sectors > r[0].num_vertices, "shade failed or no sectors");
+    if (ok && r[0].num_sectors == r[1].num_sectors) {
+        size_t n = r[0].num_sectors;
+        int same = same_bits(r[0].limit_normals, r[1].limit_normals, 3 * n) &&
+                   same_bits(r[0].subdiv_normals, r[1].subdiv_normals, 3 * n);
+        for (int a = 0; a < SS_NUM_APPROACHES; a++)
+            same = same && same_bits(r[0].weight[a], r[1].weight[a], n) && same_bits(r[0].blended[a], r[1].blended[a], 3 * n);
+        CHECK(same, "1 and 3 threads differ");
+    }
+    ss_shade_result_free(&r[0]);
+    ss_shade_result_free(&r[1]);
+    ss_mesh_free(&m);
+}
+
 int main(void)
 {
     SS_RUN(sharp_cube_shades_every_face_flat_catmark);
@@ -359,5 +390,6 @@ int main(void)
     SS_RUN(without_sharpness_the_result_is_unchanged_catmark);
     SS_RUN(without_sharpness_the_result_is_unchanged_loop);
     SS_RUN(sharp_weight_rules_per_sector);
+    SS_RUN(sector_fields_do_not_depend_on_threads);
     SS_TEST_EXIT();
 }
