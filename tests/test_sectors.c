@@ -346,6 +346,65 @@ SS_TEST(sharp_weight_rules_per_sector)
     ss_mesh_free(&m);
 }
 
+/* At a crease, the sector on the side OpenSubdiv's limit tangents take (ss_limit_eval, checked
+ * against OpenSubdiv in test_osd) gets that very normal; the other side a normal of its own. */
+static void check_crease_sides(ss_scheme s)
+{
+    const int n = 8, L = 3;
+    char crease[512];
+    size_t len = (size_t)snprintf(crease, sizeof crease, "t crease %d/%d/0", 2 * n, 1);
+    for (int i = 0; i < n; i++)
+        len += (size_t)snprintf(crease + len, sizeof crease - len, " %d %d", 4 * (n + 1) + i, 4 * (n + 1) + i + 1);
+    snprintf(crease + len, sizeof crease - len, " 10\n");
+    ss_mesh m = { 0 };
+    read_grid(&m, n, s == SS_SCHEME_LOOP, -1, 4, crease);
+    ss_refiner r = { 0 };
+    ss_refine_options ro = { 0 };
+    ro.scheme = s;
+    ro.levels = L;
+    ss_error err = { 0 };
+    ss_shade_result sh = { 0 };
+    if (ss_refiner_build(&r, &m, &ro, &err) != SS_OK || shade(&m, s, L, SS_FIELD_NL, &sh) != SS_OK) {
+        CHECK(0, "refine or shade: %s", err.message);
+        ss_refiner_free(&r);
+        ss_mesh_free(&m);
+        return;
+    }
+    double *pts = NULL, *nrm = malloc(3 * (size_t)sh.num_vertices * sizeof *nrm);
+    ss_refine_data(&r, 0, L, m.positions, 3, &pts, &err);
+    ss_limit_desc d = { 0 };
+    d.points = pts;
+    d.normal = nrm;
+    CHECK(pts && ss_limit_eval(&r, &d, &err) == SS_OK, "limit: %s", err.message);
+    uint32_t creases = 0, bad = 0;
+    for (uint32_t v = 0; pts && v < sh.num_vertices; v++) {
+        double x = sh.positions[3 * (size_t)v];
+        if (x < 1e-9 || x > n - 1e-9) continue; /* the crease's ends on the boundary are corners */
+        double best = 1e9, other = 0;
+        int k = 0;
+        for (uint32_t sc = 0; sc < sh.num_sectors; sc++) {
+            if ((sh.sector_vertex ? sh.sector_vertex[sc] : sc) != v) continue;
+            double dd = dist3(sh.limit_normals + 3 * (size_t)sc, nrm + 3 * (size_t)v);
+            other = fmax(other, dd);
+            best = fmin(best, dd);
+            k++;
+        }
+        if (k < 2) continue;
+        creases++;
+        if (!(best <= 1e-12 && other > 0.1)) bad++;
+    }
+    CHECK(creases >= (uint32_t)(8 << (L - 1)) - 1 && bad == 0,
+          "%u of %u crease vertices without OpenSubdiv's side and a side of their own", bad, creases);
+    free(pts);
+    free(nrm);
+    ss_shade_result_free(&sh);
+    ss_refiner_free(&r);
+    ss_mesh_free(&m);
+}
+
+SS_TEST(crease_sides_one_is_opensubdivs_catmark) { check_crease_sides(SS_SCHEME_CATMARK); }
+SS_TEST(crease_sides_one_is_opensubdivs_loop) { check_crease_sides(SS_SCHEME_LOOP); }
+
 /* The sectors' fields are the same bits for any thread count. */
 SS_TEST(sector_fields_do_not_depend_on_threads)
 {
@@ -391,5 +450,7 @@ int main(void)
     SS_RUN(without_sharpness_the_result_is_unchanged_loop);
     SS_RUN(sharp_weight_rules_per_sector);
     SS_RUN(sector_fields_do_not_depend_on_threads);
+    SS_RUN(crease_sides_one_is_opensubdivs_catmark);
+    SS_RUN(crease_sides_one_is_opensubdivs_loop);
     SS_TEST_EXIT();
 }

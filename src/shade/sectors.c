@@ -118,6 +118,12 @@ nomem:
     return SS_ERR_NOMEM;
 }
 
+/* v has two sectors or more at the level of s. */
+static int split_at(const sector_level *s, uint32_t v)
+{
+    return s->split && s->xoff[v + 1] > s->xoff[v];
+}
+
 /* The sector of corner c of level t. */
 static inline uint32_t corner_sector(const sector_level *s, const ss_topology *t, uint32_t c)
 {
@@ -167,9 +173,18 @@ static int table_push(sector_table *t, uint32_t idx, double w)
  * several); one in none of them (only the smooth part of a rule blended
  * at fractional sharpness can reach one) is left out and the row scaled
  * back to its sum, so no row reads across an edge that still separates.
- * Unsplit sources are read as they are. */
+ * Unsplit sources are read as they are, except that a split destination
+ * (strict) leaves out those beyond its own faces too. */
+static int in_faces(const ss_topology *st, const uint32_t *under, uint32_t nu, uint32_t u)
+{
+    for (uint32_t j = 0; j < nu; j++)
+        for (uint32_t c = st->face_start[under[j]]; c < st->face_start[under[j] + 1]; c++)
+            if (st->face_verts[c] == u) return 1;
+    return 0;
+}
+
 static int resolve_row(sector_table *tab, const ss_topology *st, const sector_level *sl, const uint32_t *under,
-                       uint32_t nu, const uint32_t *idx, const double *w, uint32_t n, uint32_t *found)
+                       uint32_t nu, const uint32_t *idx, const double *w, uint32_t n, uint32_t *found, int strict)
 {
     uint32_t r = tab->rows;
     tab->row_start[r + 1] = tab->row_start[r];
@@ -181,6 +196,7 @@ static int resolve_row(sector_table *tab, const ss_topology *st, const sector_le
         uint32_t u = idx[i];
         sum += w[i];
         if (!sl->split || sl->xoff[u + 1] == sl->xoff[u]) {
+            if (strict && w[i] != 0.0 && !in_faces(st, under, nu, u)) continue; /* beyond the crease */
             kept += w[i];
             if (table_push(tab, u, w[i])) return -1;
             continue;
@@ -279,7 +295,7 @@ static int build_step(ss_shade_run *run, int l, const sector_level *ps, const se
             }
             idx = lidx, w = lw;
         }
-        bad = resolve_row(tab, pt, ps, under, nu, idx, w, n, found);
+        bad = resolve_row(tab, pt, ps, under, nu, idx, w, n, found, split_at(cs, c));
     }
     bad = bad || table_finish(tab, ps->ns);
     free(parent);
@@ -333,7 +349,7 @@ static int build_limit(ss_shade_run *run, const sector_level *s, sector_table *t
         } else {
             ri = ss_stencils_row(run->ls.position, v, scratch, &n, &rw);
         }
-        bad = resolve_row(tab, t, s, under, nu, ri, rw, n, found);
+        bad = resolve_row(tab, t, s, under, nu, ri, rw, n, found, split_at(s, v));
     }
     bad = bad || table_finish(tab, s->ns);
     free(under);
@@ -511,12 +527,6 @@ static int init_weights(sector_pass *sp, int k, ss_approach a, const double *std
     }
     free(ev);
     return 0;
-}
-
-/* v has two sectors or more at the level of s. */
-static int split_at(const sector_level *s, uint32_t v)
-{
-    return s->split && s->xoff[v + 1] > s->xoff[v];
 }
 
 /* Raw blend function of approach a at the sectors of L (initialised at
