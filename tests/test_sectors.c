@@ -316,14 +316,18 @@ SS_TEST(sharp_weight_rules_per_sector)
     double w[4];
     /* a crease straight across: two faces on each side, regular for Catmull-Clark */
     read_grid(&m, 6, 0, -1, -1, "t crease 12/6/0 21 22 22 23 23 24 24 25 25 26 26 27 10 10 10 10 10 10\n");
+    /* theory, regular (valence 4), zero: no weight; boundary (valence 4, not 3): both sides */
+    const double want_crease[4] = { 0, 0, 1, 0 };
     for (int how = 0; how < 4; how++) {
         int n = sector_weights_of(&m, (ss_sharp_weights)how, 24, w, 4);
-        CHECK(n == 2 && w[0] == 0.0 && w[1] == 0.0, "rule %d: a regular crease got weights %d: %g %g", how, n, w[0], w[1]);
+        CHECK(n == 2 && fabs(w[0] - want_crease[how]) <= 1e-12 && fabs(w[1] - want_crease[how]) <= 1e-12,
+              "rule %d: a regular crease got weights %d: %g %g", how, n, w[0], w[1]);
     }
     ss_mesh_free(&m);
-    /* a crease from the boundary ending at vertex 24: a dart, extraordinary by Theorem 1 only */
+    /* a crease from the boundary ending at vertex 24: a dart, extraordinary by Theorem 1 and as a
+     * boundary vertex of valence 4 */
     read_grid(&m, 6, 0, -1, -1, "t crease 6/3/0 21 22 22 23 23 24 10 10 10\n");
-    const double want_dart[4] = { 1, 0, 0, 0 };
+    const double want_dart[4] = { 1, 0, 1, 0 };
     for (int how = 0; how < 4; how++) {
         int n = sector_weights_of(&m, (ss_sharp_weights)how, 24, w, 4);
         CHECK(n == 1 && fabs(w[0] - want_dart[how]) <= 1e-12, "rule %d: the dart's weight %g, want %g", how, n == 1 ? w[0] : -1,
@@ -339,8 +343,9 @@ SS_TEST(sharp_weight_rules_per_sector)
             continue;
         }
         double lo = fmin(w[0], w[1]), hi = fmax(w[0], w[1]);
-        /* theory: both extraordinary; boundary: the 3-face side only; regular, zero: neither */
-        double want_lo = how == 0 ? 1.0 : 0.0, want_hi = how == 0 || how == 2 ? 1.0 : 0.0;
+        /* theory (sectors of 1 and 3 faces), boundary (valence 4): both extraordinary;
+         * regular (valence 4), zero: neither */
+        double want_lo = how == 0 || how == 2 ? 1.0 : 0.0, want_hi = want_lo;
         CHECK(fabs(lo - want_lo) <= 1e-12 && fabs(hi - want_hi) <= 1e-12, "rule %d: weights %g %g, want %g %g", how, lo, hi, want_lo, want_hi);
     }
     ss_mesh_free(&m);

@@ -227,10 +227,12 @@ enum {
  * three are ssss's choices, for comparison. */
 typedef enum ss_sharp_weights {
     SS_SHARP_WEIGHTS_THEORY   = 0, /* Theorem 1 per sector (the default) */
-    SS_SHARP_WEIGHTS_REGULAR  = 1, /* "sharp is regular": crease, corner and dart vertices never */
-    SS_SHARP_WEIGHTS_BOUNDARY = 2, /* "sharp is boundary": each sector as a boundary vertex of its
-                                      faces (Catmull-Clark: not 2 faces, Loop: not 3; one face
-                                      never); darts by their valence */
+    SS_SHARP_WEIGHTS_REGULAR  = 1, /* "sharp is regular": crease, corner and dart vertices by the
+                                      interior valence rule, as if smooth (what the per-vertex
+                                      weights do) */
+    SS_SHARP_WEIGHTS_BOUNDARY = 2, /* "sharp is boundary": by the boundary valence rule on the
+                                      whole vertex's valence (Catmull-Clark: not 3, Loop: not 4),
+                                      ssss's own "not correct" variant */
     SS_SHARP_WEIGHTS_ZERO     = 3  /* "sharp is 0": never, and their initial weights are 0 in
                                       every approach (A4's rings of EVs included) */
 } ss_sharp_weights;

@@ -19,14 +19,16 @@ void ss_sector_limit_masks(int cc, int corner, int n, ss_mask *pos, ss_mask *tu,
     else ss_loop_limit_masks(&h, pos, tu, tv);
 }
 
-int ss_sector_is_extraordinary(int cc, ss_sector_ev_rule how, ss_vertex_rule rule, int faces, int smooth_ev)
+int ss_sector_is_extraordinary(int cc, ss_sector_ev_rule how, ss_vertex_rule rule, int faces, int valence,
+                               int smooth_ev)
 {
     if (rule == SS_RULE_SMOOTH) return smooth_ev;
-    if (how == SS_SECTOR_EV_REGULAR || how == SS_SECTOR_EV_ZERO) return 0;
     const int regular_crease = cc ? 2 : 3; /* faces of a regular boundary vertex */
-    if (how == SS_SECTOR_EV_BOUNDARY) {
-        if (rule == SS_RULE_DART) return smooth_ev;
-        return faces != 1 && faces != regular_crease;
+    switch (how) { /* ssss's choices read the whole vertex, as ssss does */
+    case SS_SECTOR_EV_REGULAR: return smooth_ev;
+    case SS_SECTOR_EV_BOUNDARY: return valence != regular_crease + 1;
+    case SS_SECTOR_EV_ZERO: return 0;
+    default: break;
     }
     /* Theorem 1 per sector: regular only where the sector matrix has the
      * regular spectrum 1, 1/2, 1/2, 1/4 (the table in shade.h, "Sectors") */

@@ -27,17 +27,18 @@ void ss_sector_limit_masks(int cc, int corner, int n, ss_mask *pos, ss_mask *tu,
  * weights (ss_shade_options.sharp_weights; see shade.h for the maths). */
 typedef enum ss_sector_ev_rule {
     SS_SECTOR_EV_THEORY = 0,   /* Theorem 1 per sector: regular only where the sector's
-                                  subdivision matrix has lambda = 1/2 twice and mu = 1/4 */
-    SS_SECTOR_EV_REGULAR = 1,  /* ssss "sharp is regular": never */
-    SS_SECTOR_EV_BOUNDARY = 2, /* ssss "sharp is boundary": as a boundary vertex of the
-                                  sector's faces; darts by their valence */
+                                  subdivision matrix has the regular spectrum 1, 1/2, 1/2, 1/4 */
+    SS_SECTOR_EV_REGULAR = 1,  /* ssss "sharp is regular": the interior valence rule */
+    SS_SECTOR_EV_BOUNDARY = 2, /* ssss "sharp is boundary": the boundary valence rule on the
+                                  whole vertex's valence */
     SS_SECTOR_EV_ZERO = 3      /* ssss "sharp is 0": never, and no weight at all there */
 } ss_sector_ev_rule;
 
-/* Whether a sector of `faces` faces at a vertex whose rule (at the last
- * level) is `rule` is extraordinary for the blend.  smooth_ev: the
- * valence rule's verdict for the vertex (ss_topology_mark_extraordinary),
- * which smooth vertices keep and the boundary rule gives darts. */
-int ss_sector_is_extraordinary(int cc, ss_sector_ev_rule how, ss_vertex_rule rule, int faces, int smooth_ev);
+/* Whether a sector of `faces` faces at a vertex of `valence` edges whose rule
+ * (at the last level) is `rule` is extraordinary for the blend.  smooth_ev:
+ * the valence rule's verdict for the vertex (ss_topology_mark_extraordinary),
+ * which smooth vertices keep. */
+int ss_sector_is_extraordinary(int cc, ss_sector_ev_rule how, ss_vertex_rule rule, int faces, int valence,
+                               int smooth_ev);
 
 #endif

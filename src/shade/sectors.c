@@ -495,7 +495,7 @@ static void classify(sector_pass *sp, int k)
         }
         ss_vertex_rule rule = rule_at(t, v, run->o.boundary, sp->buf);
         sp->ev[sc] = (uint8_t)ss_sector_is_extraordinary(cc, (ss_sector_ev_rule)run->o.sharp_weights, rule,
-                                                         (int)s->faces[sc], smooth_ev);
+                                                         (int)s->faces[sc], (int)ss_valence(t, v), smooth_ev);
         sp->zero[sc] = run->o.sharp_weights == SS_SHARP_WEIGHTS_ZERO;
     }
 }
