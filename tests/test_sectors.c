@@ -411,6 +411,39 @@ SS_TEST(crease_sides_one_is_opensubdivs_catmark) { check_crease_sides(SS_SCHEME_
 SS_TEST(crease_sides_one_is_opensubdivs_loop) { check_crease_sides(SS_SCHEME_LOOP); }
 
 /* The sectors' fields are the same bits for any thread count. */
+/* Corners of one face are regular for the blend in both schemes (Loop's: mu = 1/8 < lambda^2, shade.h
+ * "Sectors"): a cube with every edge sharp, its triangles' diagonals too for Loop, has no weight
+ * anywhere by the theory, while ssss's "sharp is regular" weights its valence-3 corners. */
+static void check_single_face_corners(ss_scheme s)
+{
+    char text[1024];
+    const char *diagonals = "t crease 12/6/0 0 2 4 6 0 5 1 6 2 7 3 4 10 10 10 10 10 10\n";
+    snprintf(text, sizeof text, "%s%s%s%s", CUBE_V, s == SS_SCHEME_LOOP ? TCUBE_F : CUBE_F, CUBE_CREASES,
+             s == SS_SCHEME_LOOP ? diagonals : "");
+    ss_mesh m = { 0 };
+    read_obj(text, &m);
+    for (int how = 0; how < 2; how++) {
+        ss_shade_options o = { 0 };
+        o.scheme = s;
+        o.levels = 2;
+        o.fields = SS_FIELD_A4;
+        o.sharp_weights = how ? SS_SHARP_WEIGHTS_REGULAR : SS_SHARP_WEIGHTS_THEORY;
+        ss_shade_result r = { 0 };
+        ss_error err = { 0 };
+        if (ss_shade(&m, &o, &r, NULL, &err) != SS_OK) {
+            CHECK(0, "shade: %s", err.message);
+            continue;
+        }
+        double hi = 0.0;
+        for (uint32_t sc = 0; sc < r.num_sectors; sc++) hi = fmax(hi, r.weight[SS_APPROACH_A4][sc]);
+        CHECK(how ? hi == 1.0 : hi == 0.0, "rule %d: the largest weight is %g", how, hi);
+        ss_shade_result_free(&r);
+    }
+    ss_mesh_free(&m);
+}
+SS_TEST(single_face_corners_need_no_blend_catmark) { check_single_face_corners(SS_SCHEME_CATMARK); }
+SS_TEST(single_face_corners_need_no_blend_loop) { check_single_face_corners(SS_SCHEME_LOOP); }
+
 SS_TEST(sector_fields_do_not_depend_on_threads)
 {
     ss_mesh m = { 0 };
@@ -454,6 +487,8 @@ int main(void)
     SS_RUN(without_sharpness_the_result_is_unchanged_catmark);
     SS_RUN(without_sharpness_the_result_is_unchanged_loop);
     SS_RUN(sharp_weight_rules_per_sector);
+    SS_RUN(single_face_corners_need_no_blend_catmark);
+    SS_RUN(single_face_corners_need_no_blend_loop);
     SS_RUN(sector_fields_do_not_depend_on_threads);
     SS_RUN(crease_sides_one_is_opensubdivs_catmark);
     SS_RUN(crease_sides_one_is_opensubdivs_loop);

@@ -147,7 +147,8 @@
  * (mu / (lambda_1 lambda_2))^l; the sector is regular only with the
  * regular spectrum 1, 1/2, 1/2, 1/4 (lambda_1 = lambda_2 = 1/2, mu = 1/4),
  * every other spectrum is an extraordinary point, as the paper counts
- * smooth EVs of either kind (mu above or below lambda^2).  The leading
+ * smooth EVs of either kind (mu above or below lambda^2), except where
+ * mu < lambda^2 at a corner (below).  The leading
  * moduli of the sector matrices (its 1-ring; Loop's corner of one face on
  * its 2-ring):
  *   Catmull-Clark crease, n faces: n = 1: 1, 1/2, 1/4 (lambda_2 = 1/4);
@@ -164,8 +165,11 @@
  *     flat spot); n = 2: 1, 1/2, 1/2, 3/8; n = 3: 1, 1/2, 1/2, 1/2.
  *   Loop dart: k = 6: 1, 1/2, 1/2, 0.338; k = 5: 1, 0.481, 0.452, 0.255.
  * Hence: a crease sector is extraordinary unless it has 2 faces
- * (Catmull-Clark) or 3 (Loop); a corner sector unless it is one
- * Catmull-Clark quad (every Loop corner is); every dart is; a vertex
+ * (Catmull-Clark) or 3 (Loop); a corner sector unless it has one face
+ * (Loop's one-triangle corner has mu = 1/8 < lambda^2, so D(n_L) -> 0 and
+ * n_L is C^1 there: Theorem 1 asks nothing, and it is the neighbourhood of
+ * an open-boundary corner, which is never extraordinary either); every
+ * dart is; a vertex
  * sharp only through a vertex sharpness is a corner of all its faces.
  * Smooth vertices and those whose rule the open boundary alone makes keep
  * the valence rule above.  The rule reads the vertex's rule and sectors at

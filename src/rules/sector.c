@@ -35,8 +35,9 @@ int ss_sector_is_extraordinary(int cc, ss_sector_ev_rule how, ss_vertex_rule rul
     switch (rule) {
     case SS_RULE_DART: return 1;                        /* mu > lambda^2 at every valence */
     case SS_RULE_CREASE: return faces != regular_crease; /* the cross eigenvalue is not 1/2 */
-    case SS_RULE_CORNER: return !cc || faces != 1;       /* a third eigenvalue 1/2 or more; Loop's
-                                                            one-face corner has mu = 1/8 */
+    case SS_RULE_CORNER: return faces != 1;              /* a third eigenvalue 1/2 or more; Loop's
+                                                            one-face corner has mu = 1/8 < lambda^2,
+                                                            so n_L is C^1 there */
     default: return smooth_ev;
     }
 }
