@@ -94,6 +94,18 @@ typedef struct ss_limit_desc {
  * (the level does not suit the scheme), SS_ERR_NOMEM. */
 ss_result ss_limit_eval(const ss_refiner *r, const ss_limit_desc *d, ss_error *err);
 
+
+/* Limit face-varying values at r's last level (Far::PrimvarRefiner::
+ * LimitFaceVarying): *out gets a table from fv's last-level values to
+ * their limits (free with ss_stencils_destroy).  A value without a seam
+ * takes the vertex's limit position mask; a crease value along a seam
+ * 2/3 v + 1/6 of its two crease neighbours (exactly: OpenSubdiv 3.5 rounds
+ * these weights to float); a corner, and every value under
+ * SS_FVAR_LINEAR_ALL, stays.  Needs the last level's rings (not
+ * faces_only_last_level: SS_ERR_ARG) and a level that suits the scheme
+ * (SS_ERR_SCHEME, as ss_limit_stencils_build). */
+ss_result ss_fvar_limit_stencils(ss_stencils **out, const ss_fvar *fv, const ss_refiner *r, ss_error *err);
+
 #ifdef __cplusplus
 }
 #endif

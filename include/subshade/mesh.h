@@ -98,7 +98,8 @@ ss_result ss_default_mesh(ss_mesh *m, ss_error *err);
  * (for Loop subdivision of meshes that are not all triangles; a fan of a
  * strongly non-convex polygon can fold, so prefer triangulating such input in
  * a modeller).  Positions, sharpness (new diagonals get 0) and source lines
- * are carried over.  dst must be zero-initialised or freed. */
+ * and texture coordinates (corner_uvs follow their corners) are carried
+ * over.  dst must be zero-initialised or freed. */
 ss_result ss_mesh_triangulate(ss_mesh *dst, const ss_mesh *src, ss_error *err);
 
 /* ---- validation (cgltf_validate style: a separate step) -------------- */

@@ -153,6 +153,76 @@ void      ss_refiner_free(ss_refiner *r);
 ss_result ss_refine_data(const ss_refiner *r, int from, int to, const double *src,
                          size_t width, double **out, ss_error *err);
 
+
+/* ---- face-varying data (texture coordinates) --------------------------
+ *
+ * Data given per face corner through an index into a value array (OBJ
+ * "f v/vt": corner c uses value corner_values[c]), so a vertex on a seam
+ * holds several values, one per side.  Refined by OpenSubdiv's face-varying
+ * rules (Far::PrimvarRefiner::InterpolateFaceVarying): a value whose
+ * neighbourhood has no seam takes the vertex's own masks (creases and
+ * vertex sharpness included); along a seam each side is refined on its own
+ * as a boundary, its values kept as corners or smoothed as creases by the
+ * linear-interpolation mode (Sdc::Options::FVarLinearInterpolation).  As
+ * with vertex data, topology and data are apart: ss_fvar_build works out
+ * every level's corner value indices and the ss_stencils from one level's
+ * values to the next, and data of any width goes through
+ * ss_stencils_apply. */
+typedef enum ss_fvar_linear {
+    SS_FVAR_LINEAR_ALL = 0,        /* default (OpenSubdiv's): linear everywhere, values keep
+                                      to the control mesh's piecewise-linear map */
+    SS_FVAR_LINEAR_NONE,           /* smooth everywhere, seams and boundaries as smooth creases */
+    SS_FVAR_LINEAR_CORNERS_ONLY,   /* smooth, a value used by one face is kept (a UV corner) */
+    SS_FVAR_LINEAR_CORNERS_PLUS1,  /* also: where a seam splits a vertex in two and one side is
+                                      sharp, so is the other */
+    SS_FVAR_LINEAR_CORNERS_PLUS2,  /* also: darts (a seam ending inside) and the other side of a
+                                      corner are kept */
+    SS_FVAR_LINEAR_BOUNDARIES      /* smooth inside, linear along seams and boundaries */
+} ss_fvar_linear;
+
+/* Name ("all", "none", "corners-only", "corners-plus1", "corners-plus2",
+ * "boundaries") and its inverse (0, or -1 for an unknown name). */
+const char *ss_fvar_linear_name(ss_fvar_linear l);
+int         ss_fvar_linear_parse(const char *name, ss_fvar_linear *out);
+
+/* One level's face-varying indices: corner c of r->level[l] uses value
+ * corner_values[c] (< num_values).  Refined levels number their values
+ * vertex by vertex (the child vertex order of refine.h), the values of a
+ * vertex consecutively. */
+typedef struct ss_fvar_level {
+    uint32_t  num_values;
+    uint32_t *corner_values; /* face_start[num_faces] entries */
+} ss_fvar_level;
+
+typedef struct ss_fvar_topology ss_fvar_topology; /* per-level analysis (opaque) */
+
+/* A face-varying channel over a refiner's levels; owned arrays. */
+typedef struct ss_fvar {
+    ss_fvar_linear linear;
+    int            levels;       /* the refiner's */
+    ss_fvar_level *level;        /* levels + 1; level[0] is a copy of the input */
+    ss_stencils  **stencils;     /* levels tables: values of level l -> values of level l + 1 */
+    ss_fvar_topology *topology;  /* internal: seams and value tags per level */
+} ss_fvar;
+
+/* Build the channel of r (built from the mesh whose corners corner_values
+ * index: r->level[0].face_start[num_faces] entries, each < num_values)
+ * under the linear-interpolation mode.  fv must be zero-initialised or
+ * freed.  SS_ERR_ARG names the first corner whose index is out of range;
+ * SS_ERR_LIMIT, SS_ERR_NOMEM. */
+ss_result ss_fvar_build(ss_fvar *fv, const ss_refiner *r, uint32_t num_values, const uint32_t *corner_values,
+                        ss_fvar_linear linear, ss_error *err);
+void      ss_fvar_free(ss_fvar *fv);
+
+/* The table from level l's values to level l + 1's (0 <= l < fv->levels), owned by fv. */
+const ss_stencils *ss_fvar_stencils(const ss_fvar *fv, int l);
+
+/* Refine face-varying data from level `from` to `to` (as ss_refine_data):
+ * src holds fv->level[from].num_values values of width doubles; *out gets
+ * a malloc'd array of fv->level[to].num_values * width doubles. */
+ss_result ss_fvar_refine_data(const ss_fvar *fv, int from, int to, const double *src, size_t width, double **out,
+                              ss_error *err);
+
 #ifdef __cplusplus
 }
 #endif

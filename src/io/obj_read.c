@@ -2,6 +2,7 @@
 #include "subshade/io.h"
 #include "io/builder.h"
 #include "io/obj_sharp.h"
+#include "io/obj_uv.h"
 #include "io/text.h"
 
 #include <math.h>
@@ -11,6 +12,7 @@ typedef struct obj_reader {
     ss_text     t;
     ss_builder  b;
     ss_sharp    sharp;
+    ss_obj_uv   uv;       /* vt lines and the vt of each corner */
     ss_warnings *w;
     uint64_t    unknown;  /* ignored unknown statements (warned about individually up to a cap) */
     uint64_t    statements;
@@ -87,7 +89,8 @@ static ss_result read_corner(obj_reader *r, const char *w, size_t n, ss_error *e
         return ss_text_error(&r->t, err, SS_ERR_PARSE, "vertex index 0 is invalid (OBJ indices start at 1)");
     }
     ss_result res = ss_builder_corner(&r->b, (uint32_t)idx);
-    return res ? ss_text_error(&r->t, err, res, "%s", ss_builder_why(res)) : SS_OK;
+    if (!res) return ss_obj_uv_corner(&r->uv, &r->t, w, n, r->zero_based, err);
+    return ss_text_error(&r->t, err, res, "%s", ss_builder_why(res));
 }
 
 static ss_result read_face(obj_reader *r, ss_error *err)
@@ -100,7 +103,9 @@ static ss_result read_face(obj_reader *r, ss_error *err)
         if (res) return res;
     }
     /* Faces with < 3 corners are kept so that validation names them. */
-    ss_result res = ss_builder_end_face(&r->b, line);
+    ss_result res = ss_obj_uv_end_face(&r->uv, &r->t, err);
+    if (res) return res;
+    res = ss_builder_end_face(&r->b, line);
     return res ? ss_text_error(&r->t, err, res, "%s", ss_builder_why(res)) : SS_OK;
 }
 
@@ -130,6 +135,7 @@ static ss_result statement(obj_reader *r, ss_error *err)
     r->statements++;
     if (ss_word_is(w, n, "v")) return read_vertex(r, err);
     if (ss_word_is(w, n, "f")) return read_face(r, err);
+    if (ss_word_is(w, n, "vt")) return ss_obj_uv_vt(&r->uv, &r->t, err);
     if (ss_word_is(w, n, "fs")) return ss_sharp_face_line(&r->sharp, &r->t, 0, r->w, err);
     if (ss_word_is(w, n, "as")) return ss_sharp_face_line(&r->sharp, &r->t, 1, r->w, err);
     if (ss_word_is(w, n, "OFF") && r->statements == 1) return ssss_header(r, err);
@@ -162,10 +168,12 @@ ss_result ss_read_obj_memory(const char *buf, size_t len, const char *name, ss_m
                 (unsigned long long)(r.unknown - MAX_UNKNOWN_WARNINGS));
     if (!res) res = ss_builder_finish(&r.b, name, out, err);
     if (!res) res = ss_sharp_apply(&r.sharp, out, r.t.name, w, err);
+    if (!res) res = ss_obj_uv_apply(&r.uv, out, r.t.name, w, err);
     if (res) {
         ss_builder_free(&r.b);
         ss_mesh_free(out);
     }
     ss_sharp_free(&r.sharp);
+    ss_obj_uv_free(&r.uv);
     return res;
 }

@@ -34,7 +34,13 @@ ss_result ss_mesh_triangulate(ss_mesh *dst, const ss_mesh *src, ss_error *err)
         size_t n = strlen(src->source_name) + 1;
         if ((dst->source_name = malloc(n))) memcpy(dst->source_name, src->source_name, n);
     }
-    if ((src->edge_sharpness && !dst->edge_sharpness) || (src->face_line && !dst->face_line) ||
+    if (src->corner_uvs) { /* texture coordinates: the same values, corners as the vertices */
+        dst->num_uvs = src->num_uvs;
+        dst->uvs = malloc(2 * (size_t)src->num_uvs * sizeof(double) + 1);
+        dst->corner_uvs = malloc(3 * nt * sizeof(uint32_t) + 1);
+        if (dst->uvs) memcpy(dst->uvs, src->uvs, 2 * (size_t)src->num_uvs * sizeof(double));
+    }
+    if ((src->corner_uvs && (!dst->uvs || !dst->corner_uvs)) || (src->edge_sharpness && !dst->edge_sharpness) || (src->face_line && !dst->face_line) ||
         (src->vertex_sharpness && !dst->vertex_sharpness) || (src->source_name && !dst->source_name)) {
         ss_mesh_free(dst);
         return ss_error_set(err, SS_ERR_NOMEM, "out of memory triangulating %u faces", src->num_faces);
@@ -57,6 +63,11 @@ ss_result ss_mesh_triangulate(ss_mesh *dst, const ss_mesh *src, ss_error *err)
                 dst->edge_sharpness[c + 2] = j + 3 == k ? src->edge_sharpness[fs + k - 1] : 0.0f;
             }
             if (dst->face_line) dst->face_line[t] = src->face_line[f];
+            if (dst->corner_uvs) {
+                dst->corner_uvs[c] = src->corner_uvs[fs];
+                dst->corner_uvs[c + 1] = src->corner_uvs[fs + j + 1];
+                dst->corner_uvs[c + 2] = src->corner_uvs[fs + j + 2];
+            }
         }
     }
     dst->face_start[t] = 3 * t;
