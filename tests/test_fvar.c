@@ -516,8 +516,219 @@ SS_TEST(loop_matches_opensubdiv)
     run_shapes(SS_SCHEME_LOOP, 1);
 }
 
+
+/* ---- without the oracle --------------------------------------------------- */
+
+/* UVs that are a function of the vertex (no seam) under SS_FVAR_LINEAR_NONE
+ * take the vertex's own masks: the same as refining them as vertex data,
+ * creases included, and their limit the vertex limit. */
+SS_TEST(no_seam_equals_vertex_data)
+{
+    shape sh;
+    grid(&sh, "grid-plain", 3, 0);
+    snprintf(sh.tags, sizeof sh.tags, "t crease 2/1/0 5 6 1.5\nt corner 1/1/0 10 2\n");
+    char *text = shape_obj(&sh, 0);
+    for (int s = 0; s < 2; s++) {
+        ss_mesh m0 = { 0 }, m = { 0 };
+        ss_error err = { 0 };
+        CHECK(ss_read_obj_memory(text, strlen(text), "grid", &m0, NULL, &err) == SS_OK, "%s", err.message);
+        if (s == 1) CHECK(ss_mesh_triangulate(&m, &m0, &err) == SS_OK, "%s", err.message);
+        else ss_mesh_copy(&m, &m0, &err);
+        ss_refiner r = { 0 };
+        ss_fvar fv = { 0 };
+        ss_refine_options ro = { 0 };
+        ro.scheme = (ss_scheme)s, ro.levels = 3;
+        CHECK(ss_refiner_build(&r, &m, &ro, &err) == SS_OK, "%s", err.message);
+        CHECK(ss_fvar_build(&fv, &r, m.num_uvs, m.corner_uvs, SS_FVAR_LINEAR_NONE, &err) == SS_OK, "%s", err.message);
+        double *vu = malloc(2 * sizeof(double) * m.num_vertices), *a = NULL, *b = NULL;
+        for (uint32_t c = 0; c < m.face_start[m.num_faces]; c++)
+            memcpy(vu + 2 * m.face_verts[c], m.uvs + 2 * m.corner_uvs[c], 2 * sizeof(double));
+        CHECK(ss_refine_data(&r, 0, 3, vu, 2, &a, &err) == SS_OK, "%s", err.message);
+        CHECK(ss_fvar_refine_data(&fv, 0, 3, m.uvs, 2, &b, &err) == SS_OK, "%s", err.message);
+        ss_stencils *ls = NULL;
+        CHECK(ss_fvar_limit_stencils(&ls, &fv, &r, &err) == SS_OK, "%s", err.message);
+        const ss_topology *t = &r.level[3];
+        uint32_t nvl = fv.level[3].num_values;
+        double *lb = malloc(2 * sizeof(double) * nvl), *la = malloc(2 * sizeof(double) * t->num_vertices);
+        double *pa = malloc(3 * sizeof(double) * t->num_vertices), *p3 = NULL;
+        CHECK(ss_refine_data(&r, 0, 3, m.positions, 3, &p3, &err) == SS_OK, "%s", err.message);
+        ss_stencils_apply(ls, b, 2, lb, 2, 2, 1);
+        ss_limit_desc d = { 0 };
+        d.points = p3, d.position = pa, d.data = a, d.width = 2, d.data_out = la;
+        CHECK(ss_limit_eval(&r, &d, &err) == SS_OK, "%s", err.message);
+        CHECK(nvl == t->num_vertices, "%u values for %u vertices", nvl, t->num_vertices);
+        double worst = 0, worst_lim = 0;
+        for (uint32_t c = 0; c < t->face_start[t->num_faces]; c++) {
+            uint32_t v = t->face_verts[c], x = fv.level[3].corner_values[c];
+            worst = fmax(worst, fmax(fabs(a[2 * v] - b[2 * x]), fabs(a[2 * v + 1] - b[2 * x + 1])));
+            worst_lim = fmax(worst_lim, fmax(fabs(la[2 * v] - lb[2 * x]), fabs(la[2 * v + 1] - lb[2 * x + 1])));
+        }
+        CHECK(worst <= 1e-14 && worst_lim <= 1e-14, "%s: refined %.3g, limit %.3g apart", ss_scheme_name((ss_scheme)s),
+              worst, worst_lim);
+        free(vu), free(a), free(b), free(lb), free(la), free(pa), free(p3);
+        ss_stencils_destroy(ls);
+        ss_fvar_free(&fv);
+        ss_refiner_free(&r);
+        ss_mesh_free(&m);
+        ss_mesh_free(&m0);
+    }
+    free(text);
+}
+
+/* A value index past the values is refused, naming the corner. */
+SS_TEST(build_refuses_bad_index)
+{
+    shape sh;
+    grid(&sh, "g", 1, 0);
+    char *text = shape_obj(&sh, 0);
+    ss_mesh m = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(text, strlen(text), "g", &m, NULL, &err) == SS_OK, "%s", err.message);
+    ss_refiner r = { 0 };
+    CHECK(ss_refiner_build(&r, &m, NULL, &err) == SS_OK, "%s", err.message);
+    ss_fvar fv = { 0 };
+    m.corner_uvs[2] = m.num_uvs;
+    CHECK(ss_fvar_build(&fv, &r, m.num_uvs, m.corner_uvs, SS_FVAR_LINEAR_ALL, &err) == SS_ERR_ARG, "accepted");
+    CHECK(strstr(err.message, "corner 2") != NULL, "message: %s", err.message);
+    ss_refiner_free(&r);
+    ss_mesh_free(&m);
+    free(text);
+}
+
+SS_TEST(linear_names)
+{
+    for (int i = 0; i <= SS_FVAR_LINEAR_BOUNDARIES; i++) {
+        ss_fvar_linear l;
+        CHECK(ss_fvar_linear_parse(ss_fvar_linear_name((ss_fvar_linear)i), &l) == 0 && (int)l == i, "mode %d", i);
+    }
+    ss_fvar_linear l;
+    CHECK(ss_fvar_linear_parse("smooth", &l) == -1, "unknown name accepted");
+}
+
+static int read_obj_text(const char *text, ss_mesh *m, ss_warnings *w, ss_error *err)
+{
+    memset(m, 0, sizeof *m);
+    return (int)ss_read_obj_memory(text, strlen(text), "t.obj", m, w, err);
+}
+
+SS_TEST(obj_reads_vt)
+{
+    ss_mesh m;
+    ss_error err = { 0 };
+    ss_warnings w = { 0 };
+    const char *text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                       "vt 0 0\nvt 0.5 0\nvt 0.5 1 0\nvt 0 1\nvt 1 0\nvt 1\n"
+                       "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\nf 2/-4 5/-2 6/-1 3/-3\n";
+    CHECK(read_obj_text(text, &m, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(m.num_uvs == 6 && m.uvs && m.corner_uvs, "%u uvs", m.num_uvs);
+    static const uint32_t want[8] = { 0, 1, 2, 3, 2, 4, 5, 3 };
+    for (int c = 0; m.corner_uvs && c < 8; c++) CHECK(m.corner_uvs[c] == want[c], "corner %d: %u", c, m.corner_uvs[c]);
+    CHECK(m.uvs && m.uvs[2 * 5] == 1.0 && m.uvs[2 * 5 + 1] == 0.0, "vt with one coordinate");
+    CHECK(w.count == 0, "%zu warnings", w.count);
+    ss_mesh_free(&m);
+    ss_warnings_free(&w);
+
+    CHECK(read_obj_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 3\n", &m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(!m.uvs && !m.corner_uvs && m.num_uvs == 0, "vt lines without use kept");
+    ss_mesh_free(&m);
+}
+
+SS_TEST(obj_vt_errors_name_the_line)
+{
+    ss_mesh m;
+    ss_error err = { 0 };
+    CHECK(read_obj_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\n\nf 1/1 2/2 3/3\n", &m, NULL, &err) == SS_ERR_PARSE,
+          "index past the vt lines accepted");
+    CHECK(strstr(err.message, "t.obj:7") != NULL, "message: %s", err.message);
+    CHECK(read_obj_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/0 3/1\n", &m, NULL, &err) == SS_ERR_PARSE, "vt 0");
+    CHECK(strstr(err.message, "t.obj:5") != NULL, "message: %s", err.message);
+    CHECK(read_obj_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/-2 3/1\n", &m, NULL, &err) == SS_ERR_PARSE,
+          "relative vt before the first");
+    CHECK(read_obj_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3/1\n", &m, NULL, &err) == SS_ERR_PARSE,
+          "face with vt at some corners");
+    CHECK(strstr(err.message, "t.obj:5") != NULL, "message: %s", err.message);
+    CHECK(read_obj_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 nan\nf 1/1 2/1 3/1\n", &m, NULL, &err) == SS_ERR_PARSE,
+          "non-finite vt");
+    CHECK(read_obj_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0 0 0\nf 1/1 2/1 3/1\n", &m, NULL, &err) == SS_ERR_PARSE,
+          "vt with 4 coordinates");
+}
+
+SS_TEST(obj_faces_without_vt_warn)
+{
+    ss_mesh m;
+    ss_error err = { 0 };
+    ss_warnings w = { 0 };
+    const char *text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvt 0.25 0.5\nvt 1 0\nvt 1 1\n"
+                       "f 1/1 2/2 3/3\nf 2 5 3\n";
+    CHECK(read_obj_text(text, &m, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(m.num_uvs == 4, "%u uvs", m.num_uvs);
+    CHECK(m.corner_uvs && m.corner_uvs[3] == 3 && m.corner_uvs[4] == 3 && m.corner_uvs[5] == 3, "missing corners");
+    CHECK(m.uvs && m.uvs[6] == 0.0 && m.uvs[7] == 0.0, "extra value not (0, 0)");
+    CHECK(w.count == 1 && strstr(w.lines[0], "t.obj:10") && strstr(w.lines[0], "(0, 0)"), "warning: %s",
+          w.count ? w.lines[0] : "none");
+    ss_mesh_free(&m);
+    ss_warnings_free(&w);
+}
+
+SS_TEST(ply_reads_uv)
+{
+    static const char *const names[3][2] = { { "s", "t" }, { "u", "v" }, { "texture_u", "texture_v" } };
+    for (int i = 0; i < 3; i++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                 "property float %s\nproperty double %s\nelement face 1\nproperty list uchar int vertex_indices\n"
+                 "end_header\n0 0 0 0 0\n1 0 0 0.5 0.25\n1 1 0 1 1\n0 1 0 0 1\n4 0 1 2 3\n",
+                 names[i][0], names[i][1]);
+        ss_mesh m = { 0 };
+        ss_error err = { 0 };
+        CHECK(ss_read_ply_memory(text, strlen(text), "t.ply", &m, NULL, &err) == SS_OK, "%s", err.message);
+        CHECK(m.num_uvs == 4 && m.uvs && m.corner_uvs, "%s %s: %u uvs", names[i][0], names[i][1], m.num_uvs);
+        CHECK(m.uvs && m.uvs[2] == 0.5 && m.uvs[3] == 0.25, "values");
+        for (uint32_t c = 0; m.corner_uvs && c < 4; c++) CHECK(m.corner_uvs[c] == m.face_verts[c], "corner %u", c);
+        ss_mesh_free(&m);
+    }
+    const char *one = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property float u\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                      "0 0 0 0\n1 0 0 1\n0 1 0 0\n3 0 1 2\n";
+    ss_mesh m = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_ply_memory(one, strlen(one), "t.ply", &m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(!m.uvs && !m.corner_uvs, "u alone read as texture coordinates");
+    ss_mesh_free(&m);
+}
+
+/* Fan triangulation keeps every corner's UV. */
+SS_TEST(triangulate_carries_uvs)
+{
+    shape sh;
+    cube_cross(&sh, "c", "");
+    char *text = shape_obj(&sh, 0);
+    ss_mesh m = { 0 }, t = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(text, strlen(text), "c", &m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(ss_mesh_triangulate(&t, &m, &err) == SS_OK, "%s", err.message);
+    CHECK(t.num_uvs == m.num_uvs && t.corner_uvs && t.uvs, "uvs not carried");
+    for (uint32_t f = 0; t.corner_uvs && f < m.num_faces; f++) {
+        const uint32_t *src = m.corner_uvs + 4 * f, *a = t.corner_uvs + 6 * f;
+        uint32_t want[6] = { src[0], src[1], src[2], src[0], src[2], src[3] };
+        for (int i = 0; i < 6; i++) CHECK(a[i] == want[i], "face %u corner %d", f, i);
+    }
+    ss_mesh_free(&m);
+    ss_mesh_free(&t);
+    free(text);
+}
+
 int main(void)
 {
+    SS_RUN(no_seam_equals_vertex_data);
+    SS_RUN(build_refuses_bad_index);
+    SS_RUN(linear_names);
+    SS_RUN(obj_reads_vt);
+    SS_RUN(obj_vt_errors_name_the_line);
+    SS_RUN(obj_faces_without_vt_warn);
+    SS_RUN(ply_reads_uv);
+    SS_RUN(triangulate_carries_uvs);
     SS_RUN(catmark_matches_opensubdiv);
     SS_RUN(loop_matches_opensubdiv);
     if (tmpdir[0]) {

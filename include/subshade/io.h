@@ -11,7 +11,14 @@
  * What is read:
  *   OBJ  "v x y z [more numbers ignored]"; "f" with a, a/b, a//c, a/b/c,
  *        1-based or negative (relative) indices, any number of corners;
- *        vt vn vp o g s l p usemtl mtllib and comments are ignored; other
+ *        "vt u [v [w]]" and the b of "f a/b[/c]" (1-based, negative
+ *        relative to the vt lines so far, 0-based after "OFF 0") become
+ *        mesh->uvs / corner_uvs when any face names a vt; an index past the
+ *        vt lines is an error naming the line, a face naming vt at some
+ *        corners only is an error, faces without vt in a mesh whose other
+ *        faces have them get one extra value (0, 0) with a warning (as
+ *        Blender's importer does); with no face naming one, vt lines are dropped.
+ *        vn vp o g s l p usemtl mtllib and comments are ignored; other
  *        statements are ignored with a warning.  CRLF, a UTF-8 byte-order
  *        mark and backslash line continuation are accepted.
  *        A first line "OFF 0" (the ssss viewer's dialect) makes face indices
@@ -42,7 +49,9 @@
  *        creasemethod / interpolateboundary arguments.
  *   PLY  ascii, binary_little_endian, binary_big_endian; element "vertex"
  *        with scalar x y z of any numeric type; element "face" with a list
- *        "vertex_indices" or "vertex_index" of any count/index types; other
+ *        "vertex_indices" or "vertex_index" of any count/index types; vertex
+ *        texture coordinates "s t", "u v" or "texture_u texture_v" (both
+ *        given) become mesh->uvs with corner_uvs[c] = face_verts[c]; other
  *        elements and properties are skipped.  Header counts are checked
  *        against the file size before anything is allocated.
  *   OFF  "OFF" (also COFF, NOFF, CNOFF, STOFF: the extra per-vertex numbers

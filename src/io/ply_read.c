@@ -18,6 +18,7 @@ static const unsigned type_size[] = { 0, 1, 1, 2, 2, 4, 4, 4, 8 };
 enum { FMT_ASCII, FMT_LE, FMT_BE };
 enum { ROLE_SKIP, ROLE_X, ROLE_Y, ROLE_Z, ROLE_INDICES };
 enum { ELEM_OTHER, ELEM_VERTEX, ELEM_FACE };
+enum { ROLE_U = 16, ROLE_V }; /* texture coordinates: s t, u v or texture_u texture_v */
 
 typedef struct ply_prop { unsigned char type, count_type, role; } ply_prop; /* count_type != 0: a list */
 typedef struct ply_elem {
@@ -37,6 +38,7 @@ typedef struct ply_reader {
     uint32_t    item_line;     /* ascii: line where the current item starts */
     int         item_kind;     /* ELEM_* of the item being read, for messages */
     uint64_t    item;          /* its index */
+    double     *uv;  size_t cap_uv; int has_uv; /* per vertex (u, v) when both are given */
 } ply_reader;
 
 /* "vertex 12" / "face 3" / "element 7": the item being read, for messages.
@@ -80,6 +82,13 @@ static ss_result body_error(const ply_reader *r, ss_error *err, ss_result code, 
 
 /* ---- header -------------------------------------------------------------- */
 
+static int uv_role(const char *w, size_t n)
+{
+    if (ss_word_is(w, n, "s") || ss_word_is(w, n, "u") || ss_word_is(w, n, "texture_u")) return ROLE_U;
+    if (ss_word_is(w, n, "t") || ss_word_is(w, n, "v") || ss_word_is(w, n, "texture_v")) return ROLE_V;
+    return ROLE_SKIP;
+}
+
 static ss_result header_property(ply_reader *r, ss_error *err)
 {
     ss_text *t = &r->t;
@@ -108,6 +117,7 @@ static ss_result header_property(ply_reader *r, ss_error *err)
         if (p.type >= T_F32) return ss_text_error(t, err, SS_ERR_PARSE, "face vertex indices must have an integer type");
         p.role = ROLE_INDICES;
     }
+    if (e->kind == ELEM_VERTEX && p.role == ROLE_SKIP && !p.count_type) p.role = (unsigned char)uv_role(w, n);
     for (size_t i = e->first; p.role != ROLE_SKIP && i < e->first + e->nprops; i++)
         if (r->props[i].role == p.role)
             return ss_text_error(t, err, SS_ERR_PARSE, "property '%.*s' given twice", (int)(n < 20 ? n : 20), w);
@@ -257,7 +267,7 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
     char what[64];
     r->item_kind = e->kind;
     r->item = item;
-    double xyz[3] = { 0, 0, 0 };
+    double xyz[3] = { 0, 0, 0 }, uv[2] = { 0, 0 };
     if (r->format == FMT_ASCII) ss_text_more_any(&r->t); /* so that line is the item's own */
     uint32_t line = r->item_line = r->t.line;
     for (size_t j = e->first; j < e->first + e->nprops; j++) {
@@ -270,6 +280,10 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
                 if (!isfinite(v) || fabs(v) > SS_IO_MAX_COORD)
                     return body_error(r, err, SS_ERR_PARSE, "%s: coordinate %g is not finite or beyond 1e15", item_name(r, what, sizeof what), v);
                 xyz[p->role - ROLE_X] = v;
+            } else if (p->role == ROLE_U || p->role == ROLE_V) {
+                if (!isfinite(v) || fabs(v) > SS_IO_MAX_COORD)
+                    return body_error(r, err, SS_ERR_PARSE, "%s: texture coordinate %g is not finite or beyond 1e15", item_name(r, what, sizeof what), v);
+                uv[p->role - ROLE_U] = v;
             }
             continue;
         }
@@ -291,6 +305,10 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
     }
     ss_result res = SS_OK;
     if (e->kind == ELEM_VERTEX) res = ss_builder_vertex(&r->b, xyz[0], xyz[1], xyz[2]);
+    if (!res && e->kind == ELEM_VERTEX && r->has_uv) {
+        if (ss_io_grow(&r->uv, &r->cap_uv, 2 * r->b.nv, sizeof *r->uv, 0)) res = SS_ERR_NOMEM;
+        else memcpy(r->uv + 2 * (r->b.nv - 1), uv, sizeof uv);
+    }
     if (e->kind == ELEM_FACE) res = ss_builder_end_face(&r->b, r->format == FMT_ASCII ? line : 0);
     return res ? body_error(r, err, res, "%s", ss_builder_why(res)) : SS_OK;
 }
@@ -340,6 +358,7 @@ static ss_result parse(ply_reader *r, ss_error *err)
     for (size_t i = 0; i < r->nelem; i++) {
         const ply_elem *e = &r->elems[i];
         for (size_t j = e->first; j < e->first + e->nprops; j++) {
+            r->has_uv += r->props[j].role == ROLE_U || r->props[j].role == ROLE_V;
             if (r->props[j].role >= ROLE_X && r->props[j].role <= ROLE_Z) have_xyz++;
             if (r->props[j].role == ROLE_INDICES) have_faces = 1;
         }
@@ -350,8 +369,23 @@ static ss_result parse(ply_reader *r, ss_error *err)
             return ss_error_set(err, SS_ERR_PARSE, "%s:%u: element 'face' has no list 'vertex_indices'",
                                 r->t.name, (unsigned)e->line);
     }
+    r->has_uv = r->has_uv == 2; /* u and v: one alone is not a texture coordinate */
     if ((res = check_sizes(r, err))) return res;
     return body(r, err);
+}
+
+/* Per-vertex texture coordinates as face-varying data: corner c uses value face_verts[c]. */
+static ss_result attach_uvs(ply_reader *r, ss_mesh *m, ss_error *err)
+{
+    uint32_t nc = m->face_start[m->num_faces];
+    m->corner_uvs = malloc(((size_t)nc + 1) * sizeof *m->corner_uvs);
+    if (!m->corner_uvs || (!r->uv && !(r->uv = malloc(2 * sizeof *r->uv))))
+        return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory for texture coordinates", r->t.name);
+    memcpy(m->corner_uvs, m->face_verts, (size_t)nc * sizeof *m->corner_uvs);
+    m->num_uvs = m->num_vertices;
+    m->uvs = r->uv;
+    r->uv = NULL;
+    return SS_OK;
 }
 
 ss_result ss_read_ply_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
@@ -364,7 +398,12 @@ ss_result ss_read_ply_memory(const char *buf, size_t len, const char *name, ss_m
     ss_text_init(&r.t, buf, len, name);
     ss_result res = parse(&r, err);
     if (!res) res = ss_builder_finish(&r.b, name, out, err);
-    if (res) ss_builder_free(&r.b);
+    if (!res && r.has_uv) res = attach_uvs(&r, out, err);
+    if (res) {
+        ss_builder_free(&r.b);
+        ss_mesh_free(out);
+    }
+    free(r.uv);
     free(r.elems);
     free(r.props);
     return res;
