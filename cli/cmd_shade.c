@@ -126,6 +126,9 @@ int ss_cmd_shade(int argc, char **argv)
     wm.num_faces = res.num_faces;
     wm.face_start = res.face_start;
     wm.face_verts = res.face_verts;
+    wm.num_uvs = res.num_uvs; /* texture coordinates of level L (NULL without) */
+    wm.uvs = res.uvs;
+    wm.corner_uvs = res.corner_uvs;
     ss_vertex_property props[MAX_PROPS];
     int np = 0;
     const double *weight = ss_shade_cli_weight(&sc, &res);

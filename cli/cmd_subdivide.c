@@ -3,6 +3,7 @@
 #include "budget.h"
 #include "cli.h"
 #include "subshade/io.h"
+#include "uvs.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +19,10 @@ static const char *const usage_text =
     "  --boundary edge|corner      boundary interpolation (default corner, or the file's\n"
     "                              't interpolateboundary')\n"
     "  --limit                     move vertices to the limit surface and write limit normals\n"
+    "                              (and limit texture coordinates)\n"
+    "  --uv-linear MODE            how texture coordinates are refined (OpenSubdiv's face-varying\n"
+    "                              linear interpolation): all (default), none, corners-only,\n"
+    "                              corners-plus1, corners-plus2, boundaries\n"
     "  --ascii                     PLY as text (default binary little endian)\n"
     "  --double                    PLY values as float64 (default float32)\n"
     "  --no-fsync                  do not wait for the data to reach the disk before renaming\n"
@@ -53,6 +58,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_cli_mesh_options mopts = { 0 };
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
+    ss_fvar_linear uv_linear = SS_FVAR_LINEAR_ALL;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -84,6 +90,11 @@ int ss_cmd_subdivide(int argc, char **argv)
                 return ss_cli_fail(cmd, "--max-memory must be a size such as 512M or 4G (got '%s')", v);
         } else if (!strcmp(a, "--limit")) {
             limit = 1;
+        } else if (!strcmp(a, "--uv-linear")) {
+            if (!(v = ss_cli_value(cmd, argc, argv, &i))) return SS_EXIT_USAGE;
+            if (ss_fvar_linear_parse(v, &uv_linear))
+                return ss_cli_fail(cmd, "--uv-linear must be all, none, corners-only, corners-plus1, corners-plus2 "
+                                        "or boundaries (got '%s')", v);
         } else if (!strcmp(a, "--ascii")) {
             wopts.ascii = 1;
         } else if (!strcmp(a, "--double")) {
@@ -115,6 +126,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_mesh mesh = { 0 };
     ss_error err = { 0 };
     ss_refiner ref = { 0 };
+    ss_cli_uvs uvs = { 0 };
     double *pos = NULL, *lpos = NULL, *lnrm = NULL;
     int status = SS_EXIT_OK;
     status = ss_cli_load_mesh(cmd, in, &mopts, &mesh);
@@ -130,6 +142,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ropts.levels = (int)levels;
     ropts.threads = (int)threads;
     ropts.faces_only_last_level = 1; /* the output needs its faces; the limit reads rings off the parent */
+    if (limit && mesh.corner_uvs) ropts.faces_only_last_level = 0; /* limit UVs read the last level's rings */
     ss_cli_estimate est = { .job = limit ? SS_JOB_LIMIT : SS_JOB_SUBDIVIDE, .scheme = ropts.scheme,
                             .levels = ropts.levels, .file_bytes = ss_cli_file_bytes(in) };
     uint64_t need = ss_cli_estimate_bytes(&mesh, &est);
@@ -151,6 +164,10 @@ int ss_cmd_subdivide(int argc, char **argv)
     wm.num_faces = top->num_faces;
     wm.face_start = top->face_start;
     wm.face_verts = top->face_verts;
+    if ((status = ss_cli_level_uvs(cmd, &mesh, &ref, uv_linear, limit, &uvs)) != SS_EXIT_OK) goto done;
+    wm.num_uvs = uvs.num; /* NULL when the mesh has none */
+    wm.uvs = uvs.uvs;
+    wm.corner_uvs = uvs.corner;
     if (limit) {
         size_t n3 = (size_t)top->num_vertices * 3;
         lpos = ss_alloc_array(n3 + 1, sizeof *lpos);
@@ -188,6 +205,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     printf("wrote %s: %u vertices, %u faces (%s, level %d%s)\n", out, top->num_vertices, top->num_faces,
            ss_scheme_name(ropts.scheme), ref.levels, limit ? ", limit positions and normals" : "");
 done:
+    ss_cli_uvs_free(&uvs);
     free(pos);
     free(lpos);
     free(lnrm);

@@ -25,6 +25,9 @@ const char ss_shade_cli_help[] =
     "  --weights-level K|auto       level K_w at which blend weights are initialised, 0..L, or\n"
     "                               auto: the lowest that works (A3 needs separated EVs) (default 0)\n"
     "  --average linear|spherical   how normals are averaged (default linear)\n"
+    "  --uv-linear MODE             how texture coordinates are refined (OpenSubdiv's face-varying\n"
+    "                               linear interpolation): all (default), none, corners-only,\n"
+    "                               corners-plus1, corners-plus2, boundaries\n"
     "  --threads N                  threads, 1..64 (default 1)\n"
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
     "  --triangulate                split polygons into triangle fans first (for Loop)\n"
@@ -118,6 +121,11 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         if (!strcmp(v, "linear")) c->opts.average = SS_AVERAGE_LINEAR;
         else if (!strcmp(v, "spherical")) c->opts.average = SS_AVERAGE_SPHERICAL;
         else return ss_cli_fail(cmd, "--average must be linear or spherical (got '%s')", v), -1;
+    } else if (!strcmp(a, "--uv-linear")) {
+        if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+        if (ss_fvar_linear_parse(v, &c->opts.uv_linear))
+            return ss_cli_fail(cmd, "--uv-linear must be all, none, corners-only, corners-plus1, corners-plus2 "
+                                    "or boundaries (got '%s')", v), -1;
     } else if (!strcmp(a, "--threads")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (ss_cli_parse_int(v, 1, 64, &n))

@@ -28,6 +28,7 @@
  *   --normals-level K            K_n in 0..L, default 0
  *   --weights-level K|auto       K_w in 0..L or auto, default 0
  *   --average linear|spherical   default linear
+ *   --uv-linear MODE             opts.uv_linear (ss_fvar_linear_parse names), default all
  *   --threads N                  1..64, default 1
  *   --fix-orientation, --triangulate   how the mesh is loaded (ss_cli_mesh_options)
  *   --max-memory SIZE            the job's memory budget (cli/budget.h), also for reading

@@ -159,6 +159,9 @@ typedef struct ss_shade_options {
                                        bit-identical for any count */
     ss_shade_progress_fn progress;  /* default NULL: no reports */
     void            *progress_user; /* default NULL: passed to progress */
+    ss_fvar_linear   uv_linear;     /* how the mesh's texture coordinates (corner_uvs) are refined
+                                       to level L (refine.h); default SS_FVAR_LINEAR_ALL, as
+                                       OpenSubdiv's */
 } ss_shade_options;
 
 /* The result.  All arrays are malloc'd by ss_shade and owned by the struct;
@@ -191,7 +194,9 @@ typedef struct ss_shade_result {
     uint32_t  *sector_vertex;     /* num_sectors entries, or NULL */
     uint32_t  *corner_sector;     /* face_start[num_faces] entries, or NULL */
     /* Texture coordinates of level L, face-varying (the control mesh's corner_uvs refined by
-       OpenSubdiv's face-varying rules); NULL when the control mesh has none. */
+       OpenSubdiv's face-varying rules under options.uv_linear: the refined values of level L,
+       as ss_fvar_refine_data gives them, not their limit); NULL when the control mesh has
+       none.  Level L values are numbered as refine.h's ss_fvar_level says. */
     uint32_t   num_uvs;
     double    *uvs;               /* 2 * num_uvs */
     uint32_t  *corner_uvs;        /* face_start[num_faces] entries */

@@ -200,6 +200,10 @@ static void flip_face(ss_mesh *m, uint32_t f)
     uint32_t b = m->face_start[f], k = m->face_start[f + 1] - b;
     uint32_t *v = m->face_verts + b;
     for (uint32_t i = 1, j = k - 1; i < j; i++, j--) { uint32_t t = v[i]; v[i] = v[j]; v[j] = t; }
+    if (m->corner_uvs) { /* texture coordinates stay with their corners */
+        uint32_t *u = m->corner_uvs + b;
+        for (uint32_t i = 1, j = k - 1; i < j; i++, j--) { uint32_t t = u[i]; u[i] = u[j]; u[j] = t; }
+    }
     if (m->edge_sharpness) {
         float *s = m->edge_sharpness + b;
         for (uint32_t i = 0, j = k - 1; i < j; i++, j--) { float t = s[i]; s[i] = s[j]; s[j] = t; }

@@ -52,6 +52,8 @@ ss_result ss_shade_resolve_options(const ss_mesh *mesh, const ss_shade_options *
                                     "shade: p = %g at vertex %u must be positive and finite",
                                     o->p_vertex[v], v);
     if (o->threads < 0) o->threads = 0;
+    if ((unsigned)o->uv_linear > SS_FVAR_LINEAR_BOUNDARIES)
+        return ss_error_set(err, SS_ERR_ARG, "shade: unknown uv_linear mode %d", (int)o->uv_linear);
     return SS_OK;
 }
 

@@ -361,6 +361,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, plan *pl,
     ss_shade_mark_level(run, 0);
     for (uint32_t v = 0; v < run->r.level[0].num_vertices; v++)
         out->num_extraordinary += (run->r.level[0].vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
+    if ((res = ss_shade_uvs(&run->r, run->mesh, o->uv_linear, out, err)) != SS_OK) return res;
     /* the level-L faces are taken over from the refiner, freed right after */
     ss_topology *last = &run->r.level[run->L];
     out->num_faces = last->num_faces;

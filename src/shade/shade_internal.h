@@ -73,6 +73,13 @@ static inline double ss_shade_blend_one(double raw, double p, const double *l, c
     return beta;
 }
 
+/* ---- uvs.c ---------------------------------------------------------------- */
+
+/* out's texture coordinates of level L: the mesh's corner_uvs refined through r's levels
+ * (nothing when the mesh has none). */
+ss_result ss_shade_uvs(const ss_refiner *r, const ss_mesh *mesh, ss_fvar_linear linear, ss_shade_result *out,
+                       ss_error *err);
+
 /* ---- options.c ------------------------------------------------------------ */
 
 /* Copy in (NULL: zero) to o with defaults resolved and every limit checked. */
