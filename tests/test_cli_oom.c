@@ -28,6 +28,12 @@ static char shim[512], exe[512];
 static const char cube[] = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
                            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
 
+/* The cube with texture coordinates: a seam round one face (face-varying paths). */
+static const char cube_uv[] = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+                              "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                              "f 1/1 4/2 3/3 2/4\nf 5/5 6/5 7/5 8/5\nf 1/5 2/5 6/5 5/5\nf 2/5 3/5 7/5 6/5\n"
+                              "f 3/5 4/5 8/5 7/5\nf 4/5 1/5 5/5 8/5\n";
+
 typedef struct run {
     int status;     /* exit status, or 128 + signal */
     long allocs;    /* allocations counted by the shim */
@@ -108,7 +114,7 @@ static int stray_files(const char *keep, char *name, size_t cap)
     while (d && (e = readdir(d))) {
         const char *s = e->d_name;
         if (!strcmp(s, ".") || !strcmp(s, "..") || !strcmp(s, "cube.obj") || !strcmp(s, "stdout") ||
-            !strcmp(s, "stderr") || (keep && !strcmp(s, keep)))
+            !strcmp(s, "stderr") || !strcmp(s, "cube_uv.obj") || (keep && !strcmp(s, keep)))
             continue;
         snprintf(name, cap, "%s", s);
         n++;
@@ -167,6 +173,7 @@ static int setup(void)
     if (access(shim, R_OK) || access(exe, X_OK)) return -1;
     dir = cli_tmpdir();
     cli_write_file(dir, "cube.obj", cube);
+    cli_write_file(dir, "cube_uv.obj", cube_uv);
     return 0;
 }
 
@@ -191,6 +198,15 @@ SS_TEST(shade_all_fields_survives_every_failed_allocation)
     SKIP_UNLESS_READY();
     char *a[] = { "shade", "cube.obj", "-o", "out.ply", "--all-fields", "--levels", "2", NULL };
     CHECK(sweep(a, "out.ply") > 0, "no allocations counted");
+}
+
+SS_TEST(uvs_survive_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "subdivide", "cube_uv.obj", "-o", "out.obj", "--limit", "--levels", "2", "--uv-linear", "none", NULL };
+    CHECK(sweep(a, "out.obj") > 0, "no allocations counted");
+    char *b[] = { "shade", "cube_uv.obj", "-o", "out.ply", "--levels", "2", NULL };
+    CHECK(sweep(b, "out.ply") > 0, "no allocations counted");
 }
 
 SS_TEST(render_survives_every_failed_allocation)
@@ -230,6 +246,7 @@ int main(void)
     setup();
     SS_RUN(subdivide_limit_survives_every_failed_allocation);
     SS_RUN(shade_all_fields_survives_every_failed_allocation);
+    SS_RUN(uvs_survive_every_failed_allocation);
     SS_RUN(render_survives_every_failed_allocation);
     SS_RUN(compare_survives_every_failed_allocation);
     SS_RUN(info_json_survives_every_failed_allocation);

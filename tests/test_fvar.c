@@ -18,9 +18,11 @@
  * subshade's crease (to 1e-12).  Without the oracle those cases are skipped,
  * saying why. */
 #include "check.h"
+#include "cli_run.h"
 
 #include <subshade/io.h>
 #include <subshade/limit.h>
+#include <subshade/shade.h>
 
 #include <errno.h>
 #include <stdint.h>
@@ -719,8 +721,87 @@ SS_TEST(triangulate_carries_uvs)
     free(text);
 }
 
+/* ss_shade's level-L UVs are the mesh's, refined by the same rules on the same levels. */
+SS_TEST(shade_carries_uvs)
+{
+    shape sh;
+    cube_cross(&sh, "cube", "t crease 2/1/0 6 2 2.5\n");
+    char *text = shape_obj(&sh, 0);
+    ss_mesh m = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(text, strlen(text), "cube", &m, NULL, &err) == SS_OK, "%s", err.message);
+    for (int mode = 0; mode <= SS_FVAR_LINEAR_BOUNDARIES; mode++) {
+        ss_shade_options o = { 0 };
+        o.levels = 2;
+        o.uv_linear = (ss_fvar_linear)mode;
+        ss_shade_result res = { 0 };
+        CHECK(ss_shade(&m, &o, &res, NULL, &err) == SS_OK, "%s", err.message);
+        ss_refiner r = { 0 };
+        ss_fvar fv = { 0 };
+        ss_refine_options ro = { 0 };
+        ro.levels = 2;
+        double *uv = NULL;
+        CHECK(ss_refiner_build(&r, &m, &ro, &err) == SS_OK, "%s", err.message);
+        CHECK(ss_fvar_build(&fv, &r, m.num_uvs, m.corner_uvs, o.uv_linear, &err) == SS_OK, "%s", err.message);
+        CHECK(ss_fvar_refine_data(&fv, 0, 2, m.uvs, 2, &uv, &err) == SS_OK, "%s", err.message);
+        const ss_topology *t = &r.level[2];
+        CHECK(res.uvs && res.corner_uvs && res.num_uvs == fv.level[2].num_values, "%s: %u uvs, want %u",
+              ss_fvar_linear_name(o.uv_linear), res.num_uvs, fv.level[2].num_values);
+        CHECK(res.num_faces == t->num_faces, "faces");
+        uint32_t bad = 0;
+        for (uint32_t c = 0; res.corner_uvs && uv && c < t->face_start[t->num_faces]; c++) {
+            const double *a = res.uvs + 2 * res.corner_uvs[c], *b = uv + 2 * fv.level[2].corner_values[c];
+            bad += res.face_verts[c] != t->face_verts[c] || a[0] != b[0] || a[1] != b[1];
+        }
+        CHECK(bad == 0, "%s: %u corners differ", ss_fvar_linear_name(o.uv_linear), bad);
+        free(uv);
+        ss_fvar_free(&fv);
+        ss_refiner_free(&r);
+        ss_shade_result_free(&res);
+    }
+    ss_shade_options o = { 0 };
+    o.uv_linear = (ss_fvar_linear)17;
+    ss_shade_result res = { 0 };
+    CHECK(ss_shade(&m, &o, &res, NULL, &err) == SS_ERR_ARG, "unknown uv_linear accepted");
+    free(m.uvs), free(m.corner_uvs); /* without UVs: none in the result */
+    m.uvs = NULL, m.corner_uvs = NULL, m.num_uvs = 0;
+    memset(&o, 0, sizeof o);
+    CHECK(ss_shade(&m, &o, &res, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(!res.uvs && !res.corner_uvs && res.num_uvs == 0, "UVs out of none");
+    ss_shade_result_free(&res);
+    ss_mesh_free(&m);
+    free(text);
+}
+
+/* The commands take meshes with UVs, and --uv-linear names its modes. */
+SS_TEST(cli_uv_linear)
+{
+    shape sh;
+    cube_cross(&sh, "cube", "");
+    char *text = shape_obj(&sh, 0);
+    const char *dir = cli_tmpdir();
+    const char *in = cli_write_file(dir, "cube.obj", text);
+    char args[1400];
+    cli_result r;
+    for (int mode = 0; mode <= SS_FVAR_LINEAR_BOUNDARIES; mode++) {
+        snprintf(args, sizeof args, "subdivide '%s' -o '%s/o.obj' --limit --uv-linear %s", in, dir,
+                 ss_fvar_linear_name((ss_fvar_linear)mode));
+        CHECK(cli_run(&r, args) >= 0 && r.status == 0, "%s: status %d: %s", args, r.status, r.err);
+        snprintf(args, sizeof args, "shade '%s' -o '%s/o.ply' --levels 1 --uv-linear %s", in, dir,
+                 ss_fvar_linear_name((ss_fvar_linear)mode));
+        CHECK(cli_run(&r, args) >= 0 && r.status == 0, "%s: status %d: %s", args, r.status, r.err);
+    }
+    snprintf(args, sizeof args, "subdivide '%s' -o '%s/o.obj' --uv-linear smooth", in, dir);
+    CHECK(cli_run(&r, args) >= 0 && r.status == 2 && strstr(r.err, "--uv-linear"), "status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "shade '%s' -o '%s/o.ply' --uv-linear", in, dir);
+    CHECK(cli_run(&r, args) >= 0 && r.status == 2, "status %d: %s", r.status, r.err);
+    free(text);
+}
+
 int main(void)
 {
+    SS_RUN(shade_carries_uvs);
+    SS_RUN(cli_uv_linear);
     SS_RUN(no_seam_equals_vertex_data);
     SS_RUN(build_refuses_bad_index);
     SS_RUN(linear_names);
