@@ -38,6 +38,9 @@ static void check_read(const ss_mesh *m)
     if (m->vertex_sharpness)
         for (uint32_t v = 0; v < m->num_vertices; v++)
             REQUIRE(isfinite(m->vertex_sharpness[v]) && m->vertex_sharpness[v] >= 0);
+    REQUIRE(!m->corner_uvs == !m->uvs); /* texture coordinates come with their indices */
+    for (size_t i = 0; m->uvs && i < 2 * (size_t)m->num_uvs; i++)
+        REQUIRE(isfinite(m->uvs[i]) && fabs(m->uvs[i]) <= 1e15);
 }
 
 typedef ss_result (*reader)(const char *, size_t, const char *, ss_mesh *, ss_warnings *, ss_error *);
@@ -60,6 +63,8 @@ static void check_mesh(ss_mesh *m)
     }
     ss_mesh_free(&copy);
     if (ss_mesh_validate(m, NULL, &w, &err) == SS_OK) {
+        for (uint32_t c = 0; m->corner_uvs && c < m->face_start[m->num_faces]; c++)
+            REQUIRE(m->corner_uvs[c] < m->num_uvs); /* validation checks UV indices */
         ss_topology t = { 0 };
         REQUIRE(ss_topology_build(&t, m, &err) == SS_OK);
         ss_topology_free(&t);

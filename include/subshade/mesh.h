@@ -114,7 +114,8 @@ typedef struct ss_validate_options {
 
 /* Check a mesh before topology is built.  Fatal (returns an error naming the
  * face, edge or vertex): empty mesh, face with fewer than 3 corners or more
- * than SS_MAX_FACE_SIZE, index out of range, a vertex repeated within a face,
+ * than SS_MAX_FACE_SIZE, index out of range (a vertex, or a texture
+ * coordinate where corner_uvs is given), a vertex repeated within a face,
  * non-finite or absurd (|x| > 1e15) coordinates, an edge used by more than two
  * faces, an edge used twice in the same direction (inconsistent orientation,
  * unless fix_orientation), a non-manifold vertex (its faces form two or more

@@ -104,6 +104,11 @@ static ss_result check_faces(const ss_mesh *m, ss_error *err)
                 break;
             }
             stamp[v] = f;
+            if (m->corner_uvs && (!m->uvs || m->corner_uvs[c] >= m->num_uvs)) {
+                r = ss_error_set(err, SS_ERR_TOPOLOGY, "%s: corner %u uses texture coordinate %u (0-based) of %u",
+                                 face_place(m, f, pl, sizeof pl), c - m->face_start[f], m->corner_uvs[c], m->num_uvs);
+                break;
+            }
         }
     free(stamp);
     return r;
