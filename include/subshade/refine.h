@@ -206,9 +206,12 @@ typedef struct ss_fvar {
 } ss_fvar;
 
 /* Build the channel of r (built from the mesh whose corners corner_values
- * index: r->level[0].face_start[num_faces] entries, each < num_values)
- * under the linear-interpolation mode.  fv must be zero-initialised or
- * freed.  SS_ERR_ARG names the first corner whose index is out of range;
+ * index: r->level[0].face_start[num_faces] entries, each < num_values;
+ * copied) under the linear-interpolation mode, for every level of r: the
+ * refiner's faces_only_last_level is fine here (ss_fvar_limit_stencils then
+ * refuses).  r is read during the call only.  fv must be zero-initialised or
+ * freed; free it with ss_fvar_free.  Single-threaded.  SS_ERR_ARG names the
+ * first corner whose index is out of range (or an unknown mode);
  * SS_ERR_LIMIT, SS_ERR_NOMEM. */
 ss_result ss_fvar_build(ss_fvar *fv, const ss_refiner *r, uint32_t num_values, const uint32_t *corner_values,
                         ss_fvar_linear linear, ss_error *err);
