@@ -408,9 +408,10 @@ static void vertex_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a
 {
     uint32_t s0 = a->slot_start[v], n = a->slot_start[v + 1] - s0, k = ss_valence(t, v);
     ss_crease_hood ch = { 0 };
-    if (k) ss_level_crease_hood(t, v, boundary, sc->sharp, &ch);
-    if (k) child_vertex_tags(t, a, m, v, &ch, ctag);
-    else ctag[0] = 0;
+    int sharp = k && ss_level_is_sharp(t); /* else no semi-sharp values and the smooth masks */
+    if (sharp) ss_level_crease_hood(t, v, boundary, sc->sharp, &ch);
+    if (sharp) child_vertex_tags(t, a, m, v, &ch, ctag);
+    else memcpy(ctag, a->tag + s0, n);
     if (!k) { /* unused: no value to carry */
         rows_end(r);
         return;
@@ -420,7 +421,7 @@ static void vertex_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a
         else { /* the vertex's own mask, on the values around it */
             ss_hood h = hood_of(t, v, boundary);
             ss_mask mk = { 0, sc->ew, sc->fw, 0, 0 }, child = { 0, sc->cew, sc->cfw, 0, 0 };
-            if (ss_level_is_sharp(t)) ss_crease_vertex_mask(cc, &h, &ch, &mk, &child);
+            if (sharp) ss_crease_vertex_mask(cc, &h, &ch, &mk, &child);
             else if (cc) ss_catmark_vertex_mask(&h, &mk);
             else ss_loop_vertex_mask(&h, &mk);
             for (int i = 0; i < mk.num_faces; i++)
@@ -439,7 +440,7 @@ static void vertex_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a
             uint32_t end[2];
             crease_ends(t, a, cv, v, s, end);
             double corner = 0.0, vw, ew;
-            if (a->tag[s] & SS_FVT_SEMI) /* a dependent value decays with the other one */
+            if (sharp && (a->tag[s] & SS_FVT_SEMI)) /* a dependent value decays with the other one */
                 corner = span_fraction(t, a, v, (a->tag[s] & SS_FVT_DEP) ? s0 + (1 - p) : s, &ch, pe, ce);
             ss_fvar_crease_mask(corner, &vw, &ew);
             rows_add(r, end[0], ew);
