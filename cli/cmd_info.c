@@ -214,6 +214,7 @@ static void print_text(FILE *f, const info *in, const char *path, const ss_warni
             t->face_start[t->num_faces]);
     if (in->unused) fprintf(f, " (%u vertices unused)", in->unused);
     fputc('\n', f);
+    if (in->m->corner_uvs) fprintf(f, "texture coordinates: %u values, per corner\n", in->m->num_uvs);
     fprintf(f, "face sizes (size:count): ");
     print_hist(f, in->face_hist, in->max_face, 0);
     fprintf(f, "\nvalence, interior (valence:count): ");
@@ -261,6 +262,7 @@ static void print_json(FILE *f, const info *in, const char *path, const ss_warni
     ss_cli_json_string(f, path);
     fprintf(f, ", \"vertices\": %u, \"faces\": %u, \"edges\": %u, \"corners\": %u, \"unused_vertices\": %u",
             t->num_vertices, t->num_faces, t->num_edges, t->face_start[t->num_faces], in->unused);
+    if (in->m->corner_uvs) fprintf(f, ", \"texture_coordinates\": %u", in->m->num_uvs); /* only when present */
     fprintf(f, ",\n \"face_sizes\": {");
     print_hist(f, in->face_hist, in->max_face, 1);
     fprintf(f, "},\n \"valence_interior\": {");

@@ -791,6 +791,11 @@ SS_TEST(cli_uv_linear)
                  ss_fvar_linear_name((ss_fvar_linear)mode));
         CHECK(cli_run(&r, args) >= 0 && r.status == 0, "%s: status %d: %s", args, r.status, r.err);
     }
+    snprintf(args, sizeof args, "info '%s'", in);
+    CHECK(cli_run(&r, args) >= 0 && r.status == 0 && strstr(r.out, "texture coordinates: 20 values"), "info: %s",
+          r.out);
+    snprintf(args, sizeof args, "info --json '%s'", in);
+    CHECK(cli_run(&r, args) >= 0 && r.status == 0 && strstr(r.out, "\"texture_coordinates\": 20"), "info: %s", r.out);
     snprintf(args, sizeof args, "subdivide '%s' -o '%s/o.obj' --uv-linear smooth", in, dir);
     CHECK(cli_run(&r, args) >= 0 && r.status == 2 && strstr(r.err, "--uv-linear"), "status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "shade '%s' -o '%s/o.ply' --uv-linear", in, dir);
