@@ -5,7 +5,7 @@
  * from src/rules/fvar.c (seam values) and the vertex rules (values without
  * a seam). */
 #include "subshade/refine.h"
-#include "subshade/limit.h"
+#include "refine/fvar_internal.h"
 #include "refine/child_topology.h"
 #include "mesh/sharpness.h"
 #include "mesh/topology_internal.h"
@@ -16,345 +16,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { ET_MISMATCH = 1, ET_LINEAR = 2 }; /* edge tags: a seam; linear boundary constraint */
-
-/* A level's face-varying topology.  Slots are a vertex's values, numbered
- * vertex by vertex; on refined levels slot s is value s, on level 0 slot s
- * holds the caller's value slot_value[s]. */
-struct ss_fvar_topology {
-    uint32_t  num_slots;
-    uint32_t *slot_start; /* num_vertices + 1 */
-    uint32_t *slot_value; /* level 0 only */
-    uint8_t  *tag;        /* per slot: SS_FVT_* */
-    uint16_t *span_start, *span_size; /* per slot: its run of ring faces (creases) */
-    uint8_t  *edge_tag;   /* per edge, NULL on a level without edges */
-};
-
-static void topo_free(ss_fvar_topology *a)
-{
-    free(a->slot_start);
-    free(a->slot_value);
-    free(a->tag);
-    free(a->span_start);
-    free(a->span_size);
-    free(a->edge_tag);
-    memset(a, 0, sizeof *a);
-}
-
-static int topo_alloc_slots(ss_fvar_topology *a, uint32_t n)
-{
-    a->num_slots = n;
-    a->tag = calloc((size_t)n + 1, 1);
-    a->span_start = calloc((size_t)n + 1, sizeof *a->span_start);
-    a->span_size = calloc((size_t)n + 1, sizeof *a->span_size);
-    return a->tag && a->span_start && a->span_size ? 0 : -1;
-}
-
-static inline uint32_t slot_val(const ss_fvar_topology *a, uint32_t s)
-{
-    return a->slot_value ? a->slot_value[s] : s;
-}
-
-/* The corner of v in its ring face i. */
-static inline uint32_t ring_corner(const ss_topology *t, uint32_t v, uint32_t i)
-{
-    uint32_t j = t->vert_start[v] + i;
-    return t->face_start[t->vert_faces[j]] + t->vert_in_face[j];
-}
-
-static inline uint32_t ring_faces(const ss_topology *t, uint32_t v)
-{
-    uint32_t k = ss_valence(t, v);
-    return (t->vert_flags[v] & SS_VFLAG_BOUNDARY) ? k - 1 : k;
-}
-
-/* The slot of v holding value x (one of v's). */
-static uint32_t slot_of(const ss_fvar_topology *a, uint32_t v, uint32_t x)
-{
-    if (!a->slot_value) return x;
-    for (uint32_t s = a->slot_start[v]; s + 1 < a->slot_start[v + 1]; s++)
-        if (a->slot_value[s] == x) return s;
-    return a->slot_start[v + 1] - 1;
-}
-
-/* The value at the far end of ring edge i of v, seen from v's side (the
- * edge carries no seam where this is asked). */
-static uint32_t edge_value(const ss_topology *t, const uint32_t *cv, uint32_t v, uint32_t i)
-{
-    uint32_t nf = ring_faces(t, v);
-    if (i < nf) {
-        uint32_t f = t->vert_faces[t->vert_start[v] + i];
-        return cv[ss_corner_next(t, f, ring_corner(t, v, i))];
-    }
-    uint32_t f = t->vert_faces[t->vert_start[v] + i - 1];
-    return cv[ss_corner_prev(t, f, ring_corner(t, v, i - 1))];
-}
-
-/* The two values a crease value of v is smoothed with: along the leading
- * edge of its span's first face and the trailing edge of its last. */
-static void crease_ends(const ss_topology *t, const ss_fvar_topology *a, const uint32_t *cv, uint32_t v, uint32_t s,
-                        uint32_t end[2])
-{
-    uint32_t nf = ring_faces(t, v), st = a->span_start[s], last = (st + a->span_size[s] - 1u) % nf;
-    uint32_t f0 = t->vert_faces[t->vert_start[v] + st], f1 = t->vert_faces[t->vert_start[v] + last];
-    end[0] = cv[ss_corner_next(t, f0, ring_corner(t, v, st))];
-    end[1] = cv[ss_corner_prev(t, f1, ring_corner(t, v, last))];
-}
-
-static ss_hood hood_of(const ss_topology *t, uint32_t v, ss_boundary boundary)
-{
-    ss_hood h;
-    uint8_t fl = t->vert_flags[v];
-    h.num_edges = (int)ss_valence(t, v);
-    h.boundary = (fl & SS_VFLAG_BOUNDARY) != 0;
-    h.num_faces = h.boundary ? h.num_edges - 1 : h.num_edges;
-    h.sharp_corner = boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER);
-    return h;
-}
-
-/* ---- level 0: seams and tags from the caller's corner values ---------- */
-
-/* The spans of v's n values (FVarLevel's gatherValueSpans); sib[i] is the
- * value (0..n-1) of ring face i. */
-static void gather_spans(const ss_topology *t, const ss_fvar_topology *a, uint32_t v, uint32_t n, const uint16_t *sib,
-                         ss_fvar_span *sp)
-{
-    uint32_t rs = t->vert_start[v], k = ss_valence(t, v), nf = ring_faces(t, v);
-    int bnd = nf < k;
-    memset(sp, 0, n * sizeof *sp);
-    if (n == 1) { /* a dart: one seam ends here; a second one, or a sharp edge, interrupts */
-        for (uint32_t i = 0; i < k; i++) {
-            uint32_t e = t->vert_edges[rs + i];
-            float s = ss_level_edge(t, e);
-            if (a->edge_tag[e] & ET_MISMATCH) {
-                if (sp[0].size) {
-                    sp[0].disjoint = 1;
-                    break;
-                }
-                sp[0].size = (int)nf;
-                sp[0].start = (int)i;
-            } else if (ss_crease_is_infinite(s)) {
-                sp[0].disjoint = 1;
-                break;
-            } else if (ss_crease_is_sharp(s))
-                sp[0].semi++;
-        }
-        return;
-    }
-    sp[0].size = 1;
-    if (!bnd && sib[nf - 1] == 0) {
-        uint32_t e = t->vert_edges[rs];
-        float s = ss_level_edge(t, e);
-        if ((a->edge_tag[e] & ET_MISMATCH) || ss_crease_is_infinite(s)) sp[0].disjoint = 1;
-        else if (ss_crease_is_sharp(s)) sp[0].semi++;
-    }
-    for (uint32_t i = 1; i < nf; i++) {
-        ss_fvar_span *x = &sp[sib[i]];
-        if (sib[i] == sib[i - 1]) {
-            uint32_t e = t->vert_edges[rs + i];
-            float s = ss_level_edge(t, e);
-            if (a->edge_tag[e] & ET_MISMATCH) x->disjoint++;
-            else if (ss_crease_is_infinite(s)) x->disjoint = 1;
-            else if (ss_crease_is_sharp(s)) x->semi++;
-        } else {
-            if (x->size > 0) x->disjoint++;
-            x->start = (int)i;
-        }
-        x->size++;
-    }
-    if (!bnd && sib[nf - 1] == 0) sp[0].disjoint--; /* value 0 wrapped round to its start */
-}
-
-static ss_result analyze_base(ss_fvar_topology *a, const ss_topology *t, const uint32_t *cv, const ss_fvar_mode *m,
-                              ss_boundary boundary, ss_error *err)
-{
-    uint32_t nv = t->num_vertices, maxk = ss_topology_max_valence(t, 1) + 1;
-    uint8_t *mismatch = calloc((size_t)nv + 1, 1);
-    uint32_t *vals = malloc((size_t)maxk * sizeof *vals);
-    uint16_t *sib = malloc((size_t)maxk * sizeof *sib);
-    ss_fvar_span *sp = malloc((size_t)maxk * sizeof *sp);
-    a->edge_tag = calloc((size_t)t->num_edges + 1, 1);
-    a->slot_start = malloc(((size_t)nv + 1) * sizeof *a->slot_start);
-    ss_result r = SS_OK;
-    if (!mismatch || !vals || !sib || !sp || !a->edge_tag || !a->slot_start) goto nomem;
-    /* first pass, in vertex order as OpenSubdiv's (a boundary vertex marked by an earlier
-       neighbour's seam leaves its boundary edges without the linear tag) */
-    uint64_t total = 0;
-    for (uint32_t v = 0; v < nv; v++) {
-        uint32_t k = ss_valence(t, v), nf = k ? ring_faces(t, v) : 0, rs = t->vert_start[v];
-        int bnd = nf < k;
-        a->slot_start[v] = (uint32_t)total;
-        if (!nf) {
-            total++;
-            continue;
-        }
-        for (uint32_t i = 0; i < nf; i++) vals[i] = cv[ring_corner(t, v, i)];
-        for (uint32_t i = bnd ? 1 : 0; i < nf; i++) {
-            uint32_t prev = i ? i - 1 : nf - 1;
-            if (vals[i] == vals[prev]) continue;
-            uint32_t e = t->vert_edges[rs + i];
-            mismatch[t->edge_verts[2 * e]] = mismatch[t->edge_verts[2 * e + 1]] = 1;
-            a->edge_tag[e] |= ET_MISMATCH | (m->linear_boundaries ? ET_LINEAR : 0);
-        }
-        if (bnd && !mismatch[v]) {
-            if (m->linear_boundaries) {
-                mismatch[v] = 1;
-                a->edge_tag[t->vert_edges[rs]] |= ET_LINEAR;
-                a->edge_tag[t->vert_edges[rs + k - 1]] |= ET_LINEAR;
-            } else if (nf == 1 && m->smooth_corners_sharp)
-                mismatch[v] = 1;
-        }
-        uint32_t n = 0;
-        for (uint32_t i = 0; i < nf; i++) {
-            uint32_t j = 0;
-            while (j < n && vals[j] != vals[i]) j++;
-            if (j == n) vals[n++] = vals[i];
-        }
-        total += n;
-    }
-    if (total > SS_MAX_INDEX) {
-        r = ss_error_set(err, SS_ERR_LIMIT, "face-varying data: more than %u values", SS_MAX_INDEX);
-        goto done;
-    }
-    a->slot_start[nv] = (uint32_t)total;
-    if (topo_alloc_slots(a, (uint32_t)total) || !(a->slot_value = malloc(((size_t)total + 1) * sizeof *a->slot_value)))
-        goto nomem;
-    for (uint32_t v = 0; v < nv; v++) {
-        uint32_t k = ss_valence(t, v), nf = k ? ring_faces(t, v) : 0, s0 = a->slot_start[v], n = 0;
-        if (!nf) {
-            a->slot_value[s0] = SS_NONE; /* an unused vertex has no value */
-            continue;
-        }
-        for (uint32_t i = 0; i < nf; i++) {
-            uint32_t x = cv[ring_corner(t, v, i)], j = 0;
-            while (j < n && a->slot_value[s0 + j] != x) j++;
-            if (j == n) a->slot_value[s0 + n++] = x;
-            sib[i] = (uint16_t)j;
-        }
-        if (!mismatch[v]) continue;
-        float vs = ss_level_vertex(t, v, boundary);
-        uint8_t *tags = a->tag + s0;
-        if (ss_fvar_all_corners(m, (int)n, nf < k, ss_crease_is_infinite(vs))) {
-            memset(tags, SS_FVT_MISMATCH, n);
-            continue;
-        }
-        gather_spans(t, a, v, n, sib, sp);
-        ss_fvar_value_tags(m, (int)n, ss_crease_is_sharp(vs) && !ss_crease_is_infinite(vs), sp, tags);
-        for (uint32_t j = 0; j < n; j++) {
-            a->span_start[s0 + j] = (uint16_t)sp[j].start;
-            a->span_size[s0 + j] = (uint16_t)sp[j].size;
-        }
-    }
-    goto done;
-nomem:
-    r = ss_error_set(err, SS_ERR_NOMEM, "out of memory for face-varying topology (%u vertices)", nv);
-done:
-    free(mismatch);
-    free(vals);
-    free(sib);
-    free(sp);
-    return r;
-}
-
-/* ---- stencil rows ------------------------------------------------------ */
-
-typedef struct rows {
-    uint32_t  n, num;      /* rows added, rows planned */
-    uint32_t *start;       /* num + 1 */
-    uint32_t *idx;
-    double   *w;
-    size_t    len, cap;
-    int       oom;
-} rows;
-
-static int rows_init(rows *r, uint32_t num)
-{
-    memset(r, 0, sizeof *r);
-    r->num = num;
-    r->start = malloc(((size_t)num + 1) * sizeof *r->start);
-    if (!r->start) return -1;
-    r->start[0] = 0;
-    return 0;
-}
-
-static void rows_free(rows *r)
-{
-    free(r->start);
-    free(r->idx);
-    free(r->w);
-    memset(r, 0, sizeof *r);
-}
-
-static void rows_add(rows *r, uint32_t i, double w)
-{
-    if (r->oom || w == 0.0) return;
-    if (r->len == r->cap) {
-        size_t cap = r->cap ? 2 * r->cap : 1024;
-        uint32_t *ni = realloc(r->idx, cap * sizeof *ni);
-        if (ni) r->idx = ni;
-        double *nw = ni ? realloc(r->w, cap * sizeof *nw) : NULL;
-        if (!nw) {
-            r->oom = 1;
-            return;
-        }
-        r->w = nw;
-        r->cap = cap;
-    }
-    r->idx[r->len] = i;
-    r->w[r->len++] = w;
-}
-
-static void rows_end(rows *r)
-{
-    assert(r->n < r->num);
-    r->start[++r->n] = (uint32_t)r->len;
-}
-
-static ss_result rows_finish(rows *r, uint32_t num_src, ss_stencils **out, ss_error *err)
-{
-    ss_result res;
-    if (r->oom || r->len > SS_MAX_INDEX)
-        res = ss_error_set(err, SS_ERR_NOMEM, "out of memory for face-varying stencils (%u rows)", r->num);
-    else {
-        assert(r->n == r->num);
-        res = ss_stencils_create(out, r->num, num_src, r->start, r->idx, r->w, err);
-    }
-    rows_free(r);
-    return res;
-}
-
-/* Scratch for masks: weights and sharpness for twice the largest valence. */
-typedef struct scratch {
-    double *ew, *fw, *cew, *cfw, *span;
-    float  *sharp;
-    uint32_t cap;
-} scratch;
-
-static int scratch_init(scratch *s, uint32_t maxk)
-{
-    s->cap = maxk + 1;
-    size_t n = s->cap;
-    s->ew = malloc(16 * n * sizeof *s->ew);
-    s->sharp = malloc(2 * n * sizeof *s->sharp);
-    if (!s->ew || !s->sharp) return -1;
-    s->fw = s->ew + 2 * n;
-    s->cew = s->ew + 4 * n;
-    s->cfw = s->ew + 6 * n;
-    s->span = s->ew + 8 * n; /* 8 n: limit masks' span scratch and tangents */
-    return 0;
-}
-
-static void scratch_free(scratch *s)
-{
-    free(s->ew);
-    free(s->sharp);
-}
-
 /* The mask weight w on face f's centroid, spread over its corners' values. */
-static void add_centroid(rows *r, const ss_topology *t, const uint32_t *cv, uint32_t f, double w)
+static void add_centroid(ss_fvar_rows *r, const ss_topology *t, const uint32_t *cv, uint32_t f, double w)
 {
     uint32_t fs = t->face_start[f], kf = t->face_start[f + 1] - fs;
-    for (uint32_t c = fs; c < fs + kf; c++) rows_add(r, cv[c], w / (double)kf);
+    for (uint32_t c = fs; c < fs + kf; c++) ss_fvar_rows_add(r, cv[c], w / (double)kf);
 }
 
 /* The fractional weight of the corner in value slot s of v (its span's
@@ -403,8 +69,8 @@ static void child_vertex_tags(const ss_topology *t, const ss_fvar_topology *a, c
 }
 
 /* Rows of v's child values (vertex point), and their tags. */
-static void vertex_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a, const uint32_t *cv,
-                        const ss_fvar_mode *m, ss_boundary boundary, int cc, uint32_t v, scratch *sc, uint8_t *ctag)
+static void vertex_rows(ss_fvar_rows *r, const ss_topology *t, const ss_fvar_topology *a, const uint32_t *cv,
+                        const ss_fvar_mode *m, ss_boundary boundary, int cc, uint32_t v, ss_fvar_scratch *sc, uint8_t *ctag)
 {
     uint32_t s0 = a->slot_start[v], n = a->slot_start[v + 1] - s0, k = ss_valence(t, v);
     ss_crease_hood ch = { 0 };
@@ -413,46 +79,46 @@ static void vertex_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a
     if (sharp) child_vertex_tags(t, a, m, v, &ch, ctag);
     else memcpy(ctag, a->tag + s0, n);
     if (!k) { /* unused: no value to carry */
-        rows_end(r);
+        ss_fvar_rows_end(r);
         return;
     }
     if (!(a->tag[s0] & SS_FVT_MISMATCH)) {
-        if (m->linear_all) rows_add(r, slot_val(a, s0), 1.0);
+        if (m->linear_all) ss_fvar_rows_add(r, ss_fvar_value_of(a, s0), 1.0);
         else { /* the vertex's own mask, on the values around it */
-            ss_hood h = hood_of(t, v, boundary);
+            ss_hood h = ss_fvar_hood(t, v, boundary);
             ss_mask mk = { 0, sc->ew, sc->fw, 0, 0 }, child = { 0, sc->cew, sc->cfw, 0, 0 };
             if (sharp) ss_crease_vertex_mask(cc, &h, &ch, &mk, &child);
             else if (cc) ss_catmark_vertex_mask(&h, &mk);
             else ss_loop_vertex_mask(&h, &mk);
             for (int i = 0; i < mk.num_faces; i++)
                 add_centroid(r, t, cv, t->vert_faces[t->vert_start[v] + (uint32_t)i], mk.face[i]);
-            for (int i = 0; i < mk.num_edges; i++) rows_add(r, edge_value(t, cv, v, (uint32_t)i), mk.edge[i]);
-            rows_add(r, slot_val(a, s0), mk.vertex);
+            for (int i = 0; i < mk.num_edges; i++) ss_fvar_rows_add(r, ss_fvar_edge_value(t, cv, v, (uint32_t)i), mk.edge[i]);
+            ss_fvar_rows_add(r, ss_fvar_value_of(a, s0), mk.vertex);
         }
-        rows_end(r);
+        ss_fvar_rows_end(r);
         return;
     }
     float *pe = (float *)sc->span, *ce = pe + sc->cap;
     for (uint32_t p = 0; p < n; p++) {
         uint32_t s = s0 + p;
-        if (m->linear_all || !(ctag[p] & SS_FVT_CREASE)) rows_add(r, slot_val(a, s), 1.0);
+        if (m->linear_all || !(ctag[p] & SS_FVT_CREASE)) ss_fvar_rows_add(r, ss_fvar_value_of(a, s), 1.0);
         else {
             uint32_t end[2];
-            crease_ends(t, a, cv, v, s, end);
+            ss_fvar_crease_ends(t, a, cv, v, s, end);
             double corner = 0.0, vw, ew;
             if (sharp && (a->tag[s] & SS_FVT_SEMI)) /* a dependent value decays with the other one */
                 corner = span_fraction(t, a, v, (a->tag[s] & SS_FVT_DEP) ? s0 + (1 - p) : s, &ch, pe, ce);
             ss_fvar_crease_mask(corner, &vw, &ew);
-            rows_add(r, end[0], ew);
-            rows_add(r, end[1], ew);
-            rows_add(r, slot_val(a, s), vw);
+            ss_fvar_rows_add(r, end[0], ew);
+            ss_fvar_rows_add(r, end[1], ew);
+            ss_fvar_rows_add(r, ss_fvar_value_of(a, s), vw);
         }
-        rows_end(r);
+        ss_fvar_rows_end(r);
     }
 }
 
 /* Rows of edge e's child values (one per side along a seam). */
-static void edge_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a, const uint32_t *ec, const uint32_t *cv,
+static void edge_rows(ss_fvar_rows *r, const ss_topology *t, const ss_fvar_topology *a, const uint32_t *ec, const uint32_t *cv,
                       const ss_fvar_mode *m, int cc, uint32_t e, float *sharp)
 {
     uint8_t tag = a->edge_tag[e];
@@ -462,9 +128,9 @@ static void edge_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a, 
         for (uint32_t s = 0; s < nside; s++) {
             uint32_t sd = (tag & ET_MISMATCH) ? s : side0, c = ec[2 * e + sd];
             uint32_t f = ss_edge_side_face(t, e, sd, c);
-            rows_add(r, cv[c], 0.5);
-            rows_add(r, cv[ss_corner_next(t, f, c)], 0.5);
-            rows_end(r);
+            ss_fvar_rows_add(r, cv[c], 0.5);
+            ss_fvar_rows_add(r, cv[ss_corner_next(t, f, c)], 0.5);
+            ss_fvar_rows_end(r);
         }
         return;
     }
@@ -472,9 +138,9 @@ static void edge_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a, 
     uint32_t end[2] = { cv[c], cv[ss_corner_next(t, f, c)] }; /* edge_verts order on side 0 */
     if (side0 == 1) end[0] = cv[ss_corner_next(t, f, c)], end[1] = cv[c];
     if (m->linear_all) {
-        rows_add(r, end[0], 0.5);
-        rows_add(r, end[1], 0.5);
-        rows_end(r);
+        ss_fvar_rows_add(r, end[0], 0.5);
+        ss_fvar_rows_add(r, end[1], 0.5);
+        ss_fvar_rows_end(r);
         return;
     }
     int bnd = ss_edge_is_boundary(ec, e);
@@ -486,11 +152,11 @@ static void edge_rows(rows *r, const ss_topology *t, const ss_fvar_topology *a, 
         for (uint32_t s = 0; s < 2; s++) {
             uint32_t cs = ec[2 * e + s], fs = ss_edge_side_face(t, e, s, cs);
             if (cc) add_centroid(r, t, cv, fs, fw[s]);
-            else rows_add(r, cv[ss_corner_prev(t, fs, cs)], fw[s]);
+            else ss_fvar_rows_add(r, cv[ss_corner_prev(t, fs, cs)], fw[s]);
         }
-    rows_add(r, end[0], vw[0]);
-    rows_add(r, end[1], vw[1]);
-    rows_end(r);
+    ss_fvar_rows_add(r, end[0], vw[0]);
+    ss_fvar_rows_add(r, end[1], vw[1]);
+    ss_fvar_rows_end(r);
 }
 
 /* ---- one refinement step ----------------------------------------------- */
@@ -506,12 +172,12 @@ static inline uint32_t edge_child_slot(const ss_fvar_topology *ca, const ss_fvar
 /* Child spans of a seam's edge point: the run of ring faces of each of its two values. */
 static void edge_point_spans(const ss_topology *ch, ss_fvar_topology *ca, const uint32_t *ccv, uint32_t u)
 {
-    uint32_t s0 = ca->slot_start[u], nf = ring_faces(ch, u);
+    uint32_t s0 = ca->slot_start[u], nf = ss_fvar_ring_faces(ch, u);
     for (uint32_t p = 0; p < 2; p++) {
         uint32_t size = 0, start = 0;
         for (uint32_t i = 0; i < nf; i++) {
-            int here = ccv[ring_corner(ch, u, i)] == s0 + p;
-            int before = ccv[ring_corner(ch, u, (i + nf - 1) % nf)] == s0 + p;
+            int here = ccv[ss_fvar_ring_corner(ch, u, i)] == s0 + p;
+            int before = ccv[ss_fvar_ring_corner(ch, u, (i + nf - 1) % nf)] == s0 + p;
             size += (uint32_t)here;
             if (here && !before) start = i;
         }
@@ -526,12 +192,12 @@ static ss_result refine_step(const ss_topology *t, const ss_fvar_topology *a, co
 {
     uint32_t V = t->num_vertices, F = t->num_faces, E = t->num_edges, ev0 = cc ? V + F : V;
     uint32_t *ec = malloc(((size_t)E * 2 + 1) * sizeof *ec);
-    scratch sc = { 0 };
-    rows r = { 0 };
+    ss_fvar_scratch sc = { 0 };
+    ss_fvar_rows r = { 0 };
     ss_result res = SS_OK;
     ca->slot_start = malloc(((size_t)ch->num_vertices + 1) * sizeof *ca->slot_start);
     cl->corner_values = malloc(((size_t)ch->face_start[ch->num_faces] + 1) * sizeof *cl->corner_values);
-    if (!ec || !ca->slot_start || !cl->corner_values || scratch_init(&sc, ss_topology_max_valence(t, 1)))
+    if (!ec || !ca->slot_start || !cl->corner_values || ss_fvar_scratch_init(&sc, ss_topology_max_valence(t, 1)))
         goto nomem;
     ss_edge_corners(t, ec, 1);
     uint64_t total = 0;
@@ -550,14 +216,14 @@ static ss_result refine_step(const ss_topology *t, const ss_fvar_topology *a, co
     }
     ca->slot_start[ch->num_vertices] = (uint32_t)total;
     cl->num_values = (uint32_t)total;
-    if (topo_alloc_slots(ca, (uint32_t)total) || rows_init(&r, (uint32_t)total)) goto nomem;
+    if (ss_fvar_topo_alloc_slots(ca, (uint32_t)total) || ss_fvar_rows_init(&r, (uint32_t)total)) goto nomem;
 
     /* child corners (child_topology.c's faces) */
     uint32_t *ccv = cl->corner_values;
     for (uint32_t f = 0; f < F; f++)
         for (uint32_t c = t->face_start[f]; c < t->face_start[f + 1]; c++) {
             uint32_t v = t->face_verts[c], cp = ss_corner_prev(t, f, c);
-            uint32_t vs = ca->slot_start[v] + (slot_of(a, v, cv[c]) - a->slot_start[v]);
+            uint32_t vs = ca->slot_start[v] + (ss_fvar_slot_of(a, v, cv[c]) - a->slot_start[v]);
             uint32_t en = edge_child_slot(ca, a, ec, ev0, t->face_edges[c], c);
             uint32_t ep = edge_child_slot(ca, a, ec, ev0, t->face_edges[cp], cp);
             if (cc) {
@@ -580,7 +246,7 @@ static ss_result refine_step(const ss_topology *t, const ss_fvar_topology *a, co
         }
     for (uint32_t f = 0; cc && f < F; f++) {
         add_centroid(&r, t, cv, f, 1.0);
-        rows_end(&r);
+        ss_fvar_rows_end(&r);
     }
     for (uint32_t e = 0; e < E; e++) {
         edge_rows(&r, t, a, ec, cv, m, cc, e, sc.sharp);
@@ -593,13 +259,13 @@ static ss_result refine_step(const ss_topology *t, const ss_fvar_topology *a, co
         if (!(ca->edge_tag = calloc((size_t)ch->num_edges + 1, 1))) goto nomem;
         for (uint32_t e = 0; e < E; e++) ca->edge_tag[2 * e] = ca->edge_tag[2 * e + 1] = a->edge_tag[e];
     }
-    res = rows_finish(&r, num_src, out, err);
+    res = ss_fvar_rows_finish(&r, num_src, out, err);
     goto done;
 nomem:
     res = ss_error_set(err, SS_ERR_NOMEM, "out of memory refining face-varying data (%u vertices)", V);
 done:
-    rows_free(&r);
-    scratch_free(&sc);
+    ss_fvar_rows_free(&r);
+    ss_fvar_scratch_free(&sc);
     free(ec);
     return res;
 }
@@ -629,7 +295,7 @@ void ss_fvar_free(ss_fvar *fv)
     if (!fv) return;
     for (int l = 0; fv->level && l <= fv->levels; l++) free(fv->level[l].corner_values);
     for (int l = 0; fv->stencils && l < fv->levels; l++) ss_stencils_destroy(fv->stencils[l]);
-    for (int l = 0; fv->topology && l <= fv->levels; l++) topo_free(&fv->topology[l]);
+    for (int l = 0; fv->topology && l <= fv->levels; l++) ss_fvar_topo_free(&fv->topology[l]);
     free(fv->level);
     free(fv->stencils);
     free(fv->topology);
@@ -665,7 +331,7 @@ ss_result ss_fvar_build(ss_fvar *fv, const ss_refiner *r, uint32_t num_values, c
     ss_fvar_mode m;
     ss_fvar_mode_of(linear, r->opts.boundary, &m);
     int cc = r->opts.scheme == SS_SCHEME_CATMARK;
-    ss_result res = analyze_base(&fv->topology[0], t0, corner_values, &m, r->opts.boundary, err);
+    ss_result res = ss_fvar_analyze_base(&fv->topology[0], t0, corner_values, &m, r->opts.boundary, err);
     for (int l = 0; l < r->levels && res == SS_OK; l++)
         res = refine_step(&r->level[l], &fv->topology[l], fv->level[l].corner_values, fv->level[l].num_values,
                           &r->level[l + 1], &m, r->opts.boundary, cc, &fv->topology[l + 1], &fv->level[l + 1],
@@ -702,100 +368,4 @@ ss_result ss_fvar_refine_data(const ss_fvar *fv, int from, int to, const double 
     }
     *out = cur;
     return SS_OK;
-}
-
-ss_result ss_fvar_limit_stencils(ss_stencils **out, const ss_fvar *fv, const ss_refiner *r, ss_error *err)
-{
-    *out = NULL;
-    if (!fv || !fv->level || !r || fv->levels != r->levels)
-        return ss_error_set(err, SS_ERR_ARG, "face-varying limit: the channel is not of this refiner");
-    const ss_topology *t = &r->level[r->levels];
-    const ss_fvar_topology *a = &fv->topology[r->levels];
-    const uint32_t *cv = fv->level[r->levels].corner_values;
-    int cc = r->opts.scheme == SS_SCHEME_CATMARK;
-    ss_boundary boundary = r->opts.boundary;
-    if (!t->vert_start || (t->num_edges && !a->edge_tag))
-        return ss_error_set(err, SS_ERR_ARG,
-                            "face-varying limit: the last level holds faces only (faces_only_last_level)");
-    if (cc ? !t->all_quads : !t->all_triangles)
-        return ss_error_set(err, SS_ERR_SCHEME, cc ? "face-varying limit: Catmull-Clark needs an all-quad level"
-                                                   : "face-varying limit: Loop needs an all-triangle level");
-    ss_fvar_mode m;
-    ss_fvar_mode_of(fv->linear, boundary, &m);
-    uint32_t nvals = fv->level[r->levels].num_values, maxk = ss_topology_max_valence(t, 1);
-    /* level 0: rows by the caller's values (a value left unused keeps itself) */
-    uint32_t *row_of = NULL;
-    rows rw;
-    scratch sc = { 0 };
-    ss_result res = SS_OK;
-    if (rows_init(&rw, a->num_slots) || scratch_init(&sc, maxk)) goto nomem;
-    for (uint32_t v = 0; v < t->num_vertices; v++) {
-        uint32_t s0 = a->slot_start[v], n = a->slot_start[v + 1] - s0, k = ss_valence(t, v);
-        if (!k || m.linear_all) {
-            for (uint32_t p = 0; p < n; p++) {
-                if (k) rows_add(&rw, slot_val(a, s0 + p), 1.0);
-                rows_end(&rw);
-            }
-            continue;
-        }
-        if (!(a->tag[s0] & SS_FVT_MISMATCH)) { /* the vertex's limit mask, on the values around it */
-            ss_hood h = hood_of(t, v, boundary);
-            double *sw = sc.span;
-            ss_mask pos = { 0, sc.ew, sc.fw, 0, 0 }, tu = { 0, sc.cew, sc.cew + sc.cap, 0, 0 },
-                    tv = { 0, sc.cfw, sc.cfw + sc.cap, 0, 0 };
-            ss_mask span[3] = { { 0, sw, sw + sc.cap, 0, 0 },
-                                { 0, sw + 2 * (size_t)sc.cap, sw + 3 * (size_t)sc.cap, 0, 0 },
-                                { 0, sw + 4 * (size_t)sc.cap, sw + 5 * (size_t)sc.cap, 0, 0 } };
-            ss_vertex_rule rule;
-            int ia, ib;
-            if (ss_level_is_sharp(t) && ss_level_sharp_limit(t, v, boundary, sc.sharp, &rule, &ia, &ib))
-                ss_crease_limit_masks(cc, &h, rule, ia, ib, &pos, &tu, &tv, span);
-            else if (cc) ss_catmark_limit_masks(&h, &pos, &tu, &tv);
-            else ss_loop_limit_masks(&h, &pos, &tu, &tv);
-            for (int i = 0; i < pos.num_faces; i++)
-                rows_add(&rw, cv[ss_quad_step(ring_corner(t, v, (uint32_t)i), 2)], pos.face[i]);
-            for (int i = 0; i < pos.num_edges; i++) rows_add(&rw, edge_value(t, cv, v, (uint32_t)i), pos.edge[i]);
-            rows_add(&rw, slot_val(a, s0), pos.vertex);
-            rows_end(&rw);
-            continue;
-        }
-        for (uint32_t p = 0; p < n; p++) {
-            uint32_t s = s0 + p;
-            if (a->tag[s] & SS_FVT_CREASE) {
-                uint32_t end[2];
-                double vw, ew;
-                crease_ends(t, a, cv, v, s, end);
-                ss_fvar_crease_limit_mask(&vw, &ew);
-                rows_add(&rw, end[0], ew);
-                rows_add(&rw, end[1], ew);
-                rows_add(&rw, slot_val(a, s), vw);
-            } else rows_add(&rw, slot_val(a, s), 1.0);
-            rows_end(&rw);
-        }
-    }
-    if (a->slot_value) { /* reorder slot rows into value rows */
-        rows byv;
-        if (rw.oom || !(row_of = malloc(((size_t)nvals + 1) * sizeof *row_of)) || rows_init(&byv, nvals)) goto nomem;
-        for (uint32_t x = 0; x < nvals; x++) row_of[x] = SS_NONE;
-        for (uint32_t s = a->num_slots; s-- > 0;)
-            if (a->slot_value[s] != SS_NONE) row_of[a->slot_value[s]] = s;
-        for (uint32_t x = 0; x < nvals; x++) {
-            if (row_of[x] == SS_NONE) rows_add(&byv, x, 1.0);
-            else
-                for (uint32_t j = rw.start[row_of[x]]; j < rw.start[row_of[x] + 1]; j++)
-                    rows_add(&byv, rw.idx[j], rw.w[j]);
-            rows_end(&byv);
-        }
-        rows_free(&rw);
-        rw = byv;
-    }
-    res = rows_finish(&rw, nvals, out, err);
-    goto done;
-nomem:
-    res = ss_error_set(err, SS_ERR_NOMEM, "out of memory for face-varying limit stencils");
-done:
-    rows_free(&rw);
-    scratch_free(&sc);
-    free(row_of);
-    return res;
 }
