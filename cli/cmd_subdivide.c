@@ -164,10 +164,6 @@ int ss_cmd_subdivide(int argc, char **argv)
     wm.num_faces = top->num_faces;
     wm.face_start = top->face_start;
     wm.face_verts = top->face_verts;
-    if ((status = ss_cli_level_uvs(cmd, &mesh, &ref, uv_linear, limit, &uvs)) != SS_EXIT_OK) goto done;
-    wm.num_uvs = uvs.num; /* NULL when the mesh has none */
-    wm.uvs = uvs.uvs;
-    wm.corner_uvs = uvs.corner;
     if (limit) {
         size_t n3 = (size_t)top->num_vertices * 3;
         lpos = ss_alloc_array(n3 + 1, sizeof *lpos);
@@ -191,6 +187,10 @@ int ss_cmd_subdivide(int argc, char **argv)
         wm.normals = lnrm;
         t_limit = now_seconds() - t_interp;
     }
+    if ((status = ss_cli_level_uvs(cmd, &mesh, &ref, uv_linear, limit, &uvs)) != SS_EXIT_OK) goto done;
+    wm.num_uvs = uvs.num; /* NULL when the mesh has none */
+    wm.uvs = uvs.uvs;
+    wm.corner_uvs = uvs.corner;
     double t_before_write = now_seconds();
     r = ss_write_mesh_file(out, &wm, &wopts, &err);
     t_write = now_seconds();
