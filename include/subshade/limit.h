@@ -139,6 +139,17 @@ int ss_limit_sector_eval(const ss_topology *t, ss_scheme scheme, const ss_limit_
                          double position[3], double tangent_u[3], double tangent_v[3], double normal[3],
                          uint32_t *idx, double *w, double *scratch);
 
+/* Limit face-varying values at r's last level (Far::PrimvarRefiner::
+ * LimitFaceVarying): *out gets a table from fv's last-level values to
+ * their limits (free with ss_stencils_destroy).  A value without a seam
+ * takes the vertex's limit position mask; a crease value along a seam
+ * 2/3 v + 1/6 of its two crease neighbours (exactly: OpenSubdiv 3.5 rounds
+ * these weights to float); a corner, and every value under
+ * SS_FVAR_LINEAR_ALL, stays.  Needs the last level's rings (not
+ * faces_only_last_level: SS_ERR_ARG) and a level that suits the scheme
+ * (SS_ERR_SCHEME, as ss_limit_stencils_build). */
+ss_result ss_fvar_limit_stencils(ss_stencils **out, const ss_fvar *fv, const ss_refiner *r, ss_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -98,7 +98,8 @@ ss_result ss_default_mesh(ss_mesh *m, ss_error *err);
  * (for Loop subdivision of meshes that are not all triangles; a fan of a
  * strongly non-convex polygon can fold, so prefer triangulating such input in
  * a modeller).  Positions, sharpness (new diagonals get 0) and source lines
- * are carried over.  dst must be zero-initialised or freed. */
+ * and texture coordinates (corner_uvs follow their corners) are carried
+ * over.  dst must be zero-initialised or freed. */
 ss_result ss_mesh_triangulate(ss_mesh *dst, const ss_mesh *src, ss_error *err);
 
 /* ---- validation (cgltf_validate style: a separate step) -------------- */
@@ -132,7 +133,8 @@ typedef struct ss_validate_options {
 
 /* Check a mesh before topology is built.  Fatal (returns an error naming the
  * face, edge or vertex): empty mesh, face with fewer than 3 corners or more
- * than SS_MAX_FACE_SIZE, index out of range, a vertex repeated within a face,
+ * than SS_MAX_FACE_SIZE, index out of range (a vertex, or a texture
+ * coordinate where corner_uvs is given), a vertex repeated within a face,
  * non-finite or absurd (|x| > 1e15) coordinates, an edge used by more than two
  * faces and a non-manifold vertex (its faces form two or more fans) unless
  * split_nonmanifold, an edge used twice in the same direction (inconsistent
