@@ -96,9 +96,10 @@ typedef struct entry {
 
 typedef struct view_data {
     blob b;
-    entry e[14];
+    entry e[16];
     int ne;
-    uint32_t num_sharp; /* control edges with sharpness > 0 */
+    uint32_t num_sharp;       /* control edges with sharpness > 0 */
+    uint32_t num_level_sharp; /* level-L edges with sharpness > 0 */
     double center[3], radius;
 } view_data;
 
@@ -110,21 +111,77 @@ static int begin(view_data *d, const char *name, const char *type, size_t count,
     return 0;
 }
 
-/* Everything the page needs from the shading result and the control mesh. */
-static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const ss_topology *top)
+/* The level-L edges still sharp there (sharpness > 0 after the decay of
+ * the refiner's level-L topology, boundary edges aside), as vertex pairs and
+ * their sharpness; none without tagged control edges.  The refiner's level L
+ * is the shading result's (same scheme, boundary, levels and mesh). */
+typedef struct level_sharp {
+    uint32_t n, *pairs;
+    float *value;
+} level_sharp;
+
+static ss_result level_sharp_edges(level_sharp *ls, const ss_mesh *m, const ss_shade_result *r, int threads,
+                                   ss_error *err)
+{
+    ss_refiner rf = { 0 };
+    ss_refine_options ro = { .scheme = r->scheme, .boundary = r->boundary, .levels = r->levels,
+                             .threads = threads };
+    ss_result res = ss_refiner_build(&rf, m, &ro, err);
+    if (res != SS_OK) return res;
+    const ss_topology *t = &rf.level[rf.levels];
+    uint32_t nc = r->face_start[r->num_faces];
+    if (t->num_faces != r->num_faces || t->num_vertices != r->num_vertices ||
+        memcmp(t->face_verts, r->face_verts, (size_t)nc * sizeof *t->face_verts)) {
+        ss_refiner_free(&rf);
+        ss_error_set(err, SS_ERR_ARG, "the refined sharp edges do not match the shaded level %d", r->levels);
+        return SS_ERR_ARG;
+    }
+    uint32_t n = 0;
+    for (uint32_t e = 0; t->edge_sharpness && e < t->num_edges; e++)
+        n += t->edge_sharpness[e] > 0 && t->edge_faces[2 * e] != SS_NONE && t->edge_faces[2 * e + 1] != SS_NONE;
+    ls->pairs = malloc(2 * (size_t)n * sizeof *ls->pairs + 1);
+    ls->value = malloc((size_t)n * sizeof *ls->value + 1);
+    if (!ls->pairs || !ls->value) {
+        ss_refiner_free(&rf);
+        ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u sharp edges of level %d", n, r->levels);
+        return SS_ERR_NOMEM;
+    }
+    for (uint32_t e = 0; n && e < t->num_edges; e++)
+        if (t->edge_sharpness[e] > 0 && t->edge_faces[2 * e] != SS_NONE && t->edge_faces[2 * e + 1] != SS_NONE) {
+            ls->pairs[2 * ls->n] = t->edge_verts[2 * e];
+            ls->pairs[2 * ls->n + 1] = t->edge_verts[2 * e + 1];
+            ls->value[ls->n++] = t->edge_sharpness[e];
+        }
+    ss_refiner_free(&rf);
+    return SS_OK;
+}
+
+/* Everything the page needs from the shading result and the control mesh.
+ * Where sharp edges split level-L vertices into sectors (corner_sector set),
+ * the page's vertices are the sectors: a sector's position is its vertex's,
+ * its normals and weights its own, and the faces name sectors, so creases
+ * stay crisp in the GPU's interpolation.  Entry v < num_vertices is vertex v
+ * either way (its first sector), so vertex-indexed arrays below still hold. */
+static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const ss_topology *top,
+                const level_sharp *ls)
 {
     uint32_t nv = r->num_vertices, ne = top->num_edges, nev = 0;
+    const uint32_t *corner = r->corner_sector ? r->corner_sector : r->face_verts;
+    uint32_t ns_ = r->corner_sector ? r->num_sectors : nv; /* the page's vertices */
     for (uint32_t v = 0; v < top->num_vertices; v++)
         nev += (top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv;
-    if (begin(d, "position", "f32", 3 * (size_t)nv, 4)) return -1;
-    for (size_t i = 0; i < 3 * (size_t)nv; i++) putf(&d->b, r->positions[i]);
-    if (begin(d, "nL", "i16", 2 * (size_t)nv, 2)) return -1;
-    for (uint32_t v = 0; v < nv; v++) put_oct(&d->b, r->limit_normals + 3 * (size_t)v);
-    if (begin(d, "nS", "i16", 2 * (size_t)nv, 2)) return -1;
-    for (uint32_t v = 0; v < nv; v++) put_oct(&d->b, r->subdiv_normals + 3 * (size_t)v);
+    if (begin(d, "position", "f32", 3 * (size_t)ns_, 4)) return -1;
+    for (uint32_t s = 0; s < ns_; s++) {
+        uint32_t v = r->corner_sector ? r->sector_vertex[s] : s;
+        for (int k = 0; k < 3; k++) putf(&d->b, r->positions[3 * (size_t)v + k]);
+    }
+    if (begin(d, "nL", "i16", 2 * (size_t)ns_, 2)) return -1;
+    for (uint32_t v = 0; v < ns_; v++) put_oct(&d->b, r->limit_normals + 3 * (size_t)v);
+    if (begin(d, "nS", "i16", 2 * (size_t)ns_, 2)) return -1;
+    for (uint32_t v = 0; v < ns_; v++) put_oct(&d->b, r->subdiv_normals + 3 * (size_t)v);
     /* b of A1..A4 interleaved per vertex as unorm16 (b = 0 and b = 1 exact). */
-    if (begin(d, "b", "u16", 4 * (size_t)nv, 2)) return -1;
-    for (uint32_t v = 0; v < nv; v++)
+    if (begin(d, "b", "u16", 4 * (size_t)ns_, 2)) return -1;
+    for (uint32_t v = 0; v < ns_; v++)
         for (int a = 0; a < SS_NUM_APPROACHES; a++) {
             double w = r->weight[a] ? r->weight[a][v] : 0;
             put16(&d->b, (uint16_t)lround((w < 0 ? 0 : w > 1 ? 1 : w) * 65535));
@@ -132,7 +189,7 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
     if (begin(d, "faceStart", "u32", (size_t)r->num_faces + 1, 4)) return -1;
     for (uint32_t f = 0; f <= r->num_faces; f++) put32(&d->b, r->face_start[f]);
     if (begin(d, "faceVerts", "u32", r->face_start[r->num_faces], 4)) return -1;
-    for (uint32_t i = 0; i < r->face_start[r->num_faces]; i++) put32(&d->b, r->face_verts[i]);
+    for (uint32_t i = 0; i < r->face_start[r->num_faces]; i++) put32(&d->b, corner[i]);
     if (begin(d, "controlPosition", "f32", 3 * (size_t)m->num_vertices, 4)) return -1;
     for (size_t i = 0; i < 3 * (size_t)m->num_vertices; i++) putf(&d->b, m->positions[i]);
     if (begin(d, "controlEdges", "u32", 2 * (size_t)ne, 4)) return -1;
@@ -161,6 +218,12 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
         float sv = ss_edge_sharpness(top, m, e);
         if (sv > 0) putf(&d->b, sv);
     }
+    /* Sharp edges of level L, on the surface (vertex numbers of level L). */
+    if (begin(d, "levelSharpEdges", "u32", 2 * (size_t)ls->n, 4)) return -1;
+    for (size_t i = 0; i < 2 * (size_t)ls->n; i++) put32(&d->b, ls->pairs[i]);
+    if (begin(d, "levelSharpness", "f32", ls->n, 4)) return -1;
+    for (uint32_t i = 0; i < ls->n; i++) putf(&d->b, ls->value[i]);
+    d->num_level_sharp = ls->n;
     align4(&d->b);
     return 0;
 }
@@ -226,13 +289,13 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
     fprintf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
                "\"view\": [%.17g, %.17g], \"zoom\": %.17g, \"fov\": %.17g, \"ortho\": %d, "
                "\"stripes\": %u, \"light\": [%.17g, %.17g, %.17g], \"dir\": [%.17g, %.17g, %.17g], "
-               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": %d}}</script>\n",
+               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": \"%s\"}}</script>\n",
             s->field, s->against, s->mode, s->p, az, el, o->zoom ? o->zoom : 1, o->fov_deg ? o->fov_deg : 30,
             o->ortho, o->stripes ? o->stripes : 16, ld0 ? 0.3 : ld[0], ld0 ? 0.45 : ld[1], ld0 ? 1 : ld[2],
             sd0 ? 0 : sd[0], sd0 ? 1 : sd[1], sd0 ? 0 : sd[2], c0 ? 0.78 : o->color[0],
             c0 ? 0.78 : o->color[1], c0 ? 0.76 : o->color[2],
             s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none",
-            d->num_sharp > 0);
+            d->num_level_sharp ? "level" : d->num_sharp ? "control" : "none");
 }
 
 /* Write the page to a temporary name beside out and rename it into place
@@ -323,6 +386,7 @@ int ss_cmd_view(int argc, char **argv)
     ss_shade_result res = { 0 };
     ss_topology top;
     view_data d;
+    level_sharp ls = { 0 };
     memset(&top, 0, sizeof top);
     memset(&d, 0, sizeof d);
     ss_result r;
@@ -365,7 +429,13 @@ int ss_cmd_view(int argc, char **argv)
     d.radius = cam.scene_radius;
     for (int k = 0; k < 3; k++) d.center[k] = cam.eye[k] - 3 * cam.scene_radius * cam.back[k];
 
-    if (pack(&d, &res, &mesh, &top)) {
+    uint32_t tagged = 0;
+    for (uint32_t e = 0; e < top.num_edges; e++) tagged += ss_edge_sharpness(&top, &mesh, e) > 0;
+    if (tagged && (r = level_sharp_edges(&ls, &mesh, &res, sc.opts.threads, &err)) != SS_OK) {
+        status = ss_cli_report(cmd, r, &err);
+        goto free_all;
+    }
+    if (pack(&d, &res, &mesh, &top, &ls)) {
         status = ss_cli_fail(cmd, "%s: the page's data would exceed %zu MiB (or memory ran out); "
                              "use fewer --levels", in, VIEW_MAX_BLOB >> 20);
         goto free_all;
@@ -382,6 +452,8 @@ int ss_cmd_view(int argc, char **argv)
            res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len);
 free_all:
     free(d.b.p);
+    free(ls.pairs);
+    free(ls.value);
     ss_topology_free(&top);
     ss_shade_result_free(&res);
     ss_mesh_free(&mesh);

@@ -17,12 +17,14 @@
 #include <unistd.h>
 
 #define SIZE 480
+#define FF_SIZE 500 /* Firefox keeps its windows at least 500 px wide */
 
 static const char *dir;
 static const char *page = "view"; /* dir/PAGE.html is what the browser opens */
 static char chromium[256];
 static char skip_why[200];
 static int run_count;
+static int shot_size = SIZE; /* the Chromium window's side */
 
 static int have_cmd(const char *name)
 {
@@ -52,7 +54,7 @@ static int browse(const char *fragment, const char *out, int dom)
              "--disable-sync --no-first-run --disable-extensions --user-data-dir='%s/profile%d' "
              "--window-size=%d,%d --hide-scrollbars --force-device-scale-factor=1 "
              "--virtual-time-budget=20000 --enable-logging=stderr --v=0 %s 2>'%s/chromium%d.log'",
-             chromium, dir, k, SIZE, SIZE, action, dir, k);
+             chromium, dir, k, shot_size, shot_size, action, dir, k);
     return sh(cmd);
 }
 
@@ -62,7 +64,8 @@ static int shot(const char *fragment, ss_image *img)
     snprintf(png, sizeof png, "%s/shot%d.png", dir, run_count);
     ss_error err = { 0 };
     if (browse(fragment, png, 0) != 0) return -1;
-    return ss_png_read(img, png, &err) == SS_OK && img->width == SIZE && img->height == SIZE ? 0 : -1;
+    return ss_png_read(img, png, &err) == SS_OK && img->width == (uint32_t)shot_size &&
+           img->height == (uint32_t)shot_size ? 0 : -1;
 }
 
 static int render(const char *args, ss_image *img)
@@ -97,7 +100,7 @@ static stats compare(const ss_image *a, const ss_image *b, const unsigned char *
     stats s = { 0, 0, 0, 0 };
     long hist[256] = { 0 };
     double sum = 0;
-    for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) {
+    for (size_t i = 0; i < (size_t)a->width * a->height; i++) {
         const uint8_t *pa = a->rgb + 3 * i, *pb = b->rgb + 3 * i;
         if (mask ? !mask[i] : (is_bg(pa) && is_bg(pb))) continue;
         int d = pdiff(pa, pb);
@@ -119,8 +122,8 @@ static stats compare(const ss_image *a, const ss_image *b, const unsigned char *
 static double coverage(const ss_image *a)
 {
     long n = 0;
-    for (size_t i = 0; i < (size_t)SIZE * SIZE; i++) n += !is_bg(a->rgb + 3 * i);
-    return (double)n / ((double)SIZE * SIZE);
+    for (size_t i = 0; i < (size_t)a->width * a->height; i++) n += !is_bg(a->rgb + 3 * i);
+    return (double)n / ((double)a->width * a->height);
 }
 
 /* A cube with k x k quads per side pushed onto the unit sphere: eight
@@ -557,6 +560,181 @@ SS_TEST(view_marks_sharp_edges)
     page = "view";
 }
 
+/* Pixels in a sharp colour (orange for infinitely sharp, lighter for
+ * semi-sharp; anti-aliased against the surface, whose grey has red - blue
+ * below 10) within `band` pixels of column x0, and in all. */
+static void orange_near_column(const ss_image *a, int x0, int band, long *near, long *all)
+{
+    *near = *all = 0;
+    for (uint32_t y = 0; y < a->height; y++)
+        for (uint32_t x = 0; x < a->width; x++) {
+            const uint8_t *p = a->rgb + 3 * ((size_t)y * a->width + x);
+            int o = p[0] >= p[1] && p[0] - p[2] >= 40;
+            *all += o;
+            *near += o && abs((int)x - x0) <= band;
+        }
+}
+
+/* The 8 x 8 box (as write_box) with its ring x = 0 (the vertices of grid
+ * column 4 on the four sides around the x axis) tagged with sharpness s:
+ * a closed crease in the plane x = 0, which the camera at azimuth 0 sees
+ * edge-on as the picture's middle column. */
+static int write_creased_box(const char *path, const char *plain, float s)
+{
+    FILE *in = fopen(plain, "rb"), *out = fopen(path, "w");
+    if (!in || !out) { if (in) fclose(in); if (out) fclose(out); return -1; }
+    char line[200];
+    const int k = 8;
+    while (fgets(line, sizeof line, in)) fputs(line, out);
+    fclose(in);
+    /* 0-based vertex numbers (as "t" tags count) in write_box's order (x, y, z loops, inner points
+     * skipped) of the vertices with x = k/2, by their (y, z) */
+    int id[9][9], n = 0;
+    for (int x = 0; x <= k; x++)
+        for (int y = 0; y <= k; y++)
+            for (int z = 0; z <= k; z++) {
+                if (x && y && z && x < k && y < k && z < k) continue;
+                if (x == k / 2) id[y][z] = n;
+                n++;
+            }
+    /* around the x axis: (y, z) runs the square's boundary */
+    int yz[32][2], m = 0;
+    for (int t = 0; t < k; t++) { yz[m][0] = t; yz[m++][1] = 0; }
+    for (int t = 0; t < k; t++) { yz[m][0] = k; yz[m++][1] = t; }
+    for (int t = k; t > 0; t--) { yz[m][0] = t; yz[m++][1] = k; }
+    for (int t = k; t > 0; t--) { yz[m][0] = 0; yz[m++][1] = t; }
+    fprintf(out, "t crease %d/1/0", 2 * m);
+    for (int i = 0; i < m; i++) {
+        int j = (i + 1) % m;
+        fprintf(out, " %d %d", id[yz[i][0]][yz[i][1]], id[yz[j][0]][yz[j][1]]);
+    }
+    fprintf(out, " %g\n", s);
+    return fclose(out) == 0 ? 0 : -1;
+}
+
+/* Sharp edges on the level-L surface: the box creased along its ring x = 0
+ * shows the sharp colour in the picture's middle column and nowhere else
+ * (sharp=level); a semi-sharp crease of 1 has decayed by level 3 (none on
+ * the surface, while the control net still shows it); one of 5 still has
+ * sharpness 2 at level 3 and is marked; the smooth box shows none. */
+SS_TEST(view_marks_sharp_edges_on_the_surface)
+{
+    NEED_BROWSER();
+    char plain[200], inf[200], semi1[200], semi5[200];
+    snprintf(plain, sizeof plain, "%.80s/box.obj", dir);
+    snprintf(inf, sizeof inf, "%.80s/crease10.obj", dir);
+    snprintf(semi1, sizeof semi1, "%.80s/crease1.obj", dir);
+    snprintf(semi5, sizeof semi5, "%.80s/crease5.obj", dir);
+    CHECK(write_creased_box(inf, plain, 10) == 0 && write_creased_box(semi1, plain, 1) == 0 &&
+          write_creased_box(semi5, plain, 5) == 0, "cannot write the creased boxes");
+    static const struct { const char *mesh, *frag; int expect; } cases[] = {
+        { "crease10", "", 1 },            /* the default shows them on the surface */
+        { "crease10", "sharp=level&", 1 },
+        { "crease10", "sharp=none&", 0 },
+        { "crease1", "sharp=level&", 0 }, /* decayed to 0 before level 3 */
+        { "crease1", "sharp=control&", 1 },
+        { "crease5", "sharp=level&", 1 },
+        { "box", "sharp=level&", 0 },
+    };
+    const char *last = "";
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        if (strcmp(last, cases[i].mesh) && strcmp(cases[i].mesh, "box")) {
+            char mesh[200];
+            snprintf(mesh, sizeof mesh, "%.80s/%s.obj", dir, cases[i].mesh);
+            int ok = make_page(mesh, cases[i].mesh, "--levels 3");
+            CHECK(ok == 1, "subshade view of %s", cases[i].mesh);
+            if (ok != 1) return;
+        }
+        last = cases[i].mesh;
+        page = cases[i].mesh;
+        char frag[300];
+        snprintf(frag, sizeof frag, "%smode=shaded&view=0,0&ui=0", cases[i].frag);
+        ss_image img = { 0 };
+        CHECK(shot(frag, &img) == 0, "screenshot %s#%s failed", page, frag);
+        if (img.rgb) {
+            long near, all;
+            orange_near_column(&img, SIZE / 2, 3, &near, &all);
+            printf("  %-9s #%-40s %ld sharp-coloured px, %ld within 3 px of the middle column\n", page, frag,
+                   all, near);
+            if (cases[i].expect) {
+                /* the ring seen edge-on spans most of the picture's height */
+                CHECK(near > SIZE / 2, "%s#%s: only %ld sharp-coloured pixels on the crease", page, frag, near);
+                CHECK(all - near <= all / 50, "%s#%s: %ld of %ld sharp-coloured pixels off the crease", page,
+                      frag, all - near, all);
+            } else {
+                CHECK(all == 0, "%s#%s: %ld pixels in the sharp colour", page, frag, all);
+            }
+        }
+        ss_image_free(&img);
+    }
+    page = "view";
+}
+
+/* Firefox: the same pages from file://, driven through Marionette
+ * (tests/support/firefox_shot.py).  Headless Firefox on Linux creates no
+ * WebGL context without a GPU, so it runs on a virtual X display (Xvfb)
+ * with Mesa's software rasteriser when xvfb-run is there.  The pictures
+ * must show the mesh and match Chromium's (SwiftShader): the same shaders
+ * on two software rasterisers, so shaded pictures differ by float rounding
+ * and the silhouette's multisampling (mean <= 0.5, p99 <= 3 levels) and
+ * band pictures also on band edges, where the 2x2-quad derivatives round
+ * differently (mean <= 1, p99 <= 16: a fifteenth of the bands' contrast). */
+SS_TEST(view_opens_in_firefox)
+{
+    NEED_BROWSER();
+    const char *ff = have_cmd("firefox-esr") ? "firefox-esr" : have_cmd("firefox") ? "firefox" : NULL;
+    const char *script = "tests/support/firefox_shot.py";
+    if (!ff) SS_SKIP("firefox not found (Debian: apt-get install firefox-esr; .ci/run installs it)");
+    if (!have_cmd("python3")) SS_SKIP("python3 not found (it drives Firefox through Marionette)");
+    if (access(script, R_OK) != 0) SS_SKIP("%s not found: run the test from the source tree", script);
+    static const struct { const char *frag; double mean; int p99; } cases[] = {
+        { "ui=0", 0.5, 3 },
+        { "field=A4&p=0.5&mode=shaded&view=-60,35&ui=0", 0.5, 3 },
+        { "field=A4&p=1&mode=reflection&stripes=16&ui=0", 1.0, 16 },
+        { "field=nL&mode=isophotes&stripes=12&ui=0", 1.0, 16 },
+    };
+    enum { N = sizeof cases / sizeof cases[0] };
+    char cmd[4000], pngs[N][600];
+    int xvfb = have_cmd("xvfb-run");
+    int o = snprintf(cmd, sizeof cmd, "%s SS_FIREFOX=%s LIBGL_ALWAYS_SOFTWARE=1 timeout 300 python3 %s%s %d %d",
+                     xvfb ? "xvfb-run -a -s '-screen 0 1280x1024x24' env" : "env", ff, script,
+                     xvfb ? "" : " --headless", FF_SIZE, FF_SIZE);
+    for (int i = 0; i < N; i++) {
+        snprintf(pngs[i], sizeof pngs[i], "%s/firefox%d.png", dir, i);
+        o += snprintf(cmd + o, sizeof cmd - (size_t)o, " 'file://%s/view.html#%s' '%s'", dir, cases[i].frag, pngs[i]);
+    }
+    snprintf(cmd + o, sizeof cmd - (size_t)o, " 2>'%s/firefox.log'", dir);
+    int st = sh(cmd);
+    if (st == 3) {
+        if (xvfb) CHECK(0, "Firefox on Xvfb has no WebGL (see %s/firefox.log)", dir);
+        else SS_SKIP("headless Firefox has no WebGL without a GPU (no xvfb-run to give it a virtual "
+                     "display: apt-get install xvfb; .ci/run installs it)");
+    }
+    CHECK(st == 0, "firefox_shot.py failed with status %d (see %s/firefox.log)", st, dir);
+    if (st != 0) return;
+    shot_size = FF_SIZE;
+    for (int i = 0; i < N; i++) {
+        ss_image f = { 0 }, c = { 0 };
+        ss_error err = { 0 };
+        CHECK(ss_png_read(&f, pngs[i], &err) == SS_OK && f.width == FF_SIZE && f.height == FF_SIZE,
+              "%s: not a %dx%d PNG", pngs[i], FF_SIZE, FF_SIZE);
+        CHECK(shot(cases[i].frag, &c) == 0, "Chromium screenshot %s failed", cases[i].frag);
+        if (f.rgb && c.rgb && f.width == FF_SIZE && f.height == FF_SIZE) {
+            double cf = coverage(&f), cc = coverage(&c);
+            stats s = compare(&f, &c, NULL);
+            printf("  firefox #%-46s coverage %.4f (chromium %.4f), mean %.3f p99 %d max %d\n", cases[i].frag,
+                   cf, cc, s.mean, s.p99, s.max);
+            CHECK(cf > 0.2, "#%s: the mesh covers only %.3f of Firefox's picture", cases[i].frag, cf);
+            CHECK(fabs(cf - cc) < 0.01, "#%s: coverage %.4f (Firefox) against %.4f (Chromium)", cases[i].frag, cf, cc);
+            CHECK(s.mean <= cases[i].mean && s.p99 <= cases[i].p99, "#%s: Firefox against Chromium: mean %.3f "
+                  "(<= %.1f), p99 %d (<= %d)", cases[i].frag, s.mean, cases[i].mean, s.p99, cases[i].p99);
+        }
+        ss_image_free(&f);
+        ss_image_free(&c);
+    }
+    shot_size = SIZE;
+}
+
 int main(void)
 {
     SS_RUN(view_refuses_bad_use);
@@ -567,6 +745,8 @@ int main(void)
     SS_RUN(view_a4_at_p_to_zero_is_ns_and_at_b_zero_is_nl);
     SS_RUN(view_blends_per_fragment_not_per_vertex);
     SS_RUN(view_marks_sharp_edges);
+    SS_RUN(view_marks_sharp_edges_on_the_surface);
+    SS_RUN(view_opens_in_firefox);
     if (dir) {
         char cmd[700];
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -33,9 +33,14 @@ function ssReport(msg) {
     document.documentElement.dataset.errors = (+(document.documentElement.dataset.errors || 0) + 1).toString();
 }
 
+/* The message and where (Firefox's stack omits the message). */
+function ssErrorText(e) {
+    return e && e.stack ? String(e) + '\n' + e.stack : String(e);
+}
+
 function subshadeBoot() {
     window.addEventListener('error', e => ssReport('error: ' + e.message));
-    window.addEventListener('unhandledrejection', e => ssReport('error: ' + (e.reason && e.reason.stack || e.reason)));
+    window.addEventListener('unhandledrejection', e => ssReport('error: ' + ssErrorText(e.reason)));
     (async () => {
         const core = ssModuleUrl(await ssGunzip(ssBytes('ss-lib-three-core')));
         const threeText = (await ssGunzip(ssBytes('ss-lib-three'))).split('@SS_THREE_CORE_URL@').join(core);
@@ -43,7 +48,7 @@ function subshadeBoot() {
         const GUI = (await import(ssModuleUrl(await ssGunzip(ssBytes('ss-lib-gui'))))).default;
         const meta = JSON.parse(document.getElementById('ss-meta').textContent);
         ssStart(THREE, GUI, meta, ssBytes('ss-data').buffer);
-    })().catch(e => ssReport('error: ' + (e && e.stack || e)));
+    })().catch(e => ssReport('error: ' + ssErrorText(e)));
 }
 
 /* ---- state <-> URL fragment ---- */
@@ -63,7 +68,8 @@ function ssParseState(defaults, hash) {
         else if (k === 'view' && nums(v, 2)) { s.view = nums(v, 2); s.view[1] = Math.max(-90, Math.min(90, s.view[1])); }
         else if ((k === 'light' || k === 'dir') && nums(v, 3)) s[k] = nums(v, 3);
         else if (['p', 'zoom', 'fov', 'stripes', 'shin', 'range'].includes(k) && isFinite(+v) && +v >= 0) s[k] = +v;
-        else if (['split', 'ui', 'ortho', 'bar', 'sharp'].includes(k)) s[k] = v === '1' ? 1 : 0;
+        else if (k === 'sharp') s.sharp = { 0: 'none', 1: 'both', none: 'none', level: 'level', control: 'control', both: 'both' }[v] || s.sharp;
+        else if (['split', 'ui', 'ortho', 'bar'].includes(k)) s[k] = v === '1' ? 1 : 0;
     }
     if (!(s.p > 0)) s.p = 1;
     if (!(s.zoom > 0)) s.zoom = 1;
@@ -77,7 +83,7 @@ function ssFormatState(s) {
     return '#field=' + s.field + '&p=' + r(s.p) + '&mode=' + s.mode + '&view=' + r(s.view[0]) + ',' + r(s.view[1]) +
         '&zoom=' + r(s.zoom) + '&stripes=' + s.stripes + '&light=' + s.light.map(r).join(',') +
         '&dir=' + s.dir.map(r).join(',') + '&shin=' + r(s.shin) + '&against=' + s.against + '&wire=' + s.wire +
-        '&sharp=' + (s.sharp ? 1 : 0) + '&split=' + s.split + '&left=' + s.left + '&blend=' + s.blend + (s.ortho ? '&ortho=1' : '') +
+        '&sharp=' + s.sharp + '&split=' + s.split + '&left=' + s.left + '&blend=' + s.blend + (s.ortho ? '&ortho=1' : '') +
         (s.fov !== 30 ? '&fov=' + r(s.fov) : '') + (s.range ? '&range=' + r(s.range) : '') + (s.bar ? '' : '&bar=0') + (s.ui ? '' : '&ui=0');
 }
 
@@ -258,29 +264,34 @@ function ssStart(THREE, GUI, meta, buffer) {
     const controlWire = new THREE.LineSegments(controlGeo, wireMat);
     for (const w of [levelWire, controlWire]) { w.frustumCulled = false; w.visible = false; scene.add(w); }
 
-    /* Sharp edges of the control net: orange when infinitely sharp, lighter
-     * as the sharpness falls towards 0 (semi-sharp). */
-    const sharpE = arr('sharpEdges'), sharpS = arr('sharpness');
-    const sharpGeo = new THREE.BufferGeometry();
-    const sharpPos = new Float32Array(6 * sharpS.length), sharpCol = new Float32Array(6 * sharpS.length);
-    const cp = arr('controlPosition');
+    /* Sharp edges, of the control net and of level L on the surface: orange
+     * when infinitely sharp, lighter as the sharpness left falls towards 0
+     * (semi-sharp).  The surface's polygon offset keeps its lines in front. */
     const hot = new THREE.Color().setRGB(1.0, 0.42, 0.0, THREE.SRGBColorSpace);
     const mild = new THREE.Color().setRGB(1.0, 0.80, 0.55, THREE.SRGBColorSpace);
-    for (let i = 0; i < sharpS.length; i++) {
-        const c = mild.clone().lerp(hot, Math.min(sharpS[i], 10) / 10);
-        for (let j = 0; j < 2; j++) {
-            const v = sharpE[2 * i + j];
-            sharpPos.set(cp.subarray(3 * v, 3 * v + 3), 6 * i + 3 * j);
-            sharpCol.set([c.r, c.g, c.b], 6 * i + 3 * j);
+    function sharpLinesOf(edges, values, points) {
+        const g = new THREE.BufferGeometry();
+        const p = new Float32Array(6 * values.length), col = new Float32Array(6 * values.length);
+        for (let i = 0; i < values.length; i++) {
+            const c = mild.clone().lerp(hot, Math.min(values[i], 10) / 10);
+            for (let j = 0; j < 2; j++) {
+                const v = edges[2 * i + j];
+                p.set(points.subarray(3 * v, 3 * v + 3), 6 * i + 3 * j);
+                col.set([c.r, c.g, c.b], 6 * i + 3 * j);
+            }
         }
+        g.setAttribute('position', new THREE.BufferAttribute(p, 3));
+        g.setAttribute('color', new THREE.BufferAttribute(col, 3));
+        const l = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true }));
+        l.frustumCulled = false;
+        l.visible = false;
+        l.renderOrder = 1; /* over the wireframe where both run */
+        scene.add(l);
+        return l;
     }
-    sharpGeo.setAttribute('position', new THREE.BufferAttribute(sharpPos, 3));
-    sharpGeo.setAttribute('color', new THREE.BufferAttribute(sharpCol, 3));
-    const sharpLines = new THREE.LineSegments(sharpGeo, new THREE.LineBasicMaterial({ vertexColors: true }));
-    sharpLines.frustumCulled = false;
-    sharpLines.visible = false;
-    sharpLines.renderOrder = 1; /* over the wireframe where both run */
-    scene.add(sharpLines);
+    const sharpS = arr('sharpness'), levelS = arr('levelSharpness');
+    const sharpLines = sharpLinesOf(arr('sharpEdges'), sharpS, arr('controlPosition'));
+    const levelSharpLines = sharpLinesOf(arr('levelSharpEdges'), levelS, arr('position'));
 
     /* EV markers: a dot and the valence, drawn with the depth test. */
     const evGroup = new THREE.Group();
@@ -368,7 +379,7 @@ function ssStart(THREE, GUI, meta, buffer) {
         return rangeCache[key];
     }
     function angleRangeOf(f1, f2) {
-        const B = arr('b'), NL = arr('nL'), NS = arr('nS'), nv = meta.numVertices;
+        const B = arr('b'), NL = arr('nL'), NS = arr('nS'), nv = NL.length / 2; /* vertices or sectors */
         const dec = (q, v) => {
             let x = q[2 * v] / 32767, y = q[2 * v + 1] / 32767, z = 1 - Math.abs(x) - Math.abs(y);
             const t = Math.max(-z, 0); x += x >= 0 ? -t : t; y += y >= 0 ? -t : t;
@@ -427,7 +438,8 @@ function ssStart(THREE, GUI, meta, buffer) {
         u.uMat.value.set(...state.color.map(c => c <= 0.04045 ? c / 12.92 : Math.pow((c + 0.055) / 1.055, 2.4)));
         levelWire.visible = state.wire === 'level';
         controlWire.visible = state.wire === 'control';
-        sharpLines.visible = !!state.sharp && sharpS.length > 0;
+        sharpLines.visible = (state.sharp === 'control' || state.sharp === 'both') && sharpS.length > 0;
+        levelSharpLines.visible = (state.sharp === 'level' || state.sharp === 'both') && levelS.length > 0;
         evGroup.visible = state.mode === 'ev';
         const views = state.split ? [state.left, state.field] : [state.field];
         const cbar = (state.mode === 'weights' || state.mode === 'angle') && state.bar;
@@ -522,7 +534,9 @@ function ssStart(THREE, GUI, meta, buffer) {
         look.add(state, 'range', 0, 90, 0.1).name('angle range (0 auto)').onChange(changed);
         const views = gui.addFolder('views');
         views.add(state, 'wire', ['none', 'control', 'level']).name('wireframe').onChange(changed);
-        if (meta.arrays.sharpness[1] > 0) views.add(state, 'sharp', { off: 0, on: 1 }).name('sharp edges').onChange(changed);
+        if (meta.arrays.sharpness[1] > 0)
+            views.add(state, 'sharp', { off: 'none', 'on the surface': 'level', 'on the control net': 'control', both: 'both' })
+                .name('sharp edges').onChange(changed);
         views.add(state, 'split', { off: 0, on: 1 }).name('side by side').onChange(changed);
         views.add(state, 'left', fields).name('left field').onChange(changed);
         views.add(state, 'bar', { off: 0, on: 1 }).name('colour bar').onChange(changed);
