@@ -31,6 +31,7 @@ ANALYSIS_OBJ  := $(ANALYSIS_SRC:%.c=$(BUILD)/%.o)
 CORE_LIBS     := -lm -pthread
 RENDER_LIBS   := -lpng $(FT_LIBS)
 ANALYSIS_LIBS := -llapack
+CLI_LIBS      := -lz
 # Static archives in link order, and everything they need.
 LIB_A  := $(BUILD)/libsubshade-analysis.a $(BUILD)/libsubshade-render.a $(BUILD)/libsubshade.a
 LIB_SO := $(BUILD)/libsubshade.so $(BUILD)/libsubshade-render.so $(BUILD)/libsubshade-analysis.so
@@ -88,7 +89,7 @@ $(BUILD)/libsubshade-analysis.so: $(ANALYSIS_OBJ) $(BUILD)/libsubshade-render.so
 	$(SO_LINK) $(ANALYSIS_OBJ) -L$(BUILD) -lsubshade-render -lsubshade $(ANALYSIS_LIBS) $(CORE_LIBS)
 
 $(BUILD)/subshade: $(CLI_OBJ) $(LIB_A)
-	$(CC) $(SAN) -o $@ $(CLI_OBJ) $(LIB_A) $(LDLIBS)
+	$(CC) $(SAN) -o $@ $(CLI_OBJ) $(LIB_A) $(LDLIBS) $(CLI_LIBS)
 
 $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB_A)
 	@mkdir -p $(dir $@)

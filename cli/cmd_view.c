@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <zlib.h>
 
 /* Browsers refuse strings much beyond 2^29 characters: the page's base64. */
 #define VIEW_MAX_BLOB ((size_t)384 << 20)
@@ -24,8 +25,9 @@ static void usage(FILE *f)
                "  --against nL|nS|A1|A2|A3|A4  angle mode: the field compared with --normals (nL)\n"
                "  --normals F, --p P           the field shown and the initial p (the weights are\n"
                "                               stored before the power; --p-file is not supported)\n"
-               "The control net's sharp edges (tagged, or from --sharpen-angle) are drawn in orange,\n"
-               "lighter for semi-sharp ones, when the mesh has any ('sharp edges' toggle, sharp=0/1).\n"
+               "Sharp edges (tagged, or from --sharpen-angle) are drawn in orange, lighter for semi-sharp\n"
+               "ones: those still sharp at level L on the surface, and the control net's ('sharp edges'\n"
+               "control, sharp=level|control|both|none).\n"
                "shading options:\n%s"
                "picture options (--size, --samples, --range and --no-colorbar do not apply):\n%s",
             ss_shade_cli_help, ss_render_cli_help);
@@ -298,10 +300,40 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
             d->num_level_sharp ? "level" : d->num_sharp ? "control" : "none");
 }
 
+/* The data block gzip-compressed (the page inflates it with the browser's
+ * DecompressionStream, as it does the libraries): lossless, so the pictures
+ * are those of the raw arrays, in about half the bytes.  Fastest level: the
+ * float positions and oct normals barely compress further at higher ones. */
+static int gzip_blob(const blob *in, blob *out)
+{
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) return -1;
+    uLong cap = deflateBound(&z, (uLong)in->len);
+    if ((out->p = malloc(cap ? cap : 1)) == NULL) { deflateEnd(&z); return -1; }
+    out->cap = cap;
+    z.next_in = in->p;
+    z.next_out = out->p;
+    z.avail_out = (uInt)cap;
+    int rc = Z_OK;
+    for (size_t done = 0; rc == Z_OK;) {
+        /* avail_in is 32-bit: feed the blob in pieces */
+        size_t n = in->len - done < ((size_t)1 << 30) ? in->len - done : (size_t)1 << 30;
+        z.next_in = in->p + done;
+        z.avail_in = (uInt)n;
+        done += n;
+        rc = deflate(&z, done == in->len ? Z_FINISH : Z_NO_FLUSH);
+        if (rc == Z_OK && z.avail_in) rc = Z_BUF_ERROR;
+    }
+    out->len = z.total_out;
+    deflateEnd(&z);
+    return rc == Z_STREAM_END ? 0 : -1;
+}
+
 /* Write the page to a temporary name beside out and rename it into place
  * (ss_output_open: signals, fsync, mode and leftovers as for every output). */
-static int write_page(const char *cmd, const char *out, const view_data *d, const ss_shade_result *r,
-                      const char *source, const view_state *s)
+static int write_page(const char *cmd, const char *out, const view_data *d, const blob *packed,
+                      const ss_shade_result *r, const char *source, const view_state *s)
 {
     ss_output *o;
     FILE *f;
@@ -310,8 +342,8 @@ static int write_page(const char *cmd, const char *out, const view_data *d, cons
     if (res != SS_OK) return ss_cli_report(cmd, res, &err);
     fwrite(ss_view_page, 1, ss_view_page_data_at, f);
     write_meta(f, d, r, source, s);
-    fprintf(f, "<script type=\"application/octet-stream\" id=\"ss-data\">");
-    base64(f, d->b.p, d->b.len);
+    fprintf(f, "<script type=\"application/octet-stream\" id=\"ss-data\" data-encoding=\"gzip\">");
+    base64(f, packed->p, packed->len);
     fprintf(f, "</script>\n");
     fwrite(ss_view_page + ss_view_page_data_at, 1, ss_view_page_len - ss_view_page_data_at, f);
     res = ss_output_close(o, 1, &err);
@@ -387,6 +419,7 @@ int ss_cmd_view(int argc, char **argv)
     ss_topology top;
     view_data d;
     level_sharp ls = { 0 };
+    blob gz = { 0 };
     memset(&top, 0, sizeof top);
     memset(&d, 0, sizeof d);
     ss_result r;
@@ -447,13 +480,19 @@ int ss_cmd_view(int argc, char **argv)
     }
     view_state st = { ss_shade_cli_normals_name(sc.normals), ss_shade_cli_normals_name(against),
                       ss_render_mode_name(mode), no_a3, p, &rc.ro, rc.wire };
-    if ((status = write_page(cmd, out, &d, &res, base ? base + 1 : in, &st)) != SS_EXIT_OK) goto free_all;
-    printf("%s: %u vertices, %u faces at level %d (%s), %zu bytes of mesh data\n", out, res.num_vertices,
-           res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len);
+    if (gzip_blob(&d.b, &gz)) {
+        status = ss_cli_fail(cmd, "%s: compressing the page's %zu bytes of mesh data failed (out of memory)", in,
+                             d.b.len);
+        goto free_all;
+    }
+    if ((status = write_page(cmd, out, &d, &gz, &res, base ? base + 1 : in, &st)) != SS_EXIT_OK) goto free_all;
+    printf("%s: %u vertices, %u faces at level %d (%s), %zu bytes of mesh data (%zu gzip-compressed)\n", out,
+           res.num_vertices, res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len, gz.len);
 free_all:
     free(d.b.p);
     free(ls.pairs);
     free(ls.value);
+    free(gz.p);
     ss_topology_free(&top);
     ss_shade_result_free(&res);
     ss_mesh_free(&mesh);

@@ -670,6 +670,65 @@ SS_TEST(view_marks_sharp_edges_on_the_surface)
     page = "view";
 }
 
+/* The page's vertex entries (sectors when ss_shade split vertices) and the
+ * level-L vertex count, read from its index. */
+static int page_counts(const char *name, unsigned long *entries, unsigned long *vertices)
+{
+    char path[300];
+    snprintf(path, sizeof path, "%s/%s.html", dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f) return -1;
+    static char buf[1 << 21];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = 0;
+    const char *m = strstr(buf, "id=\"ss-meta\">"), *v = m ? strstr(m, "\"numVertices\": ") : NULL,
+               *p = m ? strstr(m, "\"position\": [0, ") : NULL;
+    if (!v || !p) return -1;
+    *vertices = strtoul(v + strlen("\"numVertices\": "), NULL, 10);
+    *entries = strtoul(p + strlen("\"position\": [0, "), NULL, 10) / 3;
+    return 0;
+}
+
+/* Split normals: on the cube with all 12 edges infinitely sharp, each flat
+ * face shows one colour right up to the crease when the page's vertices are
+ * ss_shade's sectors (one n_L per face at the edge vertices), not a ramp
+ * over the faces next to it, as one normal per vertex gives.  Seen from
+ * azimuth 45 orthographically the front edge is the middle column.  Until
+ * ss_shade fills corner_sector the page has no sectors and this is skipped. */
+SS_TEST(view_sector_normals_keep_creases_crisp)
+{
+    NEED_BROWSER();
+    char mesh[300];
+    snprintf(mesh, sizeof mesh, "%s", cli_write_file(dir, "crispcube.obj", CUBE_OBJ
+             "t crease 24/1/0 0 1 1 2 2 3 3 0 4 5 5 6 6 7 7 4 0 4 1 5 2 6 3 7 10\n"));
+    int ok = make_page(mesh, "crispcube", "--levels 2");
+    CHECK(ok == 1, "subshade view of the creased cube");
+    if (ok != 1) return;
+    page = "crispcube";
+    ss_image img = { 0 };
+    CHECK(shot("field=nL&mode=shaded&view=45,0&ortho=1&sharp=none&ui=0", &img) == 0, "screenshot failed");
+    unsigned long entries = 0, vertices = 0;
+    CHECK(page_counts("crispcube", &entries, &vertices) == 0, "cannot read the page's index");
+    int worst = 0;
+    for (int y = SIZE / 2 - 40; img.rgb && y <= SIZE / 2 + 40; y++)
+        for (int side = -1; side <= 1; side += 2) {
+            const uint8_t *far = img.rgb + 3 * ((size_t)y * SIZE + (size_t)(SIZE / 2 + side * 45));
+            for (int d = 2; d <= 40; d++) {
+                int px = pdiff(img.rgb + 3 * ((size_t)y * SIZE + (size_t)(SIZE / 2 + side * d)), far);
+                if (px > worst) worst = px;
+            }
+        }
+    printf("  %lu page vertices for %lu level-L vertices; colour off each face's within 40 px of the "
+           "crease: up to %d levels\n", entries, vertices, worst);
+    ss_image_free(&img);
+    page = "view";
+    if (entries == vertices) SS_SKIP("ss_shade split no vertex into sectors (corner_sector is NULL), so the page "
+                                     "has one normal per vertex");
+    CHECK(entries > vertices, "the page has fewer vertices (%lu) than level L (%lu)", entries, vertices);
+    CHECK(worst <= 2, "the faces beside the crease are not flat-shaded: %d levels off", worst);
+}
+
 /* Firefox: the same pages from file://, driven through Marionette
  * (tests/support/firefox_shot.py).  Headless Firefox on Linux creates no
  * WebGL context without a GPU, so it runs on a virtual X display (Xvfb)
@@ -746,6 +805,7 @@ int main(void)
     SS_RUN(view_blends_per_fragment_not_per_vertex);
     SS_RUN(view_marks_sharp_edges);
     SS_RUN(view_marks_sharp_edges_on_the_surface);
+    SS_RUN(view_sector_normals_keep_creases_crisp);
     SS_RUN(view_opens_in_firefox);
     if (dir) {
         char cmd[700];

@@ -19,6 +19,7 @@ command -v make >/dev/null 2>&1 || missing="$missing make"
 command -v pkg-config >/dev/null 2>&1 || missing="$missing pkg-config"
 have_header png.h || have_header libpng16/png.h || missing="$missing libpng-dev"
 have_header freetype2/ft2build.h || missing="$missing libfreetype-dev"
+have_header zlib.h || missing="$missing zlib1g-dev"
 have_lib liblapack.so || missing="$missing liblapack-dev"
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$missing fonts-dejavu-core"
 # the Python package (make python, its tests): Debian's interpreter, not one on PATH

@@ -47,7 +47,15 @@ function subshadeBoot() {
         const THREE = await import(ssModuleUrl(threeText));
         const GUI = (await import(ssModuleUrl(await ssGunzip(ssBytes('ss-lib-gui'))))).default;
         const meta = JSON.parse(document.getElementById('ss-meta').textContent);
-        ssStart(THREE, GUI, meta, ssBytes('ss-data').buffer);
+        const t0 = performance.now(), el = document.getElementById('ss-data');
+        let data = ssBytes('ss-data');
+        if (el.dataset.encoding === 'gzip') {
+            const stream = new Blob([data]).stream().pipeThrough(new DecompressionStream('gzip'));
+            data = new Uint8Array(await new Response(stream).arrayBuffer());
+        }
+        data = data.buffer;
+        document.documentElement.dataset.decodeMs = Math.round(performance.now() - t0);
+        ssStart(THREE, GUI, meta, data);
     })().catch(e => ssReport('error: ' + ssErrorText(e)));
 }
 
@@ -553,6 +561,9 @@ function ssStart(THREE, GUI, meta, buffer) {
     }
     bindGui();
     render();
+    /* the first frame finished, for the time from navigation to a picture */
+    renderer.getContext().finish();
+    document.documentElement.dataset.readyMs = Math.round(performance.now());
     document.getElementById('ss-status').textContent = '';
     document.documentElement.dataset.state = 'ready';
 }

@@ -6,7 +6,9 @@ usage: firefox_shot.py [--headless] W H URL OUT.png [URL OUT.png ...]
 
 Starts Firefox with a fresh profile, sizes the viewport to W x H, and for each
 URL loads it (via about:blank, so that a new fragment reloads the page), waits
-for the page's ready state and writes the viewport's PNG.  Exit status 0 when
+for the page's ready state and writes the viewport's PNG; prints per URL the
+page's own timings (milliseconds from navigation to the first finished frame,
+and spent decoding the mesh data) for bench/view_big.sh.  Exit status 0 when
 every picture was written; 3 when the browser has no WebGL (the reason on
 stderr); 1 on any other failure.  Python's standard library only.
 """
@@ -125,6 +127,9 @@ def main(argv):
                     status = 3
                     break
                 raise RuntimeError('%s: the page did not get ready: %s' % (url, text.strip()[:400]))
+            times = m('WebDriver:ExecuteScript', {'script': 'const d = document.documentElement.dataset; '
+                                                  'return [d.readyMs || "", d.decodeMs || ""]', 'args': []})['value']
+            print('%s ready_ms %s decode_ms %s' % (url, times[0], times[1]))
             png = base64.b64decode(m('WebDriver:TakeScreenshot', {'full': False})['value'])
             with open(out + '.tmp', 'wb') as f:
                 f.write(png)
