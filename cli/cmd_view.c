@@ -5,7 +5,9 @@
 #include "render_cli.h"
 #include "view_page.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -105,10 +107,12 @@ typedef struct view_data {
     double center[3], radius;
 } view_data;
 
+/* -1: beyond VIEW_MAX_BLOB, -2: out of memory. */
 static int begin(view_data *d, const char *name, const char *type, size_t count, size_t bytes_each)
 {
-    if (count > VIEW_MAX_BLOB / (bytes_each ? bytes_each : 1) || blob_reserve(&d->b, count * bytes_each + 4))
+    if (count > VIEW_MAX_BLOB / (bytes_each ? bytes_each : 1) || count * bytes_each + 4 > VIEW_MAX_BLOB - d->b.len)
         return -1;
+    if (blob_reserve(&d->b, count * bytes_each + 4)) return -2;
     d->e[d->ne++] = (entry){ name, type, d->b.len, count };
     return 0;
 }
@@ -168,40 +172,41 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
                 const level_sharp *ls)
 {
     uint32_t nv = r->num_vertices, ne = top->num_edges, nev = 0;
+    int k;
     const uint32_t *corner = r->corner_sector ? r->corner_sector : r->face_verts;
     uint32_t ns_ = r->corner_sector ? r->num_sectors : nv; /* the page's vertices */
     for (uint32_t v = 0; v < top->num_vertices; v++)
         nev += (top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv;
-    if (begin(d, "position", "f32", 3 * (size_t)ns_, 4)) return -1;
+    if ((k = begin(d, "position", "f32", 3 * (size_t)ns_, 4))) return k;
     for (uint32_t s = 0; s < ns_; s++) {
         uint32_t v = r->corner_sector ? r->sector_vertex[s] : s;
-        for (int k = 0; k < 3; k++) putf(&d->b, r->positions[3 * (size_t)v + k]);
+        for (int c = 0; c < 3; c++) putf(&d->b, r->positions[3 * (size_t)v + c]);
     }
-    if (begin(d, "nL", "i16", 2 * (size_t)ns_, 2)) return -1;
+    if ((k = begin(d, "nL", "i16", 2 * (size_t)ns_, 2))) return k;
     for (uint32_t v = 0; v < ns_; v++) put_oct(&d->b, r->limit_normals + 3 * (size_t)v);
-    if (begin(d, "nS", "i16", 2 * (size_t)ns_, 2)) return -1;
+    if ((k = begin(d, "nS", "i16", 2 * (size_t)ns_, 2))) return k;
     for (uint32_t v = 0; v < ns_; v++) put_oct(&d->b, r->subdiv_normals + 3 * (size_t)v);
     /* b of A1..A4 interleaved per vertex as unorm16 (b = 0 and b = 1 exact). */
-    if (begin(d, "b", "u16", 4 * (size_t)ns_, 2)) return -1;
+    if ((k = begin(d, "b", "u16", 4 * (size_t)ns_, 2))) return k;
     for (uint32_t v = 0; v < ns_; v++)
         for (int a = 0; a < SS_NUM_APPROACHES; a++) {
             double w = r->weight[a] ? r->weight[a][v] : 0;
             put16(&d->b, (uint16_t)lround((w < 0 ? 0 : w > 1 ? 1 : w) * 65535));
         }
-    if (begin(d, "faceStart", "u32", (size_t)r->num_faces + 1, 4)) return -1;
+    if ((k = begin(d, "faceStart", "u32", (size_t)r->num_faces + 1, 4))) return k;
     for (uint32_t f = 0; f <= r->num_faces; f++) put32(&d->b, r->face_start[f]);
-    if (begin(d, "faceVerts", "u32", r->face_start[r->num_faces], 4)) return -1;
+    if ((k = begin(d, "faceVerts", "u32", r->face_start[r->num_faces], 4))) return k;
     for (uint32_t i = 0; i < r->face_start[r->num_faces]; i++) put32(&d->b, corner[i]);
-    if (begin(d, "controlPosition", "f32", 3 * (size_t)m->num_vertices, 4)) return -1;
+    if ((k = begin(d, "controlPosition", "f32", 3 * (size_t)m->num_vertices, 4))) return k;
     for (size_t i = 0; i < 3 * (size_t)m->num_vertices; i++) putf(&d->b, m->positions[i]);
-    if (begin(d, "controlEdges", "u32", 2 * (size_t)ne, 4)) return -1;
+    if ((k = begin(d, "controlEdges", "u32", 2 * (size_t)ne, 4))) return k;
     for (size_t i = 0; i < 2 * (size_t)ne; i++) put32(&d->b, top->edge_verts[i]);
     /* Extraordinary vertices: vertex v of the control mesh is vertex v of
      * level L, so its limit position is r->positions[v]. */
-    if (begin(d, "evVertex", "u32", nev, 4)) return -1;
+    if ((k = begin(d, "evVertex", "u32", nev, 4))) return k;
     for (uint32_t v = 0; v < top->num_vertices; v++)
         if ((top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv) put32(&d->b, v);
-    if (begin(d, "evValence", "u32", nev, 4)) return -1;
+    if ((k = begin(d, "evValence", "u32", nev, 4))) return k;
     for (uint32_t v = 0; v < top->num_vertices; v++)
         if ((top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv) put32(&d->b, ss_valence(top, v));
     /* Sharp edges: only the tagged ones (after --sharpen-angle and
@@ -209,21 +214,21 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
     uint32_t ns = 0;
     for (uint32_t e = 0; e < ne; e++) ns += ss_edge_sharpness(top, m, e) > 0;
     d->num_sharp = ns;
-    if (begin(d, "sharpEdges", "u32", 2 * (size_t)ns, 4)) return -1;
+    if ((k = begin(d, "sharpEdges", "u32", 2 * (size_t)ns, 4))) return k;
     for (uint32_t e = 0; e < ne; e++)
         if (ss_edge_sharpness(top, m, e) > 0) {
             put32(&d->b, top->edge_verts[2 * e]);
             put32(&d->b, top->edge_verts[2 * e + 1]);
         }
-    if (begin(d, "sharpness", "f32", ns, 4)) return -1;
+    if ((k = begin(d, "sharpness", "f32", ns, 4))) return k;
     for (uint32_t e = 0; e < ne; e++) {
         float sv = ss_edge_sharpness(top, m, e);
         if (sv > 0) putf(&d->b, sv);
     }
     /* Sharp edges of level L, on the surface (vertex numbers of level L). */
-    if (begin(d, "levelSharpEdges", "u32", 2 * (size_t)ls->n, 4)) return -1;
+    if ((k = begin(d, "levelSharpEdges", "u32", 2 * (size_t)ls->n, 4))) return k;
     for (size_t i = 0; i < 2 * (size_t)ls->n; i++) put32(&d->b, ls->pairs[i]);
-    if (begin(d, "levelSharpness", "f32", ls->n, 4)) return -1;
+    if ((k = begin(d, "levelSharpness", "f32", ls->n, 4))) return k;
     for (uint32_t i = 0; i < ls->n; i++) putf(&d->b, ls->value[i]);
     d->num_level_sharp = ls->n;
     align4(&d->b);
@@ -231,6 +236,17 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
 }
 
 /* ---- writing the page ---- */
+
+/* printf can fail without marking the stream (its own allocations run out):
+ * every formatted write of the page goes through pf, which remembers that. */
+static int page_failed;
+static void pf(FILE *f, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (vfprintf(f, fmt, ap) < 0) page_failed = 1;
+    va_end(ap);
+}
 
 static void base64(FILE *f, const unsigned char *p, size_t n)
 {
@@ -254,8 +270,8 @@ static void json_string(FILE *f, const char *s)
     fputc('"', f);
     for (; *s; s++) {
         unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c < 0x20 || c == '<' || c == '>' || c == '&') fprintf(f, "\\u%04x", c);
+        if (c == '"' || c == '\\') pf(f, "\\%c", c);
+        else if (c < 0x20 || c == '<' || c == '>' || c == '&') pf(f, "\\u%04x", c);
         else fputc(c, f);
     }
     fputc('"', f);
@@ -273,22 +289,22 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
                        const view_state *s)
 {
     const ss_render_options *o = s->ro;
-    fprintf(f, "<script type=\"application/json\" id=\"ss-meta\">{\"format\": 1, \"missing\": [%s], \"source\": ",
+    pf(f, "<script type=\"application/json\" id=\"ss-meta\">{\"format\": 1, \"missing\": [%s], \"source\": ",
             s->no_a3 ? "\"A3\"" : "");
     json_string(f, source);
-    fprintf(f, ", \"scheme\": \"%s\", \"levels\": %d, \"numVertices\": %u, \"numFaces\": %u,\n"
+    pf(f, ", \"scheme\": \"%s\", \"levels\": %d, \"numVertices\": %u, \"numFaces\": %u,\n"
                " \"center\": [%.17g, %.17g, %.17g], \"radius\": %.17g,\n \"arrays\": {",
             ss_scheme_name(r->scheme), r->levels, r->num_vertices, r->num_faces, d->center[0],
             d->center[1], d->center[2], d->radius);
     for (int i = 0; i < d->ne; i++)
-        fprintf(f, "%s\"%s\": [%zu, %zu, \"%s\"]", i ? ", " : "", d->e[i].name, d->e[i].offset,
+        pf(f, "%s\"%s\": [%zu, %zu, \"%s\"]", i ? ", " : "", d->e[i].name, d->e[i].offset,
                 d->e[i].count, d->e[i].type);
     /* Defaults of the page state; the URL fragment overrides them. */
     double az = o->view_given ? o->view_az_deg : 30, el = o->view_given ? o->view_el_deg : 20;
     const double *ld = o->light_dir, *sd = o->stripe_dir;
     int ld0 = ld[0] == 0 && ld[1] == 0 && ld[2] == 0, sd0 = sd[0] == 0 && sd[1] == 0 && sd[2] == 0;
     int c0 = o->color[0] == 0 && o->color[1] == 0 && o->color[2] == 0;
-    fprintf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
+    pf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
                "\"view\": [%.17g, %.17g], \"zoom\": %.17g, \"fov\": %.17g, \"ortho\": %d, "
                "\"stripes\": %u, \"light\": [%.17g, %.17g, %.17g], \"dir\": [%.17g, %.17g, %.17g], "
                "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": \"%s\"}}</script>\n",
@@ -340,12 +356,19 @@ static int write_page(const char *cmd, const char *out, const view_data *d, cons
     ss_error err = { 0 };
     ss_result res = ss_output_open(&o, &f, out, 0, &err);
     if (res != SS_OK) return ss_cli_report(cmd, res, &err);
+    page_failed = 0;
+    errno = 0;
     fwrite(ss_view_page, 1, ss_view_page_data_at, f);
     write_meta(f, d, r, source, s);
-    fprintf(f, "<script type=\"application/octet-stream\" id=\"ss-data\" data-encoding=\"gzip\">");
+    pf(f, "<script type=\"application/octet-stream\" id=\"ss-data\" data-encoding=\"gzip\">");
     base64(f, packed->p, packed->len);
-    fprintf(f, "</script>\n");
+    pf(f, "</script>\n");
     fwrite(ss_view_page + ss_view_page_data_at, 1, ss_view_page_len - ss_view_page_data_at, f);
+    if (page_failed || ferror(f)) {
+        int nomem = errno == ENOMEM;
+        ss_output_close(o, 0, NULL);
+        return ss_cli_fail(cmd, "%s: %s while writing the page", out, nomem ? "out of memory" : strerror(errno));
+    }
     res = ss_output_close(o, 1, &err);
     if (res != SS_OK) return ss_cli_report(cmd, res, &err);
     return SS_EXIT_OK;
@@ -468,9 +491,13 @@ int ss_cmd_view(int argc, char **argv)
         status = ss_cli_report(cmd, r, &err);
         goto free_all;
     }
-    if (pack(&d, &res, &mesh, &top, &ls)) {
-        status = ss_cli_fail(cmd, "%s: the page's data would exceed %zu MiB (or memory ran out); "
-                             "use fewer --levels", in, VIEW_MAX_BLOB >> 20);
+    int packed = pack(&d, &res, &mesh, &top, &ls);
+    if (packed == -2) {
+        status = ss_cli_fail(cmd, "%s: out of memory for the page's data", in);
+        goto free_all;
+    } else if (packed) {
+        status = ss_cli_fail(cmd, "%s: the page's data would exceed %zu MiB; use fewer --levels", in,
+                             VIEW_MAX_BLOB >> 20);
         goto free_all;
     }
     const char *base = strrchr(in, '/');

@@ -225,6 +225,23 @@ SS_TEST(analyze_survives_every_failed_allocation)
     CHECK(sweep(b, NULL) > 0, "no allocations counted");
 }
 
+/* The viewer page: shading, the refined sharp edges (--sharpen-angle tags
+ * the cube's 12 edges) and the compressed data block. */
+SS_TEST(view_survives_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "view", "cube.obj", "-o", "out.html", "--levels", "2", "--sharpen-angle", "60", NULL };
+    run ref;
+    run_one(&ref, a, 0, "out.html");
+    int missing = ref.status == 2 && ref.err && strstr(ref.err, "built without the viewer");
+    run_free(&ref);
+    char f[600];
+    snprintf(f, sizeof f, "%s/out.html", dir);
+    remove(f);
+    if (missing) SS_SKIP("the build had no node/npm, so 'subshade view' has no page to write");
+    CHECK(sweep(a, "out.html") > 0, "no allocations counted");
+}
+
 int main(void)
 {
     setup();
@@ -234,5 +251,6 @@ int main(void)
     SS_RUN(compare_survives_every_failed_allocation);
     SS_RUN(info_json_survives_every_failed_allocation);
     SS_RUN(analyze_survives_every_failed_allocation);
+    SS_RUN(view_survives_every_failed_allocation);
     SS_TEST_EXIT();
 }
