@@ -5,11 +5,14 @@
 #include "render_cli.h"
 #include "view_page.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <zlib.h>
 
 /* Browsers refuse strings much beyond 2^29 characters: the page's base64. */
 #define VIEW_MAX_BLOB ((size_t)384 << 20)
@@ -24,8 +27,9 @@ static void usage(FILE *f)
                "  --against nL|nS|A1|A2|A3|A4  angle mode: the field compared with --normals (nL)\n"
                "  --normals F, --p P           the field shown and the initial p (the weights are\n"
                "                               stored before the power; --p-file is not supported)\n"
-               "The control net's sharp edges (tagged, or from --sharpen-angle) are drawn in orange,\n"
-               "lighter for semi-sharp ones, when the mesh has any ('sharp edges' toggle, sharp=0/1).\n"
+               "Sharp edges (tagged, or from --sharpen-angle) are drawn in orange, lighter for semi-sharp\n"
+               "ones: those still sharp at level L on the surface, and the control net's ('sharp edges'\n"
+               "control, sharp=level|control|both|none).\n"
                "shading options:\n%s"
                "picture options (--size, --samples, --range and --no-colorbar do not apply):\n%s",
             ss_shade_cli_help, ss_render_cli_help);
@@ -96,53 +100,113 @@ typedef struct entry {
 
 typedef struct view_data {
     blob b;
-    entry e[14];
+    entry e[16];
     int ne;
-    uint32_t num_sharp; /* control edges with sharpness > 0 */
+    uint32_t num_sharp;       /* control edges with sharpness > 0 */
+    uint32_t num_level_sharp; /* level-L edges with sharpness > 0 */
     double center[3], radius;
 } view_data;
 
+/* -1: beyond VIEW_MAX_BLOB, -2: out of memory. */
 static int begin(view_data *d, const char *name, const char *type, size_t count, size_t bytes_each)
 {
-    if (count > VIEW_MAX_BLOB / (bytes_each ? bytes_each : 1) || blob_reserve(&d->b, count * bytes_each + 4))
+    if (count > VIEW_MAX_BLOB / (bytes_each ? bytes_each : 1) || count * bytes_each + 4 > VIEW_MAX_BLOB - d->b.len)
         return -1;
+    if (blob_reserve(&d->b, count * bytes_each + 4)) return -2;
     d->e[d->ne++] = (entry){ name, type, d->b.len, count };
     return 0;
 }
 
-/* Everything the page needs from the shading result and the control mesh. */
-static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const ss_topology *top)
+/* The level-L edges still sharp there (sharpness > 0 after the decay of
+ * the refiner's level-L topology, boundary edges aside), as vertex pairs and
+ * their sharpness; none without tagged control edges.  The refiner's level L
+ * is the shading result's (same scheme, boundary, levels and mesh). */
+typedef struct level_sharp {
+    uint32_t n, *pairs;
+    float *value;
+} level_sharp;
+
+static ss_result level_sharp_edges(level_sharp *ls, const ss_mesh *m, const ss_shade_result *r, int threads,
+                                   ss_error *err)
+{
+    ss_refiner rf = { 0 };
+    ss_refine_options ro = { .scheme = r->scheme, .boundary = r->boundary, .levels = r->levels,
+                             .threads = threads };
+    ss_result res = ss_refiner_build(&rf, m, &ro, err);
+    if (res != SS_OK) return res;
+    const ss_topology *t = &rf.level[rf.levels];
+    uint32_t nc = r->face_start[r->num_faces];
+    if (t->num_faces != r->num_faces || t->num_vertices != r->num_vertices ||
+        memcmp(t->face_verts, r->face_verts, (size_t)nc * sizeof *t->face_verts)) {
+        ss_refiner_free(&rf);
+        ss_error_set(err, SS_ERR_ARG, "the refined sharp edges do not match the shaded level %d", r->levels);
+        return SS_ERR_ARG;
+    }
+    uint32_t n = 0;
+    for (uint32_t e = 0; t->edge_sharpness && e < t->num_edges; e++)
+        n += t->edge_sharpness[e] > 0 && t->edge_faces[2 * e] != SS_NONE && t->edge_faces[2 * e + 1] != SS_NONE;
+    ls->pairs = malloc(2 * (size_t)n * sizeof *ls->pairs + 1);
+    ls->value = malloc((size_t)n * sizeof *ls->value + 1);
+    if (!ls->pairs || !ls->value) {
+        ss_refiner_free(&rf);
+        ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u sharp edges of level %d", n, r->levels);
+        return SS_ERR_NOMEM;
+    }
+    for (uint32_t e = 0; n && e < t->num_edges; e++)
+        if (t->edge_sharpness[e] > 0 && t->edge_faces[2 * e] != SS_NONE && t->edge_faces[2 * e + 1] != SS_NONE) {
+            ls->pairs[2 * ls->n] = t->edge_verts[2 * e];
+            ls->pairs[2 * ls->n + 1] = t->edge_verts[2 * e + 1];
+            ls->value[ls->n++] = t->edge_sharpness[e];
+        }
+    ss_refiner_free(&rf);
+    return SS_OK;
+}
+
+/* Everything the page needs from the shading result and the control mesh.
+ * Where sharp edges split level-L vertices into sectors (corner_sector set),
+ * the page's vertices are the sectors: a sector's position is its vertex's,
+ * its normals and weights its own, and the faces name sectors, so creases
+ * stay crisp in the GPU's interpolation.  Entry v < num_vertices is vertex v
+ * either way (its first sector), so vertex-indexed arrays below still hold. */
+static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const ss_topology *top,
+                const level_sharp *ls)
 {
     uint32_t nv = r->num_vertices, ne = top->num_edges, nev = 0;
+    int k;
+    const uint32_t *corner = r->corner_sector ? r->corner_sector : r->face_verts;
+    uint32_t ns_ = r->corner_sector ? r->num_sectors : nv; /* the page's vertices */
     for (uint32_t v = 0; v < top->num_vertices; v++)
         nev += (top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv;
-    if (begin(d, "position", "f32", 3 * (size_t)nv, 4)) return -1;
-    for (size_t i = 0; i < 3 * (size_t)nv; i++) putf(&d->b, r->positions[i]);
-    if (begin(d, "nL", "i16", 2 * (size_t)nv, 2)) return -1;
-    for (uint32_t v = 0; v < nv; v++) put_oct(&d->b, r->limit_normals + 3 * (size_t)v);
-    if (begin(d, "nS", "i16", 2 * (size_t)nv, 2)) return -1;
-    for (uint32_t v = 0; v < nv; v++) put_oct(&d->b, r->subdiv_normals + 3 * (size_t)v);
+    if ((k = begin(d, "position", "f32", 3 * (size_t)ns_, 4))) return k;
+    for (uint32_t s = 0; s < ns_; s++) {
+        uint32_t v = r->corner_sector ? r->sector_vertex[s] : s;
+        for (int c = 0; c < 3; c++) putf(&d->b, r->positions[3 * (size_t)v + c]);
+    }
+    if ((k = begin(d, "nL", "i16", 2 * (size_t)ns_, 2))) return k;
+    for (uint32_t v = 0; v < ns_; v++) put_oct(&d->b, r->limit_normals + 3 * (size_t)v);
+    if ((k = begin(d, "nS", "i16", 2 * (size_t)ns_, 2))) return k;
+    for (uint32_t v = 0; v < ns_; v++) put_oct(&d->b, r->subdiv_normals + 3 * (size_t)v);
     /* b of A1..A4 interleaved per vertex as unorm16 (b = 0 and b = 1 exact). */
-    if (begin(d, "b", "u16", 4 * (size_t)nv, 2)) return -1;
-    for (uint32_t v = 0; v < nv; v++)
+    if ((k = begin(d, "b", "u16", 4 * (size_t)ns_, 2))) return k;
+    for (uint32_t v = 0; v < ns_; v++)
         for (int a = 0; a < SS_NUM_APPROACHES; a++) {
             double w = r->weight[a] ? r->weight[a][v] : 0;
             put16(&d->b, (uint16_t)lround((w < 0 ? 0 : w > 1 ? 1 : w) * 65535));
         }
-    if (begin(d, "faceStart", "u32", (size_t)r->num_faces + 1, 4)) return -1;
+    if ((k = begin(d, "faceStart", "u32", (size_t)r->num_faces + 1, 4))) return k;
     for (uint32_t f = 0; f <= r->num_faces; f++) put32(&d->b, r->face_start[f]);
-    if (begin(d, "faceVerts", "u32", r->face_start[r->num_faces], 4)) return -1;
-    for (uint32_t i = 0; i < r->face_start[r->num_faces]; i++) put32(&d->b, r->face_verts[i]);
-    if (begin(d, "controlPosition", "f32", 3 * (size_t)m->num_vertices, 4)) return -1;
+    if ((k = begin(d, "faceVerts", "u32", r->face_start[r->num_faces], 4))) return k;
+    for (uint32_t i = 0; i < r->face_start[r->num_faces]; i++) put32(&d->b, corner[i]);
+    if ((k = begin(d, "controlPosition", "f32", 3 * (size_t)m->num_vertices, 4))) return k;
     for (size_t i = 0; i < 3 * (size_t)m->num_vertices; i++) putf(&d->b, m->positions[i]);
-    if (begin(d, "controlEdges", "u32", 2 * (size_t)ne, 4)) return -1;
+    if ((k = begin(d, "controlEdges", "u32", 2 * (size_t)ne, 4))) return k;
     for (size_t i = 0; i < 2 * (size_t)ne; i++) put32(&d->b, top->edge_verts[i]);
     /* Extraordinary vertices: vertex v of the control mesh is vertex v of
      * level L, so its limit position is r->positions[v]. */
-    if (begin(d, "evVertex", "u32", nev, 4)) return -1;
+    if ((k = begin(d, "evVertex", "u32", nev, 4))) return k;
     for (uint32_t v = 0; v < top->num_vertices; v++)
         if ((top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv) put32(&d->b, v);
-    if (begin(d, "evValence", "u32", nev, 4)) return -1;
+    if ((k = begin(d, "evValence", "u32", nev, 4))) return k;
     for (uint32_t v = 0; v < top->num_vertices; v++)
         if ((top->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) && v < nv) put32(&d->b, ss_valence(top, v));
     /* Sharp edges: only the tagged ones (after --sharpen-angle and
@@ -150,22 +214,39 @@ static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const 
     uint32_t ns = 0;
     for (uint32_t e = 0; e < ne; e++) ns += ss_edge_sharpness(top, m, e) > 0;
     d->num_sharp = ns;
-    if (begin(d, "sharpEdges", "u32", 2 * (size_t)ns, 4)) return -1;
+    if ((k = begin(d, "sharpEdges", "u32", 2 * (size_t)ns, 4))) return k;
     for (uint32_t e = 0; e < ne; e++)
         if (ss_edge_sharpness(top, m, e) > 0) {
             put32(&d->b, top->edge_verts[2 * e]);
             put32(&d->b, top->edge_verts[2 * e + 1]);
         }
-    if (begin(d, "sharpness", "f32", ns, 4)) return -1;
+    if ((k = begin(d, "sharpness", "f32", ns, 4))) return k;
     for (uint32_t e = 0; e < ne; e++) {
         float sv = ss_edge_sharpness(top, m, e);
         if (sv > 0) putf(&d->b, sv);
     }
+    /* Sharp edges of level L, on the surface (vertex numbers of level L). */
+    if ((k = begin(d, "levelSharpEdges", "u32", 2 * (size_t)ls->n, 4))) return k;
+    for (size_t i = 0; i < 2 * (size_t)ls->n; i++) put32(&d->b, ls->pairs[i]);
+    if ((k = begin(d, "levelSharpness", "f32", ls->n, 4))) return k;
+    for (uint32_t i = 0; i < ls->n; i++) putf(&d->b, ls->value[i]);
+    d->num_level_sharp = ls->n;
     align4(&d->b);
     return 0;
 }
 
 /* ---- writing the page ---- */
+
+/* printf can fail without marking the stream (its own allocations run out):
+ * every formatted write of the page goes through pf, which remembers that. */
+static int page_failed;
+static void pf(FILE *f, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (vfprintf(f, fmt, ap) < 0) page_failed = 1;
+    va_end(ap);
+}
 
 static void base64(FILE *f, const unsigned char *p, size_t n)
 {
@@ -189,8 +270,8 @@ static void json_string(FILE *f, const char *s)
     fputc('"', f);
     for (; *s; s++) {
         unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c < 0x20 || c == '<' || c == '>' || c == '&') fprintf(f, "\\u%04x", c);
+        if (c == '"' || c == '\\') pf(f, "\\%c", c);
+        else if (c < 0x20 || c == '<' || c == '>' || c == '&') pf(f, "\\u%04x", c);
         else fputc(c, f);
     }
     fputc('"', f);
@@ -208,49 +289,86 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
                        const view_state *s)
 {
     const ss_render_options *o = s->ro;
-    fprintf(f, "<script type=\"application/json\" id=\"ss-meta\">{\"format\": 1, \"missing\": [%s], \"source\": ",
+    pf(f, "<script type=\"application/json\" id=\"ss-meta\">{\"format\": 1, \"missing\": [%s], \"source\": ",
             s->no_a3 ? "\"A3\"" : "");
     json_string(f, source);
-    fprintf(f, ", \"scheme\": \"%s\", \"levels\": %d, \"numVertices\": %u, \"numFaces\": %u,\n"
+    pf(f, ", \"scheme\": \"%s\", \"levels\": %d, \"numVertices\": %u, \"numFaces\": %u,\n"
                " \"center\": [%.17g, %.17g, %.17g], \"radius\": %.17g,\n \"arrays\": {",
             ss_scheme_name(r->scheme), r->levels, r->num_vertices, r->num_faces, d->center[0],
             d->center[1], d->center[2], d->radius);
     for (int i = 0; i < d->ne; i++)
-        fprintf(f, "%s\"%s\": [%zu, %zu, \"%s\"]", i ? ", " : "", d->e[i].name, d->e[i].offset,
+        pf(f, "%s\"%s\": [%zu, %zu, \"%s\"]", i ? ", " : "", d->e[i].name, d->e[i].offset,
                 d->e[i].count, d->e[i].type);
     /* Defaults of the page state; the URL fragment overrides them. */
     double az = o->view_given ? o->view_az_deg : 30, el = o->view_given ? o->view_el_deg : 20;
     const double *ld = o->light_dir, *sd = o->stripe_dir;
     int ld0 = ld[0] == 0 && ld[1] == 0 && ld[2] == 0, sd0 = sd[0] == 0 && sd[1] == 0 && sd[2] == 0;
     int c0 = o->color[0] == 0 && o->color[1] == 0 && o->color[2] == 0;
-    fprintf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
+    pf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
                "\"view\": [%.17g, %.17g], \"zoom\": %.17g, \"fov\": %.17g, \"ortho\": %d, "
                "\"stripes\": %u, \"light\": [%.17g, %.17g, %.17g], \"dir\": [%.17g, %.17g, %.17g], "
-               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": %d}}</script>\n",
+               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": \"%s\"}}</script>\n",
             s->field, s->against, s->mode, s->p, az, el, o->zoom ? o->zoom : 1, o->fov_deg ? o->fov_deg : 30,
             o->ortho, o->stripes ? o->stripes : 16, ld0 ? 0.3 : ld[0], ld0 ? 0.45 : ld[1], ld0 ? 1 : ld[2],
             sd0 ? 0 : sd[0], sd0 ? 1 : sd[1], sd0 ? 0 : sd[2], c0 ? 0.78 : o->color[0],
             c0 ? 0.78 : o->color[1], c0 ? 0.76 : o->color[2],
             s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none",
-            d->num_sharp > 0);
+            d->num_level_sharp ? "level" : d->num_sharp ? "control" : "none");
+}
+
+/* The data block gzip-compressed (the page inflates it with the browser's
+ * DecompressionStream, as it does the libraries): lossless, so the pictures
+ * are those of the raw arrays, in about half the bytes.  Fastest level: the
+ * float positions and oct normals barely compress further at higher ones. */
+static int gzip_blob(const blob *in, blob *out)
+{
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    if (deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) return -1;
+    uLong cap = deflateBound(&z, (uLong)in->len);
+    if ((out->p = malloc(cap ? cap : 1)) == NULL) { deflateEnd(&z); return -1; }
+    out->cap = cap;
+    z.next_in = in->p;
+    z.next_out = out->p;
+    z.avail_out = (uInt)cap;
+    int rc = Z_OK;
+    for (size_t done = 0; rc == Z_OK;) {
+        /* avail_in is 32-bit: feed the blob in pieces */
+        size_t n = in->len - done < ((size_t)1 << 30) ? in->len - done : (size_t)1 << 30;
+        z.next_in = in->p + done;
+        z.avail_in = (uInt)n;
+        done += n;
+        rc = deflate(&z, done == in->len ? Z_FINISH : Z_NO_FLUSH);
+        if (rc == Z_OK && z.avail_in) rc = Z_BUF_ERROR;
+    }
+    out->len = z.total_out;
+    deflateEnd(&z);
+    return rc == Z_STREAM_END ? 0 : -1;
 }
 
 /* Write the page to a temporary name beside out and rename it into place
  * (ss_output_open: signals, fsync, mode and leftovers as for every output). */
-static int write_page(const char *cmd, const char *out, const view_data *d, const ss_shade_result *r,
-                      const char *source, const view_state *s)
+static int write_page(const char *cmd, const char *out, const view_data *d, const blob *packed,
+                      const ss_shade_result *r, const char *source, const view_state *s)
 {
     ss_output *o;
     FILE *f;
     ss_error err = { 0 };
     ss_result res = ss_output_open(&o, &f, out, 0, &err);
     if (res != SS_OK) return ss_cli_report(cmd, res, &err);
+    page_failed = 0;
+    errno = 0;
     fwrite(ss_view_page, 1, ss_view_page_data_at, f);
     write_meta(f, d, r, source, s);
-    fprintf(f, "<script type=\"application/octet-stream\" id=\"ss-data\">");
-    base64(f, d->b.p, d->b.len);
-    fprintf(f, "</script>\n");
+    pf(f, "<script type=\"application/octet-stream\" id=\"ss-data\" data-encoding=\"gzip\">");
+    base64(f, packed->p, packed->len);
+    pf(f, "</script>\n");
     fwrite(ss_view_page + ss_view_page_data_at, 1, ss_view_page_len - ss_view_page_data_at, f);
+    if (page_failed || ferror(f)) {
+        int nomem = errno == ENOMEM;
+        ss_output_close(o, 0, NULL);
+        return ss_cli_fail(cmd, "%s: %s while writing the page", out, nomem ? "out of memory" : strerror(errno));
+    }
     res = ss_output_close(o, 1, &err);
     if (res != SS_OK) return ss_cli_report(cmd, res, &err);
     return SS_EXIT_OK;
@@ -323,6 +441,8 @@ int ss_cmd_view(int argc, char **argv)
     ss_shade_result res = { 0 };
     ss_topology top;
     view_data d;
+    level_sharp ls = { 0 };
+    blob gz = { 0 };
     memset(&top, 0, sizeof top);
     memset(&d, 0, sizeof d);
     ss_result r;
@@ -365,9 +485,19 @@ int ss_cmd_view(int argc, char **argv)
     d.radius = cam.scene_radius;
     for (int k = 0; k < 3; k++) d.center[k] = cam.eye[k] - 3 * cam.scene_radius * cam.back[k];
 
-    if (pack(&d, &res, &mesh, &top)) {
-        status = ss_cli_fail(cmd, "%s: the page's data would exceed %zu MiB (or memory ran out); "
-                             "use fewer --levels", in, VIEW_MAX_BLOB >> 20);
+    uint32_t tagged = 0;
+    for (uint32_t e = 0; e < top.num_edges; e++) tagged += ss_edge_sharpness(&top, &mesh, e) > 0;
+    if (tagged && (r = level_sharp_edges(&ls, &mesh, &res, sc.opts.threads, &err)) != SS_OK) {
+        status = ss_cli_report(cmd, r, &err);
+        goto free_all;
+    }
+    int packed = pack(&d, &res, &mesh, &top, &ls);
+    if (packed == -2) {
+        status = ss_cli_fail(cmd, "%s: out of memory for the page's data", in);
+        goto free_all;
+    } else if (packed) {
+        status = ss_cli_fail(cmd, "%s: the page's data would exceed %zu MiB; use fewer --levels", in,
+                             VIEW_MAX_BLOB >> 20);
         goto free_all;
     }
     const char *base = strrchr(in, '/');
@@ -377,11 +507,19 @@ int ss_cmd_view(int argc, char **argv)
     }
     view_state st = { ss_shade_cli_normals_name(sc.normals), ss_shade_cli_normals_name(against),
                       ss_render_mode_name(mode), no_a3, p, &rc.ro, rc.wire };
-    if ((status = write_page(cmd, out, &d, &res, base ? base + 1 : in, &st)) != SS_EXIT_OK) goto free_all;
-    printf("%s: %u vertices, %u faces at level %d (%s), %zu bytes of mesh data\n", out, res.num_vertices,
-           res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len);
+    if (gzip_blob(&d.b, &gz)) {
+        status = ss_cli_fail(cmd, "%s: compressing the page's %zu bytes of mesh data failed (out of memory)", in,
+                             d.b.len);
+        goto free_all;
+    }
+    if ((status = write_page(cmd, out, &d, &gz, &res, base ? base + 1 : in, &st)) != SS_EXIT_OK) goto free_all;
+    printf("%s: %u vertices, %u faces at level %d (%s), %zu bytes of mesh data (%zu gzip-compressed)\n", out,
+           res.num_vertices, res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len, gz.len);
 free_all:
     free(d.b.p);
+    free(ls.pairs);
+    free(ls.value);
+    free(gz.p);
     ss_topology_free(&top);
     ss_shade_result_free(&res);
     ss_mesh_free(&mesh);
