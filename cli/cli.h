@@ -33,7 +33,17 @@ int ss_cli_parse_double(const char *s, double lo, double hi, double *out);
  * returns NULL when it is missing. */
 const char *ss_cli_value(const char *cmd, int argc, char **argv, int *i);
 
-/* Print warnings to stderr as "subshade: warning: ..." lines. */
+/* The running command's name for messages ("render", "analyze smoothness");
+ * set by main and by commands with sub-commands. */
+extern const char *ss_cli_command;
+
+/* Print "subshade CMD: warning: message" to stderr (CMD: ss_cli_command). */
+void ss_cli_warn(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+/* Print warnings to stderr as "subshade CMD: warning: ..." lines. */
 void ss_cli_print_warnings(const ss_warnings *w);
 
 /* Read, validate and (optionally) repair or triangulate the mesh at path

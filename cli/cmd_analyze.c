@@ -380,9 +380,10 @@ int ss_cmd_analyze(int argc, char **argv)
     const char *sub = argv[1];
     if (!strcmp(sub, "--help") || !strcmp(sub, "-h") || !strcmp(sub, "help"))
         return ss_analyze_usage(stdout);
-    if (!strcmp(sub, "eigen")) return cmd_eigen(argc - 1, argv + 1);
-    if (!strcmp(sub, "profile")) return cmd_profile(argc - 1, argv + 1);
-    if (!strcmp(sub, "smoothness")) return ss_analyze_smoothness(argc - 1, argv + 1);
+    if (!strcmp(sub, "eigen")) return ss_cli_command = "analyze eigen", cmd_eigen(argc - 1, argv + 1);
+    if (!strcmp(sub, "profile")) return ss_cli_command = "analyze profile", cmd_profile(argc - 1, argv + 1);
+    if (!strcmp(sub, "smoothness"))
+        return ss_cli_command = "analyze smoothness", ss_analyze_smoothness(argc - 1, argv + 1);
     ss_cli_fail("analyze", "unknown analysis '%s': use eigen, profile or smoothness", sub);
     return ss_analyze_usage(stderr);
 }

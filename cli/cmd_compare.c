@@ -194,6 +194,7 @@ int ss_cmd_compare(int argc, char **argv)
         ss_warnings_free(&warn);
         if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     }
+    if ((status = ss_render_cli_frame(&rc, cmd, &mesh, &res[0])) != SS_EXIT_OK) goto free_all;
 
     variant vars[MAX_FIELDS * MAX_SWEEP];
     int nvars = 0;
@@ -226,6 +227,17 @@ int ss_cmd_compare(int argc, char **argv)
         }
         rc.ro.scalar_max = hi;
     }
+    /* Isophote cells share one band count too: the first cell's automatic one. */
+    int any_iso = 0;
+    uint32_t iso_stripes = 0;
+    for (int m = 0; m < nmodes; m++) any_iso |= modes[m] == SS_RENDER_ISOPHOTES;
+    if (any_iso && rc.ro.stripes == 0) {
+        ss_render_options o = rc.ro;
+        o.mode = SS_RENDER_ISOPHOTES;
+        r = ss_scene_build_fields(&sb, &res[vars[0].sweep >= 0 ? vars[0].sweep : 0], vars[0].field, against, &err);
+        if (r == SS_OK) r = ss_render_stripes(&sb.scene, &o, &iso_stripes, &err);
+        if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
+    }
     uint32_t nm_saved = sb.scene.num_marks;
     for (int m = 0; m < nmodes && r == SS_OK; m++)
         for (int vi = 0; vi < nvars && r == SS_OK; vi++) {
@@ -236,6 +248,7 @@ int ss_cmd_compare(int argc, char **argv)
             sb.scene.num_marks = modes[m] == SS_RENDER_EV ? nm_saved : 0;
             ss_render_options o = rc.ro;
             o.mode = modes[m];
+            if (o.mode == SS_RENDER_ISOPHOTES && iso_stripes) o.stripes = iso_stripes;
             r = ss_render(&sb.scene, &o, &cells[ncells], &err);
             char *lab = labels[ncells];
             int len;

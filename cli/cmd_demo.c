@@ -67,7 +67,7 @@ int ss_cmd_demo(int argc, char **argv)
     ss_shade_options so = { 0 };
     so.levels = 3;
     so.fields = SS_FIELD_NL | SS_FIELD_NS | SS_FIELD_A3 | SS_FIELD_A4;
-    so.weights_level = SS_SHADE_LEVEL_AUTO; /* A3 needs its EVs separated */
+    so.a3_level_fallback = 1; /* A3 needs its EVs separated */
     long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     so.threads = rc.threads ? (int)rc.threads : (cpus > 0 && cpus <= 64 ? (int)cpus : 1);
     if (rc.threads) rc.ro.threads = (uint32_t)rc.threads;

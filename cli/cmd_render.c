@@ -84,6 +84,7 @@ int ss_cmd_render(int argc, char **argv)
     ss_cli_print_warnings(&warn);
     ss_warnings_free(&warn);
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
+    if ((status = ss_render_cli_frame(&rc, cmd, &mesh, &res)) != SS_EXIT_OK) goto free_all;
     r = ss_scene_build_make(&sb, &mesh, &res, field, field2, rc.wire, rc.ro.mode == SS_RENDER_EV, &err);
     if (r == SS_OK) r = ss_render(&sb.scene, &rc.ro, &img, &err);
     if (r == SS_OK) r = ss_png_write(&img, out, &err);

@@ -104,10 +104,6 @@ int ss_cmd_shade(int argc, char **argv)
     if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto done;
     if (all_fields) {
         sc.opts.fields = SS_FIELD_ALL;
-        /* Every approach at once: without an explicit --weights-level, A3
-         * takes the lowest level that separates the EVs (auto) while A1, A2
-         * and A4 keep level 0, so A3 cannot fail the whole file. */
-        if (!sc.weights_level_set) sc.opts.weights_level = SS_SHADE_LEVEL_AUTO;
     }
     sc.opts.progress = ss_shade_cli_progress;
     sc.opts.progress_user = (void *)cmd;

@@ -168,8 +168,8 @@ int ss_cmd_subdivide(int argc, char **argv)
             goto done;
         }
         if (degenerate)
-            fprintf(stderr, "subshade: warning: %u vertices have a degenerate limit normal (written as 0,0,0)\n",
-                    degenerate);
+            fprintf(stderr, "subshade %s: warning: %u vertices have a degenerate limit normal (written as 0,0,0)\n",
+                    cmd, degenerate);
         wm.positions = lpos;
         wm.normals = lnrm;
         t_limit = now_seconds() - t_interp;

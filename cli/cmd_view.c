@@ -226,13 +226,19 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
     fprintf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
                "\"view\": [%.17g, %.17g], \"zoom\": %.17g, \"fov\": %.17g, \"ortho\": %d, "
                "\"stripes\": %u, \"light\": [%.17g, %.17g, %.17g], \"dir\": [%.17g, %.17g, %.17g], "
-               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": %d}}</script>\n",
+               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": %d, \"shin\": %.17g, "
+               "\"up\": \"%s\", \"target\": ",
             s->field, s->against, s->mode, s->p, az, el, o->zoom ? o->zoom : 1, o->fov_deg ? o->fov_deg : 30,
             o->ortho, o->stripes ? o->stripes : 16, ld0 ? 0.3 : ld[0], ld0 ? 0.45 : ld[1], ld0 ? 1 : ld[2],
             sd0 ? 0 : sd[0], sd0 ? 1 : sd[1], sd0 ? 0 : sd[2], c0 ? 0.78 : o->color[0],
             c0 ? 0.78 : o->color[1], c0 ? 0.76 : o->color[2],
             s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none",
-            d->num_sharp > 0);
+            d->num_sharp > 0, o->shininess ? o->shininess : 48, ss_up_axis_name(o->up_axis));
+    if (o->target_given)
+        fprintf(f, "[%.17g, %.17g, %.17g, %.17g]", o->target[0], o->target[1], o->target[2], o->target_radius);
+    else
+        fprintf(f, "null");
+    fprintf(f, "}}</script>\n");
 }
 
 /* Write the page to a temporary name beside out and rename it into place
@@ -340,7 +346,7 @@ int ss_cmd_view(int argc, char **argv)
     if (r == SS_ERR_ARG && strstr(err.message, "A3")) {
         /* A3 needs its extraordinary vertices separated below L; the page
          * still shows every other field. */
-        fprintf(stderr, "subshade view: warning: A3 left out of the page: %s\n", err.message);
+        ss_cli_warn("A3 left out of the page: %s", err.message);
         no_a3 = 1;
         sc.opts.fields = SS_FIELD_ALL & ~SS_FIELD_A3;
         memset(&err, 0, sizeof err);
@@ -351,6 +357,7 @@ int ss_cmd_view(int argc, char **argv)
     if (r == SS_OK) r = ss_topology_build(&top, &mesh, &err);
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     ss_topology_mark_extraordinary(&top, res.scheme);
+    if ((status = ss_render_cli_frame(&rc, cmd, &mesh, &res)) != SS_EXIT_OK) goto free_all;
 
     /* The renderer's auto-fit sphere: centre and radius from ss_camera_fit
      * (orthographic, default view: the eye sits 3R along back). */
@@ -364,6 +371,22 @@ int ss_cmd_view(int argc, char **argv)
     if ((r = ss_camera_fit(&scene, &fit, &cam, &err)) != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     d.radius = cam.scene_radius;
     for (int k = 0; k < 3; k++) d.center[k] = cam.eye[k] - 3 * cam.scene_radius * cam.back[k];
+    if (mode == SS_RENDER_ISOPHOTES && !rc.ro.stripes && ss_cli_field_normals(&res, sc.normals)) {
+        /* The renderer's automatic isophote count for the initial view (at
+         * p = 1), so that the page opens as `subshade render` draws it. */
+        scene.num_faces = res.num_faces;
+        scene.face_start = res.face_start;
+        scene.face_verts = res.face_verts;
+        scene.normals = ss_cli_field_normals(&res, sc.normals);
+        ss_render_options iso = rc.ro;
+        iso.mode = SS_RENDER_ISOPHOTES;
+        if (!iso.width) iso.width = iso.height = 512;
+        iso.samples = 1;
+        if ((r = ss_render_stripes(&scene, &iso, &rc.ro.stripes, &err)) != SS_OK) {
+            status = ss_cli_report(cmd, r, &err);
+            goto free_all;
+        }
+    }
 
     if (pack(&d, &res, &mesh, &top)) {
         status = ss_cli_fail(cmd, "%s: the page's data would exceed %zu MiB (or memory ran out); "

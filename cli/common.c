@@ -65,15 +65,27 @@ const char *ss_cli_value(const char *cmd, int argc, char **argv, int *i)
     return argv[++*i];
 }
 
+const char *ss_cli_command = NULL;
+
+void ss_cli_warn(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "subshade %s: warning: ", ss_cli_command ? ss_cli_command : "");
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
 void ss_cli_print_warnings(const ss_warnings *w)
 {
     if (!w) return;
     for (size_t i = 0; i < w->count; i++) {
-        fputs("subshade: warning: ", stderr);
+        fprintf(stderr, "subshade %s: warning: ", ss_cli_command ? ss_cli_command : "");
         ss_cli_text_string(stderr, w->lines[i]);
         fputc('\n', stderr);
     }
-    if (w->dropped) fprintf(stderr, "subshade: warning: (%zu more warnings)\n", w->dropped);
+    if (w->dropped) ss_cli_warn("(%zu more warnings)", w->dropped);
 }
 
 int ss_cli_sharpness_option(const char *cmd, int argc, char **argv, int *i, ss_cli_mesh_options *o)
@@ -96,8 +108,8 @@ ss_boundary ss_cli_boundary(const ss_mesh *m, int given, ss_boundary b)
     if (given) return b;
     if (m->boundary_request == SS_BOUNDARY_REQUEST_EDGE_ONLY) return SS_BOUNDARY_EDGE;
     if (m->boundary_request == SS_BOUNDARY_REQUEST_NONE)
-        fprintf(stderr, "subshade: warning: %s:%u: 'interpolateboundary' none is not supported: boundaries are "
-                        "interpolated edge and corner (choose with --boundary)\n",
+        ss_cli_warn("%s:%u: 'interpolateboundary' none is not supported: boundaries are "
+                    "interpolated edge and corner (choose with --boundary)",
                 m->source_name ? m->source_name : "mesh", m->boundary_request_line);
     return SS_BOUNDARY_CORNER;
 }

@@ -31,7 +31,10 @@ int main(int argc, char **argv)
         return SS_EXIT_OK;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name)) return commands[i].run(argc - 1, argv + 1);
+        if (!strcmp(argv[1], commands[i].name)) {
+            ss_cli_command = commands[i].name;
+            return commands[i].run(argc - 1, argv + 1);
+        }
     fprintf(stderr, "subshade: error: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return SS_EXIT_USAGE;

@@ -8,11 +8,17 @@
 
 const char ss_render_cli_help[] =
     "  --wire control|refined       draw the control net or the level-L edges\n"
-    "  --view AZ,EL                 azimuth, elevation in degrees (default 30,20)\n"
+    "  --view AZ,EL|NAME            azimuth, elevation in degrees (default 30,20), or front, back,\n"
+    "                               left, right, top, bottom\n"
+    "  --up x|y|z|-x|-y|-z          world axis shown upwards (default y; Blender data: z)\n"
+    "  --target X,Y,Z[,R]           frame the sphere of radius R (default: the model's) around a point\n"
+    "  --focus-vertex N             frame control vertex N's limit point and its ring of faces\n"
     "  --zoom Z                     magnification (default 1)\n"
-    "  --size WxH                   image size in pixels\n"
+    "  --size WxH                   image size in pixels (default 1024x1024)\n"
     "  --samples N                  samples per pixel: 1, 4, 9, ... 64 (default 4)\n"
-    "  --stripes N                  isophote / reflection bands, 1..1000 (default 16)\n"
+    "  --stripes N                  isophote / reflection bands, 1..1000 (default: reflection 16,\n"
+    "                               isophotes about 12 bands over the visible range of n.l)\n"
+    "  --shininess S                highlight exponent of the shaded mode, 1..10000 (default 48)\n"
     "  --stripe-dir X,Y,Z           reflection lines' direction, camera coordinates (default 0,1,0)\n"
     "  --light-dir X,Y,Z            isophote light, camera coordinates (default 0.3,0.45,1)\n"
     "  --color R,G,B                material colour, sRGB 0..1 (default 0.78,0.78,0.76)\n"
@@ -22,7 +28,41 @@ const char ss_render_cli_help[] =
     "  --fov DEG                    perspective field of view, degrees (default 30)\n"
     "  --threads N                  threads, 1..64 (default: all processors for drawing)\n";
 
-void ss_render_cli_init(ss_render_cli *c) { memset(c, 0, sizeof *c); }
+void ss_render_cli_init(ss_render_cli *c)
+{
+    memset(c, 0, sizeof *c);
+    c->focus_vertex = -1;
+}
+
+int ss_render_cli_frame(ss_render_cli *c, const char *cmd, const ss_mesh *control, const ss_shade_result *r)
+{
+    if (c->focus_vertex < 0) return SS_EXIT_OK;
+    uint32_t v = (uint32_t)c->focus_vertex;
+    if (v >= control->num_vertices || v >= r->num_vertices)
+        return ss_cli_fail(cmd, "--focus-vertex %u: the control mesh has %u vertices (0 .. %u)", v,
+                           control->num_vertices, control->num_vertices ? control->num_vertices - 1 : 0);
+    /* Vertex v of the control mesh is vertex v of level L: its limit point
+     * is the centre; the radius reaches the farthest control vertex of the
+     * faces around it (its ring), which holds the region its masks touch. */
+    const double *p = r->positions + 3 * (size_t)v;
+    double r2 = 0;
+    for (uint32_t f = 0; f < control->num_faces; f++) {
+        uint32_t b = control->face_start[f], e = control->face_start[f + 1], k;
+        for (k = b; k < e && control->face_verts[k] != v; k++) {}
+        if (k == e) continue;
+        for (k = b; k < e; k++) {
+            const double *q = control->positions + 3 * (size_t)control->face_verts[k];
+            double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]);
+            if (d2 > r2) r2 = d2;
+        }
+    }
+    if (!(r2 > 0))
+        return ss_cli_fail(cmd, "--focus-vertex %u: the vertex is in no face with other vertices", v);
+    c->ro.target_given = 1;
+    memcpy(c->ro.target, p, sizeof c->ro.target);
+    c->ro.target_radius = sqrt(r2);
+    return SS_EXIT_OK;
+}
 
 /* "a,b,c" with exactly n finite numbers in [lo, hi]; 0 on success. */
 static int parse_list(const char *s, int n, double lo, double hi, double *out)
@@ -60,13 +100,46 @@ int ss_render_cli_parse(ss_render_cli *c, const char *cmd, int argc, char **argv
         else { ss_cli_fail(cmd, "--wire must be control or refined (got '%s')", v); return -1; }
     } else if (!strcmp(a, "--view")) {
         VALUE();
-        if (parse_list(v, 2, -1e6, 1e6, t) || t[1] < -90 || t[1] > 90) {
-            ss_cli_fail(cmd, "--view must be AZ,EL in degrees with EL in -90..90 (got '%s')", v);
+        if (ss_view_named(v, &t[0], &t[1], NULL) != SS_OK &&
+            (parse_list(v, 2, -1e6, 1e6, t) || t[1] < -90 || t[1] > 90)) {
+            ss_cli_fail(cmd, "--view must be AZ,EL in degrees with EL in -90..90, or front, back, "
+                        "left, right, top or bottom (got '%s')", v);
             return -1;
         }
         o->view_given = 1;
         o->view_az_deg = t[0];
         o->view_el_deg = t[1];
+    } else if (!strcmp(a, "--up")) {
+        VALUE();
+        if (ss_up_axis_parse(v, &o->up_axis, NULL) != SS_OK) {
+            ss_cli_fail(cmd, "--up must be x, y, z, -x, -y or -z (got '%s')", v);
+            return -1;
+        }
+    } else if (!strcmp(a, "--target")) {
+        VALUE();
+        double q[4] = { 0, 0, 0, 0 };
+        if ((parse_list(v, 3, -1e300, 1e300, q) && (parse_list(v, 4, -1e300, 1e300, q) || !(q[3] > 0)))) {
+            ss_cli_fail(cmd, "--target must be X,Y,Z or X,Y,Z,R with R above 0 (got '%s')", v);
+            return -1;
+        }
+        o->target_given = 1;
+        memcpy(o->target, q, sizeof o->target);
+        o->target_radius = q[3];
+        c->focus_vertex = -1;
+    } else if (!strcmp(a, "--focus-vertex")) {
+        VALUE();
+        if (ss_cli_parse_int(v, 0, UINT32_MAX - 1, &n)) {
+            ss_cli_fail(cmd, "--focus-vertex must be a vertex index 0, 1, 2, ... (got '%s')", v);
+            return -1;
+        }
+        c->focus_vertex = n;
+        o->target_given = 0;
+    } else if (!strcmp(a, "--shininess")) {
+        VALUE();
+        if (ss_cli_parse_double(v, 1, 10000, &o->shininess)) {
+            ss_cli_fail(cmd, "--shininess must be a number 1..10000 (got '%s')", v);
+            return -1;
+        }
     } else if (!strcmp(a, "--zoom")) {
         VALUE();
         if (ss_cli_parse_double(v, 1e-6, 1e6, &o->zoom)) {
@@ -148,9 +221,6 @@ void ss_render_cli_apply(ss_render_cli *c, ss_shade_cli *sc)
         sc->opts.threads = (int)c->threads;
         c->ro.threads = (uint32_t)c->threads;
     }
-    /* Without --weights-level, A3 uses the lowest level where its EVs are
-     * separated (the others are unaffected: their auto level is 0). */
-    if (!c->weights_level_given) sc->opts.weights_level = SS_SHADE_LEVEL_AUTO;
 }
 
 int ss_cli_field_parse(const char *name)

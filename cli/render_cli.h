@@ -4,11 +4,16 @@
  *
  * Options (after the shading options of cli/shade_opts.h):
  *   --wire control|refined  draw the control net or the level-L edges over the image
- *   --view AZ,EL            azimuth and elevation in degrees (default 30,20)
+ *   --view AZ,EL|NAME       azimuth and elevation in degrees (default 30,20), or a named view
+ *   --up AXIS               world axis shown upwards (default y)
+ *   --target X,Y,Z[,R]      frame a sphere around a point
+ *   --focus-vertex N        frame a control vertex's limit point and its ring
+ *   --shininess S           highlight exponent of the shaded mode (default 48)
  *   --zoom Z                magnification, default 1
  *   --size WxH              image (or cell) size in pixels
  *   --samples N             samples per pixel, a square number (default 4)
- *   --stripes N             isophote / reflection bands (default 16)
+ *   --stripes N             isophote / reflection bands (default: reflection 16, isophotes
+ *                           from the visible range of n.l)
  *   --stripe-dir X,Y,Z      reflection lines' direction, camera coordinates (default 0,1,0)
  *   --light-dir X,Y,Z       isophote light, camera coordinates (default 0.3,0.45,1)
  *   --color R,G,B           material colour, sRGB 0..1 (default 0.78,0.78,0.76)
@@ -31,6 +36,7 @@ typedef struct ss_render_cli {
     int wire;               /* SS_WIRE_*; default none */
     long threads;           /* --threads, 0 when not given */
     int weights_level_given;/* --weights-level was on the command line */
+    long focus_vertex;      /* --focus-vertex, -1 when not given */
 } ss_render_cli;
 
 extern const char ss_render_cli_help[];
@@ -42,9 +48,13 @@ void ss_render_cli_init(ss_render_cli *c);
  * --weights-level are noted here and left (return 0) for the shading parser. */
 int ss_render_cli_parse(ss_render_cli *c, const char *cmd, int argc, char **argv, int *i);
 
-/* Apply what both parsers saw: --threads to the shading options too, and
- * A3's weights level to auto unless --weights-level was given. */
+/* Apply what both parsers saw: --threads to the shading options too. */
 void ss_render_cli_apply(ss_render_cli *c, ss_shade_cli *sc);
+
+/* Resolve --focus-vertex once the level-L result is known: the target is
+ * the vertex's limit point, the radius its ring's; SS_EXIT_OK or the exit
+ * status after printing why (index out of range). */
+int ss_render_cli_frame(ss_render_cli *c, const char *cmd, const ss_mesh *control, const ss_shade_result *r);
 
 /* A field chosen by name: SS_SHADE_CLI_NL, SS_SHADE_CLI_NS or an ss_approach;
  * -100 when the name is not nL, nS, A1 .. A4. */

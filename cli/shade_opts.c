@@ -241,6 +241,9 @@ int ss_shade_cli_finish(ss_shade_cli *c, const char *cmd, const ss_mesh *m)
     if (c->opts.weights_level > c->levels)
         return ss_cli_fail(cmd, "--weights-level %d is above --levels %ld", c->opts.weights_level, c->levels);
     c->opts.levels = c->levels == 0 ? SS_SHADE_NO_REFINEMENT : (int)c->levels;
+    /* A3 takes the lowest level that separates its EVs when the level in use
+     * does not; a warning only when the user chose that level. */
+    c->opts.a3_level_fallback = c->weights_level_set ? 2 : 1;
     if (c->normals == SS_SHADE_CLI_NL) c->opts.fields = SS_FIELD_NL;
     else if (c->normals == SS_SHADE_CLI_NS) c->opts.fields = SS_FIELD_NS;
     else c->opts.fields = SS_FIELD_APPROACH(c->normals);

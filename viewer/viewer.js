@@ -8,6 +8,14 @@
 
 const SS_FIELDS = ['nL', 'nS', 'A1', 'A2', 'A3', 'A4'];
 const SS_MODES = ['shaded', 'isophotes', 'reflection', 'weights', 'angle', 'ev'];
+/* As src/render/camera.c: named views (azimuth, elevation) and the frames of
+ * the up axes (columns right, up, front in world coordinates). */
+const SS_VIEWS = { front: [0, 0], back: [180, 0], right: [90, 0], left: [-90, 0], top: [0, 90], bottom: [0, -90] };
+const SS_UP = {
+    y: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], z: [[1, 0, 0], [0, 0, 1], [0, -1, 0]],
+    x: [[0, -1, 0], [1, 0, 0], [0, 0, 1]], '-x': [[0, 1, 0], [-1, 0, 0], [0, 0, 1]],
+    '-y': [[1, 0, 0], [0, -1, 0], [0, 0, -1]], '-z': [[1, 0, 0], [0, 0, -1], [0, 1, 0]],
+};
 
 /* ---- loading: base64 -> (gunzip) -> module blob URLs ---- */
 
@@ -50,7 +58,7 @@ function subshadeBoot() {
 
 function ssParseState(defaults, hash) {
     const s = JSON.parse(JSON.stringify(defaults));
-    s.left = 'nL'; s.split = 0; s.ui = 1; s.bar = 1; s.shin = 48; s.blend = 'fragment'; s.range = 0;
+    s.left = 'nL'; s.split = 0; s.ui = 1; s.bar = 1; s.shin = defaults.shin || 48; s.up = defaults.up || 'y'; s.target = defaults.target || null; s.blend = 'fragment'; s.range = 0;
     const nums = (v, n) => { const a = v.split(',').map(Number); return a.length === n && a.every(isFinite) ? a : null; };
     for (const kv of hash.replace(/^#/, '').split('&')) {
         if (!kv) continue;
@@ -60,6 +68,9 @@ function ssParseState(defaults, hash) {
         else if (k === 'mode' && SS_MODES.includes(v)) s.mode = v;
         else if (k === 'wire' && ['none', 'control', 'level'].includes(v)) s.wire = v;
         else if (k === 'blend' && ['fragment', 'vertex'].includes(v)) s.blend = v;
+        else if (k === 'view' && SS_VIEWS[v]) s.view = SS_VIEWS[v].slice();
+        else if (k === 'up' && SS_UP[v.replace(/^\+/, '')]) s.up = v.replace(/^\+/, '');
+        else if (k === 'target' && (v === 'none' || nums(v, 4) || nums(v, 3))) s.target = v === 'none' ? null : (nums(v, 4) || nums(v, 3).concat([0]));
         else if (k === 'view' && nums(v, 2)) { s.view = nums(v, 2); s.view[1] = Math.max(-90, Math.min(90, s.view[1])); }
         else if ((k === 'light' || k === 'dir') && nums(v, 3)) s[k] = nums(v, 3);
         else if (['p', 'zoom', 'fov', 'stripes', 'shin', 'range'].includes(k) && isFinite(+v) && +v >= 0) s[k] = +v;
@@ -78,7 +89,8 @@ function ssFormatState(s) {
         '&zoom=' + r(s.zoom) + '&stripes=' + s.stripes + '&light=' + s.light.map(r).join(',') +
         '&dir=' + s.dir.map(r).join(',') + '&shin=' + r(s.shin) + '&against=' + s.against + '&wire=' + s.wire +
         '&sharp=' + (s.sharp ? 1 : 0) + '&split=' + s.split + '&left=' + s.left + '&blend=' + s.blend + (s.ortho ? '&ortho=1' : '') +
-        (s.fov !== 30 ? '&fov=' + r(s.fov) : '') + (s.range ? '&range=' + r(s.range) : '') + (s.bar ? '' : '&bar=0') + (s.ui ? '' : '&ui=0');
+        (s.fov !== 30 ? '&fov=' + r(s.fov) : '') + (s.range ? '&range=' + r(s.range) : '') + (s.bar ? '' : '&bar=0') + (s.ui ? '' : '&ui=0') +
+        (s.up !== 'y' ? '&up=' + s.up : '') + (s.target ? '&target=' + s.target.map(r).join(',') : '');
 }
 
 /* ---- shaders ---- */
@@ -321,28 +333,33 @@ function ssStart(THREE, GUI, meta, buffer) {
     const persp = new THREE.PerspectiveCamera(30, 1, 1, 2);
     const ortho = new THREE.OrthographicCamera(-1, 1, 1, -1, 1, 2);
     function placeCamera(w, h) {
-        const a = state.view[0] * Math.PI / 180, e = state.view[1] * Math.PI / 180, R = meta.radius || 1;
-        const back = [Math.cos(e) * Math.sin(a), Math.sin(e), Math.cos(e) * Math.cos(a)];
-        const right = [Math.cos(a), 0, -Math.sin(a)];
-        const up = [back[1] * right[2] - back[2] * right[1], back[2] * right[0] - back[0] * right[2],
-            back[0] * right[1] - back[1] * right[0]];
+        const a = state.view[0] * Math.PI / 180, e = state.view[1] * Math.PI / 180, Rs = meta.radius || 1;
+        /* the view in the up axis's frame m, rotated to world coordinates */
+        const m = SS_UP[state.up] || SS_UP.y, world = v => [0, 1, 2].map(i => m[0][i] * v[0] + m[1][i] * v[1] + m[2][i] * v[2]);
+        const b0 = [Math.cos(e) * Math.sin(a), Math.sin(e), Math.cos(e) * Math.cos(a)];
+        const r0 = [Math.cos(a), 0, -Math.sin(a)];
+        const back = world(b0), up = world([b0[1] * r0[2] - b0[2] * r0[1], b0[2] * r0[0] - b0[0] * r0[2],
+            b0[0] * r0[1] - b0[1] * r0[0]]);
+        /* a target frames its sphere; off is its distance from the scene's centre */
+        const t4 = state.target, center = t4 ? t4.slice(0, 3) : meta.center, R = t4 && t4[3] > 0 ? t4[3] : Rs;
+        const off = t4 ? Math.hypot(...center.map((c, i) => c - meta.center[i])) : 0;
         const half = 0.5 * state.fov * Math.PI / 180, small = Math.min(w, h);
         const cam = state.ortho ? ortho : persp;
-        const dist = state.ortho ? 3 * R : R / Math.sin(half);
+        const dist = state.ortho ? off + 3 * Rs : R / Math.sin(half);
         if (state.ortho) {
             const hs = R / (0.92 * state.zoom);
             ortho.left = -hs * w / small; ortho.right = hs * w / small;
             ortho.top = hs * h / small; ortho.bottom = -hs * h / small;
-            ortho.near = R; ortho.far = 5 * R;
+            ortho.near = Rs; ortho.far = dist + off + 2 * Rs;
         } else {
             const t = Math.tan(half) / (0.92 * state.zoom);
             persp.fov = 2 * Math.atan(t * h / small) * 180 / Math.PI;
             persp.aspect = w / h;
-            persp.near = 1e-3 * R; persp.far = dist + 2 * R;
+            persp.near = 1e-3 * R; persp.far = dist + off + 2 * Rs;
         }
-        cam.position.set(...meta.center.map((c, i) => c + dist * back[i]));
+        cam.position.set(...center.map((c, i) => c + dist * back[i]));
         cam.up.set(...up);
-        cam.lookAt(...meta.center);
+        cam.lookAt(...center);
         cam.updateProjectionMatrix();
         cam.updateMatrixWorld();
         return cam;

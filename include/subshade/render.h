@@ -142,6 +142,28 @@ typedef struct ss_scene {
  * at distance d = -c.z in front of the eye, and to normalised screen
  * coordinates s = scale * (c.x, c.y) / d (perspective) or scale * (c.x, c.y)
  * (orthographic), where s in [-1, 1] spans the smaller side of the viewport. */
+/* The world axis a camera shows upwards (--up): Y-up data (OBJ, glTF) needs
+ * none, Blender's Z-up data SS_UP_Z. */
+typedef enum ss_up_axis {
+    SS_UP_Y = 0, SS_UP_Z, SS_UP_X, SS_UP_NEG_X, SS_UP_NEG_Y, SS_UP_NEG_Z, SS_UP_AXIS_COUNT
+} ss_up_axis;
+
+/* "y", "z", "x", "-x", "-y", "-z"; NULL if out of range. */
+const char *ss_up_axis_name(ss_up_axis a);
+/* Parse a name above ("+y" etc. too); SS_ERR_ARG naming the word and the choices. */
+ss_result ss_up_axis_parse(const char *name, ss_up_axis *out, ss_error *err);
+/* The frame of an up axis: columns m[0..2] (right, up, front) are world
+ * vectors; views are given in it, so azimuth 0, elevation 0 looks at the
+ * front (along -front) with `up` upwards.  Y: the identity; Z: right +X,
+ * up +Z, front -Y (Blender's front view); X: right -Y, front +Z; -X: right
+ * +Y, front +Z; -Y: right +X, front -Z; -Z: right +X, front +Y. */
+void ss_up_frame(ss_up_axis a, double m[3][3]);
+
+/* Named views (front, back, left, right, top, bottom) as azimuth and
+ * elevation in degrees in the up axis's frame: front 0,0; back 180,0; right
+ * 90,0; left -90,0; top 0,90; bottom 0,-90.  SS_ERR_ARG for other names. */
+ss_result ss_view_named(const char *name, double *az_deg, double *el_deg, ss_error *err);
+
 typedef struct ss_camera {
     double eye[3];              /* eye position (orthographic: a point behind the scene) */
     double right[3], up[3], back[3]; /* orthonormal basis; the view looks along -back */
@@ -198,11 +220,15 @@ ss_result ss_render_mode_parse(const char *name, ss_render_mode *out, ss_error *
  * weighted by their number (as multisampling does; a pixel inside one
  * triangle costs one evaluation at its centre):
  *   shaded      key light from the upper left, weaker fill light from the
- *               right, ambient term, Blinn-Phong highlight (exponent 48) on a
- *               neutral material of colour `color`.
+ *               right, ambient term, Blinn-Phong highlight (exponent
+ *               `shininess`, default 48) on a neutral material of colour `color`.
  *   isophotes   s = stripes * (n.l + 1) / 2 for the unit light direction l;
  *               bands alternate where floor(s) changes, so a full sphere shows
  *               `stripes` bands and the half facing l shows stripes / 2.
+ *               With stripes 0 the count is ss_render_auto_stripes of the
+ *               range of (n.l + 1) / 2 over the visible samples: about 12
+ *               bands whatever the view (16 on a sphere from the default
+ *               view, many more on a close-up of a nearly flat region).
  *   reflection  r = v - 2 (v.n) n reflects the view ray v about n; with the
  *               lines' direction d and two unit vectors e1, e2 completing an
  *               orthonormal frame, phi = atan2(r.e2, r.e1) is the angle of r
@@ -237,11 +263,20 @@ typedef struct ss_render_options {
     double zoom;                /* default 0 = 1; 2 shows the scene twice as large */
     double fov_deg;             /* perspective field of view across the smaller image side;
                                    default 0 = 30 degrees */
+    ss_up_axis up_axis;         /* the world axis shown upwards; default SS_UP_Y.  Azimuth
+                                   and elevation are measured in the frame of ss_up_frame */
+    int    target_given;        /* default 0: frame the scene's bounding sphere; 1: frame the
+                                   sphere of radius target_radius around target */
+    double target[3];           /* world point at the image centre (with target_given) */
+    double target_radius;       /* radius framed around target; 0 = the scene's radius */
 
     double color[3];            /* material colour, sRGB in [0, 1]; default all 0 = (0.78, 0.78, 0.76) */
     double background[3];       /* sRGB; default all 0 = white (give 1e-3 for black) */
     double light_dir[3];        /* isophote light, camera coordinates; default 0 = (0.3, 0.45, 1) */
-    uint32_t stripes;           /* isophote / reflection bands; default 0 = 16 */
+    uint32_t stripes;           /* isophote / reflection bands; default 0: reflection 16,
+                                   isophotes chosen from the visible range of n.l (below) */
+    double shininess;           /* Blinn-Phong exponent of the shaded modes; default 0 = 48
+                                   (1 .. 10000) */
     double stripe_dir[3];       /* reflection lines' direction, camera coordinates;
                                    default 0 = (0, 1, 0) (vertical lines) */
     double scalar_min, scalar_max; /* colour-map range; default both 0 (see the modes above) */
@@ -259,10 +294,24 @@ typedef struct ss_render_options {
 
 /* Fit a camera to the scene's vertices: the bounding sphere (centre of the
  * bounding box, radius of the farthest vertex) seen from (view_az, view_el)
- * fills 92% of the smaller side of the image at zoom 1.  opts may be NULL
- * (defaults).  Uses ortho, view_*, zoom and fov_deg of opts. */
+ * fills 92% of the smaller side of the image at zoom 1.  With target_given
+ * the sphere of target_radius (0: the scene's) around target is framed
+ * instead, and an orthographic eye moves back to stay behind the whole
+ * scene.  opts may be NULL (defaults).  Uses ortho, view_*, zoom, fov_deg,
+ * up_axis and target* of opts. */
 ss_result ss_camera_fit(const ss_scene *scene, const ss_render_options *opts, ss_camera *cam,
                         ss_error *err);
+
+/* The isophote count for stripes 0 when (n.l + 1) / 2 spans lo .. hi on
+ * the visible surface: round(12 / (hi - lo)) within 1 .. SS_RENDER_MAX_STRIPES,
+ * i.e. about 12 bands across what is seen. */
+uint32_t ss_render_auto_stripes(double lo, double hi);
+/* The band count ss_render would use with these options: opts->stripes when
+ * given, 16 outside isophote mode, else the automatic count, found by
+ * rasterising and shading the scene as ss_render does (so a caller can draw
+ * several cells with one count, or pass it on).  opts may be NULL. */
+ss_result ss_render_stripes(const ss_scene *scene, const ss_render_options *opts, uint32_t *stripes,
+                            ss_error *err);
 
 /* Render the scene into *out (must be empty or freed; on success it holds a
  * new width x height image the caller frees with ss_image_free).  opts may be

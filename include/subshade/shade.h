@@ -48,7 +48,8 @@
  *       at level K_w may hold two EVs.  If one does, ss_shade fails with
  *       SS_ERR_ARG naming the face, its two EVs and the lowest level that
  *       separates them; with weights_level = SS_SHADE_LEVEL_AUTO it uses that
- *       lowest level and says so in a warning.
+ *       lowest level and says so in a warning; with a3_level_fallback it
+ *       uses it in place of a fixed weights_level that does not work.
  *   A4  1 at EVs and at every vertex of every face around them, else 0;
  *       refined by the scheme's stencils; limit mask at L.  b = 1 on a
  *       neighbourhood of every EP, so n_B = n_S there.
@@ -159,6 +160,10 @@ typedef struct ss_shade_options {
                                        bit-identical for any count */
     ss_shade_progress_fn progress;  /* default NULL: no reports */
     void            *progress_user; /* default NULL: passed to progress */
+    int              a3_level_fallback; /* A3 when weights_level (a level, not auto) leaves two
+                                       EVs in a face: default 0 fails (SS_ERR_ARG); 1 uses the
+                                       lowest higher level that separates them, silently; 2 the
+                                       same with a warning naming both levels */
 } ss_shade_options;
 
 /* The result.  All arrays are malloc'd by ss_shade and owned by the struct;

@@ -68,7 +68,10 @@ static ss_result resolve_options(rs_ctx *c, const ss_render_options *opts, ss_er
                             "in total", o->width, o->height, o->samples, SS_RENDER_MAX_TOTAL_SAMPLES);
     if ((unsigned)o->mode >= SS_RENDER_MODE_COUNT)
         return ss_error_set(err, SS_ERR_ARG, "unknown render mode %d", (int)o->mode);
-    if (!o->stripes) o->stripes = 16;
+    if (!o->stripes && o->mode != SS_RENDER_ISOPHOTES) o->stripes = 16; /* isophotes: rs_shade */
+    if (o->shininess == 0) o->shininess = 48;
+    if (!(o->shininess >= 1 && o->shininess <= 10000))
+        return ss_error_set(err, SS_ERR_ARG, "shininess %g must be 1 .. 10000", o->shininess);
     if (o->stripes > SS_RENDER_MAX_STRIPES)
         return ss_error_set(err, SS_ERR_ARG, "stripes %u must be 1 .. %u", o->stripes, SS_RENDER_MAX_STRIPES);
     if (o->threads > SS_RENDER_MAX_THREADS)
@@ -229,11 +232,11 @@ static void task_encode(void *ctx, uint32_t y)
     for (size_t i = 0; i < n; i++) j->img->rgb[o + i] = rs_linear_to_srgb8(j->c->pix[o + i]);
 }
 
-ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_image *out, ss_error *err)
+/* The pipeline; with stripes non-NULL it stops after shading and gives the
+ * isophote count in use instead of an image. */
+static ss_result render(const ss_scene *scene, const ss_render_options *opts, ss_image *out,
+                        uint32_t *stripes, ss_error *err)
 {
-    if (!scene || !out) return ss_error_set(err, SS_ERR_ARG, "ss_render: scene or image is NULL");
-    out->width = out->height = 0;
-    out->rgb = NULL;
     rs_ctx c;
     memset(&c, 0, sizeof c);
     c.sc = scene;
@@ -283,14 +286,17 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
         c.pool = rs_pool_new(c.threads);
     }
     if (r == SS_OK) r = rs_raster(&c, err);
-    if (r == SS_OK) {
+    if (r == SS_OK && stripes) {
+        rs_shade(&c);
+        *stripes = c.o.stripes;
+    } else if (r == SS_OK) {
         rs_shade(&c);
         colour_range(&c);
         rs_resolve(&c);
         r = rs_wire(&c, err);
     }
-    if (r == SS_OK) r = ss_image_alloc(out, c.W, c.H, NULL, err);
-    if (r == SS_OK) {
+    if (r == SS_OK && !stripes) r = ss_image_alloc(out, c.W, c.H, NULL, err);
+    if (r == SS_OK && !stripes) {
         enc_job ej = { &c, out };
         rs_parallel(c.pool, c.H, task_encode, &ej);
         if (bar) r = rs_colorbar(&c, out, err);
@@ -300,4 +306,24 @@ ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_ima
     if (!c.o.buffers) rs_pool_free(c.pool);
     for (int i = 0; i < RB_COUNT; i++) free(local.p[i]);
     return r;
+}
+
+ss_result ss_render(const ss_scene *scene, const ss_render_options *opts, ss_image *out, ss_error *err)
+{
+    if (!scene || !out) return ss_error_set(err, SS_ERR_ARG, "ss_render: scene or image is NULL");
+    out->width = out->height = 0;
+    out->rgb = NULL;
+    return render(scene, opts, out, NULL, err);
+}
+
+ss_result ss_render_stripes(const ss_scene *scene, const ss_render_options *opts, uint32_t *stripes,
+                            ss_error *err)
+{
+    if (!scene || !stripes) return ss_error_set(err, SS_ERR_ARG, "ss_render_stripes: scene or count is NULL");
+    ss_render_options o;
+    static const ss_render_options defaults;
+    o = opts ? *opts : defaults;
+    *stripes = o.stripes ? o.stripes : 16;
+    if (o.mode != SS_RENDER_ISOPHOTES || o.stripes) return SS_OK;
+    return render(scene, &o, NULL, stripes, err);
 }

@@ -55,7 +55,7 @@ static void shade_phong(const rs_ctx *c, const double n[3], const double v[3], d
         double h[3] = { c->light_key[0] - v[0], c->light_key[1] - v[1], c->light_key[2] - v[2] };
         norm3(h);
         double nh = dot3(n, h);
-        if (nh > 0) spec = 0.30 * pow48(nh);
+        if (nh > 0) spec = 0.30 * (c->o.shininess == 48 ? pow48(nh) : pow(nh, c->o.shininess));
     }
     for (int k = 0; k < 3; k++) out[k] = c->mat[k] * diff + spec;
 }
@@ -182,9 +182,41 @@ int rs_needs_sval(const rs_ctx *c)
     return band_mode(c) || c->o.mode == SS_RENDER_ANGLE;
 }
 
+uint32_t ss_render_auto_stripes(double lo, double hi)
+{
+    double span = hi - lo;
+    if (!(span > 12.0 / SS_RENDER_MAX_STRIPES)) return SS_RENDER_MAX_STRIPES;
+    long n = lround(12 / span);
+    return n < 1 ? 1 : (uint32_t)n;
+}
+
+static void task_scale(void *ctx, uint32_t band)
+{
+    rs_ctx *c = ctx;
+    size_t i0 = (size_t)band * RS_BAND_ROWS * c->SW, i1 = i0 + (size_t)RS_BAND_ROWS * c->SW;
+    if (i1 > (size_t)c->SW * c->SH) i1 = (size_t)c->SW * c->SH;
+    for (size_t i = i0; i < i1; i++) c->sval[i] *= (float)c->o.stripes;
+}
+
 void rs_shade(rs_ctx *c)
 {
-    if (rs_needs_sval(c)) rs_parallel(c->pool, c->nbands, task_shade, c);
+    if (!rs_needs_sval(c)) return;
+    if (c->o.mode != SS_RENDER_ISOPHOTES || c->o.stripes) {
+        rs_parallel(c->pool, c->nbands, task_shade, c);
+        return;
+    }
+    /* Automatic isophotes: s for one stripe is (n.l + 1) / 2; its range over
+     * the visible samples sets the count, then s is scaled by it. */
+    c->o.stripes = 1;
+    rs_parallel(c->pool, c->nbands, task_shade, c);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < (size_t)c->SW * c->SH; i++)
+        if (c->ids[i] != NOTRI) {
+            if (c->sval[i] < lo) lo = c->sval[i];
+            if (c->sval[i] > hi) hi = c->sval[i];
+        }
+    c->o.stripes = lo <= hi ? ss_render_auto_stripes(lo, hi) : 16;
+    rs_parallel(c->pool, c->nbands, task_scale, c);
 }
 
 /* Difference of the stripe coordinate between two samples; reflection's s is

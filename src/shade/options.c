@@ -38,6 +38,9 @@ ss_result ss_shade_resolve_options(const ss_mesh *mesh, const ss_shade_options *
         return ss_error_set(err, SS_ERR_ARG,
                             "shade: weights level %d is outside 0..%d (the number of levels)",
                             o->weights_level, o->levels);
+    if (o->a3_level_fallback < 0 || o->a3_level_fallback > 2)
+        return ss_error_set(err, SS_ERR_ARG, "shade: a3_level_fallback %d is not 0, 1 or 2",
+                            o->a3_level_fallback);
     if (o->fields & ~(unsigned)SS_FIELD_ALL)
         return ss_error_set(err, SS_ERR_ARG, "shade: unknown field bits 0x%x",
                             o->fields & ~(unsigned)SS_FIELD_ALL);

@@ -94,6 +94,15 @@ static ss_result a3_level(ss_shade_run *run, int *level, ss_error *err)
         }
         ss_error tmp = { SS_OK, "" };
         int low = a3_lowest_level(run, &tmp);
+        if (run->o.a3_level_fallback && low > want && low <= run->L) {
+            ss_shade_mark_level(run, low);
+            if (run->o.a3_level_fallback > 1)
+                ss_warn(run->warnings, "A3: weights level %d leaves extraordinary vertices %u and %u "
+                        "in face %u; A3 uses level %d, the lowest that separates them", want, v0, v1,
+                        f, low);
+            *level = low;
+            return SS_OK;
+        }
         char line[64] = "";
         if (want == 0 && run->mesh->face_line && run->mesh->face_line[f])
             snprintf(line, sizeof line, " (%s:%u)",

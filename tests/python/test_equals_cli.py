@@ -56,7 +56,7 @@ def test_shade_all_fields_equal_command(tmp_path, name):
     mesh = MESHES[name]()
     src, out = tmp_path / "in.obj", tmp_path / "out.ply"
     mesh.save(src)
-    # --all-fields shades every approach with A3 at the auto level, the others at 0
+    # --all-fields shades every approach with A3 at its lowest working level, the others at 0
     r = run_cli("shade", src, "-o", out, "--levels", 3, "--p", 0.5, "--all-fields", "--double")
     assert r.returncode == 0, r.stderr
     props, faces = read_ply(out)
@@ -66,7 +66,9 @@ def test_shade_all_fields_equal_command(tmp_path, name):
     # the same warnings, through Python's warnings module and in .warnings
     assert s.warnings and [str(w.message) for w in caught] == s.warnings
     assert all(w.category is subshade.SubshadeWarning for w in caught)
-    assert all(f"subshade: warning: {line}" in r.stderr for line in s.warnings)
+    # the command takes A3's lowest working level itself and says nothing of it
+    assert "auto uses" not in r.stderr
+    assert all(f"subshade shade: warning: {line}" in r.stderr for line in s.warnings if "auto uses" not in line)
     assert same_bits(s.positions, xyz(props, ""))
     assert same_bits(s.blended["A4"], xyz(props, "n"))
     assert same_bits(s.weight["A4"], props["weight"])
