@@ -1122,6 +1122,22 @@ SS_TEST(library_rejects_bad_options_with_named_errors)
     CHECK(said, "no warning names the auto level");
     ss_warnings_free(&w);
     ss_shade_result_free(&r);
+    /* a3_level_fallback: level 0 does not separate the cube's EVs; 1 takes
+     * level 1 silently, 2 says so, anything else is refused. */
+    o.weights_level = 0;
+    for (int fb = 1; fb <= 2; fb++) {
+        o.a3_level_fallback = fb;
+        CHECK(ss_shade(&cube, &o, &r, &w, &e) == SS_OK, "A3 fallback %d: %s", fb, e.message);
+        CHECK(r.weights_level[SS_APPROACH_A3] == 1, "A3 fallback %d: level %d", fb, r.weights_level[SS_APPROACH_A3]);
+        said = 0;
+        for (size_t i = 0; i < w.count; i++) said |= strstr(w.lines[i], "weights level 0 leaves") != NULL;
+        CHECK(said == (fb == 2), "A3 fallback %d: warned %d", fb, said);
+        ss_warnings_free(&w);
+        ss_shade_result_free(&r);
+    }
+    o.a3_level_fallback = 3;
+    expect_error(&cube, &o, "a3_level_fallback 3", "a3_level_fallback 3");
+    o.a3_level_fallback = 0;
     ss_mesh_free(&m);
     ss_mesh_free(&cube);
 }
@@ -1201,9 +1217,19 @@ SS_TEST(cli_shade_writes_fields_and_exits_2_on_bad_input)
         CHECK(strstr(r.err, bads[i].needle) != NULL, "'%s': stderr '%s' lacks '%s'", bads[i].extra, r.err,
               bads[i].needle);
     }
-    snprintf(args, sizeof args, "shade '%s' -o '%s/bad.obj' --normals A3 --levels 2", cube, dir);
+    /* A3 takes the lowest level that separates the cube's EVs by itself,
+     * silently; a level the user chose that does not work is named in a
+     * warning; no level up to L working is still a refusal. */
+    snprintf(args, sizeof args, "shade '%s' -o '%s/a3.obj' --normals A3 --levels 2", cube, dir);
     cli_run(&r, args);
-    CHECK(r.status == 2 && strstr(r.err, "lowest weights level that works is 1"),
+    CHECK(r.status == 0 && !strstr(r.err, "A3"), "A3 at its own level: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "shade '%s' -o '%s/a3.ply' --all-fields --levels 2 --weights-level 0", cube, dir);
+    cli_run(&r, args);
+    CHECK(r.status == 0 && strstr(r.err, "subshade shade: warning: A3: weights level 0 leaves") &&
+          strstr(r.err, "A3 uses level 1"), "A3 at a level asked for: status %d: %s", r.status, r.err);
+    snprintf(args, sizeof args, "shade '%s' -o '%s/bad.obj' --normals A3 --levels 0", cube, dir);
+    cli_run(&r, args);
+    CHECK(r.status == 2 && strstr(r.err, "lowest weights level that works is 1, which needs --levels 1"),
           "A3 without separation: status %d: %s", r.status, r.err);
     snprintf(args, sizeof args, "shade '%s' -o '%s/auto.obj' --normals A3 --levels 2 --weights-level auto", cube, dir);
     cli_run(&r, args);

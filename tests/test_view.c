@@ -557,6 +557,48 @@ SS_TEST(view_marks_sharp_edges)
     page = "view";
 }
 
+/* The camera conventions of `render` (issue 27): a page made with --view
+ * NAME, --up, --focus-vertex / --target, --zoom and --shininess opens framed
+ * as `subshade render` draws with the same options; the fragment's up=,
+ * view=NAME and target= do the same on the default page. */
+SS_TEST(view_frames_like_render_with_up_target_and_named_views)
+{
+    NEED_BROWSER();
+    static const struct { const char *opts, *frag; } cases[] = {
+        { "--view front --up z --focus-vertex 0 --zoom 0.8 --shininess 200", NULL },
+        { "--view top --up x --target 0.2,0.1,0.3,0.9", NULL },
+        { "--view left --up -y --ortho", NULL },
+        { "--view right --up z --target 0.5,0,0", "view=right&up=z&target=0.5,0,0" },
+    };
+    char src[300];
+    snprintf(src, sizeof src, "%s/default.obj", dir);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char name[32], frag[300];
+        snprintf(name, sizeof name, "framed%zu", i);
+        if (!cases[i].frag) {
+            int k = make_page(src, name, cases[i].opts);
+            CHECK(k == 1, "view %s failed", cases[i].opts);
+            if (k != 1) continue;
+            page = name;
+        }
+        snprintf(frag, sizeof frag, "%s%sblend=vertex&ui=0", cases[i].frag ? cases[i].frag : "",
+                 cases[i].frag ? "&" : "");
+        ss_image v = { 0 }, r = { 0 };
+        CHECK(shot(frag, &v) == 0, "screenshot %s failed", cases[i].opts);
+        CHECK(render(cases[i].opts, &r) == 0, "render %s failed", cases[i].opts);
+        page = "view";
+        if (!v.rgb || !r.rgb) continue;
+        stats st = compare(&v, &r, NULL);
+        double cv = coverage(&v), cr = coverage(&r);
+        printf("  %-60s mean %.3f p99 %d, coverage %.3f / %.3f\n", cases[i].opts, st.mean, st.p99, cv, cr);
+        CHECK(cr > 0.05 && fabs(cv - cr) < 0.01, "%s: coverage %.4f (view) against %.4f (render)",
+              cases[i].opts, cv, cr);
+        CHECK(st.mean <= 1.0 && st.p99 <= 4, "%s: mean %.3f (<= 1), p99 %d (<= 4)", cases[i].opts, st.mean, st.p99);
+        ss_image_free(&v);
+        ss_image_free(&r);
+    }
+}
+
 int main(void)
 {
     SS_RUN(view_refuses_bad_use);
@@ -567,6 +609,7 @@ int main(void)
     SS_RUN(view_a4_at_p_to_zero_is_ns_and_at_b_zero_is_nl);
     SS_RUN(view_blends_per_fragment_not_per_vertex);
     SS_RUN(view_marks_sharp_edges);
+    SS_RUN(view_frames_like_render_with_up_target_and_named_views);
     if (dir) {
         char cmd[700];
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
