@@ -278,6 +278,7 @@ int ss_cmd_compare(int argc, char **argv)
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     printf("%s: %ux%u sheet, %d cells (%d fields x %d modes)\n", out, sheet.width, sheet.height, ncells,
            nvars, nmodes);
+    ss_shade_cli_report(&res[0], stdout);
 free_all:
     ss_render_buffers_free(rc.ro.buffers);
     ss_image_free(&sheet);

@@ -161,6 +161,7 @@ int ss_cmd_shade(int argc, char **argv)
     printf("wrote %s: %u vertices, %u faces (%s, level %d, normals %s, %s, %u extraordinary vertices)\n", out,
            res.num_vertices, res.num_faces, ss_scheme_name(res.scheme), res.levels,
            ss_shade_cli_normals_name(sc.normals), pdesc, res.num_extraordinary);
+    ss_shade_cli_report(&res, stdout);
 done:
     free(constant);
     ss_shade_result_free(&res);

@@ -306,3 +306,47 @@ int ss_shade_cli_check_memory(const ss_shade_cli *c, const char *cmd, const ss_m
     return ss_cli_check_budget(cmd, job, ss_cli_estimate_bytes(m, e), c->mesh.max_memory,
                                "raise it with --max-memory, or use fewer --levels");
 }
+
+void ss_shade_cli_report(const ss_shade_result *r, FILE *f)
+{
+    uint32_t nv = r->num_vertices;
+    if (!nv) return;
+    double worst_share = 0;
+    int worst = -1;
+    for (int a = 0; a < SS_NUM_APPROACHES; a++) {
+        if (!r->weight[a]) continue;
+        uint32_t pos = 0, one = 0;
+        for (uint32_t v = 0; v < nv; v++) {
+            pos += r->weight[a][v] > 0;
+            one += r->weight[a][v] >= 1;
+        }
+        double share = (double)pos / nv;
+        fprintf(f, "  A%d: b > 0 at %.1f%% of the %u vertices, b^p = 1 (n_B = n_S) at %.1f%%\n", a + 1,
+                100 * share, nv, 100.0 * one / nv);
+        if (share >= worst_share) { worst_share = share; worst = a; } /* ties: the later (A4) */
+    }
+    double angle = -1;
+    uint32_t at = 0;
+    if (r->limit_normals && r->subdiv_normals) {
+        for (uint32_t v = 0; v < nv; v++) {
+            const double *x = r->limit_normals + 3 * (size_t)v, *y = r->subdiv_normals + 3 * (size_t)v;
+            double cr[3] = { x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0] };
+            double g = atan2(sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]),
+                             x[0] * y[0] + x[1] * y[1] + x[2] * y[2]) * (180 / 3.14159265358979323846);
+            if (g > angle) { angle = g; at = v; }
+        }
+        fprintf(f, "  n_L and n_S differ by up to %.1f degrees (level-%d vertex %u)\n", angle, r->levels, at);
+    }
+    int kw = worst >= 0 ? r->weights_level[worst] : 0, kn = r->normals_level, L = r->levels;
+    if (worst >= 0 && worst_share >= 0.9) {
+        fprintf(f, "  note: A%d blends towards n_S on %.0f%% of the surface: the rings of the extraordinary "
+                   "vertices at weights level %d cover nearly all of it", worst + 1, 100 * worst_share, kw);
+        if (kw < L) fprintf(f, "; --weights-level %d or more confines it to the extraordinary points", kw + 1);
+        else fprintf(f, "; more --levels with a higher --weights-level confine it to the extraordinary points");
+        if (angle < 0) fprintf(f, " (shade --all-fields and compare also give the largest angle between n_L and n_S)");
+        fputc('\n', f);
+    }
+    if (angle > 20 && kn < L)
+        fprintf(f, "  note: n_S is averaged from level %d and leaves n_L by up to %.0f degrees: "
+                   "--normals-level %d or more brings it closer\n", kn, angle, kn + 1);
+}

@@ -102,4 +102,11 @@ int ss_shade_cli_read_p_file(const char *cmd, const char *path, uint32_t nv, dou
 void ss_shade_cli_progress(void *user, const char *stage, double fraction);
 /* End the progress line if one was drawn. */
 void ss_shade_cli_progress_end(void);
+
+/* After ss_shade: for each approach in r, the share of level-L vertices with
+ * b > 0 (and b^p = 1, where n_B is n_S), the largest angle between n_L and
+ * n_S when both are in r, and, when an approach's support covers nearly the
+ * whole surface or n_L and n_S are far apart, which of --weights-level and
+ * --normals-level would help: indented lines on f. */
+void ss_shade_cli_report(const ss_shade_result *r, FILE *f);
 #endif

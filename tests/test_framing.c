@@ -340,6 +340,59 @@ SS_TEST(focus_vertex_is_the_target_of_its_limit_point_and_ring)
     ss_mesh_free(&m);
 }
 
+/* shade and compare report b > 0's share and the largest n_L / n_S angle
+ * as the library's result gives them, and suggest levels when A4 covers the
+ * surface (every vertex of a cube at level 2 is near one of its 8 EVs). */
+SS_TEST(shade_and_compare_report_the_support_and_the_angle)
+{
+    const char *dir = cli_tmpdir();
+    CHECK(dir != NULL, "no temporary directory");
+    if (!dir) return;
+    char d[200], mesh[300], args[1400];
+    snprintf(d, sizeof d, "%s", dir);
+    snprintf(mesh, sizeof mesh, "%s", cli_write_file(d, "cube.obj",
+             "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+             "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"));
+    ss_mesh m = { 0 };
+    ss_error err = { 0 };
+    ss_shade_options so = { 0 };
+    so.levels = 2;
+    so.fields = SS_FIELD_ALL;
+    so.a3_level_fallback = 1;
+    ss_shade_result r = { 0 };
+    CHECK(ss_read_mesh(mesh, &m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(ss_shade(&m, &so, &r, NULL, &err) == SS_OK, "%s", err.message);
+    if (!r.positions) return;
+    double share[SS_NUM_APPROACHES], angle = 0;
+    for (int a = 0; a < SS_NUM_APPROACHES; a++) {
+        uint32_t n = 0;
+        for (uint32_t v = 0; v < r.num_vertices; v++) n += r.weight[a][v] > 0;
+        share[a] = 100.0 * n / r.num_vertices;
+    }
+    for (uint32_t v = 0; v < r.num_vertices; v++) {
+        double c = dot(r.limit_normals + 3 * v, r.subdiv_normals + 3 * v);
+        double g = acos(c > 1 ? 1 : c) * 180 / PI;
+        if (g > angle) angle = g;
+    }
+    cli_result cr;
+    snprintf(args, sizeof args, "shade '%s' -o '%s/all.ply' --levels 2 --all-fields", mesh, d);
+    CHECK(cli_run(&cr, args) == 0, "shade: %s", cr.err);
+    for (int a = 0; a < SS_NUM_APPROACHES; a++) {
+        char want[80];
+        snprintf(want, sizeof want, "A%d: b > 0 at %.1f%% of the %u vertices", a + 1, share[a], r.num_vertices);
+        CHECK(strstr(cr.out, want) != NULL, "shade: no '%s' in '%s'", want, cr.out);
+    }
+    char want[80];
+    snprintf(want, sizeof want, "n_L and n_S differ by up to %.1f degrees", angle);
+    CHECK(strstr(cr.out, want) != NULL, "shade: no '%s' in '%s'", want, cr.out);
+    CHECK(share[3] > 99 && strstr(cr.out, "note: A4 blends towards n_S on 100% of the surface") &&
+          strstr(cr.out, "--weights-level 1 or more"), "shade: no level advice: %s", cr.out);
+    snprintf(args, sizeof args, "compare '%s' -o '%s/c.png' --levels 2 --size 48x48", mesh, d);
+    CHECK(cli_run(&cr, args) == 0 && strstr(cr.out, want), "compare: %s %s", cr.out, cr.err);
+    ss_shade_result_free(&r);
+    ss_mesh_free(&m);
+}
+
 int main(void)
 {
     SS_RUN(up_axes_and_named_views_give_the_documented_basis);
@@ -347,5 +400,6 @@ int main(void)
     SS_RUN(shininess_sets_the_highlight_exponent);
     SS_RUN(automatic_isophotes_follow_the_visible_range_of_nl);
     SS_RUN(focus_vertex_is_the_target_of_its_limit_point_and_ring);
+    SS_RUN(shade_and_compare_report_the_support_and_the_angle);
     SS_TEST_EXIT();
 }
