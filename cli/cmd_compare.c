@@ -25,7 +25,7 @@ static void usage(FILE *f)
                "Cells are 512x512 unless --size is given.\n"
                "shading options (--normals is ignored; see --fields):\n%s"
                "picture options:\n%s",
-            ss_shade_cli_help, ss_render_cli_help);
+            ss_render_cli_shade_help(), ss_render_cli_help);
 }
 
 /* Split a comma list into at most max words (in place); returns the count or -1. */
@@ -266,8 +266,9 @@ int ss_cmd_compare(int argc, char **argv)
     if (!title) {
         const char *base = strrchr(in, '/');
         ss_cli_escape_markup(base ? base + 1 : in, esc, sizeof esc);
-        snprintf(tbuf, sizeof tbuf, "%s: %s, %d levels", esc,
-                 res[0].scheme == SS_SCHEME_LOOP ? "Loop" : "Catmull-Clark", res[0].levels);
+        snprintf(tbuf, sizeof tbuf, "%s: %s, %d level%s", esc,
+                 res[0].scheme == SS_SCHEME_LOOP ? "Loop" : "Catmull-Clark", res[0].levels,
+                 res[0].levels == 1 ? "" : "s");
         title = tbuf;
     }
     ss_sheet_options so = { 0 };
@@ -276,8 +277,8 @@ int ss_cmd_compare(int argc, char **argv)
     r = ss_sheet_compose(cells, label_ptr, (uint32_t)ncells, &so, &sheet, &err);
     if (r == SS_OK) r = ss_png_write(&sheet, out, &err);
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
-    printf("%s: %ux%u sheet, %d cells (%d fields x %d modes)\n", out, sheet.width, sheet.height, ncells,
-           nvars, nmodes);
+    printf("%s: %ux%u sheet, %d cell%s (%d field%s x %d mode%s)\n", out, sheet.width, sheet.height, ncells,
+           ncells == 1 ? "" : "s", nvars, nvars == 1 ? "" : "s", nmodes, nmodes == 1 ? "" : "s");
     ss_shade_cli_report(&res[0], stdout);
 free_all:
     ss_render_buffers_free(rc.ro.buffers);

@@ -41,8 +41,22 @@ int ss_cmd_demo(int argc, char **argv)
         }
     }
     if (!dir) return ss_cli_fail(cmd, "no output directory given: use --out DIR");
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return ss_cli_fail(cmd, "cannot create directory '%s': %s", dir, strerror(errno));
+    /* as mkdir -p: every missing parent too */
+    char path[4096];
+    if (strlen(dir) >= sizeof path) return ss_cli_fail(cmd, "output directory name is too long");
+    memcpy(path, dir, strlen(dir) + 1);
+    for (char *s = path + 1;; s++) {
+        int last = *s == 0;
+        if (*s != '/' && !last) continue;
+        *s = 0;
+        if (mkdir(path, 0777) != 0 && errno != EEXIST)
+            return ss_cli_fail(cmd, "cannot create directory '%s': %s", path, strerror(errno));
+        if (last) break;
+        *s = '/';
+    }
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        return ss_cli_fail(cmd, "'%s' is not a directory", dir);
 
     ss_mesh mesh = { 0 };
     ss_error err = { 0 };

@@ -14,7 +14,7 @@ static void usage(FILE *f)
                "                               (default nL)\n"
                "shading options:\n%s"
                "picture options:\n%s",
-            ss_shade_cli_help, ss_render_cli_help);
+            ss_render_cli_shade_help(), ss_render_cli_help);
 }
 
 int ss_cmd_render(int argc, char **argv)
@@ -89,9 +89,9 @@ int ss_cmd_render(int argc, char **argv)
     if (r == SS_OK) r = ss_render(&sb.scene, &rc.ro, &img, &err);
     if (r == SS_OK) r = ss_png_write(&img, out, &err);
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
-    printf("%s: %ux%u, %s of %s (%s, %d levels)\n", out, img.width, img.height,
+    printf("%s: %ux%u, %s of %s (%s, %d level%s)\n", out, img.width, img.height,
            ss_render_mode_name(rc.ro.mode), ss_shade_cli_normals_name(field), ss_scheme_name(res.scheme),
-           res.levels);
+           res.levels, res.levels == 1 ? "" : "s");
 free_all:
     ss_image_free(&img);
     ss_scene_build_free(&sb);

@@ -28,7 +28,7 @@ static void usage(FILE *f)
                "lighter for semi-sharp ones, when the mesh has any ('sharp edges' toggle, sharp=0/1).\n"
                "shading options:\n%s"
                "picture options (--size, --samples, --range and --no-colorbar do not apply):\n%s",
-            ss_shade_cli_help, ss_render_cli_help);
+            ss_render_cli_shade_help(), ss_render_cli_help);
 }
 
 /* ---- the binary block: little-endian arrays, each 4-byte aligned ---- */

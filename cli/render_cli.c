@@ -26,7 +26,27 @@ const char ss_render_cli_help[] =
     "  --no-colorbar                no colour bar on weights / angle images\n"
     "  --ortho                      orthographic camera (default perspective)\n"
     "  --fov DEG                    perspective field of view, degrees (default 30)\n"
-    "  --threads N                  threads, 1..64 (default: all processors for drawing)\n";
+    "  --threads N                  threads, 1..64 (default: 1 for shading, all processors for drawing)\n";
+
+const char *ss_render_cli_shade_help(void)
+{
+    /* ss_shade_cli_help without its --threads line (picture options have one) */
+    static char buf[8192];
+    if (!buf[0]) {
+        size_t o = 0;
+        for (const char *l = ss_shade_cli_help; *l;) {
+            const char *e = strchr(l, '\n');
+            size_t n = e ? (size_t)(e - l) + 1 : strlen(l);
+            if (strncmp(l, "  --threads ", 12) && o + n < sizeof buf) {
+                memcpy(buf + o, l, n);
+                o += n;
+            }
+            l += n;
+        }
+        buf[o] = 0;
+    }
+    return buf;
+}
 
 void ss_render_cli_init(ss_render_cli *c)
 {

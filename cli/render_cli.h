@@ -40,6 +40,8 @@ typedef struct ss_render_cli {
 } ss_render_cli;
 
 extern const char ss_render_cli_help[];
+/* The shading options' help without --threads, which ss_render_cli_help lists. */
+const char *ss_render_cli_shade_help(void);
 
 void ss_render_cli_init(ss_render_cli *c);
 

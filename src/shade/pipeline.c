@@ -186,7 +186,7 @@ static ss_result limit(ss_shade_run *run, ss_shade_result *out, plan *pl, double
         free(lim);
         return no_memory(err, "the limit");
     }
-    uint32_t degenerate = 0;
+    uint32_t degenerate = 0, first_zero = UINT32_MAX;
     ss_limit_desc d = { .points = points, .position = out->positions, .normal = out->limit_normals,
                         .num_degenerate = &degenerate, .threads = run->o.threads };
     if (pl->ns && linear) /* the bundle in the same pass, through the position mask */
@@ -215,14 +215,24 @@ static ss_result limit(ss_shade_run *run, ss_shade_result *out, plan *pl, double
                 ss_warn(run->warnings, "%u subdivided normals are zero (first at vertex %u of level %d)", zero,
                         first, run->L);
             degenerate += zero;
+            if (zero) first_zero = first;
         } else {
             res = no_memory(err, "the limit");
         }
     }
     free(lim);
     if (res != SS_OK) return res;
-    if (pl->nl && degenerate)
-        ss_warn(run->warnings, "%u vertices of level %d have a zero limit or subdivided normal", degenerate, run->L);
+    if (pl->nl && degenerate) {
+        /* say where: the first vertex whose n_L or n_S is zero */
+        for (uint32_t v = 0; v < run->nv && v < first_zero; v++) {
+            const double *n = out->limit_normals + 3 * (size_t)v;
+            if (n[0] == 0 && n[1] == 0 && n[2] == 0) first_zero = v;
+        }
+        const double *q = first_zero < run->nv ? out->positions + 3 * (size_t)first_zero : NULL;
+        ss_warn(run->warnings, "%u %s of level %d %s a zero limit or subdivided normal; the first is vertex %u at "
+                "(%g, %g, %g)", degenerate, degenerate == 1 ? "vertex" : "vertices", run->L,
+                degenerate == 1 ? "has" : "have", first_zero, q ? q[0] : 0, q ? q[1] : 0, q ? q[2] : 0);
+    }
     out->num_degenerate = degenerate;
     return SS_OK;
 }
