@@ -12,7 +12,8 @@ const char ss_render_cli_help[] =
     "                               left, right, top, bottom\n"
     "  --up x|y|z|-x|-y|-z          world axis shown upwards (default y; Blender data: z)\n"
     "  --target X,Y,Z[,R]           frame the sphere of radius R (default: the model's) around a point\n"
-    "  --focus-vertex N             frame control vertex N's limit point and its ring of faces\n"
+    "  --focus-vertex N             frame control vertex N's limit point and its ring of faces,\n"
+    "                               seen along its normal unless --view is given\n"
     "  --zoom Z                     magnification (default 1)\n"
     "  --size WxH                   image size in pixels (default 1024x1024)\n"
     "  --samples N                  samples per pixel: 1, 4, 9, ... 64 (default 4)\n"
@@ -62,8 +63,8 @@ int ss_render_cli_frame(ss_render_cli *c, const char *cmd, const ss_mesh *contro
         return ss_cli_fail(cmd, "--focus-vertex %u: the control mesh has %u vertices (0 .. %u)", v,
                            control->num_vertices, control->num_vertices ? control->num_vertices - 1 : 0);
     /* Vertex v of the control mesh is vertex v of level L: its limit point
-     * is the centre; the radius reaches the farthest control vertex of the
-     * faces around it (its ring), which holds the region its masks touch. */
+     * is the centre; the radius reaches the farthest limit point of the
+     * control vertices of the faces around it (its ring). */
     const double *p = r->positions + 3 * (size_t)v;
     double r2 = 0;
     for (uint32_t f = 0; f < control->num_faces; f++) {
@@ -71,7 +72,7 @@ int ss_render_cli_frame(ss_render_cli *c, const char *cmd, const ss_mesh *contro
         for (k = b; k < e && control->face_verts[k] != v; k++) {}
         if (k == e) continue;
         for (k = b; k < e; k++) {
-            const double *q = control->positions + 3 * (size_t)control->face_verts[k];
+            const double *q = r->positions + 3 * (size_t)control->face_verts[k];
             double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]);
             if (d2 > r2) r2 = d2;
         }
@@ -81,6 +82,24 @@ int ss_render_cli_frame(ss_render_cli *c, const char *cmd, const ss_mesh *contro
     c->ro.target_given = 1;
     memcpy(c->ro.target, p, sizeof c->ro.target);
     c->ro.target_radius = sqrt(r2);
+    /* Without --view, look at the point head-on: along its normal (any field
+     * computed; they agree at a vertex up to the blend), in the up frame. */
+    const double *nf = r->limit_normals ? r->limit_normals : r->subdiv_normals;
+    for (int a = 0; !nf && a < SS_NUM_APPROACHES; a++) nf = r->blended[a];
+    if (!c->ro.view_given && nf) {
+        const double *n = nf + 3 * (size_t)v;
+        double m[3][3], q[3];
+        ss_up_frame(c->ro.up_axis, m);
+        for (int k = 0; k < 3; k++) q[k] = m[k][0] * n[0] + m[k][1] * n[1] + m[k][2] * n[2];
+        double len = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        if (len > 0) {
+            double el = asin(fmax(-1, fmin(1, q[1] / len))) * 180 / 3.14159265358979323846;
+            double az = atan2(q[0], q[2]) * 180 / 3.14159265358979323846;
+            c->ro.view_given = 1;
+            c->ro.view_az_deg = fabs(el) > 89.999 ? 0 : az;
+            c->ro.view_el_deg = el;
+        }
+    }
     return SS_EXIT_OK;
 }
 

@@ -102,7 +102,7 @@ SS_TEST(orientation_error_and_repair)
     CHECK(contains(r.err, "edge (0,1)") && contains(r.err, "face 2 (") && contains(r.err, "flip.obj:11)") &&
           contains(r.err, "inconsistent orientation"), "%s", r.err);
     CHECK(info(&r, "flip.obj", text, "--fix-orientation") == 0, "status %d: %s", r.status, r.err);
-    CHECK(contains(r.out, "orientation repaired: 1 faces flipped"), "%s", r.out);
+    CHECK(contains(r.out, "orientation repaired: 1 face flipped"), "%s", r.out);
     CHECK(contains(r.out, "closed, chi 2, genus 0"), "%s", r.out);
 }
 

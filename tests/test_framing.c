@@ -301,13 +301,13 @@ SS_TEST(focus_vertex_is_the_target_of_its_limit_point_and_ring)
     CHECK(ss_read_mesh(mesh, &m, NULL, &err) == SS_OK, "%s", err.message);
     CHECK(ss_shade(&m, &so, &r, NULL, &err) == SS_OK, "%s", err.message);
     if (!r.positions) return;
-    /* vertex 6 (1,1,1): every control vertex of its three faces is within
-     * the ring; the farthest of them is (-1,1,-1) and its kin */
+    /* vertex 6 (1,1,1): its three faces hold every control vertex with a
+     * coordinate 1; the radius reaches the farthest of their limit points */
     const double *p = r.positions + 18;
     double R = 0;
     for (uint32_t v = 0; v < 8; v++) {
-        const double *q = m.positions + 3 * v;
-        int shares = q[0] == 1 || q[1] == 1 || q[2] == 1;
+        const double *q = r.positions + 3 * v;
+        int shares = m.positions[3 * v] == 1 || m.positions[3 * v + 1] == 1 || m.positions[3 * v + 2] == 1;
         double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]);
         if (shares && d2 > R * R) R = sqrt(d2);
     }
@@ -322,6 +322,26 @@ SS_TEST(focus_vertex_is_the_target_of_its_limit_point_and_ring)
     CHECK(same_file(a, b), "--focus-vertex 6 and --target at its limit point differ");
     snprintf(args, sizeof args, "render '%s' -o '%s' --levels 2 --size 96x96", mesh, b);
     CHECK(cli_run(&cr, args) == 0 && !same_file(a, b), "the close-up equals the default view");
+    /* without --view the point is seen along its normal (A4's, the one
+     * field render computes here): as --view at the normal's azimuth and
+     * elevation */
+    ss_shade_options a4 = so;
+    a4.fields = SS_FIELD_A4;
+    ss_shade_result r4 = { 0 };
+    CHECK(ss_shade(&m, &a4, &r4, NULL, &err) == SS_OK, "%s", err.message);
+    if (r4.blended[SS_APPROACH_A4]) {
+        const double *n = r4.blended[SS_APPROACH_A4] + 18;
+        double len = sqrt(dot(n, n));
+        double el = asin(n[1] / len) * 180 / PI, az = atan2(n[0], n[2]) * 180 / PI;
+        CHECK(fabs(az - 45) < 1e-6 && fabs(el - 35.26438968) < 1e-6, "normal at vertex 6: az %g el %g", az, el);
+        snprintf(args, sizeof args, "render '%s' -o '%s' --levels 2 --size 96x96 --focus-vertex 6", mesh, a);
+        CHECK(cli_run(&cr, args) == 0, "focus without --view: %s", cr.err);
+        snprintf(args, sizeof args, "render '%s' -o '%s' --levels 2 --size 96x96 --focus-vertex 6 --view %.17g,%.17g",
+                 mesh, b, az, el);
+        CHECK(cli_run(&cr, args) == 0 && same_file(a, b), "--focus-vertex without --view is not the view along "
+              "the normal: %s", cr.err);
+    }
+    ss_shade_result_free(&r4);
     static const char *const bad[][2] = {
         { "--focus-vertex 8", "--focus-vertex 8: the control mesh has 8 vertices" },
         { "--focus-vertex -1", "--focus-vertex must be" },

@@ -210,7 +210,7 @@ SS_TEST(orientation_repair_flips_fewest_faces)
         float want = (a == 1 && b == 5) ? 3.5f : 0.0f;
         CHECK(m.edge_sharpness[8 + i] == want, "corner %d (%u->%u): %g", i, a, b, m.edge_sharpness[8 + i]);
     }
-    CHECK(w.count == 1 && contains(w.lines[0], "1 faces flipped"), "warning: %s", w.count ? w.lines[0] : "(none)");
+    CHECK(w.count == 1 && contains(w.lines[0], "1 face flipped"), "warning: %s", w.count ? w.lines[0] : "(none)");
     ss_warnings_free(&w);
     ss_mesh_free(&before);
     ss_mesh_free(&m);
@@ -242,7 +242,7 @@ SS_TEST(orientation_repair_keeps_the_majority_per_component)
     CHECK(consistently_oriented(&m), "inconsistent after repair");
     CHECK(memcmp(m.face_verts, idx, 20 * sizeof(uint32_t)) == 0, "first box changed");
     CHECK(memcmp(m.face_verts + 24, idx + 24, 16 * sizeof(uint32_t)) == 0, "majority of the second box changed");
-    CHECK(w.count == 1 && contains(w.lines[0], "1 faces flipped in 1 connected components"), "%s", w.count ? w.lines[0] : "");
+    CHECK(w.count == 1 && contains(w.lines[0], "1 face flipped in 1 connected component"), "%s", w.count ? w.lines[0] : "");
     ss_warnings_free(&w);
     ss_mesh_free(&m);
 }

@@ -292,7 +292,8 @@ static ss_result fix_orientation(ss_mesh *m, const half *h, size_t nc, ss_warnin
         components_changed += changed > 0;
     }
     if (flipped)
-        ss_warn(w, "orientation repaired: %zu faces flipped in %zu connected components", flipped, components_changed);
+        ss_warn(w, "orientation repaired: %zu face%s flipped in %zu connected component%s", flipped,
+                flipped == 1 ? "" : "s", components_changed, components_changed == 1 ? "" : "s");
 done:
     free(start);
     free(queue);
