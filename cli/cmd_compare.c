@@ -17,7 +17,8 @@ static void usage(FILE *f)
     fprintf(f, "usage: subshade compare MESH -o SHEET.png [options]\n"
                "  --fields LIST        normal fields, from nL,nS,A1,A2,A3,A4 (default nL,nS,A3,A4)\n"
                "  --modes LIST         picture modes, from shaded,isophotes,reflection,weights,angle,ev\n"
-               "                       (default shaded,reflection); one row per mode\n"
+               "                       (default shaded,reflection); one row per mode; ev is drawn\n"
+               "                       once, for the first field (its marks do not depend on it)\n"
                "  --sweep p=P1,P2,...  one cell per p for each of A1..A4 (default: --p only)\n"
                "  --against FIELD      angle mode: the field compared with (default nL)\n"
                "  --columns N          cells per row (default: one row per mode)\n"
@@ -243,6 +244,13 @@ int ss_cmd_compare(int argc, char **argv)
         for (int vi = 0; vi < nvars && r == SS_OK; vi++) {
             const variant *va = &vars[vi];
             const ss_shade_result *rr = &res[va->sweep >= 0 ? va->sweep : 0];
+            if (modes[m] == SS_RENDER_EV && vi > 0) {
+                /* the marks are the same for every field: one ev cell, the
+                 * rest of its row left blank */
+                r = ss_image_alloc(&cells[ncells], cells[ncells - 1].width, cells[ncells - 1].height, NULL, &err);
+                label_ptr[ncells++] = "";
+                continue;
+            }
             r = ss_scene_build_fields(&sb, rr, va->field, against, &err);
             if (r != SS_OK) break;
             sb.scene.num_marks = modes[m] == SS_RENDER_EV ? nm_saved : 0;

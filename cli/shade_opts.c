@@ -343,7 +343,7 @@ void ss_shade_cli_report(const ss_shade_result *r, FILE *f)
                    "vertices at weights level %d cover nearly all of it", worst + 1, 100 * worst_share, kw);
         if (kw < L) fprintf(f, "; --weights-level %d or more confines it to the extraordinary points", kw + 1);
         else fprintf(f, "; more --levels with a higher --weights-level confine it to the extraordinary points");
-        if (angle < 0) fprintf(f, " (shade --all-fields and compare also give the largest angle between n_L and n_S)");
+        if (angle < 0) fprintf(f,  " (with n_L and n_S computed too, as by shade --all-fields, the largest angle between them is reported)");
         fputc('\n', f);
     }
     if (angle > 20 && kn < L)

@@ -413,6 +413,55 @@ SS_TEST(shade_and_compare_report_the_support_and_the_angle)
     ss_mesh_free(&m);
 }
 
+/* compare draws the ev cell once (its row's other slots stay white), and
+ * in band modes the wire is blue, so it shows on black bands as well as on
+ * white ones. */
+SS_TEST(compare_draws_ev_once_and_band_wires_show_on_black)
+{
+    const char *dir = cli_tmpdir();
+    CHECK(dir != NULL, "no temporary directory");
+    if (!dir) return;
+    char d[200], mesh[300], args[1400], out[300];
+    snprintf(d, sizeof d, "%s", dir);
+    snprintf(mesh, sizeof mesh, "%s", cli_write_file(d, "cube.obj",
+             "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+             "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"));
+    snprintf(out, sizeof out, "%s/ev.png", d);
+    snprintf(args, sizeof args, "compare '%s' -o '%s' --levels 2 --size 64x64 --fields nL,A4 --modes ev", mesh, out);
+    cli_result cr;
+    CHECK(cli_run(&cr, args) == 0, "compare: %s", cr.err);
+    ss_image im = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_png_read(&im, out, &err) == SS_OK, "%s", err.message);
+    if (im.rgb) {
+        long left = 0, right = 0;
+        for (uint32_t y = im.height - 66; y < im.height; y++) /* the cells, below title and labels */
+            for (uint32_t x = 0; x < im.width; x++) {
+                const uint8_t *p = im.rgb + 3 * ((size_t)y * im.width + x);
+                int ink = p[0] < 240 || p[1] < 240 || p[2] < 240;
+                if (x < im.width / 2) left += ink;
+                else right += ink;
+            }
+        CHECK(left > 500 && right == 0, "ev cells: %ld drawn pixels on the left, %ld on the right", left, right);
+    }
+    ss_image_free(&im);
+    long blue[2] = { 0, 0 }, dark_blue = 0;
+    for (int wire = 0; wire < 2; wire++) {
+        snprintf(args, sizeof args, "render '%s' -o '%s' --levels 2 --size 200x200 --mode isophotes --stripes 8%s", mesh,
+                 out, wire ? " --wire refined" : "");
+        CHECK(cli_run(&cr, args) == 0 && ss_png_read(&im, out, &err) == SS_OK, "render: %s", cr.err);
+        if (!im.rgb) continue;
+        for (size_t i = 0; i < (size_t)200 * 200; i++) {
+            const uint8_t *p = im.rgb + 3 * i;
+            blue[wire] += p[2] > p[0] + 60;
+            dark_blue += wire && p[2] > p[0] + 60 && p[2] < 200; /* lines over black bands */
+        }
+        ss_image_free(&im);
+    }
+    CHECK(blue[0] == 0 && blue[1] > 1000 && dark_blue > 100, "blue pixels: %ld without wire, %ld with (%ld dark)",
+          blue[0], blue[1], dark_blue);
+}
+
 int main(void)
 {
     SS_RUN(up_axes_and_named_views_give_the_documented_basis);
@@ -421,5 +470,6 @@ int main(void)
     SS_RUN(automatic_isophotes_follow_the_visible_range_of_nl);
     SS_RUN(focus_vertex_is_the_target_of_its_limit_point_and_ring);
     SS_RUN(shade_and_compare_report_the_support_and_the_angle);
+    SS_RUN(compare_draws_ev_once_and_band_wires_show_on_black);
     SS_TEST_EXIT();
 }

@@ -442,6 +442,9 @@ function ssStart(THREE, GUI, meta, buffer) {
         u.uOrtho.value = state.ortho ? 1 : 0;
         u.uIso.value.set(...iso); u.uE1.value.set(...e1); u.uE2.value.set(...e2);
         u.uMat.value.set(...state.color.map(c => c <= 0.04045 ? c / 12.92 : Math.pow((c + 0.055) / 1.055, 2.4)));
+        /* as the renderer: a blue wire in the band modes, visible on black bands */
+        const band = state.mode === 'isophotes' || state.mode === 'reflection';
+        wireMat.color.setRGB(band ? 0.15 : 0.08, band ? 0.45 : 0.08, band ? 0.95 : 0.1, THREE.SRGBColorSpace);
         levelWire.visible = state.wire === 'level';
         controlWire.visible = state.wire === 'control';
         sharpLines.visible = !!state.sharp && sharpS.length > 0;

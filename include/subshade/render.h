@@ -286,7 +286,8 @@ typedef struct ss_render_options {
 
     double wire_width;          /* wire line width in pixels; default 0 = 1.0 (scaled by
                                    height / 1024 when the image is larger) */
-    double wire_color[3];       /* sRGB; default 0 = (0.08, 0.08, 0.1) */
+    double wire_color[3];       /* sRGB; default 0 = (0.08, 0.08, 0.1), in isophote and reflection
+                                   modes (0.15, 0.45, 0.95), visible on white and black bands */
     double mark_radius;         /* dot radius in pixels; default 0 = height / 160, at least 2.5 */
     const char *font_path;      /* labels' font; default NULL = SS_FONT_DEFAULT */
     ss_render_buffers *buffers; /* default NULL: working memory per call; see above */

@@ -159,7 +159,9 @@ ss_result rs_wire(rs_ctx *c, ss_error *err)
         j.width = c->o.wire_width > 0 ? c->o.wire_width : fmax(1.0, c->H / 1024.0);
         j.bias = 0.01 * c->cam.scene_radius;
         const double *wc = c->o.wire_color;
-        double def[3] = { 0.08, 0.08, 0.10 };
+        /* band modes: a blue that stays visible on the black bands too */
+        double def[3] = { 0.08, 0.08, 0.10 }, band[3] = { 0.15, 0.45, 0.95 };
+        if (c->o.mode == SS_RENDER_ISOPHOTES || c->o.mode == SS_RENDER_REFLECTION) memcpy(def, band, sizeof def);
         if (!(wc[0] || wc[1] || wc[2])) wc = def;
         for (int i = 0; i < 3; i++) j.col[i] = rs_srgb_to_linear(wc[i]);
         rs_parallel(c->pool, RS_CHUNKS, task_project, &j);
