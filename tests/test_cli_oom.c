@@ -207,6 +207,10 @@ SS_TEST(compare_survives_every_failed_allocation)
     char *a[] = { "compare", "cube.obj", "-o", "out.png", "--levels", "2", "--size", "48x48", "--sweep", "p=1,2",
                   NULL };
     CHECK(sweep(a, "out.png") > 0, "no allocations counted");
+    /* the automatic isophote count, the single ev cell and a focused camera */
+    char *b[] = { "compare", "cube.obj", "-o", "out.png", "--levels", "2", "--size", "32x32", "--modes",
+                  "isophotes,ev", "--fields", "nL,A4", "--focus-vertex", "3", NULL };
+    CHECK(sweep(b, "out.png") > 0, "no allocations counted");
 }
 
 SS_TEST(info_json_survives_every_failed_allocation)
