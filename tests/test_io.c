@@ -101,8 +101,8 @@ SS_TEST(obj_bad_input_names_the_line)
         { TET_V "f 1 two 3\n", SS_ERR_PARSE, "t.obj:5:", "bad face vertex" },
         { TET_V "f 1 2 99999999999\n", SS_ERR_LIMIT, "t.obj:5:", "limit" },
         { TET_V "f 1 2 3\nfs 1 -1 1\n", SS_ERR_PARSE, "t.obj:6:", "negative" },
-        { TET_V "f 1 2 3\nfs 1 nan 1\n", SS_ERR_PARSE, "t.obj:6:", "not finite" },
-        { TET_V "f 1 2 3\nfs 1 1e309 1\n", SS_ERR_PARSE, "t.obj:6:", "not finite" },
+        { TET_V "f 1 2 3\nfs 1 nan 1\n", SS_ERR_PARSE, "t.obj:6:", "sharpness is not a number (nan)" },
+        { TET_V "f 1 2 3\nfs 1 1e309 1\n", SS_ERR_PARSE, "t.obj:6:", "beyond the range of a double" },
         { TET_V "f 1 2 3\nt creasemethod 0/0/1 smooth\n", SS_ERR_PARSE, "t.obj:6:", "unknown method 'smooth'" },
         { TET_V "f 1 2 3\nt creasemethod 1/0/0 1\n", SS_ERR_PARSE, "t.obj:6:", "expected 0/0/1" },
         { TET_V "f 1 2 3\nt interpolateboundary 1/0/0 3\n", SS_ERR_PARSE, "t.obj:6:", "0, 1 or 2" },
@@ -258,6 +258,11 @@ SS_TEST(obj_sharpness_beyond_float_is_infinitely_sharp)
     read_one_warning(TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nfs 1e39 0 0\n", "b.obj", "b.obj:9",
                      "beyond float range", &m);
     CHECK(m.edge_sharpness && m.edge_sharpness[1] == SS_INFINITELY_SHARP, "1e39 not taken as infinitely sharp");
+    ss_mesh_free(&m);
+    ss_error err = { 0 };
+    const char *nan_text = TET_V "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nfs nan 0 0\n";
+    CHECK(ss_read_obj_memory(nan_text, strlen(nan_text), "d.obj", &m, NULL, &err) == SS_ERR_PARSE &&
+          contains(err.message, "d.obj:9") && contains(err.message, "not a number"), "nan sharpness: %s", err.message);
     ss_mesh_free(&m);
 }
 

@@ -21,11 +21,15 @@ static ss_result read_sharpness(ss_text *t, const char *what, float *out, ss_war
     int rc = ss_text_double(t, &v);
     if (rc == -1) return ss_text_error(t, err, SS_ERR_PARSE, "%s: missing sharpness value", what);
     if (rc == -2) return ss_text_error(t, err, SS_ERR_PARSE, "%s: sharpness is not a number", what);
-    if (!isfinite(v)) return ss_text_error(t, err, SS_ERR_PARSE, "%s: sharpness %g is not finite", what, v);
+    if (isnan(v)) return ss_text_error(t, err, SS_ERR_PARSE, "%s: sharpness is not a number (nan)", what);
+    /* a word beyond double range reads as inf: say that, not "inf" */
+    if (isinf(v))
+        return ss_text_error(t, err, SS_ERR_PARSE, "%s: sharpness %s beyond the range of a double (1.8e308)",
+                             what, v > 0 ? "is" : "is negative and");
     if (v < 0) return ss_text_error(t, err, SS_ERR_PARSE, "%s: negative sharpness %g", what, v);
     if (v > FLT_MAX) {
-        ss_warn(w, "%s:%u: %s: sharpness %g is beyond float range, taken as infinitely sharp (%g)", t->name,
-                (unsigned)t->line, what, v, (double)SS_INFINITELY_SHARP);
+        ss_warn(w, "%s:%u: %s: sharpness %g is beyond float range (3.4e38), taken as infinitely sharp (%g)",
+                t->name, (unsigned)t->line, what, v, (double)SS_INFINITELY_SHARP);
         v = SS_INFINITELY_SHARP;
     }
     *out = (float)v;
