@@ -22,7 +22,8 @@ static void usage(FILE *f)
                "  --sweep p=P1,P2,...  one cell per p for each of A1..A4 (default: --p only)\n"
                "  --against FIELD      angle mode: the field compared with (default nL)\n"
                "  --columns N          cells per row (default: one row per mode)\n"
-               "  --title TEXT         sheet title (default: the mesh name, scheme and levels)\n"
+               "  --title TEXT         sheet title (default: the mesh name, scheme and levels); markup:\n"
+               "                       _x or _{xy} subscript, ^x superscript, \\_ \\^ \\\\ the characters\n"
                "Cells are 512x512 unless --size is given.\n"
                "shading options (--normals is ignored; see --fields):\n%s"
                "picture options:\n%s",

@@ -547,6 +547,7 @@ function ssStart(THREE, GUI, meta, buffer) {
         views.add(state, 'left', fields).name('left field').onChange(changed);
         views.add(state, 'bar', { off: 0, on: 1 }).name('colour bar').onChange(changed);
         views.add(state, 'ortho', { perspective: 0, orthographic: 1 }).name('camera').onChange(changed);
+        views.add(state, 'up', Object.keys(SS_UP)).name('up axis').onChange(changed);
         views.add({ reset: () => { state.view = meta.state.view.slice(); state.zoom = meta.state.zoom; changed(); } }, 'reset').name('reset view');
         views.add({ png: savePng }, 'png').name('save PNG');
     }
