@@ -17,15 +17,17 @@ static void usage(FILE *f)
     fprintf(f, "usage: subshade compare MESH -o SHEET.png [options]\n"
                "  --fields LIST        normal fields, from nL,nS,A1,A2,A3,A4 (default nL,nS,A3,A4)\n"
                "  --modes LIST         picture modes, from shaded,isophotes,reflection,weights,angle,ev\n"
-               "                       (default shaded,reflection); one row per mode\n"
+               "                       (default shaded,reflection); one row per mode; ev is drawn\n"
+               "                       once, for the first field (its marks do not depend on it)\n"
                "  --sweep p=P1,P2,...  one cell per p for each of A1..A4 (default: --p only)\n"
                "  --against FIELD      angle mode: the field compared with (default nL)\n"
                "  --columns N          cells per row (default: one row per mode)\n"
-               "  --title TEXT         sheet title (default: the mesh name, scheme and levels)\n"
+               "  --title TEXT         sheet title (default: the mesh name, scheme and levels); markup:\n"
+               "                       _x or _{xy} subscript, ^x superscript, \\_ \\^ \\\\ the characters\n"
                "Cells are 512x512 unless --size is given.\n"
                "shading options (--normals is ignored; see --fields):\n%s"
                "picture options:\n%s",
-            ss_shade_cli_help, ss_render_cli_help);
+            ss_render_cli_shade_help(), ss_render_cli_help);
 }
 
 /* Split a comma list into at most max words (in place); returns the count or -1. */
@@ -194,6 +196,7 @@ int ss_cmd_compare(int argc, char **argv)
         ss_warnings_free(&warn);
         if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     }
+    if ((status = ss_render_cli_frame(&rc, cmd, &mesh, &res[0])) != SS_EXIT_OK) goto free_all;
 
     variant vars[MAX_FIELDS * MAX_SWEEP];
     int nvars = 0;
@@ -227,16 +230,35 @@ int ss_cmd_compare(int argc, char **argv)
         }
         rc.ro.scalar_max = hi;
     }
+    /* Isophote cells share one band count too: the first cell's automatic one. */
+    int any_iso = 0;
+    uint32_t iso_stripes = 0;
+    for (int m = 0; m < nmodes; m++) any_iso |= modes[m] == SS_RENDER_ISOPHOTES;
+    if (any_iso && rc.ro.stripes == 0) {
+        ss_render_options o = rc.ro;
+        o.mode = SS_RENDER_ISOPHOTES;
+        r = ss_scene_build_fields(&sb, &res[vars[0].sweep >= 0 ? vars[0].sweep : 0], vars[0].field, against, &err);
+        if (r == SS_OK) r = ss_render_stripes(&sb.scene, &o, &iso_stripes, &err);
+        if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
+    }
     uint32_t nm_saved = sb.scene.num_marks;
     for (int m = 0; m < nmodes && r == SS_OK; m++)
         for (int vi = 0; vi < nvars && r == SS_OK; vi++) {
             const variant *va = &vars[vi];
             const ss_shade_result *rr = &res[va->sweep >= 0 ? va->sweep : 0];
+            if (modes[m] == SS_RENDER_EV && vi > 0) {
+                /* the marks are the same for every field: one ev cell, the
+                 * rest of its row left blank */
+                r = ss_image_alloc(&cells[ncells], cells[ncells - 1].width, cells[ncells - 1].height, NULL, &err);
+                label_ptr[ncells++] = "";
+                continue;
+            }
             r = ss_scene_build_fields(&sb, rr, va->field, against, &err);
             if (r != SS_OK) break;
             sb.scene.num_marks = modes[m] == SS_RENDER_EV ? nm_saved : 0;
             ss_render_options o = rc.ro;
             o.mode = modes[m];
+            if (o.mode == SS_RENDER_ISOPHOTES && iso_stripes) o.stripes = iso_stripes;
             r = ss_render(&sb.scene, &o, &cells[ncells], &err);
             char *lab = labels[ncells];
             int len;
@@ -254,8 +276,9 @@ int ss_cmd_compare(int argc, char **argv)
     if (!title) {
         const char *base = strrchr(in, '/');
         ss_cli_escape_markup(base ? base + 1 : in, esc, sizeof esc);
-        snprintf(tbuf, sizeof tbuf, "%s: %s, %d levels", esc,
-                 res[0].scheme == SS_SCHEME_LOOP ? "Loop" : "Catmull-Clark", res[0].levels);
+        snprintf(tbuf, sizeof tbuf, "%s: %s, %d level%s", esc,
+                 res[0].scheme == SS_SCHEME_LOOP ? "Loop" : "Catmull-Clark", res[0].levels,
+                 res[0].levels == 1 ? "" : "s");
         title = tbuf;
     }
     ss_sheet_options so = { 0 };
@@ -264,8 +287,9 @@ int ss_cmd_compare(int argc, char **argv)
     r = ss_sheet_compose(cells, label_ptr, (uint32_t)ncells, &so, &sheet, &err);
     if (r == SS_OK) r = ss_png_write(&sheet, out, &err);
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
-    printf("%s: %ux%u sheet, %d cells (%d fields x %d modes)\n", out, sheet.width, sheet.height, ncells,
-           nvars, nmodes);
+    printf("%s: %ux%u sheet, %d cell%s (%d field%s x %d mode%s)\n", out, sheet.width, sheet.height, ncells,
+           ncells == 1 ? "" : "s", nvars, nvars == 1 ? "" : "s", nmodes, nmodes == 1 ? "" : "s");
+    ss_shade_cli_report(&res[0], stdout);
 free_all:
     ss_render_buffers_free(rc.ro.buffers);
     ss_image_free(&sheet);

@@ -32,7 +32,7 @@ static void usage(FILE *f)
                "control, sharp=level|control|both|none).\n"
                "shading options:\n%s"
                "picture options (--size, --samples, --range and --no-colorbar do not apply):\n%s",
-            ss_shade_cli_help, ss_render_cli_help);
+            ss_render_cli_shade_help(), ss_render_cli_help);
 }
 
 /* ---- the binary block: little-endian arrays, each 4-byte aligned ---- */
@@ -307,13 +307,20 @@ static void write_meta(FILE *f, const view_data *d, const ss_shade_result *r, co
     pf(f, "},\n \"state\": {\"field\": \"%s\", \"against\": \"%s\", \"mode\": \"%s\", \"p\": %.17g, "
                "\"view\": [%.17g, %.17g], \"zoom\": %.17g, \"fov\": %.17g, \"ortho\": %d, "
                "\"stripes\": %u, \"light\": [%.17g, %.17g, %.17g], \"dir\": [%.17g, %.17g, %.17g], "
-               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": \"%s\"}}</script>\n",
+               "\"color\": [%.17g, %.17g, %.17g], \"wire\": \"%s\", \"sharp\": \"%s\", \"shin\": %.17g, "
+               "\"up\": \"%s\", \"target\": ",
             s->field, s->against, s->mode, s->p, az, el, o->zoom ? o->zoom : 1, o->fov_deg ? o->fov_deg : 30,
             o->ortho, o->stripes ? o->stripes : 16, ld0 ? 0.3 : ld[0], ld0 ? 0.45 : ld[1], ld0 ? 1 : ld[2],
             sd0 ? 0 : sd[0], sd0 ? 1 : sd[1], sd0 ? 0 : sd[2], c0 ? 0.78 : o->color[0],
             c0 ? 0.78 : o->color[1], c0 ? 0.76 : o->color[2],
             s->wire == SS_WIRE_CONTROL ? "control" : s->wire == SS_WIRE_REFINED ? "level" : "none",
-            d->num_level_sharp ? "level" : d->num_sharp ? "control" : "none");
+            d->num_level_sharp ? "level" : d->num_sharp ? "control" : "none", o->shininess ? o->shininess : 48,
+            ss_up_axis_name(o->up_axis));
+    if (o->target_given)
+        pf(f, "[%.17g, %.17g, %.17g, %.17g]", o->target[0], o->target[1], o->target[2], o->target_radius);
+    else
+        pf(f, "null");
+    pf(f, "}}</script>\n");
 }
 
 /* The data block gzip-compressed (the page inflates it with the browser's
@@ -460,7 +467,7 @@ int ss_cmd_view(int argc, char **argv)
     if (r == SS_ERR_ARG && strstr(err.message, "A3")) {
         /* A3 needs its extraordinary vertices separated below L; the page
          * still shows every other field. */
-        fprintf(stderr, "subshade view: warning: A3 left out of the page: %s\n", err.message);
+        ss_cli_warn("A3 left out of the page: %s", err.message);
         no_a3 = 1;
         sc.opts.fields = SS_FIELD_ALL & ~SS_FIELD_A3;
         memset(&err, 0, sizeof err);
@@ -471,6 +478,7 @@ int ss_cmd_view(int argc, char **argv)
     if (r == SS_OK) r = ss_topology_build(&top, &mesh, &err);
     if (r != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     ss_topology_mark_extraordinary(&top, res.scheme);
+    if ((status = ss_render_cli_frame(&rc, cmd, &mesh, &res)) != SS_EXIT_OK) goto free_all;
 
     /* The renderer's auto-fit sphere: centre and radius from ss_camera_fit
      * (orthographic, default view: the eye sits 3R along back). */
@@ -484,6 +492,22 @@ int ss_cmd_view(int argc, char **argv)
     if ((r = ss_camera_fit(&scene, &fit, &cam, &err)) != SS_OK) { status = ss_cli_report(cmd, r, &err); goto free_all; }
     d.radius = cam.scene_radius;
     for (int k = 0; k < 3; k++) d.center[k] = cam.eye[k] - 3 * cam.scene_radius * cam.back[k];
+    if (mode == SS_RENDER_ISOPHOTES && !rc.ro.stripes && ss_cli_field_normals(&res, sc.normals)) {
+        /* The renderer's automatic isophote count for the initial view (at
+         * p = 1), so that the page opens as `subshade render` draws it. */
+        scene.num_faces = res.num_faces;
+        scene.face_start = res.face_start;
+        scene.face_verts = res.face_verts;
+        scene.normals = ss_cli_field_normals(&res, sc.normals);
+        ss_render_options iso = rc.ro;
+        iso.mode = SS_RENDER_ISOPHOTES;
+        if (!iso.width) iso.width = iso.height = 512;
+        iso.samples = 1;
+        if ((r = ss_render_stripes(&scene, &iso, &rc.ro.stripes, &err)) != SS_OK) {
+            status = ss_cli_report(cmd, r, &err);
+            goto free_all;
+        }
+    }
 
     uint32_t tagged = 0;
     for (uint32_t e = 0; e < top.num_edges; e++) tagged += ss_edge_sharpness(&top, &mesh, e) > 0;

@@ -11,10 +11,18 @@ const char ss_render_cli_help[] =
     "  --sharp-color R,G,B|none     sharp edges of the control net, sRGB 0..1 (default\n"
     "                               0.9,0.35,0; none: as the other edges)\n"
     "  --view AZ,EL                 azimuth, elevation in degrees (default 30,20)\n"
+    "  --view AZ,EL|NAME            azimuth, elevation in degrees (default 30,20), or front, back,\n"
+    "                               left, right, top, bottom\n"
+    "  --up x|y|z|-x|-y|-z          world axis shown upwards (default y; Blender data: z)\n"
+    "  --target X,Y,Z[,R]           frame the sphere of radius R (default: the model's) around a point\n"
+    "  --focus-vertex N             frame control vertex N's limit point and its ring of faces,\n"
+    "                               seen along its normal unless --view is given\n"
     "  --zoom Z                     magnification (default 1)\n"
-    "  --size WxH                   image size in pixels\n"
+    "  --size WxH                   image size in pixels (default 1024x1024)\n"
     "  --samples N                  samples per pixel: 1, 4, 9, ... 64 (default 4)\n"
-    "  --stripes N                  isophote / reflection bands, 1..1000 (default 16)\n"
+    "  --stripes N                  isophote / reflection bands, 1..1000 (default: reflection 16,\n"
+    "                               isophotes about 12 bands over the visible range of n.l)\n"
+    "  --shininess S                highlight exponent of the shaded mode, 1..10000 (default 48)\n"
     "  --stripe-dir X,Y,Z           reflection lines' direction, camera coordinates (default 0,1,0)\n"
     "  --light-dir X,Y,Z            isophote light, camera coordinates (default 0.3,0.45,1)\n"
     "  --color R,G,B                material colour, sRGB 0..1 (default 0.78,0.78,0.76)\n"
@@ -22,9 +30,81 @@ const char ss_render_cli_help[] =
     "  --no-colorbar                no colour bar on weights / angle images\n"
     "  --ortho                      orthographic camera (default perspective)\n"
     "  --fov DEG                    perspective field of view, degrees (default 30)\n"
-    "  --threads N                  threads, 1..64 (default: all processors for drawing)\n";
+    "  --threads N                  threads, 1..64 (default: 1 for shading, all processors for drawing)\n";
 
-void ss_render_cli_init(ss_render_cli *c) { memset(c, 0, sizeof *c); }
+const char *ss_render_cli_shade_help(void)
+{
+    /* ss_shade_cli_help without its --threads line (picture options have one) */
+    static char buf[8192];
+    if (!buf[0]) {
+        size_t o = 0;
+        for (const char *l = ss_shade_cli_help; *l;) {
+            const char *e = strchr(l, '\n');
+            size_t n = e ? (size_t)(e - l) + 1 : strlen(l);
+            if (strncmp(l, "  --threads ", 12) && o + n < sizeof buf) {
+                memcpy(buf + o, l, n);
+                o += n;
+            }
+            l += n;
+        }
+        buf[o] = 0;
+    }
+    return buf;
+}
+
+void ss_render_cli_init(ss_render_cli *c)
+{
+    memset(c, 0, sizeof *c);
+    c->focus_vertex = -1;
+}
+
+int ss_render_cli_frame(ss_render_cli *c, const char *cmd, const ss_mesh *control, const ss_shade_result *r)
+{
+    if (c->focus_vertex < 0) return SS_EXIT_OK;
+    uint32_t v = (uint32_t)c->focus_vertex;
+    if (v >= control->num_vertices || v >= r->num_vertices)
+        return ss_cli_fail(cmd, "--focus-vertex %u: the control mesh has %u vertices (0 .. %u)", v,
+                           control->num_vertices, control->num_vertices ? control->num_vertices - 1 : 0);
+    /* Vertex v of the control mesh is vertex v of level L: its limit point
+     * is the centre; the radius reaches the farthest limit point of the
+     * control vertices of the faces around it (its ring). */
+    const double *p = r->positions + 3 * (size_t)v;
+    double r2 = 0;
+    for (uint32_t f = 0; f < control->num_faces; f++) {
+        uint32_t b = control->face_start[f], e = control->face_start[f + 1], k;
+        for (k = b; k < e && control->face_verts[k] != v; k++) {}
+        if (k == e) continue;
+        for (k = b; k < e; k++) {
+            const double *q = r->positions + 3 * (size_t)control->face_verts[k];
+            double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) + (q[2] - p[2]) * (q[2] - p[2]);
+            if (d2 > r2) r2 = d2;
+        }
+    }
+    if (!(r2 > 0))
+        return ss_cli_fail(cmd, "--focus-vertex %u: the vertex is in no face with other vertices", v);
+    c->ro.target_given = 1;
+    memcpy(c->ro.target, p, sizeof c->ro.target);
+    c->ro.target_radius = sqrt(r2);
+    /* Without --view, look at the point head-on: along its normal (any field
+     * computed; they agree at a vertex up to the blend), in the up frame. */
+    const double *nf = r->limit_normals ? r->limit_normals : r->subdiv_normals;
+    for (int a = 0; !nf && a < SS_NUM_APPROACHES; a++) nf = r->blended[a];
+    if (!c->ro.view_given && nf) {
+        const double *n = nf + 3 * (size_t)v;
+        double m[3][3], q[3];
+        ss_up_frame(c->ro.up_axis, m);
+        for (int k = 0; k < 3; k++) q[k] = m[k][0] * n[0] + m[k][1] * n[1] + m[k][2] * n[2];
+        double len = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        if (len > 0) {
+            double el = asin(fmax(-1, fmin(1, q[1] / len))) * 180 / 3.14159265358979323846;
+            double az = atan2(q[0], q[2]) * 180 / 3.14159265358979323846;
+            c->ro.view_given = 1;
+            c->ro.view_az_deg = fabs(el) > 89.999 ? 0 : az;
+            c->ro.view_el_deg = el;
+        }
+    }
+    return SS_EXIT_OK;
+}
 
 /* "a,b,c" with exactly n finite numbers in [lo, hi]; 0 on success. */
 static int parse_list(const char *s, int n, double lo, double hi, double *out)
@@ -73,13 +153,46 @@ int ss_render_cli_parse(ss_render_cli *c, const char *cmd, int argc, char **argv
         }
     } else if (!strcmp(a, "--view")) {
         VALUE();
-        if (parse_list(v, 2, -1e6, 1e6, t) || t[1] < -90 || t[1] > 90) {
-            ss_cli_fail(cmd, "--view must be AZ,EL in degrees with EL in -90..90 (got '%s')", v);
+        if (ss_view_named(v, &t[0], &t[1], NULL) != SS_OK &&
+            (parse_list(v, 2, -1e6, 1e6, t) || t[1] < -90 || t[1] > 90)) {
+            ss_cli_fail(cmd, "--view must be AZ,EL in degrees with EL in -90..90, or front, back, "
+                        "left, right, top or bottom (got '%s')", v);
             return -1;
         }
         o->view_given = 1;
         o->view_az_deg = t[0];
         o->view_el_deg = t[1];
+    } else if (!strcmp(a, "--up")) {
+        VALUE();
+        if (ss_up_axis_parse(v, &o->up_axis, NULL) != SS_OK) {
+            ss_cli_fail(cmd, "--up must be x, y, z, -x, -y or -z (got '%s')", v);
+            return -1;
+        }
+    } else if (!strcmp(a, "--target")) {
+        VALUE();
+        double q[4] = { 0, 0, 0, 0 };
+        if ((parse_list(v, 3, -1e300, 1e300, q) && (parse_list(v, 4, -1e300, 1e300, q) || !(q[3] > 0)))) {
+            ss_cli_fail(cmd, "--target must be X,Y,Z or X,Y,Z,R with R above 0 (got '%s')", v);
+            return -1;
+        }
+        o->target_given = 1;
+        memcpy(o->target, q, sizeof o->target);
+        o->target_radius = q[3];
+        c->focus_vertex = -1;
+    } else if (!strcmp(a, "--focus-vertex")) {
+        VALUE();
+        if (ss_cli_parse_int(v, 0, UINT32_MAX - 1, &n)) {
+            ss_cli_fail(cmd, "--focus-vertex must be a vertex index 0, 1, 2, ... (got '%s')", v);
+            return -1;
+        }
+        c->focus_vertex = n;
+        o->target_given = 0;
+    } else if (!strcmp(a, "--shininess")) {
+        VALUE();
+        if (ss_cli_parse_double(v, 1, 10000, &o->shininess)) {
+            ss_cli_fail(cmd, "--shininess must be a number 1..10000 (got '%s')", v);
+            return -1;
+        }
     } else if (!strcmp(a, "--zoom")) {
         VALUE();
         if (ss_cli_parse_double(v, 1e-6, 1e6, &o->zoom)) {
@@ -161,9 +274,6 @@ void ss_render_cli_apply(ss_render_cli *c, ss_shade_cli *sc)
         sc->opts.threads = (int)c->threads;
         c->ro.threads = (uint32_t)c->threads;
     }
-    /* Without --weights-level, A3 uses the lowest level where its EVs are
-     * separated (the others are unaffected: their auto level is 0). */
-    if (!c->weights_level_given) sc->opts.weights_level = SS_SHADE_LEVEL_AUTO;
 }
 
 int ss_cli_field_parse(const char *name)
