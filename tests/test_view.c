@@ -792,6 +792,8 @@ SS_TEST(view_opens_in_firefox)
         ss_image_free(&c);
     }
     shot_size = SIZE;
+}
+
 /* The camera conventions of `render` (issue 27): a page made with --view
  * NAME, --up, --focus-vertex / --target, --zoom and --shininess opens framed
  * as `subshade render` draws with the same options; the fragment's up=,
