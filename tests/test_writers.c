@@ -3,8 +3,9 @@
  *     (random bit patterns, every decade, exact ties at the 17th digit,
  *     signed zeros, subnormals, powers of ten and their neighbours);
  *   - ascii float64 PLY the same; binary PLY the little-endian values;
- *   - a face of SS_MAX_FACE_SIZE corners is written whole (with normals,
- *     the longest OBJ line there is). */
+ *   - a face of SS_MAX_FACE_SIZE corners is written whole (with uvs and
+ *     normals, the longest OBJ line there is);
+ *   - OBJ "s 1" before the faces (Blender imports faces flat without it). */
 #include "check.h"
 #include "subshade/io.h"
 #include "support/cli_run.h"
@@ -133,11 +134,12 @@ SS_TEST(obj_numbers_are_printf_17g_byte_for_byte)
 {
     double *p = test_values(3 * NV), *n = test_values(3 * NV);
     uint32_t fs[2] = { 0, 3 }, fv[3] = { 0, 1, NV - 1 };
-    ss_write_mesh m = { NV, p, n, 1, fs, fv, 0, NULL };
+    ss_write_mesh m = { .num_vertices = NV, .positions = p, .normals = n, .num_faces = 1, .face_start = fs, .face_verts = fv };
     text t = { 0 };
     const char *path = write_obj(&m, "values.obj", &t);
     for (size_t v = 0; v < NV; v++) put(&t, "v %.17g %.17g %.17g\n", p[3 * v], p[3 * v + 1], p[3 * v + 2]);
     for (size_t v = 0; v < NV; v++) put(&t, "vn %.17g %.17g %.17g\n", n[3 * v], n[3 * v + 1], n[3 * v + 2]);
+    put(&t, "s 1\n");
     put(&t, "f 1//1 2//2 %u//%u\n", NV, NV);
     check_file(path, t.s, t.len);
     unlink(path);
@@ -148,7 +150,7 @@ SS_TEST(ply_ascii_double_and_binary_values_exact)
 {
     double *p = test_values(3 * NV);
     uint32_t fs[2] = { 0, 4 }, fv[4] = { 3, 2, 1, 0 };
-    ss_write_mesh m = { NV, p, NULL, 1, fs, fv, 0, NULL };
+    ss_write_mesh m = { .num_vertices = NV, .positions = p, .num_faces = 1, .face_start = fs, .face_verts = fv };
     ss_error err = { 0 };
     const char *path = out_path("values.ply");
     ss_write_options ascii = { .ascii = 1, .double_precision = 1 };
@@ -190,12 +192,12 @@ SS_TEST(largest_face_is_written_whole)
     double *p = calloc(3 * (size_t)k, sizeof *p);
     uint32_t *fv = malloc(k * sizeof *fv), fs[2] = { 0, k };
     for (uint32_t i = 0; i < k; i++) fv[i] = k - 1 - i;
-    ss_write_mesh m = { k, p, p, 1, fs, fv, 0, NULL };
+    ss_write_mesh m = { .num_vertices = k, .positions = p, .normals = p, .num_faces = 1, .face_start = fs, .face_verts = fv };
     text t = { 0 };
     const char *path = write_obj(&m, "big_face.obj", &t);
     for (uint32_t v = 0; v < k; v++) put(&t, "v 0 0 0\n");
     for (uint32_t v = 0; v < k; v++) put(&t, "vn 0 0 0\n");
-    put(&t, "f");
+    put(&t, "s 1\nf");
     for (uint32_t i = 0; i < k; i++) put(&t, " %u//%u", fv[i] + 1, fv[i] + 1);
     put(&t, "\n");
     check_file(path, t.s, t.len);
@@ -203,11 +205,34 @@ SS_TEST(largest_face_is_written_whole)
     free(t.s), free(p), free(fv);
 }
 
+SS_TEST(largest_face_with_uvs_and_corner_normals_is_written_whole)
+{
+    const uint32_t k = SS_MAX_FACE_SIZE;
+    double *p = calloc(3 * (size_t)k, sizeof *p);
+    uint32_t *fv = malloc(k * sizeof *fv), *idx = malloc(k * sizeof *idx), fs[2] = { 0, k };
+    for (uint32_t i = 0; i < k; i++) fv[i] = k - 1 - i, idx[i] = i;
+    ss_write_mesh m = { .num_vertices = k, .positions = p, .normals = p, .num_faces = 1, .face_start = fs,
+                        .face_verts = fv, .num_normals = k, .corner_normals = idx, .num_uvs = k, .uvs = p,
+                        .corner_uvs = fv };
+    text t = { 0 };
+    const char *path = write_obj(&m, "big_face_uv.obj", &t);
+    for (uint32_t v = 0; v < k; v++) put(&t, "v 0 0 0\n");
+    for (uint32_t v = 0; v < k; v++) put(&t, "vt 0 0\n");
+    for (uint32_t v = 0; v < k; v++) put(&t, "vn 0 0 0\n");
+    put(&t, "s 1\nf");
+    for (uint32_t i = 0; i < k; i++) put(&t, " %u/%u/%u", fv[i] + 1, fv[i] + 1, i + 1);
+    put(&t, "\n");
+    check_file(path, t.s, t.len);
+    unlink(path);
+    free(t.s), free(p), free(fv), free(idx);
+}
+
 int main(void)
 {
     SS_RUN(obj_numbers_are_printf_17g_byte_for_byte);
     SS_RUN(ply_ascii_double_and_binary_values_exact);
     SS_RUN(largest_face_is_written_whole);
+    SS_RUN(largest_face_with_uvs_and_corner_normals_is_written_whole);
     if (dir[0] && strcmp(dir, "/tmp")) rmdir(dir);
     SS_TEST_EXIT();
 }

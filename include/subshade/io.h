@@ -162,15 +162,23 @@ typedef struct ss_write_mesh {
 /* Valid when zero-initialised. */
 typedef struct ss_write_options {
     int ascii;            /* default 0: PLY binary_little_endian; 1: PLY ascii (OBJ is always text) */
-    int double_precision; /* default 0: PLY float32 values; 1: float64.  OBJ always prints %.17g,
+    int double_precision; /* default 0: PLY float32 values; 1: float64.  OBJ prints %.17g,
                              which round-trips every double exactly */
+    int precision;        /* default 0: OBJ %.17g, ascii PLY %.9g (float) / %.17g (double), each
+                             reading back exactly; 1..17: significant digits for OBJ and ascii PLY
+                             (smaller files, not exact) */
+    int triangles;        /* default 0: faces as they are; 1: faces of more than 3 corners as
+                             triangles, a quad cut along its shorter diagonal, a larger polygon
+                             as a fan from its first corner (its corners keep their normals, uvs
+                             and the face's material) */
     int no_fsync;         /* default 0: the file's data reach the disk before it is renamed into
                              place (a crash leaves the old file or the new, never an empty one);
                              1: skip that fsync (faster; for scratch files) */
 } ss_write_options;
 
-/* Describe mesh m for writing (positions and faces only; normals and
- * properties NULL).  Nothing is allocated. */
+/* Describe mesh m for writing: positions, faces, its UVs, authored normals
+ * (per corner), materials, groups and objects; no properties.  Nothing is
+ * allocated. */
 ss_write_mesh ss_write_mesh_of(const ss_mesh *m);
 
 /* Whether path can be written, checked before any work: SS_ERR_IO naming

@@ -125,3 +125,12 @@ size_t ss_out_g17(char *q, double v)
     memcpy(q, tmp, (size_t)n);
     return (size_t)n;
 }
+
+size_t ss_out_real(char *q, double v, int digits)
+{
+    if (digits >= 17) return ss_out_g17(q, v);
+    char tmp[32];
+    int n = snprintf(tmp, sizeof tmp, "%.*g", digits, v);
+    memcpy(q, tmp, (size_t)n);
+    return (size_t)n;
+}

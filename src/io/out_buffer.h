@@ -11,8 +11,8 @@
 #include <stdio.h>
 
 /* Bytes one ss_out_room call may ask for: a face of SS_MAX_FACE_SIZE corners
- * as binary PLY (a count and 4-byte indices) or as OBJ ("idx//idx" each). */
-#define SS_OUT_MAX_ROOM ((size_t)SS_MAX_FACE_SIZE * 24 + 64)
+ * as binary PLY (a count and 4-byte indices) or as OBJ ("v/vt/vn" each). */
+#define SS_OUT_MAX_ROOM ((size_t)SS_MAX_FACE_SIZE * 34 + 64)
 
 typedef struct ss_out {
     FILE  *f;      /* borrowed: the writer's file */
@@ -45,4 +45,6 @@ size_t ss_out_u32(char *q, uint32_t v);
 /* v as printf's "%.17g" would print it, at q (no terminator, at most 24
  * bytes); returns the length. */
 size_t ss_out_g17(char *q, double v);
+/* v as "%.DIGITSg" (1 <= digits <= 17; 17 is ss_out_g17), at most 24 bytes. */
+size_t ss_out_real(char *q, double v, int digits);
 #endif
