@@ -3,6 +3,7 @@
  * blend factor b^p, and --all-fields every field. */
 #include "shade_opts.h"
 #include "subshade/io.h"
+#include "write_opts.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -54,6 +55,7 @@ int ss_cmd_shade(int argc, char **argv)
     const char *cmd = "shade", *in = NULL, *out = NULL;
     int all_fields = 0;
     ss_write_options wopts = { 0 };
+    ss_cli_write wcli = { &wopts, "weight" };
     ss_shade_cli sc;
     ss_shade_cli_init(&sc);
     for (int i = 1; i < argc; i++) {
@@ -61,8 +63,13 @@ int ss_cmd_shade(int argc, char **argv)
         int k = ss_shade_cli_parse(&sc, cmd, argc, argv, &i);
         if (k < 0) return SS_EXIT_USAGE;
         if (k > 0) continue;
+        if ((k = ss_cli_write_option(&wcli, cmd, argc, argv, &i)) != 0) {
+            if (k < 0) return SS_EXIT_USAGE;
+            continue;
+        }
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_head, stdout);
+            fputs(ss_cli_write_shade_help, stdout);
             fputs(ss_shade_cli_help, stdout);
             return SS_EXIT_OK;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
@@ -139,7 +146,7 @@ int ss_cmd_shade(int argc, char **argv)
         for (uint32_t v = 0; v < res.num_vertices; v++) constant[v] = sc.normals == SS_SHADE_CLI_NS;
         weight = constant;
     }
-    props[np].name = "weight";
+    props[np].name = wcli.weight_name;
     props[np].data = weight;
     props[np].data_f32 = NULL;
     props[np].stride = 1;

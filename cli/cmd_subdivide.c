@@ -3,6 +3,7 @@
 #include "budget.h"
 #include "cli.h"
 #include "subshade/io.h"
+#include "write_opts.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -53,10 +54,12 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_cli_mesh_options mopts = { 0 };
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
+    ss_cli_write wcli = { &wopts, NULL };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_text, stdout);
+            fputs(ss_cli_write_help, stdout);
             return SS_EXIT_OK;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
             if (!(out = ss_cli_value(cmd, argc, argv, &i))) return SS_EXIT_USAGE;
@@ -97,6 +100,8 @@ int ss_cmd_subdivide(int argc, char **argv)
         } else if (!strcmp(a, "--triangulate")) {
             mopts.triangulate = 1;
         } else if ((sharp = ss_cli_sharpness_option(cmd, argc, argv, &i, &mopts)) != 0) {
+            if (sharp < 0) return SS_EXIT_USAGE;
+        } else if ((sharp = ss_cli_write_option(&wcli, cmd, argc, argv, &i)) != 0) {
             if (sharp < 0) return SS_EXIT_USAGE;
         } else if (a[0] == '-' && a[1]) {
             return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade subdivide --help')", a);
