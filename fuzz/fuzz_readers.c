@@ -38,6 +38,17 @@ static void check_read(const ss_mesh *m)
     if (m->vertex_sharpness)
         for (uint32_t v = 0; v < m->num_vertices; v++)
             REQUIRE(isfinite(m->vertex_sharpness[v]) && m->vertex_sharpness[v] >= 0);
+    if (m->corner_normals)
+        for (uint32_t c = 0; c < m->face_start[m->num_faces]; c++) REQUIRE(m->corner_normals[c] < m->num_normals);
+    for (size_t i = 0; m->normals && i < 3 * (size_t)m->num_normals; i++) REQUIRE(isfinite(m->normals[i]));
+    const uint32_t *per_face[3] = { m->face_material, m->face_group, m->face_object };
+    char *const *names[3] = { m->material_names, m->group_names, m->object_names };
+    const uint32_t count[3] = { m->num_materials, m->num_groups, m->num_objects };
+    for (int k = 0; k < 3; k++) {
+        for (uint32_t f = 0; per_face[k] && f < m->num_faces; f++)
+            REQUIRE(per_face[k][f] == SS_NONE || per_face[k][f] < count[k]);
+        for (uint32_t i = 0; i < count[k]; i++) REQUIRE(names[k] && names[k][i]);
+    }
 }
 
 typedef ss_result (*reader)(const char *, size_t, const char *, ss_mesh *, ss_warnings *, ss_error *);

@@ -403,7 +403,7 @@ SS_TEST(ply_round_trips_ascii_binary_float_double)
     ss_write_mesh wm = ss_write_mesh_of(&src);
     for (int ascii = 0; ascii < 2; ascii++)
         for (int dbl = 0; dbl < 2; dbl++) {
-            ss_write_options o = { ascii, dbl, 0 };
+            ss_write_options o = { .ascii = ascii, .double_precision = dbl };
             const char *p = tmp_path("rt.ply");
             ss_error err = { 0 };
             CHECK(ss_write_ply(p, &wm, &o, &err) == SS_OK, "write: %s", err.message);
@@ -457,7 +457,7 @@ SS_TEST(ply_writes_normals_and_extra_properties)
     wm.normals = normals;
     wm.num_properties = 2;
     wm.properties = props;
-    ss_write_options o = { 1, 0, 0 };
+    ss_write_options o = { .ascii = 1 };
     const char *p = tmp_path("props.ply");
     ss_error err = { 0 };
     CHECK(ss_write_ply(p, &wm, &o, &err) == SS_OK, "%s", err.message);

@@ -5,7 +5,9 @@
  *   - PLY one vertex per distinct (vertex, normal, uv) of the corners, with vertex_index
  *     naming the unsplit vertex and per-normal properties beside it;
  *   - triangles: a quad cut along its shorter diagonal, polygons as fans, the same area;
- *   - precision: N significant digits; bad descriptions are refused before writing. */
+ *   - precision: N significant digits; bad descriptions are refused before writing;
+ *   - the readers: OBJ vn and f v//vn, v/vt/vn (relative too), usemtl, g, o, mtllib; PLY nx ny
+ *     nz; bad normal indices name the file and line; ss_mesh_triangulate keeps all of it. */
 #include "check.h"
 #include "subshade/io.h"
 #include "support/cli_run.h"
@@ -278,6 +280,111 @@ SS_TEST(bad_descriptions_are_refused_before_writing)
     CHECK(access(p, F_OK) != 0, "nothing written");
 }
 
+static const char obj_text[] =
+    "mtllib my materials.mtl\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n"
+    "vt 0 0\n"
+    "vn 0 0 1\nvn 0 0 2\n"
+    "f 1 2 3\n"                       /* face 0: before any statement */
+    "o body\ng left side\nusemtl red # comment\n"
+    "vn 1 0 0\n"
+    "f 1//1 2//2 3//-1 4//3\n"         /* face 1 */
+    "usemtl blue\ng\n"
+    "f 2/1/3 5/1/3 3/1/-3\n"           /* face 2 */
+    "usemtl red\n"
+    "f 1 3 4\n";                      /* face 3 */
+
+SS_TEST(obj_reads_normals_materials_groups_and_objects)
+{
+    ss_mesh m = { 0 };
+    ss_warnings w = { 0 };
+    ss_error err = { 0 };
+    CHECK(ss_read_obj_memory(obj_text, sizeof obj_text - 1, "t.obj", &m, &w, &err) == SS_OK, "%s", err.message);
+    CHECK(m.material_library && !strcmp(m.material_library, "my materials.mtl"), "mtllib");
+    CHECK(m.num_materials == 2 && !strcmp(m.material_names[0], "red") && !strcmp(m.material_names[1], "blue"), "materials");
+    CHECK(m.face_material && m.face_material[0] == SS_NONE && m.face_material[1] == 0 && m.face_material[2] == 1 &&
+          m.face_material[3] == 0, "face materials");
+    CHECK(m.num_groups == 1 && !strcmp(m.group_names[0], "left side"), "groups");
+    CHECK(m.face_group && m.face_group[0] == SS_NONE && m.face_group[1] == 0 && m.face_group[2] == SS_NONE, "face groups");
+    CHECK(m.num_objects == 1 && m.face_object && m.face_object[0] == SS_NONE && m.face_object[3] == 0, "objects");
+    /* faces 0 and 3 name no normal: the normals are dropped with a warning */
+    CHECK(!m.corner_normals && w.count == 1, "corner normals %p, %zu warnings", (void *)m.corner_normals, (size_t)w.count);
+    ss_mesh_free(&m);
+    ss_warnings_free(&w);
+
+    static const char with_normals[] = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n"
+                                       "vn 0 0 1\nvn 0 0 2\nvn 1 0 0\n"
+                                       "f 1//1 2//2 3//-1 4//3\nf 2/1/3 5//3 3/1/-3\n";
+    CHECK(ss_read_obj_memory(with_normals, sizeof with_normals - 1, "n.obj", &m, NULL, &err) == SS_OK, "%s", err.message);
+    static const uint32_t want[] = { 0, 1, 2, 2, 2, 2, 0 };
+    CHECK(m.corner_normals && m.num_normals == 3 && m.normals[6] == 1, "normals");
+    for (int c = 0; c < 7 && m.corner_normals; c++) CHECK(m.corner_normals[c] == want[c], "corner %d: %u", c, m.corner_normals[c]);
+    ss_mesh t = { 0 };
+    CHECK(ss_mesh_triangulate(&t, &m, &err) == SS_OK, "%s", err.message);
+    static const uint32_t want_t[] = { 0, 1, 2, 0, 2, 2, 2, 2, 0 };
+    CHECK(t.num_faces == 3 && t.corner_normals && t.num_normals == 3, "triangulated");
+    for (int c = 0; c < 9 && t.corner_normals; c++) CHECK(t.corner_normals[c] == want_t[c], "triangle corner %d: %u", c, t.corner_normals[c]);
+    ss_mesh_free(&t);
+    ss_mesh_free(&m);
+
+    static const struct { const char *text, *want; } bad[] = {
+        { "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n", "b.obj:5: normal index 2 is past the 1 'vn' lines" },
+        { "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//0\n", "b.obj:5: normal index 0 is invalid" },
+        { "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//-2\n", "b.obj:5: relative normal index -2" },
+        { "v 0 0 0\nvn 0 0\n", "b.obj:2: 'vn' needs 3 numbers" },
+        { "v 0 0 0\nvn 0 0 nan\n", "b.obj:2: 'vn': number 3" },
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        CHECK(ss_read_obj_memory(bad[i].text, strlen(bad[i].text), "b.obj", &m, NULL, &err) == SS_ERR_PARSE &&
+                  strstr(err.message, bad[i].want), "case %zu: %s", i, err.message);
+        ss_mesh_free(&m);
+    }
+}
+
+SS_TEST(obj_and_ply_round_trip_through_the_writers)
+{
+    ss_write_mesh wm = test_mesh();
+    ss_error err = { 0 };
+    const char *p = path_of("rt.obj");
+    CHECK(ss_write_obj(p, &wm, NULL, &err) == SS_OK, "%s", err.message);
+    ss_mesh m = { 0 };
+    CHECK(ss_read_mesh(p, &m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(m.corner_normals && m.num_normals == 3 && !memcmp(m.corner_normals, cn, sizeof cn) &&
+          !memcmp(m.normals, nrm, sizeof nrm), "normals back");
+    CHECK(m.face_material && !memcmp(m.face_material, fmat, sizeof fmat) && m.num_materials == 2 &&
+          !strcmp(m.material_names[1], "blue"), "materials back");
+    CHECK(m.face_group && !memcmp(m.face_group, fgrp, sizeof fgrp) && m.face_object && !memcmp(m.face_object, fobj, sizeof fobj),
+          "groups and objects back");
+    CHECK(m.material_library && !strcmp(m.material_library, "scene.mtl"), "mtllib back");
+    /* and the mesh written again is the same file */
+    ss_write_mesh again = ss_write_mesh_of(&m);
+    if (!again.corner_uvs) again.num_uvs = wm.num_uvs, again.uvs = wm.uvs, again.corner_uvs = wm.corner_uvs;
+    const char *q = path_of("rt2.obj");
+    char first[400];
+    snprintf(first, sizeof first, "%s", p);
+    CHECK(ss_write_obj(q, &again, NULL, &err) == SS_OK, "%s", err.message);
+    char *a = slurp(first, NULL), *b = slurp(q, NULL);
+    CHECK(a && b && !strcmp(a, b), "rewritten file differs:\n%s\n--\n%s", a ? a : "", b ? b : "");
+    free(a), free(b);
+    unlink(first), unlink(q);
+    ss_mesh_free(&m);
+
+    /* PLY: per-vertex nx ny nz become corner normals indexed like the vertices */
+    wm = test_mesh();
+    wm.corner_uvs = NULL;
+    p = path_of("rt.ply");
+    CHECK(ss_write_ply(p, &wm, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(ss_read_mesh(p, &m, NULL, &err) == SS_OK, "%s", err.message);
+    CHECK(m.corner_normals && m.num_normals == m.num_vertices && m.num_vertices == 11, "%u normals, %u vertices",
+          m.num_normals, m.num_vertices);
+    for (uint32_t c = 0; c < 11 && m.corner_normals; c++) {
+        CHECK(m.corner_normals[c] == m.face_verts[c], "corner %u", c);
+        for (int d = 0; d < 3; d++) CHECK(m.normals[3 * m.corner_normals[c] + d] == nrm[3 * cn[c] + d], "corner %u normal", c);
+    }
+    ss_mesh_free(&m);
+    unlink(p);
+}
+
 int main(void)
 {
     SS_RUN(obj_writes_corner_normals_uvs_and_materials_exactly);
@@ -285,6 +392,8 @@ int main(void)
     SS_RUN(triangles_cut_quads_along_the_shorter_diagonal);
     SS_RUN(precision_gives_that_many_digits);
     SS_RUN(bad_descriptions_are_refused_before_writing);
+    SS_RUN(obj_reads_normals_materials_groups_and_objects);
+    SS_RUN(obj_and_ply_round_trip_through_the_writers);
     if (dir) rmdir(dir);
     SS_TEST_EXIT();
 }

@@ -97,7 +97,8 @@ ss_result ss_default_mesh(ss_mesh *m, ss_error *err);
 /* Split every polygon of src into a fan of triangles from its first corner
  * (for Loop subdivision of meshes that are not all triangles; a fan of a
  * strongly non-convex polygon can fold, so prefer triangulating such input in
- * a modeller).  Positions, sharpness (new diagonals get 0) and source lines
+ * a modeller).  Positions, sharpness (new diagonals get 0), source lines,
+ * the corners' uvs and normals and the faces' materials, groups and objects
  * are carried over.  dst must be zero-initialised or freed. */
 ss_result ss_mesh_triangulate(ss_mesh *dst, const ss_mesh *src, ss_error *err);
 

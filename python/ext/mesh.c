@@ -268,7 +268,7 @@ PyObject *ss_py_write_mesh(PyObject *self, PyObject *args, PyObject *kw)
     wm.normals = a_nrm ? PyArray_DATA(a_nrm) : NULL;
     wm.num_properties = np;
     wm.properties = np ? pdesc : NULL;
-    ss_write_options wo = { ascii, dbl, 0 };
+    ss_write_options wo = { .ascii = ascii, .double_precision = dbl };
     ss_error err = { 0 };
     ss_result r;
     const char *path = PyBytes_AS_STRING(path_obj);

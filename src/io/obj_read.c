@@ -1,6 +1,7 @@
 /* OBJ reader (see subshade/io.h for what is accepted). */
 #include "subshade/io.h"
 #include "io/builder.h"
+#include "io/obj_assets.h"
 #include "io/obj_sharp.h"
 #include "io/text.h"
 
@@ -11,6 +12,7 @@ typedef struct obj_reader {
     ss_text     t;
     ss_builder  b;
     ss_sharp    sharp;
+    ss_obj_assets assets; /* vn, usemtl, g, o, mtllib */
     ss_warnings *w;
     uint64_t    unknown;  /* ignored unknown statements (warned about individually up to a cap) */
     uint64_t    statements;
@@ -87,7 +89,8 @@ static ss_result read_corner(obj_reader *r, const char *w, size_t n, ss_error *e
         return ss_text_error(&r->t, err, SS_ERR_PARSE, "vertex index 0 is invalid (OBJ indices start at 1)");
     }
     ss_result res = ss_builder_corner(&r->b, (uint32_t)idx);
-    return res ? ss_text_error(&r->t, err, res, "%s", ss_builder_why(res)) : SS_OK;
+    if (!res) return ss_obj_assets_corner(&r->assets, &r->t, w, n, r->zero_based, r->b.nc, err);
+    return ss_text_error(&r->t, err, res, "%s", ss_builder_why(res));
 }
 
 static ss_result read_face(obj_reader *r, ss_error *err)
@@ -101,7 +104,8 @@ static ss_result read_face(obj_reader *r, ss_error *err)
     }
     /* Faces with < 3 corners are kept so that validation names them. */
     ss_result res = ss_builder_end_face(&r->b, line);
-    return res ? ss_text_error(&r->t, err, res, "%s", ss_builder_why(res)) : SS_OK;
+    if (!res) return ss_obj_assets_end_face(&r->assets, &r->t, err);
+    return ss_text_error(&r->t, err, res, "%s", ss_builder_why(res));
 }
 
 static int is_ignored(const char *w, size_t n)
@@ -134,6 +138,8 @@ static ss_result statement(obj_reader *r, ss_error *err)
     if (ss_word_is(w, n, "as")) return ss_sharp_face_line(&r->sharp, &r->t, 1, r->w, err);
     if (ss_word_is(w, n, "OFF") && r->statements == 1) return ssss_header(r, err);
     if (ss_word_is(w, n, "t")) return ss_sharp_tag_line(&r->sharp, &r->t, r->w, err);
+    ss_result res;
+    if (ss_obj_assets_statement(&r->assets, &r->t, w, n, &res, err)) return res;
     if (!is_ignored(w, n) && r->unknown++ < MAX_UNKNOWN_WARNINGS)
         ss_warn(r->w, "%s:%u: unknown statement '%.*s' ignored", r->t.name, (unsigned)r->t.line,
                 (int)(n < 40 ? n : 40), w);
@@ -162,10 +168,12 @@ ss_result ss_read_obj_memory(const char *buf, size_t len, const char *name, ss_m
                 (unsigned long long)(r.unknown - MAX_UNKNOWN_WARNINGS));
     if (!res) res = ss_builder_finish(&r.b, name, out, err);
     if (!res) res = ss_sharp_apply(&r.sharp, out, r.t.name, w, err);
+    if (!res) res = ss_obj_assets_finish(&r.assets, out, r.t.name, w, err);
     if (res) {
         ss_builder_free(&r.b);
         ss_mesh_free(out);
     }
     ss_sharp_free(&r.sharp);
+    ss_obj_assets_free(&r.assets);
     return res;
 }

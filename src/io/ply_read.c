@@ -18,6 +18,7 @@ static const unsigned type_size[] = { 0, 1, 1, 2, 2, 4, 4, 4, 8 };
 enum { FMT_ASCII, FMT_LE, FMT_BE };
 enum { ROLE_SKIP, ROLE_X, ROLE_Y, ROLE_Z, ROLE_INDICES };
 enum { ELEM_OTHER, ELEM_VERTEX, ELEM_FACE };
+enum { ROLE_NX = 16, ROLE_NY, ROLE_NZ }; /* per-vertex normals: the mesh's authored normals */
 
 typedef struct ply_prop { unsigned char type, count_type, role; } ply_prop; /* count_type != 0: a list */
 typedef struct ply_elem {
@@ -34,6 +35,7 @@ typedef struct ply_reader {
     ply_elem   *elems;  size_t nelem, cap_elem;
     ply_prop   *props;  size_t nprop, cap_prop;
     ss_builder  b;
+    double     *nrm;  size_t cap_nrm; int nrm_props; /* nx ny nz per vertex, when all three are given */
     uint32_t    item_line;     /* ascii: line where the current item starts */
     int         item_kind;     /* ELEM_* of the item being read, for messages */
     uint64_t    item;          /* its index */
@@ -101,6 +103,8 @@ static ss_result header_property(ply_reader *r, ss_error *err)
     if (!n || ss_text_more(t)) return ss_text_error(t, err, SS_ERR_PARSE, "expected 'property TYPE NAME'");
     if (e->kind == ELEM_VERTEX) {
         int role = ss_word_is(w, n, "x") ? ROLE_X : ss_word_is(w, n, "y") ? ROLE_Y : ss_word_is(w, n, "z") ? ROLE_Z : ROLE_SKIP;
+        if (!p.count_type && role == ROLE_SKIP && n == 2 && w[0] == 'n' && w[1] >= 'x' && w[1] <= 'z')
+            role = ROLE_NX + (w[1] - 'x'), r->nrm_props++;
         if (role != ROLE_SKIP && p.count_type) return ss_text_error(t, err, SS_ERR_PARSE, "vertex coordinate is a list");
         p.role = (unsigned char)role;
     } else if (e->kind == ELEM_FACE && (ss_word_is(w, n, "vertex_indices") || ss_word_is(w, n, "vertex_index"))) {
@@ -257,7 +261,7 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
     char what[64];
     r->item_kind = e->kind;
     r->item = item;
-    double xyz[3] = { 0, 0, 0 };
+    double xyz[3] = { 0, 0, 0 }, nxyz[3] = { 0, 0, 0 };
     if (r->format == FMT_ASCII) ss_text_more_any(&r->t); /* so that line is the item's own */
     uint32_t line = r->item_line = r->t.line;
     for (size_t j = e->first; j < e->first + e->nprops; j++) {
@@ -270,6 +274,11 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
                 if (!isfinite(v) || fabs(v) > SS_IO_MAX_COORD)
                     return body_error(r, err, SS_ERR_PARSE, "%s: coordinate %g is not finite or beyond 1e15", item_name(r, what, sizeof what), v);
                 xyz[p->role - ROLE_X] = v;
+            }
+            if (p->role >= ROLE_NX && p->role <= ROLE_NZ) {
+                if (!isfinite(v) || fabs(v) > SS_IO_MAX_COORD)
+                    return body_error(r, err, SS_ERR_PARSE, "%s: normal %g is not finite or beyond 1e15", item_name(r, what, sizeof what), v);
+                nxyz[p->role - ROLE_NX] = v;
             }
             continue;
         }
@@ -290,6 +299,12 @@ static ss_result element_item(ply_reader *r, const ply_elem *e, uint64_t item, s
         }
     }
     ss_result res = SS_OK;
+    if (e->kind == ELEM_VERTEX && r->nrm_props == 3) {
+        size_t cap = r->cap_nrm;
+        if (ss_io_grow(&r->nrm, &cap, r->b.nv + 1, 3 * sizeof *r->nrm, 0)) return body_error(r, err, SS_ERR_NOMEM, "out of memory");
+        r->cap_nrm = cap;
+        memcpy(r->nrm + 3 * r->b.nv, nxyz, sizeof nxyz);
+    }
     if (e->kind == ELEM_VERTEX) res = ss_builder_vertex(&r->b, xyz[0], xyz[1], xyz[2]);
     if (e->kind == ELEM_FACE) res = ss_builder_end_face(&r->b, r->format == FMT_ASCII ? line : 0);
     return res ? body_error(r, err, res, "%s", ss_builder_why(res)) : SS_OK;
@@ -354,6 +369,20 @@ static ss_result parse(ply_reader *r, ss_error *err)
     return body(r, err);
 }
 
+/* Per-vertex normals as the mesh's authored normals: corner c uses normal face_verts[c]. */
+static ss_result take_normals(ply_reader *r, ss_mesh *m, ss_error *err)
+{
+    if (r->nrm_props != 3 || !m->num_vertices) return SS_OK;
+    size_t nc = m->face_start[m->num_faces];
+    if (!(m->corner_normals = malloc((nc + 1) * sizeof *m->corner_normals)))
+        return ss_error_set(err, SS_ERR_NOMEM, "%s: out of memory", r->t.name);
+    memcpy(m->corner_normals, m->face_verts, nc * sizeof *m->face_verts);
+    m->num_normals = m->num_vertices;
+    m->normals = r->nrm;
+    r->nrm = NULL;
+    return SS_OK;
+}
+
 ss_result ss_read_ply_memory(const char *buf, size_t len, const char *name, ss_mesh *out,
                              ss_warnings *w, ss_error *err)
 {
@@ -364,7 +393,12 @@ ss_result ss_read_ply_memory(const char *buf, size_t len, const char *name, ss_m
     ss_text_init(&r.t, buf, len, name);
     ss_result res = parse(&r, err);
     if (!res) res = ss_builder_finish(&r.b, name, out, err);
-    if (res) ss_builder_free(&r.b);
+    if (!res) res = take_normals(&r, out, err);
+    if (res) {
+        ss_builder_free(&r.b);
+        ss_mesh_free(out);
+    }
+    free(r.nrm);
     free(r.elems);
     free(r.props);
     return res;

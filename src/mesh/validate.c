@@ -204,6 +204,11 @@ static void flip_face(ss_mesh *m, uint32_t f)
         float *s = m->edge_sharpness + b;
         for (uint32_t i = 0, j = k - 1; i < j; i++, j--) { float t = s[i]; s[i] = s[j]; s[j] = t; }
     }
+    uint32_t *corner_data[2] = { m->corner_uvs, m->corner_normals }; /* these follow the vertices */
+    for (int d = 0; d < 2; d++)
+        for (uint32_t *c = corner_data[d] ? corner_data[d] + b : NULL, i = 1, j = k - 1; c && i < j; i++, j--) {
+            uint32_t t = c[i]; c[i] = c[j]; c[j] = t;
+        }
 }
 
 typedef struct adj { uint32_t face, corner; uint8_t same; } adj; /* corner: in the face we come from */
