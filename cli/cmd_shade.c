@@ -103,6 +103,7 @@ int ss_cmd_shade(int argc, char **argv)
     ss_error err = { 0 };
     ss_shade_result res = { 0 };
     double *constant = NULL;
+    uint32_t *tables = NULL;
     int status = SS_EXIT_OK;
     ss_result r;
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto done;
@@ -161,6 +162,7 @@ int ss_cmd_shade(int argc, char **argv)
         wm.num_properties = (size_t)np;
         wm.properties = props;
     }
+    if (ss_cli_write_tables(cmd, &wm, &mesh, res.face_parent, &tables)) { status = SS_EXIT_USAGE; goto done; }
     r = ss_write_mesh_file(out, &wm, &wopts, &err);
     if (r != SS_OK) {
         status = ss_cli_report(cmd, r, &err);
@@ -174,6 +176,7 @@ int ss_cmd_shade(int argc, char **argv)
            ss_shade_cli_normals_name(sc.normals), pdesc, res.num_extraordinary);
 done:
     free(constant);
+    free(tables);
     ss_shade_result_free(&res);
     ss_shade_cli_free(&sc);
     ss_warnings_free(&warn);

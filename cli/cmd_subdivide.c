@@ -121,6 +121,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_error err = { 0 };
     ss_refiner ref = { 0 };
     double *pos = NULL, *lpos = NULL, *lnrm = NULL;
+    uint32_t *parent = NULL, *tables = NULL;
     int status = SS_EXIT_OK;
     status = ss_cli_load_mesh(cmd, in, &mopts, &mesh);
     t_read = now_seconds();
@@ -179,6 +180,10 @@ int ss_cmd_subdivide(int argc, char **argv)
         wm.normals = lnrm;
         t_limit = now_seconds() - t_interp;
     }
+    if (ss_cli_has_tables(&mesh)) { /* a face's children keep its material, group and object */
+        if ((r = ss_refiner_face_parents(&ref, ref.levels, &parent, &err)) != SS_OK) { status = ss_cli_report(cmd, r, &err); goto done; }
+        if (ss_cli_write_tables(cmd, &wm, &mesh, parent, &tables)) { status = SS_EXIT_USAGE; goto done; }
+    }
     double t_before_write = now_seconds();
     r = ss_write_mesh_file(out, &wm, &wopts, &err);
     t_write = now_seconds();
@@ -196,6 +201,8 @@ done:
     free(pos);
     free(lpos);
     free(lnrm);
+    free(parent);
+    free(tables);
     ss_refiner_free(&ref);
     ss_mesh_free(&mesh);
     return status;

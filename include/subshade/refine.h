@@ -146,6 +146,11 @@ ss_result ss_refiner_build(ss_refiner *r, const ss_mesh *m, const ss_refine_opti
                            ss_error *err);
 void      ss_refiner_free(ss_refiner *r);
 
+/* Per face of level `level` (0..r->levels): the level-0 face it lies in (materials and groups
+ * follow it).  *out gets r->level[level].num_faces entries, malloc'd (free them).  SS_ERR_ARG
+ * for a bad level, SS_ERR_NOMEM. */
+ss_result ss_refiner_face_parents(const ss_refiner *r, int level, uint32_t **out, ss_error *err);
+
 /* Refine data from level `from` to level `to` (from <= to <= r->levels).
  * src holds r->level[from].num_vertices vertices of width doubles (stride =
  * width); *out receives a malloc'd array of r->level[to].num_vertices * width

@@ -368,6 +368,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, plan *pl,
     out->face_verts = last->face_verts;
     last->face_start = NULL;
     last->face_verts = NULL;
+    if ((res = ss_refiner_face_parents(&run->r, run->L, &out->face_parent, err)) != SS_OK) return res;
     return SS_OK;
 }
 
