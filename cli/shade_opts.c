@@ -25,6 +25,8 @@ const char ss_shade_cli_help[] =
     "  --weights-level K|auto       level K_w at which blend weights are initialised, 0..L, or\n"
     "                               auto: the lowest that works (A3 needs separated EVs) (default 0)\n"
     "  --average linear|spherical   how normals are averaged (default linear)\n"
+    "  --normals-from area|input    n_S starts from area-weighted normals (default) or the file's\n"
+    "                               vn / nx ny nz at level 0 (needs --normals-level 0)\n"
     "  --threads N                  threads, 1..64 (default 1)\n"
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
     "  --triangulate                split polygons into triangle fans first (for Loop)\n"
@@ -118,6 +120,11 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         if (!strcmp(v, "linear")) c->opts.average = SS_AVERAGE_LINEAR;
         else if (!strcmp(v, "spherical")) c->opts.average = SS_AVERAGE_SPHERICAL;
         else return ss_cli_fail(cmd, "--average must be linear or spherical (got '%s')", v), -1;
+    } else if (!strcmp(a, "--normals-from")) {
+        if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+        if (!strcmp(v, "area")) c->opts.normals_from = SS_NORMALS_FROM_AREA;
+        else if (!strcmp(v, "input")) c->opts.normals_from = SS_NORMALS_FROM_INPUT;
+        else return ss_cli_fail(cmd, "--normals-from must be area or input (got '%s')", v), -1;
     } else if (!strcmp(a, "--threads")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (ss_cli_parse_int(v, 1, 64, &n))

@@ -140,6 +140,18 @@ enum {
  * "limit", "blend"), fraction in [0, 1] of the whole run. */
 typedef void (*ss_shade_progress_fn)(void *user, const char *stage, double fraction);
 
+/* Where n_S starts at level K_n. */
+typedef enum ss_normals_from {
+    SS_NORMALS_FROM_AREA  = 0, /* the area-weighted vertex normals of level K_n (the paper's) */
+    SS_NORMALS_FROM_INPUT = 1  /* the mesh's authored normals (mesh->normals, corner_normals; OBJ
+                                  vn, PLY nx ny nz) at level 0: K_n must be 0 (SS_ERR_ARG else,
+                                  and when the mesh has none).  Each is normalised; a vertex
+                                  whose corners name different normals (split normals) starts
+                                  from the normalised sum of its corners' unit normals, and one
+                                  where that sum has no direction from its area normal.  n_L,
+                                  positions and weights are unchanged. */
+} ss_normals_from;
+
 /* Options; valid when zero-initialised (the paper's recommended A4, p = 1). */
 typedef struct ss_shade_options {
     ss_scheme        scheme;        /* default SS_SCHEME_CATMARK */
@@ -159,6 +171,7 @@ typedef struct ss_shade_options {
                                        bit-identical for any count */
     ss_shade_progress_fn progress;  /* default NULL: no reports */
     void            *progress_user; /* default NULL: passed to progress */
+    ss_normals_from  normals_from;  /* default SS_NORMALS_FROM_AREA; see ss_normals_from */
 } ss_shade_options;
 
 /* The result.  All arrays are malloc'd by ss_shade and owned by the struct;

@@ -104,8 +104,9 @@ int ss_obj_assets_statement(ss_obj_assets *a, ss_text *t, const char *w, size_t 
     if (ss_word_is(w, n, "mtllib")) {
         len = rest_of_line(t, &s);
         free(a->mtllib);
-        if (!(a->mtllib = malloc(len + 1))) *res = ss_text_error(t, err, SS_ERR_NOMEM, "out of memory");
-        else memcpy(a->mtllib, s, len), a->mtllib[len] = 0;
+        a->mtllib = NULL; /* "mtllib" alone names none */
+        if (len && !(a->mtllib = malloc(len + 1))) *res = ss_text_error(t, err, SS_ERR_NOMEM, "out of memory");
+        else if (len) memcpy(a->mtllib, s, len), a->mtllib[len] = 0;
         return 1;
     }
     if (k < 0) return 0;

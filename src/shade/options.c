@@ -1,6 +1,7 @@
 /* Resolving and checking ss_shade_options (defaults as documented in
  * subshade/shade.h), approach names, and freeing results. */
 #include "shade_internal.h"
+#include "normals_input.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -52,7 +53,7 @@ ss_result ss_shade_resolve_options(const ss_mesh *mesh, const ss_shade_options *
                                     "shade: p = %g at vertex %u must be positive and finite",
                                     o->p_vertex[v], v);
     if (o->threads < 0) o->threads = 0;
-    return SS_OK;
+    return ss_shade_check_normals_from(mesh, o, err);
 }
 
 void ss_shade_result_free(ss_shade_result *r)

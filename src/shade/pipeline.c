@@ -11,6 +11,7 @@
  *   Blending: per approach its b (weights_levels.c unless bundled), b^p and
  *     n_B (blend.c). */
 #include "shade_internal.h"
+#include "normals_input.h"
 #include "core/alloc.h"
 
 #include <stdlib.h>
@@ -96,6 +97,10 @@ static ss_result init_bundle(ss_shade_run *run, const plan *pl, const double *po
     if (!an || ss_shade_area_normals_mt(t, points, an, run->o.threads) == UINT32_MAX) {
         free(an);
         return no_memory(err, "area normals");
+    }
+    if (run->o.normals_level == 0 && ss_shade_input_normals(run->mesh, &run->o, an)) {
+        free(an);
+        return no_memory(err, "input normals");
     }
     for (uint32_t v = 0; v < t->num_vertices; v++)
         for (int d = 0; d < 3; d++) bundle[W * v + d] = an[3 * (size_t)v + d];
