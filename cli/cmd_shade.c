@@ -139,12 +139,13 @@ int ss_cmd_shade(int argc, char **argv)
     const double *weight = ss_shade_cli_weight(&sc, &res);
     if (!weight) {
         /* nL is the blend with b^p = 0, nS with b^p = 1. */
-        constant = malloc(((size_t)res.num_vertices + 1) * sizeof *constant);
+        uint32_t n = res.corner_sector ? res.num_sectors : res.num_vertices; /* entries per field */
+        constant = malloc(((size_t)n + 1) * sizeof *constant);
         if (!constant) {
             status = ss_cli_fail(cmd, "out of memory");
             goto done;
         }
-        for (uint32_t v = 0; v < res.num_vertices; v++) constant[v] = sc.normals == SS_SHADE_CLI_NS;
+        for (uint32_t v = 0; v < n; v++) constant[v] = sc.normals == SS_SHADE_CLI_NS;
         weight = constant;
     }
     props[np].name = wcli.weight_name;
@@ -158,7 +159,14 @@ int ss_cmd_shade(int argc, char **argv)
         static const char *const pre[SS_NUM_APPROACHES] = { "a1", "a2", "a3", "a4" };
         for (int a = 0; a < SS_NUM_APPROACHES; a++) np = add_props(props, np, pre[a], res.blended[a], res.weight[a]);
     }
-    if (ply) {
+    if (res.corner_sector) { /* split normals: one per sector, and every field with them */
+        wm.num_normals = res.num_sectors;
+        wm.corner_normals = res.corner_sector;
+    }
+    if (ply && res.corner_sector) {
+        wm.num_normal_properties = (size_t)np;
+        wm.normal_properties = props;
+    } else if (ply) {
         wm.num_properties = (size_t)np;
         wm.properties = props;
     }

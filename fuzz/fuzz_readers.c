@@ -39,7 +39,8 @@ static void check_read(const ss_mesh *m)
         for (uint32_t v = 0; v < m->num_vertices; v++)
             REQUIRE(isfinite(m->vertex_sharpness[v]) && m->vertex_sharpness[v] >= 0);
     if (m->corner_normals)
-        for (uint32_t c = 0; c < m->face_start[m->num_faces]; c++) REQUIRE(m->corner_normals[c] < m->num_normals);
+        for (uint32_t c = 0; c < m->face_start[m->num_faces]; c++) /* PLY's follow the vertex indices */
+            REQUIRE(m->corner_normals[c] < m->num_normals || m->face_verts[c] >= m->num_vertices);
     for (size_t i = 0; m->normals && i < 3 * (size_t)m->num_normals; i++) REQUIRE(isfinite(m->normals[i]));
     const uint32_t *per_face[3] = { m->face_material, m->face_group, m->face_object };
     char *const *names[3] = { m->material_names, m->group_names, m->object_names };
