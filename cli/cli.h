@@ -43,6 +43,8 @@ typedef struct ss_cli_mesh_options {
     int fix_orientation; /* --fix-orientation: flip faces so orientation agrees */
     int triangulate;     /* --triangulate: fan-split polygons into triangles */
     int ignore_sharpness; /* --ignore-sharpness: drop every sharpness tag */
+    int weld;             /* --weld [TOL] given: merge vertices within */
+    double weld_tolerance; /* TOL times the bounding box diagonal (ss_mesh_weld) */
     int sharpen;          /* --sharpen-angle given: */
     double sharpen_degrees; /* edges with a larger dihedral angle become infinitely sharp */
     uint64_t max_memory; /* --max-memory in bytes, 0: the default budget (cli/budget.h); the file

@@ -3,6 +3,7 @@
  * characteristic and genus, and every warning - as text or JSON. */
 #include "budget.h"
 #include "cli.h"
+#include "weld_cli.h"
 #include "info_sharp.h"
 #include "subshade/io.h"
 
@@ -16,7 +17,7 @@ static const char *const usage_text =
     "  --json             print one JSON object instead of text\n"
     "  --fix-orientation  flip faces so orientation agrees instead of failing, and turn closed\n"
     "                     components outward\n"
-    "  --sharpen-angle DEG, --ignore-sharpness  as for subdivide, before the report\n"
+    "  --sharpen-angle DEG, --ignore-sharpness, --weld [TOL]  as for subdivide, before the report\n"
     "  --max-memory SIZE  read at most SIZE bytes (K, M, G suffixes; default the memory budget)\n"
     "Sharp features: tagged edges and corners with a histogram of their sharpness, and the\n"
     "vertices they touch by OpenSubdiv's rule (dart: one sharp edge, crease: two, corner:\n"
@@ -342,6 +343,7 @@ int ss_cmd_info(int argc, char **argv)
     int status = SS_EXIT_OK;
     ss_result r = ss_read_mesh_limited(path, ss_cli_budget(max_memory), &mesh, &warn, &err);
     if (!r) r = ss_mesh_validate(&mesh, &vopts, &warn, &err);
+    if (!r) r = ss_cli_weld(&mesh, &mopts, &vopts, &warn, &err);
     if (!r) r = ss_topology_build(&topo, &mesh, &err);
     if (!r && mopts.ignore_sharpness) ss_mesh_drop_sharpness(&mesh);
     if (!r && mopts.sharpen) r = ss_mesh_sharpen_angle(&mesh, &topo, mopts.sharpen_degrees, NULL, &err);
@@ -361,6 +363,7 @@ int ss_cmd_info(int argc, char **argv)
         if (!in.comps[c].loops && in.comps[c].volume6 < 0)
             ss_warn(&warn, "component %zu is closed and its faces are wound inward (negative enclosed volume), so "
                            "its normals point inside: --fix-orientation turns it outward", c);
+    ss_cli_warn_split(&warn, &mesh, &topo);
     if (json) print_json(stdout, &in, path, &warn);
     else print_text(stdout, &in, path, &warn);
     if (fflush(stdout) != 0) status = ss_cli_fail(cmd, "cannot write the output");

@@ -30,7 +30,9 @@ static const char *const usage_text =
     "  --threads N                 threads for refinement and limit evaluation (default 1)\n"
     "  --timings                   print the time of each phase and the peak memory to stderr\n"
     "  --sharpen-angle DEG         edges whose dihedral angle exceeds DEG become infinitely sharp\n"
-    "  --ignore-sharpness          drop the file's sharpness tags (fs/as lines, t crease/corner)\n";
+    "  --ignore-sharpness          drop the file's sharpness tags (fs/as lines, t crease/corner)\n"
+    "  --weld [TOL]                merge vertices closer than TOL times the bounding box diagonal\n"
+    "                              (default 1e-6): meshes split at UV seams become one surface\n";
 
 static double now_seconds(void)
 {

@@ -1,5 +1,6 @@
 /* Helpers shared by the sub-commands (see cli.h). */
 #include "cli.h"
+#include "weld_cli.h"
 #include "budget.h"
 #include "subshade/io.h"
 
@@ -79,6 +80,7 @@ void ss_cli_print_warnings(const ss_warnings *w)
 int ss_cli_sharpness_option(const char *cmd, int argc, char **argv, int *i, ss_cli_mesh_options *o)
 {
     const char *a = argv[*i], *v;
+    if (!strcmp(a, "--weld")) return ss_cli_weld_option(cmd, argc, argv, i, o);
     if (!strcmp(a, "--ignore-sharpness")) {
         o->ignore_sharpness = 1;
         return 1;
@@ -121,6 +123,7 @@ int ss_cli_load_mesh(const char *cmd, const char *path, const ss_cli_mesh_option
     ss_validate_options vopts = { o ? o->fix_orientation : 0 };
     ss_result r = ss_read_mesh_limited(path, ss_cli_budget(o ? o->max_memory : 0), mesh, &warn, &err);
     if (r == SS_OK) r = ss_mesh_validate(mesh, &vopts, &warn, &err);
+    if (r == SS_OK) r = ss_cli_weld(mesh, o, &vopts, &warn, &err);
     if (r == SS_OK && o && o->ignore_sharpness) ss_mesh_drop_sharpness(mesh);
     if (r == SS_OK && o && o->sharpen) r = sharpen(mesh, o->sharpen_degrees, &warn, &err);
     if (r == SS_OK && o && o->triangulate) {

@@ -32,6 +32,8 @@ const char ss_shade_cli_help[] =
     "  --triangulate                split polygons into triangle fans first (for Loop)\n"
     "  --sharpen-angle DEG          edges whose dihedral angle exceeds DEG become infinitely sharp\n"
     "  --ignore-sharpness           drop the file's sharpness tags (fs/as lines, t crease/corner)\n"
+    "  --weld [TOL]                 merge vertices closer than TOL times the bounding box diagonal\n"
+    "                               (default 1e-6): meshes split at UV seams become one surface\n"
     SS_CLI_MAX_MEMORY_HELP;
 
 void ss_shade_cli_init(ss_shade_cli *c)

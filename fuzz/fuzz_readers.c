@@ -1,6 +1,6 @@
 /* libFuzzer target: the OBJ, PLY and OFF memory readers, the dispatcher,
- * and on success validation (plain, and with orientation repair on a copy)
- * and topology building.  Anything but a clean error is a bug: crashes,
+ * and on success validation (plain, and with orientation repair on a copy,
+ * then welded) and topology building.  Anything but a clean error is a bug: crashes,
  * sanitizer reports, leaks, hangs, and broken promises (REQUIRE): a read
  * mesh has sane arrays and finite numbers, a validated mesh builds its
  * topology. */
@@ -68,6 +68,11 @@ static void check_mesh(ss_mesh *m)
             ss_topology_mark_extraordinary(&t, SS_SCHEME_CATMARK);
             ss_topology_mark_extraordinary(&t, SS_SCHEME_LOOP);
             ss_topology_free(&t);
+            /* welded, and valid again, it builds too */
+            if (ss_mesh_weld(&copy, 1e-6, NULL, &err) == SS_OK && ss_mesh_validate(&copy, &fix, &w, &err) == SS_OK) {
+                REQUIRE(ss_topology_build(&t, &copy, &err) == SS_OK);
+                ss_topology_free(&t);
+            }
         }
     }
     ss_mesh_free(&copy);

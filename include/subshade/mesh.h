@@ -102,6 +102,22 @@ ss_result ss_default_mesh(ss_mesh *m, ss_error *err);
  * are carried over.  dst must be zero-initialised or freed. */
 ss_result ss_mesh_triangulate(ss_mesh *dst, const ss_mesh *src, ss_error *err);
 
+/* Merge coincident vertices, for meshes exported split at UV seams or as separate patches:
+ * vertices closer than tolerance times the bounding box diagonal become one (chains of close
+ * vertices too), which takes the position and place of the lowest-numbered; the others are
+ * removed and face_verts renumbered (vertex order otherwise kept).  Tolerance 0 merges equal
+ * positions only.  Corner data (uvs, normals, edge sharpness) keep their values, so a seam stays
+ * a seam in the texture coordinates and the authored normals; a merged vertex keeps the largest
+ * vertex sharpness.  m must have passed ss_mesh_validate; validate the result again (welding
+ * can make it non-manifold).  *merged (may be NULL) gets the number of vertices removed.
+ * SS_ERR_TOPOLOGY (naming the face and its line) when two corners of one face would merge,
+ * with m unchanged; SS_ERR_ARG for a negative or non-finite tolerance; SS_ERR_NOMEM. */
+ss_result ss_mesh_weld(ss_mesh *m, double tolerance, uint32_t *merged, ss_error *err);
+/* How many vertices ss_mesh_weld would remove, counting only vertices with mask[v] != 0
+ * (mask may be NULL: all; the tolerance is relative to the whole mesh's box); SS_NONE when out
+ * of memory. */
+uint32_t ss_mesh_coincident(const ss_mesh *m, double tolerance, const uint8_t *mask);
+
 /* ---- validation (cgltf_validate style: a separate step) -------------- */
 
 typedef struct ss_validate_options {
