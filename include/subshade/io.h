@@ -11,8 +11,14 @@
  * What is read:
  *   OBJ  "v x y z [more numbers ignored]"; "f" with a, a/b, a//c, a/b/c,
  *        1-based or negative (relative) indices, any number of corners;
- *        vt vn vp o g s l p usemtl mtllib and comments are ignored; other
- *        statements are ignored with a warning.  CRLF, a UTF-8 byte-order
+ *        vt vp s l p and comments are ignored; other statements are ignored
+ *        with a warning.  Kept: "vn x y z" with the normal index of a//c and
+ *        a/b/c (relative ones too) as mesh->normals / corner_normals (an
+ *        index past the vn lines is an error naming the face's line; when some
+ *        corners name no normal, the normals are dropped with a warning);
+ *        "usemtl", "g" and "o" (the rest of the line; "g" alone is the
+ *        default group, SS_NONE) as name tables with per-face indices, and
+ *        "mtllib" (the last one).  CRLF, a UTF-8 byte-order
  *        mark and backslash line continuation are accepted.
  *        A first line "OFF 0" (the ssss viewer's dialect) makes face indices
  *        0-based ("OFF 1": 1-based); elsewhere "OFF" is an unknown statement.
@@ -42,8 +48,9 @@
  *        creasemethod / interpolateboundary arguments.
  *   PLY  ascii, binary_little_endian, binary_big_endian; element "vertex"
  *        with scalar x y z of any numeric type; element "face" with a list
- *        "vertex_indices" or "vertex_index" of any count/index types; other
- *        elements and properties are skipped.  Header counts are checked
+ *        "vertex_indices" or "vertex_index" of any count/index types; scalar
+ *        nx ny nz (all three) become mesh->normals with corner_normals
+ *        equal to face_verts; other elements and properties are skipped.  Header counts are checked
  *        against the file size before anything is allocated.
  *   OFF  "OFF" (also COFF, NOFF, CNOFF, STOFF: the extra per-vertex numbers
  *        are ignored), counts "nv nf [ne]" on the header line or the next,
@@ -206,7 +213,9 @@ ss_result ss_output_close(ss_output *o, int ok, ss_error *err);
  * gone) is removed by the next write of the same path.  A new file gets
  * mode 0666 less the umask; a replaced file keeps its mode.  A symbolic link
  * at path is followed (its target is replaced or made); a device, FIFO or socket is
- * written straight into; a directory is refused.  ss_png_write and the plot
+ * written straight into; a directory is refused.  OBJ writes "s 1" before
+ * the faces (importers such as Blender shade faces flat without it).
+ * ss_png_write and the plot
  * writers follow the same rules.  opts may be NULL.
  * Errors: SS_ERR_ARG (bad description, e.g. index out of range or a bad
  * property name), SS_ERR_IO (naming the path and the reason). */
