@@ -363,7 +363,10 @@ int ss_cmd_info(int argc, char **argv)
         if (!in.comps[c].loops && in.comps[c].volume6 < 0)
             ss_warn(&warn, "component %zu is closed and its faces are wound inward (negative enclosed volume), so "
                            "its normals point inside: --fix-orientation turns it outward", c);
-    ss_cli_warn_split(&warn, &mesh, &topo);
+    if (ss_cli_warn_split(&warn, &mesh, &topo)) {
+        status = ss_cli_report(cmd, SS_ERR_NOMEM, NULL);
+        goto done;
+    }
     if (json) print_json(stdout, &in, path, &warn);
     else print_text(stdout, &in, path, &warn);
     if (fflush(stdout) != 0) status = ss_cli_fail(cmd, "cannot write the output");

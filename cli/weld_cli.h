@@ -14,6 +14,6 @@ int ss_cli_weld_option(const char *cmd, int argc, char **argv, int *i, ss_cli_me
  * saying how many vertices were merged. */
 ss_result ss_cli_weld(ss_mesh *m, const ss_cli_mesh_options *o, const ss_validate_options *v, ss_warnings *w,
                       ss_error *err);
-/* Warn when open boundaries run along coincident vertices (t: m's topology). */
-void ss_cli_warn_split(ss_warnings *w, const ss_mesh *m, const ss_topology *t);
+/* Warn when open boundaries run along coincident vertices (t: m's topology); -1 out of memory. */
+int ss_cli_warn_split(ss_warnings *w, const ss_mesh *m, const ss_topology *t);
 #endif

@@ -28,6 +28,17 @@ static char shim[512], exe[512];
 static const char cube[] = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
                            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
 
+/* A cube split at every edge (as exported at UV seams), with uvs, per-face normals and materials. */
+static const char assets[] =
+    "mtllib m.mtl\nv -1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv 1 -1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\n"
+    "v -1 1 1\nv -1 -1 -1\nv 1 -1 -1\nv 1 -1 1\nv -1 -1 1\nv 1 -1 -1\nv 1 1 -1\nv 1 1 1\n"
+    "v 1 -1 1\nv 1 1 -1\nv -1 1 -1\nv -1 1 1\nv 1 1 1\nv -1 1 -1\nv -1 -1 -1\nv -1 -1 1\n"
+    "v -1 1 1\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 -1\nvn 0 0 1\nvn 0 -1 0\nvn 1 0 0\n"
+    "vn 0 1 0\nvn -1 0 0\no box\nusemtl red\nf 1/1/1 2/2/1 3/3/1 4/4/1\n"
+    "f 5/1/2 6/2/2 7/3/2 8/4/2\nf 9/1/3 10/2/3 11/3/3 12/4/3\ng top\nusemtl blue\n"
+    "f 13/1/4 14/2/4 15/3/4 16/4/4\nf 17/1/5 18/2/5 19/3/5 20/4/5\n"
+    "f 21/1/6 22/2/6 23/3/6 24/4/6\n";
+
 typedef struct run {
     int status;     /* exit status, or 128 + signal */
     long allocs;    /* allocations counted by the shim */
@@ -107,7 +118,7 @@ static int stray_files(const char *keep, char *name, size_t cap)
     int n = 0;
     while (d && (e = readdir(d))) {
         const char *s = e->d_name;
-        if (!strcmp(s, ".") || !strcmp(s, "..") || !strcmp(s, "cube.obj") || !strcmp(s, "stdout") ||
+        if (!strcmp(s, ".") || !strcmp(s, "..") || !strcmp(s, "cube.obj") || !strcmp(s, "assets.obj") || !strcmp(s, "stdout") ||
             !strcmp(s, "stderr") || (keep && !strcmp(s, keep)))
             continue;
         snprintf(name, cap, "%s", s);
@@ -167,6 +178,7 @@ static int setup(void)
     if (access(shim, R_OK) || access(exe, X_OK)) return -1;
     dir = cli_tmpdir();
     cli_write_file(dir, "cube.obj", cube);
+    cli_write_file(dir, "assets.obj", assets);
     return 0;
 }
 
@@ -225,6 +237,20 @@ SS_TEST(analyze_survives_every_failed_allocation)
     CHECK(sweep(b, NULL) > 0, "no allocations counted");
 }
 
+SS_TEST(asset_paths_survive_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "subdivide", "assets.obj", "-o", "out.obj", "--weld", "--triangles", "--levels", "2", NULL };
+    CHECK(sweep(a, "out.obj") > 0, "no allocations counted");
+    char *b[] = { "shade", "assets.obj", "-o", "out.ply", "--weld", "1e-6", "--normals-from", "input", "--levels", "1",
+                  "--weight-name", "quality", "--triangles", NULL };
+    CHECK(sweep(b, "out.ply") > 0, "no allocations counted");
+    char *c[] = { "shade", "assets.obj", "-o", "out.obj", "--levels", "1", "--triangulate", "--scheme", "loop", NULL };
+    CHECK(sweep(c, "out.obj") > 0, "no allocations counted");
+    char *d[] = { "info", "assets.obj", NULL };
+    CHECK(sweep(d, NULL) > 0, "no allocations counted");
+}
+
 int main(void)
 {
     setup();
@@ -234,5 +260,6 @@ int main(void)
     SS_RUN(compare_survives_every_failed_allocation);
     SS_RUN(info_json_survives_every_failed_allocation);
     SS_RUN(analyze_survives_every_failed_allocation);
+    SS_RUN(asset_paths_survive_every_failed_allocation);
     SS_TEST_EXIT();
 }

@@ -69,6 +69,8 @@ typedef struct ss_warnings {
     size_t dropped;    /* lines not stored because max was reached */
     char **lines;      /* count heap strings */
 } ss_warnings;
+#define SS_MAX_WARNINGS 1000 /* lines an ss_warnings keeps; later ones (and any that find no
+                                memory) only count in dropped */
 void ss_warn(ss_warnings *w, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))

@@ -28,9 +28,7 @@ ss_result ss_error_set(ss_error *err, ss_result code, const char *fmt, ...)
     return code;
 }
 
-/* At most this many warning lines are kept; the rest are counted. */
-#define SS_MAX_WARNINGS 1000
-
+/* At most SS_MAX_WARNINGS lines are kept (core.h); the rest are counted. */
 void ss_warn(ss_warnings *w, const char *fmt, ...)
 {
     if (!w) return;
