@@ -7,7 +7,8 @@
  *   - triangles: a quad cut along its shorter diagonal, polygons as fans, the same area;
  *   - precision: N significant digits; bad descriptions are refused before writing;
  *   - the readers: OBJ vn and f v//vn, v/vt/vn (relative too), usemtl, g, o, mtllib; PLY nx ny
- *     nz; bad normal indices name the file and line; ss_mesh_triangulate keeps all of it. */
+ *     nz; bad normal indices name the file and line; ss_mesh_triangulate keeps all of it;
+ *   - a PLY split by normals, read and welded, is the original mesh with its corner normals. */
 #include "check.h"
 #include "subshade/io.h"
 #include "support/cli_run.h"
@@ -381,6 +382,14 @@ SS_TEST(obj_and_ply_round_trip_through_the_writers)
         CHECK(m.corner_normals[c] == m.face_verts[c], "corner %u", c);
         for (int d = 0; d < 3; d++) CHECK(m.normals[3 * m.corner_normals[c] + d] == nrm[3 * cn[c] + d], "corner %u normal", c);
     }
+    /* split by normals, then welded: the original vertices and faces again, the corners'
+       normals as written */
+    CHECK(ss_mesh_validate(&m, NULL, NULL, &err) == SS_OK, "%s", err.message);
+    uint32_t merged = 0;
+    CHECK(ss_mesh_weld(&m, 0, &merged, &err) == SS_OK && merged == 4 && m.num_vertices == 7, "%u merged", merged);
+    CHECK(!memcmp(m.face_verts, fv, sizeof fv) && !memcmp(m.positions, pos, sizeof pos), "welded back");
+    for (uint32_t c = 0; c < 11 && m.corner_normals; c++)
+        for (int d = 0; d < 3; d++) CHECK(m.normals[3 * m.corner_normals[c] + d] == nrm[3 * cn[c] + d], "corner %u", c);
     ss_mesh_free(&m);
     unlink(p);
 }
