@@ -3,6 +3,7 @@
  * blend factor b^p, and --all-fields every field. */
 #include "shade_opts.h"
 #include "subshade/io.h"
+#include "write_opts.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -57,6 +58,7 @@ int ss_cmd_shade(int argc, char **argv)
     const char *cmd = "shade", *in = NULL, *out = NULL;
     int all_fields = 0;
     ss_write_options wopts = { 0 };
+    ss_cli_write wcli = { &wopts, "weight" };
     ss_shade_cli sc;
     ss_shade_cli_init(&sc);
     for (int i = 1; i < argc; i++) {
@@ -64,8 +66,13 @@ int ss_cmd_shade(int argc, char **argv)
         int k = ss_shade_cli_parse(&sc, cmd, argc, argv, &i);
         if (k < 0) return SS_EXIT_USAGE;
         if (k > 0) continue;
+        if ((k = ss_cli_write_option(&wcli, cmd, argc, argv, &i)) != 0) {
+            if (k < 0) return SS_EXIT_USAGE;
+            continue;
+        }
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_head, stdout);
+            fputs(ss_cli_write_shade_help, stdout);
             fputs(ss_shade_cli_help, stdout);
             return SS_EXIT_OK;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
@@ -100,6 +107,7 @@ int ss_cmd_shade(int argc, char **argv)
     ss_shade_result res = { 0 };
     double *constant = NULL;
     char *command_line = NULL;
+    uint32_t *tables = NULL;
     int status = SS_EXIT_OK;
     ss_result r;
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto done;
@@ -134,15 +142,16 @@ int ss_cmd_shade(int argc, char **argv)
     const double *weight = ss_shade_cli_weight(&sc, &res);
     if (!weight) {
         /* nL is the blend with b^p = 0, nS with b^p = 1. */
-        constant = malloc(((size_t)res.num_sectors + 1) * sizeof *constant);
+        uint32_t n = res.corner_sector ? res.num_sectors : res.num_vertices; /* entries per field */
+        constant = malloc(((size_t)n + 1) * sizeof *constant);
         if (!constant) {
             status = ss_cli_fail(cmd, "out of memory");
             goto done;
         }
-        for (uint32_t v = 0; v < res.num_sectors; v++) constant[v] = sc.normals == SS_SHADE_CLI_NS;
+        for (uint32_t v = 0; v < n; v++) constant[v] = sc.normals == SS_SHADE_CLI_NS;
         weight = constant;
     }
-    props[np].name = "weight";
+    props[np].name = wcli.weight_name;
     props[np].data = weight;
     props[np].data_f32 = NULL;
     props[np].stride = 1;
@@ -153,7 +162,7 @@ int ss_cmd_shade(int argc, char **argv)
         static const char *const pre[SS_NUM_APPROACHES] = { "a1", "a2", "a3", "a4" };
         for (int a = 0; a < SS_NUM_APPROACHES; a++) np = add_props(props, np, pre[a], res.blended[a], res.weight[a]);
     }
-    if (res.corner_sector) { /* split normals: one per sector, the properties with them */
+    if (res.corner_sector) { /* split normals: one per sector, and every field with them */
         wm.num_normals = res.num_sectors;
         wm.corner_normals = res.corner_sector;
     }
@@ -170,6 +179,7 @@ int ss_cmd_shade(int argc, char **argv)
     }
     wopts.generator = SS_CLI_GENERATOR;
     wopts.command_line = command_line;
+    if (ss_cli_write_tables(cmd, &wm, &mesh, res.face_parent, &tables)) { status = SS_EXIT_USAGE; goto done; }
     r = ss_write_mesh_file(out, &wm, &wopts, &err);
     if (r != SS_OK) {
         status = ss_cli_report(cmd, r, &err);
@@ -185,6 +195,7 @@ int ss_cmd_shade(int argc, char **argv)
 done:
     free(constant);
     free(command_line);
+    free(tables);
     ss_shade_result_free(&res);
     ss_shade_cli_free(&sc);
     ss_warnings_free(&warn);

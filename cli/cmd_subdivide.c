@@ -4,6 +4,7 @@
 #include "cli.h"
 #include "subshade/io.h"
 #include "uvs.h"
+#include "write_opts.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,7 +35,9 @@ static const char *const usage_text =
     "  --threads N                 threads for refinement and limit evaluation (default 1)\n"
     "  --timings                   print the time of each phase and the peak memory to stderr\n"
     "  --sharpen-angle DEG         edges whose dihedral angle exceeds DEG become infinitely sharp\n"
-    "  --ignore-sharpness          drop the file's sharpness tags (fs/as lines, t crease/corner)\n";
+    "  --ignore-sharpness          drop the file's sharpness tags (fs/as lines, t crease/corner)\n"
+    "  --weld [TOL]                merge vertices closer than TOL times the bounding box diagonal\n"
+    "                              (default 1e-6): meshes split at UV seams become one surface\n";
 
 static double now_seconds(void)
 {
@@ -59,10 +62,12 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_boundary boundary = SS_BOUNDARY_CORNER;
     ss_write_options wopts = { 0 };
     ss_fvar_linear uv_linear = SS_FVAR_LINEAR_ALL;
+    ss_cli_write wcli = { &wopts, NULL };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             fputs(usage_text, stdout);
+            fputs(ss_cli_write_help, stdout);
             return SS_EXIT_OK;
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
             if (!(out = ss_cli_value(cmd, argc, argv, &i))) return SS_EXIT_USAGE;
@@ -109,6 +114,8 @@ int ss_cmd_subdivide(int argc, char **argv)
             mopts.triangulate = 1;
         } else if ((sharp = ss_cli_sharpness_option(cmd, argc, argv, &i, &mopts)) != 0) {
             if (sharp < 0) return SS_EXIT_USAGE;
+        } else if ((sharp = ss_cli_write_option(&wcli, cmd, argc, argv, &i)) != 0) {
+            if (sharp < 0) return SS_EXIT_USAGE;
         } else if (a[0] == '-' && a[1]) {
             return ss_cli_fail(cmd, "unknown option '%s' (see 'subshade subdivide --help')", a);
         } else if (!in) {
@@ -129,6 +136,7 @@ int ss_cmd_subdivide(int argc, char **argv)
     ss_cli_uvs uvs = { 0 };
     double *pos = NULL, *lpos = NULL, *lnrm = NULL;
     char *command_line = NULL;
+    uint32_t *parent = NULL, *tables = NULL;
     int status = SS_EXIT_OK;
     status = ss_cli_load_mesh(cmd, in, &mopts, &mesh);
     t_read = now_seconds();
@@ -195,6 +203,10 @@ int ss_cmd_subdivide(int argc, char **argv)
     wm.num_uvs = uvs.num; /* NULL when the mesh has none */
     wm.uvs = uvs.uvs;
     wm.corner_uvs = uvs.corner;
+    if (ss_cli_has_tables(&mesh)) { /* a face's children keep its material, group and object */
+        if ((r = ss_refiner_face_parents(&ref, ref.levels, &parent, &err)) != SS_OK) { status = ss_cli_report(cmd, r, &err); goto done; }
+        if (ss_cli_write_tables(cmd, &wm, &mesh, parent, &tables)) { status = SS_EXIT_USAGE; goto done; }
+    }
     double t_before_write = now_seconds();
     r = ss_write_mesh_file(out, &wm, &wopts, &err);
     t_write = now_seconds();
@@ -214,6 +226,8 @@ done:
     free(pos);
     free(lpos);
     free(lnrm);
+    free(parent);
+    free(tables);
     ss_refiner_free(&ref);
     ss_mesh_free(&mesh);
     return status;

@@ -32,11 +32,15 @@ const char ss_shade_cli_help[] =
     "  --uv-linear MODE             how texture coordinates are refined (OpenSubdiv's face-varying\n"
     "                               linear interpolation): all (default), none, corners-only,\n"
     "                               corners-plus1, corners-plus2, boundaries\n"
+    "  --normals-from area|input    n_S starts from area-weighted normals (default) or the file's\n"
+    "                               vn / nx ny nz at level 0 (needs --normals-level 0)\n"
     "  --threads N                  threads, 1..64 (default 1)\n"
     "  --fix-orientation            flip faces so orientation agrees instead of failing\n"
     "  --triangulate                split polygons into triangle fans first (for Loop)\n"
     "  --sharpen-angle DEG          edges whose dihedral angle exceeds DEG become infinitely sharp\n"
     "  --ignore-sharpness           drop the file's sharpness tags (fs/as lines, t crease/corner)\n"
+    "  --weld [TOL]                 merge vertices closer than TOL times the bounding box diagonal\n"
+    "                               (default 1e-6): meshes split at UV seams become one surface\n"
     SS_CLI_MAX_MEMORY_HELP;
 
 void ss_shade_cli_init(ss_shade_cli *c)
@@ -137,6 +141,11 @@ int ss_shade_cli_parse(ss_shade_cli *c, const char *cmd, int argc, char **argv, 
         if (ss_fvar_linear_parse(v, &c->opts.uv_linear))
             return ss_cli_fail(cmd, "--uv-linear must be all, none, corners-only, corners-plus1, corners-plus2 "
                                     "or boundaries (got '%s')", v), -1;
+    } else if (!strcmp(a, "--normals-from")) {
+        if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
+        if (!strcmp(v, "area")) c->opts.normals_from = SS_NORMALS_FROM_AREA;
+        else if (!strcmp(v, "input")) c->opts.normals_from = SS_NORMALS_FROM_INPUT;
+        else return ss_cli_fail(cmd, "--normals-from must be area or input (got '%s')", v), -1;
     } else if (!strcmp(a, "--threads")) {
         if (!(v = ss_cli_value(cmd, argc, argv, i))) return -1;
         if (ss_cli_parse_int(v, 1, 64, &n))

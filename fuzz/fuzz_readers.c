@@ -1,6 +1,6 @@
 /* libFuzzer target: the OBJ, PLY and OFF memory readers, the dispatcher,
- * and on success validation (plain, and with orientation repair on a copy)
- * and topology building.  Anything but a clean error is a bug: crashes,
+ * and on success validation (plain, and with orientation repair on a copy,
+ * then welded) and topology building.  Anything but a clean error is a bug: crashes,
  * sanitizer reports, leaks, hangs, and broken promises (REQUIRE): a read
  * mesh has sane arrays and finite numbers, a validated mesh builds its
  * topology. */
@@ -41,6 +41,18 @@ static void check_read(const ss_mesh *m)
     REQUIRE(!m->corner_uvs == !m->uvs); /* texture coordinates come with their indices */
     for (size_t i = 0; m->uvs && i < 2 * (size_t)m->num_uvs; i++)
         REQUIRE(isfinite(m->uvs[i]) && fabs(m->uvs[i]) <= 1e15);
+    if (m->corner_normals)
+        for (uint32_t c = 0; c < m->face_start[m->num_faces]; c++) /* PLY's follow the vertex indices */
+            REQUIRE(m->corner_normals[c] < m->num_normals || m->face_verts[c] >= m->num_vertices);
+    for (size_t i = 0; m->normals && i < 3 * (size_t)m->num_normals; i++) REQUIRE(isfinite(m->normals[i]));
+    const uint32_t *per_face[3] = { m->face_material, m->face_group, m->face_object };
+    char *const *names[3] = { m->material_names, m->group_names, m->object_names };
+    const uint32_t count[3] = { m->num_materials, m->num_groups, m->num_objects };
+    for (int k = 0; k < 3; k++) {
+        for (uint32_t f = 0; per_face[k] && f < m->num_faces; f++)
+            REQUIRE(per_face[k][f] == SS_NONE || per_face[k][f] < count[k]);
+        for (uint32_t i = 0; i < count[k]; i++) REQUIRE(names[k] && names[k][i]);
+    }
 }
 
 typedef ss_result (*reader)(const char *, size_t, const char *, ss_mesh *, ss_warnings *, ss_error *);
@@ -59,6 +71,11 @@ static void check_mesh(ss_mesh *m)
             ss_topology_mark_extraordinary(&t, SS_SCHEME_CATMARK);
             ss_topology_mark_extraordinary(&t, SS_SCHEME_LOOP);
             ss_topology_free(&t);
+            /* welded, and valid again, it builds too */
+            if (ss_mesh_weld(&copy, 1e-6, NULL, &err) == SS_OK && ss_mesh_validate(&copy, &fix, &w, &err) == SS_OK) {
+                REQUIRE(ss_topology_build(&t, &copy, &err) == SS_OK);
+                ss_topology_free(&t);
+            }
         }
     }
     ss_mesh_free(&copy);

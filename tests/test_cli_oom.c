@@ -34,6 +34,16 @@ static const char cube_uv[] = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 
                               "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
                               "f 1/1 4/2 3/3 2/4\nf 5/5 6/5 7/5 8/5\nf 1/5 2/5 6/5 5/5\nf 2/5 3/5 7/5 6/5\n"
                               "f 3/5 4/5 8/5 7/5\nf 4/5 1/5 5/5 8/5\n";
+/* A cube split at every edge (as exported at UV seams), with uvs, per-face normals and materials. */
+static const char assets[] =
+    "mtllib m.mtl\nv -1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv 1 -1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\n"
+    "v -1 1 1\nv -1 -1 -1\nv 1 -1 -1\nv 1 -1 1\nv -1 -1 1\nv 1 -1 -1\nv 1 1 -1\nv 1 1 1\n"
+    "v 1 -1 1\nv 1 1 -1\nv -1 1 -1\nv -1 1 1\nv 1 1 1\nv -1 1 -1\nv -1 -1 -1\nv -1 -1 1\n"
+    "v -1 1 1\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 -1\nvn 0 0 1\nvn 0 -1 0\nvn 1 0 0\n"
+    "vn 0 1 0\nvn -1 0 0\no box\nusemtl red\nf 1/1/1 2/2/1 3/3/1 4/4/1\n"
+    "f 5/1/2 6/2/2 7/3/2 8/4/2\nf 9/1/3 10/2/3 11/3/3 12/4/3\ng top\nusemtl blue\n"
+    "f 13/1/4 14/2/4 15/3/4 16/4/4\nf 17/1/5 18/2/5 19/3/5 20/4/5\n"
+    "f 21/1/6 22/2/6 23/3/6 24/4/6\n";
 
 typedef struct run {
     int status;     /* exit status, or 128 + signal */
@@ -116,7 +126,7 @@ static int stray_files(const char *keep, char *name, size_t cap)
         const char *s = e->d_name;
         if (!strcmp(s, ".") || !strcmp(s, "..") || !strcmp(s, "cube.obj") || !strcmp(s, "cubes.obj") ||
             !strcmp(s, "stdout") || !strcmp(s, "stderr") || !strcmp(s, "cube_uv.obj") ||
-            (keep && !strcmp(s, keep)))
+            !strcmp(s, "assets.obj") || (keep && !strcmp(s, keep)))
             continue;
         snprintf(name, cap, "%s", s);
         n++;
@@ -181,6 +191,7 @@ static int setup(void)
              "f 7 11 10 9\nf 12 13 14 15\nf 7 9 13 12\nf 9 10 14 13\nf 10 11 15 14\nf 11 7 12 15\n", cube);
     cli_write_file(dir, "cubes.obj", two);
     cli_write_file(dir, "cube_uv.obj", cube_uv);
+    cli_write_file(dir, "assets.obj", assets);
     return 0;
 }
 
@@ -300,6 +311,20 @@ SS_TEST(view_survives_every_failed_allocation)
     CHECK(sweep(a, "out.html") > 0, "no allocations counted");
 }
 
+SS_TEST(asset_paths_survive_every_failed_allocation)
+{
+    SKIP_UNLESS_READY();
+    char *a[] = { "subdivide", "assets.obj", "-o", "out.obj", "--weld", "--triangles", "--levels", "2", NULL };
+    CHECK(sweep(a, "out.obj") > 0, "no allocations counted");
+    char *b[] = { "shade", "assets.obj", "-o", "out.ply", "--weld", "1e-6", "--normals-from", "input", "--levels", "1",
+                  "--weight-name", "quality", "--triangles", NULL };
+    CHECK(sweep(b, "out.ply") > 0, "no allocations counted");
+    char *c[] = { "shade", "assets.obj", "-o", "out.obj", "--levels", "1", "--triangulate", "--scheme", "loop", NULL };
+    CHECK(sweep(c, "out.obj") > 0, "no allocations counted");
+    char *d[] = { "info", "assets.obj", NULL };
+    CHECK(sweep(d, NULL) > 0, "no allocations counted");
+}
+
 int main(void)
 {
     setup();
@@ -314,5 +339,6 @@ int main(void)
     SS_RUN(info_json_survives_every_failed_allocation);
     SS_RUN(analyze_survives_every_failed_allocation);
     SS_RUN(view_survives_every_failed_allocation);
+    SS_RUN(asset_paths_survive_every_failed_allocation);
     SS_TEST_EXIT();
 }

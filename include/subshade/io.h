@@ -18,8 +18,14 @@
  *        corners only is an error, faces without vt in a mesh whose other
  *        faces have them get one extra value (0, 0) with a warning (as
  *        Blender's importer does); with no face naming one, vt lines are dropped.
- *        vn vp o g s l p usemtl mtllib and comments are ignored; other
- *        statements are ignored with a warning.  CRLF, a UTF-8 byte-order
+ *        vp s l p and comments are ignored; other statements are ignored
+ *        with a warning.  Kept: "vn x y z" with the normal index of a//c and
+ *        a/b/c (relative ones too) as mesh->normals / corner_normals (an
+ *        index past the vn lines is an error naming the face's line; when some
+ *        corners name no normal, the normals are dropped with a warning);
+ *        "usemtl", "g" and "o" (the rest of the line; "g" alone is the
+ *        default group, SS_NONE) as name tables with per-face indices, and
+ *        "mtllib" (the last one).  CRLF, a UTF-8 byte-order
  *        mark and backslash line continuation are accepted.
  *        A first line "OFF 0" (the ssss viewer's dialect) makes face indices
  *        0-based ("OFF 1": 1-based); elsewhere "OFF" is an unknown statement.
@@ -51,8 +57,9 @@
  *        with scalar x y z of any numeric type; element "face" with a list
  *        "vertex_indices" or "vertex_index" of any count/index types; vertex
  *        texture coordinates "s t", "u v" or "texture_u texture_v" (both
- *        given) become mesh->uvs with corner_uvs[c] = face_verts[c]; other
- *        elements and properties are skipped.  Header counts are checked
+ *        given) become mesh->uvs with corner_uvs[c] = face_verts[c]; scalar
+ *        nx ny nz (all three) become mesh->normals with corner_normals
+ *        equal to face_verts; other elements and properties are skipped.  Header counts are checked
  *        against the file size before anything is allocated.
  *   OFF  "OFF" (also COFF, NOFF, CNOFF, STOFF: the extra per-vertex numbers
  *        are ignored), counts "nv nf [ne]" on the header line or the next,
@@ -171,8 +178,15 @@ typedef struct ss_write_mesh {
 /* Valid when zero-initialised. */
 typedef struct ss_write_options {
     int ascii;            /* default 0: PLY binary_little_endian; 1: PLY ascii (OBJ is always text) */
-    int double_precision; /* default 0: PLY float32 values; 1: float64.  OBJ always prints %.17g,
+    int double_precision; /* default 0: PLY float32 values; 1: float64.  OBJ prints %.17g,
                              which round-trips every double exactly */
+    int precision;        /* default 0: OBJ %.17g, ascii PLY %.9g (float) / %.17g (double), each
+                             reading back exactly; 1..17: significant digits for OBJ and ascii PLY
+                             (smaller files, not exact) */
+    int triangles;        /* default 0: faces as they are; 1: faces of more than 3 corners as
+                             triangles, a quad cut along its shorter diagonal, a larger polygon
+                             as a fan from its first corner (its corners keep their normals, uvs
+                             and the face's material) */
     int no_fsync;         /* default 0: the file's data reach the disk before it is renamed into
                              place (a crash leaves the old file or the new, never an empty one);
                              1: skip that fsync (faster; for scratch files) */
@@ -185,8 +199,9 @@ typedef struct ss_write_options {
     const char *command_line;
 } ss_write_options;
 
-/* Describe mesh m for writing (positions and faces only; normals and
- * properties NULL).  Nothing is allocated. */
+/* Describe mesh m for writing: positions, faces, its UVs, authored normals
+ * (per corner), materials, groups and objects; no properties.  Nothing is
+ * allocated. */
 ss_write_mesh ss_write_mesh_of(const ss_mesh *m);
 
 /* Whether path can be written, checked before any work: SS_ERR_IO naming
@@ -214,7 +229,9 @@ ss_result ss_output_close(ss_output *o, int ok, ss_error *err);
  * gone) is removed by the next write of the same path.  A new file gets
  * mode 0666 less the umask; a replaced file keeps its mode.  A symbolic link
  * at path is followed (its target is replaced or made); a device, FIFO or socket is
- * written straight into; a directory is refused.  ss_png_write and the plot
+ * written straight into; a directory is refused.  OBJ writes "s 1" before
+ * the faces (importers such as Blender shade faces flat without it).
+ * ss_png_write and the plot
  * writers follow the same rules.  opts may be NULL.
  * Errors: SS_ERR_ARG (bad description, e.g. index out of range or a bad
  * property name), SS_ERR_IO (naming the path and the reason). */

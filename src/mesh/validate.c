@@ -203,14 +203,15 @@ static void flip_face(ss_mesh *m, uint32_t f)
     uint32_t b = m->face_start[f], k = m->face_start[f + 1] - b;
     uint32_t *v = m->face_verts + b;
     for (uint32_t i = 1, j = k - 1; i < j; i++, j--) { uint32_t t = v[i]; v[i] = v[j]; v[j] = t; }
-    if (m->corner_uvs) { /* texture coordinates stay with their corners */
-        uint32_t *u = m->corner_uvs + b;
-        for (uint32_t i = 1, j = k - 1; i < j; i++, j--) { uint32_t t = u[i]; u[i] = u[j]; u[j] = t; }
-    }
     if (m->edge_sharpness) {
         float *s = m->edge_sharpness + b;
         for (uint32_t i = 0, j = k - 1; i < j; i++, j--) { float t = s[i]; s[i] = s[j]; s[j] = t; }
     }
+    uint32_t *corner_data[2] = { m->corner_uvs, m->corner_normals }; /* these follow the vertices */
+    for (int d = 0; d < 2; d++)
+        for (uint32_t *c = corner_data[d] ? corner_data[d] + b : NULL, i = 1, j = k - 1; c && i < j; i++, j--) {
+            uint32_t t = c[i]; c[i] = c[j]; c[j] = t;
+        }
 }
 
 /* Does the edge whose run of sorted half-edges starts at i have exactly two

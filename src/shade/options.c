@@ -1,6 +1,7 @@
 /* Resolving and checking ss_shade_options (defaults as documented in
  * subshade/shade.h), approach names, and freeing results. */
 #include "shade_internal.h"
+#include "normals_input.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -59,7 +60,7 @@ ss_result ss_shade_resolve_options(const ss_mesh *mesh, const ss_shade_options *
     if (o->threads < 0) o->threads = 0;
     if ((unsigned)o->uv_linear > SS_FVAR_LINEAR_BOUNDARIES)
         return ss_error_set(err, SS_ERR_ARG, "shade: unknown uv_linear mode %d", (int)o->uv_linear);
-    return SS_OK;
+    return ss_shade_check_normals_from(mesh, o, err);
 }
 
 void ss_shade_result_free(ss_shade_result *r)

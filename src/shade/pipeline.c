@@ -13,6 +13,7 @@
  *   Sectors (meshes with sharpness only): the same fields again per sector
  *     where sharp edges separate a vertex's faces (sectors.c). */
 #include "shade_internal.h"
+#include "normals_input.h"
 #include "core/alloc.h"
 #include "mesh/sharpness.h"
 
@@ -100,6 +101,10 @@ static ss_result init_bundle(ss_shade_run *run, const plan *pl, const double *po
     if (!an || ss_shade_area_normals_mt(t, points, an, run->o.threads) == UINT32_MAX) {
         free(an);
         return no_memory(err, "area normals");
+    }
+    if (run->o.normals_level == 0 && ss_shade_input_normals(run->mesh, &run->o, an)) {
+        free(an);
+        return no_memory(err, "input normals");
     }
     for (uint32_t v = 0; v < t->num_vertices; v++)
         for (int d = 0; d < 3; d++) bundle[W * v + d] = an[3 * (size_t)v + d];
@@ -389,6 +394,7 @@ static ss_result run_pipeline(ss_shade_run *run, ss_shade_result *out, plan *pl,
     out->face_verts = last->face_verts;
     last->face_start = NULL;
     last->face_verts = NULL;
+    if ((res = ss_refiner_face_parents(&run->r, run->L, &out->face_parent, err)) != SS_OK) return res;
     return SS_OK;
 }
 
