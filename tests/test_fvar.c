@@ -620,7 +620,7 @@ SS_TEST(obj_reads_vt)
     ss_warnings w = { 0 };
     const char *text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
                        "vt 0 0\nvt 0.5 0\nvt 0.5 1 0\nvt 0 1\nvt 1 0\nvt 1\n"
-                       "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\nf 2/-4 5/-2 6/-1 3/-3\n";
+                       "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\nf 2/-4/1 5/-2/1 6/-1/1 3/-3/1\n";
     CHECK(read_obj_text(text, &m, &w, &err) == SS_OK, "%s", err.message);
     CHECK(m.num_uvs == 6 && m.uvs && m.corner_uvs, "%u uvs", m.num_uvs);
     static const uint32_t want[8] = { 0, 1, 2, 3, 2, 4, 5, 3 };

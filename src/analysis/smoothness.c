@@ -13,6 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* D of a field that is constant up to rounding (angles of 1e-16 rad over unit distances) */
+#define SMOOTH_D_FLOOR 1e-12
+
 static const char *const field_names[SS_SMOOTH_NUM_FIELDS] = { "n_L", "n_S", "A1", "A2", "A3", "A4" };
 
 const char *ss_smooth_field_name(ss_smooth_field f)
@@ -256,8 +259,9 @@ static ss_result conclude(ss_smooth_result *res, eigen_cache *cache, ss_error *e
         pt->expected = e ? e->mu / (e->lambda * e->lambda) : NAN;
         for (int f = 0; f < SS_SMOOTH_NUM_FIELDS; f++) {
             pt->growth[f][0] = NAN;
+            /* below the floor D is rounding (a flat sector): its ratios mean nothing */
             for (int i = 1; i < nl; i++)
-                pt->growth[f][i] = pt->deriv[f][i - 1] > 0.0 ? pt->deriv[f][i] / pt->deriv[f][i - 1] : NAN;
+                pt->growth[f][i] = pt->deriv[f][i - 1] > SMOOTH_D_FLOOR ? pt->deriv[f][i] / pt->deriv[f][i - 1] : NAN;
             for (int i = nl; i <= SS_MAX_LEVEL; i++) pt->deriv[f][i] = pt->growth[f][i] = NAN;
             double last = pt->growth[f][nl - 1];
             pt->not_c1[f] = res->have[f] && last > 1.0 + res->tol;
