@@ -179,8 +179,9 @@ typedef enum ss_fvar_linear {
                                       to the control mesh's piecewise-linear map */
     SS_FVAR_LINEAR_NONE,           /* smooth everywhere, seams and boundaries as smooth creases */
     SS_FVAR_LINEAR_CORNERS_ONLY,   /* smooth, a value used by one face is kept (a UV corner) */
-    SS_FVAR_LINEAR_CORNERS_PLUS1,  /* also: where a seam splits a vertex in two and one side is
-                                      sharp, so is the other */
+    SS_FVAR_LINEAR_CORNERS_PLUS1,  /* also: junctions (three or more uv regions at a vertex), and
+                                      both sides of a vertex split in two where a side's span holds
+                                      a seam or sharp edge (one side a corner is not enough) */
     SS_FVAR_LINEAR_CORNERS_PLUS2,  /* also: darts (a seam ending inside) and the other side of a
                                       corner are kept */
     SS_FVAR_LINEAR_BOUNDARIES      /* smooth inside, linear along seams and boundaries */
