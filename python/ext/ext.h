@@ -45,6 +45,7 @@ PyObject *ss_py_warnings(const ss_warnings *w);
 typedef struct ss_py_mesh {
     ss_mesh mesh;
     PyArrayObject *positions, *face_start, *face_verts, *edge_sharpness, *vertex_sharpness;
+    PyArrayObject *uvs, *corner_uvs, *normals, *corner_normals;
 } ss_py_mesh;
 
 /* Borrow (positions (n,3) float64, face_start (F+1) uint32, face_verts
@@ -52,11 +53,16 @@ typedef struct ss_py_mesh {
  * into m and validate it (ss_mesh_validate, nothing modified).  Returns 0,
  * or -1 with subshade.Error set.  Release with ss_py_mesh_release. */
 int ss_py_mesh_borrow(ss_py_mesh *m, PyObject *pos, PyObject *fs, PyObject *fv, PyObject *es, PyObject *vs);
+/* The same with every array from kw (a dict, or NULL): the required three as arguments, then
+ * edge_sharpness, vertex_sharpness, uvs ((k, 2) float64) with corner_uvs (C uint32), and
+ * input_normals ((k, 3) float64) with corner_normals (C uint32), each None or absent. */
+int ss_py_mesh_borrow_kw(ss_py_mesh *m, PyObject *pos, PyObject *fs, PyObject *fv, PyObject *kw);
 void ss_py_mesh_release(ss_py_mesh *m);
 
 /* A dict of a mesh's arrays, taking ownership of m's (m is left empty):
  * positions, face_start, face_verts, edge_sharpness, vertex_sharpness,
- * face_line (None when absent).  NULL with an exception set. */
+ * face_line, uvs (k, 2), corner_uvs, normals (k, 3: the file's), corner_normals (None when
+ * absent).  NULL with an exception set. */
 PyObject *ss_py_mesh_dict(ss_mesh *m);
 
 /* The functions of the module, one file each. */

@@ -221,12 +221,14 @@ PyObject *ss_py_write_mesh(PyObject *self, PyObject *args, PyObject *kw)
 {
     (void)self;
     static char *names[] = { "path", "positions", "face_start", "face_verts", "normals", "properties", "ascii",
-                             "double", NULL };
-    PyObject *path_obj, *pos, *fs, *fv, *nrm = Py_None, *props = Py_None;
+                             "double", "corner_normals", "uvs", "corner_uvs", NULL };
+    PyObject *path_obj, *pos, *fs, *fv, *nrm = Py_None, *props = Py_None, *cn = Py_None, *uv = Py_None,
+                                                 *cuv = Py_None;
     int ascii = 0, dbl = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&OOO|OOpp", names, PyUnicode_FSConverter, &path_obj, &pos, &fs,
-                                     &fv, &nrm, &props, &ascii, &dbl))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&OOO|OOppOOO", names, PyUnicode_FSConverter, &path_obj, &pos, &fs,
+                                     &fv, &nrm, &props, &ascii, &dbl, &cn, &uv, &cuv))
         return NULL;
+    PyArrayObject *a_cn = NULL, *a_uv = NULL, *a_cuv = NULL;
     PyObject *result = NULL;
     ss_py_mesh pm;
     enum { MAX_PROPS = 64 };
@@ -235,9 +237,25 @@ PyObject *ss_py_write_mesh(PyObject *self, PyObject *args, PyObject *kw)
     size_t np = 0;
     PyArrayObject *a_nrm = NULL;
     if (ss_py_mesh_borrow(&pm, pos, fs, fv, Py_None, Py_None) < 0) goto done_path;
-    npy_intp nv = pm.mesh.num_vertices;
-    a_nrm = ss_py_in_opt(nrm, NPY_DOUBLE, 3, nv, "normals");
+    npy_intp nv = pm.mesh.num_vertices, nc = pm.mesh.face_start[pm.mesh.num_faces];
+    /* with corner_normals, normals (and the properties) have one row per entry corners name */
+    a_cn = ss_py_in_opt(cn, NPY_UINT32, 0, nc, "corner_normals");
     if (PyErr_Occurred()) goto done;
+    a_nrm = ss_py_in_opt(nrm, NPY_DOUBLE, 3, a_cn ? -1 : nv, "normals");
+    if (PyErr_Occurred()) goto done;
+    if (a_cn && !a_nrm) {
+        ss_py_fail("corner_normals needs normals");
+        goto done;
+    }
+    if (a_cn) nv = PyArray_SIZE(a_nrm) / 3;
+    a_uv = ss_py_in_opt(uv, NPY_DOUBLE, 2, -1, "uvs");
+    if (PyErr_Occurred()) goto done;
+    a_cuv = ss_py_in_opt(cuv, NPY_UINT32, 0, nc, "corner_uvs");
+    if (PyErr_Occurred()) goto done;
+    if (!a_uv != !a_cuv) {
+        ss_py_fail("uvs and corner_uvs go together");
+        goto done;
+    }
     if (props != Py_None) {
         if (!PyDict_Check(props)) {
             ss_py_fail("properties: expected a dict of name -> array of one value per vertex");
@@ -266,8 +284,20 @@ PyObject *ss_py_write_mesh(PyObject *self, PyObject *args, PyObject *kw)
     }
     ss_write_mesh wm = ss_write_mesh_of(&pm.mesh);
     wm.normals = a_nrm ? PyArray_DATA(a_nrm) : NULL;
-    wm.num_properties = np;
-    wm.properties = np ? pdesc : NULL;
+    if (a_cn) { /* the writers check every index */
+        wm.num_normals = (uint32_t)nv;
+        wm.corner_normals = PyArray_DATA(a_cn);
+        wm.num_normal_properties = np;
+        wm.normal_properties = np ? pdesc : NULL;
+    } else {
+        wm.num_properties = np;
+        wm.properties = np ? pdesc : NULL;
+    }
+    if (a_uv) {
+        wm.num_uvs = (uint32_t)(PyArray_SIZE(a_uv) / 2);
+        wm.uvs = PyArray_DATA(a_uv);
+        wm.corner_uvs = PyArray_DATA(a_cuv);
+    }
     ss_write_options wo = { .ascii = ascii, .double_precision = dbl };
     ss_error err = { 0 };
     ss_result r;
@@ -279,6 +309,9 @@ PyObject *ss_py_write_mesh(PyObject *self, PyObject *args, PyObject *kw)
 done:
     for (size_t i = 0; i < np; i++) Py_XDECREF(parr[i]);
     Py_XDECREF(a_nrm);
+    Py_XDECREF(a_cn);
+    Py_XDECREF(a_uv);
+    Py_XDECREF(a_cuv);
     ss_py_mesh_release(&pm);
 done_path:
     Py_DECREF(path_obj);

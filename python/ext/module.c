@@ -135,10 +135,46 @@ void ss_py_mesh_release(ss_py_mesh *m)
     Py_XDECREF(m->face_verts);
     Py_XDECREF(m->edge_sharpness);
     Py_XDECREF(m->vertex_sharpness);
+    Py_XDECREF(m->uvs);
+    Py_XDECREF(m->corner_uvs);
+    Py_XDECREF(m->normals);
+    Py_XDECREF(m->corner_normals);
     memset(m, 0, sizeof *m);
 }
 
+/* Corner-indexed data: values (k, cols) with one index per corner, each below k; both or neither. */
+static int borrow_corner_data(PyObject *kw, const char *vname, const char *cname, npy_intp cols, npy_intp nc,
+                              PyArrayObject **values, PyArrayObject **corner)
+{
+    PyObject *v = kw ? PyDict_GetItemString(kw, vname) : NULL, *c = kw ? PyDict_GetItemString(kw, cname) : NULL;
+    if (!v) v = Py_None;
+    if (!c) c = Py_None;
+    if ((v == Py_None) != (c == Py_None)) return ss_py_fail("%s and %s go together", vname, cname), -1;
+    if (v == Py_None) return 0;
+    if (!(*values = ss_py_in(v, NPY_DOUBLE, cols, -1, vname))) return -1;
+    if (!(*corner = ss_py_in(c, NPY_UINT32, 0, nc, cname))) return -1;
+    npy_intp k = PyArray_SIZE(*values) / cols;
+    const uint32_t *idx = PyArray_DATA(*corner);
+    for (npy_intp i = 0; i < nc; i++)
+        if (idx[i] >= k) return ss_py_fail("%s: corner %ld names value %u of %ld", cname, (long)i, idx[i], (long)k), -1;
+    return 0;
+}
+
+static int borrow(ss_py_mesh *m, PyObject *pos, PyObject *fs, PyObject *fv, PyObject *es, PyObject *vs, PyObject *kw);
+
 int ss_py_mesh_borrow(ss_py_mesh *m, PyObject *pos, PyObject *fs, PyObject *fv, PyObject *es, PyObject *vs)
+{
+    return borrow(m, pos, fs, fv, es, vs, NULL);
+}
+
+int ss_py_mesh_borrow_kw(ss_py_mesh *m, PyObject *pos, PyObject *fs, PyObject *fv, PyObject *kw)
+{
+    PyObject *es = kw ? PyDict_GetItemString(kw, "edge_sharpness") : NULL;
+    PyObject *vs = kw ? PyDict_GetItemString(kw, "vertex_sharpness") : NULL;
+    return borrow(m, pos, fs, fv, es ? es : Py_None, vs ? vs : Py_None, kw);
+}
+
+static int borrow(ss_py_mesh *m, PyObject *pos, PyObject *fs, PyObject *fv, PyObject *es, PyObject *vs, PyObject *kw)
 {
     memset(m, 0, sizeof *m);
     if (!(m->positions = ss_py_in(pos, NPY_DOUBLE, 3, -1, "vertices"))) goto fail;
@@ -174,6 +210,19 @@ int ss_py_mesh_borrow(ss_py_mesh *m, PyObject *pos, PyObject *fs, PyObject *fv, 
     m->mesh.face_verts = PyArray_DATA(m->face_verts);
     m->mesh.edge_sharpness = m->edge_sharpness ? PyArray_DATA(m->edge_sharpness) : NULL;
     m->mesh.vertex_sharpness = m->vertex_sharpness ? PyArray_DATA(m->vertex_sharpness) : NULL;
+    if (borrow_corner_data(kw, "uvs", "corner_uvs", 2, nc, &m->uvs, &m->corner_uvs) ||
+        borrow_corner_data(kw, "input_normals", "corner_normals", 3, nc, &m->normals, &m->corner_normals))
+        goto fail;
+    if (m->uvs) {
+        m->mesh.num_uvs = (uint32_t)(PyArray_SIZE(m->uvs) / 2);
+        m->mesh.uvs = PyArray_DATA(m->uvs);
+        m->mesh.corner_uvs = PyArray_DATA(m->corner_uvs);
+    }
+    if (m->normals) {
+        m->mesh.num_normals = (uint32_t)(PyArray_SIZE(m->normals) / 3);
+        m->mesh.normals = PyArray_DATA(m->normals);
+        m->mesh.corner_normals = PyArray_DATA(m->corner_normals);
+    }
     ss_error err = { 0 };
     ss_result r;
     Py_BEGIN_ALLOW_THREADS
@@ -208,11 +257,24 @@ PyObject *ss_py_mesh_dict(ss_mesh *m)
     PyObject *es = has_es ? take((void **)&m->edge_sharpness, nc, NPY_FLOAT32) : Py_NewRef(Py_None);
     PyObject *vs = has_vs ? take((void **)&m->vertex_sharpness, nv, NPY_FLOAT32) : Py_NewRef(Py_None);
     PyObject *fl = has_fl ? take((void **)&m->face_line, nf, NPY_UINT32) : Py_NewRef(Py_None);
+    int has_uv = m->uvs && m->corner_uvs, has_n = m->normals && m->corner_normals;
+    npy_intp duv[2] = { m->num_uvs, 2 }, dn[2] = { m->num_normals, 3 };
+    PyObject *uv = has_uv ? ss_py_own(m->uvs, 2, duv, NPY_DOUBLE) : Py_NewRef(Py_None);
+    if (has_uv) m->uvs = NULL;
+    PyObject *cuv = has_uv ? take((void **)&m->corner_uvs, nc, NPY_UINT32) : Py_NewRef(Py_None);
+    PyObject *nrm = has_n ? ss_py_own(m->normals, 2, dn, NPY_DOUBLE) : Py_NewRef(Py_None);
+    if (has_n) m->normals = NULL;
+    PyObject *cn = has_n ? take((void **)&m->corner_normals, nc, NPY_UINT32) : Py_NewRef(Py_None);
     ss_mesh_free(m);
     PyObject *d = NULL;
-    if (pos && fs && fv && es && vs && fl)
-        d = Py_BuildValue("{sOsOsOsOsOsO}", "positions", pos, "face_start", fs, "face_verts", fv, "edge_sharpness",
-                          es, "vertex_sharpness", vs, "face_line", fl);
+    if (pos && fs && fv && es && vs && fl && uv && cuv && nrm && cn)
+        d = Py_BuildValue("{sOsOsOsOsOsOsOsOsOsO}", "positions", pos, "face_start", fs, "face_verts", fv,
+                          "edge_sharpness", es, "vertex_sharpness", vs, "face_line", fl, "uvs", uv, "corner_uvs", cuv,
+                          "normals", nrm, "corner_normals", cn);
+    Py_XDECREF(uv);
+    Py_XDECREF(cuv);
+    Py_XDECREF(nrm);
+    Py_XDECREF(cn);
     Py_XDECREF(pos);
     Py_XDECREF(fs);
     Py_XDECREF(fv);

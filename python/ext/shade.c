@@ -37,6 +37,16 @@ int ss_py_shade_options(PyObject *kw, ss_shade_options *o, uint32_t num_vertices
         kw_int(kw, "average", &average) || kw_int(kw, "fields", &fields) || kw_int(kw, "threads", &o->threads) ||
         kw_double(kw, "p", &o->p))
         return -1;
+    int sharp_weights = 0, uv_linear = 0, normals_from = 0;
+    if (kw_int(kw, "sharp_weights", &sharp_weights) || kw_int(kw, "uv_linear", &uv_linear) ||
+        kw_int(kw, "normals_from", &normals_from))
+        return -1;
+    if (sharp_weights < 0 || sharp_weights > SS_SHARP_WEIGHTS_ZERO || uv_linear < 0 ||
+        uv_linear > SS_FVAR_LINEAR_BOUNDARIES || normals_from < 0 || normals_from > SS_NORMALS_FROM_INPUT)
+        return ss_py_fail("sharp_weights, uv_linear or normals_from out of range"), -1;
+    o->sharp_weights = (ss_sharp_weights)sharp_weights;
+    o->uv_linear = (ss_fvar_linear)uv_linear;
+    o->normals_from = (ss_normals_from)normals_from;
     if (scheme < 0 || scheme > 1 || boundary < 0 || boundary > 1 || average < 0 || average > 1)
         return ss_py_fail("scheme, boundary or average out of range"), -1;
     if (o->threads < 0 || o->threads > 64) return ss_py_fail("threads must be 0..64 (got %d)", o->threads), -1;
@@ -55,6 +65,13 @@ static PyObject *take3(double **p, npy_intp n)
 {
     if (!*p) return Py_NewRef(Py_None);
     npy_intp dims[2] = { n, 3 };
+    double *d = *p;
+    *p = NULL;
+    return ss_py_own(d, 2, dims, NPY_DOUBLE);
+}
+
+static PyObject *take2(double **p, const npy_intp *dims)
+{
     double *d = *p;
     *p = NULL;
     return ss_py_own(d, 2, dims, NPY_DOUBLE);
@@ -80,7 +97,10 @@ static int put(PyObject *d, const char *key, PyObject *value)
 /* The result as a dict of arrays (ownership moves to numpy; res is freed). */
 static PyObject *shade_dict(ss_shade_result *res, const ss_warnings *w)
 {
-    npy_intp nv = res->num_vertices, nf1 = (npy_intp)res->num_faces + 1, nc = res->face_start[res->num_faces];
+    /* the fields hold one entry per sector (num_sectors == num_vertices without sharp edges) */
+    npy_intp nv = res->num_sectors ? res->num_sectors : res->num_vertices, nf1 = (npy_intp)res->num_faces + 1,
+             nc = res->face_start[res->num_faces], nverts = res->num_vertices, nuv[2] = { res->num_uvs, 2 };
+    int has_uv = res->uvs && res->corner_uvs;
     PyObject *d = PyDict_New(), *weight = PyList_New(SS_NUM_APPROACHES), *blended = PyList_New(SS_NUM_APPROACHES),
              *levels = PyList_New(SS_NUM_APPROACHES);
     int bad = !d || !weight || !blended || !levels;
@@ -92,7 +112,13 @@ static PyObject *shade_dict(ss_shade_result *res, const ss_warnings *w)
         if (y) PyList_SET_ITEM(blended, a, y);
         if (z) PyList_SET_ITEM(levels, a, z);
     }
-    bad = bad || put(d, "positions", take3(&res->positions, nv)) ||
+    bad = bad || put(d, "positions", take3(&res->positions, nverts)) ||
+          put(d, "num_sectors", PyLong_FromUnsignedLong((unsigned long)nv)) ||
+          put(d, "sector_vertex", take1((void **)&res->sector_vertex, nv, NPY_UINT32)) ||
+          put(d, "corner_sector", take1((void **)&res->corner_sector, nc, NPY_UINT32)) ||
+          put(d, "uvs", has_uv ? take2(&res->uvs, nuv) : Py_NewRef(Py_None)) ||
+          put(d, "corner_uvs", has_uv ? take1((void **)&res->corner_uvs, nc, NPY_UINT32) : Py_NewRef(Py_None)) ||
+          put(d, "face_parent", take1((void **)&res->face_parent, nf1 - 1, NPY_UINT32)) ||
           put(d, "face_start", take1((void **)&res->face_start, nf1, NPY_UINT32)) ||
           put(d, "face_verts", take1((void **)&res->face_verts, nc, NPY_UINT32)) ||
           put(d, "n_L", take3(&res->limit_normals, nv)) || put(d, "n_S", take3(&res->subdiv_normals, nv)) ||
@@ -121,7 +147,7 @@ PyObject *ss_py_shade(PyObject *self, PyObject *args, PyObject *kw)
     PyObject *pos, *fs, *fv;
     if (!PyArg_ParseTuple(args, "OOO", &pos, &fs, &fv)) return NULL;
     ss_py_mesh pm;
-    if (ss_py_mesh_borrow(&pm, pos, fs, fv, Py_None, Py_None) < 0) return NULL;
+    if (ss_py_mesh_borrow_kw(&pm, pos, fs, fv, kw) < 0) return NULL;
     ss_shade_options o;
     PyArrayObject *pv = NULL;
     if (ss_py_shade_options(kw, &o, pm.mesh.num_vertices, &pv) < 0) {

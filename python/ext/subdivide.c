@@ -69,19 +69,19 @@ PyObject *ss_py_subdivide(PyObject *self, PyObject *args, PyObject *kw)
 {
     (void)self;
     static char *names[] = { "positions", "face_start", "face_verts", "scheme", "boundary", "levels", "limit",
-                             "threads", "max_memory", NULL };
-    PyObject *pos, *fs, *fv;
+                             "threads", "max_memory", "edge_sharpness", "vertex_sharpness", NULL };
+    PyObject *pos, *fs, *fv, *es = Py_None, *vs = Py_None;
     int scheme = 0, boundary = 0, levels = 2, limit = 0, threads = 0;
     unsigned long long max_memory = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "OOO|iiipiK", names, &pos, &fs, &fv, &scheme, &boundary, &levels,
-                                     &limit, &threads, &max_memory))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "OOO|iiipiKOO", names, &pos, &fs, &fv, &scheme, &boundary, &levels,
+                                     &limit, &threads, &max_memory, &es, &vs))
         return NULL;
     if (scheme < 0 || scheme > 1 || boundary < 0 || boundary > 1) return ss_py_fail("scheme or boundary out of range");
     if (levels < 0 || levels > SS_MAX_LEVEL)
         return ss_py_fail("levels must be a whole number from 0 to %d (got %d)", SS_MAX_LEVEL, levels);
     if (threads < 0 || threads > 64) return ss_py_fail("threads must be 0..64 (got %d)", threads);
     ss_py_mesh pm;
-    if (ss_py_mesh_borrow(&pm, pos, fs, fv, Py_None, Py_None) < 0) return NULL;
+    if (ss_py_mesh_borrow(&pm, pos, fs, fv, es, vs) < 0) return NULL; /* sharpness applies as in the command */
     ss_refine_options ro = { 0 };
     ro.scheme = (ss_scheme)scheme;
     ro.boundary = (ss_boundary)boundary;

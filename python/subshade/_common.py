@@ -12,6 +12,9 @@ BOUNDARIES = ("corner", "edge")
 AVERAGES = ("linear", "spherical")
 FIELDS = ("nL", "nS", "A1", "A2", "A3", "A4")
 APPROACHES = ("A1", "A2", "A3", "A4")
+SHARP_WEIGHTS = ("theory", "regular", "boundary", "zero")  # ss_sharp_weights order
+UV_LINEAR = ("all", "none", "corners-only", "corners-plus1", "corners-plus2", "boundaries")  # ss_fvar_linear
+NORMALS_FROM = ("area", "input")  # ss_normals_from
 MODES = ("shaded", "isophotes", "reflection", "weights", "angle", "ev")
 
 

@@ -28,10 +28,16 @@ class Mesh:
                         it (0 smooth, 10 and above infinitely sharp).
       vertex_sharpness  (n,) float32 ("t corner"), or None.
       face_lines        (F,) uint32 1-based source line of each face (0 unknown), or None.
+      uvs               (k, 2) float64 texture coordinates (OBJ vt, PLY s t / u v /
+                        texture_u texture_v), or None.
+      corner_uvs        (C,) uint32 per face corner: its row of uvs (face-varying: a vertex on
+                        a seam has several), or None.
+      input_normals     (k, 3) float64 the file's normals as read (OBJ vn, PLY nx ny nz; not
+                        normalised), or None; shade(normals_from="input") starts n_S from them.
+      corner_normals    (C,) uint32 per face corner: its row of input_normals, or None.
       source            the file it was read from, or None.
       warnings          the library's warnings when it was read or built (also issued
                         through Python's warnings module).
-    UVs and file normals (vt / vn) are not kept: the library's readers ignore them.
 
     Build one with subshade.read(path), Mesh.from_arrays(V, F) or Mesh.default().
     """
@@ -39,8 +45,14 @@ class Mesh:
     def __init__(self, vertices: np.ndarray, face_offsets: np.ndarray, face_indices: np.ndarray, *,
                  normals: Optional[np.ndarray] = None, edge_sharpness: Optional[np.ndarray] = None,
                  vertex_sharpness: Optional[np.ndarray] = None, face_lines: Optional[np.ndarray] = None,
-                 source: Optional[str] = None, warnings: Optional[List[str]] = None) -> None:
+                 source: Optional[str] = None, warnings: Optional[List[str]] = None,
+                 uvs: Optional[np.ndarray] = None, corner_uvs: Optional[np.ndarray] = None,
+                 input_normals: Optional[np.ndarray] = None, corner_normals: Optional[np.ndarray] = None) -> None:
         """Wrap arrays that are already valid (use from_arrays to check and convert)."""
+        self.uvs = uvs
+        self.corner_uvs = corner_uvs
+        self.input_normals = input_normals
+        self.corner_normals = corner_normals
         self.vertices = vertices
         self.face_offsets = face_offsets
         self.face_indices = face_indices
@@ -56,7 +68,8 @@ class Mesh:
         warn_all(d["warnings"], stacklevel=4)
         return cls(d["positions"], d["face_start"], d["face_verts"], edge_sharpness=d["edge_sharpness"],
                    vertex_sharpness=d["vertex_sharpness"], face_lines=d["face_line"], source=source,
-                   warnings=d["warnings"])
+                   warnings=d["warnings"], uvs=d["uvs"], corner_uvs=d["corner_uvs"],
+                   input_normals=d["normals"], corner_normals=d["corner_normals"])
 
     @classmethod
     def from_arrays(cls, vertices: Any, faces: FacesLike, *, face_offsets: Any = None,
@@ -167,10 +180,17 @@ class Mesh:
         written to a temporary name and renamed, never left half-written.  normals defaults
         to self.normals; properties (PLY and glTF, where a name becomes the attribute _NAME)
         maps names to one float64 value per vertex; ascii and double choose PLY text and
-        float64 (OBJ numbers always round-trip exactly)."""
+        float64 (OBJ numbers always round-trip exactly).  The texture coordinates, when the
+        mesh has them, are written too (OBJ vt, PLY s t, glTF TEXCOORD_0)."""
         nrm = self.normals if normals is None else normals
         _c.write_mesh(path, self.vertices, self.face_offsets, self.face_indices, normals=nrm,
-                      properties=properties, ascii=ascii, double=double)
+                      properties=properties, ascii=ascii, double=double, uvs=self.uvs, corner_uvs=self.corner_uvs)
+
+    def _arrays(self) -> Dict[str, Any]:
+        """The optional arrays the library's calls take with the faces."""
+        return {"edge_sharpness": self.edge_sharpness, "vertex_sharpness": self.vertex_sharpness,
+                "uvs": self.uvs, "corner_uvs": self.corner_uvs, "input_normals": self.input_normals,
+                "corner_normals": self.corner_normals}
 
     def __repr__(self) -> str:
         src = f", source={self.source!r}" if self.source else ""

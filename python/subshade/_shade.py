@@ -7,8 +7,8 @@ from typing import Any, Dict, Iterable, List, Optional, Union
 import numpy as np
 
 from . import _subshade as _c
-from ._common import (AVERAGES, BOUNDARIES, FIELDS, Error, choice, field_name, half_physical_memory,
-                      scheme_index, warn_all, whole)
+from ._common import (AVERAGES, BOUNDARIES, FIELDS, NORMALS_FROM, SHARP_WEIGHTS, UV_LINEAR, Error, choice,
+                      field_name, half_physical_memory, scheme_index, warn_all, whole)
 from ._mesh import Mesh
 
 _MAX_LEVEL = _c.MAX_LEVEL
@@ -38,7 +38,8 @@ def subdivide(mesh: Mesh, scheme: str = "auto", levels: int = 2, boundary: str =
     d = _c.subdivide(mesh.vertices, mesh.face_offsets, mesh.face_indices,
                      scheme=scheme_index(scheme, mesh.face_offsets),
                      boundary=choice("boundary", boundary, BOUNDARIES), levels=levels, limit=bool(limit),
-                     threads=threads, max_memory=budget)
+                     threads=threads, max_memory=budget, edge_sharpness=mesh.edge_sharpness,
+                     vertex_sharpness=mesh.vertex_sharpness)
     warnings = []
     if d["num_degenerate"]:
         warnings.append(f"{d['num_degenerate']} vertices have a degenerate limit normal (written as 0,0,0)")
@@ -53,10 +54,20 @@ class Shade:
       positions      (n, 3) float64 limit positions of level L.
       face_offsets   (F + 1,) uint32 and face_indices (C,) uint32: the level-L faces;
       faces          (F, k) uint32 (quads or triangles; a list of arrays for mixed L = 0).
-      n_L            (n, 3) float64 limit normals (field "nL").
-      n_S            (n, 3) float64 subdivided normals (field "nS").
-      weight         {"A1".."A4": (n,) float64 b^p} for each approach asked for.
-      blended        {"A1".."A4": (n, 3) float64 n_B} for each approach asked for.
+      n_L            (s, 3) float64 limit normals (field "nL").
+      n_S            (s, 3) float64 subdivided normals (field "nS").
+      weight         {"A1".."A4": (s,) float64 b^p} for each approach asked for.
+      blended        {"A1".."A4": (s, 3) float64 n_B} for each approach asked for.
+      num_sectors    s: the fields' rows.  Without edges still sharp at level L, s = n and row v
+                     is vertex v.  With them a vertex's faces split into sectors (a crease's two
+                     sides, a corner's wedges), each with its own normal and weight: row v < n
+                     is vertex v's first sector, the rest follow.
+      sector_vertex  (s,) uint32 the vertex of each sector, or None when no vertex is split.
+      corner_sector  (C,) uint32 the sector of each face corner (face_indices order), or None.
+      uvs            (k, 2) float64 level-L texture coordinates (the control mesh's refined by
+                     OpenSubdiv's face-varying rules under uv_linear), or None without UVs.
+      corner_uvs     (C,) uint32 per level-L corner: its row of uvs, or None.
+      face_parent    (F,) uint32 the control face each level-L face lies in.
       weights_level  {"A1".."A4": K_w used} for each approach asked for.
       warnings       the library's warnings (also issued through Python's warnings).
       scheme, boundary, levels, normals_level, p   the options used, defaults resolved.
@@ -84,6 +95,12 @@ class Shade:
         self.num_extraordinary: int = d["num_extraordinary"]
         self.num_degenerate: int = d["num_degenerate"]
         self.num_cancelled: int = d["num_cancelled"]
+        self.num_sectors: int = d["num_sectors"]
+        self.sector_vertex: Optional[np.ndarray] = d["sector_vertex"]
+        self.corner_sector: Optional[np.ndarray] = d["corner_sector"]
+        self.uvs: Optional[np.ndarray] = d["uvs"]
+        self.corner_uvs: Optional[np.ndarray] = d["corner_uvs"]
+        self.face_parent: np.ndarray = d["face_parent"]
         self.control = control
 
     @property
@@ -96,7 +113,8 @@ class Shade:
         return Mesh(self.positions, self.face_offsets, self.face_indices).faces
 
     def normals(self, field: str = "A4") -> np.ndarray:
-        """The (n, 3) normals of field "nL", "nS" or "A1".."A4" (Error if not computed)."""
+        """The (s, 3) normals of field "nL", "nS" or "A1".."A4", one row per sector (Error if
+        not computed)."""
         f = field_name(field)
         n = self.n_L if f == "nL" else self.n_S if f == "nS" else self.blended.get(f)
         if n is None:
@@ -107,22 +125,27 @@ class Shade:
         """b^p of field: the approach's weight; all 0 for "nL" and all 1 for "nS"."""
         f = field_name(field)
         if f in ("nL", "nS"):
-            return np.full(self.num_vertices, 1.0 if f == "nS" else 0.0)
+            return np.full(self.num_sectors, 1.0 if f == "nS" else 0.0)
         if f not in self.weight:
             raise Error(f"field {f} was not computed: pass it in shade(fields=...)")
         return self.weight[f]
 
     def mesh(self, field: Optional[str] = "A4") -> Mesh:
-        """The level-L surface as a Mesh with field's normals (None: without normals)."""
-        return Mesh(self.positions, self.face_offsets, self.face_indices,
-                    normals=None if field is None else self.normals(field))
+        """The level-L surface as a Mesh with field's normals (None: without normals) and the
+        level-L uvs.  Where sharp edges split vertices, Mesh.normals holds each vertex's
+        first sector only: save() writes the split normals."""
+        n = None if field is None else self.normals(field)[:self.num_vertices]
+        return Mesh(self.positions, self.face_offsets, self.face_indices, normals=n, uvs=self.uvs,
+                    corner_uvs=self.corner_uvs)
 
     def save(self, path: Union[str, os.PathLike], field: str = "A4", *, all_fields: bool = False,
              ascii: bool = False, double: bool = False) -> None:
         """Write what `subshade shade` writes: limit positions with field's normals; PLY and
         glTF (.glb, .gltf) add the property `weight` (b^p of field; glTF _WEIGHT) and with
         all_fields nl_x.. ns_x.. ak_x.. ak_weight for every field computed (glTF _NL, _NS,
-        _AK, _AK_WEIGHT); double writes float64 PLY values."""
+        _AK, _AK_WEIGHT); double writes float64 PLY values.  Split normals (one per sector,
+        OBJ f v/vt/vn, PLY and glTF vertices split with vertex_index) and the uvs are written
+        as the command writes them."""
         props = {"weight": self.weights(field)}
         if all_fields:
             for name, arr in (("nl", self.n_L), ("ns", self.n_S)):
@@ -136,7 +159,8 @@ class Shade:
                     props[f"{k}_weight"] = self.weight[a]
         ply = not os.fspath(path).lower().endswith(".obj")  # PLY and glTF take properties
         _c.write_mesh(path, self.positions, self.face_offsets, self.face_indices, normals=self.normals(field),
-                      properties=props if ply else None, ascii=ascii, double=double)
+                      properties=props if ply else None, ascii=ascii, double=double,
+                      corner_normals=self.corner_sector, uvs=self.uvs, corner_uvs=self.corner_uvs)
 
     def __repr__(self) -> str:
         fields = [f for f, a in (("nL", self.n_L), ("nS", self.n_S)) if a is not None] + list(self.blended)
@@ -201,7 +225,8 @@ def _check_memory(mesh: Mesh, o: Dict[str, Any], levels: int, max_memory: Option
 def shade(mesh: Mesh, fields: Union[str, Iterable[str]] = ("nL", "nS", "A4"), levels: int = 3,
           normals_level: int = 0, weights_level: Union[int, str] = 0, average: str = "linear",
           p: Union[float, np.ndarray] = 1.0, *, scheme: str = "auto", boundary: str = "corner",
-          threads: int = 0, max_memory: Optional[int] = None) -> Shade:
+          threads: int = 0, max_memory: Optional[int] = None, sharp_weights: str = "theory",
+          uv_linear: str = "all", normals_from: str = "area") -> Shade:
     """Smooth blended subdivision shading (the library's ss_shade; `subshade shade`).
 
     mesh           the control Mesh (subshade.read, Mesh.from_arrays, Mesh.default).
@@ -222,6 +247,16 @@ def shade(mesh: Mesh, fields: Union[str, Iterable[str]] = ("nL", "nS", "A4"), le
     threads        0 or 1: the calling thread; more: the library's pool (identical results).
     max_memory     refuse (subshade.Error), before any work, a job estimated above this many
                    bytes; default half the physical memory, as the commands.
+    sharp_weights  which sharp vertices count as extraordinary for the blend weights:
+                   "theory" (Theorem 1 per sector, the default), or ssss's "regular",
+                   "boundary", "zero" (`--sharp-weights`).
+    uv_linear      how mesh.uvs are refined (OpenSubdiv's FVarLinearInterpolation): "all"
+                   (default), "none", "corners-only", "corners-plus1", "corners-plus2",
+                   "boundaries" (`--uv-linear`).
+    normals_from   "area" (n_S starts from area-weighted normals) or "input" (from
+                   mesh.input_normals, the file's vn / nx ny nz; needs normals_level 0).
+    The mesh's sharpness (edge_sharpness, vertex_sharpness) applies as in the command: edges
+    still sharp at level L split the fields into sectors (Shade.num_sectors).
 
     The approaches (the paper's; include/subshade/shade.h has every choice): blend weights
     start at K_w on its extraordinary vertices (EVs).  A1: 1 at EVs, refined linearly, no
@@ -248,7 +283,10 @@ def shade(mesh: Mesh, fields: Union[str, Iterable[str]] = ("nL", "nS", "A4"), le
         raise Error(f"weights_level {o['weights_level']} is above levels {levels}")
     o["levels"] = _c.SHADE_NO_REFINEMENT if levels == 0 else levels
     o["fields"] = _fields_mask(fields)
+    o["sharp_weights"] = choice("sharp_weights", sharp_weights, SHARP_WEIGHTS)
+    o["uv_linear"] = choice("uv_linear", uv_linear, UV_LINEAR)
+    o["normals_from"] = choice("normals_from", normals_from, NORMALS_FROM)
     _check_memory(mesh, o, levels, max_memory)
-    d = _c.shade(mesh.vertices, mesh.face_offsets, mesh.face_indices, **o)
+    d = _c.shade(mesh.vertices, mesh.face_offsets, mesh.face_indices, **o, **mesh._arrays())
     warn_all(d["warnings"])
     return Shade(d, mesh)
