@@ -87,7 +87,7 @@ PyObject *ss_py_render(PyObject *self, PyObject *args, PyObject *kw)
     PyObject *o[10];
     if (!PyArg_ParseTuple(args, "OOOOOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5], &o[6], &o[7], &o[8], &o[9]))
         return NULL;
-    PyArrayObject *a[9] = { 0 };
+    PyArrayObject *a[10] = { 0 };
     const char **labels = NULL;
     PyObject *result = NULL, *label_seq = NULL;
     ss_scene sc;
@@ -111,9 +111,23 @@ PyObject *ss_py_render(PyObject *self, PyObject *args, PyObject *kw)
             ss_py_fail("face offsets: offset %ld is below the one before", (long)(f + 1));
             goto done;
         }
-    a[3] = ss_py_in_opt(o[3], NPY_DOUBLE, 3, nv, "normals");
-    if (!PyErr_Occurred()) a[4] = ss_py_in_opt(o[4], NPY_DOUBLE, 3, nv, "second normals");
-    if (!PyErr_Occurred()) a[5] = ss_py_in_opt(o[5], NPY_DOUBLE, 0, nv, "scalars");
+    /* corner_normals (keyword): the fields hold one entry per sector, corner c using entry
+       corner_normals[c] (split normals across sharp edges) */
+    PyObject *cn = kw ? PyDict_GetItemString(kw, "corner_normals") : NULL;
+    npy_intp nn = nv, nc = PyArray_SIZE(a[2]);
+    if (cn && cn != Py_None) {
+        if (!(a[9] = ss_py_in(cn, NPY_UINT32, 0, nc, "corner normals"))) goto done;
+        if (!(a[3] = ss_py_in(o[3], NPY_DOUBLE, 3, -1, "normals"))) goto done;
+        nn = PyArray_SIZE(a[3]) / 3;
+        const uint32_t *idx = PyArray_DATA(a[9]);
+        for (npy_intp c = 0; c < nc; c++)
+            if (idx[c] >= nn) {
+                ss_py_fail("corner normals: corner %ld names entry %u of %ld", (long)c, idx[c], (long)nn);
+                goto done;
+            }
+    } else a[3] = ss_py_in_opt(o[3], NPY_DOUBLE, 3, nv, "normals");
+    if (!PyErr_Occurred()) a[4] = ss_py_in_opt(o[4], NPY_DOUBLE, 3, nn, "second normals");
+    if (!PyErr_Occurred()) a[5] = ss_py_in_opt(o[5], NPY_DOUBLE, 0, nn, "scalars");
     if (!PyErr_Occurred()) a[6] = ss_py_in_opt(o[6], NPY_UINT32, 2, -1, "wire edges");
     if (!PyErr_Occurred()) a[7] = ss_py_in_opt(o[7], NPY_DOUBLE, 3, -1, "wire vertices");
     if (!PyErr_Occurred()) a[8] = ss_py_in_opt(o[8], NPY_DOUBLE, 3, -1, "mark points");
@@ -126,6 +140,10 @@ PyObject *ss_py_render(PyObject *self, PyObject *args, PyObject *kw)
     sc.normals = a[3] ? PyArray_DATA(a[3]) : NULL;
     sc.normals2 = a[4] ? PyArray_DATA(a[4]) : NULL;
     sc.scalars = a[5] ? PyArray_DATA(a[5]) : NULL;
+    if (a[9]) {
+        sc.num_normals = (uint32_t)nn;
+        sc.corner_normals = PyArray_DATA(a[9]);
+    }
     if (a[6]) {
         sc.num_wire_edges = (uint32_t)(PyArray_SIZE(a[6]) / 2);
         sc.wire_edges = PyArray_DATA(a[6]);
@@ -178,7 +196,7 @@ PyObject *ss_py_render(PyObject *self, PyObject *args, PyObject *kw)
     npy_intp dims[3] = { img.height, img.width, 3 };
     result = ss_py_own(img.rgb, 3, dims, NPY_UINT8); /* the image's pixels, not copied */
 done:
-    for (int i = 0; i < 9; i++) Py_XDECREF(a[i]);
+    for (int i = 0; i < 10; i++) Py_XDECREF(a[i]);
     Py_XDECREF(label_seq);
     free(labels);
     return result;

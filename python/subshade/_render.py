@@ -75,9 +75,10 @@ def render(obj: Union[Shade, Mesh], field: Optional[str] = "A4", mode: str = "is
         normals = obj.normals(f) if f is not None else None
         normals2 = obj.normals(g) if g else None
         scalars = obj.weights(f) if f is not None else None
+        corner_normals = obj.corner_sector  # split normals where sharp edges separate sectors
     elif isinstance(obj, Mesh):
         positions, offsets, indices, control = obj.vertices, obj.face_offsets, obj.face_indices, obj
-        normals, normals2, scalars = obj.normals, None, None
+        normals, normals2, scalars, corner_normals = obj.normals, None, None, None
         if mode == "angle":
             raise Error("mode 'angle' needs two normal fields: render a Shade or give field")
     else:
@@ -109,6 +110,8 @@ def render(obj: Union[Shade, Mesh], field: Optional[str] = "A4", mode: str = "is
         "color": _vec("color", color, 3), "background": _vec("background", background, 3),
         "scalar_range": _vec("scalar_range", scalar_range, 2), "colorbar_title": colorbar_title,
     }
+    if normals is None:
+        corner_normals = None
     img = _c.render(positions, offsets, indices, normals, normals2, scalars, wire_edges, wire_vertices, marks,
-                    labels, **opts)
+                    labels, corner_normals=corner_normals, **opts)
     return img.view(Image)

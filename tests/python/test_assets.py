@@ -145,3 +145,17 @@ def test_subdivide_applies_the_mesh_sharpness_as_the_command(tmp_path):
     assert np.array_equal(sub.vertices, subshade.read(out).vertices)
     # infinitely sharp everywhere: the refined cube keeps its faces flat
     assert np.abs(np.abs(sub.vertices).max(axis=1) - 1).max() == 0
+
+
+def test_render_of_a_sharp_cube_equals_the_command(tmp_path):
+    path = write(tmp_path, "s.obj", CUBE_V + CROSS_VT + CROSS_F + SHARP)
+    out = tmp_path / "cli.png"
+    r = run_cli("render", path, "-o", out, "--mode", "shaded", "--size", "160x120", "--view", "40,25",
+                "--normals", "A4", "--levels", 2)
+    assert r.returncode == 0, r.stderr
+    img = subshade.render(subshade.read(path), "A4", mode="shaded", size=(160, 120), view=(40, 25), levels=2)
+    assert np.array_equal(img, subshade.read_png(out))
+    # per-sector normals: the flat faces render flat, unlike the smooth cube's
+    smooth = subshade.render(subshade.read(write(tmp_path, "u.obj", CUBE_V + CROSS_VT + CROSS_F)), "A4",
+                             mode="shaded", size=(160, 120), view=(40, 25), levels=2)
+    assert not np.array_equal(img, smooth)
