@@ -626,7 +626,9 @@ SS_TEST(obj_reads_vt)
     static const uint32_t want[8] = { 0, 1, 2, 3, 2, 4, 5, 3 };
     for (int c = 0; m.corner_uvs && c < 8; c++) CHECK(m.corner_uvs[c] == want[c], "corner %d: %u", c, m.corner_uvs[c]);
     CHECK(m.uvs && m.uvs[2 * 5] == 1.0 && m.uvs[2 * 5 + 1] == 0.0, "vt with one coordinate");
-    CHECK(w.count == 0, "%zu warnings", w.count);
+    /* the second face names no normal: the normals are dropped (io.h), nothing about the uvs */
+    CHECK(w.count == 1 && strstr(w.lines[0], "normal") && !m.corner_normals, "%zu warnings: %s", w.count,
+          w.count ? w.lines[0] : "");
     ss_mesh_free(&m);
     ss_warnings_free(&w);
 

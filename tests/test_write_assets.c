@@ -308,14 +308,16 @@ SS_TEST(obj_reads_normals_materials_groups_and_objects)
     CHECK(m.num_groups == 1 && !strcmp(m.group_names[0], "left side"), "groups");
     CHECK(m.face_group && m.face_group[0] == SS_NONE && m.face_group[1] == 0 && m.face_group[2] == SS_NONE, "face groups");
     CHECK(m.num_objects == 1 && m.face_object && m.face_object[0] == SS_NONE && m.face_object[3] == 0, "objects");
-    /* faces 0 and 3 name no normal: the normals are dropped with a warning */
-    CHECK(!m.corner_normals && w.count == 1, "corner normals %p, %zu warnings", (void *)m.corner_normals, (size_t)w.count);
+    /* faces 0 and 3 name no normal: the normals are dropped with a warning; faces 0, 1 and 3 name
+       no vt while face 2 does: they get an extra (0, 0) with a second warning (io.h) */
+    CHECK(!m.corner_normals && w.count == 2, "corner normals %p, %zu warnings", (void *)m.corner_normals, (size_t)w.count);
+    CHECK(m.num_uvs == 2 && m.corner_uvs && m.corner_uvs[0] == 1 && m.corner_uvs[7] == 0, "uvs with the extra value");
     ss_mesh_free(&m);
     ss_warnings_free(&w);
 
     static const char with_normals[] = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n"
                                        "vn 0 0 1\nvn 0 0 2\nvn 1 0 0\n"
-                                       "f 1//1 2//2 3//-1 4//3\nf 2/1/3 5//3 3/1/-3\n";
+                                       "f 1//1 2//2 3//-1 4//3\nf 2//3 5//3 3//-3\n";
     CHECK(ss_read_obj_memory(with_normals, sizeof with_normals - 1, "n.obj", &m, NULL, &err) == SS_OK, "%s", err.message);
     static const uint32_t want[] = { 0, 1, 2, 2, 2, 2, 0 };
     CHECK(m.corner_normals && m.num_normals == 3 && m.normals[6] == 1, "normals");
