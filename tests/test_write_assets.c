@@ -308,9 +308,10 @@ SS_TEST(obj_reads_normals_materials_groups_and_objects)
     CHECK(m.num_groups == 1 && !strcmp(m.group_names[0], "left side"), "groups");
     CHECK(m.face_group && m.face_group[0] == SS_NONE && m.face_group[1] == 0 && m.face_group[2] == SS_NONE, "face groups");
     CHECK(m.num_objects == 1 && m.face_object && m.face_object[0] == SS_NONE && m.face_object[3] == 0, "objects");
-    /* faces 0 and 3 name no normal: the normals are dropped with a warning (and the faces without
-     * vt get the value (0, 0) with another, as the texture-coordinate reader does) */
+    /* faces 0 and 3 name no normal: the normals are dropped with a warning; faces 0, 1 and 3 name
+       no vt while face 2 does: they get an extra (0, 0) with a second warning (io.h) */
     CHECK(!m.corner_normals && w.count == 2, "corner normals %p, %zu warnings", (void *)m.corner_normals, (size_t)w.count);
+    CHECK(m.num_uvs == 2 && m.corner_uvs && m.corner_uvs[0] == 1 && m.corner_uvs[7] == 0, "uvs with the extra value");
     ss_mesh_free(&m);
     ss_warnings_free(&w);
 
