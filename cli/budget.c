@@ -236,6 +236,27 @@ uint64_t ss_cli_file_bytes(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode) ? (uint64_t)st.st_size : 0;
 }
 
+/* The largest sharpness tagged (a semi-sharp edge of sharpness s is sharp for
+ * its first s levels only). */
+static double sharpest(const ss_mesh *m)
+{
+    double s = 0;
+    size_t nc = m->face_start ? m->face_start[m->num_faces] : 0;
+    for (size_t c = 0; m->edge_sharpness && c < nc; c++)
+        if (m->edge_sharpness[c] > s) s = m->edge_sharpness[c];
+    for (uint32_t i = 0; m->vertex_sharpness && i < m->num_vertices; i++)
+        if (m->vertex_sharpness[i] > s) s = m->vertex_sharpness[i];
+    return s;
+}
+
+/* Shading every field of nv level-L vertices. */
+static double shade_all_bytes(double v, double inner, int sharp, int uvs)
+{
+    double b = 4.9e6 + 334.0 * v + 19.8 * inner;
+    if (sharp && b < 5.0e6 + 1340.0 * v) b = 5.0e6 + 1340.0 * v;
+    return b + (uvs ? 120.0 * v : 0);
+}
+
 uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
 {
     double v = m->num_vertices, f = m->num_faces, c = m->face_start ? m->face_start[m->num_faces] : 0;
@@ -257,10 +278,21 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
      * and of the last one (positions, faces, the fields), fitted to the
      * peak memory of bench meshes, grids, a torus and extreme faces and
      * valences, then raised until none is above its estimate */
+    /* sharpness tags: every level keeps its edges' sharpness, level L its rings,
+       and shading keeps every level's sector tables; texture coordinates: the
+       face-varying channel of every level (--limit keeps level L's rings for them) */
+    const int sharp = m->edge_sharpness || m->vertex_sharpness, uvs = m->corner_uvs != NULL;
+    const int sharp_at_L = sharp && sharpest(m) > (e->levels < SS_INFINITELY_SHARP ? e->levels : SS_INFINITELY_SHARP - 1);
     double b;
     switch (e->job) {
-    case SS_JOB_SUBDIVIDE: b = 4.9e6 + 0.42 * (double)e->file_bytes + 35.8 * v + 33.5 * inner; break;
-    case SS_JOB_LIMIT: b = 4.9e6 + 0.42 * (double)e->file_bytes + 84.0 * v + 33.5 * inner; break;
+    case SS_JOB_SUBDIVIDE:
+        b = 4.9e6 + 0.42 * (double)e->file_bytes + 35.8 * v + 33.5 * inner + (sharp_at_L ? 40.0 * v : 0) +
+            (uvs ? 125.0 * v : 0);
+        break;
+    case SS_JOB_LIMIT:
+        b = 4.9e6 + 0.42 * (double)e->file_bytes + 84.0 * v + 33.5 * inner + (sharp_at_L ? 70.0 * v : 0) +
+            (uvs ? 280.0 * v : 0);
+        break;
     case SS_JOB_SHADE: {
         /* the blends' bundle and its limit are written only in the support of b (near the
            irregular vertices: a band of about 512 level-L vertices per level each), and the
@@ -268,21 +300,28 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
         double band = 512.0 * irregular * (double)(1u << (e->levels < 30 ? e->levels : 30));
         double untouched = band < v / 4 ? v - band : 0;
         b = 5.0e6 + (e->scheme == SS_SCHEME_LOOP ? 259.4 : 229.0) * v - 48.0 * untouched;
+        if (sharp && b < 5.0e6 + 1120.0 * v) b = 5.0e6 + 1120.0 * v;
+        b += uvs ? 80.0 * v : 0;
+        /* more blends (compare's): most of the way to every field from the second on */
+        if (e->approaches > 1)
+            b += (shade_all_bytes(v, inner, sharp, uvs) - b) * (e->approaches > 2 ? 1.0 : 0.8);
         break;
     }
-    default: b = 4.9e6 + 334.0 * v + 19.8 * inner; break;
+    default: b = shade_all_bytes(v, inner, sharp, uvs); break;
     }
     /* shading's per-face work on huge faces, and the limit's rings of a huge valence (the
        shading keeps such a vertex's rows and rings at every level) */
     b += (e->job == SS_JOB_SHADE ? 295.0 * big + 150.0 * e->levels * kmax : e->job > SS_JOB_SHADE ? 150.0 * big : 0) +
          100.0 * kmax;
     /* results kept besides the first: their fields and faces */
-    b += (double)e->extra_results * (6.0 * e->result_doubles * v + 16.0 * (f + c));
+    /* (a sharp mesh's carry their corners' sectors, a textured one's their UVs) */
+    const double result_extra = (sharp ? 4.0 * c + 4.0 * v : 0) + (uvs ? 16.0 * v : 0);
+    b += (double)e->extra_results * (6.0 * e->result_doubles * v + 16.0 * (f + c) + result_extra);
     /* a picture is drawn after the shading's temporaries are gone: its sample buffers
      * (and the cells and sheet kept) add to what the results hold, not to the shading peak */
     if (e->image_pixels) {
         double held = 6.4e6 + (double)(1 + e->extra_results) * (6.0 * (e->result_doubles ? e->result_doubles : 7) * v +
-                                                               16.0 * (f + c));
+                                                               16.0 * (f + c) + result_extra);
         double picture = (double)e->image_pixels * (32.0 + 8.0 * (e->samples > 0 ? e->samples : 4)) +
                          3.0 * (double)e->kept_pixels;
         if (held + picture > b) b = held + picture;

@@ -40,6 +40,7 @@ typedef struct ss_cli_estimate {
     ss_scheme scheme;
     int levels;
     uint64_t file_bytes;      /* size of the mesh file (0 if unknown) */
+    int approaches;           /* SS_JOB_SHADE: blends shaded, 0 or 1 for one, up to 4 */
     int extra_results;        /* shading results held besides the first (compare --sweep) */
     int result_doubles;       /* doubles per vertex each of them holds */
     uint64_t image_pixels;    /* pixels rendered (0: no picture) */

@@ -180,7 +180,9 @@ int ss_cmd_compare(int argc, char **argv)
     int result_doubles = 3 + 3;
     for (int f = 0; f < nfields; f++) result_doubles += fields[f] >= 0 ? 4 : 3;
     uint64_t cell = (uint64_t)rc.ro.width * rc.ro.height;
-    ss_cli_estimate est = { .job = SS_JOB_SHADE, .extra_results = nruns - 1, .result_doubles = result_doubles,
+    int approaches = 0;
+    for (int f = 0; f < nfields; f++) approaches += fields[f] >= 0;
+    ss_cli_estimate est = { .job = SS_JOB_SHADE, .approaches = approaches, .extra_results = nruns - 1, .result_doubles = result_doubles,
                             .image_pixels = cell, .samples = (int)rc.ro.samples,
                             .kept_pixels = (uint64_t)sheet_w * sheet_h + cell * (uint64_t)nmodes * sheet_cells };
     if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto free_all;
