@@ -15,6 +15,16 @@ awk 'BEGIN { k = 60000; for (i = 0; i < k; i++) printf "v %.9f %.9f 0\n", cos(6.
              printf "f"; for (i = 1; i <= k; i++) printf " %d", i; printf "\n" }' >"$D/ngon_60000.obj"
 awk 'BEGIN { k = 20000; print "v 0 0 1"; for (i = 0; i < k; i++) printf "v %.9f %.9f 0\n", cos(6.283185307179586 * i / k), sin(6.283185307179586 * i / k);
              for (i = 0; i < k; i++) printf "f 1 %d %d\n", i + 2, (i + 1) % k + 2 }' >"$D/fan_20000.obj"
+# a 40x40 grid with a texture coordinate at every vertex, and the same with its middle row and
+# column of edges infinitely sharp (sector tables, the face-varying channel)
+grid() { awk -v crease=$1 'BEGIN { n = 40
+    for (j = 0; j <= n; j++) for (i = 0; i <= n; i++) printf "v %g %g 0\nvt %g %g\n", i / n, j / n, i / n, j / n
+    for (j = 0; j < n; j++) for (i = 0; i < n; i++) { a = j * (n + 1) + i + 1; b = a + 1; c = b + n + 1; d = a + n + 1
+        printf "f %d/%d %d/%d %d/%d %d/%d\n", a, a, b, b, c, c, d, d }
+    for (i = 0; crease && i < n; i++) { a = n / 2 * (n + 1) + i; b = i * (n + 1) + n / 2
+        printf "t crease 2/1/0 %d %d 10\nt crease 2/1/0 %d %d 10\n", a, a + 1, b, b + n + 1 } }'; }
+grid 0 >"$D/uv_grid_40.obj"
+grid 1 >"$D/sharp_uv_grid_40.obj"
 
 row() { # CMD MESH OUT ARGS...: estimate (from a refusal) and peak (a full run)
     cmd=$1 mesh=$2 out=$3
@@ -47,3 +57,11 @@ done
 row render catmark_10k o.png --levels 2 --size 2048x2048 --samples 16
 row subdivide ngon_60000 o.obj --levels 1
 row shade ngon_60000 o.ply --levels 1
+for m in uv_grid_40 sharp_uv_grid_40; do
+    row subdivide $m o.ply --levels 4
+    row subdivide $m o.ply --levels 4 --limit
+    row shade $m o.ply --levels 4
+    row shade $m o.ply --levels 4 --all-fields
+    row compare $m o.png --levels 3 --size 256x256
+    row view $m o.html --levels 4
+done
