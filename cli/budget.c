@@ -282,7 +282,8 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
        and shading keeps every level's sector tables; texture coordinates: the
        face-varying channel of every level (--limit keeps level L's rings for them) */
     const int sharp = m->edge_sharpness || m->vertex_sharpness, uvs = m->corner_uvs != NULL;
-    const int sharp_at_L = sharp && sharpest(m) > (e->levels < SS_INFINITELY_SHARP ? e->levels : SS_INFINITELY_SHARP - 1);
+    const int sharp_at_L =
+        sharp && sharpest(m) > (e->levels < SS_INFINITELY_SHARP ? e->levels : SS_INFINITELY_SHARP - 1);
     double b;
     switch (e->job) {
     case SS_JOB_SUBDIVIDE:
@@ -313,8 +314,8 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
        shading keeps such a vertex's rows and rings at every level) */
     b += (e->job == SS_JOB_SHADE ? 295.0 * big + 150.0 * e->levels * kmax : e->job > SS_JOB_SHADE ? 150.0 * big : 0) +
          100.0 * kmax;
-    /* results kept besides the first: their fields and faces */
-    /* (a sharp mesh's carry their corners' sectors, a textured one's their UVs) */
+    /* results kept besides the first: their fields and faces (a sharp mesh's
+       also their corners' sectors, a textured one's their UVs) */
     const double result_extra = (sharp ? 4.0 * c + 4.0 * v : 0) + (uvs ? 16.0 * v : 0);
     b += (double)e->extra_results * (6.0 * e->result_doubles * v + 16.0 * (f + c) + result_extra);
     /* a picture is drawn after the shading's temporaries are gone: its sample buffers

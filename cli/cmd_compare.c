@@ -182,8 +182,8 @@ int ss_cmd_compare(int argc, char **argv)
     uint64_t cell = (uint64_t)rc.ro.width * rc.ro.height;
     int approaches = 0;
     for (int f = 0; f < nfields; f++) approaches += fields[f] >= 0;
-    ss_cli_estimate est = { .job = SS_JOB_SHADE, .approaches = approaches, .extra_results = nruns - 1, .result_doubles = result_doubles,
-                            .image_pixels = cell, .samples = (int)rc.ro.samples,
+    ss_cli_estimate est = { .job = SS_JOB_SHADE, .approaches = approaches, .extra_results = nruns - 1,
+                            .result_doubles = result_doubles, .image_pixels = cell, .samples = (int)rc.ro.samples,
                             .kept_pixels = (uint64_t)sheet_w * sheet_h + cell * (uint64_t)nmodes * sheet_cells };
     if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto free_all;
     unsigned need = SS_FIELD_NL | ss_cli_field_bit(against);

@@ -267,7 +267,9 @@ static const char *write_uv_grid(const char *name, int n, int crease)
     FILE *f = fopen(path, "w");
     if (!f) return NULL;
     for (int j = 0; j <= n; j++)
-        for (int i = 0; i <= n; i++) fprintf(f, "v %g %g %g\nvt %g %g\n", (double)i / n, (double)j / n, 0.1 * ((i * j) % 3), (double)i / n, (double)j / n);
+        for (int i = 0; i <= n; i++)
+            fprintf(f, "v %g %g %g\nvt %g %g\n", (double)i / n, (double)j / n, 0.1 * ((i * j) % 3), (double)i / n,
+                    (double)j / n);
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
             int a = j * (n + 1) + i + 1, b = a + 1, c = b + n + 1, d = a + n + 1;
@@ -372,7 +374,7 @@ SS_TEST(sharp_meshes_stay_within_their_estimate)
 {
     if (sanitized()) SS_SKIP("AddressSanitizer's shadow memory is not in the estimate");
     if (!sharp_box[0] || !semi_box[0] || !sharp_tris[0]) SS_SKIP("could not write the test meshes to %s", dir);
-    /* every level's sector tables (about 100 MiB at level 5 of a 96-face cube) */
+    /* every level's sector tables, level L's rings, each level's edge sharpness */
     check_job(sharp_box, "shade", "x.ply", "--levels 5");
     check_job(sharp_box, "shade", "x.ply", "--levels 5 --all-fields");
     check_job(semi_box, "shade", "x.ply", "--levels 5");
