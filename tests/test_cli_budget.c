@@ -361,6 +361,14 @@ static void check_job(const char *mesh, const char *cmd, const char *out, const 
           args, refused_peak / 1048576.0, est / 1048576.0);
 }
 
+/* A child's peak starts at what this process held when it forked: too much
+ * of it (under valgrind) and the children's peaks say nothing. */
+static int too_big_to_fork_from(void)
+{
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) != 0 || ru.ru_maxrss > 16 * 1024;
+}
+
 static int sanitized(void)
 {
 #if defined(__SANITIZE_ADDRESS__) || __has_feature(address_sanitizer)
@@ -373,6 +381,7 @@ static int sanitized(void)
 SS_TEST(sharp_meshes_stay_within_their_estimate)
 {
     if (sanitized()) SS_SKIP("AddressSanitizer's shadow memory is not in the estimate");
+    if (too_big_to_fork_from()) SS_SKIP("this process holds over 16 MiB, which its children's peaks start from");
     if (!sharp_box[0] || !semi_box[0] || !sharp_tris[0]) SS_SKIP("could not write the test meshes to %s", dir);
     /* every level's sector tables, level L's rings, each level's edge sharpness */
     check_job(sharp_box, "shade", "x.ply", "--levels 5");
@@ -394,6 +403,7 @@ SS_TEST(sharp_meshes_stay_within_their_estimate)
 SS_TEST(meshes_with_uvs_stay_within_their_estimate)
 {
     if (sanitized()) SS_SKIP("AddressSanitizer's shadow memory is not in the estimate");
+    if (too_big_to_fork_from()) SS_SKIP("this process holds over 16 MiB, which its children's peaks start from");
     if (!uv_grid[0] || !sharp_uv_grid[0]) SS_SKIP("could not write the test meshes to %s", dir);
     /* the face-varying channel of every level; --limit keeps level L's rings for it */
     check_job(uv_grid, "subdivide", "x.ply", "--levels 5");
