@@ -2,6 +2,7 @@
  * blend functions b of A1-A4 before the power) and write one self-contained
  * HTML page in which the browser blends n_B = normalize((1 - b^p) n_L +
  * b^p n_S) per fragment for any p (viewer/viewer.js). */
+#include "level_sharp.h"
 #include "render_cli.h"
 #include "view_page.h"
 
@@ -117,51 +118,6 @@ static int begin(view_data *d, const char *name, const char *type, size_t count,
     return 0;
 }
 
-/* The level-L edges still sharp there (sharpness > 0 after the decay of
- * the refiner's level-L topology, boundary edges aside), as vertex pairs and
- * their sharpness; none without tagged control edges.  The refiner's level L
- * is the shading result's (same scheme, boundary, levels and mesh). */
-typedef struct level_sharp {
-    uint32_t n, *pairs;
-    float *value;
-} level_sharp;
-
-static ss_result level_sharp_edges(level_sharp *ls, const ss_mesh *m, const ss_shade_result *r, int threads,
-                                   ss_error *err)
-{
-    ss_refiner rf = { 0 };
-    ss_refine_options ro = { .scheme = r->scheme, .boundary = r->boundary, .levels = r->levels,
-                             .threads = threads };
-    ss_result res = ss_refiner_build(&rf, m, &ro, err);
-    if (res != SS_OK) return res;
-    const ss_topology *t = &rf.level[rf.levels];
-    uint32_t nc = r->face_start[r->num_faces];
-    if (t->num_faces != r->num_faces || t->num_vertices != r->num_vertices ||
-        memcmp(t->face_verts, r->face_verts, (size_t)nc * sizeof *t->face_verts)) {
-        ss_refiner_free(&rf);
-        ss_error_set(err, SS_ERR_ARG, "the refined sharp edges do not match the shaded level %d", r->levels);
-        return SS_ERR_ARG;
-    }
-    uint32_t n = 0;
-    for (uint32_t e = 0; t->edge_sharpness && e < t->num_edges; e++)
-        n += t->edge_sharpness[e] > 0 && t->edge_faces[2 * e] != SS_NONE && t->edge_faces[2 * e + 1] != SS_NONE;
-    ls->pairs = malloc(2 * (size_t)n * sizeof *ls->pairs + 1);
-    ls->value = malloc((size_t)n * sizeof *ls->value + 1);
-    if (!ls->pairs || !ls->value) {
-        ss_refiner_free(&rf);
-        ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u sharp edges of level %d", n, r->levels);
-        return SS_ERR_NOMEM;
-    }
-    for (uint32_t e = 0; n && e < t->num_edges; e++)
-        if (t->edge_sharpness[e] > 0 && t->edge_faces[2 * e] != SS_NONE && t->edge_faces[2 * e + 1] != SS_NONE) {
-            ls->pairs[2 * ls->n] = t->edge_verts[2 * e];
-            ls->pairs[2 * ls->n + 1] = t->edge_verts[2 * e + 1];
-            ls->value[ls->n++] = t->edge_sharpness[e];
-        }
-    ss_refiner_free(&rf);
-    return SS_OK;
-}
-
 /* Everything the page needs from the shading result and the control mesh.
  * Where sharp edges split level-L vertices into sectors (corner_sector set),
  * the page's vertices are the sectors: a sector's position is its vertex's,
@@ -169,7 +125,7 @@ static ss_result level_sharp_edges(level_sharp *ls, const ss_mesh *m, const ss_s
  * stay crisp in the GPU's interpolation.  Entry v < num_vertices is vertex v
  * either way (its first sector), so vertex-indexed arrays below still hold. */
 static int pack(view_data *d, const ss_shade_result *r, const ss_mesh *m, const ss_topology *top,
-                const level_sharp *ls)
+                const ss_cli_level_sharp *ls)
 {
     uint32_t nv = r->num_vertices, ne = top->num_edges, nev = 0;
     int k;
@@ -448,7 +404,7 @@ int ss_cmd_view(int argc, char **argv)
     ss_shade_result res = { 0 };
     ss_topology top;
     view_data d;
-    level_sharp ls = { 0 };
+    ss_cli_level_sharp ls = { 0 };
     blob gz = { 0 };
     memset(&top, 0, sizeof top);
     memset(&d, 0, sizeof d);
@@ -511,7 +467,7 @@ int ss_cmd_view(int argc, char **argv)
 
     uint32_t tagged = 0;
     for (uint32_t e = 0; e < top.num_edges; e++) tagged += ss_edge_sharpness(&top, &mesh, e) > 0;
-    if (tagged && (r = level_sharp_edges(&ls, &mesh, &res, sc.opts.threads, &err)) != SS_OK) {
+    if (tagged && (r = ss_cli_level_sharp_edges(&ls, &mesh, &res, sc.opts.threads, &err)) != SS_OK) {
         status = ss_cli_report(cmd, r, &err);
         goto free_all;
     }
@@ -541,8 +497,7 @@ int ss_cmd_view(int argc, char **argv)
            res.num_vertices, res.num_faces, res.levels, ss_scheme_name(res.scheme), d.b.len, gz.len);
 free_all:
     free(d.b.p);
-    free(ls.pairs);
-    free(ls.value);
+    ss_cli_level_sharp_free(&ls);
     free(gz.p);
     ss_topology_free(&top);
     ss_shade_result_free(&res);

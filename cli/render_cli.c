@@ -1,5 +1,6 @@
 /* Picture options and scenes from shading results (see render_cli.h). */
 #include "render_cli.h"
+#include "level_sharp.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -8,7 +9,8 @@
 
 const char ss_render_cli_help[] =
     "  --wire control|refined       draw the control net or the level-L edges\n"
-    "  --sharp-color R,G,B|none     sharp edges of the control net, sRGB 0..1 (default\n"
+    "  --sharp-color R,G,B|none     sharp edges of the wire (control: the tagged ones; refined:\n"
+    "                               those still sharp at level L), sRGB 0..1 (default\n"
     "                               0.9,0.35,0; none: as the other edges)\n"
     "  --view AZ,EL                 azimuth, elevation in degrees (default 30,20)\n"
     "  --view AZ,EL|NAME            azimuth, elevation in degrees (default 30,20), or front, back,\n"
@@ -385,6 +387,48 @@ static ss_result mark_sharp_wire(ss_scene_build *b, const ss_mesh *control, ss_e
     return SS_OK;
 }
 
+static int cmp_key(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+static uint64_t edge_key(uint32_t a, uint32_t b)
+{
+    return a < b ? (uint64_t)a << 32 | b : (uint64_t)b << 32 | a;
+}
+
+/* Flag the level-L wire edges (b->wire_top of r's faces) that are still
+ * sharp at level L; none flagged without tags, so such pictures keep their bytes. */
+static ss_result mark_level_sharp_wire(ss_scene_build *b, const ss_mesh *control, const ss_shade_result *r,
+                                       ss_error *err)
+{
+    ss_cli_level_sharp ls;
+    ss_result res = ss_cli_level_sharp_edges(&ls, control, r, 1, err);
+    if (res != SS_OK || !ls.n) {
+        ss_cli_level_sharp_free(&ls);
+        return res;
+    }
+    const ss_topology *t = &b->wire_top;
+    uint64_t *key = malloc((size_t)ls.n * sizeof *key);
+    b->wire_sharp = malloc(t->num_edges ? t->num_edges : 1);
+    if (!key || !b->wire_sharp) {
+        free(key);
+        ss_cli_level_sharp_free(&ls);
+        return ss_error_set(err, SS_ERR_NOMEM, "out of memory for %u sharp edges", ls.n);
+    }
+    for (uint32_t i = 0; i < ls.n; i++) key[i] = edge_key(ls.pairs[2 * i], ls.pairs[2 * i + 1]);
+    qsort(key, ls.n, sizeof *key, cmp_key);
+    for (uint32_t e = 0; e < t->num_edges; e++) {
+        uint64_t k = edge_key(t->edge_verts[2 * e], t->edge_verts[2 * e + 1]);
+        b->wire_sharp[e] = bsearch(&k, key, ls.n, sizeof *key, cmp_key) != NULL;
+    }
+    b->scene.wire_sharp = b->wire_sharp;
+    free(key);
+    ss_cli_level_sharp_free(&ls);
+    return SS_OK;
+}
+
 /* The level-0 rule of v when tags make it (a sharp vertex or a tagged sharp
  * edge at v); SS_RULE_SMOOTH for the rest, boundary-only creases included. */
 static ss_vertex_rule tagged_rule(const ss_topology *t, const ss_mesh *m, const ss_shade_result *r, uint32_t v)
@@ -426,6 +470,7 @@ ss_result ss_scene_build_make(ss_scene_build *b, const ss_mesh *control, const s
         if ((res = ss_topology_build(&b->wire_top, &view, err)) != SS_OK) return res;
         s->num_wire_edges = b->wire_top.num_edges;
         s->wire_edges = b->wire_top.edge_verts;
+        if ((res = mark_level_sharp_wire(b, control, r, err)) != SS_OK) return res;
     }
     if (marks) {
         if ((res = ss_topology_build(&b->ev_top, control, err)) != SS_OK) return res;

@@ -264,6 +264,10 @@ SS_TEST(render_survives_every_failed_allocation)
     char *a[] = { "render", "cube.obj", "-o", "out.png", "--levels", "2", "--size", "48x48", "--wire", "control",
                   NULL };
     CHECK(sweep(a, "out.png") > 0, "no allocations counted");
+    /* the level-L sharp edges of the refined wire (a refiner of its own) */
+    char *b[] = { "render", "cube.obj", "-o", "out.png", "--levels", "2", "--size", "48x48", "--wire", "refined",
+                  NULL };
+    CHECK(sweep(b, "out.png") > 0, "no allocations counted");
 }
 
 SS_TEST(compare_survives_every_failed_allocation)

@@ -1060,6 +1060,50 @@ SS_TEST(wire_and_ev_marks_show_sharp_features)
     CHECK(cli_run(&r, args) == 2 && strstr(r.err, "--sharp-color"), "bad colour: %d '%s'", r.status, r.err);
 }
 
+/* `--wire refined` draws the level-L edges still sharp there in the sharp
+ * colour: the grid's crease of sharpness 10 is still sharp after 2 levels,
+ * one of sharpness 1 has decayed to 0 by level 1 (so no edge of level 2 is
+ * sharp, though the control edges are tagged), and the untagged grid has none. */
+SS_TEST(wire_refined_marks_the_level_sharp_edges)
+{
+    const char *dir = cli_tmpdir();
+    CHECK(dir != NULL, "no temporary directory");
+    if (!dir) return;
+    char d[128], args[2048], outp[256], mesh[3][256];
+    snprintf(d, sizeof d, "%s", dir);
+    char grid[1024] = "";
+    size_t o = 0;
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 5; i++)
+            o += (size_t)snprintf(grid + o, sizeof grid - o, "v %d 0 %d\n", i - 2, j - 1);
+    for (int j = 0; j < 2; j++)
+        for (int i = 0; i < 4; i++) {
+            int a = j * 5 + i + 1;
+            o += (size_t)snprintf(grid + o, sizeof grid - o, "f %d %d %d %d\n", a, a + 5, a + 6, a + 1);
+        }
+    snprintf(mesh[0], sizeof mesh[0], "%s", cli_write_file(d, "rgrid.obj", grid));
+    snprintf(grid + o, sizeof grid - o, "t crease 8/1/0 5 6 6 7 7 8 8 9 10\n");
+    snprintf(mesh[1], sizeof mesh[1], "%s", cli_write_file(d, "rsharp.obj", grid));
+    snprintf(grid + o, sizeof grid - o, "t crease 8/1/0 5 6 6 7 7 8 8 9 1\n");
+    snprintf(mesh[2], sizeof mesh[2], "%s", cli_write_file(d, "rsemi.obj", grid));
+    long orange[3];
+    ss_error err;
+    for (int k = 0; k < 3; k++) {
+        cli_result r;
+        ss_image im = { 0 };
+        snprintf(outp, sizeof outp, "%s/r%d.png", d, k);
+        snprintf(args, sizeof args, "render %s -o %s --wire refined --size 200x200 --view 0,60 --levels 2 "
+                 "--samples 1", mesh[k], outp);
+        CHECK(cli_run(&r, args) == 0, "render --wire refined: status %d: %s", r.status, r.err);
+        CHECK(ss_png_read(&im, outp, &err) == SS_OK, "%s", err.message);
+        orange[k] = count_orange(&im);
+        ss_image_free(&im);
+    }
+    CHECK(orange[0] == 0 && orange[1] > 100 && orange[2] == 0,
+          "level-L sharp wire pixels: %ld untagged, %ld sharpness 10, %ld sharpness 1", orange[0], orange[1],
+          orange[2]);
+}
+
 int main(void)
 {
     SS_RUN(convex_mesh_covers_its_silhouette);
@@ -1075,6 +1119,7 @@ int main(void)
     SS_RUN(scalars_are_interpolated_perspective_correctly);
     SS_RUN(corner_normals_render_sharp_edges_flat);
     SS_RUN(wire_and_ev_marks_show_sharp_features);
+    SS_RUN(wire_refined_marks_the_level_sharp_edges);
     SS_RUN(render_and_compare_commands);
     SS_TEST_EXIT();
 }
