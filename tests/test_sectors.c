@@ -410,6 +410,109 @@ static void check_crease_sides(ss_scheme s)
 SS_TEST(crease_sides_one_is_opensubdivs_catmark) { check_crease_sides(SS_SCHEME_CATMARK); }
 SS_TEST(crease_sides_one_is_opensubdivs_loop) { check_crease_sides(SS_SCHEME_LOOP); }
 
+/* A3 per sector: the sharp cube's valence-3 corners are single-face corners, regular for the
+ * blend, so nothing blocks A3 at weights level 0 (auto picks it, and its weights are 0, n_B the
+ * face normals); ssss's "sharp is regular" keeps the valence rule and still fails there. */
+static void check_a3_sharp_cube(ss_scheme s)
+{
+    char text[1024];
+    const char *diagonals = "t crease 12/6/0 0 2 4 6 0 5 1 6 2 7 3 4 10 10 10 10 10 10\n";
+    snprintf(text, sizeof text, "%s%s%s%s", CUBE_V, s == SS_SCHEME_LOOP ? TCUBE_F : CUBE_F, CUBE_CREASES,
+             s == SS_SCHEME_LOOP ? diagonals : "");
+    ss_mesh m = { 0 };
+    read_obj(text, &m);
+    for (int k = 0; k < 3; k++) {
+        ss_shade_options o = { 0 };
+        o.scheme = s;
+        o.levels = 2;
+        o.fields = SS_FIELD_A3;
+        o.weights_level = k == 1 ? SS_SHADE_LEVEL_AUTO : 0;
+        o.sharp_weights = k == 2 ? SS_SHARP_WEIGHTS_REGULAR : SS_SHARP_WEIGHTS_THEORY;
+        ss_shade_result r = { 0 };
+        ss_error err = { 0 };
+        ss_result res = ss_shade(&m, &o, &r, NULL, &err);
+        if (k == 2) {
+            CHECK(res == SS_ERR_ARG && strstr(err.message, "A3"), "sharp is regular: A3 at level 0 gave %d (%s)",
+                  res, err.message);
+            continue;
+        }
+        CHECK(res == SS_OK, "case %d: A3 at level 0 refused: %s", k, err.message);
+        if (res != SS_OK) continue;
+        CHECK(r.weights_level[SS_APPROACH_A3] == 0, "case %d: A3 used level %d", k, r.weights_level[SS_APPROACH_A3]);
+        double hi = 0.0, worst = 0.0;
+        for (uint32_t sc = 0; sc < r.num_sectors; sc++) hi = fmax(hi, r.weight[SS_APPROACH_A3][sc]);
+        for (uint32_t f = 0; r.corner_sector && f < r.num_faces; f++) {
+            double n[3];
+            face_axis(&r, f, n);
+            for (uint32_t c = r.face_start[f]; c < r.face_start[f + 1]; c++)
+                worst = fmax(worst, dist3(r.blended[SS_APPROACH_A3] + 3 * (size_t)r.corner_sector[c], n));
+        }
+        CHECK(hi == 0.0 && worst <= 1e-12, "case %d: A3 weight up to %g, n_B %g off the face normals", k, hi, worst);
+        ss_shade_result_free(&r);
+    }
+    ss_mesh_free(&m);
+}
+SS_TEST(a3_works_at_level_0_on_the_sharp_cube_catmark) { check_a3_sharp_cube(SS_SCHEME_CATMARK); }
+SS_TEST(a3_works_at_level_0_on_the_sharp_cube_loop) { check_a3_sharp_cube(SS_SCHEME_LOOP); }
+
+/* A smooth mesh's A3 is the paper's, bit for bit: at level K_w (auto: 1 for the cube, whose faces
+ * hold several EVs at level 0) the EV indicator taken to the limit gives w_n, and 1/w_n at the EVs
+ * taken to the limit through the same public stencils gives b. */
+static void check_a3_smooth(ss_scheme s)
+{
+    char text[1024];
+    snprintf(text, sizeof text, "%s%s", CUBE_V, s == SS_SCHEME_LOOP ? TCUBE_F : CUBE_F);
+    ss_mesh m = { 0 };
+    read_obj(text, &m);
+    const int L = 3, K = 1;
+    ss_shade_result r = { 0 };
+    ss_refiner rf = { 0 };
+    ss_limit_stencils ls = { 0 };
+    ss_refine_options ro = { s, SS_BOUNDARY_CORNER, L, 1, 0, 0 };
+    ss_error err = { 0 };
+    double *ind = NULL, *w = NULL, *b = NULL;
+    if (shade(&m, s, L, SS_FIELD_A3, &r) != SS_OK || ss_refiner_build(&rf, &m, &ro, &err) != SS_OK ||
+        ss_limit_stencils_build_refined(&ls, &rf, 1, &err) != SS_OK) {
+        CHECK(0, "setup: %s", err.message);
+        goto done;
+    }
+    CHECK(r.weights_level[SS_APPROACH_A3] == K, "A3 auto chose level %d", r.weights_level[SS_APPROACH_A3]);
+    ss_topology *t = &rf.level[K];
+    ss_topology_mark_extraordinary(t, s);
+    uint32_t nk = t->num_vertices, nv = rf.level[L].num_vertices;
+    ind = calloc(nk, sizeof *ind);
+    w = calloc(nv, sizeof *w);
+    b = calloc(nv, sizeof *b);
+    double *fine = NULL;
+    for (int pass = 0; pass < 2; pass++) {
+        for (uint32_t v = 0; v < nk; v++)
+            ind[v] = !(t->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) ? 0.0 : pass ? 1.0 / w[v] : 1.0;
+        if (ss_refine_data(&rf, K, L, ind, 1, &fine, &err) != SS_OK) {
+            CHECK(0, "refine: %s", err.message);
+            goto done;
+        }
+        ss_stencils_apply(ls.position, fine, 1, pass ? b : w, 1, 1, 1);
+        free(fine);
+        fine = NULL;
+    }
+    uint32_t bad = 0;
+    for (uint32_t v = 0; v < nv; v++) {
+        double want = b[v] < 0 ? 0 : b[v] > 1 ? 1 : b[v];
+        bad += memcmp(&want, &r.weight[SS_APPROACH_A3][v], sizeof want) != 0;
+    }
+    CHECK(r.num_sectors == nv && bad == 0, "%u of %u A3 weights differ from 1/w_n taken to the limit", bad, nv);
+done:
+    free(ind);
+    free(w);
+    free(b);
+    ss_limit_stencils_free(&ls);
+    ss_refiner_free(&rf);
+    ss_shade_result_free(&r);
+    ss_mesh_free(&m);
+}
+SS_TEST(a3_of_a_smooth_mesh_is_unchanged_catmark) { check_a3_smooth(SS_SCHEME_CATMARK); }
+SS_TEST(a3_of_a_smooth_mesh_is_unchanged_loop) { check_a3_smooth(SS_SCHEME_LOOP); }
+
 /* The sectors' fields are the same bits for any thread count. */
 /* Corners of one face are regular for the blend in both schemes (Loop's: mu = 1/8 < lambda^2, shade.h
  * "Sectors"): a cube with every edge sharp, its triangles' diagonals too for Loop, has no weight
@@ -489,6 +592,10 @@ int main(void)
     SS_RUN(sharp_weight_rules_per_sector);
     SS_RUN(single_face_corners_need_no_blend_catmark);
     SS_RUN(single_face_corners_need_no_blend_loop);
+    SS_RUN(a3_works_at_level_0_on_the_sharp_cube_catmark);
+    SS_RUN(a3_works_at_level_0_on_the_sharp_cube_loop);
+    SS_RUN(a3_of_a_smooth_mesh_is_unchanged_catmark);
+    SS_RUN(a3_of_a_smooth_mesh_is_unchanged_loop);
     SS_RUN(sector_fields_do_not_depend_on_threads);
     SS_RUN(crease_sides_one_is_opensubdivs_catmark);
     SS_RUN(crease_sides_one_is_opensubdivs_loop);

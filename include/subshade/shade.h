@@ -177,7 +177,10 @@
  * level L (a semi-sharp feature that has decayed by then is smooth there:
  * the limit point is the smooth rule's).  The other choices are ssss's, for
  * comparison (ss_sharp_weights).  A3's separation check and its auto level
- * still use the valence rule.
+ * count the same vertices: a vertex sharp at level L is extraordinary when
+ * one of its sectors is (so a sharp cube's corners, regular single-face
+ * corners, do not block level 0), the others by the valence rule; levels
+ * past L (the "needs --levels" advice) read the rules at that level.
  */
 #ifndef SUBSHADE_SHADE_H
 #define SUBSHADE_SHADE_H

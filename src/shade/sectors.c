@@ -69,6 +69,23 @@ static uint32_t sectors_of(const ss_topology *t, uint32_t v, uint32_t m)
     return m < 2 ? 1 : m;
 }
 
+/* Sector j of the n of v (m cuts): its first ring slot a and its faces. */
+static void sector_span(const ss_topology *t, uint32_t v, const uint32_t *cut, uint32_t m, uint32_t n, uint32_t j,
+                        uint32_t *a, uint32_t *len)
+{
+    uint32_t k = ss_valence(t, v), nf = ring_faces(t, v);
+    if (n == 1) {
+        *a = 0, *len = nf;
+    } else if (t->vert_flags[v] & SS_VFLAG_BOUNDARY) { /* [0, c0), [c0, c1), ..., [c_{m-1}, nf) */
+        *a = j == 0 ? 0 : cut[j - 1];
+        *len = (j < m ? cut[j] : nf) - *a;
+    } else { /* the sector holding face 0 first, then on round the ring */
+        uint32_t q = cut[0] == 0 ? j : (j + m - 1) % m;
+        *a = cut[q];
+        *len = (q + 1 < m ? cut[q + 1] : cut[0] + k) - *a;
+    }
+}
+
 static ss_result sector_level_build(const ss_topology *t, sector_level *s)
 {
     memset(s, 0, sizeof *s);
@@ -89,20 +106,11 @@ static ss_result sector_level_build(const ss_topology *t, sector_level *s)
     s->corner_sector = malloc(((size_t)t->face_start[t->num_faces] + 1) * sizeof *s->corner_sector);
     if (!s->first || !s->faces || !s->vertex || !s->corner_sector) goto nomem;
     for (uint32_t v = 0; v < nv; v++) {
-        uint32_t rs = t->vert_start[v], k = ss_valence(t, v), nf = ring_faces(t, v);
+        uint32_t rs = t->vert_start[v], k = ss_valence(t, v);
         uint32_t m = cuts_of(t, v, cut), n = sectors_of(t, v, m);
         for (uint32_t j = 0; j < n; j++) {
             uint32_t id = j == 0 ? v : nv + s->xoff[v] + j - 1, a, len;
-            if (n == 1) {
-                a = 0, len = nf;
-            } else if (t->vert_flags[v] & SS_VFLAG_BOUNDARY) { /* [0, c0), [c0, c1), ..., [c_{m-1}, nf) */
-                a = j == 0 ? 0 : cut[j - 1];
-                len = (j < m ? cut[j] : nf) - a;
-            } else { /* the sector holding face 0 first, then on round the ring */
-                uint32_t q = cut[0] == 0 ? j : (j + m - 1) % m;
-                a = cut[q];
-                len = (q + 1 < m ? cut[q + 1] : cut[0] + k) - a;
-            }
+            sector_span(t, v, cut, m, n, j, &a, &len);
             s->first[id] = a, s->faces[id] = len, s->vertex[id] = v;
             for (uint32_t i = 0; i < len; i++) {
                 uint32_t slot = rs + (a + i) % k, f = t->vert_faces[slot];
@@ -498,6 +506,41 @@ static void classify(sector_pass *sp, int k)
                                                          (int)s->faces[sc], (int)ss_valence(t, v), smooth_ev);
         sp->zero[sc] = run->o.sharp_weights == SS_SHARP_WEIGHTS_ZERO;
     }
+}
+
+int ss_shade_blend_ev(const ss_topology *tk, const ss_topology *tr, ss_scheme scheme, ss_boundary boundary,
+                      int how, uint8_t *ev)
+{
+    uint32_t maxk = 1;
+    for (uint32_t v = 0; v < tr->num_vertices; v++)
+        if (ss_valence(tr, v) > maxk) maxk = ss_valence(tr, v);
+    uint32_t *cut = malloc((size_t)maxk * sizeof *cut);
+    float *buf = malloc((size_t)maxk * sizeof *buf);
+    if (!cut || !buf) {
+        free(cut);
+        free(buf);
+        return -1;
+    }
+    const int cc = scheme == SS_SCHEME_CATMARK;
+    for (uint32_t v = 0; v < tk->num_vertices; v++) {
+        int smooth_ev = (tk->vert_flags[v] & SS_VFLAG_EXTRAORDINARY) != 0;
+        if (v >= tr->num_vertices || !is_sharp_vertex(tr, v)) { /* as classify */
+            ev[v] = (uint8_t)smooth_ev;
+            continue;
+        }
+        ss_vertex_rule rule = rule_at(tr, v, boundary, buf);
+        uint32_t m = cuts_of(tr, v, cut), n = sectors_of(tr, v, m), any = 0;
+        for (uint32_t j = 0; j < n && !any; j++) {
+            uint32_t a, len;
+            sector_span(tr, v, cut, m, n, j, &a, &len);
+            any = (uint32_t)ss_sector_is_extraordinary(cc, (ss_sector_ev_rule)how, rule, (int)len,
+                                                       (int)ss_valence(tr, v), smooth_ev);
+        }
+        ev[v] = (uint8_t)(any != 0);
+    }
+    free(cut);
+    free(buf);
+    return 0;
 }
 
 /* Level-k initial weights of approach a in sector space (A3: the EV

@@ -156,9 +156,10 @@ void ss_shade_init_weights(const ss_topology *t, ss_approach a, double *w);
 void ss_shade_refine_linear(const ss_topology *parent, ss_scheme scheme, const double *src,
                             double *dst, uint32_t child_count);
 
-/* A3's separation: first face of t holding two extraordinary vertices;
- * returns 1 and fills face, v0, v1 if there is one, 0 if separated. */
-int ss_shade_find_shared_face(const ss_topology *t, uint32_t *face, uint32_t *v0, uint32_t *v1);
+/* A3's separation: first face of t holding two extraordinary vertices
+ * (ev: per vertex of t, nonzero for extraordinary; NULL: the valence rule's
+ * flags); returns 1 and fills face, v0, v1 if there is one, 0 if separated. */
+int ss_shade_find_shared_face(const ss_topology *t, const uint8_t *ev, uint32_t *face, uint32_t *v0, uint32_t *v1);
 
 /* ---- weights_levels.c ------------------------------------------------------ */
 
@@ -209,6 +210,14 @@ ss_result ss_shade_weights(ss_shade_run *run, ss_approach a, int k, const double
  * L with its rings.  SS_ERR_NOMEM. */
 ss_result ss_shade_sectors(ss_shade_run *run, ss_shade_result *out, const double *ns_rows, size_t ns_stride,
                            const double *pv, ss_error *err);
+
+/* Which vertices of level tk count as extraordinary for the blend, as the
+ * sectors' weights count them (rules/sector.h): a vertex sharp at level tr
+ * (the rules' level, L) when one of its sectors there is, the others by
+ * tk's valence flags (set first).  how: an ss_sharp_weights.  ev: one per
+ * vertex of tk.  Returns 0, or -1 out of memory. */
+int ss_shade_blend_ev(const ss_topology *tk, const ss_topology *tr, ss_scheme scheme, ss_boundary boundary,
+                      int how, uint8_t *ev);
 
 /* ---- blend.c -------------------------------------------------------------- */
 

@@ -49,13 +49,13 @@ void ss_shade_refine_linear(const ss_topology *parent, ss_scheme scheme, const d
     for (; next < child_count; next++) dst[next] = 0.0;
 }
 
-int ss_shade_find_shared_face(const ss_topology *t, uint32_t *face, uint32_t *v0, uint32_t *v1)
+int ss_shade_find_shared_face(const ss_topology *t, const uint8_t *ev, uint32_t *face, uint32_t *v0, uint32_t *v1)
 {
     for (uint32_t f = 0; f < t->num_faces; f++) {
         uint32_t b = t->face_start[f], e = t->face_start[f + 1], first = SS_NONE;
         for (uint32_t i = b; i < e; i++) {
             uint32_t v = t->face_verts[i];
-            if (!is_ev(t, v)) continue;
+            if (ev ? !ev[v] : !is_ev(t, v)) continue;
             if (first == SS_NONE) {
                 first = v;
                 continue;

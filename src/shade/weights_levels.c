@@ -53,14 +53,36 @@ static void a1_to_level(ss_shade_run *run, int k, const double *init, double *ou
     memcpy(out, a, (size_t)run->nv * sizeof *out);
 }
 
+/* Whether level k of refiner r (the run's, or one refined past L) leaves
+ * two extraordinary vertices in a face (1, with f, v0, v1), 0 if not, -1
+ * out of memory.  With sharpness the vertices are those the sectors weight
+ * (ss_shade_blend_ev), their rules read at level L, or at k past L (the
+ * level L a run with --levels k would have). */
+static int shared_face(ss_shade_run *run, ss_refiner *r, int k, uint32_t *f, uint32_t *v0, uint32_t *v1)
+{
+    const ss_topology *t = &r->level[k];
+    ss_topology_mark_extraordinary(&r->level[k], run->o.scheme);
+    if (!run->sharp) return ss_shade_find_shared_face(t, NULL, f, v0, v1);
+    uint8_t *ev = malloc((size_t)t->num_vertices + 1);
+    const ss_topology *rules = k <= run->L && r == &run->r ? &run->r.level[run->L] : t;
+    if (!ev || ss_shade_blend_ev(t, rules, run->o.scheme, run->o.boundary, (int)run->o.sharp_weights, ev)) {
+        free(ev);
+        return -1;
+    }
+    int shared = ss_shade_find_shared_face(t, ev, f, v0, v1);
+    free(ev);
+    return shared;
+}
+
 /* Lowest level in [from, to] of refiner r whose faces each hold at most one
- * EV, or -1. */
-static int lowest_separated(ss_refiner *r, ss_scheme scheme, int from, int to)
+ * EV, or -1 (-2 out of memory). */
+static int lowest_separated(ss_shade_run *run, ss_refiner *r, int from, int to)
 {
     for (int k = from; k <= to; k++) {
         uint32_t f, v0, v1;
-        ss_topology_mark_extraordinary(&r->level[k], scheme);
-        if (!ss_shade_find_shared_face(&r->level[k], &f, &v0, &v1)) return k;
+        int shared = shared_face(run, r, k, &f, &v0, &v1);
+        if (shared < 0) return -2;
+        if (!shared) return k;
     }
     return -1;
 }
@@ -71,14 +93,22 @@ static int lowest_separated(ss_refiner *r, ss_scheme scheme, int from, int to)
  * regular).  Returns -1 only on failure (err set). */
 static int a3_lowest_level(ss_shade_run *run, ss_error *err)
 {
-    int k = lowest_separated(&run->r, run->o.scheme, 0, run->L);
+    int k = lowest_separated(run, &run->r, 0, run->L);
+    if (k == -2) {
+        ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for A3's separation check");
+        return -1;
+    }
     if (k >= 0 || run->L >= SS_MAX_LEVEL) return k;
     ss_refiner extra = { 0 };
     ss_refine_options ro = { run->o.scheme, run->o.boundary, run->L + 2, run->o.threads, 0, 0 };
     if (ro.levels > SS_MAX_LEVEL) ro.levels = SS_MAX_LEVEL;
     ss_result res = ss_refiner_build(&extra, run->mesh, &ro, err);
-    if (res == SS_OK) k = lowest_separated(&extra, run->o.scheme, run->L + 1, ro.levels);
+    if (res == SS_OK) k = lowest_separated(run, &extra, run->L + 1, ro.levels);
     ss_refiner_free(&extra);
+    if (k == -2) {
+        ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for A3's separation check");
+        return -1;
+    }
     return k;
 }
 
@@ -88,12 +118,15 @@ static ss_result a3_level(ss_shade_run *run, int *level, ss_error *err)
     if (want != SS_SHADE_LEVEL_AUTO) {
         uint32_t f, v0, v1;
         ss_shade_mark_level(run, want);
-        if (!ss_shade_find_shared_face(&run->r.level[want], &f, &v0, &v1)) {
+        int shared = shared_face(run, &run->r, want, &f, &v0, &v1);
+        if (shared < 0) return ss_error_set(err, SS_ERR_NOMEM, "shade: out of memory for A3's separation check");
+        if (!shared) {
             *level = want;
             return SS_OK;
         }
         ss_error tmp = { SS_OK, "" };
         int low = a3_lowest_level(run, &tmp);
+        if (low < 0 && tmp.code == SS_ERR_NOMEM) return ss_error_set(err, SS_ERR_NOMEM, "%s", tmp.message);
         if (run->o.a3_level_fallback && low > want && low <= run->L) {
             ss_shade_mark_level(run, low);
             if (run->o.a3_level_fallback > 1)
