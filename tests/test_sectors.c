@@ -23,17 +23,23 @@ static void read_obj(const char *text, ss_mesh *m)
 /* the cube cut into triangles (each quad along its diagonal from its first corner) */
 #define TCUBE_F "f 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n"
 
-static ss_result shade(const ss_mesh *m, ss_scheme s, int levels, unsigned fields, ss_shade_result *r)
+static ss_result shade_at(const ss_mesh *m, ss_scheme s, int levels, unsigned fields, int weights_level,
+                          ss_shade_result *r)
 {
     ss_shade_options o = { 0 };
     o.scheme = s;
     o.levels = levels;
     o.fields = fields;
-    o.weights_level = SS_SHADE_LEVEL_AUTO;
+    o.weights_level = weights_level;
     ss_error err = { 0 };
     ss_result res = ss_shade(m, &o, r, NULL, &err);
     if (res != SS_OK) fprintf(stderr, "shade: %s\n", err.message);
     return res;
+}
+
+static ss_result shade(const ss_mesh *m, ss_scheme s, int levels, unsigned fields, ss_shade_result *r)
+{
+    return shade_at(m, s, levels, fields, SS_SHADE_LEVEL_AUTO, r);
 }
 
 /* The normal of the cube face holding the level-L face f: the axis its centre lies furthest along. */
@@ -143,7 +149,11 @@ static void check_far_unchanged(ss_scheme s)
     read_grid(&creased, n, tri, 10, -1, "t crease 8/4/0 15 16 16 17 17 18 16 31 10 10 10 2.5\n");
     for (int L = 2; L <= 3; L++) {
         ss_shade_result a = { 0 }, b = { 0 };
-        if (shade(&plain, s, L, SS_FIELD_ALL, &a) != SS_OK || shade(&creased, s, L, SS_FIELD_ALL, &b) != SS_OK) {
+        /* one K_w for both: A3's is global, and Loop's crease has extraordinary sectors (its
+         * darts and ends) that first separate at level 1, where the plain grid's auto is 0 */
+        const int kw = s == SS_SCHEME_LOOP ? 1 : SS_SHADE_LEVEL_AUTO;
+        if (shade_at(&plain, s, L, SS_FIELD_ALL, kw, &a) != SS_OK ||
+            shade_at(&creased, s, L, SS_FIELD_ALL, kw, &b) != SS_OK) {
             CHECK(0, "shade failed");
             ss_shade_result_free(&a);
             ss_shade_result_free(&b);
