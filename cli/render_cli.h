@@ -4,7 +4,8 @@
  *
  * Options (after the shading options of cli/shade_opts.h):
  *   --wire control|refined  draw the control net or the level-L edges over the image
- *   --sharp-color R,G,B|none  colour of the control net's sharp edges under --wire control
+ *   --sharp-color R,G,B|none  colour of the wire's sharp edges: the control net's tagged ones
+ *                           (--wire control), the level-L edges still sharp (--wire refined)
  *                           (default 0.9,0.35,0; none: the wire colour)
  *   --view AZ,EL|NAME       azimuth and elevation in degrees (default 30,20), or a named view
  *   --up AXIS               world axis shown upwards (default y)
@@ -91,7 +92,8 @@ typedef struct ss_scene_build {
  * 1 for nS), per sector (the scene's corner_normals = r->corner_sector) when
  * the result splits vertices along sharp edges, the wire overlay of kind
  * `wire` (control: edges with sharpness > 0, boundary aside, flagged
- * sharp), and with marks the control mesh's extraordinary vertices
+ * sharp; refined: the level-L edges still sharp there, from a refiner of
+ * control, flagged), and with marks the control mesh's extraordinary vertices
  * labelled with their valence and its tagged darts, creases and corners
  * (level-0 vertex rules; boundary-only creases aside) labelled "dart",
  * "crease", "corner" (after the valence, "5, crease", when also

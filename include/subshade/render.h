@@ -134,7 +134,8 @@ typedef struct ss_scene {
     const double   *wire_vertices;
     const double   *wire_points;
     /* Per wire edge: nonzero draws it in the options' wire_sharp_color instead of
-     * wire_color (sharp edges of a control net); NULL: every edge in wire_color. */
+     * wire_color (sharp edges: a control net's, or a refined level's still sharp there);
+     * NULL: every edge in wire_color. */
     const uint8_t  *wire_sharp;
 
     /* Marked points (SS_RENDER_EV; also drawn in other modes when given):
