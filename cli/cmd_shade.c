@@ -188,8 +188,10 @@ int ss_cmd_shade(int argc, char **argv)
     char pdesc[64];
     if (sc.p_file) snprintf(pdesc, sizeof pdesc, "p from %s", "the p-file");
     else snprintf(pdesc, sizeof pdesc, "p = %g", res.p);
-    printf("wrote %s: %u vertices, %u faces (%s, level %d, normals %s, %s, %u extraordinary vertices)\n", out,
-           res.num_vertices, res.num_faces, ss_scheme_name(res.scheme), res.levels,
+    /* with --triangles the file holds triangles: say how many */
+    uint32_t written = wopts.triangles ? res.face_start[res.num_faces] - 2 * res.num_faces : res.num_faces;
+    printf("wrote %s: %u vertices, %u %s (%s, level %d, normals %s, %s, %u extraordinary vertices)\n", out,
+           res.num_vertices, written, wopts.triangles ? "triangles" : "faces", ss_scheme_name(res.scheme), res.levels,
            ss_shade_cli_normals_name(sc.normals), pdesc, res.num_extraordinary);
     ss_shade_cli_report(&res, stdout);
 done:

@@ -218,8 +218,11 @@ int ss_cmd_subdivide(int argc, char **argv)
                 t_read - t0, t_refine - t_read, t_interp - t_refine, t_limit,
                 t_write - t_before_write, t_write - t0, (double)peak_memory_kib() / 1024.0);
     }
-    printf("wrote %s: %u vertices, %u faces (%s, level %d%s)\n", out, top->num_vertices, top->num_faces,
-           ss_scheme_name(ropts.scheme), ref.levels, limit ? ", limit positions and normals" : "");
+    /* with --triangles the file holds triangles: say how many */
+    uint32_t written = wopts.triangles ? top->face_start[top->num_faces] - 2 * top->num_faces : top->num_faces;
+    printf("wrote %s: %u vertices, %u %s (%s, level %d%s)\n", out, top->num_vertices, written,
+           wopts.triangles ? "triangles" : "faces", ss_scheme_name(ropts.scheme), ref.levels,
+           limit ? ", limit positions and normals" : "");
 done:
     free(command_line);
     ss_cli_uvs_free(&uvs);

@@ -61,12 +61,13 @@ static const char *path_of(const char *name)
     return p[k];
 }
 
+static cli_result last; /* the latest run's output */
+
 static int run(const char *fmt, const char *a, const char *b, const char *extra)
 {
-    cli_result r;
     snprintf(args, sizeof args, fmt, a, b, extra);
-    int st = cli_run(&r, args);
-    CHECK(st == 0, "%s: status %d: %s", args, st, r.err);
+    int st = cli_run(&last, args);
+    CHECK(st == 0, "%s: status %d: %s", args, st, last.err);
     return st;
 }
 
@@ -424,6 +425,7 @@ SS_TEST(materials_groups_and_uvs_survive_triangles)
     static const char *const cmds[] = { "subdivide '%s' -o '%s' --levels 2 %s", "shade '%s' -o '%s' --levels 2 %s" };
     for (int i = 0; i < 2; i++) {
         if (run(cmds[i], in, path_of("t.obj"), "--triangles")) continue;
+        CHECK(strstr(last.out, " 192 triangles ("), "%s: the report does not count the triangles: %s", cmds[i], last.out);
         if (!read_back(path_of("t.obj"), &got)) continue;
         CHECK(got.num_faces == 192 && got.face_material && got.face_group && got.face_object && got.corner_uvs,
               "%s: %u faces, tables %p %p %p", cmds[i], got.num_faces, (void *)got.face_material,
