@@ -314,6 +314,13 @@ uint64_t ss_cli_estimate_bytes(const ss_mesh *m, const ss_cli_estimate *e)
        shading keeps such a vertex's rows and rings at every level) */
     b += (e->job == SS_JOB_SHADE ? 295.0 * big + 150.0 * e->levels * kmax : e->job > SS_JOB_SHADE ? 150.0 * big : 0) +
          100.0 * kmax;
+    /* the writer's 4 MiB buffer (src/io/out_buffer.c), touched as far as the file reaches,
+       comes on top of the limit's and every field's arrays (the other jobs' peaks lie before
+       the write): about 40 bytes a level-L vertex, 150 with every field */
+    if (e->job == SS_JOB_LIMIT || (e->writes_mesh && e->job == SS_JOB_SHADE_ALL)) {
+        double out = (e->job == SS_JOB_SHADE_ALL ? 150.0 : 40.0) * v;
+        b += out < 4194304.0 ? out : 4194304.0;
+    }
     /* results kept besides the first: their fields and faces (a sharp mesh's
        also their corners' sectors, a textured one's their UVs) */
     const double result_extra = (sharp ? 4.0 * c + 4.0 * v : 0) + (uvs ? 16.0 * v : 0);

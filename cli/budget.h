@@ -46,6 +46,8 @@ typedef struct ss_cli_estimate {
     uint64_t image_pixels;    /* pixels rendered (0: no picture) */
     int samples;              /* samples per pixel */
     uint64_t kept_pixels;     /* pixels of images kept while more are drawn (sheet cells, the sheet) */
+    int writes_mesh;          /* SS_JOB_SHADE_ALL: the result is written as a mesh file (as
+                                 SS_JOB_LIMIT's always is) */
 } ss_cli_estimate;
 /* The size of the file at path, 0 when unknown. */
 uint64_t ss_cli_file_bytes(const char *path);

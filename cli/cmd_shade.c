@@ -112,7 +112,7 @@ int ss_cmd_shade(int argc, char **argv)
     ss_result r;
     if ((status = ss_cli_load_mesh(cmd, in, &sc.mesh, &mesh)) != SS_EXIT_OK) goto done;
     if ((status = ss_shade_cli_finish(&sc, cmd, &mesh)) != SS_EXIT_OK) goto done;
-    ss_cli_estimate est = { .job = all_fields ? SS_JOB_SHADE_ALL : SS_JOB_SHADE };
+    ss_cli_estimate est = { .job = all_fields ? SS_JOB_SHADE_ALL : SS_JOB_SHADE, .writes_mesh = 1 };
     if ((status = ss_shade_cli_check_memory(&sc, cmd, &mesh, &est)) != SS_EXIT_OK) goto done;
     if (all_fields) {
         sc.opts.fields = SS_FIELD_ALL;

@@ -415,6 +415,18 @@ SS_TEST(meshes_with_uvs_stay_within_their_estimate)
     check_job(sharp_uv_grid, "view", "x.html", "--levels 5");
 }
 
+/* Smooth meshes at the sizes where the writer's 4 MiB buffer is touched whole
+ * but the arrays are still small: the limit's and every field's jobs peak
+ * while writing. */
+SS_TEST(smooth_limit_and_all_fields_jobs_stay_within_their_estimate)
+{
+    if (sanitized()) SS_SKIP("AddressSanitizer's shadow memory is not in the estimate");
+    if (too_big_to_fork_from()) SS_SKIP("this process holds over 16 MiB, which its children's peaks start from");
+    check_job(cube, "subdivide", "x.ply", "--levels 7 --limit");
+    check_job(cube, "subdivide", "x.ply", "--levels 8 --limit");
+    check_job(cube, "shade", "x.ply", "--levels 7 --all-fields");
+}
+
 int main(void)
 {
     dir = cli_tmpdir();
@@ -438,6 +450,7 @@ int main(void)
     if ((p0 = write_uv_grid("sharp_uv_grid.obj", 12, 1))) snprintf(sharp_uv_grid, sizeof sharp_uv_grid, "%s", p0);
     SS_RUN(sharp_meshes_stay_within_their_estimate);
     SS_RUN(meshes_with_uvs_stay_within_their_estimate);
+    SS_RUN(smooth_limit_and_all_fields_jobs_stay_within_their_estimate);
     remove(sharp_box), remove(semi_box), remove(sharp_tris), remove(uv_grid), remove(sharp_uv_grid);
     snprintf(p, sizeof p, "%s/x.glb", dir), remove(p);
     snprintf(p, sizeof p, "%s/x.html", dir), remove(p);
