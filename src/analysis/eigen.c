@@ -24,6 +24,7 @@
 #include "analysis/lapack.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -164,31 +165,28 @@ static void classify(const double *vr, const double *vi, ss_scheme scheme, uint3
     *mode = energy[best] >= 0.9 * total ? best : -1;
 }
 
-/* Whole-matrix decomposition. */
-static ss_result full_eig(ss_eigen_result *res, ss_error *err)
+/* Eigenvalues wr, wi of res->matrix (row-major, res->size square), its right
+ * eigenvectors in LAPACK's column layout when vr is not NULL, and
+ * res->left_dominant: the left eigenvector of eigenvalue 1 scaled to sum 1
+ * (the limit mask).  what names the matrix in messages. */
+ss_result ss_eig_decompose(ss_eigen_result *res, double *wr, double *wi, double *vr, const char *what,
+                           ss_error *err)
 {
-    uint32_t N = res->size, n = res->valence;
+    uint32_t N = res->size;
     size_t NN = (size_t)N * N;
-    double *a = malloc(NN * sizeof *a), *vl = malloc(NN * sizeof *vl),
-           *vr = malloc(NN * sizeof *vr), *wr = malloc(N * sizeof *wr),
-           *wi = malloc(N * sizeof *wi), *energy = malloc((n / 2 + 1) * sizeof *energy),
-           *cs = malloc(n * sizeof *cs), *sn = malloc(n * sizeof *sn);
+    double *a = malloc(NN * sizeof *a), *vl = malloc(NN * sizeof *vl);
     ss_result r = SS_OK;
-    if (!a || !vl || !vr || !wr || !wi || !energy || !cs || !sn) {
+    if (!a || !vl) {
         r = ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for a %u x %u matrix", N, N);
         goto done;
-    }
-    for (uint32_t k = 0; k < n; k++) {
-        cs[k] = cos(TWO_PI * k / n);
-        sn[k] = sin(TWO_PI * k / n);
     }
     for (uint32_t i = 0; i < N; i++)
         for (uint32_t j = 0; j < N; j++) a[(size_t)j * N + i] = res->matrix[(size_t)i * N + j];
     int info = ss_lapack_eig((int)N, a, wr, wi, vl, vr);
     if (info != 0) {
-        r = info == -1000 ? ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for LAPACK's workspace, valence %u", n)
-                          : ss_error_set(err, SS_ERR_UNSUPPORTED, "eigen: LAPACK dgeev failed (info %d) for valence %u",
-                                         info, n);
+        r = info == -1000 ? ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for LAPACK's workspace, %s", what)
+                          : ss_error_set(err, SS_ERR_UNSUPPORTED, "eigen: LAPACK dgeev failed (info %d) for %s", info,
+                                         what);
         goto done;
     }
     /* Left eigenvector of the eigenvalue closest to 1. */
@@ -198,10 +196,35 @@ static ss_result full_eig(ss_eigen_result *res, ss_error *err)
     double sum = 0.0;
     for (uint32_t i = 0; i < N; i++) sum += vl[(size_t)one * N + i];
     if (fabs(sum) < 1e-300 || fabs(wi[one]) > 0.0) {
-        r = ss_error_set(err, SS_ERR_SCHEME, "eigen: valence %u: no real eigenvalue 1", n);
+        r = ss_error_set(err, SS_ERR_SCHEME, "eigen: %s: no real eigenvalue 1", what);
         goto done;
     }
     for (uint32_t i = 0; i < N; i++) res->left_dominant[i] = vl[(size_t)one * N + i] / sum;
+done:
+    free(a);
+    free(vl);
+    return r;
+}
+
+/* Whole-matrix decomposition. */
+static ss_result full_eig(ss_eigen_result *res, ss_error *err)
+{
+    uint32_t N = res->size, n = res->valence;
+    size_t NN = (size_t)N * N;
+    double *vr = malloc(NN * sizeof *vr), *wr = malloc(N * sizeof *wr), *wi = malloc(N * sizeof *wi),
+           *energy = malloc((n / 2 + 1) * sizeof *energy), *cs = malloc(n * sizeof *cs), *sn = malloc(n * sizeof *sn);
+    ss_result r = SS_OK;
+    char what[32];
+    snprintf(what, sizeof what, "valence %u", n);
+    if (!vr || !wr || !wi || !energy || !cs || !sn) {
+        r = ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for a %u x %u matrix", N, N);
+        goto done;
+    }
+    for (uint32_t k = 0; k < n; k++) {
+        cs[k] = cos(TWO_PI * k / n);
+        sn[k] = sin(TWO_PI * k / n);
+    }
+    if ((r = ss_eig_decompose(res, wr, wi, vr, what, err)) != SS_OK) goto done;
 
     for (uint32_t i = 0; i < N; i++) {
         ss_eigenvalue *v = &res->values[i];
@@ -214,7 +237,7 @@ static ss_result full_eig(ss_eigen_result *res, ss_error *err)
         classify(re, im, res->scheme, n, cs, sn, energy, &v->mode, &v->ring);
     }
 done:
-    free(a); free(vl); free(vr); free(wr); free(wi); free(energy); free(cs); free(sn);
+    free(vr); free(wr); free(wi); free(energy); free(cs); free(sn);
     return r;
 }
 

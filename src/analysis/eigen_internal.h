@@ -17,6 +17,10 @@ uint32_t ss_eig_child_slots(const ss_topology *t, ss_scheme scheme, uint32_t n, 
                             uint32_t *child);
 /* qsort order of eigenvalues: by modulus, largest first. */
 int ss_eig_cmp_values(const void *pa, const void *pb);
+/* Eigenvalues of res->matrix (right eigenvectors into vr unless NULL) and its
+ * limit mask res->left_dominant; what names the matrix in messages. */
+ss_result ss_eig_decompose(ss_eigen_result *res, double *wr, double *wi, double *vr, const char *what,
+                           ss_error *err);
 /* Copies of v[from] (within SS_EIGEN_SAME) from index from on, at least 1. */
 uint32_t ss_eig_run_length(const ss_eigenvalue *v, uint32_t from, uint32_t N);
 

@@ -13,9 +13,9 @@
  * matrix is decomposed with dgeev. */
 #include "subshade/analysis.h"
 #include "analysis/eigen_internal.h"
-#include "analysis/lapack.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -56,37 +56,14 @@ static ss_result tag_rays(ss_mesh *m, uint32_t n, const uint32_t *rays, int nray
 static ss_result decompose(ss_eigen_result *res, ss_error *err)
 {
     uint32_t N = res->size;
-    size_t NN = (size_t)N * N;
-    double *a = malloc(NN * sizeof *a), *vl = malloc(NN * sizeof *vl), *wr = malloc(N * sizeof *wr),
-           *wi = malloc(N * sizeof *wi);
-    ss_result r = SS_OK;
-    if (!a || !vl || !wr || !wi) {
-        r = ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for a %u x %u matrix", N, N);
-        goto done;
-    }
-    for (uint32_t i = 0; i < N; i++)
-        for (uint32_t j = 0; j < N; j++) a[(size_t)j * N + i] = res->matrix[(size_t)i * N + j];
-    int info = ss_lapack_eig((int)N, a, wr, wi, vl, NULL);
-    if (info != 0) {
-        r = info == -1000 ? ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for LAPACK's workspace")
-                          : ss_error_set(err, SS_ERR_UNSUPPORTED, "eigen: LAPACK dgeev failed (info %d)", info);
-        goto done;
-    }
-    uint32_t one = 0;
-    for (uint32_t i = 1; i < N; i++)
-        if (hypot(wr[i] - 1.0, wi[i]) < hypot(wr[one] - 1.0, wi[one])) one = i;
-    double sum = 0.0;
-    for (uint32_t i = 0; i < N; i++) sum += vl[(size_t)one * N + i];
-    if (fabs(sum) < 1e-300 || fabs(wi[one]) > 0.0) {
-        r = ss_error_set(err, SS_ERR_SCHEME, "eigen: %s rule: no real eigenvalue 1", rule_name(res->rule));
-        goto done;
-    }
-    for (uint32_t i = 0; i < N; i++) {
-        res->left_dominant[i] = vl[(size_t)one * N + i] / sum;
-        res->values[i] = (ss_eigenvalue){ wr[i], wi[i], -1, 0 };
-    }
-done:
-    free(a); free(vl); free(wr); free(wi);
+    double *wr = malloc(N * sizeof *wr), *wi = malloc(N * sizeof *wi);
+    char what[32];
+    snprintf(what, sizeof what, "%s rule", rule_name(res->rule));
+    ss_result r = wr && wi ? ss_eig_decompose(res, wr, wi, NULL, what, err)
+                           : ss_error_set(err, SS_ERR_NOMEM, "eigen: out of memory for a %u x %u matrix", N, N);
+    for (uint32_t i = 0; r == SS_OK && i < N; i++) res->values[i] = (ss_eigenvalue){ wr[i], wi[i], -1, 0 };
+    free(wr);
+    free(wi);
     return r;
 }
 
