@@ -43,7 +43,7 @@ ss_result ss_fvar_limit_stencils(ss_stencils **out, const ss_fvar *fv, const ss_
             continue;
         }
         if (!(a->tag[s0] & SS_FVT_MISMATCH)) { /* the vertex's limit mask, on the values around it */
-            ss_hood h = ss_fvar_hood(t, v, boundary);
+            ss_hood h = ss_vertex_hood(t, v, boundary);
             double *sw = sc.span;
             ss_mask pos = { 0, sc.ew, sc.fw, 0, 0 }, tu = { 0, sc.cew, sc.cew + sc.cap, 0, 0 },
                     tv = { 0, sc.cfw, sc.cfw + sc.cap, 0, 0 };

@@ -85,7 +85,7 @@ static void vertex_rows(ss_fvar_rows *r, const ss_topology *t, const ss_fvar_top
     if (!(a->tag[s0] & SS_FVT_MISMATCH)) {
         if (m->linear_all) ss_fvar_rows_add(r, ss_fvar_value_of(a, s0), 1.0);
         else { /* the vertex's own mask, on the values around it */
-            ss_hood h = ss_fvar_hood(t, v, boundary);
+            ss_hood h = ss_vertex_hood(t, v, boundary);
             ss_mask mk = { 0, sc->ew, sc->fw, 0, 0 }, child = { 0, sc->cew, sc->cfw, 0, 0 };
             if (sharp) ss_crease_vertex_mask(cc, &h, &ch, &mk, &child);
             else if (cc) ss_catmark_vertex_mask(&h, &mk);

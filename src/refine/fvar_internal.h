@@ -8,6 +8,7 @@
 #include "refine/child_topology.h"
 #include "rules/fvar.h"
 #include "rules/rules.h"
+#include "refine/vertex_hood.h"
 
 enum { ET_MISMATCH = 1, ET_LINEAR = 2 }; /* edge tags: a seam; linear boundary constraint */
 
@@ -65,18 +66,6 @@ static inline void ss_fvar_crease_ends(const ss_topology *t, const ss_fvar_topol
     uint32_t f0 = t->vert_faces[t->vert_start[v] + st], f1 = t->vert_faces[t->vert_start[v] + last];
     end[0] = cv[ss_corner_next(t, f0, ss_fvar_ring_corner(t, v, st))];
     end[1] = cv[ss_corner_prev(t, f1, ss_fvar_ring_corner(t, v, last))];
-}
-
-/* What the vertex rules need to know of v. */
-static inline ss_hood ss_fvar_hood(const ss_topology *t, uint32_t v, ss_boundary boundary)
-{
-    ss_hood h;
-    uint8_t fl = t->vert_flags[v];
-    h.num_edges = (int)ss_valence(t, v);
-    h.boundary = (fl & SS_VFLAG_BOUNDARY) != 0;
-    h.num_faces = h.boundary ? h.num_edges - 1 : h.num_edges;
-    h.sharp_corner = boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER);
-    return h;
 }
 
 /* fvar_topology.c: free a level's topology; allocate its per-slot arrays (0 or -1). */

@@ -4,6 +4,7 @@
 #include "subshade/refine.h"
 #include "mesh/topology_internal.h"
 #include "refine/child_topology.h"
+#include "refine/vertex_hood.h"
 #include "mesh/sharpness.h"
 #include "refine/stencil_builder.h"
 #include "refine/stencil_gen.h"
@@ -76,17 +77,6 @@ static uint32_t compact(row_buf *b, uint32_t n, uint32_t *kept)
             m++;
         }
     return m;
-}
-
-static ss_hood vertex_hood(const ss_topology *t, uint32_t v, ss_boundary boundary)
-{
-    ss_hood h;
-    uint8_t fl = t->vert_flags[v];
-    h.num_edges = (int)ss_valence(t, v);
-    h.boundary = (fl & SS_VFLAG_BOUNDARY) != 0;
-    h.num_faces = h.boundary ? h.num_edges - 1 : h.num_edges;
-    h.sharp_corner = boundary == SS_BOUNDARY_CORNER && (fl & SS_VFLAG_CORNER);
-    return h;
 }
 
 /* Rows whose weights depend only on a small key (valence, boundary, corner;
@@ -171,7 +161,7 @@ static void vertex_mask(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_b
 static int vertex_row(const ss_topology *t, uint32_t v, ss_scheme scheme, ss_boundary boundary,
                       int want_weights, int sparse, row_buf *b, uint32_t *n_out)
 {
-    ss_hood h = vertex_hood(t, v, boundary);
+    ss_hood h = ss_vertex_hood(t, v, boundary);
     uint32_t rs = t->vert_start[v], k = (uint32_t)h.num_edges, nfc = (uint32_t)h.num_faces;
     ss_mask m = { 0 };
     if (sparse) {
@@ -334,7 +324,7 @@ static const uint32_t *cached_row_indices(const ss_stencil_gen *g, uint32_t r, u
             out[0] = r;
             return out;
         }
-        ss_hood h = vertex_hood(t, r, g->boundary);
+        ss_hood h = ss_vertex_hood(t, r, g->boundary);
         cr = &g->vcache.rows[vertex_key(t, r, g->boundary)];
         vertex_row_index(t, r, g->scheme, &h, cr->full ? out : lay);
     } else if (r < g->edge_row0) { /* Catmull-Clark face point: the quad's corners */
